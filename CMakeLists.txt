@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(dualpeg VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(DUALPEG_BUILD_TESTS "Build the Catch2 tests" ON)
+option(DUALPEG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+find_package(NLopt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_subdirectory(lib)
+add_subdirectory(verify)
+add_subdirectory(cli)
+
+if(DUALPEG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DUALPEG_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,79 @@
+// dualpeg — the geometry of a dual peg-in-hole insertion and the six contact
+// modes of the paper "Jamming Diagram of Dual Pegs".
+//
+// One frame for the whole project (DESIGN.md): origin O at the midpoint between
+// the two peg tips, x to the right, z DOWN (the insertion direction, the paper's
+// ↓+), moments about y counter-clockwise positive as drawn with x right and z
+// down (the paper's ↶+ of sections 2.2–2.3). With these axes the moment of a
+// force F applied at p is  M = p_z·F_x − p_x·F_z.
+//
+// Typical use:
+//   dualpeg::Geometry g = dualpeg::default_geometry(dualpeg::Mode::TwoPointInner);
+//   dualpeg::validate(g);                          // throws InputError
+//   dualpeg::check_mode_condition(g, mode);        // throws InputError
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+
+namespace dualpeg {
+
+// Peg and hole dimensions. Lengths in any one unit (the bundled files use mm).
+struct Geometry {
+  double mu = 0;  // Coulomb friction coefficient, static = kinetic (paper §2)
+  double l = 0;   // insertion depth: the hole mouths are at z = −l
+  double r1 = 0;  // radius of the left peg, centre at x = −Sp/2
+  double r2 = 0;  // radius of the right peg, centre at x = +Sp/2
+  double sp = 0;  // centre distance of the pegs, Sp
+  double sh = 0;  // centre distance of the holes, Sh
+
+  // The moment normaliser of the diagram, r = (r1 + r2)/2 (paper §2.6).
+  double r() const { return 0.5 * (r1 + r2); }
+  // λ = l/(2 r μ) (paper eq. 7 and below).
+  double lambda() const { return l / (2.0 * r() * mu); }
+};
+
+// Throws InputError naming the field and the rule when a value is outside the
+// model's domain: all finite, μ > 0, l > 0, r1, r2 > 0, Sh > 0, Sp ≥ r1 + r2.
+void validate(const Geometry& g);
+
+// The six contact modes of the paper, in the order of its sections 2.1–2.6.
+enum class Mode {
+  OnePoint,         // §2.1 การสัมผัสหนึ่งจุด
+  TwoPointInner,    // §2.2 การสัมผัสสองจุดใน
+  TwoPointOuter,    // §2.3 การสัมผัสสองจุดนอก
+  ThreePointOuter,  // §2.4 การสัมผัสสามจุดนอก
+  ThreePointInner,  // §2.5 การสัมผัสสามจุดใน
+  FourPoint,        // §2.6 การสัมผัสสี่จุด
+};
+inline constexpr std::array<Mode, 6> kAllModes = {
+    Mode::OnePoint,        Mode::TwoPointInner,   Mode::TwoPointOuter,
+    Mode::ThreePointOuter, Mode::ThreePointInner, Mode::FourPoint};
+
+// "one-point", "two-point-inner", ... (the CLI's MODE names).
+std::string_view mode_name(Mode m);
+// Inverse of mode_name; throws InputError listing the valid names.
+Mode parse_mode(std::string_view name);
+// The paper's section of the mode, "2.1" … "2.6".
+std::string_view mode_section(Mode m);
+// Number of the paper's closed-form equation for the mode: 3, 7, 11, 15, 19, 23.
+int mode_equation(Mode m);
+// Whether the mode's line depends on k (three- and four-point) and on q (four-point).
+bool mode_uses_k(Mode m);
+bool mode_uses_q(Mode m);
+
+// The paper's condition for the mode to occur, as text: "Sp < Sh" (inner
+// modes), "Sp > Sh" (outer modes), "Sp = Sh" (four-point), "" (one-point).
+std::string_view mode_condition(Mode m);
+// Throws InputError quoting the condition when the geometry violates it.
+// Sp = Sh is tested with a relative tolerance of 1e-9.
+void check_mode_condition(const Geometry& g, Mode m);
+
+// The bundled default geometry for a mode (see README "Default geometry"):
+// 10 mm dowel pins (four-point: 10 mm and 8 mm, the paper's unequal pegs) on a
+// 30 mm pitch, inserted 5 mm, μ = 0.2 (lubricated steel); the hole pitch is
+// Sp + 0.02 mm for inner modes, Sp − 0.02 mm for outer modes, Sp for four-point.
+Geometry default_geometry(Mode m);
+
+}  // namespace dualpeg

@@ -1,0 +1,166 @@
+#include "dualpeg/equilibrium.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "dualpeg/errors.hpp"
+
+namespace dualpeg {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The column of one contact: normal force n·f along x, friction −μ·f along z,
+// both applied at p = (x, z); moment about O is z·Fx − x·Fz (↶+, DESIGN.md).
+Eigen::Vector3d contact_column(double x, double z, double n_x, double mu) {
+  return {n_x, -mu, z * n_x + mu * x};
+}
+
+double ratio_value(Ratio r, const ForceRatios& kq) {
+  return r == Ratio::K ? kq.k : r == Ratio::Q ? kq.q : 1.0;
+}
+
+}  // namespace
+
+void validate(const ForceRatios& kq) {
+  for (auto [name, v] : {std::pair{"k", kq.k}, std::pair{"q", kq.q}})
+    if (std::isnan(v) || v < 0)
+      throw InputError(fmt::format("force ratio {} must be >= 0 (inf allowed); got {}", name, v));
+}
+
+EquilibriumSystem::EquilibriumSystem(std::span<const PlacedContact> contacts, double mu,
+                                     ForceRatios kq)
+    : mu_(mu) {
+  validate(kq);
+  const int n = static_cast<int>(contacts.size());
+  if (n == 0) throw InputError("contact set is empty");
+  if (n > kMaxContacts)
+    throw InputError(fmt::format("contact set has {} contacts; at most {} are supported", n,
+                                 kMaxContacts));
+  // Groups: every untied contact starts one; a tied contact joins its base's.
+  group_of_.setConstant(n, -1);
+  int groups = 0;
+  for (int i = 0; i < n; ++i)
+    if (contacts[i].tied_to < 0) group_of_(i) = groups++;
+  if (groups > kMaxGroups)
+    throw InputError(fmt::format("contact set has {} independent normal forces; at most {}",
+                                 groups, kMaxGroups));
+  for (int i = 0; i < n; ++i) {
+    const int base = contacts[i].tied_to;
+    if (base < 0) continue;
+    if (base >= n || contacts[base].tied_to >= 0)
+      throw InputError(fmt::format(
+          "contact {} is tied to contact {}, which is not an untied contact of the set", i + 1,
+          base + 1));
+    group_of_(i) = group_of_(base);
+  }
+  // Shares: f_i = share_i · g. Base weight 1, tied weight k (or q), normalised;
+  // an infinite ratio takes the whole group force.
+  share_.resize(n);
+  for (int grp = 0; grp < groups; ++grp) {
+    double total = 0;
+    int infinite = 0;
+    for (int i = 0; i < n; ++i) {
+      if (group_of_(i) != grp) continue;
+      const double w = contacts[i].tied_to < 0 ? 1.0 : ratio_value(contacts[i].ratio, kq);
+      if (std::isinf(w)) ++infinite;
+      else total += w;
+    }
+    for (int i = 0; i < n; ++i) {
+      if (group_of_(i) != grp) continue;
+      const double w = contacts[i].tied_to < 0 ? 1.0 : ratio_value(contacts[i].ratio, kq);
+      share_(i) = infinite > 0 ? (std::isinf(w) ? 1.0 / infinite : 0.0) : w / total;
+    }
+  }
+  sites_.resize(3, n);
+  for (int i = 0; i < n; ++i)
+    sites_.col(i) << contacts[i].p_OC.x(), contacts[i].p_OC.y(), contacts[i].n_x;
+  a_ = columns(mu);
+  c_ = reduce(a_);
+}
+
+EquilibriumSystem::Matrix3N EquilibriumSystem::columns(double mu) const {
+  Matrix3N a(3, sites_.cols());
+  for (int i = 0; i < sites_.cols(); ++i)
+    a.col(i) = contact_column(sites_(0, i), sites_(1, i), sites_(2, i), mu);
+  return a;
+}
+
+EquilibriumSystem::Matrix3G EquilibriumSystem::reduce(const Matrix3N& a) const {
+  Matrix3G c = Matrix3G::Zero(3, group_of_.maxCoeff() + 1);
+  for (int i = 0; i < a.cols(); ++i) c.col(group_of_(i)) += share_(i) * a.col(i);
+  return c;
+}
+
+NormalForces EquilibriumSystem::normal_forces(const Eigen::Vector3d& w) const {
+  NormalForces out;
+  const auto g = c_.colPivHouseholderQr().solve(-w).eval();
+  out.f.resize(a_.cols());
+  for (int i = 0; i < a_.cols(); ++i) out.f(i) = share_(i) * g(group_of_(i));
+  const double scale = std::max(w.norm(), std::numeric_limits<double>::min());
+  out.residual = (c_ * g + w).norm() / scale;
+  out.all_nonnegative = (out.f.array() >= -1e-12 * scale).all();
+  return out;
+}
+
+SlidingLine EquilibriumSystem::sliding_line(double r) const {
+  SlidingLine line;
+  if (groups() == 1) {
+    // Fx = −g·cx, Fz = −g·cz: the one-point boundary X = cx/cz (eq. 3).
+    line.vertical = true;
+    line.x = line.x_min = line.x_max = c_(0, 0) / c_(1, 0);
+  } else if (groups() == 2) {
+    // w = −C·g lies in the plane of the two columns: (c0 × c1)·w = 0.
+    const Eigen::Vector3d v = c_.col(0).cross(c_.col(1));
+    if (std::abs(v(2)) <= 1e-14 * v.norm())
+      throw InputError("contact set puts no constraint on the moment: it gives no sliding line");
+    line.slope = -v(0) / (r * v(2));
+    line.intercept = -v(1) / (r * v(2));
+    // Group forces along the line at Fz = 1 are affine in X: g(X) = g0 + X·g1.
+    const auto on_line = [&](double X) {
+      return Eigen::Vector3d(X, 1.0, r * line.at(X));
+    };
+    const auto solve = [&](double X) { return c_.colPivHouseholderQr().solve(-on_line(X)).eval(); };
+    const auto g0 = solve(0.0);
+    const auto g1 = (solve(1.0) - g0).eval();
+    line.x_min = -kInf;
+    line.x_max = kInf;
+    for (int j = 0; j < 2; ++j) {
+      if (std::abs(g1(j)) <= 1e-14 * std::abs(g0(j))) {
+        if (g0(j) < 0) line.x_min = kInf, line.x_max = -kInf;
+        continue;
+      }
+      const double root = -g0(j) / g1(j);
+      if (g1(j) > 0) line.x_min = std::max(line.x_min, root);
+      else line.x_max = std::min(line.x_max, root);
+    }
+  } else {
+    throw InputError(fmt::format(
+        "contact set has {} independent normal forces: its equilibria fill a region, not a line",
+        groups()));
+  }
+  // The jam side: hold the group forces of a point on the line but let the
+  // friction stay below its limit (μ' < μ). That wrench is held statically —
+  // it jams — and it lies on the jam side of the line.
+  double X0 = 0;
+  if (std::isfinite(line.x_min) && std::isfinite(line.x_max)) X0 = 0.5 * (line.x_min + line.x_max);
+  else if (std::isfinite(line.x_min)) X0 = line.x_min + 1;
+  else if (std::isfinite(line.x_max)) X0 = line.x_max - 1;
+  const Eigen::Vector3d w0 = line.vertical ? Eigen::Vector3d(line.x, 1, 0)
+                                           : Eigen::Vector3d(X0, 1, r * line.at(X0));
+  const auto g = c_.colPivHouseholderQr().solve(-w0).eval();
+  const Eigen::Vector3d w_static = -reduce(columns(mu_ * (1 - 1e-3))) * g;
+  const double Xs = w_static(0) / w_static(1), Ys = w_static(2) / (r * w_static(1));
+  line.jam_side = (line.vertical ? Xs - line.x : Ys - line.at(Xs)) > 0 ? +1 : -1;
+  return line;
+}
+
+SlidingLine mode_line(Mode m, Tilt t, const Geometry& g, ForceRatios kq) {
+  validate(g);
+  const auto placed = place(mode_contacts(m, t), g);
+  return EquilibriumSystem(placed, g.mu, kq).sliding_line(g.r());
+}
+
+}  // namespace dualpeg

@@ -1,0 +1,104 @@
+#include "dualpeg/geometry.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "dualpeg/errors.hpp"
+
+namespace dualpeg {
+namespace {
+
+void require_finite(double v, std::string_view field) {
+  if (!std::isfinite(v))
+    throw InputError(fmt::format("geometry: {} must be a finite number (got {})", field, v));
+}
+
+void require_positive(double v, std::string_view field, std::string_view what) {
+  require_finite(v, field);
+  if (!(v > 0))
+    throw InputError(fmt::format("geometry: {} ({}) must be > 0 (got {})", field, what, v));
+}
+
+struct ModeInfo {
+  Mode mode;
+  std::string_view name, section, condition;
+  int equation;
+};
+constexpr std::array<ModeInfo, 6> kModeInfo = {{
+    {Mode::OnePoint, "one-point", "2.1", "", 3},
+    {Mode::TwoPointInner, "two-point-inner", "2.2", "Sp < Sh", 7},
+    {Mode::TwoPointOuter, "two-point-outer", "2.3", "Sp > Sh", 11},
+    {Mode::ThreePointOuter, "three-point-outer", "2.4", "Sp > Sh", 15},
+    {Mode::ThreePointInner, "three-point-inner", "2.5", "Sp < Sh", 19},
+    {Mode::FourPoint, "four-point", "2.6", "Sp = Sh", 23},
+}};
+
+const ModeInfo& info(Mode m) { return kModeInfo[static_cast<std::size_t>(m)]; }
+
+}  // namespace
+
+void validate(const Geometry& g) {
+  require_positive(g.mu, "mu", "friction coefficient");
+  require_positive(g.l, "l", "insertion depth");
+  require_positive(g.r1, "r1", "left peg radius");
+  require_positive(g.r2, "r2", "right peg radius");
+  require_positive(g.sh, "sh", "hole centre distance");
+  require_finite(g.sp, "sp");
+  if (!(g.sp >= g.r1 + g.r2))
+    throw InputError(fmt::format(
+        "geometry: sp (peg centre distance) must be >= r1 + r2 = {} or the pegs overlap (got {})",
+        g.r1 + g.r2, g.sp));
+}
+
+std::string_view mode_name(Mode m) { return info(m).name; }
+std::string_view mode_section(Mode m) { return info(m).section; }
+int mode_equation(Mode m) { return info(m).equation; }
+std::string_view mode_condition(Mode m) { return info(m).condition; }
+bool mode_uses_k(Mode m) {
+  return m == Mode::ThreePointOuter || m == Mode::ThreePointInner || m == Mode::FourPoint;
+}
+bool mode_uses_q(Mode m) { return m == Mode::FourPoint; }
+
+Mode parse_mode(std::string_view name) {
+  for (const auto& i : kModeInfo)
+    if (i.name == name) return i.mode;
+  throw InputError(fmt::format(
+      "unknown mode '{}': expected one of one-point, two-point-inner, two-point-outer, "
+      "three-point-outer, three-point-inner, four-point",
+      name));
+}
+
+void check_mode_condition(const Geometry& g, Mode m) {
+  const double tol = 1e-9 * std::max(std::abs(g.sp), std::abs(g.sh));
+  const bool equal = std::abs(g.sp - g.sh) <= tol;
+  bool holds = true;
+  switch (m) {
+    case Mode::OnePoint: break;
+    case Mode::TwoPointInner:
+    case Mode::ThreePointInner: holds = g.sp < g.sh && !equal; break;
+    case Mode::TwoPointOuter:
+    case Mode::ThreePointOuter: holds = g.sp > g.sh && !equal; break;
+    case Mode::FourPoint: holds = equal; break;
+  }
+  if (!holds)
+    throw InputError(fmt::format(
+        "mode {} needs {} (paper §{}); got sp = {} and sh = {} (pass --any-spacing to "
+        "analyse it anyway)",
+        mode_name(m), mode_condition(m), mode_section(m), g.sp, g.sh));
+}
+
+Geometry default_geometry(Mode m) {
+  // README "Default geometry": ISO 2338 dowel pins, 30 mm pitch, 5 mm in.
+  Geometry g{.mu = 0.2, .l = 5.0, .r1 = 5.0, .r2 = 5.0, .sp = 30.0, .sh = 30.0};
+  switch (m) {
+    case Mode::TwoPointInner:
+    case Mode::ThreePointInner: g.sh = g.sp + 0.02; break;
+    case Mode::OnePoint:
+    case Mode::TwoPointOuter:
+    case Mode::ThreePointOuter: g.sh = g.sp - 0.02; break;
+    case Mode::FourPoint: g.r2 = 4.0; break;  // §2.6: pegs of unequal size
+  }
+  return g;
+}
+
+}  // namespace dualpeg

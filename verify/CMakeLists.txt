@@ -1,0 +1,1 @@
+# verify: the derivation checker (issue 3)
