@@ -1,1 +1,19 @@
+# The `dualpeg` command. cli/support/ holds what every subcommand shares
+# (geometry options and files, outputs, plots); each cli/cmd_*.cpp registers one
+# subcommand with DUALPEG_COMMAND (support/command.hpp), so adding a subcommand
+# is adding a file.
+file(GLOB DUALPEG_CLI_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(dualpeg_cli_support STATIC ${DUALPEG_CLI_SUPPORT})
+target_include_directories(dualpeg_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dualpeg_cli_support PUBLIC dualpeg CLI11::CLI11 tomlplusplus::tomlplusplus
+  fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(dualpeg_cli_support PUBLIC
+  DUALPEG_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
+file(GLOB DUALPEG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(dualpeg_cli ${DUALPEG_CLI_SOURCES})
+set_target_properties(dualpeg_cli PROPERTIES OUTPUT_NAME dualpeg)
+target_link_libraries(dualpeg_cli PRIVATE dualpeg_cli_support)
+if(TARGET dualpeg_verify)
+  target_link_libraries(dualpeg_cli PRIVATE dualpeg_verify)
+endif()

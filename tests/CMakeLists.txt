@@ -1,1 +1,28 @@
+# Catch2 2.13 tests. Each folder under tests/ is one test program; tests/main.cpp
+# holds CATCH_CONFIG_MAIN. ctest runs every TEST_CASE (catch_discover_tests).
+find_package(Catch2 REQUIRED)
+include(Catch)
 
+add_library(dualpeg_catch_main OBJECT main.cpp)
+target_link_libraries(dualpeg_catch_main PUBLIC Catch2::Catch2)
+
+function(dualpeg_test_program name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources} $<TARGET_OBJECTS:dualpeg_catch_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 ${ARGN})
+  target_compile_definitions(${name} PRIVATE
+    DUALPEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DUALPEG_CLI="$<TARGET_FILE:dualpeg_cli>")
+  add_dependencies(${name} dualpeg_cli)
+  catch_discover_tests(${name} TEST_PREFIX "${folder}: ")
+endfunction()
+
+dualpeg_test_program(test_core core dualpeg fmt::fmt)
+dualpeg_test_program(test_cli cli dualpeg fmt::fmt nlohmann_json::nlohmann_json)
+if(TARGET dualpeg_verify)
+  dualpeg_test_program(test_verify verify dualpeg dualpeg_verify fmt::fmt nlohmann_json::nlohmann_json)
+endif()
+dualpeg_test_program(test_envelope envelope dualpeg fmt::fmt nlohmann_json::nlohmann_json)

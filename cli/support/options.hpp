@@ -1,0 +1,54 @@
+// dualpeg CLI — the geometry, mode and force-ratio options shared by the
+// subcommands, and the geometry file format.
+//
+// Geometry comes from --geometry FILE.toml and/or the flags --mu --l --d | --r1
+// --r2 --sp --sh (a flag overrides the file). With neither, the bundled default
+// geometry of the mode is used (geometry.hpp: default_geometry). The mode's
+// Sp/Sh condition is enforced unless --any-spacing is given.
+//
+// Geometry file (TOML, flat, lengths in one unit):
+//   mu = 0.2
+//   l  = 5.0
+//   d  = 10.0        # or r1 = 5.0 and r2 = 4.0
+//   sp = 30.0
+//   sh = 30.02
+// Unknown keys, non-numbers and a d given together with r1/r2 are errors that
+// name the file and line.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "dualpeg/equilibrium.hpp"
+
+namespace dualpeg::cli {
+
+struct GeometryOptions {
+  std::string file;
+  std::optional<double> mu, l, d, r1, r2, sp, sh;
+  bool any_spacing = false;
+};
+void add_geometry_options(CLI::App& cmd, GeometryOptions& o);
+// The validated geometry for the mode (file, flags, defaults; condition check).
+Geometry resolve_geometry(const GeometryOptions& o, Mode m);
+// Reads a geometry file; throws InputError "FILE:LINE: ..." on bad content.
+Geometry read_geometry_file(const std::string& path);
+// Parses geometry TOML text (used by read_geometry_file and the fuzzer).
+Geometry parse_geometry_toml(std::string_view text, const std::string& source_name);
+
+// --mode MODE (required).
+void add_mode_option(CLI::App& cmd, std::string& mode);
+
+// --k, --q: a number >= 0 or "inf".
+struct RatioOptions {
+  std::string k = "1", q = "1";
+};
+void add_ratio_options(CLI::App& cmd, RatioOptions& o);
+ForceRatios resolve_ratios(const RatioOptions& o);
+// Parses a force-ratio value ("inf" allowed); throws InputError naming `what`.
+double parse_ratio(const std::string& text, const std::string& what);
+// Parses a finite number; throws InputError naming `what`.
+double parse_number(const std::string& text, const std::string& what);
+
+}  // namespace dualpeg::cli

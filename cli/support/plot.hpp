@@ -1,0 +1,61 @@
+// dualpeg CLI — diagrams through gnuplot (driven through a pipe).
+//
+// A Plot collects layers in the normalised plane (X = Fx/Fz, Y = M/(r·Fz)) and
+// renders them to SVG, PNG or PDF by the file's extension. Rendering goes to a
+// temporary file that is renamed on success (no partial output).
+//
+//   Plot p("Two-point inner contact (eq. 7)");
+//   p.polygon(region.vertices, "slide region");
+//   p.line(-5, 5, m, c, "tilt +");  p.vertical(-5, "X = -1/mu");
+//   p.label(0, c, "lambda = 2.5");
+//   p.render("fig4.svg");
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace dualpeg::cli {
+
+class Plot {
+ public:
+  explicit Plot(std::string title);
+  // A filled polygon (the slide region).
+  void polygon(const std::vector<Eigen::Vector2d>& vertices, const std::string& title);
+  // The segment of Y = m·X + c between x0 and x1.
+  void line(double x0, double x1, double m, double c, const std::string& title,
+            const std::string& style = "");
+  // A vertical line X = x over the plot's Y range.
+  void vertical(double x, const std::string& title, const std::string& style = "");
+  // A polyline through points.
+  void curve(const std::vector<Eigen::Vector2d>& points, const std::string& title,
+             const std::string& style = "");
+  // A marked point with a text label.
+  void point(double x, double y, const std::string& text);
+  // A text label at (x, y).
+  void label(double x, double y, const std::string& text);
+  void set_range(double x0, double x1, double y0, double y1);
+  void set_axis_labels(std::string x, std::string y);
+  // Renders to path (.svg, .png or .pdf). Throws InputError for another
+  // extension, SolverError when gnuplot fails.
+  void render(const std::string& path) const;
+
+ private:
+  struct Layer {
+    std::string kind, title, style;
+    std::vector<Eigen::Vector2d> points;
+  };
+  std::string title_;
+  std::string xlabel_ = "F_x / F_z", ylabel_ = "M / (r F_z)";
+  std::vector<Layer> layers_;
+  struct Text {
+    double x, y;
+    std::string text;
+    bool mark;
+  };
+  std::vector<Text> texts_;
+  bool has_range_ = false;
+  double x0_ = 0, x1_ = 0, y0_ = 0, y1_ = 0;
+};
+
+}  // namespace dualpeg::cli
