@@ -118,22 +118,23 @@ SlidingLine EquilibriumSystem::sliding_line(double r) const {
       throw InputError("contact set puts no constraint on the moment: it gives no sliding line");
     line.slope = -v(0) / (r * v(2));
     line.intercept = -v(1) / (r * v(2));
-    // Group forces along the line at Fz = 1 are affine in X: g(X) = g0 + X·g1.
-    const auto on_line = [&](double X) {
-      return Eigen::Vector3d(X, 1.0, r * line.at(X));
-    };
-    const auto solve = [&](double X) { return c_.colPivHouseholderQr().solve(-on_line(X)).eval(); };
-    const auto g0 = solve(0.0);
-    const auto g1 = (solve(1.0) - g0).eval();
+    // Group forces along the line at Fz = 1 come from the ΣFx, ΣFz rows,
+    // [cx0 cx1; cz0 cz1]·g = −(X, 1): g_j(X) = slope_j·X + offset_j, and
+    // g_j ≥ 0 bounds X (for the paper's modes: |X| ≤ 1/μ).
+    const double a = c_(0, 0), b = c_(0, 1), c = c_(1, 0), d = c_(1, 1);
+    const double det = a * d - b * c;
+    if (std::abs(det) <= 1e-14 * (std::abs(a * d) + std::abs(b * c)))
+      throw InputError("contact set: the two groups' forces are parallel in (Fx, Fz); no sliding line");
+    const double slope_g[2] = {-d / det, c / det}, offset_g[2] = {b / det, -a / det};
     line.x_min = -kInf;
     line.x_max = kInf;
     for (int j = 0; j < 2; ++j) {
-      if (std::abs(g1(j)) <= 1e-14 * std::abs(g0(j))) {
-        if (g0(j) < 0) line.x_min = kInf, line.x_max = -kInf;
+      if (slope_g[j] == 0) {
+        if (offset_g[j] < 0) line.x_min = kInf, line.x_max = -kInf;
         continue;
       }
-      const double root = -g0(j) / g1(j);
-      if (g1(j) > 0) line.x_min = std::max(line.x_min, root);
+      const double root = -offset_g[j] / slope_g[j];
+      if (slope_g[j] > 0) line.x_min = std::max(line.x_min, root);
       else line.x_max = std::min(line.x_max, root);
     }
   } else {

@@ -72,6 +72,13 @@ PrintedLine printed_line(Mode m, const Geometry& g, ForceRatios kq) {
   throw InputError("unknown mode");
 }
 
+PrintedLine printed_other_tilt(const PrintedLine& line) {
+  PrintedLine other = line;
+  if (line.vertical) other.x = -line.x;
+  else other.intercept = -line.intercept;
+  return other;
+}
+
 // §2.4, under figure 8.
 Greek greek_2_4(const Geometry& g, double k) {
   const auto s = symbols(g);

@@ -26,6 +26,9 @@ PrintedLine eq19(const Geometry& g, double k);          // three-point inner
 PrintedLine eq23(const Geometry& g, double k, double q);  // four-point
 // The printed line of a mode, by its equation (dispatches to the above).
 PrintedLine printed_line(Mode m, const Geometry& g, ForceRatios kq);
+// The paper's rule for the other tilt (§2.1: "opposite sign"; §2.2: "c becomes
+// −λ, the rest stays"): the vertical X = x becomes X = −x, the intercept flips.
+PrintedLine printed_other_tilt(const PrintedLine& line);
 
 // The α, β, γ, ζ printed under the diagrams of sections 2.4, 2.5 and 2.6.
 struct Greek {

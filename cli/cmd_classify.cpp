@@ -1,0 +1,154 @@
+// dualpeg classify — does a measured wrench (Fx, Fz, M) slide or jam?
+// The wrench is normalised to (X, Y) = (Fx/Fz, M/(r·Fz)) and placed in the
+// mode's jamming diagram (Whitney's reading, DESIGN.md): inside the slide
+// region it slides, outside it jams, within --tol of an edge it is on the
+// boundary. The margin is the signed distance to the nearest edge, > 0 inside.
+#include <fmt/format.h>
+#include <iostream>
+#include <sstream>
+
+#include "dualpeg/diagram.hpp"
+#include "dualpeg/errors.hpp"
+#include "support/command.hpp"
+#include "support/json.hpp"
+#include "support/options.hpp"
+#include "support/output.hpp"
+
+namespace dualpeg::cli {
+namespace {
+
+struct ClassifyOptions {
+  std::string mode;
+  GeometryOptions geometry;
+  RatioOptions ratios;
+  std::string wrench, csv, out = "-", json;
+  double tolerance = 1e-9;
+};
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(s);
+  while (std::getline(in, field, sep)) out.push_back(field);
+  if (!s.empty() && s.back() == sep) out.emplace_back();
+  return out;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  const auto e = s.find_last_not_of(" \t\r");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+Eigen::Vector3d parse_wrench(const std::string& text) {
+  const auto parts = split(text, ',');
+  if (parts.size() != 3)
+    throw InputError(fmt::format("--wrench must be FX,FZ,M (three numbers), got '{}'", text));
+  return {parse_number(trim(parts[0]), "--wrench FX"), parse_number(trim(parts[1]), "--wrench FZ"),
+          parse_number(trim(parts[2]), "--wrench M")};
+}
+
+std::string margin_text(const Verdict& v) {
+  return v.margin ? fmt::format("{:.10g}", *v.margin) : "";
+}
+
+std::string describe(const Verdict& v) {
+  if (v.status == Status::NoInsertionForce) return "no-insertion-force (Fz <= 0: not classified)";
+  if (!v.margin) return fmt::format("jam (X = {:.6g}, Y = {:.6g}; the slide region is empty)", v.x, v.y);
+  return fmt::format("{} (X = {:.6g}, Y = {:.6g}, margin {:+.6g})", status_name(v.status), v.x, v.y,
+                     *v.margin);
+}
+
+// Classifies every row of a wrench CSV (columns fx, fz, m; a header row is
+// optional). Rows that do not parse are reported on stderr and marked
+// "invalid"; the others are still classified.
+std::string classify_csv(const std::string& path, const Region& region, double r, double tol) {
+  std::istringstream in(read_file(path));
+  std::string line, out = "fx,fz,m,x,y,status,margin\n";
+  int column[3] = {0, 1, 2};
+  bool first = true;
+  int line_no = 0, invalid = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    auto fields = split(trim(line), ',');
+    for (auto& f : fields) f = trim(f);
+    if (first) {
+      first = false;
+      char* end = nullptr;
+      std::strtod(fields[0].c_str(), &end);
+      if (fields[0].empty() || *end != '\0') {  // a header: find the columns by name
+        for (int c = 0; c < 3; ++c) {
+          static const char* names[] = {"fx", "fz", "m"};
+          const auto it = std::find(fields.begin(), fields.end(), names[c]);
+          if (it == fields.end())
+            throw InputError(fmt::format("{}:{}: header has no column '{}' (expected fx,fz,m)",
+                                         path, line_no, names[c]));
+          column[c] = static_cast<int>(it - fields.begin());
+        }
+        continue;
+      }
+    }
+    Eigen::Vector3d w;
+    try {
+      for (int c = 0; c < 3; ++c) {
+        if (column[c] >= static_cast<int>(fields.size()))
+          throw InputError(fmt::format("has {} fields, expected at least {}", fields.size(), column[c] + 1));
+        static const char* names[] = {"fx", "fz", "m"};
+        w(c) = parse_number(fields[column[c]], names[c]);
+      }
+    } catch (const InputError& e) {
+      std::cerr << fmt::format("dualpeg: {}:{}: {}\n", path, line_no, e.what());
+      ++invalid;
+      out += fmt::format("{},,,invalid,\n", trim(line));
+      continue;
+    }
+    const Verdict v = classify(region, r, w, tol);
+    out += v.status == Status::NoInsertionForce
+               ? fmt::format("{},{},{},,,{},\n", w(0), w(1), w(2), status_name(v.status))
+               : fmt::format("{},{},{},{:.10g},{:.10g},{},{}\n", w(0), w(1), w(2), v.x, v.y,
+                             status_name(v.status), margin_text(v));
+  }
+  if (invalid > 0) std::cerr << fmt::format("dualpeg: {} row(s) of {} could not be read\n", invalid, path);
+  return out;
+}
+
+void add_classify(CLI::App& app) {
+  auto o = std::make_shared<ClassifyOptions>();
+  auto* cmd = app.add_subcommand("classify", "does a wrench (Fx, Fz, M) slide or jam?");
+  add_mode_option(*cmd, o->mode);
+  add_geometry_options(*cmd, o->geometry);
+  add_ratio_options(*cmd, o->ratios);
+  auto* wrench = cmd->add_option("--wrench", o->wrench, "the wrench at O: FX,FZ,M")->type_name("FX,FZ,M");
+  auto* csv = cmd->add_option("--csv", o->csv, "classify every row of a CSV (columns fx,fz,m)")->type_name("FILE");
+  wrench->excludes(csv);
+  cmd->add_option("--out", o->out, "where the classified CSV goes (default stdout)")->type_name("FILE|-");
+  cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
+  cmd->add_option("--tol", o->tolerance, "boundary tolerance in (X, Y) units (default 1e-9)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->callback([o] {
+    if (o->wrench.empty() && o->csv.empty()) throw InputError("give --wrench FX,FZ,M or --csv FILE");
+    const Mode mode = parse_mode(o->mode);
+    const Geometry g = resolve_geometry(o->geometry, mode);
+    const Region region = jamming_region(mode, g, resolve_ratios(o->ratios));
+    if (!o->csv.empty()) {
+      write_output(o->out, classify_csv(o->csv, region, g.r(), o->tolerance));
+      return;
+    }
+    const Eigen::Vector3d w = parse_wrench(o->wrench);
+    const Verdict v = classify(region, g.r(), w, o->tolerance);
+    if (!o->json.empty()) {
+      nlohmann::json j = {{"mode", mode_name(mode)},
+                          {"wrench", {w(0), w(1), w(2)}},
+                          {"status", status_name(v.status)}};
+      if (v.status != Status::NoInsertionForce) j["x"] = v.x, j["y"] = v.y;
+      j["margin"] = v.margin ? nlohmann::json(*v.margin) : nlohmann::json(nullptr);
+      write_output(o->json, j.dump(2) + "\n");
+    }
+    if (o->json != "-") std::cout << describe(v) << "\n";
+  });
+}
+DUALPEG_COMMAND(add_classify);
+
+}  // namespace
+}  // namespace dualpeg::cli

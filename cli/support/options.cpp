@@ -1,0 +1,183 @@
+#include "support/options.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <iostream>
+#include <limits>
+#include <toml++/toml.h>
+
+#include "dualpeg/errors.hpp"
+#include "support/output.hpp"
+
+namespace dualpeg::cli {
+namespace {
+
+// Parses the whole of text as a double (strtod rules: "inf", "nan" accepted
+// here and judged by the caller).
+std::optional<double> to_double(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+double parse_number(const std::string& text, const std::string& what) {
+  const auto v = to_double(text);
+  if (!v) throw InputError(fmt::format("{} must be a number (got '{}')", what, text));
+  if (!std::isfinite(*v)) throw InputError(fmt::format("{} must be finite (got '{}')", what, text));
+  return *v;
+}
+
+double parse_ratio(const std::string& text, const std::string& what) {
+  const auto v = to_double(text);
+  if (!v || std::isnan(*v))
+    throw InputError(fmt::format("{} must be a number >= 0 or 'inf' (got '{}')", what, text));
+  if (*v < 0) throw InputError(fmt::format("{} must be >= 0 (got '{}')", what, text));
+  return *v;
+}
+
+void add_geometry_options(CLI::App& cmd, GeometryOptions& o) {
+  const auto number = [&cmd](const char* flag, std::optional<double>& target, const char* help) {
+    cmd.add_option_function<std::string>(
+           flag, [flag, &target](const std::string& s) { target = parse_number(s, flag); }, help)
+        ->type_name("NUM")
+        ->group("Geometry");
+  };
+  cmd.add_option("--geometry", o.file, "geometry file (TOML: mu, l, d | r1, r2, sp, sh)")
+      ->type_name("FILE")
+      ->group("Geometry");
+  number("--mu", o.mu, "friction coefficient (> 0)");
+  number("--l", o.l, "insertion depth (> 0)");
+  number("--d", o.d, "peg diameter, both pegs (> 0)");
+  number("--r1", o.r1, "left peg radius (> 0)");
+  number("--r2", o.r2, "right peg radius (> 0)");
+  number("--sp", o.sp, "peg centre distance (>= r1 + r2)");
+  number("--sh", o.sh, "hole centre distance (> 0)");
+  cmd.add_flag("--any-spacing", o.any_spacing,
+               "analyse the mode even when Sp/Sh violate its condition (paper §2)")
+      ->group("Geometry");
+}
+
+Geometry parse_geometry_toml(std::string_view text, const std::string& source_name) {
+  toml::table table;
+  try {
+    table = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: malformed TOML: {}", source_name,
+                                 e.source().begin.line, e.description()));
+  }
+  std::optional<double> mu, l, d, r1, r2, sp, sh;
+  for (const auto& [key, node] : table) {
+    const auto line = node.source().begin.line;
+    std::optional<double>* target = key == "mu"   ? &mu
+                                    : key == "l"  ? &l
+                                    : key == "d"  ? &d
+                                    : key == "r1" ? &r1
+                                    : key == "r2" ? &r2
+                                    : key == "sp" ? &sp
+                                    : key == "sh" ? &sh
+                                                  : nullptr;
+    if (key == "name" || key == "description" || key == "source") {
+      if (!node.is_string())
+        throw InputError(fmt::format("{}:{}: '{}' must be a string", source_name, line, key.str()));
+      continue;
+    }
+    if (!target)
+      throw InputError(fmt::format(
+          "{}:{}: unknown key '{}' (expected mu, l, d or r1 and r2, sp, sh)", source_name, line,
+          key.str()));
+    const auto v = node.value<double>();
+    if (!v || !(node.is_floating_point() || node.is_integer()))
+      throw InputError(
+          fmt::format("{}:{}: '{}' must be a number", source_name, line, key.str()));
+    *target = *v;
+  }
+  const auto need = [&](const std::optional<double>& v, const char* key) {
+    if (!v) throw InputError(fmt::format("{}: missing key '{}'", source_name, key));
+    return *v;
+  };
+  Geometry g;
+  g.mu = need(mu, "mu");
+  g.l = need(l, "l");
+  g.sp = need(sp, "sp");
+  g.sh = need(sh, "sh");
+  if (d) {
+    if (r1 || r2)
+      throw InputError(fmt::format("{}: give either d or r1 and r2, not both", source_name));
+    g.r1 = g.r2 = *d / 2;
+  } else {
+    if (!r1 || !r2)
+      throw InputError(fmt::format("{}: missing key 'd' (or both 'r1' and 'r2')", source_name));
+    g.r1 = *r1;
+    g.r2 = *r2;
+  }
+  try {
+    validate(g);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", source_name, e.what()));
+  }
+  return g;
+}
+
+Geometry read_geometry_file(const std::string& path) {
+  return parse_geometry_toml(read_file(path), path);
+}
+
+Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
+  const bool any_flag = o.mu || o.l || o.d || o.r1 || o.r2 || o.sp || o.sh;
+  Geometry g;
+  if (!o.file.empty()) {
+    g = read_geometry_file(o.file);
+  } else if (any_flag) {
+    const auto need = [](const std::optional<double>& v, const char* flag) {
+      if (!v)
+        throw InputError(fmt::format(
+            "missing {}: give all of --mu --l --d (or --r1 --r2) --sp --sh, or --geometry FILE",
+            flag));
+      return *v;
+    };
+    g.mu = need(o.mu, "--mu");
+    g.l = need(o.l, "--l");
+    g.sp = need(o.sp, "--sp");
+    g.sh = need(o.sh, "--sh");
+    if (!o.d && !(o.r1 && o.r2)) need(o.d, "--d (or both --r1 and --r2)");
+  } else {
+    g = default_geometry(m);
+  }
+  if (o.d && (o.r1 || o.r2)) throw InputError("give either --d or --r1 and --r2, not both");
+  if (o.mu) g.mu = *o.mu;
+  if (o.l) g.l = *o.l;
+  if (o.sp) g.sp = *o.sp;
+  if (o.sh) g.sh = *o.sh;
+  if (o.d) g.r1 = g.r2 = *o.d / 2;
+  if (o.r1) g.r1 = *o.r1;
+  if (o.r2) g.r2 = *o.r2;
+  validate(g);
+  if (!o.any_spacing) check_mode_condition(g, m);
+  return g;
+}
+
+void add_mode_option(CLI::App& cmd, std::string& mode) {
+  cmd.add_option("--mode", mode,
+                 "one-point, two-point-inner, two-point-outer, three-point-outer, "
+                 "three-point-inner or four-point")
+      ->required()
+      ->type_name("MODE");
+}
+
+void add_ratio_options(CLI::App& cmd, RatioOptions& o) {
+  cmd.add_option("--k", o.k, "force ratio k >= 0 or inf (three-, four-point; default 1)")
+      ->type_name("K");
+  cmd.add_option("--q", o.q, "force ratio q >= 0 or inf (four-point; default 1)")->type_name("Q");
+}
+
+ForceRatios resolve_ratios(const RatioOptions& o) {
+  return {parse_ratio(o.k, "--k"), parse_ratio(o.q, "--q")};
+}
+
+}  // namespace dualpeg::cli

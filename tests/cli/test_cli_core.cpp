@@ -1,0 +1,148 @@
+// The diagram and classify subcommands end to end: outputs, contracts (JSON
+// keys), exit statuses and messages.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "run.hpp"
+
+using cli_test::run;
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+TEST_CASE("diagram --json has the documented keys and the model's numbers") {
+  const auto r = run("diagram --mode two-point-inner --mu 0.2 --l 5 --d 10 --sp 30 --sh 30.02 --json -");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);  // stdout holds only the JSON
+  REQUIRE(j["mode"] == "two-point-inner");
+  REQUIRE(j["geometry"]["mu"] == 0.2);
+  REQUIRE(j["lines"].size() == 2);
+  REQUIRE(j["lines"][0]["tilt"] == "+");
+  REQUIRE(j["lines"][1]["tilt"] == "-");
+  // Eq. (7) by hand: m = 0.2 (30/10 - 2.5 - 1) = -0.1, c = ±λ = ±2.5, |X| ≤ 5.
+  REQUIRE(j["lines"][0]["slope"].get<double>() == Approx(-0.1));
+  REQUIRE(j["lines"][0]["intercept"].get<double>() == Approx(2.5));
+  REQUIRE(j["lines"][1]["intercept"].get<double>() == Approx(-2.5));
+  REQUIRE(j["lines"][0]["x_min"].get<double>() == Approx(-5));
+  REQUIRE(j["lines"][0]["x_max"].get<double>() == Approx(5));
+  REQUIRE(j["paper"]["lines"].size() == 2);
+  REQUIRE(j["paper"]["max_abs_deviation"].get<double>() < 1e-12);
+  REQUIRE(j["region"]["area"].get<double>() == Approx(50));
+  REQUIRE(j["region"]["vertices"].size() == 4);
+}
+
+TEST_CASE("one-point lines are vertical") {
+  const auto r = run("diagram --mode one-point --json -");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["lines"][0]["vertical"] == true);
+  REQUIRE(j["lines"][0]["x"].get<double>() == Approx(-5));
+  REQUIRE(j["region"]["area"].is_null());
+}
+
+TEST_CASE("diagram writes csv, svg and png files") {
+  const auto dir = cli_test::scratch_dir();
+  const auto r = run("diagram --mode three-point-outer --k 2 --csv " + (dir / "d.csv").string() +
+                     " --svg " + (dir / "d.svg").string() + " --png " + (dir / "d.png").string());
+  REQUIRE(r.status == 0);
+  REQUIRE_THAT(cli_test::slurp(dir / "d.csv"), Contains("series,x,y"));
+  REQUIRE_THAT(cli_test::slurp(dir / "d.svg"), Contains("<svg"));
+  REQUIRE(fs::file_size(dir / "d.png") > 1000);
+}
+
+TEST_CASE("classify --wrench prints the verdict") {
+  // Default two-point inner: (X, Y) = (0.1, 0.06) is deep inside.
+  auto r = run("classify --mode two-point-inner --wrench 1,10,3");
+  REQUIRE(r.status == 0);
+  REQUIRE_THAT(r.out, Contains("slide"));
+  r = run("classify --mode two-point-inner --wrench 1,10,300");
+  REQUIRE(r.status == 0);
+  REQUIRE_THAT(r.out, Contains("jam"));
+  r = run("classify --mode two-point-inner --wrench 1,-10,3 --json -");
+  REQUIRE(r.status == 0);
+  REQUIRE(nlohmann::json::parse(r.out)["status"] == "no-insertion-force");
+}
+
+TEST_CASE("classify --csv writes each row back with x, y, status, margin") {
+  const auto dir = cli_test::scratch_dir();
+  {
+    std::ofstream in(dir / "w.csv");
+    in << "fx,fz,m\n0,10,0\n1,10,300\n1,0,0\nabc,10,0\n";
+  }
+  const auto r = run("classify --mode two-point-inner --csv " + (dir / "w.csv").string() + " --out -");
+  REQUIRE(r.status == 0);
+  REQUIRE_THAT(r.out, Contains("fx,fz,m,x,y,status,margin"));
+  REQUIRE_THAT(r.out, Contains(",slide,"));
+  REQUIRE_THAT(r.out, Contains(",jam,"));
+  REQUIRE_THAT(r.out, Contains("no-insertion-force"));
+  REQUIRE_THAT(r.out, Contains("invalid"));
+  REQUIRE_THAT(r.err, Contains("w.csv:5"));
+}
+
+TEST_CASE("bad input: exit 2, one message, no output file") {
+  const auto dir = cli_test::scratch_dir();
+  const auto out = (dir / "never.json").string();
+  struct Case {
+    std::string args, says;
+  };
+  const Case cases[] = {
+      {"diagram --mode five-point", "unknown mode 'five-point'"},
+      {"diagram --mode two-point-inner --mu 0 --l 5 --d 10 --sp 30 --sh 31", "mu (friction coefficient) must be > 0"},
+      {"diagram --mode two-point-inner --mu nan --l 5 --d 10 --sp 30 --sh 31", "--mu must be finite"},
+      {"diagram --mode two-point-inner --mu abc --l 5 --d 10 --sp 30 --sh 31", "--mu must be a number"},
+      {"diagram --mode two-point-inner --mu 0.2 --l 5 --d 10 --sp 5 --sh 31", "the pegs overlap"},
+      {"diagram --mode two-point-inner --mu 0.2 --l 5 --d 10 --sp 30", "missing --sh"},
+      {"diagram --mode two-point-outer --mu 0.2 --l 5 --d 10 --sp 30 --sh 31", "needs Sp > Sh"},
+      {"diagram --mode three-point-outer --k -1", "--k must be >= 0"},
+      {"diagram --mode four-point --q nan", "--q must be a number >= 0 or 'inf'"},
+      {"diagram --mode two-point-inner --geometry /nonexistent.toml", "cannot read /nonexistent.toml"},
+      {"classify --mode two-point-inner --wrench 1,2", "--wrench must be FX,FZ,M"},
+      {"classify --mode two-point-inner --wrench 1,x,2", "--wrench FZ must be a number"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.args);
+    const auto r = run(c.args + " --json " + out);
+    REQUIRE(r.status == 2);
+    REQUIRE_THAT(r.err, Contains(c.says));
+    REQUIRE_FALSE(fs::exists(out));
+  }
+}
+
+TEST_CASE("--any-spacing analyses a mode against its condition") {
+  const auto r = run("diagram --mode two-point-outer --mu 0.2 --l 5 --d 10 --sp 30 --sh 31 --any-spacing --json -");
+  REQUIRE(r.status == 0);
+}
+
+TEST_CASE("geometry files: values, line numbers of errors") {
+  const auto dir = cli_test::scratch_dir();
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const auto good = write("g.toml", "mu = 0.25\nl = 4\nr1 = 5\nr2 = 4\nsp = 30\nsh = 30\n");
+  auto r = run("diagram --mode four-point --geometry " + good + " --json -");
+  REQUIRE(r.status == 0);
+  REQUIRE(nlohmann::json::parse(r.out)["geometry"]["r2"] == 4.0);
+  r = run("diagram --mode four-point --geometry " + write("bad1.toml", "mu = 0.2\nl = = 4\n"));
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("bad1.toml:2"));
+  r = run("diagram --mode four-point --geometry " + write("bad2.toml", "mu = 0.2\nl = 4\nd = 10\nsp = 30\nsh = 30\nspeed = 3\n"));
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("bad2.toml:6: unknown key 'speed'"));
+  r = run("diagram --mode four-point --geometry " + write("bad3.toml", "mu = 'x'\nl = 4\nd = 10\nsp = 30\nsh = 30\n"));
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("bad3.toml:1: 'mu' must be a number"));
+}
+
+TEST_CASE("the bundled geometry files are the built-in defaults") {
+  const std::string dir = std::string(DUALPEG_SOURCE_DIR) + "/geometries/";
+  const std::pair<const char*, const char*> pairs[] = {{"two-point-inner", "inner.toml"},
+                                                       {"three-point-outer", "outer.toml"},
+                                                       {"four-point", "four-point.toml"}};
+  for (auto [mode, file] : pairs) {
+    const auto a = run(std::string("diagram --mode ") + mode + " --json -");
+    const auto b = run(std::string("diagram --mode ") + mode + " --geometry " + dir + file + " --json -");
+    REQUIRE(a.status == 0);
+    REQUIRE(b.status == 0);
+    REQUIRE(nlohmann::json::parse(a.out)["geometry"] == nlohmann::json::parse(b.out)["geometry"]);
+  }
+}
