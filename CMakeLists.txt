@@ -11,6 +11,18 @@ endif()
 
 option(DUALPEG_BUILD_TESTS "Build the Catch2 tests" ON)
 option(DUALPEG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(DUALPEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DUALPEG_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+
+if(DUALPEG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(DUALPEG_FUZZ)
+  # Coverage for libFuzzer everywhere; the fuzz targets link the fuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -28,6 +40,9 @@ add_subdirectory(lib)
 add_subdirectory(verify)
 add_subdirectory(cli)
 
+if(DUALPEG_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(DUALPEG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -5,7 +5,6 @@
 // boundary. The margin is the signed distance to the nearest edge, > 0 inside.
 #include <fmt/format.h>
 #include <iostream>
-#include <sstream>
 
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/errors.hpp"
@@ -13,6 +12,7 @@
 #include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
+#include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
 namespace {
@@ -25,27 +25,12 @@ struct ClassifyOptions {
   double tolerance = 1e-9;
 };
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(s);
-  while (std::getline(in, field, sep)) out.push_back(field);
-  if (!s.empty() && s.back() == sep) out.emplace_back();
-  return out;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  const auto e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
-}
-
 Eigen::Vector3d parse_wrench(const std::string& text) {
-  const auto parts = split(text, ',');
+  const auto parts = split_fields(text);
   if (parts.size() != 3)
     throw InputError(fmt::format("--wrench must be FX,FZ,M (three numbers), got '{}'", text));
-  return {parse_number(trim(parts[0]), "--wrench FX"), parse_number(trim(parts[1]), "--wrench FZ"),
-          parse_number(trim(parts[2]), "--wrench M")};
+  return {parse_number(parts[0], "--wrench FX"), parse_number(parts[1], "--wrench FZ"),
+          parse_number(parts[2], "--wrench M")};
 }
 
 std::string margin_text(const Verdict& v) {
@@ -59,50 +44,19 @@ std::string describe(const Verdict& v) {
                      *v.margin);
 }
 
-// Classifies every row of a wrench CSV (columns fx, fz, m; a header row is
-// optional). Rows that do not parse are reported on stderr and marked
-// "invalid"; the others are still classified.
+// Classifies every row of a wrench CSV. Rows that do not parse are reported on
+// stderr and marked "invalid"; the others are still classified.
 std::string classify_csv(const std::string& path, const Region& region, double r, double tol) {
-  std::istringstream in(read_file(path));
-  std::string line, out = "fx,fz,m,x,y,status,margin\n";
-  int column[3] = {0, 1, 2};
-  bool first = true;
-  int line_no = 0, invalid = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (trim(line).empty()) continue;
-    auto fields = split(trim(line), ',');
-    for (auto& f : fields) f = trim(f);
-    if (first) {
-      first = false;
-      char* end = nullptr;
-      std::strtod(fields[0].c_str(), &end);
-      if (fields[0].empty() || *end != '\0') {  // a header: find the columns by name
-        for (int c = 0; c < 3; ++c) {
-          static const char* names[] = {"fx", "fz", "m"};
-          const auto it = std::find(fields.begin(), fields.end(), names[c]);
-          if (it == fields.end())
-            throw InputError(fmt::format("{}:{}: header has no column '{}' (expected fx,fz,m)",
-                                         path, line_no, names[c]));
-          column[c] = static_cast<int>(it - fields.begin());
-        }
-        continue;
-      }
-    }
-    Eigen::Vector3d w;
-    try {
-      for (int c = 0; c < 3; ++c) {
-        if (column[c] >= static_cast<int>(fields.size()))
-          throw InputError(fmt::format("has {} fields, expected at least {}", fields.size(), column[c] + 1));
-        static const char* names[] = {"fx", "fz", "m"};
-        w(c) = parse_number(fields[column[c]], names[c]);
-      }
-    } catch (const InputError& e) {
-      std::cerr << fmt::format("dualpeg: {}:{}: {}\n", path, line_no, e.what());
+  std::string out = "fx,fz,m,x,y,status,margin\n";
+  int invalid = 0;
+  for (const auto& row : parse_wrench_csv(read_file(path), path)) {
+    if (!row.error.empty()) {
+      std::cerr << fmt::format("dualpeg: {}:{}: {}\n", path, row.line, row.error);
       ++invalid;
-      out += fmt::format("{},,,invalid,\n", trim(line));
+      out += fmt::format("{},,,invalid,\n", row.text);
       continue;
     }
+    const auto& w = row.wrench;
     const Verdict v = classify(region, r, w, tol);
     out += v.status == Status::NoInsertionForce
                ? fmt::format("{},{},{},,,{},\n", w(0), w(1), w(2), status_name(v.status))

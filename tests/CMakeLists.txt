@@ -21,7 +21,7 @@ function(dualpeg_test_program name folder)
 endfunction()
 
 dualpeg_test_program(test_core core dualpeg fmt::fmt)
-dualpeg_test_program(test_cli cli dualpeg fmt::fmt nlohmann_json::nlohmann_json)
+dualpeg_test_program(test_cli cli dualpeg dualpeg_cli_support fmt::fmt nlohmann_json::nlohmann_json)
 if(TARGET dualpeg_verify)
   dualpeg_test_program(test_verify verify dualpeg dualpeg_verify fmt::fmt nlohmann_json::nlohmann_json)
 endif()

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang and runs each for a bounded time.
+# Usage: scripts/fuzz.sh [SECONDS per target, default 60]
+# Crashing inputs land in fuzz/findings/<target>/; copy each into
+# fuzz/regressions/<target>/ once fixed so the test suite replays it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+if ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "ok installed"; then
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang libclang-rt-14-dev >&2
+fi
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz -j2
+for target in geometry wrench_csv derivation; do
+  bin=build-fuzz/fuzz/fuzz_$target
+  [[ -x $bin ]] || continue
+  mkdir -p "fuzz/findings/$target" "build-fuzz/corpus/$target"
+  echo "== fuzz_$target for ${seconds}s"
+  "$bin" -max_total_time="$seconds" -timeout=5 -artifact_prefix="fuzz/findings/$target/" \
+    "build-fuzz/corpus/$target" "fuzz/corpus/$target" "fuzz/regressions/$target"
+done
