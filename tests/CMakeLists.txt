@@ -16,7 +16,9 @@ function(dualpeg_test_program name folder)
   target_compile_definitions(${name} PRIVATE
     DUALPEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DUALPEG_CLI="$<TARGET_FILE:dualpeg_cli>")
-  add_dependencies(${name} dualpeg_cli)
+  if(NOT folder STREQUAL "core")  # the other programs also run the dualpeg command
+    add_dependencies(${name} dualpeg_cli)
+  endif()
   catch_discover_tests(${name} TEST_PREFIX "${folder}: ")
 endfunction()
 

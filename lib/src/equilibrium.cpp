@@ -12,12 +12,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The column of one contact: normal force n·f along x, friction −μ·f along z,
-// both applied at p = (x, z); moment about O is z·Fx − x·Fz (↶+, DESIGN.md).
-Eigen::Vector3d contact_column(double x, double z, double n_x, double mu) {
-  return {n_x, -mu, z * n_x + mu * x};
-}
-
 double ratio_value(Ratio r, const ForceRatios& kq) {
   return r == Ratio::K ? kq.k : r == Ratio::Q ? kq.q : 1.0;
 }
@@ -74,24 +68,18 @@ EquilibriumSystem::EquilibriumSystem(std::span<const PlacedContact> contacts, do
       share_(i) = infinite > 0 ? (std::isinf(w) ? 1.0 / infinite : 0.0) : w / total;
     }
   }
-  sites_.resize(3, n);
-  for (int i = 0; i < n; ++i)
-    sites_.col(i) << contacts[i].p_OC.x(), contacts[i].p_OC.y(), contacts[i].n_x;
-  a_ = columns(mu);
-  c_ = reduce(a_);
-}
-
-EquilibriumSystem::Matrix3N EquilibriumSystem::columns(double mu) const {
-  Matrix3N a(3, sites_.cols());
-  for (int i = 0; i < sites_.cols(); ++i)
-    a.col(i) = contact_column(sites_(0, i), sites_(1, i), sites_(2, i), mu);
-  return a;
-}
-
-EquilibriumSystem::Matrix3G EquilibriumSystem::reduce(const Matrix3N& a) const {
-  Matrix3G c = Matrix3G::Zero(3, group_of_.maxCoeff() + 1);
-  for (int i = 0; i < a.cols(); ++i) c.col(group_of_(i)) += share_(i) * a.col(i);
-  return c;
+  // The columns are affine in μ: a_i(μ) = (n_i, 0, z_i·n_i) + μ·(0, −1, x_i).
+  // The friction part is kept, reduced, for the jam-side test in sliding_line.
+  a_.resize(3, n);
+  c_.setZero(3, groups);
+  c_friction_.setZero(3, groups);
+  for (int i = 0; i < n; ++i) {
+    const double x = contacts[i].p_OC.x(), z = contacts[i].p_OC.y(), n_x = contacts[i].n_x;
+    const Eigen::Vector3d friction(0, -1, x);
+    a_.col(i) = Eigen::Vector3d(n_x, 0, z * n_x) + mu * friction;
+    c_.col(group_of_(i)) += share_(i) * a_.col(i);
+    c_friction_.col(group_of_(i)) += share_(i) * friction;
+  }
 }
 
 NormalForces EquilibriumSystem::normal_forces(const Eigen::Vector3d& w) const {
@@ -145,14 +133,18 @@ SlidingLine EquilibriumSystem::sliding_line(double r) const {
   // The jam side: hold the group forces of a point on the line but let the
   // friction stay below its limit (μ' < μ). That wrench is held statically —
   // it jams — and it lies on the jam side of the line.
-  double X0 = 0;
-  if (std::isfinite(line.x_min) && std::isfinite(line.x_max)) X0 = 0.5 * (line.x_min + line.x_max);
-  else if (std::isfinite(line.x_min)) X0 = line.x_min + 1;
-  else if (std::isfinite(line.x_max)) X0 = line.x_max - 1;
-  const Eigen::Vector3d w0 = line.vertical ? Eigen::Vector3d(line.x, 1, 0)
-                                           : Eigen::Vector3d(X0, 1, r * line.at(X0));
-  const auto g = c_.colPivHouseholderQr().solve(-w0).eval();
-  const Eigen::Vector3d w_static = -reduce(columns(mu_ * (1 - 1e-3))) * g;
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxGroups, 1> g(groups());
+  if (line.vertical) {
+    g(0) = -1.0 / c_(1, 0);  // Fz = −g·cz = 1
+  } else {
+    double X0 = 0;
+    if (std::isfinite(line.x_min) && std::isfinite(line.x_max)) X0 = 0.5 * (line.x_min + line.x_max);
+    else if (std::isfinite(line.x_min)) X0 = line.x_min + 1;
+    else if (std::isfinite(line.x_max)) X0 = line.x_max - 1;
+    const double a = c_(0, 0), b = c_(0, 1), c = c_(1, 0), d = c_(1, 1), det = a * d - b * c;
+    g << (-d * X0 + b) / det, (c * X0 - a) / det;
+  }
+  const Eigen::Vector3d w_static = -(c_ - 1e-3 * mu_ * c_friction_) * g;
   const double Xs = w_static(0) / w_static(1), Ys = w_static(2) / (r * w_static(1));
   line.jam_side = (line.vertical ? Xs - line.x : Ys - line.at(Xs)) > 0 ? +1 : -1;
   return line;

@@ -89,12 +89,9 @@ class EquilibriumSystem {
   NormalForces normal_forces(const Eigen::Vector3d& w) const;
 
  private:
-  Matrix3N columns(double mu) const;           // A at friction coefficient mu
-  Matrix3G reduce(const Matrix3N& a) const;     // group columns Σ share_i·a_i
-
-  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxContacts> sites_;  // rows x, z, n_x
   Matrix3N a_;
   Matrix3G c_;
+  Matrix3G c_friction_;  // ∂c_/∂μ: the friction part of the group columns
   Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxContacts, 1> group_of_;
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxContacts, 1> share_;
   double mu_;
