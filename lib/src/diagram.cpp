@@ -63,7 +63,9 @@ std::vector<Vec2> clip_to_polygon(std::span<const HalfPlane> hp, double x_limit)
   }
   // Merge vertices that clipping duplicated (a line through a corner).
   std::vector<Vec2> v;
-  const double eps = 1e-12 * (x_limit + tall);
+  // Clipping through a vertex repeats it exactly (up to rounding): merge only
+  // points a few ulps apart, so that even a very thin band survives.
+  const double eps = 16 * std::numeric_limits<double>::epsilon() * (x_limit + tall);
   for (const auto& p : poly)
     if (v.empty() || (p - v.back()).norm() > eps) v.push_back(p);
   while (v.size() > 1 && (v.front() - v.back()).norm() <= eps) v.pop_back();

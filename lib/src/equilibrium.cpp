@@ -130,23 +130,27 @@ SlidingLine EquilibriumSystem::sliding_line(double r) const {
         "contact set has {} independent normal forces: its equilibria fill a region, not a line",
         groups()));
   }
-  // The jam side: hold the group forces of a point on the line but let the
-  // friction stay below its limit (μ' < μ). That wrench is held statically —
-  // it jams — and it lies on the jam side of the line.
+  // The jam side: hold the group forces g of a point on the line but let the
+  // friction drop below its limit, μ' = μ(1 − ε). That wrench is held
+  // statically — it jams — and lies on the jam side. Its offset from the line,
+  // to first order in ε, is the direction dw = ε·μ·C_friction·g (taken
+  // directly, so that no cancellation against the point itself blurs it).
   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxGroups, 1> g(groups());
+  double X0 = 0;
   if (line.vertical) {
+    X0 = line.x;
     g(0) = -1.0 / c_(1, 0);  // Fz = −g·cz = 1
   } else {
-    double X0 = 0;
     if (std::isfinite(line.x_min) && std::isfinite(line.x_max)) X0 = 0.5 * (line.x_min + line.x_max);
     else if (std::isfinite(line.x_min)) X0 = line.x_min + 1;
     else if (std::isfinite(line.x_max)) X0 = line.x_max - 1;
     const double a = c_(0, 0), b = c_(0, 1), c = c_(1, 0), d = c_(1, 1), det = a * d - b * c;
     g << (-d * X0 + b) / det, (c * X0 - a) / det;
   }
-  const Eigen::Vector3d w_static = -(c_ - 1e-3 * mu_ * c_friction_) * g;
-  const double Xs = w_static(0) / w_static(1), Ys = w_static(2) / (r * w_static(1));
-  line.jam_side = (line.vertical ? Xs - line.x : Ys - line.at(Xs)) > 0 ? +1 : -1;
+  const double Y0 = line.vertical ? 0.0 : line.at(X0);
+  const Eigen::Vector3d dw = c_friction_ * g;  // (0, dFz, dM) at Fz = 1
+  const double dX = -X0 * dw(1), dY = dw(2) / r - Y0 * dw(1);
+  line.jam_side = (line.vertical ? dX : dY - line.slope * dX) > 0 ? +1 : -1;
   return line;
 }
 

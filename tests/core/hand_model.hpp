@@ -71,10 +71,12 @@ inline double y_at(const std::vector<C>& cs, const dualpeg::Geometry& g, double 
   return -moment_of_contacts / g.r();
 }
 
+// The line through Y(−1/μ) and Y(+1/μ), the ends of the valid range (a
+// difference over the whole range keeps rounding small even for tiny μ).
 inline Line line(dualpeg::Mode m, const dualpeg::Geometry& g, double k, double q) {
   const auto cs = contacts(m, g, k, q);
-  const double y0 = y_at(cs, g, 0), y1 = y_at(cs, g, 1);
-  return {y1 - y0, y0};
+  const double xl = 1 / g.mu, y_left = y_at(cs, g, -xl), y_right = y_at(cs, g, xl);
+  return {(y_right - y_left) / (2 * xl), 0.5 * (y_left + y_right)};
 }
 
 }  // namespace hand
