@@ -157,6 +157,8 @@ double LineModel::value(double X, const Vec3& p, Vec3& grad, std::array<Vec3, 3>
       hess[i][j] =
           -((N(d2v[i][j]) - dF[i] * dv[j](2) - dF[j] * dv[i](2) - F * d2v[i][j](2)) / D) / r_;
   }
+  for (int i = 0; i < 3; ++i)  // symmetric to the last bit
+    for (int j = i + 1; j < 3; ++j) hess[i][j] = hess[j][i] = 0.5 * (hess[i][j] + hess[j][i]);
   return -F / r_;
 }
 
