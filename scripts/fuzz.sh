@@ -10,7 +10,8 @@ if ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "ok i
   apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang libclang-rt-14-dev >&2
 fi
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j2
+targets=(fuzz_geometry fuzz_wrench_csv); [[ -f fuzz/fuzz_derivation.cpp ]] && targets+=(fuzz_derivation)
+cmake --build --preset fuzz -j2 --target "${targets[@]}"
 for target in geometry wrench_csv derivation; do
   bin=build-fuzz/fuzz/fuzz_$target
   [[ -x $bin ]] || continue

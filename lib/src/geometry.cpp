@@ -48,6 +48,11 @@ void validate(const Geometry& g) {
     throw InputError(fmt::format(
         "geometry: sp (peg centre distance) must be >= r1 + r2 = {} or the pegs overlap (got {})",
         g.r1 + g.r2, g.sp));
+  if (!std::isfinite(g.lambda()) || !std::isfinite(g.sp / g.r()) || g.lambda() == 0)
+    throw InputError(fmt::format(
+        "geometry: the scales are too far apart to compute with (lambda = l/(2 r mu) = {}, "
+        "sp/r = {})",
+        g.lambda(), g.sp / g.r()));
 }
 
 std::string_view mode_name(Mode m) { return info(m).name; }

@@ -75,3 +75,12 @@ TEST_CASE("contact sets that give no line are refused") {
   const std::vector<PlacedContact> parallel = {{{1, 0}, -1}, {{2, -1}, -1}};
   REQUIRE_THROWS_AS(EquilibriumSystem(parallel, 0.2, {}).sliding_line(1), InputError);
 }
+
+TEST_CASE("scales too far apart to compute with are refused, not turned into NaN") {
+  Geometry g = valid();
+  g.mu = 1e-310;  // l/(2 r mu) overflows
+  REQUIRE_THROWS_WITH(validate(g), Contains("too far apart"));
+  g = valid();
+  g.l = 1e-320, g.mu = 1e300;  // lambda underflows to 0
+  REQUIRE_THROWS_WITH(validate(g), Contains("too far apart"));
+}
