@@ -1,0 +1,95 @@
+// dualpeg verify — the paper's derivation, equation by equation: what is
+// right, what is wrong and what the correct form is (issue 3). The steps are
+// read from derivations/*.toml, judged symbolically against lib's contact model
+// (verify/checker.hpp) and the closed forms cross-checked on 10^4 random
+// geometries (verify/numeric.hpp). Exit 0 whenever the check ran.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "dualpeg/diagram.hpp"
+#include "dualpeg/errors.hpp"
+#include "dualpeg/paper.hpp"
+#include "dualpeg/verify/numeric.hpp"
+#include "dualpeg/verify/report.hpp"
+#include "support/command.hpp"
+#include "support/output.hpp"
+#include "support/plot.hpp"
+
+namespace dualpeg::cli {
+namespace {
+
+struct VerifyOptions {
+  std::string derivations = std::string(DUALPEG_DATA_DIR) + "/derivations";
+  std::string report, json;
+  long samples = 10000;
+};
+
+// The model's lines (both tilts) against the printed ones at the default
+// geometry of the mode; a fan over k for the three- and four-point modes.
+verify::Figure section_figure(Mode m, const std::string& dir) {
+  const Geometry g = default_geometry(m);
+  const double xl = 1 / g.mu;
+  Plot p(fmt::format("§{} {}: model (solid) vs print (dashed)", mode_section(m), mode_name(m)));
+  const std::vector<double> ks = mode_uses_k(m) ? std::vector<double>{0.25, 1, 4} : std::vector<double>{1};
+  for (double k : ks) {
+    const ForceRatios kq{k, 1};
+    for (Tilt t : {Tilt::Plus, Tilt::Minus}) {
+      const SlidingLine L = mode_line(m, t, g, kq);
+      p.line(-xl, xl, L.slope, L.intercept,
+             fmt::format("model {} k={:g}", tilt_sign(t), k), "lw 2");
+    }
+    const auto pl = paper::printed_line(m, g, kq);
+    p.line(-xl, xl, pl.slope, pl.intercept, fmt::format("print + k={:g}", k), "dt 2");
+    p.line(-xl, xl, pl.slope, -pl.intercept, fmt::format("print - k={:g}", k), "dt 3");
+  }
+  p.vertical(-xl, "X = -1/mu", "lc rgb 'gray'");
+  p.vertical(xl, "X = 1/mu", "lc rgb 'gray'");
+  const std::string file = fmt::format("fig-{}.svg", mode_section(m));
+  p.render((std::filesystem::path(dir) / file).string());
+  return {file, fmt::format("§{} {} at the default geometry (mu = {:g}, l = {:g}, Sp = {:g}): the "
+                            "model's two tilt lines and the printed line with its mirror",
+                            mode_section(m), mode_name(m), g.mu, g.l, g.sp)};
+}
+
+void run(const VerifyOptions& o) {
+  const auto files = verify::load_derivations(o.derivations);
+  verify::CheckReport rep = verify::check(files);
+  rep.numeric = verify::cross_check(files, rep, o.samples);
+  if (!o.report.empty()) {
+    std::filesystem::create_directories(o.report);
+    std::vector<verify::Figure> figs;
+    for (Mode m : kAllModes) {
+      if (m == Mode::OnePoint) continue;
+      try {
+        figs.push_back(section_figure(m, o.report));
+      } catch (const std::exception& e) {
+        std::cerr << fmt::format("dualpeg: figure for §{} not drawn: {}\n", mode_section(m),
+                                 e.what());
+      }
+    }
+    write_output((std::filesystem::path(o.report) / "REPORT.md").string(),
+                 verify::report_markdown(rep, files, figs));
+  }
+  if (!o.json.empty()) write_output(o.json, verify::to_json(rep).dump(2) + "\n");
+  if (o.json != "-") std::cout << verify::summary_text(rep);
+}
+
+void add_verify(CLI::App& app) {
+  auto o = std::make_shared<VerifyOptions>();
+  auto* cmd = app.add_subcommand(
+      "verify", "Check the paper's derivation step by step against the contact model");
+  cmd->add_option("--derivations", o->derivations, "Directory of derivation files (*.toml)");
+  cmd->add_option("--report", o->report, "Write DIR/REPORT.md and its figures");
+  cmd->add_option("--json", o->json, "Write the verdicts as JSON to FILE (- = stdout)");
+  cmd->add_option("--samples", o->samples, "Random geometries of the numeric cross-check")
+      ->check(CLI::Range(1L, 10000000L));
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace
+
+DUALPEG_COMMAND(add_verify);
+
+}  // namespace dualpeg::cli

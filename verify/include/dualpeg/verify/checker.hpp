@@ -1,0 +1,77 @@
+// dualpeg verify — judging the paper's derivation, step by step.
+//
+// For each step of derivations/*.toml the checker derives the correct form
+// from lib's contact model and compares it with the print:
+//   row          the model's equilibrium row of the section's mode, in the
+//                section's stated moment convention (proportional rows agree);
+//   convention   the stated ↶+/↷+ against the physical sites: read in that
+//                convention, the moment row must put every contact where the
+//                model has it (mouth contacts at z = −l, above the tips);
+//   arms         each arm against |x| or |z| of the contact it multiplies;
+//   consequence  premises substituted (and solved with lsolve), difference
+//                normalised to zero — once from the printed premises ("follows")
+//                and once from the corrected premises ("holds");
+//   definition   the defined quantity's meaning evaluated on the model line;
+//   claim        evaluated on the model lines (derivatives, apexes, signs).
+// A failing step gets the model's form; every step after a failing premise is
+// marked "inherits" (wrong, as the printed premise gives) or "recovers".
+//
+// Typical use:
+//   auto files = load_derivations(dir);
+//   CheckReport rep = check(files);          // symbolic
+//   rep.numeric = cross_check(files, rep);   // numeric.hpp
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dualpeg/verify/derivation.hpp"
+
+namespace dualpeg::verify {
+
+struct StepResult {
+  std::string id, section, kind, where;
+  std::string printed_latex, printed_text;  // as printed (LaTeX) and as read (GiNaC syntax)
+  bool unparsed = false;
+  bool holds = false;
+  std::optional<bool> follows;   // follows from the printed premises (consequence, definition)
+  std::optional<bool> corrected_holds;  // claim: holds once its premises are corrected
+  std::string derived_text, derived_latex;  // the model's correct form
+  std::string note;              // one line: why it fails / how it was read
+  std::string inheritance;       // "", "inherits", "recovers", "new error"
+  std::vector<std::string> failed_premises;
+};
+
+struct NumericResult {
+  std::string id, section, quantity;   // quantity: slope, intercept, x, value
+  long samples = 0;
+  double printed_max_abs = 0, printed_max_rel = 0;    // print vs numeric model
+  double derived_max_abs = 0, derived_max_rel = 0;    // checker's form vs numeric model
+  double transcription_max_abs = 0;                   // this file vs lib/paper.hpp
+  bool agrees = false;                                // printed_max_rel <= 1e-9
+};
+
+struct SectionSummary {
+  std::string section, title;
+  int steps = 0, hold = 0, fail = 0;
+  std::vector<const StepResult*> failing;
+};
+
+struct CheckReport {
+  std::vector<StepResult> steps;
+  std::vector<NumericResult> numeric;
+  std::vector<SectionSummary> summary() const;
+  const StepResult* find(const std::string& id) const;
+};
+
+// Checks every step symbolically. Throws InputError for a step that cannot be
+// judged as written (e.g. a consequence whose premises cannot be solved),
+// naming its file:line.
+CheckReport check(const std::vector<SectionFile>& files);
+
+// The sliding line of a section's mode (tilt "+", or "−" when minus) with
+// symbolic k, q, normalised by r — the model's closed form.
+SymbolicLine model_line(const SectionFile& f, bool minus = false);
+
+}  // namespace dualpeg::verify

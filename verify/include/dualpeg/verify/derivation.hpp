@@ -1,0 +1,99 @@
+// dualpeg verify — the paper's derivations as data (derivations/*.toml).
+//
+// One file per section. Each [[step]] is one printed line of the paper, as
+// printed (typos kept), with what it rests on. Format (see derivations/README
+// at the top of derivations/2.1-one-point.toml):
+//
+//   section = "2.2"                     # "2.1" … "2.6", or "3"
+//   title   = "two-point inner contact"
+//   pegs    = "equal"                   # equal (r1 = r2 = r) | unequal (r = (r1+r2)/2)
+//
+//   [[step]]
+//   id       = "eq:4"                   # eq:N | def:S:NAME | claim:3.N | conv:S | S:name
+//   kind     = "row"                    # row | arms | consequence | definition | claim | convention
+//   latex    = '...'                    # the printed LaTeX
+//   printed  = "Fx - f1 + f2 = 0"       # the same in GiNaC syntax ("a = b = c, d = e" allowed)
+//   ...kind-specific keys (below)
+//
+// row:         row = "x" | "z" | "moment"; moment rows name convention = "conv:S"
+//              (or "ccw" when the section prints none) and arms = "S:arms".
+// arms:        printed = "r_a = 0, r_b = r_d = Sp/2 - r"; row_step = the moment row.
+// consequence: rests_on = [ids]; solve_for = [names] (unknowns to take from premises
+//              that are not of the form `name = ...`); closed_form = true for a
+//              section's final line (numeric cross-check).
+// definition:  meaning = "coefficient" (of = "Fz + mu*Fx", other = "Fz - mu*Fx",
+//              sign = ±1) | "value" (at = "-1/mu", sign = ±1) | "intercept" |
+//              "x-crossing" | "abbreviation" | "tie"; rests_on = [ids];
+//              tilt = "-" for the other tilt's line (default "+").
+// claim:       claim = "slope-depends" | "constant-slope" | "shrinks" | "cone" |
+//              "apex" | "homogeneous"; on = ["2.4:k", …] or sections = [...];
+//              apex: section, fans = ["k"], points = [["-1/mu", "alpha"], …].
+// convention:  moment = "ccw" (↶+) | "cw" (↷+).
+// Any step: unparsed = true when the print cannot be read as it stands; then
+// `reading` is the reading that is checked and other_readings are also judged.
+// remark = transcription note; text = the printed words (claims).
+//
+// Every problem is an InputError "FILE:LINE: what was expected".
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dualpeg/verify/expr.hpp"
+#include "dualpeg/verify/model.hpp"
+
+namespace dualpeg::verify {
+
+enum class Kind { Row, Arms, Consequence, Definition, Claim, Convention };
+std::string_view kind_name(Kind k);
+
+struct Step {
+  std::string id, section, kind_text;
+  Kind kind = Kind::Consequence;
+  std::string where;                 // "FILE:LINE" of the [[step]]
+  std::string latex, printed_text, remark, text;
+  bool unparsed = false;
+  std::vector<std::string> other_readings;
+  std::vector<Equation> printed;     // parsed `printed` (or `reading`)
+  std::vector<std::vector<Equation>> others;  // parsed other_readings
+  std::vector<std::string> rests_on;
+  // row
+  std::string row, convention, arms;
+  // arms
+  std::string row_step;
+  // consequence
+  std::vector<GiNaC::symbol> solve_for;
+  bool closed_form = false;
+  // definition
+  std::string meaning;
+  GiNaC::ex of, other, at;
+  int sign = 1;
+  bool minus_tilt = false;           // tilt = "-": the mirror tilt's line
+  // claim
+  std::string claim;
+  std::vector<std::string> on, sections, fans;
+  std::vector<std::pair<GiNaC::ex, GiNaC::ex>> points;
+  std::vector<std::string> point_text;
+  // convention
+  int moment_sign = 0;               // +1 ccw, −1 cw
+};
+
+struct SectionFile {
+  std::string path, section, title;
+  Pegs pegs = Pegs::Equal;
+  std::optional<Mode> mode;          // none for section 3
+  std::vector<Step> steps;
+};
+
+// Reads and validates one file (syntax, keys, expressions). Cross-references
+// between steps are checked by load_derivations.
+SectionFile read_section_file(const std::string& path);
+SectionFile parse_section_toml(const std::string& text, const std::string& path);
+// Every *.toml of dir, sorted by section; checks ids are unique and that each
+// reference names an earlier step. Throws InputError.
+std::vector<SectionFile> load_derivations(const std::string& dir);
+// The same for files already read (sorted by section; references checked).
+std::vector<SectionFile> link_derivations(std::vector<SectionFile> files);
+
+}  // namespace dualpeg::verify

@@ -1,0 +1,74 @@
+// dualpeg verify — the symbols of the paper, parsing, pretty printing and fast
+// numeric evaluation of GiNaC expressions.
+//
+// One symbol table for the whole checker (GiNaC's parser would otherwise make a
+// fresh symbol for every name and expressions that look alike would not
+// cancel). Names as the derivation files write them: mu, l, r, r1, r2, d, Sp,
+// Sh, k, q, lambda, Fx, Fz, M, X, Y, A, B, alpha, beta, gamma, zeta, f1..f4 and
+// the moment arms r_a..r_f. Each prints in LaTeX as the paper writes it.
+//
+// Typical use:
+//   const auto& s = dualpeg::verify::symbols();
+//   GiNaC::ex e = dualpeg::verify::parse_expr("M - mu*f1*r_a", "2.2.toml:12");
+//   std::string tex = dualpeg::verify::to_latex(e);
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace dualpeg::verify {
+
+struct Symbols {
+  GiNaC::symbol mu, l, r, r1, r2, d, Sp, Sh, k, q, lambda, Fx, Fz, M, X, Y, A, B, alpha, beta,
+      gamma, zeta, m, c;  // m, c: slope and intercept of a line Y = m X + c
+  std::array<GiNaC::symbol, 4> f;    // f1 … f4
+  std::array<GiNaC::symbol, 6> arm;  // r_a … r_f
+  GiNaC::symtab table;               // name → symbol, for the parser
+  Symbols();
+};
+const Symbols& symbols();
+
+// Parses one expression with the shared symbol table (strict: unknown names
+// are errors). Throws InputError "where: cannot read 'text': reason".
+GiNaC::ex parse_expr(const std::string& text, const std::string& where);
+
+// An equation lhs = rhs[0] = rhs[1] = … (a chain, as the paper prints them).
+struct Equation {
+  GiNaC::ex lhs;
+  std::vector<GiNaC::ex> rhs;
+  GiNaC::ex last() const { return rhs.back(); }
+};
+// Parses "a = b = c, d = e": comma-separated chains at bracket depth 0. An
+// expression without '=' is read as "expr = 0". Throws InputError.
+std::vector<Equation> parse_equations(const std::string& text, const std::string& where);
+
+// normal() of e after expanding; true when it is identically zero.
+bool is_identically_zero(const GiNaC::ex& e);
+
+// A readable form: e collected in `vars` (when they occur), each coefficient
+// brought to a normal form.
+GiNaC::ex pretty(const GiNaC::ex& e, const GiNaC::lst& vars);
+std::string to_text(const GiNaC::ex& e);
+std::string to_latex(const GiNaC::ex& e);
+std::string to_text(const Equation& eq);
+std::string to_latex(const Equation& eq);
+
+// A GiNaC expression turned into a closure over doubles: much faster than
+// subs()+evalf() for the 10^4-geometry cross-check. Handles sums, products,
+// powers and numbers; throws SolverError for anything else (functions).
+class Compiled {
+ public:
+  Compiled() = default;
+  // `vars` fixes the order of the arguments of operator().
+  Compiled(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& vars);
+  double operator()(const double* values) const { return fn_(values); }
+
+ private:
+  std::function<double(const double*)> fn_;
+};
+
+}  // namespace dualpeg::verify

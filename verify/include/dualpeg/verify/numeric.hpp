@@ -1,0 +1,25 @@
+// dualpeg verify — the numeric cross-check of the closed forms.
+//
+// Every closed-form line (steps with closed_form = true: eq. 3, 7, 11, 15, 19,
+// 23) and every α, β, γ, ζ (definitions with meaning value / intercept /
+// x-crossing) is evaluated on random valid geometries and force ratios and
+// compared with lib's numeric model (mode_line): the print, the checker's own
+// derived form, and lib/paper.hpp's transcription of the print.
+//
+// Typical use:
+//   report.numeric = cross_check(files, report, 10000);
+#pragma once
+
+#include <cstdint>
+
+#include "dualpeg/verify/checker.hpp"
+
+namespace dualpeg::verify {
+
+// Valid geometries: μ ∈ [0.05, 1], l ∈ [0.1, 40], r ∈ [0.5, 10] (equal pegs,
+// or r1, r2 independent for §2.6), Sp = r1 + r2 + [0, 50], k, q = 10^[−2, 2].
+std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
+                                       const CheckReport& report, long samples = 10000,
+                                       std::uint64_t seed = 20240601);
+
+}  // namespace dualpeg::verify

@@ -1,0 +1,786 @@
+#include "dualpeg/verify/checker.hpp"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <random>
+#include <set>
+
+#include "dualpeg/errors.hpp"
+
+namespace dualpeg::verify {
+
+using namespace GiNaC;
+
+namespace {
+
+const Symbols& S() { return symbols(); }
+
+lst main_vars() {
+  const auto& s = S();
+  return lst{s.M, s.Fx, s.Fz, s.f[0], s.f[1], s.f[2], s.f[3]};
+}
+
+// A form for people: l written through λ = l/(2rμ) when the print uses λ,
+// collected in λ and Sp.
+ex readable(const ex& v, bool with_lambda) {
+  const auto& s = S();
+  ex e = with_lambda ? normal(v.subs(s.l == 2 * s.r * s.mu * s.lambda)) : v;
+  return pretty(e, lst{s.lambda, s.Sp});
+}
+
+struct Display {
+  std::string text, latex;
+};
+
+Display show(const ex& lhs, const ex& value, bool with_lambda) {
+  const auto& s = S();
+  // A line: value homogeneous of degree 0 in (Fx, Fz) and linear in X.
+  if (value.has(s.Fx) && value.has(s.Fz) && !value.has(s.M)) {
+    const ex y = normal(value.subs(s.Fx == s.X * s.Fz));
+    if (!y.has(s.Fz) && normal(diff(y, s.X, 2)).is_zero()) {
+      const ex m = readable(diff(y, s.X), with_lambda), c = readable(y.subs(s.X == 0), with_lambda);
+      return {fmt::format("{} = ({})*Fx/Fz + {}", to_text(lhs), to_text(m), to_text(c)),
+              fmt::format("{} = \\left({}\\right) \\frac{{F_x}}{{F_z}} + {}", to_latex(lhs),
+                          to_latex(m), to_latex(c))};
+    }
+  }
+  ex v = value;
+  if (value.has(s.Fx) || value.has(s.Fz) || value.has(s.f[0]) || value.has(s.M)) {
+    v = pretty(value, lst{s.Fz, s.Fx, s.f[0], s.f[1], s.f[2], s.f[3]});
+  } else {
+    v = readable(value, with_lambda);
+  }
+  return {to_text(lhs) + " = " + to_text(v), to_latex(lhs) + " = " + to_latex(v)};
+}
+
+std::string eqs_text(const std::vector<Equation>& eqs) {
+  std::string s;
+  for (const auto& e : eqs) s += (s.empty() ? "" : ", ") + to_text(e);
+  return s;
+}
+std::string eqs_latex(const std::vector<Equation>& eqs) {
+  std::string s;
+  for (const auto& e : eqs) s += (s.empty() ? "" : ",\\; ") + to_latex(e);
+  return s;
+}
+
+std::string conv_symbol(int sign) { return sign > 0 ? "ccw (↶+)" : "cw (↷+)"; }
+
+struct Section {
+  const SectionFile* file = nullptr;
+  std::vector<SymbolicContact> plus, minus;
+  SymbolicLine line_plus, line_minus;
+  exmap arms;                       // correct arms
+  std::map<std::string, std::string> arm_notes;
+  const Step* moment_row = nullptr;
+  int physical_sign = 0;            // convention in which the printed row is physical (0: none)
+  std::string implied_note;         // what the row implies in the stated convention
+};
+
+struct State {
+  const Step* step = nullptr;
+  const SectionFile* file = nullptr;
+  bool holds = false;
+  std::vector<Equation> printed, corrected;
+  std::vector<std::string> chain;   // failing steps this one descends from (direct)
+};
+
+class Checker {
+ public:
+  explicit Checker(const std::vector<SectionFile>& files) : files_(files) {}
+
+  CheckReport run() {
+    for (const auto& f : files_)
+      if (f.mode) sections_[f.section] = prepare(f);
+    CheckReport rep;
+    for (const auto& f : files_)
+      for (const auto& st : f.steps) rep.steps.push_back(check_step(f, st));
+    return rep;
+  }
+
+ private:
+  const std::vector<SectionFile>& files_;
+  std::map<std::string, Section> sections_;
+  std::map<std::string, State> states_;
+
+  static const Step* find_step(const SectionFile& f, const std::string& id) {
+    for (const auto& s : f.steps)
+      if (s.id == id) return &s;
+    return nullptr;
+  }
+
+  Section prepare(const SectionFile& f) {
+    Section sec;
+    sec.file = &f;
+    sec.plus = symbolic_contacts(*f.mode, Tilt::Plus, f.pegs);
+    sec.minus = symbolic_contacts(*f.mode, Tilt::Minus, f.pegs);
+    sec.line_plus = sliding_line(sec.plus, S().r);
+    sec.line_minus = sliding_line(sec.minus, S().r);
+    for (const auto& s : f.steps)
+      if (s.kind == Kind::Row && s.row == "moment") sec.moment_row = &s;
+    if (!sec.moment_row) return sec;
+    const ex P = expand(sec.moment_row->printed[0].lhs - sec.moment_row->printed[0].rhs[0]);
+    // Arms: the contact and the component each arm multiplies in the row.
+    if (!sec.moment_row->arms.empty()) {
+      const Step* arms = find_step(f, sec.moment_row->arms);
+      for (const auto& eq : arms->printed) {
+        std::vector<ex> names{eq.lhs};
+        for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
+          if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
+        for (const auto& a : names) {
+          const ex c = P.coeff(a, 1);
+          int which = -1;
+          for (std::size_t i = 0; i < sec.plus.size(); ++i)
+            if (c.has(sec.plus[i].force)) which = static_cast<int>(i);
+          if (which < 0 || c.is_zero()) {
+            sec.arm_notes[to_text(a)] = "does not occur in the moment row";
+            continue;
+          }
+          const auto& ct = sec.plus[static_cast<std::size_t>(which)];
+          const bool friction = c.has(S().mu);
+          ex value;
+          if (friction) {
+            const ex sp = ct.x.coeff(S().Sp, 1);
+            value = (is_a<numeric>(sp) && ex_to<numeric>(sp).is_negative()) ? -ct.x : ct.x;
+          } else {
+            value = -ct.z;  // z = −l (mouth) or 0 (tip)
+          }
+          sec.arms[a] = value;
+          sec.arm_notes[to_text(a)] = fmt::format(
+              "{} arm of {} ({})", friction ? "friction" : "normal-force", ct.name,
+              friction ? "|x|" : "|z|");
+        }
+      }
+    }
+    // Convention: which moment sign puts every contact at its model level z.
+    const ex Pn = subs_arms(P, sec);
+    const ex cM = Pn.coeff(S().M, 1);
+    if (cM.is_zero()) return sec;
+    const ex Q = expand(normal(Pn / cM));
+    const auto implied_z = [&](int sign, std::size_t i) {
+      const ex c = Q.coeff(sec.plus[i].force, 1);
+      return normal(sign * c.subs(S().mu == 0) / sec.plus[i].n);
+    };
+    for (int sign : {+1, -1}) {
+      bool ok = true;
+      for (std::size_t i = 0; i < sec.plus.size(); ++i)
+        if (!is_identically_zero(in_model_terms(implied_z(sign, i) - sec.plus[i].z, f.pegs)))
+          ok = false;
+      if (ok) {
+        sec.physical_sign = sign;
+        break;
+      }
+    }
+    // What the row says in the convention the section states.
+    int stated = 1;
+    if (sec.moment_row->convention != "ccw") {
+      const Step* conv = find_step(f, sec.moment_row->convention);
+      if (conv) stated = conv->moment_sign;
+    }
+    std::string implied;
+    for (std::size_t i = 0; i < sec.plus.size(); ++i)
+      implied += fmt::format("{}{} at z = {}", implied.empty() ? "" : ", ", sec.plus[i].name,
+                             to_text(in_model_terms(implied_z(stated, i), f.pegs)));
+    sec.implied_note = implied;
+    return sec;
+  }
+
+  static ex subs_arms(const ex& e, const Section& sec) { return e.subs(sec.arms); }
+  ex model_terms(const ex& e, const SectionFile& f) const {
+    const auto it = sections_.find(f.section);
+    ex x = it != sections_.end() ? subs_arms(e, it->second) : e;
+    return in_model_terms(x, f.pegs);
+  }
+  bool zero(const ex& e, const SectionFile& f) const {
+    return is_identically_zero(model_terms(e, f));
+  }
+
+  // ---- premises -----------------------------------------------------------
+  struct Premises {
+    exmap map;
+    std::vector<ex> to_solve;  // expressions = 0
+  };
+  Premises gather(const Step& st, bool corrected, const std::set<ex, ex_is_less>& keep = {}) const {
+    Premises p;
+    for (const auto& id : st.rests_on) {
+      const State& ps = states_.at(id);
+      for (const auto& eq : corrected ? ps.corrected : ps.printed) {
+        bool has_unknown = false;
+        for (const auto& u : st.solve_for)
+          if (eq.lhs.has(u) || eq.last().has(u)) has_unknown = true;
+        if (is_a<symbol>(eq.lhs) && !has_unknown) {
+          std::vector<ex> names{eq.lhs};
+          for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
+            if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
+          for (const auto& n : names)
+            if (!keep.contains(n)) p.map[n] = eq.last();
+        } else {
+          p.to_solve.push_back(eq.lhs - eq.last());
+        }
+      }
+    }
+    return p;
+  }
+
+  static ex apply(const ex& e, const exmap& m) {
+    ex cur = e;
+    for (int i = 0; i < 10; ++i) {
+      const ex next = cur.subs(m);
+      if (next.is_equal(cur)) return cur;
+      cur = next;
+    }
+    return cur;
+  }
+
+  // Premise map plus what lsolve gives for the unknowns of equations that
+  // are not `NAME = …`.
+  exmap solved_map(const Step& st, const Premises& p) const {
+    exmap m = p.map;
+    if (p.to_solve.empty()) return m;
+    std::vector<symbol> unknowns = st.solve_for;
+    if (unknowns.empty()) unknowns = {S().M};
+    lst eqs, syms;
+    for (const auto& e : p.to_solve) eqs.append(apply(e, m) == 0);
+    for (const auto& u : unknowns) syms.append(u);
+    ex sol;
+    try {
+      sol = lsolve(eqs, syms);
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("{}: step '{}': cannot solve its premises for {}: {}", st.where,
+                                   st.id, to_text(syms), e.what()));
+    }
+    if (sol.nops() != syms.nops())
+      throw InputError(fmt::format("{}: step '{}': its premises do not determine {} (give "
+                                   "solve_for the unknowns they fix)",
+                                   st.where, st.id, to_text(syms)));
+    for (const auto& rel : sol) m[rel.lhs()] = rel.rhs();
+    return m;
+  }
+
+  // ---- one step -----------------------------------------------------------
+  StepResult check_step(const SectionFile& f, const Step& st) {
+    StepResult res;
+    res.id = st.id;
+    res.section = st.section;
+    res.kind = st.kind_text;
+    res.where = st.where;
+    res.printed_latex = st.latex;
+    res.printed_text = st.printed_text;
+    res.unparsed = st.unparsed;
+    State state;
+    state.step = &st;
+    state.file = &f;
+    state.printed = st.printed;
+    state.corrected = st.printed;
+    switch (st.kind) {
+      case Kind::Row: row(f, st, res, state); break;
+      case Kind::Convention: convention(f, st, res); break;
+      case Kind::Arms: arms(f, st, res, state); break;
+      case Kind::Consequence: consequence(f, st, res, state); break;
+      case Kind::Definition: definition(f, st, res, state); break;
+      case Kind::Claim: claim(st, res); break;
+    }
+    state.holds = res.holds;
+    if (res.holds) state.corrected = st.printed;
+    // Inheritance: failing direct premises.
+    for (const auto& id : st.rests_on)
+      if (!states_.at(id).holds) res.failed_premises.push_back(id);
+    if (!res.failed_premises.empty() || (!res.holds && st.kind != Kind::Row &&
+                                         st.kind != Kind::Convention && st.kind != Kind::Arms)) {
+      std::string from = fmt::format("{}", fmt::join(res.failed_premises, ", "));
+      if (res.failed_premises.empty()) {
+        if (!res.holds) res.inheritance = "new error";
+      } else if (res.holds) {
+        res.inheritance = "recovers";
+        res.note = append(res.note, "recovers from the error of " + from);
+      } else if (st.kind == Kind::Claim ? res.corrected_holds.value_or(false)
+                                        : res.follows.value_or(false)) {
+        res.inheritance = "inherits";
+        res.note = append(res.note, "inherits the error of " + from);
+      } else {
+        res.inheritance = "new error";
+        res.note = append(res.note, "a new error besides that of " + from);
+      }
+    }
+    states_[st.id] = std::move(state);
+    return res;
+  }
+
+  static std::string append(const std::string& a, const std::string& b) {
+    return a.empty() ? b : b.empty() ? a : a + "; " + b;
+  }
+
+  void set_derived(StepResult& res, const std::vector<Equation>& eqs) {
+    res.derived_text = eqs_text(eqs);
+    res.derived_latex = eqs_latex(eqs);
+  }
+
+  void row(const SectionFile& f, const Step& st, StepResult& res, State& state) {
+    const Section& sec = sections_.at(f.section);
+    const ex P = st.printed[0].lhs - st.printed[0].rhs[0];
+    int stated = 1;
+    if (st.row == "moment" && st.convention != "ccw") stated = find_step(f, st.convention)->moment_sign;
+    const auto model_row = [&](int sign) {
+      const ModelRows rows = model_rows(sec.plus, sign);
+      return st.row == "x" ? rows.x : st.row == "z" ? rows.z : rows.moment;
+    };
+    const auto proportional = [&](const ex& model) {
+      const ex ratio = normal(model_terms(P, f) / in_model_terms(model, f.pegs));
+      return is_a<numeric>(ratio) && !ratio.is_zero();
+    };
+    ex model = model_row(stated);
+    res.holds = proportional(model);
+    if (!res.holds && st.row == "moment" && sec.physical_sign != 0 && sec.physical_sign != stated &&
+        proportional(model_row(sec.physical_sign))) {
+      res.holds = true;
+      model = model_row(sec.physical_sign);
+      res.note = fmt::format("the {} row of the model (not a {} row: see {})",
+                             conv_symbol(sec.physical_sign), conv_symbol(stated), st.convention);
+    }
+    const Equation eq{pretty(model, main_vars()), {0}};
+    set_derived(res, {eq});
+    if (!res.holds) {
+      const ex diffr = pretty(model_terms(P, f) - in_model_terms(model, f.pegs), main_vars());
+      res.note = fmt::format("the model row ({}) is {} = 0; printed - model = {}",
+                             st.row == "moment" ? conv_symbol(stated) : st.row, to_text(eq.lhs),
+                             to_text(diffr));
+      state.corrected = {eq};
+    }
+  }
+
+  void convention(const SectionFile& f, const Step& st, StepResult& res) {
+    const Section& sec = sections_.at(f.section);
+    res.printed_text = st.moment_sign > 0 ? "ccw" : "cw";
+    if (!sec.moment_row || sec.moment_row->convention != st.id) {
+      res.holds = false;
+      res.note = "no moment row of the section uses this convention";
+      return;
+    }
+    res.holds = sec.physical_sign == st.moment_sign;
+    res.derived_text = sec.physical_sign > 0 ? "ccw" : sec.physical_sign < 0 ? "cw" : "none";
+    res.derived_latex = sec.physical_sign > 0   ? "\\curvearrowleft +"
+                        : sec.physical_sign < 0 ? "\\curvearrowright +"
+                                                : "";
+    if (res.holds) {
+      res.note = fmt::format("read {}, the moment row puts every contact at its site: {}",
+                             conv_symbol(st.moment_sign), sec.implied_note);
+    } else {
+      res.note = fmt::format(
+          "read {}, the moment row {} puts {} — a mouth contact below the tips (z = +l), no "
+          "physical site; it is a {} row",
+          conv_symbol(st.moment_sign), sec.moment_row->id, sec.implied_note,
+          sec.physical_sign ? conv_symbol(sec.physical_sign) : "no-convention");
+    }
+  }
+
+  void arms(const SectionFile& f, const Step& st, StepResult& res, State& state) {
+    const Section& sec = sections_.at(f.section);
+    res.holds = true;
+    std::vector<Equation> correct;
+    std::string notes;
+    for (const auto& eq : st.printed) {
+      std::vector<ex> names{eq.lhs};
+      for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
+        if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
+      for (const auto& a : names) {
+        const auto it = sec.arms.find(a);
+        if (it == sec.arms.end()) {
+          res.holds = false;
+          notes = append(notes, fmt::format("{} {}", to_text(a), sec.arm_notes.count(to_text(a))
+                                                                    ? sec.arm_notes.at(to_text(a))
+                                                                    : "is not an arm of the row"));
+          continue;
+        }
+        correct.push_back({a, {it->second}});
+        if (!is_identically_zero(in_model_terms(eq.last() - it->second, f.pegs))) {
+          res.holds = false;
+          notes = append(notes, fmt::format("{} is the {}, {}", to_text(a),
+                                            sec.arm_notes.at(to_text(a)), to_text(it->second)));
+        }
+      }
+    }
+    set_derived(res, correct);
+    res.note = res.holds ? "each arm is |x| (friction) or |z| (normal force) of its contact" : notes;
+    if (!res.holds) state.corrected = correct;
+  }
+
+  void consequence(const SectionFile& f, const Step& st, StepResult& res, State& state) {
+    const bool lam = st.printed_text.find("lambda") != std::string::npos;
+    const auto residuals = [&](bool corrected) {
+      const exmap m = solved_map(st, gather(st, corrected));
+      bool ok = true;
+      ex first_bad = 0;
+      for (const auto& eq : st.printed)
+        for (const auto& r : eq.rhs) {
+          const ex d = model_terms(apply(eq.lhs - r, m), f);
+          if (!is_identically_zero(d)) {
+            if (ok) first_bad = d;
+            ok = false;
+          }
+        }
+      return std::pair{ok, first_bad};
+    };
+    const auto [holds, bad] = residuals(true);
+    const auto [follows, bad_printed] = residuals(false);
+    (void)bad_printed;
+    res.holds = holds;
+    res.follows = follows;
+    // The correct form: each lhs from the corrected premises, keeping the arms
+    // and the names the print uses.
+    std::set<ex, ex_is_less> keep;
+    for (const auto& a : S().arm) keep.insert(a);
+    for (const auto& name : {S().A, S().B, S().lambda, S().d})
+      if (st.printed_text.find(to_text(name)) != std::string::npos &&
+          !(name.is_equal(S().d) && st.printed_text.find("d") == std::string::npos))
+        keep.insert(name);
+    const exmap shown = solved_map(st, gather(st, true, keep));
+    std::vector<Equation> correct;
+    std::string dt, dl;
+    for (const auto& eq : st.printed) {
+      ex v = apply(eq.lhs, shown);
+      if (v.is_equal(eq.lhs)) v = eq.last();  // not given by the premises: the print's own value
+      if (!holds && v.is_equal(eq.last())) v = apply(eq.lhs, solved_map(st, gather(st, true)));
+      v = normal(v);
+      const Display d = show(eq.lhs, v, lam);
+      dt += (dt.empty() ? "" : ", ") + d.text;
+      dl += (dl.empty() ? "" : ",\\; ") + d.latex;
+      correct.push_back({eq.lhs, {v}});
+    }
+    res.derived_text = dt;
+    res.derived_latex = dl;
+    if (!holds) {
+      state.corrected = correct;
+      res.note = fmt::format("does not follow from the corrected premises: printed - correct = {}",
+                             to_text(pretty(-bad, main_vars())));
+    }
+    if (st.unparsed) judge_readings(f, st, res);
+  }
+
+  void judge_readings(const SectionFile& f, const Step& st, StepResult& res) {
+    std::string s = fmt::format("printed without a readable operator; checked reading: {}",
+                                st.printed_text);
+    for (std::size_t i = 0; i < st.others.size(); ++i) {
+      Step alt = st;
+      alt.printed = st.others[i];
+      const exmap m = solved_map(alt, gather(alt, true));
+      bool ok = true;
+      for (const auto& eq : alt.printed)
+        for (const auto& r : eq.rhs)
+          if (!zero(apply(eq.lhs - r, m), f)) ok = false;
+      s += fmt::format("; the reading {} {}", st.other_readings[i], ok ? "holds too" : "is wrong");
+    }
+    res.note = append(s, res.note);
+  }
+
+  // M(Fx, Fz) on a line given by premise equations (or the model).
+  ex premise_moment(const Step& st, bool corrected) const {
+    Step s = st;
+    s.solve_for = {S().M};
+    const exmap m = solved_map(s, gather(s, corrected));
+    return apply(S().M, m);
+  }
+
+  ex meaning_value(const SectionFile& f, const Step& st, const ex& M) const {
+    const auto& s = S();
+    if (st.meaning == "coefficient") {
+      const symbol u("u"), v("v");
+      const ex sol = lsolve(lst{st.of == u, st.other == v}, lst{s.Fx, s.Fz});
+      const ex Muv = expand(normal(model_terms(M, f).subs(sol)));
+      return st.sign * normal(Muv.coeff(u, 1));
+    }
+    const ex Y = normal(model_terms(M, f).subs(s.Fx == s.X * s.Fz) / (s.r * s.Fz));
+    const ex y = f.pegs == Pegs::Unequal ? in_model_terms(Y, f.pegs) : Y;
+    const ex m = normal(diff(y, s.X)), c = normal(y.subs(s.X == 0));
+    if (st.meaning == "value") return st.sign * normal(m * st.at + c);
+    if (st.meaning == "intercept") return st.sign * c;
+    if (st.meaning == "x-crossing") return st.sign * normal(-c / m);
+    throw SolverError("meaning " + st.meaning);
+  }
+
+  void definition(const SectionFile& f, const Step& st, StepResult& res, State& state) {
+    const Equation& eq = st.printed[0];
+    const bool lam = st.printed_text.find("lambda") != std::string::npos;
+    if (st.meaning == "abbreviation") {
+      // Against lib's number (Geometry::lambda) on random geometries.
+      std::mt19937_64 rng(7);
+      std::uniform_real_distribution<double> U(0.1, 5.0);
+      bool ok = true;
+      for (int i = 0; i < 20 && ok; ++i) {
+        Geometry g{U(rng) / 5, U(rng), U(rng), U(rng), 0, 1};
+        if (f.pegs == Pegs::Equal) g.r2 = g.r1;
+        g.sp = g.r1 + g.r2 + U(rng);
+        const auto& s = S();
+        const ex v = evalf(in_model_terms(eq.last(), f.pegs)
+                               .subs(lst{s.mu == g.mu, s.l == g.l, s.r == g.r(), s.r1 == g.r1,
+                                         s.r2 == g.r2, s.Sp == g.sp}));
+        ok = is_a<numeric>(v) && std::abs(ex_to<numeric>(v).to_double() - g.lambda()) <=
+                                     1e-12 * std::max(1.0, g.lambda());
+      }
+      res.holds = ok;
+      res.follows = ok;
+      set_derived(res, {eq});
+      res.note = ok ? "the lambda of lib's Geometry::lambda()" : "differs from Geometry::lambda()";
+      return;
+    }
+    if (st.meaning == "tie") {
+      const Section& sec = sections_.at(f.section);
+      std::string name = to_text(eq.lhs);
+      const SymbolicContact* tied = nullptr;
+      for (const auto& c : sec.plus)
+        if (c.name == name && c.tied_to >= 0) tied = &c;
+      if (!tied) {
+        res.holds = false;
+        res.note = "the model ties no force " + name;
+        return;
+      }
+      const auto& base = sec.plus[static_cast<std::size_t>(tied->tied_to)];
+      const ex model = tied->ratio * base.force;
+      res.holds = is_identically_zero(eq.last() - model);
+      res.follows = res.holds;
+      set_derived(res, {{eq.lhs, {model}}});
+      res.note = fmt::format("{} and {} have the same normal direction n = {}{}", base.name,
+                             tied->name, to_text(base.n), tied->n.is_equal(base.n) ? "" : " (NOT)");
+      if (!tied->n.is_equal(base.n)) res.holds = false;
+      if (!res.holds) state.corrected = {{eq.lhs, {model}}};
+      return;
+    }
+    const Section& sec = sections_.at(f.section);
+    const ex correct = meaning_value(
+        f, st, (st.minus_tilt ? sec.line_minus : sec.line_plus).moment(S().r));
+    ex printed_m = premise_moment(st, false);
+    // The other tilt of a printed "+" line: its point reflection, M'(Fx, Fz) = -M(-Fx, Fz).
+    if (st.minus_tilt) printed_m = -printed_m.subs(S().Fx == -S().Fx);
+    res.holds = zero(eq.last() - correct, f);
+    res.follows = zero(eq.last() - meaning_value(f, st, printed_m), f);
+    const Display d = show(eq.lhs, correct, lam);
+    res.derived_text = d.text;
+    res.derived_latex = d.latex;
+    if (!res.holds) {
+      state.corrected = {{eq.lhs, {correct}}};
+      res.note = fmt::format("{} of the model line: printed - correct = {}", describe_meaning(st),
+                             to_text(readable(model_terms(eq.last() - correct, f), false)));
+    } else {
+      res.note = describe_meaning(st) + " of the model line";
+    }
+  }
+
+  static std::string describe_meaning(const Step& st) {
+    const std::string sg = st.sign < 0 ? "-" : "";
+    if (st.meaning == "coefficient")
+      return fmt::format("{}coefficient of ({}) in M = A({}) + B({})", sg, to_text(st.of),
+                         to_text(st.of), to_text(st.other));
+    const std::string line = st.minus_tilt ? "the - tilt's line" : "the + line";
+    if (st.meaning == "value")
+      return fmt::format("{}(value of {} at X = {})", sg, line, to_text(st.at));
+    if (st.meaning == "intercept") return sg + "intercept of " + line;
+    return sg + "X-axis crossing -c/m of " + line;
+  }
+
+  // ---- claims -------------------------------------------------------------
+  const Section& section_of(const Step& st, const std::string& name) const {
+    const auto it = sections_.find(name);
+    if (it == sections_.end())
+      throw InputError(fmt::format("{}: step '{}': no derivation of section {}", st.where, st.id,
+                                   name));
+    return it->second;
+  }
+  static std::pair<std::string, symbol> split_on(const std::string& o) {
+    const auto c = o.find(':');
+    return {o.substr(0, c), o.substr(c + 1) == "k" ? S().k : S().q};
+  }
+
+  // Sign of e on the valid geometries (μ, l, r… > 0, Sp ≥ r1 + r2, k, q ≥ 0):
+  // −1/+1 when every coefficient of numerator and denominator (in positive
+  // variables) has one sign, 0 when this test cannot decide.
+  static int proved_sign(const ex& e, Pegs pegs) {
+    const auto& s = S();
+    const symbol gap("s");
+    ex x = in_model_terms(e, pegs);
+    x = normal(x.subs(s.Sp == (pegs == Pegs::Equal ? 2 * s.r : s.r1 + s.r2) + gap));
+    const auto poly_sign = [&](const ex& p) {
+      const ex ex_p = expand(p);
+      int sg = 0;
+      const auto term_sign = [&](const ex& t) {
+        ex c = t;
+        for (const auto& v : lst{s.mu, s.l, s.r, s.r1, s.r2, gap, s.k, s.q})
+          c = c.subs(v == 1);  // a monomial's numeric coefficient
+        c = evalf(c);
+        if (!is_a<numeric>(c)) return 0;
+        return ex_to<numeric>(c).is_positive() ? 1 : ex_to<numeric>(c).is_negative() ? -1 : 0;
+      };
+      if (is_a<add>(ex_p)) {
+        for (std::size_t i = 0; i < ex_p.nops(); ++i) {
+          const int t = term_sign(ex_p.op(i));
+          if (t == 0 || (sg != 0 && t != sg)) return 0;
+          sg = t;
+        }
+        return sg;
+      }
+      return term_sign(ex_p);
+    };
+    const int n = poly_sign(numer(x)), d = poly_sign(denom(x));
+    return n * d;
+  }
+
+  void claim(const Step& st, StepResult& res) {
+    res.printed_latex = st.text;
+    res.printed_text = st.text;
+    const auto& s = S();
+    std::string derived, note;
+    bool ok = true;
+    if (st.claim == "slope-depends" || st.claim == "shrinks" || st.claim == "cone") {
+      for (const auto& o : st.on) {
+        const auto [name, p] = split_on(o);
+        const Section& sec = section_of(st, name);
+        const Pegs pegs = sec.file->pegs;
+        const SymbolicLine& L = sec.line_plus;
+        if (st.claim == "slope-depends") {
+          const ex dm = in_model_terms(diff(L.m, p), pegs);
+          const bool dep = !is_identically_zero(dm);
+          ok = ok && dep;
+          derived = append(derived, fmt::format("{}: dm/d{} = {}", name, to_text(p),
+                                                to_text(readable(dm, false))));
+        } else if (st.claim == "shrinks") {
+          // Both tilt lines over |X| <= 1/mu: area = (2/mu)(c+ - c-) while c+ > c-.
+          const ex area = 2 / s.mu * (sec.line_plus.c - sec.line_minus.c);
+          const ex da = in_model_terms(diff(area, p), pegs);
+          const int sg = proved_sign(da, pegs);
+          ok = ok && sg < 0;
+          derived = append(derived, fmt::format("{}: d(area)/d{} = {} ({})", name, to_text(p),
+                                                to_text(readable(da, false)),
+                                                sg < 0   ? "< 0 on all valid geometries"
+                                                : sg > 0 ? "> 0"
+                                                         : "sign not decided"));
+        } else {
+          const ex x0 = normal(-diff(L.c, p) / diff(L.m, p));
+          const bool apex = is_identically_zero(in_model_terms(diff(x0, p), pegs));
+          ok = ok && apex;
+          const ex y0 = in_model_terms(L.m * x0 + L.c, pegs);
+          derived = append(derived, apex ? fmt::format("{}: fan in {} through ({}, {})", name,
+                                                       to_text(p), to_text(normal(x0)),
+                                                       to_text(readable(y0, true)))
+                                         : fmt::format("{}: the lines in {} share no point", name,
+                                                       to_text(p)));
+        }
+      }
+      note = st.claim == "shrinks" ? "area of the slide region between the two tilt lines, "
+                                     "(2/mu)(c+ - c-), while it is not empty"
+                                   : "";
+    } else if (st.claim == "constant-slope") {
+      for (const auto& name : st.sections) {
+        const Section& sec = section_of(st, name);
+        const Pegs pegs = sec.file->pegs;
+        const SymbolicLine& L = sec.line_plus;
+        const bool constant = !L.m.has(s.k) && !L.m.has(s.q);
+        const bool parallel =
+            is_identically_zero(in_model_terms(L.m - sec.line_minus.m, pegs));
+        ok = ok && constant && parallel;
+        derived = append(derived, fmt::format("{}: m = {} for both tilts{}", name,
+                                              to_text(readable(L.m, true)),
+                                              constant && parallel ? "" : " (NOT)"));
+      }
+    } else if (st.claim == "homogeneous") {
+      const symbol t("t");
+      for (const auto& name : st.sections) {
+        const Section& sec = section_of(st, name);
+        for (const SymbolicLine* L : {&sec.line_plus, &sec.line_minus}) {
+          const ex R = L->vertical ? ex(s.Fx - L->x * s.Fz) : ex(s.M - L->moment(s.r));
+          const ex Rt = R.subs(lst{s.Fx == t * s.Fx, s.Fz == t * s.Fz, s.M == t * s.M});
+          ok = ok && is_identically_zero(Rt - t * R);
+        }
+      }
+      derived = ok ? "each line's relation in (Fx, Fz, M) is homogeneous of degree 1: the point "
+                     "(Fx/Fz, M/(r Fz)) alone decides"
+                   : "a line is not homogeneous in the wrench";
+    } else if (st.claim == "apex") {
+      const Section& sec = section_of(st, st.sections[0]);
+      const Pegs pegs = sec.file->pegs;
+      const auto apexes = [&]() {
+        std::vector<std::pair<ex, ex>> out;
+        for (const SymbolicLine* L : {&sec.line_plus, &sec.line_minus})
+          for (const auto& fan : st.fans) {
+            const symbol p = fan == "k" ? s.k : s.q;
+            const ex x0 = normal(-diff(L->c, p) / diff(L->m, p));
+            out.emplace_back(in_model_terms(x0, pegs), in_model_terms(L->m * x0 + L->c, pegs));
+          }
+        return out;
+      }();
+      const auto judge = [&](bool corrected) {
+        exmap names;
+        for (const auto& id : st.rests_on)
+          for (const auto& eq : corrected ? states_.at(id).corrected : states_.at(id).printed)
+            if (is_a<symbol>(eq.lhs)) names[eq.lhs] = eq.last();
+        bool all = true;
+        std::string which;
+        for (std::size_t i = 0; i < st.points.size(); ++i) {
+          const ex px = in_model_terms(st.points[i].first.subs(names), pegs);
+          const ex py = in_model_terms(st.points[i].second.subs(names), pegs);
+          bool hit = false;
+          for (const auto& [ax, ay] : apexes)
+            if (is_identically_zero(px - ax) && is_identically_zero(py - ay)) hit = true;
+          all = all && hit;
+          if (!hit) which = append(which, st.point_text[i]);
+        }
+        return std::pair{all, which};
+      };
+      const auto [printed_ok, missed] = judge(false);
+      const auto [corrected_ok, missed_c] = judge(true);
+      ok = printed_ok;
+      res.corrected_holds = corrected_ok;
+      for (std::size_t i = 0; i < apexes.size(); ++i)
+        derived = append(derived, fmt::format("{} tilt, fan in {}: apex ({}, {})",
+                                              i < st.fans.size() ? "+" : "-",
+                                              st.fans[i % st.fans.size()],
+                                              to_text(apexes[i].first),
+                                              to_text(readable(apexes[i].second, true))));
+      if (!printed_ok)
+        note = fmt::format("not an apex of the model fans: {}", missed);
+      if (!printed_ok && !corrected_ok)
+        note = append(note, fmt::format("with the corrected premises still not: {}", missed_c));
+      // Inheritance for claims: judged with the corrected premises.
+      res.holds = ok;
+      res.derived_text = derived;
+      res.derived_latex = derived;
+      res.note = note;
+      return;
+    }
+    res.holds = ok;
+    res.derived_text = derived;
+    res.derived_latex = derived;
+    res.note = note;
+  }
+};
+
+}  // namespace
+
+SymbolicLine model_line(const SectionFile& f, bool minus) {
+  if (!f.mode) throw InputError("section " + f.section + " has no contact mode");
+  return sliding_line(symbolic_contacts(*f.mode, minus ? Tilt::Minus : Tilt::Plus, f.pegs),
+                      symbols().r);
+}
+
+CheckReport check(const std::vector<SectionFile>& files) { return Checker(files).run(); }
+
+std::vector<SectionSummary> CheckReport::summary() const {
+  std::vector<SectionSummary> out;
+  for (const auto& r : steps) {
+    if (out.empty() || out.back().section != r.section) out.push_back(SectionSummary{r.section, "", 0, 0, 0, {}});
+    auto& s = out.back();
+    ++s.steps;
+    if (r.holds) ++s.hold;
+    else {
+      ++s.fail;
+      s.failing.push_back(&r);
+    }
+  }
+  return out;
+}
+
+const StepResult* CheckReport::find(const std::string& id) const {
+  for (const auto& r : steps)
+    if (r.id == id) return &r;
+  return nullptr;
+}
+
+}  // namespace dualpeg::verify
