@@ -237,6 +237,12 @@ GuaranteedRegion guaranteed_region(const EnvelopeProblem& p, const Envelope& e) 
   return out;
 }
 
+GuaranteedRegion guaranteed_region(Mode m, const Geometry& g, const ParameterBox& box,
+                                   int samples, const EnvelopeOptions& o) {
+  const EnvelopeProblem p(m, g, box);
+  return guaranteed_region(p, compute_envelope(p, samples, o));
+}
+
 // ---------------------------------------------------------------------------
 // Worst case
 

@@ -228,6 +228,11 @@ struct GuaranteedRegion {
   double outer_area = 0;
 };
 GuaranteedRegion guaranteed_region(const EnvelopeProblem& p, const Envelope& e);
+// The same from the ranges in one call (what `classify --k-range …` uses):
+// EnvelopeProblem(m, g, box), compute_envelope(samples, o), guaranteed_region.
+// `region` works with classify(region, g.r(), w) (diagram.hpp).
+GuaranteedRegion guaranteed_region(Mode m, const Geometry& g, const ParameterBox& box,
+                                   int samples = 401, const EnvelopeOptions& o = {});
 
 // The most restrictive single configuration: the (k, q, μ) of the box whose
 // slide region (jamming_region with that μ) has the least area. NLopt DIRECT-L
