@@ -422,8 +422,13 @@ class Checker {
       return std::pair{ok, first_bad};
     };
     const auto [holds, bad] = residuals(true);
-    const auto [follows, bad_printed] = residuals(false);
-    (void)bad_printed;
+    // Printed premises that cannot be solved (an inconsistent row) do not give the step.
+    bool follows = false;
+    try {
+      follows = residuals(false).first;
+    } catch (const dualpeg::InputError&) {
+      follows = false;
+    }
     res.holds = holds;
     res.follows = follows;
     // The correct form: each lhs from the corrected premises, keeping the arms
@@ -548,11 +553,17 @@ class Checker {
     const Section& sec = sections_.at(f.section);
     const ex correct = meaning_value(
         f, st, (st.minus_tilt ? sec.line_minus : sec.line_plus).moment(S().r));
-    ex printed_m = premise_moment(st, false);
+    ex printed_m = 0;
+    bool printed_ok = true;
+    try {
+      printed_m = premise_moment(st, false);
+    } catch (const dualpeg::InputError&) {
+      printed_ok = false;
+    }
     // The other tilt of a printed "+" line: its point reflection, M'(Fx, Fz) = -M(-Fx, Fz).
     if (st.minus_tilt) printed_m = -printed_m.subs(S().Fx == -S().Fx);
     res.holds = zero(eq.last() - correct, f);
-    res.follows = zero(eq.last() - meaning_value(f, st, printed_m), f);
+    res.follows = printed_ok && zero(eq.last() - meaning_value(f, st, printed_m), f);
     const Display d = show(eq.lhs, correct, lam);
     res.derived_text = d.text;
     res.derived_latex = d.latex;
