@@ -19,8 +19,9 @@
 // f_tied = g·k/(1+k) = t·g), likewise q through t_q. Every optimiser and grid
 // works in (t_k, t_q, μ): k = ∞ is t = 1, a finite bound.
 //
-// Structure (proved symbolically in tests/envelope/symbolic_structure.cpp and
-// used only by the structure reference): at fixed X and μ the line value is
+// Structure (used only by the structure reference, which checks its μ form on a
+// fourth μ; the tests compare it with the grid; not yet proved with GiNaC):
+// at fixed X and μ the line value is
 // affine in t_k and in t_q (eqs. 15, 19, 23 are linear in k/(1+k)), with a
 // constant sign of ∂Y/∂t inside the strip |X| ≤ 1/μ (the cone apex sits on the
 // strip's edge), so its extremes over a t-range are at the range ends; in μ,
