@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "dualpeg/diagram.hpp"
+#include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
 #include "support/command.hpp"
 #include "support/json.hpp"
@@ -21,6 +22,7 @@ struct ClassifyOptions {
   std::string mode;
   GeometryOptions geometry;
   RatioOptions ratios;
+  std::string k_range, q_range, mu_range;  // envelope.hpp: the guaranteed region
   std::string wrench, csv, out = "-", json;
   double tolerance = 1e-9;
 };
@@ -58,6 +60,9 @@ std::string classify_csv(const std::string& path, const Region& region, double r
     }
     const auto& w = row.wrench;
     const Verdict v = classify(region, r, w, tol);
+    if (v.status == Status::NoInsertionForce)
+      std::cerr << fmt::format("dualpeg: {}:{}: fz = {} <= 0: no insertion force, not classified\n",
+                               path, row.line, w(1));
     out += v.status == Status::NoInsertionForce
                ? fmt::format("{},{},{},,,{},\n", w(0), w(1), w(2), status_name(v.status))
                : fmt::format("{},{},{},{:.10g},{:.10g},{},{}\n", w(0), w(1), w(2), v.x, v.y,
@@ -80,11 +85,32 @@ void add_classify(CLI::App& app) {
   cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
   cmd->add_option("--tol", o->tolerance, "boundary tolerance in (X, Y) units (default 1e-9)")
       ->check(CLI::NonNegativeNumber);
+  // Ranges instead of single ratios: classify against the guaranteed region
+  // (slides for every admissible k, q, mu; envelope.hpp), margin included.
+  auto* k_range = cmd->add_option("--k-range", o->k_range, "classify against the region guaranteed for all k in LO:HI")
+                      ->type_name("LO:HI");
+  auto* q_range = cmd->add_option("--q-range", o->q_range, "with --k-range: q in LO:HI (four-point)")
+                      ->type_name("LO:HI");
+  auto* mu_range = cmd->add_option("--mu-range", o->mu_range, "with --k-range: mu in LO:HI")
+                       ->type_name("LO:HI");
+  q_range->needs(k_range);
+  mu_range->needs(k_range);
+  for (const char* single : {"--k", "--q"})
+    if (auto* opt = cmd->get_option_no_throw(single)) k_range->excludes(opt);
   cmd->callback([o] {
     if (o->wrench.empty() && o->csv.empty()) throw InputError("give --wrench FX,FZ,M or --csv FILE");
     const Mode mode = parse_mode(o->mode);
     const Geometry g = resolve_geometry(o->geometry, mode);
-    const Region region = jamming_region(mode, g, resolve_ratios(o->ratios));
+    Region region;
+    if (!o->k_range.empty()) {
+      ParameterBox box;
+      box.k = parse_range(o->k_range, "--k-range", RangeKind::ForceRatio);
+      if (!o->q_range.empty()) box.q = parse_range(o->q_range, "--q-range", RangeKind::ForceRatio);
+      if (!o->mu_range.empty()) box.mu = parse_range(o->mu_range, "--mu-range", RangeKind::Friction);
+      region = guaranteed_region(mode, g, box).region;
+    } else {
+      region = jamming_region(mode, g, resolve_ratios(o->ratios));
+    }
     if (!o->csv.empty()) {
       write_output(o->out, classify_csv(o->csv, region, g.r(), o->tolerance));
       return;

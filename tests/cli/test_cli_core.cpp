@@ -107,7 +107,7 @@ TEST_CASE("bad input: exit 2, one message, no output file") {
   }
 }
 
-TEST_CASE("--any-spacing analyses a mode against its condition") {
+TEST_CASE("a mode is analysed against its condition when --any-spacing is given") {
   const auto r = run("diagram --mode two-point-outer --mu 0.2 --l 5 --d 10 --sp 30 --sh 31 --any-spacing --json -");
   REQUIRE(r.status == 0);
 }
