@@ -88,7 +88,7 @@ void Plot::render(const std::string& path) const {
   s += fmt::format("set title {}\nset xlabel {}\nset ylabel {}\n", quoted(title_), quoted(xlabel_),
                    quoted(ylabel_));
   s += "set grid lc rgb '#dddddd'\nset xzeroaxis lt 1 lc rgb '#888888'\nset yzeroaxis lt 1 lc rgb '#888888'\n";
-  s += "set key outside bottom center horizontal box opaque\nset border lw 1.2\n";
+  s += "set key outside bottom center horizontal box opaque height 1\nset border lw 1.2\n";
   s += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", x0, x1, y0, y1);
   for (const auto& t : texts_)
     s += t.mark ? fmt::format("set label {} at {},{} point pt 7 ps 1.3 lc rgb '#c0392b' offset 0.8,0.8 front\n",
