@@ -1,5 +1,5 @@
 // The envelope by optimisation: Ipopt (exact gradient and Hessian of the
-// LineModel) and NLopt (SLSQP locally, DIRECT-L or MLSL-LDS globally),
+// LineModel) and NLopt (SLSQP, CCSAQ or L-BFGS locally, DIRECT-L or MLSL-LDS globally),
 // warm-started along X (envelope.hpp).
 #include <algorithm>
 #include <chrono>
@@ -254,10 +254,19 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   return grad ? o->f(x, grad) : o->f(x);
 }
 
+nlopt::algorithm local_algorithm(NloptLocalSolver s) {
+  switch (s) {
+    case NloptLocalSolver::Ccsaq: return nlopt::LD_CCSAQ;
+    case NloptLocalSolver::Lbfgs: return nlopt::LD_LBFGS;
+    case NloptLocalSolver::Slsqp: break;
+  }
+  return nlopt::LD_SLSQP;
+}
+
 class NloptLocal {
  public:
   NloptLocal(Objective* o, const EnvelopeOptions& opt)
-      : o_(o), opt_(opt), slsqp_(nlopt::LD_SLSQP, static_cast<unsigned>(o->n)) {
+      : o_(o), opt_(opt), slsqp_(local_algorithm(opt.nlopt_local), static_cast<unsigned>(o->n)) {
     configure_local(slsqp_);
   }
   long iterations = 0;
@@ -285,7 +294,7 @@ class NloptLocal {
       nlopt::opt g(nlopt::G_MLSL_LDS, n);
       bounds(g);
       g.set_min_objective(nlopt_objective, o_);
-      nlopt::opt local(nlopt::LD_SLSQP, n);
+      nlopt::opt local(local_algorithm(opt_.nlopt_local), n);
       configure_local(local);
       g.set_local_optimizer(local);
       g.set_maxeval(300 * o_->n);

@@ -114,6 +114,9 @@ Solver parse_solver(std::string_view s);  // throws InputError
 
 // NLopt's global stage (run on the first X, then the local SLSQP is warm-started).
 enum class NloptGlobal { DirectL, MlslLds };
+// NLopt's local algorithm (also MLSL's local stage): SLSQP (the default),
+// CCSAQ or L-BFGS (all gradient-based, bound-constrained).
+enum class NloptLocalSolver { Slsqp, Ccsaq, Lbfgs };
 
 struct EnvelopeOptions {
   Solver solver = Solver::NLopt;
@@ -126,6 +129,7 @@ struct EnvelopeOptions {
   // (zero components pointing out of the box at an active bound) must be
   // ≤ kkt_tolerance·(1 + |∇Y|). Otherwise SolverError.
   double kkt_tolerance = 1e-6;
+  NloptLocalSolver nlopt_local = NloptLocalSolver::Slsqp;
 };
 
 // One extremum of the tilt line at one X: its value and the arguments.

@@ -4,10 +4,16 @@
 // 23) and every α, β, γ, ζ (definitions with meaning value / intercept /
 // x-crossing) is evaluated on random valid geometries and force ratios and
 // compared with lib's numeric model (mode_line): the print, the checker's own
-// derived form, and lib/paper.hpp's transcription of the print.
+// derived form, and lib/paper.hpp's transcription of the print. The other
+// tilt's line quantities (definitions with tilt = "-", e.g. §2.2's c = −λ) are
+// compared with the numeric "−" line and paper.hpp's printed_other_tilt.
+//
+// The samples are drawn in one sequence from `seed`, then split into `threads`
+// contiguous chunks (std::thread): the result does not depend on `threads`.
 //
 // Typical use:
 //   report.numeric = cross_check(files, report, 10000);
+//   report.numeric = cross_check(files, report, 1000000, 20240601, 2);  // 2 threads
 #pragma once
 
 #include <cstdint>
@@ -20,6 +26,6 @@ namespace dualpeg::verify {
 // or r1, r2 independent for §2.6), Sp = r1 + r2 + [0, 50], k, q = 10^[−2, 2].
 std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
                                        const CheckReport& report, long samples = 10000,
-                                       std::uint64_t seed = 20240601);
+                                       std::uint64_t seed = 20240601, int threads = 1);
 
 }  // namespace dualpeg::verify
