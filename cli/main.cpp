@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // One line, like every other input error.
+    std::cerr << "dualpeg: " << e.what() << " (see --help)\n";
     return 2;
   } catch (const dualpeg::InputError& e) {
     std::cerr << "dualpeg: " << e.what() << "\n";

@@ -129,6 +129,7 @@ Geometry read_geometry_file(const std::string& path) {
 }
 
 Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
+  if (o.d && (o.r1 || o.r2)) throw InputError("give either --d or --r1 and --r2, not both");
   const bool any_flag = o.mu || o.l || o.d || o.r1 || o.r2 || o.sp || o.sh;
   Geometry g;
   if (!o.file.empty()) {
@@ -149,7 +150,6 @@ Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
   } else {
     g = default_geometry(m);
   }
-  if (o.d && (o.r1 || o.r2)) throw InputError("give either --d or --r1 and --r2, not both");
   if (o.mu) g.mu = *o.mu;
   if (o.l) g.l = *o.l;
   if (o.sp) g.sp = *o.sp;
