@@ -1,6 +1,5 @@
 #include "support/options.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
@@ -8,33 +7,20 @@
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/output.hpp"
 
 namespace dualpeg::cli {
-namespace {
-
-// Parses the whole of text as a double (strtod rules: "inf", "nan" accepted
-// here and judged by the caller).
-std::optional<double> to_double(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size()) return std::nullopt;
-  return v;
-}
-
-}  // namespace
 
 double parse_number(const std::string& text, const std::string& what) {
-  const auto v = to_double(text);
+  const auto v = parse_double(text);
   if (!v) throw InputError(fmt::format("{} must be a number (got '{}')", what, text));
   if (!std::isfinite(*v)) throw InputError(fmt::format("{} must be finite (got '{}')", what, text));
   return *v;
 }
 
 double parse_ratio(const std::string& text, const std::string& what) {
-  const auto v = to_double(text);
+  const auto v = parse_double(text);
   if (!v || std::isnan(*v))
     throw InputError(fmt::format("{} must be a number >= 0 or 'inf' (got '{}')", what, text));
   if (*v < 0) throw InputError(fmt::format("{} must be >= 0 (got '{}')", what, text));

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/options.hpp"
 
 namespace dualpeg::cli {
@@ -15,13 +16,6 @@ std::string trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r");
   const auto e = s.find_last_not_of(" \t\r");
   return b == std::string_view::npos ? "" : std::string(s.substr(b, e - b + 1));
-}
-
-bool is_number(const std::string& s) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  std::strtod(s.c_str(), &end);
-  return *end == '\0';
 }
 
 constexpr const char* kColumns[] = {"fx", "fz", "m"};
@@ -51,7 +45,7 @@ std::vector<WrenchRow> parse_wrench_csv(std::string_view text, const std::string
     const std::string row = trim(raw);
     if (row.empty()) continue;
     const auto fields = split_fields(row);
-    if (std::exchange(first, false) && !is_number(fields[0])) {  // a header row
+    if (std::exchange(first, false) && !parse_double(fields[0])) {  // a header row
       for (int c = 0; c < 3; ++c) {
         const auto it = std::find(fields.begin(), fields.end(), kColumns[c]);
         if (it == fields.end())

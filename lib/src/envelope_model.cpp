@@ -9,22 +9,13 @@
 #include <string>
 
 #include "dualpeg/envelope.hpp"
+#include "dualpeg/parse.hpp"
 #include "dualpeg/errors.hpp"
 
 namespace dualpeg {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::optional<double> to_double(std::string_view text) {
-  const std::string s(text);
-  if (s.empty() || std::isspace(static_cast<unsigned char>(s.front()))) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size()) return std::nullopt;
-  return v;
-}
 
 }  // namespace
 
@@ -52,8 +43,8 @@ Range parse_range(std::string_view text, std::string_view what, RangeKind kind) 
                                                    : "LO:HI (numbers > 0)";
   if (colon == std::string_view::npos || text.find(':', colon + 1) != std::string_view::npos)
     throw InputError(fmt::format("{} must be {}, got '{}'", what, form, text));
-  const auto lo = to_double(text.substr(0, colon));
-  const auto hi = to_double(text.substr(colon + 1));
+  const auto lo = parse_double(text.substr(0, colon));
+  const auto hi = parse_double(text.substr(colon + 1));
   if (!lo || !hi) throw InputError(fmt::format("{} must be {}, got '{}'", what, form, text));
   const Range r{*lo, *hi};
   validate(r, what, kind);
