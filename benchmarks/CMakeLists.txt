@@ -7,7 +7,16 @@ foreach(source ${DUALPEG_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE dualpeg benchmark::benchmark Threads::Threads fmt::fmt)
+  target_compile_definitions(${name} PRIVATE DUALPEG_DATA_DIR="${PROJECT_SOURCE_DIR}")
   if(TARGET dualpeg_verify)
     target_link_libraries(${name} PRIVATE dualpeg_verify)
   endif()
 endforeach()
+
+# The C++ side of the SymPy comparison (cold runs, verdicts, contact sites).
+if(TARGET dualpeg_verify)
+  find_package(nlohmann_json REQUIRED)
+  add_executable(symbolic_check symbolic_check.cpp)
+  target_link_libraries(symbolic_check PRIVATE dualpeg dualpeg_verify fmt::fmt
+                                               nlohmann_json::nlohmann_json)
+endif()

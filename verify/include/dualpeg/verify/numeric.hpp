@@ -8,8 +8,10 @@
 // tilt's line quantities (definitions with tilt = "-", e.g. §2.2's c = −λ) are
 // compared with the numeric "−" line and paper.hpp's printed_other_tilt.
 //
-// The samples are drawn in one sequence from `seed`, then split into `threads`
-// contiguous chunks (std::thread): the result does not depend on `threads`.
+// The samples are drawn in fixed blocks of 2^16, each from its own generator
+// seeded with (seed, block), and shared by the sections with the same kind of
+// pegs; sampling, the model lines and the comparisons run on `threads`
+// contiguous chunks (std::thread). The result does not depend on `threads`.
 //
 // Typical use:
 //   report.numeric = cross_check(files, report, 10000);

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Runs every dualpeg benchmark and the SymPy comparison, prints one table and
+# writes benchmarks/results/*.json (see benchmarks/README.md).
+#
+# Usage: benchmarks/run.sh [BUILD_DIR]     (default: build/, the release preset)
+#   REPS=5 (repetitions per benchmark; medians are reported)
+#   COLD_RUNS=5 (fresh processes per side of the symbolic comparison)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=$(realpath -m "${1:-$root/build}")
+out=$root/benchmarks/results
+reps=${REPS:-5}
+cold=${COLD_RUNS:-5}
+mkdir -p "$out"
+
+# Debian's python3-sympy (for /usr/bin/python3, not any other python3 on PATH).
+"$root/scripts/setup.sh" --bench
+py=/usr/bin/python3
+
+if [[ ! -f $build/CMakeCache.txt ]]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+cmake --build "$build" -j2 --target bench_model bench_envelope bench_verify symbolic_check >/dev/null
+
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+for b in bench_model bench_envelope bench_verify; do
+  echo "== $b" >&2
+  "$build/benchmarks/$b" --benchmark_repetitions="$reps" --benchmark_display_aggregates_only=true \
+    --benchmark_out="$out/$b.json" --benchmark_out_format=json >&2
+done
+
+# The symbolic check, cold (one fresh process per run), C++ and SymPy on the
+# same derivation files and the same contact sites.
+echo "== symbolic check: C++ (GiNaC) vs SymPy, $cold cold runs each" >&2
+sc=$build/benchmarks/symbolic_check
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+"$sc" --sites "$out/contact_sites.json"
+"$sc" "$root/derivations" --verdicts "$tmp/verdicts.json" >/dev/null
+for ((i = 0; i < cold; ++i)); do "$sc" "$root/derivations"; done >"$tmp/cpp.jsonl"
+$py "$root/benchmarks/sympy_check.py" "$root/derivations" "$out/contact_sites.json" \
+  --verdicts "$tmp/verdicts.json" >"$tmp/sympy.jsonl"
+for ((i = 1; i < cold; ++i)); do
+  $py "$root/benchmarks/sympy_check.py" "$root/derivations" "$out/contact_sites.json"
+done >>"$tmp/sympy.jsonl"
+$py - "$tmp/cpp.jsonl" "$tmp/sympy.jsonl" "$out/symbolic.json" <<'PY'
+import json, statistics, sys
+cpp = [json.loads(l) for l in open(sys.argv[1])]
+sym = [json.loads(l) for l in open(sys.argv[2])]
+json.dump({"cpp_runs": cpp, "sympy_runs": sym}, open(sys.argv[3], "w"), indent=1)
+PY
+
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
+$py "$root/benchmarks/table.py" "$out"
