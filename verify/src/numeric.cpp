@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -182,8 +183,25 @@ LineForm line_of(const Equation& eq, Pegs pegs, const exmap& arms) {
   return out;
 }
 
-using Want = std::function<double(const SlidingLine&, const std::array<double, 8>&)>;
-using Transcribed = std::function<double(std::size_t)>;  // of sample i
+// What one sample gives: its variables, the numeric model's lines and paper.hpp's
+// transcription of the print.
+struct Evaluated {
+  std::array<double, 8> v;
+  SlidingLine plus, minus;
+  paper::PrintedLine printed;
+  paper::Greek greek;
+};
+using Want = std::function<double(const Evaluated&)>;  // from the numeric model
+using Transcribed = std::function<double(const Evaluated&)>;  // from paper.hpp
+
+// One compared quantity: the print, the checker's derived form and paper.hpp's
+// transcription of the print, each against the numeric model.
+struct Quantity {
+  NumericResult result;
+  BatchExpr printed, derived;
+  Want want;
+  Transcribed transcribed;
+};
 
 // Samples of one kind of pegs, drawn once and shared by the sections.
 std::vector<Sample> make_samples(Pegs pegs, long n, std::uint64_t seed, int threads) {
@@ -201,22 +219,98 @@ std::vector<Sample> make_samples(Pegs pegs, long n, std::uint64_t seed, int thre
 }
 
 // lib's mode_line (equilibrium.cpp: place the mode's contacts, build the
-// EquilibriumSystem, its sliding line) for many samples, with the contacts
-// listed once and placed on the stack; the samples are valid by construction,
-// so the per-call validate(g) is left out.
-void model_lines(Mode m, Tilt t, const std::vector<Sample>& pts, std::vector<SlidingLine>& out,
-                 int threads) {
-  const auto contacts = mode_contacts(m, t);
-  out.resize(pts.size());
-  parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e, int) {
-    std::array<PlacedContact, 8> placed;
-    for (std::size_t i = b; i < e; ++i) {
-      for (std::size_t c = 0; c < contacts.size(); ++c) placed[c] = place(contacts[c], pts[i].g);
-      out[i] = EquilibriumSystem(std::span(placed.data(), contacts.size()), pts[i].g.mu,
-                                 {pts[i].k, pts[i].q})
-                   .sliding_line(pts[i].g.r());
+// EquilibriumSystem, its sliding line) with the contacts listed once and
+// placed on the stack; the samples are valid by construction, so the per-call
+// validate(g) is left out.
+SlidingLine model_line_of(const std::vector<Contact>& contacts, const Sample& s) {
+  std::array<PlacedContact, 8> placed;
+  for (std::size_t c = 0; c < contacts.size(); ++c) placed[c] = place(contacts[c], s.g);
+  return EquilibriumSystem(std::span(placed.data(), contacts.size()), s.g.mu, {s.k, s.q})
+      .sliding_line(s.g.r());
+}
+
+// The quantities of one section file (closed-form lines, α … ζ, the other
+// tilt's line quantities), built from its steps.
+std::vector<Quantity> quantities(const SectionFile& f, bool& needs_greek) {
+  const auto vars = var_symbols();
+  const SymbolicLine model = model_line(f);
+  std::optional<SymbolicLine> model_minus;
+  std::vector<Quantity> out;
+  const auto add = [&](NumericResult r, const ex& printed, const ex& derived, Want want,
+                       Transcribed transcribed) {
+    out.push_back({std::move(r), BatchExpr(in_model_terms(printed, f.pegs), vars),
+                   BatchExpr(in_model_terms(derived, f.pegs), vars), std::move(want),
+                   std::move(transcribed)});
+  };
+  needs_greek = false;
+  for (const auto& st : f.steps) {
+    NumericResult base;
+    base.id = st.id;
+    base.section = f.section;
+    if (st.kind == Kind::Consequence && st.closed_form) {
+      const LineForm L = line_of(st.printed[0], f.pegs, {});
+      if (L.vertical) {
+        base.quantity = "x";
+        add(base, L.x, model.x, [](const Evaluated& e) { return e.plus.x; },
+            [](const Evaluated& e) { return e.printed.x; });
+      } else {
+        base.quantity = "slope";
+        add(base, L.m, model.m, [](const Evaluated& e) { return e.plus.slope; },
+            [](const Evaluated& e) { return e.printed.slope; });
+        base.quantity = "intercept";
+        add(base, L.c, model.c, [](const Evaluated& e) { return e.plus.intercept; },
+            [](const Evaluated& e) { return e.printed.intercept; });
+      }
     }
-  });
+    if (st.kind != Kind::Definition) continue;
+    const std::string name = to_text(st.printed[0].lhs);
+    const bool greek = name == "alpha" || name == "beta" || name == "gamma" || name == "zeta";
+    // α … ζ of the "+" line; and the other tilt's line quantities (§2.2: c = −λ)
+    // against the numeric "−" line and paper.hpp's rule printed_other_tilt.
+    if (!greek && !st.minus_tilt) continue;
+    if (st.meaning != "value" && st.meaning != "intercept" && st.meaning != "x-crossing") continue;
+    base.quantity = st.meaning;
+    if (st.minus_tilt && !model_minus) model_minus = model_line(f, true);
+    const SymbolicLine& L = st.minus_tilt ? *model_minus : model;
+    const bool minus = st.minus_tilt;
+    // The quantity of a line (m, c) in the step's meaning.
+    std::function<double(double, double, const std::array<double, 8>&)> of;
+    ex derived;
+    const double sg = st.sign;
+    if (st.meaning == "value") {
+      const Compiled at(in_model_terms(st.at, f.pegs), vars);
+      derived = st.sign * (L.m * st.at + L.c);
+      of = [at, sg](double m, double c, const std::array<double, 8>& v) {
+        return sg * (m * at(v.data()) + c);
+      };
+    } else if (st.meaning == "intercept") {
+      derived = st.sign * L.c;
+      of = [sg](double, double c, const std::array<double, 8>&) { return sg * c; };
+    } else {
+      derived = st.sign * (-L.c / L.m);
+      of = [sg](double m, double c, const std::array<double, 8>&) { return -sg * c / m; };
+    }
+    const Want want = [of, minus](const Evaluated& e) {
+      const SlidingLine& n = minus ? e.minus : e.plus;
+      return of(n.slope, n.intercept, e.v);
+    };
+    Transcribed transcribed;
+    if (minus) {
+      transcribed = [of](const Evaluated& e) {
+        const auto pl = paper::printed_other_tilt(e.printed);
+        return of(pl.slope, pl.intercept, e.v);
+      };
+    } else {
+      needs_greek = true;
+      const auto member = name == "alpha"  ? &paper::Greek::alpha
+                          : name == "beta"  ? &paper::Greek::beta
+                          : name == "gamma" ? &paper::Greek::gamma
+                                            : &paper::Greek::zeta;
+      transcribed = [member](const Evaluated& e) { return e.greek.*member; };
+    }
+    add(base, st.printed[0].last(), derived, want, transcribed);
+  }
+  return out;
 }
 
 }  // namespace
@@ -226,142 +320,69 @@ std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
                                        std::uint64_t seed, int threads) {
   (void)report;
   threads = std::max(1, threads);
-  const auto vars = var_symbols();
   std::map<Pegs, std::vector<Sample>> samples_of;
   std::vector<NumericResult> out;
   for (const auto& f : files) {
     if (!f.mode) continue;
     const Mode mode = *f.mode;
-    if (!samples_of.contains(f.pegs)) samples_of[f.pegs] = make_samples(f.pegs, samples, seed, threads);
+    if (!samples_of.contains(f.pegs))
+      samples_of[f.pegs] = make_samples(f.pegs, samples, seed, threads);
     const auto& pts = samples_of[f.pegs];
-    // The numeric model's lines of both tilts ("−" only when a step needs it).
+    bool needs_greek = false;
+    const std::vector<Quantity> qs = quantities(f, needs_greek);
     bool needs_minus = false;
     for (const auto& st : f.steps) needs_minus = needs_minus || st.minus_tilt;
-    std::vector<SlidingLine> plus, minus;
-    model_lines(mode, Tilt::Plus, pts, plus, threads);
-    if (needs_minus) model_lines(mode, Tilt::Minus, pts, minus, threads);
-    const SymbolicLine model = model_line(f);
-    const SymbolicLine model_minus = needs_minus ? model_line(f, true) : SymbolicLine{};
-    // One quantity: the print, the checker's derived form and paper.hpp's
-    // transcription of the print, each against the numeric model.
-    const auto run = [&](NumericResult r, const ex& printed, const ex& derived, bool minus_tilt,
-                         const Want& want, const Transcribed& transcribed) {
-      const BatchExpr cp(in_model_terms(printed, f.pegs), vars);
-      const BatchExpr cd(in_model_terms(derived, f.pegs), vars);
-      const auto& lines = minus_tilt ? minus : plus;
-      std::vector<Stat> sp(static_cast<std::size_t>(threads)), sd(sp), st(sp);
-      parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e, int c) {
-        const auto ci = static_cast<std::size_t>(c);
-        BatchExpr::Columns cols;
-        std::array<double, BatchExpr::kWidth> p, d;
-        for (std::size_t i0 = b; i0 < e; i0 += BatchExpr::kWidth) {
-          const std::size_t n = std::min(BatchExpr::kWidth, e - i0);
+    const auto plus_contacts = mode_contacts(mode, Tilt::Plus);
+    const auto minus_contacts = mode_contacts(mode, Tilt::Minus);
+    // One pass over the samples, a block at a time, every quantity per block
+    // (the block stays in cache). Stats per thread and quantity: printed,
+    // derived, transcription.
+    const auto T = static_cast<std::size_t>(threads);
+    std::vector<std::array<Stat, 3>> stats(T * qs.size());
+    parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e, int c) {
+      constexpr std::size_t W = BatchExpr::kWidth;
+      BatchExpr::Columns cols;
+      std::vector<Evaluated> ev(W);
+      std::array<double, W> p, d;
+      for (std::size_t i0 = b; i0 < e; i0 += W) {
+        const std::size_t n = std::min(W, e - i0);
+        for (std::size_t j = 0; j < n; ++j) {
+          const Sample& s = pts[i0 + j];
+          Evaluated& x = ev[j];
+          x.v = s.vars();
+          for (std::size_t k = 0; k < x.v.size(); ++k) cols[k][j] = x.v[k];
+          x.plus = model_line_of(plus_contacts, s);
+          if (needs_minus) x.minus = model_line_of(minus_contacts, s);
+          x.printed = paper::printed_line(mode, s.g, {s.k, s.q});
+          if (needs_greek) x.greek = paper::printed_greek(mode, s.g, {s.k, s.q});
+        }
+        for (std::size_t qi = 0; qi < qs.size(); ++qi) {
+          const Quantity& q = qs[qi];
+          auto& st = stats[static_cast<std::size_t>(c) * qs.size() + qi];
+          q.printed.eval(cols, n, p.data());
+          q.derived.eval(cols, n, d.data());
           for (std::size_t j = 0; j < n; ++j) {
-            const auto v = pts[i0 + j].vars();
-            for (std::size_t k = 0; k < v.size(); ++k) cols[k][j] = v[k];
-          }
-          cp.eval(cols, n, p.data());
-          cd.eval(cols, n, d.data());
-          for (std::size_t j = 0; j < n; ++j) {
-            const std::size_t i = i0 + j;
-            const double w = want(lines[i], pts[i].vars());
-            sp[ci].add(p[j], w);
-            sd[ci].add(d[j], w);
-            st[ci].add(p[j], transcribed(i));
+            const double w = q.want(ev[j]);
+            st[0].add(p[j], w);
+            st[1].add(d[j], w);
+            st[2].add(p[j], q.transcribed(ev[j]));
           }
         }
-      });
-      for (std::size_t c = 1; c < sp.size(); ++c) sp[0].merge(sp[c]), sd[0].merge(sd[c]), st[0].merge(st[c]);
-      r.samples = static_cast<long>(pts.size());
-      r.printed_max_abs = sp[0].max_abs;
-      r.printed_max_rel = sp[0].max_rel;
-      r.derived_max_abs = sd[0].max_abs;
-      r.derived_max_rel = sd[0].max_rel;
-      r.transcription_max_abs = st[0].max_abs;
-      r.agrees = sp[0].max_rel <= 1e-9 && sp[0].max_abs <= 1e-9 * 1e3;
-      out.push_back(r);
-    };
-    // paper.hpp's transcription of the print, once per sample.
-    bool needs_greek = false;
-    for (const auto& st : f.steps)
-      if (st.kind == Kind::Definition && !st.minus_tilt) {
-        const std::string n = to_text(st.printed[0].lhs);
-        needs_greek = needs_greek || n == "alpha" || n == "beta" || n == "gamma" || n == "zeta";
-      }
-    std::vector<paper::PrintedLine> printed_lines(pts.size());
-    std::vector<paper::Greek> greeks(needs_greek ? pts.size() : 0);
-    parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e, int) {
-      for (std::size_t i = b; i < e; ++i) {
-        printed_lines[i] = paper::printed_line(mode, pts[i].g, {pts[i].k, pts[i].q});
-        if (needs_greek) greeks[i] = paper::printed_greek(mode, pts[i].g, {pts[i].k, pts[i].q});
       }
     });
-    for (const auto& st : f.steps) {
-      NumericResult base;
-      base.id = st.id;
-      base.section = f.section;
-      if (st.kind == Kind::Consequence && st.closed_form) {
-        const LineForm L = line_of(st.printed[0], f.pegs, {});
-        if (L.vertical) {
-          base.quantity = "x";
-          run(base, L.x, model.x, false, [](const SlidingLine& n, auto&) { return n.x; },
-              [&](std::size_t i) { return printed_lines[i].x; });
-        } else {
-          base.quantity = "slope";
-          run(base, L.m, model.m, false, [](const SlidingLine& n, auto&) { return n.slope; },
-              [&](std::size_t i) { return printed_lines[i].slope; });
-          base.quantity = "intercept";
-          run(base, L.c, model.c, false, [](const SlidingLine& n, auto&) { return n.intercept; },
-              [&](std::size_t i) { return printed_lines[i].intercept; });
-        }
-      }
-      if (st.kind != Kind::Definition) continue;
-      const std::string name = to_text(st.printed[0].lhs);
-      const bool greek = name == "alpha" || name == "beta" || name == "gamma" || name == "zeta";
-      // α … ζ of the "+" line; and the other tilt's line quantity (§2.2: c = −λ),
-      // against the numeric "−" line and paper.hpp's rule printed_other_tilt.
-      if (!greek && !st.minus_tilt) continue;
-      if (st.meaning != "value" && st.meaning != "intercept" && st.meaning != "x-crossing")
-        continue;
-      base.quantity = st.meaning;
-      const double sg = st.sign;
-      const SymbolicLine& L = st.minus_tilt ? model_minus : model;
-      ex derived;
-      Want want;
-      std::function<double(const paper::PrintedLine&, const Sample&)> of_print;
-      if (st.meaning == "value") {
-        const Compiled at(in_model_terms(st.at, f.pegs), vars);
-        derived = st.sign * (L.m * st.at + L.c);
-        want = [at, sg](const SlidingLine& n, const std::array<double, 8>& v) {
-          return sg * n.at(at(v.data()));
-        };
-        of_print = [at, sg](const paper::PrintedLine& pl, const Sample& p) {
-          return sg * (pl.slope * at(p.vars().data()) + pl.intercept);
-        };
-      } else if (st.meaning == "intercept") {
-        derived = st.sign * L.c;
-        want = [sg](const SlidingLine& n, auto&) { return sg * n.intercept; };
-        of_print = [sg](const paper::PrintedLine& pl, const Sample&) { return sg * pl.intercept; };
-      } else {
-        derived = st.sign * (-L.c / L.m);
-        want = [sg](const SlidingLine& n, auto&) { return -sg * n.intercept / n.slope; };
-        of_print = [sg](const paper::PrintedLine& pl, const Sample&) {
-          return -sg * pl.intercept / pl.slope;
-        };
-      }
-      Transcribed transcribed;
-      if (st.minus_tilt) {
-        transcribed = [&, of_print](std::size_t i) {
-          return of_print(paper::printed_other_tilt(printed_lines[i]), pts[i]);
-        };
-      } else {
-        const auto member = name == "alpha"  ? &paper::Greek::alpha
-                            : name == "beta"  ? &paper::Greek::beta
-                            : name == "gamma" ? &paper::Greek::gamma
-                                              : &paper::Greek::zeta;
-        transcribed = [&, member](std::size_t i) { return greeks[i].*member; };
-      }
-      run(base, st.printed[0].last(), derived, st.minus_tilt, want, transcribed);
+    for (std::size_t qi = 0; qi < qs.size(); ++qi) {
+      std::array<Stat, 3> all;
+      for (std::size_t t = 0; t < T; ++t)
+        for (int k = 0; k < 3; ++k) all[k].merge(stats[t * qs.size() + qi][k]);
+      NumericResult r = qs[qi].result;
+      r.samples = static_cast<long>(pts.size());
+      r.printed_max_abs = all[0].max_abs;
+      r.printed_max_rel = all[0].max_rel;
+      r.derived_max_abs = all[1].max_abs;
+      r.derived_max_rel = all[1].max_rel;
+      r.transcription_max_abs = all[2].max_abs;
+      r.agrees = all[0].max_rel <= 1e-9 && all[0].max_abs <= 1e-9 * 1e3;
+      out.push_back(r);
     }
   }
   return out;
