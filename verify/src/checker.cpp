@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <array>
+#include <functional>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -21,37 +24,35 @@ lst main_vars() {
   return lst{s.M, s.Fx, s.Fz, s.f[0], s.f[1], s.f[2], s.f[3]};
 }
 
-// A form for people: l written through λ = l/(2rμ) when the print uses λ,
-// collected in λ and Sp.
-ex readable(const ex& v, bool with_lambda) {
-  const auto& s = S();
-  ex e = with_lambda ? normal(v.subs(s.l == 2 * s.r * s.mu * s.lambda)) : v;
-  return pretty(e, lst{s.lambda, s.Sp});
+// The paper's terms of a step's print (λ, d, Sp/(4r), r for unequal pegs).
+PaperTerms terms_of(const Step& st, const SectionFile& f) {
+  return paper_terms_of(st.printed_text, f.pegs == Pegs::Unequal);
+}
+PaperTerms with_lambda(Pegs pegs = Pegs::Equal) {
+  PaperTerms t;
+  t.lambda = true;
+  t.mean_r = pegs == Pegs::Unequal;
+  return t;
 }
 
 struct Display {
   std::string text, latex;
+  ex value;  // the form shown
 };
 
-Display show(const ex& lhs, const ex& value, bool with_lambda) {
+// lhs = value in the paper's terms: a line as m·Fx/Fz + c, a relation in the
+// forces collected in them.
+Display show(const ex& lhs, const ex& value, const PaperTerms& t) {
   const auto& s = S();
+  ex v;
   // A line: value homogeneous of degree 0 in (Fx, Fz) and linear in X.
   if (value.has(s.Fx) && value.has(s.Fz) && !value.has(s.M)) {
     const ex y = normal(value.subs(s.Fx == s.X * s.Fz));
-    if (!y.has(s.Fz) && normal(diff(y, s.X, 2)).is_zero()) {
-      const ex m = readable(diff(y, s.X), with_lambda), c = readable(y.subs(s.X == 0), with_lambda);
-      return {fmt::format("{} = ({})*Fx/Fz + {}", to_text(lhs), to_text(m), to_text(c)),
-              fmt::format("{} = \\left({}\\right) \\frac{{F_x}}{{F_z}} + {}", to_latex(lhs),
-                          to_latex(m), to_latex(c))};
-    }
+    if (!y.has(s.Fz) && normal(diff(y, s.X, 2)).is_zero())
+      v = readable(diff(y, s.X), t) * fx_over_fz() + readable(y.subs(s.X == 0), t);
   }
-  ex v = value;
-  if (value.has(s.Fx) || value.has(s.Fz) || value.has(s.f[0]) || value.has(s.M)) {
-    v = pretty(value, lst{s.Fz, s.Fx, s.f[0], s.f[1], s.f[2], s.f[3]});
-  } else {
-    v = readable(value, with_lambda);
-  }
-  return {to_text(lhs) + " = " + to_text(v), to_latex(lhs) + " = " + to_latex(v)};
+  if (v.is_zero()) v = readable(value, t, lst{s.M, s.Fz, s.Fx, s.f[0], s.f[1], s.f[2], s.f[3]});
+  return {to_text(lhs) + " = " + to_text(v), to_latex(lhs) + " = " + to_latex(v), v};
 }
 
 std::string eqs_text(const std::vector<Equation>& eqs) {
@@ -258,6 +259,191 @@ class Checker {
     return m;
   }
 
+  // ---- saying what is wrong -------------------------------------------------
+  // A wrong print is usually one slip: a sign, a term too many, one symbol for
+  // another (μ r f2 for μ r_c f2), a missing factor (q) or a factor 2. Every
+  // single edit of the printed expression (and each with the sign flipped as
+  // well) is tried against `residual`, an expression that is zero exactly when
+  // the candidate is right; a quick exact evaluation at two rational points
+  // sorts the candidates out, the symbolic test confirms the survivor.
+
+  struct Edit {
+    ex whole;            // the edited print
+    ex before, after;    // the edited part (a term, or the whole)
+    int kind = 0;        // 0 sign, 1 drop a term, 2 swap a symbol, 3 a factor
+    bool flip = false;   // with the sign of the whole flipped too
+  };
+  struct Candidates {
+    std::vector<ex> symbols, factors;
+  };
+
+  static ex with_op(const ex& e, std::size_t i, const ex& x) {
+    if (is_a<power>(e)) return i == 0 ? pow(x, e.op(1)) : pow(e.op(0), x);
+    ex out = is_a<add>(e) ? ex(0) : ex(1);
+    for (std::size_t j = 0; j < e.nops(); ++j) {
+      const ex o = j == i ? x : e.op(j);
+      out = is_a<add>(e) ? out + o : out * o;
+    }
+    return out;
+  }
+
+  using Rebuild = std::function<ex(const ex&)>;
+  static void edits(const ex& e, const Rebuild& whole, const ex& term, const Rebuild& in_term,
+                    bool is_term, const Candidates& c, std::vector<Edit>& out) {
+    if (is_term) {
+      out.push_back({whole(0), e, 0, 1});
+      for (const auto& fct : c.factors) out.push_back({whole(e * fct), e, e * fct, 3});
+    }
+    if (is_a<symbol>(e))
+      for (const auto& b : c.symbols)
+        if (!b.is_equal(e)) out.push_back({whole(b), term, in_term(b), 2});
+    if (!is_a<add>(e) && !is_a<mul>(e) && !is_a<power>(e)) return;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      ex child = e.op(i);
+      if (is_a<numeric>(child)) continue;
+      Rebuild w = [&whole, e, i](const ex& x) { return whole(with_op(e, i, x)); };
+      if (is_a<add>(child) && canonical_sign(child) < 0) {
+        // A sum factor with the signs of its terms as the printer shows them.
+        child = -child;
+        w = [&whole, e, i](const ex& x) { return whole(with_op(e, i, -x)); };
+      }
+      if (is_a<add>(e)) {
+        edits(child, w, child, [](const ex& x) { return x; }, true, c, out);
+      } else {
+        const Rebuild t = [&in_term, e, i](const ex& x) { return in_term(with_op(e, i, x)); };
+        edits(child, w, term, t, false, c, out);
+      }
+    }
+  }
+
+  // e at a fixed rational point, in the model's variables, without normal().
+  std::optional<numeric> value_at(const ex& e, const SectionFile& f, int which) const {
+    static const std::array<exmap, 2> points = [] {
+      std::array<exmap, 2> pts;
+      const auto& s = S();
+      std::vector<symbol> all = {s.mu, s.l, s.r, s.r1, s.r2, s.d, s.Sp, s.Sh, s.k, s.q,
+                                 s.lambda, s.Fx, s.Fz, s.M, s.X, s.Y, s.A, s.B, s.alpha,
+                                 s.beta, s.gamma, s.zeta, s.m, s.c};
+      for (const auto& x : s.f) all.push_back(x);
+      for (const auto& x : s.arm) all.push_back(x);
+      for (std::size_t i = 0; i < all.size(); ++i) {
+        pts[0][all[i]] = numeric(static_cast<long>(3 + 7 * i), static_cast<long>(11 + 2 * i));
+        pts[1][all[i]] = numeric(static_cast<long>(29 + 5 * i), static_cast<long>(13 + 3 * i));
+      }
+      return pts;
+    }();
+    try {
+      const auto it = sections_.find(f.section);
+      ex x = it != sections_.end() ? subs_arms(e, it->second) : e;
+      const exmap rules = section_rules(f.pegs);
+      for (int i = 0; i < 4; ++i) x = x.subs(rules);
+      x = x.subs(points[static_cast<std::size_t>(which)]);
+      if (!is_a<numeric>(x)) return std::nullopt;
+      return ex_to<numeric>(x);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+
+  Candidates candidates(const SectionFile& f) const {
+    Candidates c;
+    std::set<std::string> seen;
+    const auto collect = [&](const ex& e, const auto& self) -> void {
+      if (is_a<symbol>(e)) {
+        if (seen.insert(to_text(e)).second) c.symbols.push_back(e);
+        return;
+      }
+      for (std::size_t i = 0; i < e.nops(); ++i) self(e.op(i), self);
+    };
+    for (const auto& st : f.steps)
+      for (const auto& eq : st.printed) {
+        collect(eq.lhs, collect);
+        for (const auto& r : eq.rhs) collect(r, collect);
+      }
+    std::sort(c.symbols.begin(), c.symbols.end(),
+              [](const ex& a, const ex& b) { return to_text(a) < to_text(b); });
+    for (const ex& fct : {ex(S().q), ex(S().k), ex(S().mu)})
+      if (seen.contains(to_text(fct))) c.factors.push_back(fct);
+    for (const ex& n : {ex(2), ex(numeric(1, 2)), ex(-1), ex(-2), ex(numeric(-1, 2))})
+      c.factors.push_back(n);
+    return c;
+  }
+
+  // The terms of the premises as printed (to prefer the swap the derivation
+  // itself uses, r_c over r_b when both have the value Sp/2 + r).
+  std::set<std::string> premise_terms(const Step& st) const {
+    std::set<std::string> out;
+    for (const auto& id : st.rests_on)
+      for (const auto& eq : states_.at(id).printed)
+        for (const auto& r : eq.rhs) {
+          const ex x = expand(eq.lhs - r);
+          for (std::size_t i = 0; i < (is_a<add>(x) ? x.nops() : 1); ++i) {
+            const ex t = is_a<add>(x) ? x.op(i) : x;
+            out.insert(to_text(t));
+            out.insert(to_text(-t));
+          }
+        }
+    return out;
+  }
+
+  std::string explain(const SectionFile& f, const Step& st, const ex& printed,
+                      const std::function<ex(const ex&)>& residual) const {
+    const PaperTerms pt = terms_of(st, f);
+    const Candidates c = candidates(f);
+    std::vector<Edit> all{{-printed, printed, -printed, 0}};
+    edits(printed, [](const ex& x) { return x; }, printed, [](const ex& x) { return x; },
+          !is_a<add>(printed), c, all);
+    const std::size_t n = all.size();
+    for (std::size_t i = 1; i < n; ++i) {
+      Edit e = all[i];
+      e.whole = -e.whole;
+      e.flip = true;
+      all.push_back(e);
+    }
+    const auto quick = [&](const ex& cand) {
+      ex r;
+      try {
+        r = residual(cand);
+      } catch (const std::exception&) {
+        return false;
+      }
+      for (int w : {0, 1}) {
+        const auto v = value_at(r, f, w);
+        if (!v || !v->is_zero()) return false;
+      }
+      return true;
+    };
+    const std::set<std::string> premise = premise_terms(st);
+    const Edit* best = nullptr;
+    int best_score = 1 << 30;
+    for (const auto& e : all) {
+      // Simpler slips first; a swap whose result the premises print wins.
+      int score = (e.flip ? 10 : 0) + e.kind * 2;
+      if (e.kind == 2 && !premise.contains(to_text(expand(e.after)))) score += 1;
+      if (score >= best_score || !quick(e.whole)) continue;
+      try {
+        if (!zero(residual(e.whole), f)) continue;
+      } catch (const std::exception&) {
+        continue;
+      }
+      best = &e;
+      best_score = score;
+    }
+    if (!best) return "";
+    const auto show_part = [&](const ex& x) { return to_text(readable(x, pt)); };
+    std::string words;
+    switch (best->kind) {
+      case 0: words = fmt::format("wrong sign: printed {} where {} is meant",
+                                  show_part(best->before), show_part(best->after));
+        break;
+      case 1: words = fmt::format("the term {} does not belong", show_part(best->before)); break;
+      default:
+        words = fmt::format("printed {} where {} is meant", show_part(best->before),
+                            show_part(best->after));
+    }
+    return best->flip ? "wrong sign of the whole, and " + words : words;
+  }
+
   // ---- one step -----------------------------------------------------------
   StepResult check_step(const SectionFile& f, const Step& st) {
     StepResult res;
@@ -342,9 +528,18 @@ class Checker {
     set_derived(res, {eq});
     if (!res.holds) {
       const ex diffr = pretty(model_terms(P, f) - in_model_terms(model, f.pegs), main_vars());
-      res.note = fmt::format("the model row ({}) is {} = 0; printed - model = {}",
-                             st.row == "moment" ? conv_symbol(stated) : st.row, to_text(eq.lhs),
-                             to_text(diffr));
+      // The applied load (Fx, Fz or M) has coefficient ±1 in a printed row: the
+      // scale between the print and the model row.
+      const ex load = st.row == "x" ? ex(S().Fx) : st.row == "z" ? ex(S().Fz) : ex(S().M);
+      const ex m_model = in_model_terms(model, f.pegs);
+      const ex scale = m_model.coeff(load, 1).is_zero() ? ex(1) : ex(1 / m_model.coeff(load, 1));
+      const std::string what = explain(f, st, P, [&](const ex& cand) {
+        return cand - expand(cand).coeff(load, 1) * scale * m_model;
+      });
+      res.what = what;
+      res.note = append(what, fmt::format("the model row ({}) is {} = 0; printed - model = {}",
+                                          st.row == "moment" ? conv_symbol(stated) : st.row,
+                                          to_text(eq.lhs), to_text(diffr)));
       state.corrected = {eq};
     }
   }
@@ -366,6 +561,11 @@ class Checker {
       res.note = fmt::format("read {}, the moment row puts every contact at its site: {}",
                              conv_symbol(st.moment_sign), sec.implied_note);
     } else {
+      if (sec.physical_sign)
+        res.what = fmt::format("printed {} where {} is meant: read {}, {} puts a mouth contact "
+                               "below the tips",
+                               conv_symbol(st.moment_sign), conv_symbol(sec.physical_sign),
+                               conv_symbol(st.moment_sign), sec.moment_row->id);
       res.note = fmt::format(
           "read {}, the moment row {} puts {} — a mouth contact below the tips (z = +l), no "
           "physical site; it is a {} row",
@@ -406,7 +606,7 @@ class Checker {
   }
 
   void consequence(const SectionFile& f, const Step& st, StepResult& res, State& state) {
-    const bool lam = st.printed_text.find("lambda") != std::string::npos;
+    const PaperTerms pt = terms_of(st, f);
     const auto residuals = [&](bool corrected) {
       const exmap m = solved_map(st, gather(st, corrected));
       bool ok = true;
@@ -447,7 +647,7 @@ class Checker {
       if (v.is_equal(eq.lhs)) v = eq.last();  // not given by the premises: the print's own value
       if (!holds && v.is_equal(eq.last())) v = apply(eq.lhs, solved_map(st, gather(st, true)));
       v = normal(v);
-      const Display d = show(eq.lhs, v, lam);
+      const Display d = show(eq.lhs, v, pt);
       dt += (dt.empty() ? "" : ", ") + d.text;
       dl += (dl.empty() ? "" : ",\\; ") + d.latex;
       correct.push_back({eq.lhs, {v}});
@@ -456,8 +656,23 @@ class Checker {
     res.derived_latex = dl;
     if (!holds) {
       state.corrected = correct;
-      res.note = fmt::format("does not follow from the corrected premises: printed - correct = {}",
-                             to_text(pretty(-bad, main_vars())));
+      // The first wrong member of the chain, and what one edit makes it right.
+      std::string what;
+      const exmap m = solved_map(st, gather(st, true));
+      for (const auto& eq : st.printed) {
+        for (const auto& r : eq.rhs)
+          if (!zero(apply(eq.lhs - r, m), f)) {
+            what = explain(f, st, r, [&, lhs = eq.lhs](const ex& cand) {
+              return apply(lhs - cand, m);
+            });
+            res.what = what;
+            break;
+          }
+        if (!what.empty()) break;
+      }
+      res.note = append(what, fmt::format("printed - correct = {}",
+                                          to_text(readable(-bad, pt, main_vars()))));
+      res.note = append(res.note, "(judged from the corrected premises)");
     }
     if (st.unparsed) judge_readings(f, st, res);
   }
@@ -505,7 +720,7 @@ class Checker {
 
   void definition(const SectionFile& f, const Step& st, StepResult& res, State& state) {
     const Equation& eq = st.printed[0];
-    const bool lam = st.printed_text.find("lambda") != std::string::npos;
+    const PaperTerms pt = terms_of(st, f);
     if (st.meaning == "abbreviation") {
       // Against lib's number (Geometry::lambda) on random geometries.
       std::mt19937_64 rng(7);
@@ -564,13 +779,16 @@ class Checker {
     if (st.minus_tilt) printed_m = -printed_m.subs(S().Fx == -S().Fx);
     res.holds = zero(eq.last() - correct, f);
     res.follows = printed_ok && zero(eq.last() - meaning_value(f, st, printed_m), f);
-    const Display d = show(eq.lhs, correct, lam);
+    const Display d = show(eq.lhs, correct, pt);
     res.derived_text = d.text;
     res.derived_latex = d.latex;
     if (!res.holds) {
       state.corrected = {{eq.lhs, {correct}}};
-      res.note = fmt::format("{} of the model line: printed - correct = {}", describe_meaning(st),
-                             to_text(readable(model_terms(eq.last() - correct, f), false)));
+      const std::string what = explain(f, st, eq.last(), [&](const ex& cand) { return cand - correct; });
+      res.what = what;
+      res.note = append(what, fmt::format("{} = {} of the model line; printed - correct = {}",
+                                          to_text(eq.lhs), describe_meaning(st),
+                                          to_text(readable(model_terms(eq.last() - correct, f), pt))));
     } else {
       res.note = describe_meaning(st) + " of the model line";
     }
@@ -651,7 +869,7 @@ class Checker {
           const bool dep = !is_identically_zero(dm);
           ok = ok && dep;
           derived = append(derived, fmt::format("{}: dm/d{} = {}", name, to_text(p),
-                                                to_text(readable(dm, false))));
+                                                to_text(readable(dm, {}))));
         } else if (st.claim == "shrinks") {
           // Both tilt lines over |X| <= 1/mu: area = (2/mu)(c+ - c-) while c+ > c-.
           const ex area = 2 / s.mu * (sec.line_plus.c - sec.line_minus.c);
@@ -659,7 +877,7 @@ class Checker {
           const int sg = proved_sign(da, pegs);
           ok = ok && sg < 0;
           derived = append(derived, fmt::format("{}: d(area)/d{} = {} ({})", name, to_text(p),
-                                                to_text(readable(da, false)),
+                                                to_text(readable(da, {})),
                                                 sg < 0   ? "< 0 on all valid geometries"
                                                 : sg > 0 ? "> 0"
                                                          : "sign not decided"));
@@ -670,7 +888,7 @@ class Checker {
           const ex y0 = in_model_terms(L.m * x0 + L.c, pegs);
           derived = append(derived, apex ? fmt::format("{}: fan in {} through ({}, {})", name,
                                                        to_text(p), to_text(normal(x0)),
-                                                       to_text(readable(y0, true)))
+                                                       to_text(readable(y0, with_lambda(pegs))))
                                          : fmt::format("{}: the lines in {} share no point", name,
                                                        to_text(p)));
         }
@@ -688,7 +906,7 @@ class Checker {
             is_identically_zero(in_model_terms(L.m - sec.line_minus.m, pegs));
         ok = ok && constant && parallel;
         derived = append(derived, fmt::format("{}: m = {} for both tilts{}", name,
-                                              to_text(readable(L.m, true)),
+                                              to_text(readable(L.m, with_lambda(pegs))),
                                               constant && parallel ? "" : " (NOT)"));
       }
     } else if (st.claim == "homogeneous") {
@@ -743,8 +961,8 @@ class Checker {
         derived = append(derived, fmt::format("{} tilt, fan in {}: apex ({}, {})",
                                               i < st.fans.size() ? "+" : "-",
                                               st.fans[i % st.fans.size()],
-                                              to_text(apexes[i].first),
-                                              to_text(readable(apexes[i].second, true))));
+                                              to_text(readable(apexes[i].first, with_lambda(pegs))),
+                                              to_text(readable(apexes[i].second, with_lambda(pegs)))));
       if (!printed_ok)
         note = fmt::format("not an apex of the model fans: {}", missed);
       if (!printed_ok && !corrected_ok)

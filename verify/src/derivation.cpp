@@ -203,9 +203,9 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
         s.other = parse_expr(r.str("other", true), r.where("other"));
       }
       if (r.has("tilt")) {
-        const std::string t = r.str("tilt", true);
-        if (t != "+" && t != "-") r.fail("tilt", "tilt must be \"+\" or \"-\"");
-        s.minus_tilt = t == "-";
+        const std::string tilt = r.str("tilt", true);
+        if (tilt != "+" && tilt != "-") r.fail("tilt", "tilt must be \"+\" or \"-\"");
+        s.minus_tilt = tilt == "-";
       }
       if (s.meaning == "value") s.at = parse_expr(r.str("at", true), r.where("at"));
       if (s.meaning != "abbreviation" && s.meaning != "tie" && s.rests_on.empty())

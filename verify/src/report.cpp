@@ -6,6 +6,34 @@
 
 namespace dualpeg::verify {
 
+namespace {
+// At most `width` characters, cut at a space, marked with " …".
+std::string clip(const std::string& s, std::size_t width) {
+  if (s.size() <= width) return s;
+  std::size_t cut = s.rfind(' ', width - 2);
+  if (cut == std::string::npos || cut < width / 2) cut = width - 2;
+  return s.substr(0, cut) + " …";
+}
+
+// What is wrong, words first, with where the error comes from.
+std::string verdict_line(const StepResult& r) {
+  if (r.what.empty()) return r.note;
+  if (r.inheritance == "inherits" || r.inheritance == "new error") {
+    const std::string from = fmt::format("{}", fmt::join(r.failed_premises, ", "));
+    if (!from.empty())
+      return r.what + (r.inheritance == "inherits" ? " (inherits the error of " + from + ")"
+                                                   : " (besides the error of " + from + ")");
+  }
+  return r.what;
+}
+
+std::string correct_line(const StepResult& r) {
+  if (r.kind == "claim" || r.derived_text.empty()) return "";
+  if (r.kind == "convention") return r.derived_text == "ccw" ? "ccw (↶+)" : r.derived_text;
+  return r.derived_text;
+}
+}  // namespace
+
 std::string summary_text(const CheckReport& rep) {
   std::string out;
   int total = 0, hold = 0;
@@ -15,9 +43,9 @@ std::string summary_text(const CheckReport& rep) {
     out += fmt::format("§{:<4} {:>3} steps, {:>3} hold, {:>2} fail\n", s.section, s.steps, s.hold,
                        s.fail);
     for (const StepResult* r : s.failing) {
-      std::string note = r->note;
-      if (note.size() > 150) note = note.substr(0, 147) + "...";
-      out += fmt::format("        FAIL {:<14} {}\n", r->id, note);
+      out += fmt::format("        FAIL {:<14} {}\n", r->id, clip(verdict_line(*r), 120));
+      const std::string c = correct_line(*r);
+      if (!c.empty()) out += fmt::format("{:<28}correct: {}\n", "", clip(c, 111));
     }
   }
   int num_bad = 0;
@@ -43,6 +71,7 @@ nlohmann::json to_json(const CheckReport& rep) {
                         {"derived", r.derived_text},
                         {"derived_latex", r.derived_latex},
                         {"note", r.note},
+                        {"what", r.what},
                         {"where", r.where},
                         {"unparsed", r.unparsed},
                         {"inheritance", r.inheritance},
@@ -88,7 +117,13 @@ std::string cell(std::string s) {
   }
   return out;
 }
-std::string math(const std::string& s) { return s.empty() ? "" : "$" + cell(s) + "$"; }
+std::string math(const std::string& s) {
+  if (s.empty()) return "";
+  std::string out = "$";
+  out += cell(s);
+  out += '$';
+  return out;
+}
 }  // namespace
 
 std::string report_markdown(const CheckReport& rep, const std::vector<SectionFile>& files,
@@ -105,7 +140,7 @@ std::string report_markdown(const CheckReport& rep, const std::vector<SectionFil
       md += fmt::format("| `{}` | {} | {} | {} | {} |\n", r.id, r.section,
                         r.kind == "claim" ? cell(r.printed_latex) : math(r.printed_latex),
                         r.kind == "claim" ? cell(r.derived_text) : math(r.derived_latex),
-                        cell(r.note));
+                        cell(verdict_line(r)));
   md += "\n```\n" + summary_text(rep) + "```\n";
   for (const auto& s : rep.summary()) {
     md += fmt::format("\n## §{} {}\n\n{} steps, {} hold, {} fail.\n\n", s.section,

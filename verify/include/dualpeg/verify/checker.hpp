@@ -39,6 +39,9 @@ struct StepResult {
   std::optional<bool> corrected_holds;  // claim: holds once its premises are corrected
   std::string derived_text, derived_latex;  // the model's correct form
   std::string note;              // one line: why it fails / how it was read
+  std::string what;              // a failing step: what is wrong, in words, when the
+                                 // checker can tell ("printed mu*r*f2 where
+                                 // mu*r_c*f2 is meant"); "" otherwise
   std::string inheritance;       // "", "inherits", "recovers", "new error"
   std::vector<std::string> failed_premises;
 };

@@ -49,11 +49,39 @@ std::vector<Equation> parse_equations(const std::string& text, const std::string
 // normal() of e after expanding; true when it is identically zero.
 bool is_identically_zero(const GiNaC::ex& e);
 
-// A readable form: e collected in `vars` (when they occur), each coefficient
-// brought to a normal form.
+// The paper's abbreviations a print uses, so that a correct form can be shown
+// in the same terms: λ for l/(2rμ), d for 2r (with Sp/d as one block), the
+// block Sp/(4r), and (unequal pegs) r for (r1 + r2)/2.
+struct PaperTerms {
+  bool lambda = false, d = false, sp_4r = false, mean_r = false;
+};
+// Which of them the text of a print (GiNaC syntax) uses.
+PaperTerms paper_terms_of(const std::string& printed_text, bool unequal_pegs);
+
+// A short form for people, equal to e: written in the paper's terms `t`, one
+// fraction brought to a common denominator, its numerator split into the
+// monomials of `vars` (those that occur; then the blocks Sp/d or Sp/(4r), Sp
+// and λ), a factor common to all of them kept outside, every coefficient
+// factored: -mu*(1 + lambda + Sp/d), (1 - k)/(1 + k)*Sp/(4*r) + lambda.
+GiNaC::ex readable(const GiNaC::ex& e, const PaperTerms& t, const GiNaC::lst& vars = {});
+// A symbol that prints as the block Fx/Fz (LaTeX \frac{F_x}{F_z}) after the
+// rest of its term: a line shown as m·Fx/Fz + c. For display only.
+const GiNaC::symbol& fx_over_fz();
+// readable() without abbreviations.
 GiNaC::ex pretty(const GiNaC::ex& e, const GiNaC::lst& vars);
+
+// The one printer of the checker (plain text in GiNaC syntax, and LaTeX). The
+// output depends only on the expression, never on GiNaC's hash order of terms:
+// the same input prints byte for byte the same in every run. Sums print as
+// "a - b" (never "-b + a"), products with the paper's parameters first and the
+// forces last (mu*r_c*f2), negative powers as a denominator (Sp/(2*r*(1 + k)),
+// never r^(-1)), a sum factor primitive with the sign of most of its terms
+// ((1 - q), 2*(r1 + r2)). The text re-parses to the same expression.
 std::string to_text(const GiNaC::ex& e);
 std::string to_latex(const GiNaC::ex& e);
+// ±1: a sum that is a factor prints as canonical_sign(sum) · (the sum with its
+// terms' signs as printed). GiNaC may store (a - b)·x as −(b − a)·x.
+int canonical_sign(const GiNaC::ex& sum);
 std::string to_text(const Equation& eq);
 std::string to_latex(const Equation& eq);
 
