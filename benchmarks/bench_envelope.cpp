@@ -55,7 +55,7 @@ const std::array<Variant, 5> kVariants = {{
 }};
 
 void label(benchmark::State& state, Mode m, const char* what) {
-  state.SetLabel(fmt::format("{} | {}", mode_name(m), what));
+  state.SetLabel(fmt::format("{}, {}", mode_name(m), what));
 }
 
 // Args: mode index (0..2), variant index.

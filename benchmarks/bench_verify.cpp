@@ -35,7 +35,7 @@ void numeric_cross_check(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   std::size_t forms = 0;
   for (auto _ : state)
-    forms = verify::cross_check(files, rep, 1000000, 20240601, threads).size();
+    forms = verify::cross_check(files, rep, 1000000, verify::kCrossCheckSeed, threads).size();
   state.counters["closed_forms"] = static_cast<double>(forms);
   state.counters["threads"] = threads;
 }

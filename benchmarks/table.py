@@ -17,9 +17,14 @@ def load(name):
 
 
 def medians(bench):
-    """run_name -> the median aggregate (Google Benchmark JSON)."""
-    return {b["run_name"]: b for b in bench["benchmarks"]
-            if b.get("run_type") == "aggregate" and b.get("aggregate_name") == "median"}
+    """run_name -> the median aggregate (Google Benchmark JSON); with a single
+    repetition (no aggregates), the run itself."""
+    out = {b["run_name"]: b for b in bench["benchmarks"]
+           if b.get("run_type") == "aggregate" and b.get("aggregate_name") == "median"}
+    for b in bench["benchmarks"]:
+        if b.get("run_type") == "iteration":
+            out.setdefault(b["run_name"], b)
+    return out
 
 
 def seconds(b):
@@ -54,7 +59,7 @@ sym = load("symbolic.json")
 
 
 def pick(table, prefix):
-    return {k: v for k, v in table.items() if k.startswith(prefix + "/")}
+    return {k: v for k, v in table.items() if k == prefix or k.startswith(prefix + "/")}
 
 
 cls = [seconds(b) for b in pick(model, "classify_wrench").values()]
@@ -84,8 +89,7 @@ sy_cold = statistics.median(r["load_s"] + r["check_s"] for r in sym["sympy_runs"
 sy_check = statistics.median(r["check_s"] for r in sym["sympy_runs"])
 steps = sym["cpp_runs"][0]["steps"]
 same = next((r["same_verdicts"] for r in sym["sympy_runs"] if "same_verdicts" in r), None)
-warm = seconds(next(iter(pick(ver, "symbolic_load_and_check").values()), None) or
-               {"time_unit": "s", "real_time": float("nan")})
+warm = seconds(pick(ver, "symbolic_load_and_check")["symbolic_load_and_check"])
 rows.append((f"symbolic check, C++/GiNaC, {steps} steps, cold (read + check)", fmt_t(cpp_cold),
              "≤ 1 s", verdict(cpp_cold, 1.0)))
 rows.append(("symbolic check, C++/GiNaC, warm in-process (read + check)", fmt_t(warm), "—", ""))

@@ -24,6 +24,7 @@ struct VerifyOptions {
   std::string derivations = std::string(DUALPEG_DATA_DIR) + "/derivations";
   std::string report, json;
   long samples = 10000;
+  int threads = 1;
 };
 
 // The model's lines (both tilts) against the printed ones at the default
@@ -56,7 +57,8 @@ verify::Figure section_figure(Mode m, const std::string& dir) {
 void run(const VerifyOptions& o) {
   const auto files = verify::load_derivations(o.derivations);
   verify::CheckReport rep = verify::check(files);
-  rep.numeric = verify::cross_check(files, rep, o.samples);
+  rep.numeric = verify::cross_check(files, rep, o.samples, verify::kCrossCheckSeed,
+                                    o.threads);
   if (!o.report.empty()) {
     std::filesystem::create_directories(o.report);
     std::vector<verify::Figure> figs;
@@ -85,6 +87,8 @@ void add_verify(CLI::App& app) {
   cmd->add_option("--json", o->json, "Write the verdicts as JSON to FILE (- = stdout)");
   cmd->add_option("--samples", o->samples, "Random geometries of the numeric cross-check")
       ->check(CLI::Range(1L, 10000000L));
+  cmd->add_option("--threads", o->threads, "Threads of the numeric cross-check (same result)")
+      ->check(CLI::Range(1, 256));
   cmd->callback([o] { run(*o); });
 }
 

@@ -15,7 +15,7 @@
 //
 // Typical use:
 //   report.numeric = cross_check(files, report, 10000);
-//   report.numeric = cross_check(files, report, 1000000, 20240601, 2);  // 2 threads
+//   report.numeric = cross_check(files, report, 1000000, kCrossCheckSeed, 2);  // 2 threads
 #pragma once
 
 #include <cstdint>
@@ -24,10 +24,12 @@
 
 namespace dualpeg::verify {
 
+inline constexpr std::uint64_t kCrossCheckSeed = 20240601;
+
 // Valid geometries: μ ∈ [0.05, 1], l ∈ [0.1, 40], r ∈ [0.5, 10] (equal pegs,
 // or r1, r2 independent for §2.6), Sp = r1 + r2 + [0, 50], k, q = 10^[−2, 2].
 std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
                                        const CheckReport& report, long samples = 10000,
-                                       std::uint64_t seed = 20240601, int threads = 1);
+                                       std::uint64_t seed = kCrossCheckSeed, int threads = 1);
 
 }  // namespace dualpeg::verify
