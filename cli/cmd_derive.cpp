@@ -88,16 +88,15 @@ std::string line_text(const std::string& label, const verify::SymbolicLine& L) {
   const auto& s = verify::symbols();
   if (L.vertical)
     return fmt::format("{}: X = {}\n  latex: X = {}\n", label, to_text(L.x), to_latex(L.x));
-  const auto lam = [&](const GiNaC::ex& e) {
-    return verify::pretty(GiNaC::normal(e.subs(s.l == 2 * s.r * s.mu * s.lambda)),
-                          GiNaC::lst{s.lambda, s.Sp});
-  };
+  verify::PaperTerms terms;
+  terms.lambda = true;  // l written through lambda = l/(2 r mu)
+  const auto lam = [&](const GiNaC::ex& e) { return verify::readable(e, terms); };
   const GiNaC::ex m = lam(L.m), c = lam(L.c);
   const GiNaC::ex lo = lam(L.at(-1 / s.mu)), hi = lam(L.at(1 / s.mu));
+  const GiNaC::ex line = m * s.X + c;
   return fmt::format(
-      "{}: Y = ({})*X + ({})\n  latex: Y = \\left({}\\right) X + {}\n  at X = -1/mu: Y = {}\n  at "
-      "X = +1/mu: Y = {}\n",
-      label, to_text(m), to_text(c), to_latex(m), to_latex(c), to_text(lo), to_text(hi));
+      "{}: Y = {}\n  latex: Y = {}\n  at X = -1/mu: Y = {}\n  at X = +1/mu: Y = {}\n", label,
+      to_text(line), to_latex(line), to_text(lo), to_text(hi));
 }
 
 void run(const DeriveOptions& o) {

@@ -121,10 +121,11 @@ TEST_CASE("dualpeg verify and derive") {
   CHECK(run(std::string("derive --contacts ") + DUALPEG_SOURCE_DIR +
                 "/examples/contacts/single-peg.toml",
             &out) == 0);
-  // Hand: Y = −μ(1 + λ)X + λ and the mirror −λ (GiNaC chooses the order of the terms).
-  CHECK(out.find("*X + (lambda)") != std::string::npos);
-  CHECK(out.find("*X + (-lambda)") != std::string::npos);
-  CHECK(out.find("mu*lambda") != std::string::npos);
+  // Hand: Y = −μ(1 + λ)X + λ and the mirror −λ, in the canonical print.
+  CHECK(out.find("as given: Y = -mu*(1 + lambda)*X + lambda\n") != std::string::npos);
+  CHECK(out.find("mirrored (x -> -x): Y = -mu*(1 + lambda)*X - lambda\n") != std::string::npos);
+  CHECK(out.find("latex: Y = -\\mu \\left(1 + \\lambda\\right) X + \\lambda\n") !=
+        std::string::npos);
   CHECK(run("derive --contacts /nonexistent.toml", &out) == 2);
 }
 #endif

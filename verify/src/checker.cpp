@@ -92,11 +92,31 @@ class Checker {
   explicit Checker(const std::vector<SectionFile>& files) : files_(files) {}
 
   CheckReport run() {
-    for (const auto& f : files_)
-      if (f.mode) sections_[f.section] = prepare(f);
+    // A step the algebra cannot judge as written (a premise that divides by
+    // zero, an unsolvable system) is the file's problem: InputError at its line.
+    for (const auto& f : files_) {
+      if (!f.mode) continue;
+      try {
+        sections_[f.section] = prepare(f);
+      } catch (const dualpeg::InputError&) {
+        throw;
+      } catch (const std::exception& e) {
+        throw InputError(fmt::format("{}:1: section {} cannot be judged: {}", f.path, f.section,
+                                     e.what()));
+      }
+    }
     CheckReport rep;
     for (const auto& f : files_)
-      for (const auto& st : f.steps) rep.steps.push_back(check_step(f, st));
+      for (const auto& st : f.steps) {
+        try {
+          rep.steps.push_back(check_step(f, st));
+        } catch (const dualpeg::InputError&) {
+          throw;
+        } catch (const std::exception& e) {
+          throw InputError(fmt::format("{}: step '{}' cannot be judged: {}", st.where, st.id,
+                                       e.what()));
+        }
+      }
     return rep;
   }
 

@@ -350,6 +350,35 @@ Term decompose_uncached(const ex& t) {
   out.factors.clear();
   for (auto& f : merged)
     if (!f.expo.is_zero()) out.factors.push_back(std::move(f));
+  // GiNaC keeps a sum inside a product primitive: (Sp/2 - r)·f2 is stored as
+  // (Sp - 2r)·f2/2. A denominator of the coefficient goes back into the only
+  // sum factor when at least half its terms keep integer coefficients:
+  // mu*(1 + lambda + Sp/(2*r)), not mu*(2 + 2*lambda + Sp/r)/2.
+  if (out.coeff.is_rational() && !out.coeff.denom().is_equal(1)) {
+    Factor* only = nullptr;
+    int sums = 0;
+    for (auto& f : out.factors)
+      if (is_a<add>(f.base)) {
+        ++sums;
+        if (f.expo.is_equal(1)) only = &f;
+      }
+    if (sums == 1 && only) {
+      const numeric q = out.coeff.denom();
+      int integers = 0, total = 0;
+      ex pushed = 0;
+      for (std::size_t i = 0; i < only->base.nops(); ++i) {
+        const ex part = only->base.op(i) / q;
+        ++total;
+        if (decompose(part).coeff.is_integer()) ++integers;
+        pushed += part;
+      }
+      if (2 * integers >= total) {
+        out.coeff *= q;
+        only->base = pushed;
+        only->text = text_of(pushed);
+      }
+    }
+  }
   bool negative = false;
   out.text = term_text(out, negative);
   if (negative) out.text = "-" + out.text;
@@ -529,7 +558,21 @@ std::string latex_of(const ex& e) {
 ex tidy(const ex& e) {
   const ex n = normal(e);
   const ex nd = numer_denom(n);
-  const auto fac = [](const ex& p) { return is_a<add>(expand(p)) ? factor(p) : p; };
+  // The irreducible factors expanded: factor() returns them in a shape that
+  // follows GiNaC's term order (k*(1 + lambda) or k + k*lambda).
+  const auto expanded_factors = [](const ex& f) {
+    const auto one = [](const ex& x) {
+      if (is_a<power>(x)) return pow(expand(x.op(0)), x.op(1));
+      return expand(x);
+    };
+    if (!is_a<mul>(f)) return one(f);
+    ex out = 1;
+    for (std::size_t i = 0; i < f.nops(); ++i) out *= one(f.op(i));
+    return out;
+  };
+  const auto fac = [&](const ex& p) {
+    return is_a<add>(expand(p)) ? expanded_factors(factor(p)) : p;
+  };
   const ex out = fac(nd.op(0)) / fac(nd.op(1));
   return normal(out - n).is_zero() ? out : n;
 }
