@@ -407,7 +407,7 @@ class Checker {
   }
 
   std::string explain(const SectionFile& f, const Step& st, const ex& printed,
-                      const std::function<ex(const ex&)>& residual) const {
+                      const std::function<ex(const ex&)>& residual, ex* fixed = nullptr) const {
     const PaperTerms pt = terms_of(st, f);
     const Candidates c = candidates(f);
     std::vector<Edit> all{{-printed, printed, -printed, 0}};
@@ -450,6 +450,7 @@ class Checker {
       best_score = score;
     }
     if (!best) return "";
+    if (fixed) *fixed = best->whole;
     const auto show_part = [&](const ex& x) { return to_text(readable(x, pt)); };
     std::string words;
     switch (best->kind) {
@@ -682,10 +683,18 @@ class Checker {
       for (const auto& eq : st.printed) {
         for (const auto& r : eq.rhs)
           if (!zero(apply(eq.lhs - r, m), f)) {
-            what = explain(f, st, r, [&, lhs = eq.lhs](const ex& cand) {
-              return apply(lhs - cand, m);
-            });
+            ex fixed;
+            what = explain(
+                f, st, r, [&, lhs = eq.lhs](const ex& cand) { return apply(lhs - cand, m); },
+                &fixed);
             res.what = what;
+            // The print with its one slip mended is the correct form a reader
+            // compares most easily (when it is shorter than the derived one).
+            if (!what.empty() && st.printed.size() == 1 && eq.rhs.size() == 1 &&
+                to_text(fixed).size() < res.derived_text.size()) {
+              res.derived_text = to_text(eq.lhs) + " = " + to_text(fixed);
+              res.derived_latex = to_latex(eq.lhs) + " = " + to_latex(fixed);
+            }
             break;
           }
         if (!what.empty()) break;

@@ -570,8 +570,11 @@ ex tidy(const ex& e) {
     for (std::size_t i = 0; i < f.nops(); ++i) out *= one(f.op(i));
     return out;
   };
+  // factor() is only worth its cost on the short polynomials a reader looks
+  // at; on long ones it took seconds (found by the fuzzer) and gains nothing.
   const auto fac = [&](const ex& p) {
-    return is_a<add>(expand(p)) ? expanded_factors(factor(p)) : p;
+    const ex x = expand(p);
+    return is_a<add>(x) && x.nops() <= 12 ? expanded_factors(factor(p)) : p;
   };
   const ex out = fac(nd.op(0)) / fac(nd.op(1));
   return normal(out - n).is_zero() ? out : n;
