@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <tuple>
 #include <set>
 
 #include "dualpeg/errors.hpp"
@@ -124,6 +125,10 @@ class Checker {
   const std::vector<SectionFile>& files_;
   std::map<std::string, Section> sections_;
   std::map<std::string, State> states_;
+  // Candidate edits explain() may still try in this run (all steps together):
+  // the paper's derivations need about 2200; a fuzzed file full of long wrong
+  // prints stops here and falls back to "printed - correct = …".
+  mutable long explain_budget_ = 4000;
 
   static const Step* find_step(const SectionFile& f, const std::string& id) {
     for (const auto& s : f.steps)
@@ -434,20 +439,39 @@ class Checker {
       return true;
     };
     const std::set<std::string> premise = premise_terms(st);
+    // Simpler slips first; a swap whose result the premises print wins. The
+    // first candidate that passes both tests is the answer; at most kTries are
+    // tried (a long print of a fuzzed file made this search take seconds).
+    const auto score = [&](const Edit& e) {
+      int sc = (e.flip ? 10 : 0) + e.kind * 2;
+      if (e.kind == 2 && !premise.contains(to_text(expand(e.after)))) sc += 1;
+      return sc;
+    };
+    // Ties by the edit's printed parts: GiNaC's operand order (hash-dependent)
+    // must not decide which of two equal-score edits is reported.
+    struct Key {
+      int score;
+      std::string before, after;
+      std::size_t index;
+    };
+    std::vector<Key> order;
+    for (std::size_t i = 0; i < all.size(); ++i)
+      order.push_back({score(all[i]), to_text(all[i].before), to_text(all[i].after), i});
+    std::sort(order.begin(), order.end(), [](const Key& a, const Key& b) {
+      return std::tie(a.score, a.before, a.after, a.index) <
+             std::tie(b.score, b.before, b.after, b.index);
+    });
+    constexpr std::size_t kTries = 1500;
     const Edit* best = nullptr;
-    int best_score = 1 << 30;
-    for (const auto& e : all) {
-      // Simpler slips first; a swap whose result the premises print wins.
-      int score = (e.flip ? 10 : 0) + e.kind * 2;
-      if (e.kind == 2 && !premise.contains(to_text(expand(e.after)))) score += 1;
-      if (score >= best_score || !quick(e.whole)) continue;
+    for (std::size_t n_try = 0; n_try < order.size() && n_try < kTries && !best; ++n_try) {
+      const Edit& e = all[order[n_try].index];
+      if (explain_budget_ <= 0) break;
+      --explain_budget_;
+      if (!quick(e.whole)) continue;
       try {
-        if (!zero(residual(e.whole), f)) continue;
+        if (zero(residual(e.whole), f)) best = &e;
       } catch (const std::exception&) {
-        continue;
       }
-      best = &e;
-      best_score = score;
     }
     if (!best) return "";
     if (fixed) *fixed = best->whole;
