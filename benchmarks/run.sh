@@ -5,6 +5,7 @@
 # Usage: benchmarks/run.sh [BUILD_DIR]     (default: build/, the release preset)
 #   REPS=5 (repetitions per benchmark; medians are reported)
 #   COLD_RUNS=5 (fresh processes per side of the symbolic comparison)
+#   SKIP_GBENCH=1 (keep results/bench_*.json, rerun only the symbolic comparison)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$(realpath -m "${1:-$root/build}")
@@ -24,6 +25,7 @@ cmake --build "$build" -j2 --target bench_model bench_envelope bench_verify symb
 
 echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 for b in bench_model bench_envelope bench_verify; do
+  [[ -n ${SKIP_GBENCH:-} ]] && break
   echo "== $b" >&2
   "$build/benchmarks/$b" --benchmark_repetitions="$reps" --benchmark_display_aggregates_only=true \
     --benchmark_out="$out/$b.json" --benchmark_out_format=json >&2
@@ -38,11 +40,11 @@ trap 'rm -rf "$tmp"' EXIT
 "$sc" --sites "$out/contact_sites.json"
 "$sc" "$root/derivations" --verdicts "$tmp/verdicts.json" >/dev/null
 for ((i = 0; i < cold; ++i)); do "$sc" "$root/derivations"; done >"$tmp/cpp.jsonl"
-$py "$root/benchmarks/sympy_check.py" "$root/derivations" "$out/contact_sites.json" \
-  --verdicts "$tmp/verdicts.json" >"$tmp/sympy.jsonl"
-for ((i = 1; i < cold; ++i)); do
-  $py "$root/benchmarks/sympy_check.py" "$root/derivations" "$out/contact_sites.json"
-done >>"$tmp/sympy.jsonl"
+# Every SymPy run also asserts the same verdicts as the C++ checker (after timing).
+for ((i = 0; i < cold; ++i)); do
+  $py "$root/benchmarks/sympy_check.py" "$root/derivations" "$out/contact_sites.json" \
+    --verdicts "$tmp/verdicts.json"
+done >"$tmp/sympy.jsonl"
 $py - "$tmp/cpp.jsonl" "$tmp/sympy.jsonl" "$out/symbolic.json" <<'PY'
 import json, statistics, sys
 cpp = [json.loads(l) for l in open(sys.argv[1])]

@@ -88,7 +88,7 @@ cpp_check = statistics.median(r["check_s"] for r in sym["cpp_runs"])
 sy_cold = statistics.median(r["load_s"] + r["check_s"] for r in sym["sympy_runs"])
 sy_check = statistics.median(r["check_s"] for r in sym["sympy_runs"])
 steps = sym["cpp_runs"][0]["steps"]
-same = next((r["same_verdicts"] for r in sym["sympy_runs"] if "same_verdicts" in r), None)
+same = min(r.get("same_verdicts", 0) for r in sym["sympy_runs"])  # in every run
 warm = seconds(pick(ver, "symbolic_load_and_check")["symbolic_load_and_check"])
 rows.append((f"symbolic check, C++/GiNaC, {steps} steps, cold (read + check)", fmt_t(cpp_cold),
              "≤ 1 s", verdict(cpp_cold, 1.0)))
