@@ -129,6 +129,7 @@ class Checker {
   // the paper's derivations need about 2200; a fuzzed file full of long wrong
   // prints stops here and falls back to "printed - correct = …".
   mutable long explain_budget_ = 4000;
+  mutable std::map<std::string, exmap> point_maps_;  // value_at's maps, by section and point
 
   static const Step* find_step(const SectionFile& f, const std::string& id) {
     for (const auto& s : f.steps)
@@ -358,11 +359,24 @@ class Checker {
       return pts;
     }();
     try {
-      const auto it = sections_.find(f.section);
-      ex x = it != sections_.end() ? subs_arms(e, it->second) : e;
-      const exmap rules = section_rules(f.pegs);
-      for (int i = 0; i < 4; ++i) x = x.subs(rules);
-      x = x.subs(points[static_cast<std::size_t>(which)]);
+      // One substitution: every symbol straight to its value at the point
+      // (arms through the section's correct arms, λ, d, r or r1 = r2 through
+      // the section's rules), computed once per section.
+      const std::string key = f.section + (which ? "/1" : "/0");
+      auto it = point_maps_.find(key);
+      if (it == point_maps_.end()) {
+        const auto sec = sections_.find(f.section);
+        const exmap rules = section_rules(f.pegs);
+        const exmap& pt = points[static_cast<std::size_t>(which)];
+        exmap direct;
+        for (const auto& [sym, value] : pt) {
+          ex x = sec != sections_.end() ? subs_arms(sym, sec->second) : sym;
+          for (int i = 0; i < 4; ++i) x = x.subs(rules);
+          direct[sym] = x.subs(pt);
+        }
+        it = point_maps_.emplace(key, direct).first;
+      }
+      const ex x = e.subs(it->second);
       if (!is_a<numeric>(x)) return std::nullopt;
       return ex_to<numeric>(x);
     } catch (const std::exception&) {
