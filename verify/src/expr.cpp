@@ -574,7 +574,8 @@ ex tidy(const ex& e) {
   // at; on long ones it took seconds (found by the fuzzer) and gains nothing.
   const auto fac = [&](const ex& p) {
     const ex x = expand(p);
-    return is_a<add>(x) && x.nops() <= 12 ? expanded_factors(factor(p)) : p;
+    // (Unfactored: expanded, the one form that does not follow GiNaC's order.)
+    return is_a<add>(x) && x.nops() <= 12 ? expanded_factors(factor(p)) : x;
   };
   const ex out = fac(nd.op(0)) / fac(nd.op(1));
   return normal(out - n).is_zero() ? out : n;
