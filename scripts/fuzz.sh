@@ -17,6 +17,7 @@ for target in geometry wrench_csv derivation; do
   [[ -x $bin ]] || continue
   mkdir -p "fuzz/findings/$target" "build-fuzz/corpus/$target"
   echo "== fuzz_$target for ${seconds}s"
-  "$bin" -max_total_time="$seconds" -timeout=5 -artifact_prefix="fuzz/findings/$target/" \
+  timeout=5; [[ $target == derivation ]] && timeout=30  # the checker under ASan takes seconds per file
+  "$bin" -max_total_time="$seconds" -timeout="$timeout" -artifact_prefix="fuzz/findings/$target/" \
     "build-fuzz/corpus/$target" "fuzz/corpus/$target" "fuzz/regressions/$target"
 done
