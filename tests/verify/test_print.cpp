@@ -144,18 +144,11 @@ TEST_CASE("two runs of dualpeg verify print the same bytes") {
   CHECK(slurp(tmp / "a/summary.txt") == slurp(tmp / "b/summary.txt"));
   const auto ja = nlohmann::json::parse(slurp(tmp / "a/v.json"));
   const auto jb = nlohmann::json::parse(slurp(tmp / "b/v.json"));
-  CHECK(ja["steps"].dump() == jb["steps"].dump());
-  CHECK(ja["summary"].dump() == jb["summary"].dump());
-  // The numeric cross-check's error maxima are double rounding noise (~1e-16)
-  // whose last bits follow the operand order of numeric.cpp's evaluator, which
-  // is not this printer's (reported to the lead): compare all but those.
-  REQUIRE(ja["numeric"].size() == jb["numeric"].size());
-  for (std::size_t i = 0; i < ja["numeric"].size(); ++i)
-    for (const char* key : {"id", "section", "quantity", "samples", "agrees"})
-      CHECK(ja["numeric"][i][key] == jb["numeric"][i][key]);
+  // The whole JSON, numeric maxima included: the evaluator of numeric.cpp
+  // adds operands in the canonical printer's order, not GiNaC's hash order.
+  CHECK(ja.dump() == jb.dump());
   const std::string ra = slurp(tmp / "a/rep/REPORT.md"), rb = slurp(tmp / "b/rep/REPORT.md");
-  const auto cut = [](const std::string& r) { return r.substr(0, r.find("## Numeric cross-check")); };
-  CHECK(cut(ra) == cut(rb));
+  CHECK(ra == rb);
   CHECK(ra.find("^(-1)") == std::string::npos);
   CHECK(ra.find("r^{-1}") == std::string::npos);
 }

@@ -54,6 +54,17 @@ Sample draw(std::mt19937_64& rng, Pegs pegs) {
 
 struct Stat {
   double max_abs = 0, max_rel = 0;
+  long beyond_round_off = 0;  // samples where the print misses the model (see add_print)
+  // A print disagrees at a sample when it misses the model by more than
+  // 1e-9·(1 + |model|) AND by more than 1000× the checker's own (exact) form
+  // misses it there — that form's miss is the sample's floating-point noise,
+  // large on ill-conditioned geometries (β where the slope is near zero).
+  void add_print(double got, double want, double derived) {
+    add(got, want);
+    const double miss = std::abs(got - want);
+    if (!(miss <= std::max(1e-9 * (1 + std::abs(want)), 1e3 * std::abs(derived - want))))
+      ++beyond_round_off;
+  }
   void add(double got, double want) {
     const double a = std::abs(got - want);
     if (!std::isfinite(a)) {
@@ -66,6 +77,7 @@ struct Stat {
   void merge(const Stat& o) {
     max_abs = std::max(max_abs, o.max_abs);
     max_rel = std::max(max_rel, o.max_rel);
+    beyond_round_off += o.beyond_round_off;
   }
 };
 
@@ -142,9 +154,16 @@ class BatchExpr {
       throw SolverError("no value for the symbol " + to_text(e));
     }
     if (is_a<add>(e) || is_a<mul>(e)) {
+      // Operands in the canonical printer's order, not GiNaC's hash order
+      // (which changes between runs): the same sums, rounded the same way.
+      std::vector<std::pair<std::string, ex>> operands;
+      for (std::size_t i = 0; i < e.nops(); ++i) operands.emplace_back(to_text(e.op(i)), e.op(i));
+      std::sort(operands.begin(), operands.end(),
+                [](const auto& a, const auto& b) { return a.first < b.first; });
       const auto kind = is_a<add>(e) ? Op::Add : Op::Mul;
-      int acc = compile(e.op(0));
-      for (std::size_t i = 1; i < e.nops(); ++i) acc = push({kind, acc, compile(e.op(i))});
+      int acc = compile(operands[0].second);
+      for (std::size_t i = 1; i < operands.size(); ++i)
+        acc = push({kind, acc, compile(operands[i].second)});
       return acc;
     }
     if (is_a<power>(e)) {
@@ -363,7 +382,7 @@ std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
           q.derived.eval(cols, n, d.data());
           for (std::size_t j = 0; j < n; ++j) {
             const double w = q.want(ev[j]);
-            st[0].add(p[j], w);
+            st[0].add_print(p[j], w, d[j]);
             st[1].add(d[j], w);
             st[2].add(p[j], q.transcribed(ev[j]));
           }
@@ -381,7 +400,8 @@ std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
       r.derived_max_abs = all[1].max_abs;
       r.derived_max_rel = all[1].max_rel;
       r.transcription_max_abs = all[2].max_abs;
-      r.agrees = all[0].max_rel <= 1e-9 && all[0].max_abs <= 1e-9 * 1e3;
+      r.disagreeing_samples = all[0].beyond_round_off;
+      r.agrees = r.disagreeing_samples == 0;
       out.push_back(r);
     }
   }

@@ -90,6 +90,7 @@ nlohmann::json to_json(const CheckReport& rep) {
                        {"derived_max_abs", n.derived_max_abs},
                        {"derived_max_rel", n.derived_max_rel},
                        {"transcription_max_abs", n.transcription_max_abs},
+                       {"disagreeing_samples", n.disagreeing_samples},
                        {"agrees", n.agrees}});
   nlohmann::json sections = nlohmann::json::object();
   int total = 0, hold = 0;

@@ -52,7 +52,8 @@ struct NumericResult {
   double printed_max_abs = 0, printed_max_rel = 0;    // print vs numeric model
   double derived_max_abs = 0, derived_max_rel = 0;    // checker's form vs numeric model
   double transcription_max_abs = 0;                   // this file vs lib/paper.hpp
-  bool agrees = false;                                // printed_max_rel <= 1e-9
+  long disagreeing_samples = 0;  // samples where the print misses the model beyond round-off
+  bool agrees = false;           // no such sample
 };
 
 struct SectionSummary {
