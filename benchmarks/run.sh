@@ -40,16 +40,20 @@ trap 'rm -rf "$tmp"' EXIT
 "$sc" --sites "$out/contact_sites.json"
 "$sc" "$root/derivations" --verdicts "$tmp/verdicts.json" >/dev/null
 for ((i = 0; i < cold; ++i)); do "$sc" "$root/derivations"; done >"$tmp/cpp.jsonl"
+# The same without the slip search (explain): the work the SymPy port does.
+for ((i = 0; i < cold; ++i)); do "$sc" "$root/derivations" --verdicts-only; done >"$tmp/cpp_verdicts.jsonl"
 # Every SymPy run also asserts the same verdicts as the C++ checker (after timing).
 for ((i = 0; i < cold; ++i)); do
   $py "$root/benchmarks/sympy_check.py" "$root/derivations" "$out/contact_sites.json" \
     --verdicts "$tmp/verdicts.json"
 done >"$tmp/sympy.jsonl"
-$py - "$tmp/cpp.jsonl" "$tmp/sympy.jsonl" "$out/symbolic.json" <<'PY'
+$py - "$tmp/cpp.jsonl" "$tmp/sympy.jsonl" "$out/symbolic.json" "$tmp/cpp_verdicts.jsonl" <<'PY'
 import json, statistics, sys
 cpp = [json.loads(l) for l in open(sys.argv[1])]
 sym = [json.loads(l) for l in open(sys.argv[2])]
-json.dump({"cpp_runs": cpp, "sympy_runs": sym}, open(sys.argv[3], "w"), indent=1)
+ver = [json.loads(l) for l in open(sys.argv[4])]
+json.dump({"cpp_runs": cpp, "cpp_verdicts_only_runs": ver, "sympy_runs": sym},
+          open(sys.argv[3], "w"), indent=1)
 PY
 
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)" >&2

@@ -2,6 +2,9 @@
 //   symbolic_check DIR                 one cold run of `dualpeg verify`'s symbolic
 //                                      part; prints {"load_s", "check_s", "steps"}
 //   symbolic_check DIR --verdicts FILE also writes every step's verdict (JSON)
+//   symbolic_check DIR --verdicts-only one cold run without the search for the
+//                                      slip behind each failure (the work the
+//                                      SymPy port does: verdicts only)
 //   symbolic_check --sites FILE        writes lib's contact sites of every mode
 //                                      and tilt (what the SymPy script builds on)
 // Times are steady_clock around the calls only (process start-up excluded).
@@ -57,14 +60,15 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (args.empty()) {
-    std::cerr << "usage: symbolic_check DIR [--verdicts FILE] | --sites FILE\n";
+    std::cerr << "usage: symbolic_check DIR [--verdicts FILE | --verdicts-only] | --sites FILE\n";
     return 2;
   }
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   const auto files = verify::load_derivations(args[0]);
   const auto t1 = clock::now();
-  const auto rep = verify::check(files);
+  const bool verdicts_only = args.size() == 2 && args[1] == "--verdicts-only";
+  const auto rep = verify::check(files, {.explain_failures = !verdicts_only});
   const auto t2 = clock::now();
   if (args.size() == 3 && args[1] == "--verdicts") {
     json v = json::object();

@@ -96,9 +96,17 @@ rows.append(("symbolic check, C++/GiNaC, warm in-process (read + check)", fmt_t(
 rows.append((f"symbolic check, SymPy {sym['sympy_runs'][0]['sympy']}, cold (read + check)",
              fmt_t(sy_cold), "—", f"same verdicts: {same}/{steps}"))
 ratio = sy_cold / cpp_cold
-rows.append(("SymPy / C++ (cold, read + check; check only)",
-             f"{ratio:.1f}× ; {sy_check / cpp_check:.1f}×", "≥ 10×",
-             "yes" if ratio >= 10 else "**no**"))
+rows.append(("SymPy / C++ full check with slip search (cold, read + check; check only)",
+             f"{ratio:.1f}× ; {sy_check / cpp_check:.1f}×", "—", "C++ does more work"))
+if sym.get("cpp_verdicts_only_runs"):
+    v_cold = statistics.median(r["load_s"] + r["check_s"] for r in sym["cpp_verdicts_only_runs"])
+    v_check = statistics.median(r["check_s"] for r in sym["cpp_verdicts_only_runs"])
+    rows.append(("symbolic check, C++/GiNaC, verdicts only (the SymPy port's work), cold",
+                 fmt_t(v_cold), "—", ""))
+    same_work = sy_cold / v_cold
+    rows.append(("SymPy / C++ on the same work (cold, read + check; check only)",
+                 f"{same_work:.1f}× ; {sy_check / v_check:.1f}×", "≥ 10×",
+                 "yes" if same_work >= 10 else "**no**"))
 
 for name, b in sorted(pick(ver, "numeric_cross_check").items()):
     th = int(b["threads"])

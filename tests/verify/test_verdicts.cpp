@@ -179,3 +179,17 @@ TEST_CASE("json and summary carry the contract keys") {
     CHECK(j["steps"][0].contains(k));
   CHECK(summary_text(report()).find("FAIL eq:2") != std::string::npos);
 }
+
+TEST_CASE("the slip search changes the words but never the verdicts") {
+  // explain_failures = false is what the SymPy benchmark compares against; the
+  // verdicts (holds, inheritance) must be the same with it on or off.
+  const auto files = load_derivations(kDir);
+  const CheckReport with = check(files), without = check(files, {.explain_failures = false});
+  REQUIRE(with.steps.size() == without.steps.size());
+  for (std::size_t i = 0; i < with.steps.size(); ++i) {
+    INFO(with.steps[i].id);
+    CHECK(with.steps[i].id == without.steps[i].id);
+    CHECK(with.steps[i].holds == without.steps[i].holds);
+    CHECK(with.steps[i].inheritance == without.steps[i].inheritance);
+  }
+}

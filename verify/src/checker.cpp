@@ -90,7 +90,8 @@ struct State {
 
 class Checker {
  public:
-  explicit Checker(const std::vector<SectionFile>& files) : files_(files) {}
+  Checker(const std::vector<SectionFile>& files, const CheckOptions& options)
+      : files_(files), options_(options) {}
 
   CheckReport run() {
     // A step the algebra cannot judge as written (a premise that divides by
@@ -128,6 +129,7 @@ class Checker {
   // Candidate edits explain() may still try in this run (all steps together):
   // the paper's derivations need about 2200; a fuzzed file full of long wrong
   // prints stops here and falls back to "printed - correct = …".
+  CheckOptions options_;
   mutable long explain_budget_ = 4000;
   mutable std::map<std::string, exmap> point_maps_;  // value_at's maps, by section and point
 
@@ -427,6 +429,7 @@ class Checker {
 
   std::string explain(const SectionFile& f, const Step& st, const ex& printed,
                       const std::function<ex(const ex&)>& residual, ex* fixed = nullptr) const {
+    if (!options_.explain_failures) return "";
     const PaperTerms pt = terms_of(st, f);
     const Candidates c = candidates(f);
     std::vector<Edit> all{{-printed, printed, -printed, 0}};
@@ -1056,7 +1059,9 @@ SymbolicLine model_line(const SectionFile& f, bool minus) {
                       symbols().r);
 }
 
-CheckReport check(const std::vector<SectionFile>& files) { return Checker(files).run(); }
+CheckReport check(const std::vector<SectionFile>& files, const CheckOptions& options) {
+  return Checker(files, options).run();
+}
 
 std::vector<SectionSummary> CheckReport::summary() const {
   std::vector<SectionSummary> out;

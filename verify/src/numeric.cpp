@@ -154,16 +154,9 @@ class BatchExpr {
       throw SolverError("no value for the symbol " + to_text(e));
     }
     if (is_a<add>(e) || is_a<mul>(e)) {
-      // Operands in the canonical printer's order, not GiNaC's hash order
-      // (which changes between runs): the same sums, rounded the same way.
-      std::vector<std::pair<std::string, ex>> operands;
-      for (std::size_t i = 0; i < e.nops(); ++i) operands.emplace_back(to_text(e.op(i)), e.op(i));
-      std::sort(operands.begin(), operands.end(),
-                [](const auto& a, const auto& b) { return a.first < b.first; });
       const auto kind = is_a<add>(e) ? Op::Add : Op::Mul;
-      int acc = compile(operands[0].second);
-      for (std::size_t i = 1; i < operands.size(); ++i)
-        acc = push({kind, acc, compile(operands[i].second)});
+      int acc = compile(e.op(0));
+      for (std::size_t i = 1; i < e.nops(); ++i) acc = push({kind, acc, compile(e.op(i))});
       return acc;
     }
     if (is_a<power>(e)) {

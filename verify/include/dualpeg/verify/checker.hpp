@@ -69,10 +69,18 @@ struct CheckReport {
   const StepResult* find(const std::string& id) const;
 };
 
+struct CheckOptions {
+  // Search each failing step for the single slip that explains it (a sign, a
+  // term, one symbol for another) and say it in words. Off: verdicts and
+  // correct forms only — what benchmarks/sympy_check.py does, for a like-for-
+  // like timing. The verdicts are the same either way.
+  bool explain_failures = true;
+};
+
 // Checks every step symbolically. Throws InputError for a step that cannot be
 // judged as written (e.g. a consequence whose premises cannot be solved),
 // naming its file:line.
-CheckReport check(const std::vector<SectionFile>& files);
+CheckReport check(const std::vector<SectionFile>& files, const CheckOptions& options = {});
 
 // The sliding line of a section's mode (tilt "+", or "−" when minus) with
 // symbolic k, q, normalised by r — the model's closed form.
