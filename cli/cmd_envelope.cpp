@@ -200,7 +200,8 @@ void add_envelope(CLI::App& app) {
       p.vertical(a, "X = 1/mu", "lw 1 lc rgb '#777777'");
       if (fan_plus.apex)
         p.point(fan_plus.apex->x(), fan_plus.apex->y(),
-                fmt::format("apex ({:.3g}, {:.4g})", fan_plus.apex->x(), fan_plus.apex->y()));
+                fmt::format("apex ({:.3g}, {:.4g})", fan_plus.apex->x(), fan_plus.apex->y()),
+                /*label_left=*/fan_plus.apex->x() > 0);
       for (const auto& path : {o->svg, o->png})
         if (!path.empty()) p.render(path);
     }

@@ -52,7 +52,9 @@ void Plot::curve(const std::vector<Eigen::Vector2d>& points, const std::string& 
   layers_.push_back({"line", title, style, points});
 }
 
-void Plot::point(double x, double y, const std::string& text) { texts_.push_back({x, y, text, true}); }
+void Plot::point(double x, double y, const std::string& text, bool label_left) {
+  texts_.push_back({x, y, text, true, label_left});
+}
 void Plot::label(double x, double y, const std::string& text) { texts_.push_back({x, y, text, false}); }
 
 void Plot::set_range(double x0, double x1, double y0, double y1) {
@@ -91,8 +93,8 @@ void Plot::render(const std::string& path) const {
   s += "set key outside bottom center horizontal box opaque height 1\nset border lw 1.2\n";
   s += fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", x0, x1, y0, y1);
   for (const auto& t : texts_)
-    s += t.mark ? fmt::format("set label {} at {},{} point pt 7 ps 1.3 lc rgb '#c0392b' offset 0.8,0.8 front\n",
-                              quoted(t.text), t.x, t.y)
+    s += t.mark ? fmt::format("set label {} at {},{} {} point pt 7 ps 1.3 lc rgb '#c0392b' offset {},0.8 front\n",
+                              quoted(t.text), t.x, t.y, t.left ? "right" : "left", t.left ? -0.8 : 0.8)
                 : fmt::format("set label {} at {},{} front\n", quoted(t.text), t.x, t.y);
   std::vector<std::string> plots;
   static const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",

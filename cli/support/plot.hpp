@@ -30,8 +30,9 @@ class Plot {
   // A polyline through points.
   void curve(const std::vector<Eigen::Vector2d>& points, const std::string& title,
              const std::string& style = "");
-  // A marked point with a text label.
-  void point(double x, double y, const std::string& text);
+  // A marked point with a text label (to its left when label_left, e.g. for a
+  // point on the plot's right edge).
+  void point(double x, double y, const std::string& text, bool label_left = false);
   // A text label at (x, y).
   void label(double x, double y, const std::string& text);
   void set_range(double x0, double x1, double y0, double y1);
@@ -52,6 +53,7 @@ class Plot {
     double x, y;
     std::string text;
     bool mark;
+    bool left = false;
   };
   std::vector<Text> texts_;
   bool has_range_ = false;
