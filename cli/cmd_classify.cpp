@@ -83,8 +83,14 @@ void add_classify(CLI::App& app) {
   wrench->excludes(csv);
   cmd->add_option("--out", o->out, "where the classified CSV goes (default stdout)")->type_name("FILE|-");
   cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
-  cmd->add_option("--tol", o->tolerance, "boundary tolerance in (X, Y) units (default 1e-9)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option_function<std::string>(
+         "--tol",
+         [o](const std::string& text) {
+           o->tolerance = parse_number(text, "--tol");
+           if (o->tolerance < 0) throw InputError(fmt::format("--tol must be >= 0 (got '{}')", text));
+         },
+         "boundary tolerance in (X, Y) units (default 1e-9)")
+      ->type_name("TOL");
   // Ranges instead of single ratios: classify against the guaranteed region
   // (slides for every admissible k, q, mu; envelope.hpp), margin included.
   auto* k_range = cmd->add_option("--k-range", o->k_range, "classify against the region guaranteed for all k in LO:HI")

@@ -73,7 +73,7 @@ void add_envelope(CLI::App& app) {
       ->check(CLI::IsMember({"direct-l", "mlsl"}));
   cmd->add_option("--max-iterations", o->max_iterations,
                   "iteration limit of each local solve (default 200); hitting it is a failure")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1000000));
   cmd->add_option("--fan-k", o->fan_k, "k values of the plotted fan (default 0,0.25,0.5,1,2,4,inf)")
       ->type_name("K,K,...");
   cmd->add_option("--json", o->json, "write the result as JSON")->type_name("FILE|-");

@@ -146,3 +146,16 @@ TEST_CASE("the bundled geometry files are the built-in defaults") {
     REQUIRE(nlohmann::json::parse(a.out)["geometry"] == nlohmann::json::parse(b.out)["geometry"]);
   }
 }
+
+TEST_CASE("the boundary tolerance must be a finite number >= 0") {
+  auto r = run("classify --mode two-point-inner --wrench 1,10,3 --tol nan");
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("--tol must be finite"));
+  r = run("classify --mode two-point-inner --wrench 1,10,3 --tol -1");
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("--tol must be >= 0"));
+  // A wide tolerance turns a point 0.5 inside the edge X = 5 into "boundary".
+  r = run("classify --mode two-point-inner --wrench 45,10,-22.5 --tol 0.6");
+  REQUIRE(r.status == 0);
+  REQUIRE_THAT(r.out, Contains("boundary"));
+}
