@@ -20,7 +20,8 @@
 // works in (t_k, t_q, μ): k = ∞ is t = 1, a finite bound.
 //
 // Structure (used only by the structure reference, which checks its μ form on a
-// fourth μ; the tests compare it with the grid; not yet proved with GiNaC):
+// fourth μ; the tests compare it with the grid; proved with GiNaC on the
+// symbolic model in tests/verify/test_envelope_structure.cpp):
 // at fixed X and μ the line value is
 // affine in t_k and in t_q (eqs. 15, 19, 23 are linear in k/(1+k)), with a
 // constant sign of ∂Y/∂t inside the strip |X| ≤ 1/μ (the cone apex sits on the
