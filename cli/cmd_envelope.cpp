@@ -189,9 +189,14 @@ void add_envelope(CLI::App& app) {
       Plot p(fmt::format("(a) {}: fan of lines in k, envelope, guaranteed region", what));
       if (!gr.region.empty()) p.polygon(gr.region.vertices, "guaranteed slide region");
       const double a = 1 / g_fan.mu;
-      for (const auto& l : fan_plus.lines)
+      // One distinct colour per fan line (gnuplot's own cycle repeats after 8).
+      static const char* fan_colours[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a",
+                                          "#66a61e", "#e6ab02", "#a6761d", "#666666"};
+      for (std::size_t i = 0; i < fan_plus.lines.size(); ++i) {
+        const auto& l = fan_plus.lines[i];
         p.line(-a, a, l.line.slope, l.line.intercept, fmt::format("k = {}", l.kq.k),
-               "lw 1 dt 2");
+               fmt::format("lw 1.5 dt 2 lc rgb '{}'", fan_colours[i % 8]));
+      }
       std::vector<Eigen::Vector2d> lo, hi;
       for (const auto& s : env.samples) lo.push_back({s.x, s.upper_min.value}), hi.push_back({s.x, s.upper_max.value});
       p.curve(lo, "envelope: min over ranges", "lw 3 lc rgb '#1f4e9c'");
