@@ -95,6 +95,7 @@ NormalForces EquilibriumSystem::normal_forces(const Eigen::Vector3d& w) const {
 
 SlidingLine EquilibriumSystem::sliding_line(double r) const {
   SlidingLine line;
+  double slope_g[2] = {0, 0}, offset_g[2] = {0, 0};  // g_j(X) at Fz = 1 (two groups)
   if (groups() == 1) {
     // Fx = −g·cx, Fz = −g·cz: the one-point boundary X = cx/cz (eq. 3).
     line.vertical = true;
@@ -113,7 +114,8 @@ SlidingLine EquilibriumSystem::sliding_line(double r) const {
     const double det = a * d - b * c;
     if (std::abs(det) <= 1e-14 * (std::abs(a * d) + std::abs(b * c)))
       throw InputError("contact set: the two groups' forces are parallel in (Fx, Fz); no sliding line");
-    const double slope_g[2] = {-d / det, c / det}, offset_g[2] = {b / det, -a / det};
+    slope_g[0] = -d / det, slope_g[1] = c / det;
+    offset_g[0] = b / det, offset_g[1] = -a / det;
     line.x_min = -kInf;
     line.x_max = kInf;
     for (int j = 0; j < 2; ++j) {
@@ -144,8 +146,7 @@ SlidingLine EquilibriumSystem::sliding_line(double r) const {
     if (std::isfinite(line.x_min) && std::isfinite(line.x_max)) X0 = 0.5 * (line.x_min + line.x_max);
     else if (std::isfinite(line.x_min)) X0 = line.x_min + 1;
     else if (std::isfinite(line.x_max)) X0 = line.x_max - 1;
-    const double a = c_(0, 0), b = c_(0, 1), c = c_(1, 0), d = c_(1, 1), det = a * d - b * c;
-    g << (-d * X0 + b) / det, (c * X0 - a) / det;
+    g << slope_g[0] * X0 + offset_g[0], slope_g[1] * X0 + offset_g[1];
   }
   const double Y0 = line.vertical ? 0.0 : line.at(X0);
   const Eigen::Vector3d dw = c_friction_ * g;  // (0, dFz, dM) at Fz = 1
