@@ -72,7 +72,7 @@ nlohmann::json to_json(const Diagram& d) {
                 {"lines", {printed_line_json(d.paper_plus, Tilt::Plus),
                            printed_line_json(d.paper_minus, Tilt::Minus)}},
                 {"max_abs_deviation", number(d.paper_deviation)},
-                {"assumes_equal_pegs", d.mode != Mode::FourPoint && d.mode != Mode::OnePoint}};
+                {"assumes_equal_pegs", mode_assumes_equal_pegs(d.mode)}};
   j["region"] = region_json(d.region);
   return j;
 }
@@ -112,12 +112,6 @@ std::string summary(const Diagram& d) {
     s += fmt::format("  slide region: {} vertices, area {:.6g}\n", d.region.vertices.size(),
                      d.region.area);
   return s;
-}
-
-std::string mode_title(Mode m) {
-  static const char* titles[] = {"One-point", "Two-point inner", "Two-point outer",
-                                 "Three-point outer", "Three-point inner", "Four-point"};
-  return titles[static_cast<int>(m)];
 }
 
 void plot(const Diagram& d, const std::string& path) {

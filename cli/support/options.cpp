@@ -149,9 +149,7 @@ Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
 }
 
 void add_mode_option(CLI::App& cmd, std::string& mode) {
-  cmd.add_option("--mode", mode,
-                 "one-point, two-point-inner, two-point-outer, three-point-outer, "
-                 "three-point-inner or four-point")
+  cmd.add_option("--mode", mode, mode_name_list())
       ->required()
       ->type_name("MODE");
 }

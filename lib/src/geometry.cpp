@@ -19,22 +19,6 @@ void require_positive(double v, std::string_view field, std::string_view what) {
     throw InputError(fmt::format("geometry: {} ({}) must be > 0 (got {})", field, what, v));
 }
 
-struct ModeInfo {
-  Mode mode;
-  std::string_view name, section, condition;
-  int equation;
-};
-constexpr std::array<ModeInfo, 6> kModeInfo = {{
-    {Mode::OnePoint, "one-point", "2.1", "", 3},
-    {Mode::TwoPointInner, "two-point-inner", "2.2", "Sp < Sh", 7},
-    {Mode::TwoPointOuter, "two-point-outer", "2.3", "Sp > Sh", 11},
-    {Mode::ThreePointOuter, "three-point-outer", "2.4", "Sp > Sh", 15},
-    {Mode::ThreePointInner, "three-point-inner", "2.5", "Sp < Sh", 19},
-    {Mode::FourPoint, "four-point", "2.6", "Sp = Sh", 23},
-}};
-
-const ModeInfo& info(Mode m) { return kModeInfo[static_cast<std::size_t>(m)]; }
-
 }  // namespace
 
 void validate(const Geometry& g) {
@@ -55,35 +39,15 @@ void validate(const Geometry& g) {
         g.lambda(), g.sp / g.r()));
 }
 
-std::string_view mode_name(Mode m) { return info(m).name; }
-std::string_view mode_section(Mode m) { return info(m).section; }
-int mode_equation(Mode m) { return info(m).equation; }
-std::string_view mode_condition(Mode m) { return info(m).condition; }
-bool mode_uses_k(Mode m) {
-  return m == Mode::ThreePointOuter || m == Mode::ThreePointInner || m == Mode::FourPoint;
-}
-bool mode_uses_q(Mode m) { return m == Mode::FourPoint; }
-
-Mode parse_mode(std::string_view name) {
-  for (const auto& i : kModeInfo)
-    if (i.name == name) return i.mode;
-  throw InputError(fmt::format(
-      "unknown mode '{}': expected one of one-point, two-point-inner, two-point-outer, "
-      "three-point-outer, three-point-inner, four-point",
-      name));
-}
-
 void check_mode_condition(const Geometry& g, Mode m) {
   const double tol = 1e-9 * std::max(std::abs(g.sp), std::abs(g.sh));
   const bool equal = std::abs(g.sp - g.sh) <= tol;
   bool holds = true;
-  switch (m) {
-    case Mode::OnePoint: break;
-    case Mode::TwoPointInner:
-    case Mode::ThreePointInner: holds = g.sp < g.sh && !equal; break;
-    case Mode::TwoPointOuter:
-    case Mode::ThreePointOuter: holds = g.sp > g.sh && !equal; break;
-    case Mode::FourPoint: holds = equal; break;
+  switch (mode_info(m).spacing) {
+    case Spacing::Any: break;
+    case Spacing::PegsCloser: holds = g.sp < g.sh && !equal; break;
+    case Spacing::PegsWider: holds = g.sp > g.sh && !equal; break;
+    case Spacing::Equal: holds = equal; break;
   }
   if (!holds)
     throw InputError(fmt::format(
@@ -95,14 +59,14 @@ void check_mode_condition(const Geometry& g, Mode m) {
 Geometry default_geometry(Mode m) {
   // README "Default geometry": ISO 2338 dowel pins, 30 mm pitch, 5 mm in.
   Geometry g{.mu = 0.2, .l = 5.0, .r1 = 5.0, .r2 = 5.0, .sp = 30.0, .sh = 30.0};
-  switch (m) {
-    case Mode::TwoPointInner:
-    case Mode::ThreePointInner: g.sh = g.sp + 0.02; break;
-    case Mode::OnePoint:
-    case Mode::TwoPointOuter:
-    case Mode::ThreePointOuter: g.sh = g.sp - 0.02; break;
-    case Mode::FourPoint: g.r2 = 4.0; break;  // §2.6: pegs of unequal size
+  const ModeInfo& info = mode_info(m);
+  switch (info.spacing) {
+    case Spacing::PegsCloser: g.sh = g.sp + 0.02; break;
+    case Spacing::Any:  // one-point: the hole pitch of the outer modes it starts
+    case Spacing::PegsWider: g.sh = g.sp - 0.02; break;
+    case Spacing::Equal: break;
   }
+  if (info.pegs == PegSizes::Unequal) g.r2 = 4.0;  // §2.6: pegs of unequal size
   return g;
 }
 

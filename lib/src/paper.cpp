@@ -3,6 +3,7 @@
 #include "dualpeg/paper.hpp"
 
 #include <cmath>
+#include <fmt/format.h>
 
 #include "dualpeg/errors.hpp"
 
@@ -60,16 +61,19 @@ PrintedLine eq23(const Geometry& g, double k, double q) {
   return {.slope = slope, .intercept = intercept};
 }
 
+// The printed closed forms by their equation number; the mode table
+// (modes.hpp) names each mode's equation.
 PrintedLine printed_line(Mode m, const Geometry& g, ForceRatios kq) {
-  switch (m) {
-    case Mode::OnePoint: return eq3(g);
-    case Mode::TwoPointInner: return eq7(g);
-    case Mode::TwoPointOuter: return eq11(g);
-    case Mode::ThreePointOuter: return eq15(g, kq.k);
-    case Mode::ThreePointInner: return eq19(g, kq.k);
-    case Mode::FourPoint: return eq23(g, kq.k, kq.q);
+  switch (mode_equation(m)) {
+    case 3: return eq3(g);
+    case 7: return eq7(g);
+    case 11: return eq11(g);
+    case 15: return eq15(g, kq.k);
+    case 19: return eq19(g, kq.k);
+    case 23: return eq23(g, kq.k, kq.q);
   }
-  throw InputError("unknown mode");
+  throw InputError(fmt::format("the paper prints no eq. ({}) for mode {}", mode_equation(m),
+                               mode_name(m)));
 }
 
 PrintedLine printed_other_tilt(const PrintedLine& line) {
@@ -115,13 +119,13 @@ Greek greek_2_6(const Geometry& g, double k, double q) {
           .zeta = zeta};
 }
 
+// The α … ζ printed under a section's diagram, by the mode's section (modes.hpp).
 Greek printed_greek(Mode m, const Geometry& g, ForceRatios kq) {
-  switch (m) {
-    case Mode::ThreePointOuter: return greek_2_4(g, kq.k);
-    case Mode::ThreePointInner: return greek_2_5(g, kq.k);
-    case Mode::FourPoint: return greek_2_6(g, kq.k, kq.q);
-    default: throw InputError("the paper prints alpha, beta, gamma, zeta only for sections 2.4-2.6");
-  }
+  const std::string_view section = mode_section(m);
+  if (section == "2.4") return greek_2_4(g, kq.k);
+  if (section == "2.5") return greek_2_5(g, kq.k);
+  if (section == "2.6") return greek_2_6(g, kq.k, kq.q);
+  throw InputError("the paper prints alpha, beta, gamma, zeta only for sections 2.4-2.6");
 }
 
 }  // namespace dualpeg::paper

@@ -9,7 +9,7 @@
 // normal points from the contact towards the peg's own axis.
 //
 // Tilt "+" is the tilt drawn in the paper's figures 2–11: the tips are shifted
-// to +x relative to the pegs' upper parts (derived in contacts.cpp from the
+// to +x relative to the pegs' upper parts (derived in modes.cpp from the
 // paper's moment arms). Tilt "−" is its mirror image: every contact moves to
 // the mirrored site (left ↔ right peg, same side, same level). For equal pegs
 // this is the reflection x → −x and the "−" line is the point reflection of the
@@ -27,26 +27,12 @@
 #include <vector>
 
 #include "dualpeg/geometry.hpp"
+#include "dualpeg/sites.hpp"
 
 namespace dualpeg {
 
-enum class Tilt { Plus, Minus };
-inline char tilt_sign(Tilt t) { return t == Tilt::Plus ? '+' : '-'; }
-
-enum class Peg { Left, Right };      // centre at x = −Sp/2 (radius r1) / +Sp/2 (r2)
-enum class Side { Outer, Inner };    // side facing away from / towards the other peg
-enum class Level { Tip, Mouth };     // z = 0 (tip corner) / z = −l (hole mouth)
-enum class Ratio { None, K, Q };     // the paper's force ratios: f = k·f_base, f = q·f_base
-
-// One contact of a mode, as a site on the parts (independent of the numbers).
-struct Contact {
-  std::string_view name;       // the paper's name, "f1" … "f4"
-  Peg peg;
-  Side side;
-  Level level;
-  Ratio ratio = Ratio::None;   // when not None: f_this = ratio · f_[tied_to]
-  int tied_to = -1;            // index of the base contact in the mode's list
-};
+// Tilt, Peg, Side, Level, Ratio and Contact: sites.hpp. The contacts of each
+// mode: the table of modes.hpp.
 
 // Sign of the contact's x offset from its peg's axis (−1 or +1).
 double side_offset(const Contact& c);
@@ -66,8 +52,9 @@ std::string describe(const Contact& c);
 // The contact of a mode at the mirrored site (left ↔ right peg).
 Contact mirrored(const Contact& c);
 
-// The contacts of a mode for a tilt, in the paper's numbering f1, f2, ….
-// See contacts.cpp for how each follows from the paper's equations.
+// The contacts of a mode for a tilt, in the paper's numbering f1, f2, …: the
+// table's list (modes.hpp; modes.cpp says how each follows from the paper's
+// equations) for tilt "+", its mirror image for tilt "−".
 std::vector<Contact> mode_contacts(Mode m, Tilt t);
 
 // A contact with numbers: position p_OC = (x, z) in the frame of geometry.hpp.

@@ -13,9 +13,7 @@
 //   dualpeg::check_mode_condition(g, mode);        // throws InputError
 #pragma once
 
-#include <array>
-#include <string>
-#include <string_view>
+#include "dualpeg/modes.hpp"
 
 namespace dualpeg {
 
@@ -38,39 +36,16 @@ struct Geometry {
 // model's domain: all finite, μ > 0, l > 0, r1, r2 > 0, Sh > 0, Sp ≥ r1 + r2.
 void validate(const Geometry& g);
 
-// The six contact modes of the paper, in the order of its sections 2.1–2.6.
-enum class Mode {
-  OnePoint,         // §2.1 การสัมผัสหนึ่งจุด
-  TwoPointInner,    // §2.2 การสัมผัสสองจุดใน
-  TwoPointOuter,    // §2.3 การสัมผัสสองจุดนอก
-  ThreePointOuter,  // §2.4 การสัมผัสสามจุดนอก
-  ThreePointInner,  // §2.5 การสัมผัสสามจุดใน
-  FourPoint,        // §2.6 การสัมผัสสี่จุด
-};
-inline constexpr std::array<Mode, 6> kAllModes = {
-    Mode::OnePoint,        Mode::TwoPointInner,   Mode::TwoPointOuter,
-    Mode::ThreePointOuter, Mode::ThreePointInner, Mode::FourPoint};
+// The contact modes (Mode, kAllModes) and their facts — name, section,
+// equation, condition, contacts — are in the one table of modes.hpp.
 
-// "one-point", "two-point-inner", ... (the CLI's MODE names).
-std::string_view mode_name(Mode m);
-// Inverse of mode_name; throws InputError listing the valid names.
-Mode parse_mode(std::string_view name);
-// The paper's section of the mode, "2.1" … "2.6".
-std::string_view mode_section(Mode m);
-// Number of the paper's closed-form equation for the mode: 3, 7, 11, 15, 19, 23.
-int mode_equation(Mode m);
-// Whether the mode's line depends on k (three- and four-point) and on q (four-point).
-bool mode_uses_k(Mode m);
-bool mode_uses_q(Mode m);
-
-// The paper's condition for the mode to occur, as text: "Sp < Sh" (inner
-// modes), "Sp > Sh" (outer modes), "Sp = Sh" (four-point), "" (one-point).
-std::string_view mode_condition(Mode m);
-// Throws InputError quoting the condition when the geometry violates it.
+// Throws InputError quoting the mode's condition (modes.hpp) when the geometry
+// violates it.
 // Sp = Sh is tested with a relative tolerance of 1e-9.
 void check_mode_condition(const Geometry& g, Mode m);
 
-// The bundled default geometry for a mode (see README "Default geometry"):
+// The bundled default geometry for a mode (see README "Default geometry"), from
+// the mode's spacing rule and peg sizes in the table of modes.hpp:
 // 10 mm dowel pins (four-point: 10 mm and 8 mm, the paper's unequal pegs) on a
 // 30 mm pitch, inserted 5 mm, μ = 0.2 (lubricated steel); the hole pitch is
 // Sp + 0.02 mm for inner modes, Sp − 0.02 mm for outer modes, Sp for four-point.
