@@ -13,6 +13,7 @@
 #include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
+#include "support/wedging_report.hpp"
 #include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
@@ -108,16 +109,21 @@ void add_classify(CLI::App& app) {
     const Mode mode = parse_mode(o->mode);
     const Geometry g = resolve_geometry(o->geometry, mode);
     Region region;
+    Geometry wedge_g = g;  // wedging at the largest friction the options allow
     if (!o->k_range.empty()) {
       ParameterBox box;
       box.k = parse_range(o->k_range, "--k-range", RangeKind::ForceRatio);
       if (!o->q_range.empty()) box.q = parse_range(o->q_range, "--q-range", RangeKind::ForceRatio);
       if (!o->mu_range.empty()) box.mu = parse_range(o->mu_range, "--mu-range", RangeKind::Friction);
+      if (box.mu) wedge_g.mu = box.mu->hi;
       region = guaranteed_region(mode, g, box).region;
     } else {
       region = jamming_region(mode, g, resolve_ratios(o->ratios));
     }
+    const ModeWedging wedging = mode_wedging(mode, wedge_g);
     if (!o->csv.empty()) {
+      if (wedging.possible())
+        std::cerr << "dualpeg: " << wedging_words(wedging, true) << "\n";
       write_output(o->out, classify_csv(o->csv, region, g.r(), o->tolerance));
       return;
     }
@@ -129,9 +135,12 @@ void add_classify(CLI::App& app) {
                           {"status", status_name(v.status)}};
       if (v.status != Status::NoInsertionForce) j["x"] = v.x, j["y"] = v.y;
       j["margin"] = v.margin ? nlohmann::json(*v.margin) : nlohmann::json(nullptr);
+      j["wedging"] = wedging_json(wedging);
+      j["wedging"]["mu"] = wedge_g.mu;
       write_output(o->json, j.dump(2) + "\n");
     }
-    if (o->json != "-") std::cout << describe(v) << "\n";
+    if (o->json != "-")
+      std::cout << describe(v) << "; " << wedging_words(wedging, v.status == Status::Slide) << "\n";
   });
 }
 DUALPEG_COMMAND(add_classify);

@@ -12,6 +12,7 @@
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
+#include "support/wedging_report.hpp"
 
 namespace dualpeg::cli {
 namespace {
@@ -31,6 +32,7 @@ struct Diagram {
   paper::PrintedLine paper_plus, paper_minus;
   double paper_deviation;
   Region region;
+  ModeWedging wedging;  // small-angle contacts, both tilts
 };
 
 // Largest |Y_model − Y_paper| over the model line's valid X-range (both are
@@ -58,6 +60,7 @@ Diagram compute(const DiagramOptions& o) {
       std::max(deviation(d.plus, d.paper_plus), deviation(d.minus, d.paper_minus));
   const SlidingLine lines[] = {d.plus, d.minus};
   d.region = region_of_lines(lines, 1.0 / d.g.mu);
+  d.wedging = mode_wedging(d.mode, d.g);
   return d;
 }
 
@@ -74,6 +77,7 @@ nlohmann::json to_json(const Diagram& d) {
                 {"max_abs_deviation", number(d.paper_deviation)},
                 {"assumes_equal_pegs", mode_assumes_equal_pegs(d.mode)}};
   j["region"] = region_json(d.region);
+  j["wedging"] = wedging_json(d.wedging);
   return j;
 }
 
@@ -111,6 +115,7 @@ std::string summary(const Diagram& d) {
   else
     s += fmt::format("  slide region: {} vertices, area {:.6g}\n", d.region.vertices.size(),
                      d.region.area);
+  s += fmt::format("  {} ({})\n", wedging_words(d.wedging, false), d.wedging.reason());
   return s;
 }
 

@@ -1,0 +1,38 @@
+// dualpeg verify — a user's own contact set, the TOML format of `dualpeg derive`
+// (and `dualpeg wedge`), read into the checker's symbolic contacts.
+//
+//   name = "single peg (Whitney)"
+//   [[contact]]
+//   name = "f1"        # f1 … f4
+//   x = "-r"           # position p_OC in the frame of DESIGN.md (z down)
+//   z = "-l"
+//   n = 1              # normal direction along x: 1 or -1
+//   tied_to = "f1"     # optional: this force = ratio · that force
+//   ratio = "k"
+// Expressions use the checker's names (mu l r r1 r2 Sp k q …).
+//
+// Typical use:
+//   ContactSet set = parse_contact_set(text, "my.toml");   // throws InputError
+//   SymbolicLine line = sliding_line(set.contacts, symbols().r);
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dualpeg/verify/model.hpp"
+
+namespace dualpeg::verify {
+
+struct ContactSet {
+  std::string name;                       // the file's `name`, "contact set" if absent
+  std::vector<SymbolicContact> contacts;  // in file order, forces f1 … f4
+};
+
+// Parses the TOML text of a contact set; `path` names it in messages. Throws
+// InputError "PATH:LINE: what is wrong" for malformed TOML, unknown keys, a
+// missing or ill-typed field, more than 4 contacts, n not ±1, a tie to no
+// other contact.
+ContactSet parse_contact_set(std::string_view text, const std::string& path);
+
+}  // namespace dualpeg::verify
