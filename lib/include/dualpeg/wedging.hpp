@@ -46,8 +46,9 @@
 // pure normal forces 1, 1, 2 in balance for any μ > 0, while no pair wedges
 // once h > μ·|Δx|. A minimal self-balanced set involves at most four cone
 // edges (Carathéodory in the three-dimensional wrench space), so at most four
-// contacts: checking all pairs, triples and quadruples would be exact too, the
-// LP does it in one go.
+// contacts (all μ > 0): checking all pairs, triples and quadruples would be
+// exact too, the LP does it in one go. For general normals a minimal set of
+// four exists (tests/wedging/).
 //
 // Typical use:
 //   std::vector<FrictionContact> cs = mode_friction_contacts(Mode::TwoPointOuter,
