@@ -44,7 +44,7 @@ std::string line_text(const std::string& label, const verify::SymbolicLine& L) {
 }
 
 void run(const DeriveOptions& o) {
-  const verify::ContactSet set = verify::parse_contact_set(read_file(o.contacts), o.contacts);
+  const verify::ContactSet set = verify::read_contact_set(o.contacts);
   const auto& cs = set.contacts;
   const std::string& name = set.name;
   const auto& s = verify::symbols();

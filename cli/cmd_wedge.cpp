@@ -62,7 +62,7 @@ double evaluate(const GiNaC::ex& e, const GiNaC::exmap& values, const std::strin
 
 WedgeRun compute(const WedgeOptions& o) {
   WedgeRun run;
-  const verify::ContactSet set = verify::parse_contact_set(read_file(o.contacts), o.contacts);
+  const verify::ContactSet set = verify::read_contact_set(o.contacts);
   run.name = set.name;
   // A contact set has no paper mode: the bundled geometry without a spacing
   // condition (one-point's) is the default.
@@ -75,7 +75,11 @@ WedgeRun compute(const WedgeOptions& o) {
                                {s.Sp, g.sp},       {s.Sh, g.sh},
                                {s.lambda, g.lambda()}};
   for (const auto& c : set.contacts) {
-    const double nx = GiNaC::ex_to<GiNaC::numeric>(c.n).to_double();  // the reader allows ±1
+    const double nx = evaluate(c.n, values, o.contacts, c.name, "n");
+    if (nx != 1 && nx != -1)
+      throw InputError(fmt::format("{}: contact '{}': n = {} at this geometry; a normal along x "
+                                   "is 1 or -1",
+                                   o.contacts, c.name, nx));
     run.contacts.push_back({c.name,
                             {evaluate(c.x, values, o.contacts, c.name, "x"),
                              evaluate(c.z, values, o.contacts, c.name, "z")},

@@ -3,13 +3,15 @@
 #include "dualpeg/verify/contact_set.hpp"
 
 #include <fmt/format.h>
+#include <fstream>
+#include <sstream>
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
 
 namespace dualpeg::verify {
 
-ContactSet parse_contact_set(std::string_view text, const std::string& path) {
+ContactSet parse_contact_set_toml(const std::string& text, const std::string& path) {
   toml::table root;
   try {
     root = toml::parse(text, path);
@@ -63,6 +65,14 @@ ContactSet parse_contact_set(std::string_view text, const std::string& path) {
                                    ties[i].first));
   }
   return set;
+}
+
+ContactSet read_contact_set(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the contacts file", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_contact_set_toml(text.str(), path);
 }
 
 }  // namespace dualpeg::verify

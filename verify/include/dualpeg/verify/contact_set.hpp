@@ -12,12 +12,11 @@
 // Expressions use the checker's names (mu l r r1 r2 Sp k q …).
 //
 // Typical use:
-//   ContactSet set = parse_contact_set(text, "my.toml");   // throws InputError
+//   ContactSet set = read_contact_set("my.toml");   // throws InputError
 //   SymbolicLine line = sliding_line(set.contacts, symbols().r);
 #pragma once
 
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "dualpeg/verify/model.hpp"
@@ -29,10 +28,12 @@ struct ContactSet {
   std::vector<SymbolicContact> contacts;  // in file order, forces f1 … f4
 };
 
-// Parses the TOML text of a contact set; `path` names it in messages. Throws
-// InputError "PATH:LINE: what is wrong" for malformed TOML, unknown keys, a
-// missing or ill-typed field, more than 4 contacts, n not ±1, a tie to no
-// other contact.
-ContactSet parse_contact_set(std::string_view text, const std::string& path);
+// Reads a contacts file / parses its TOML text (`path` names it in messages).
+// Throws InputError "PATH:LINE: what is wrong" for an unreadable file,
+// malformed TOML, unknown keys, a missing or ill-typed field, more than 4
+// contacts, n not ±1, a tie to no other contact. (The same names as the
+// checker's richer reader on its branch, so that one replaces the other.)
+ContactSet read_contact_set(const std::string& path);
+ContactSet parse_contact_set_toml(const std::string& text, const std::string& path);
 
 }  // namespace dualpeg::verify
