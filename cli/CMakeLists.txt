@@ -13,6 +13,7 @@ target_compile_definitions(dualpeg_cli_support PUBLIC
 file(GLOB DUALPEG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dualpeg_cli ${DUALPEG_CLI_SOURCES})
 set_target_properties(dualpeg_cli PROPERTIES OUTPUT_NAME dualpeg)
+target_compile_definitions(dualpeg_cli PRIVATE DUALPEG_VERSION="${PROJECT_VERSION}")  # --version
 target_link_libraries(dualpeg_cli PRIVATE dualpeg_cli_support)
 if(TARGET dualpeg_verify)
   target_link_libraries(dualpeg_cli PRIVATE dualpeg_verify)

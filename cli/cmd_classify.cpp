@@ -3,12 +3,18 @@
 // mode's jamming diagram (Whitney's reading, DESIGN.md): inside the slide
 // region it slides, outside it jams, within --tol of an edge it is on the
 // boundary. The margin is the signed distance to the nearest edge, > 0 inside.
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <iostream>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/command.hpp"
 #include "support/json.hpp"
 #include "support/options.hpp"
@@ -27,16 +33,15 @@ struct ClassifyOptions {
   double tolerance = 1e-9;
 };
 
-Eigen::Vector3d parse_wrench(const std::string& text) {
+Eigen::Vector3d parse_wrench(const std::string& text, double r) {
   const auto parts = split_fields(text);
-  if (parts.size() != 3)
-    throw InputError(fmt::format("--wrench must be FX,FZ,M (three numbers), got '{}'", text));
-  return {parse_number(parts[0], "--wrench FX"), parse_number(parts[1], "--wrench FZ"),
-          parse_number(parts[2], "--wrench M")};
-}
-
-std::string margin_text(const Verdict& v) {
-  return v.margin ? fmt::format("{:.10g}", *v.margin) : "";
+  if (!parts || parts->size() != 3)
+    throw InputError(fmt::format("--wrench must be FX,FZ,M (three numbers), got '{}'", echo(text)));
+  const Eigen::Vector3d w{parse_number(std::string((*parts)[0]), "--wrench FX"),
+                          parse_number(std::string((*parts)[1]), "--wrench FZ"),
+                          parse_number(std::string((*parts)[2]), "--wrench M")};
+  if (const std::string why = wrench_problem(w, r); !why.empty()) throw InputError("--wrench: " + why);
+  return w;
 }
 
 std::string describe(const Verdict& v) {
@@ -46,30 +51,68 @@ std::string describe(const Verdict& v) {
                      *v.margin);
 }
 
-// Classifies every row of a wrench CSV. Rows that do not parse are reported on
-// stderr and marked "invalid"; the others are still classified.
-std::string classify_csv(const std::string& path, const Region& region, double r, double tol) {
-  std::string out = "fx,fz,m,x,y,status,margin\n";
-  int invalid = 0;
-  for (const auto& row : parse_wrench_csv(read_file(path), path)) {
-    if (!row.error.empty()) {
-      std::cerr << fmt::format("dualpeg: {}:{}: {}\n", path, row.line, row.error);
+// Classifies every row of a wrench CSV as it arrives ("-" = stdin) and writes
+// each verdict out; memory does not grow with the input (wrench_csv.hpp).
+// Rows that cannot be read are reported on stderr (the first 20; then only
+// counted) and marked "invalid", with only the fields that were numbers echoed
+// (so no text of the input reaches a spreadsheet cell); the others are still
+// classified.
+void classify_csv(const std::string& path, const std::string& out_path, const Region& region,
+                  double r, double tol) {
+  const bool from_stdin = path == "-";
+  const std::string name = from_stdin ? "standard input" : path;
+  const int fd = from_stdin ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(fmt::format("cannot read {}: {}", echo(path), std::strerror(errno)));
+  struct FdCloser {
+    int fd;
+    bool own;
+    ~FdCloser() { if (own) ::close(fd); }
+  } closer{fd, !from_stdin};
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode))
+    throw InputError(fmt::format("cannot read {}: it is a directory", echo(path)));
+
+  OutputFile out(out_path);
+  out.write("fx,fz,m,x,y,status,margin\n");
+  WrenchCsvReader reader(name);
+  LineReader lines(fd, name, [&out] { out.flush(); });
+  fmt::memory_buffer row_text;
+  long invalid = 0, reported = 0;
+  const auto report = [&](long line, const std::string& why) {
+    if (++reported <= 20) std::cerr << fmt::format("dualpeg: {}:{}: {}\n", echo(name), line, why);
+  };
+  std::string_view line;
+  while (lines.next(line)) {
+    auto row = reader.line(line);
+    if (!row) continue;
+    const Eigen::Vector3d& w = row->wrench;
+    if (row->error.empty()) row->error = wrench_problem(w, r);
+    row_text.clear();
+    auto it = std::back_inserter(row_text);
+    if (!row->error.empty()) {
+      report(row->line, row->error);
       ++invalid;
-      out += fmt::format("{},,,invalid,\n", row.text);
-      continue;
+      for (int c = 0; c < 3; ++c)
+        it = row->read[static_cast<std::size_t>(c)] ? fmt::format_to(it, "{},", w(c)) : fmt::format_to(it, ",");
+      fmt::format_to(it, ",,invalid,\n");
+    } else {
+      const Verdict v = classify(region, r, w, tol);
+      if (v.status == Status::NoInsertionForce) {
+        report(row->line, fmt::format("fz = {} <= 0: no insertion force, not classified", w(1)));
+        fmt::format_to(it, "{},{},{},,,{},\n", w(0), w(1), w(2), status_name(v.status));
+      } else if (v.margin) {
+        fmt::format_to(it, "{},{},{},{:.10g},{:.10g},{},{:.10g}\n", w(0), w(1), w(2), v.x, v.y,
+                       status_name(v.status), *v.margin);
+      } else {
+        fmt::format_to(it, "{},{},{},{:.10g},{:.10g},{},\n", w(0), w(1), w(2), v.x, v.y,
+                       status_name(v.status));
+      }
     }
-    const auto& w = row.wrench;
-    const Verdict v = classify(region, r, w, tol);
-    if (v.status == Status::NoInsertionForce)
-      std::cerr << fmt::format("dualpeg: {}:{}: fz = {} <= 0: no insertion force, not classified\n",
-                               path, row.line, w(1));
-    out += v.status == Status::NoInsertionForce
-               ? fmt::format("{},{},{},,,{},\n", w(0), w(1), w(2), status_name(v.status))
-               : fmt::format("{},{},{},{:.10g},{:.10g},{},{}\n", w(0), w(1), w(2), v.x, v.y,
-                             status_name(v.status), margin_text(v));
+    out.write(std::string_view(row_text.data(), row_text.size()));
   }
-  if (invalid > 0) std::cerr << fmt::format("dualpeg: {} row(s) of {} could not be read\n", invalid, path);
-  return out;
+  out.commit();
+  if (reported > 20) std::cerr << fmt::format("dualpeg: ({} further messages not shown)\n", reported - 20);
+  if (invalid > 0) std::cerr << fmt::format("dualpeg: {} row(s) of {} could not be read\n", invalid, echo(name));
 }
 
 void add_classify(CLI::App& app) {
@@ -79,10 +122,11 @@ void add_classify(CLI::App& app) {
   add_geometry_options(*cmd, o->geometry);
   add_ratio_options(*cmd, o->ratios);
   auto* wrench = cmd->add_option("--wrench", o->wrench, "the wrench at O: FX,FZ,M")->type_name("FX,FZ,M");
-  auto* csv = cmd->add_option("--csv", o->csv, "classify every row of a CSV (columns fx,fz,m)")->type_name("FILE");
+  auto* csv = cmd->add_option("--csv", o->csv, "classify every row of a CSV (columns fx,fz,m; - = stdin), streamed")
+                  ->type_name("FILE|-");
   wrench->excludes(csv);
-  cmd->add_option("--out", o->out, "where the classified CSV goes (default stdout)")->type_name("FILE|-");
-  cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
+  auto* out = cmd->add_option("--out", o->out, "where the classified CSV goes (default stdout)")->type_name("FILE|-");
+  auto* json = cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
   cmd->add_option_function<std::string>(
          "--tol",
          [o](const std::string& text) {
@@ -103,10 +147,19 @@ void add_classify(CLI::App& app) {
   mu_range->needs(k_range);
   for (const char* single : {"--k", "--q"})
     if (auto* opt = cmd->get_option_no_throw(single)) k_range->excludes(opt);
-  cmd->callback([o] {
+  cmd->callback([o, out, json] {
     if (o->wrench.empty() && o->csv.empty()) throw InputError("give --wrench FX,FZ,M or --csv FILE");
+    // Options that would be ignored are refused.
+    if (!o->csv.empty() && json->count() > 0)
+      throw InputError("--json is for --wrench; with --csv the verdicts go to --out (CSV)");
+    if (o->csv.empty() && out->count() > 0)
+      throw InputError("--out is for --csv; with --wrench use --json FILE (or read stdout)");
+    OutputPlan plan;
+    plan.add(o->csv.empty() ? "--json" : "--out", o->csv.empty() ? o->json : o->out);
+    plan.check();
     const Mode mode = parse_mode(o->mode);
     const Geometry g = resolve_geometry(o->geometry, mode);
+    const Eigen::Vector3d w = o->wrench.empty() ? Eigen::Vector3d::Zero() : parse_wrench(o->wrench, g.r());
     Region region;
     if (!o->k_range.empty()) {
       ParameterBox box;
@@ -115,13 +168,12 @@ void add_classify(CLI::App& app) {
       if (!o->mu_range.empty()) box.mu = parse_range(o->mu_range, "--mu-range", RangeKind::Friction);
       region = guaranteed_region(mode, g, box).region;
     } else {
-      region = jamming_region(mode, g, resolve_ratios(o->ratios));
+      region = jamming_region(mode, g, resolve_ratios(o->ratios, mode));
     }
     if (!o->csv.empty()) {
-      write_output(o->out, classify_csv(o->csv, region, g.r(), o->tolerance));
+      classify_csv(o->csv, o->out, region, g.r(), o->tolerance);
       return;
     }
-    const Eigen::Vector3d w = parse_wrench(o->wrench);
     const Verdict v = classify(region, g.r(), w, o->tolerance);
     if (!o->json.empty()) {
       nlohmann::json j = {{"mode", mode_name(mode)},

@@ -49,7 +49,7 @@ Diagram compute(const DiagramOptions& o) {
   Diagram d;
   d.mode = parse_mode(o.mode);
   d.g = resolve_geometry(o.geometry, d.mode);
-  d.kq = resolve_ratios(o.ratios);
+  d.kq = resolve_ratios(o.ratios, d.mode);
   d.plus = mode_line(d.mode, Tilt::Plus, d.g, d.kq);
   d.minus = mode_line(d.mode, Tilt::Minus, d.g, d.kq);
   d.paper_plus = paper::printed_line(d.mode, d.g, d.kq);
@@ -120,7 +120,7 @@ std::string mode_title(Mode m) {
   return titles[static_cast<int>(m)];
 }
 
-void plot(const Diagram& d, const std::string& path) {
+void plot(const Diagram& d, const std::string& path, PlotFormat format) {
   const double xl = 1.0 / d.g.mu;
   std::string title = fmt::format("{} contact, eq. ({}): μ = {}, l = {}, r_1 = {}, r_2 = {}, S_p = {}",
                                   mode_title(d.mode), mode_equation(d.mode), d.g.mu, d.g.l, d.g.r1,
@@ -158,7 +158,7 @@ void plot(const Diagram& d, const std::string& path) {
   }
   p.label(-xl, -0.93 * ymax, " X = -1/μ");
   p.label(xl, -0.93 * ymax, " X = 1/μ");
-  p.render(path);
+  p.render(path, format);
 }
 
 void add_diagram(CLI::App& app) {
@@ -168,18 +168,26 @@ void add_diagram(CLI::App& app) {
   add_geometry_options(*cmd, o->geometry);
   add_ratio_options(*cmd, o->ratios);
   cmd->add_option("--json", o->json, "write the diagram as JSON (- for stdout)")->type_name("FILE|-");
-  cmd->add_option("--csv", o->csv, "write the lines' end points and the region's vertices")->type_name("FILE");
+  cmd->add_option("--csv", o->csv, "write the lines' end points and the region's vertices")->type_name("FILE|-");
   cmd->add_option("--svg", o->svg, "draw the diagram as SVG")->type_name("FILE");
   cmd->add_option("--png", o->png, "draw the diagram as PNG")->type_name("FILE");
   cmd->add_option("--pdf", o->pdf, "draw the diagram as PDF")->type_name("FILE");
   cmd->callback([o] {
+    OutputPlan plan;
+    plan.add("--json", o->json);
+    plan.add("--csv", o->csv);
+    const std::pair<const std::string*, PlotFormat> plots[] = {
+        {&o->svg, PlotFormat::Svg}, {&o->png, PlotFormat::Png}, {&o->pdf, PlotFormat::Pdf}};
+    for (const auto& [path, format] : plots) plan.add_plot(fmt::format("--{}", plot_extension(format).substr(1)), *path, format);
+    plan.check();  // every destination writable, none twice, before the work
     const Diagram d = compute(*o);
     // Everything is computed; render plots first (they can fail), then text.
-    for (const auto& path : {o->svg, o->png, o->pdf})
-      if (!path.empty()) plot(d, path);
+    bool stdout_taken = o->json == "-" || o->csv == "-";
+    for (const auto& [path, format] : plots)
+      if (!path->empty()) plot(d, *path, format), stdout_taken |= *path == "-";
     if (!o->csv.empty()) write_output(o->csv, to_csv(d));
     if (!o->json.empty()) write_output(o->json, to_json(d).dump(2) + "\n");
-    if (o->json != "-" && o->csv != "-") std::cout << summary(d);
+    if (!stdout_taken) std::cout << summary(d);
   });
 }
 DUALPEG_COMMAND(add_diagram);

@@ -4,13 +4,16 @@
 // restrictive configuration and the fan of lines with its cone apex.
 // Every solver's envelope is compared with the structure reference (no
 // optimiser) and, for information, with a grid search.
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
 #include <sstream>
+#include <unistd.h>
 
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/command.hpp"
 #include "support/json.hpp"
 #include "support/options.hpp"
@@ -24,7 +27,7 @@ struct EnvelopeCliOptions {
   std::string mode;
   GeometryOptions geometry;
   std::string k_range, q_range, mu_range;
-  int samples = 201;
+  long samples = 201;
   std::string solver = "nlopt", nlopt_global = "direct-l";
   int max_iterations = 200;
   std::string fan_k = "0,0.25,0.5,1,2,4,inf";
@@ -39,12 +42,45 @@ struct SolverRun {
 
 std::vector<double> parse_list(const std::string& text, const std::string& what) {
   std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) out.push_back(parse_ratio(item, what));
-  if (out.empty()) throw InputError(fmt::format("{} must list at least one value", what));
+  std::size_t start = 0;
+  while (true) {  // "a,b,,c" and a trailing comma are errors, not skipped
+    const auto comma = text.find(',', start);
+    out.push_back(parse_ratio(text.substr(start, comma == std::string::npos ? comma : comma - start), what));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() > 64) throw InputError(fmt::format("{} lists {} values; at most 64 are drawn", what, out.size()));
   return out;
 }
+
+// An integer in [lo, hi] by the one number grammar (no sign tricks, no hex).
+long parse_count(const std::string& text, const std::string& what, long lo, long hi) {
+  const double v = parse_number(text, what);
+  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    throw InputError(fmt::format("{} must be a whole number from {} to {} (got '{}')", what, lo, hi, echo(text)));
+  return static_cast<long>(v);
+}
+
+// Stage-by-stage progress on stderr, only when it is a terminal.
+class Progress {
+ public:
+  explicit Progress(int stages) : stages_(stages), on_(::isatty(STDERR_FILENO) == 1) {}
+  ~Progress() { if (on_ && shown_) std::cerr << "\r\033[K" << std::flush; }
+  void stage(const std::string& what) {
+    if (!on_) return;
+    ++done_;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    std::cerr << fmt::format("\r\033[Kdualpeg envelope: {:3.0f}% ({}/{}) {} [{:.1f} s]", 100.0 * (done_ - 1) / stages_, done_,
+                             stages_, what, s)
+              << std::flush;
+    shown_ = true;
+  }
+
+ private:
+  int stages_, done_ = 0;
+  bool on_, shown_ = false;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
 
 nlohmann::json args_json(const Parameters& p, bool uses_q) {
   return {{"k", number(p.k)}, {"q", uses_q ? number(p.q) : nlohmann::json(nullptr)},
@@ -65,15 +101,19 @@ void add_envelope(CLI::App& app) {
       ->type_name("LO:HI");
   cmd->add_option("--mu-range", o->mu_range, "admissible friction: LO:HI (default: the geometry's mu)")
       ->type_name("LO:HI");
-  cmd->add_option("--samples", o->samples, "X samples over [-1/mu_hi, 1/mu_hi] (default 201)")
-      ->check(CLI::Range(2, 1000000));
+  cmd->add_option_function<std::string>(
+         "--samples", [o](const std::string& s) { o->samples = parse_count(s, "--samples", 2, 1000000); },
+         "X samples over [-1/mu_hi, 1/mu_hi], 2 to 1000000 (default 201)")
+      ->type_name("N");
   cmd->add_option("--solver", o->solver, "ipopt, nlopt or both (default nlopt)")
       ->check(CLI::IsMember({"ipopt", "nlopt", "both"}));
-  cmd->add_option("--nlopt-global", o->nlopt_global, "NLopt's global stage: direct-l or mlsl")
-      ->check(CLI::IsMember({"direct-l", "mlsl"}));
-  cmd->add_option("--max-iterations", o->max_iterations,
-                  "iteration limit of each local solve (default 200); hitting it is a failure")
-      ->check(CLI::Range(0, 1000000));
+  auto* nlopt_global = cmd->add_option("--nlopt-global", o->nlopt_global, "NLopt's global stage: direct-l or mlsl")
+                           ->check(CLI::IsMember({"direct-l", "mlsl"}));
+  cmd->add_option_function<std::string>(
+         "--max-iterations",
+         [o](const std::string& s) { o->max_iterations = static_cast<int>(parse_count(s, "--max-iterations", 0, 1000000)); },
+         "iteration limit of each local solve, 0 to 1000000 (default 200); hitting it is a failure")
+      ->type_name("N");
   cmd->add_option("--fan-k", o->fan_k, "k values of the plotted fan (default 0,0.25,0.5,1,2,4,inf)")
       ->type_name("K,K,...");
   cmd->add_option("--json", o->json, "write the result as JSON")->type_name("FILE|-");
@@ -84,7 +124,17 @@ void add_envelope(CLI::App& app) {
       ->type_name("FILE");
   cmd->add_option("--ratio-png", o->ratio_png, "plot (b) as PNG")->type_name("FILE");
 
-  cmd->callback([o] {
+  cmd->callback([o, nlopt_global] {
+    if (nlopt_global->count() > 0 && o->solver == "ipopt")
+      throw InputError("--nlopt-global sets NLopt's global stage: it needs --solver nlopt or both");
+    OutputPlan plan;
+    plan.add("--json", o->json);
+    plan.add("--csv", o->csv);
+    plan.add_plot("--svg", o->svg, PlotFormat::Svg);
+    plan.add_plot("--png", o->png, PlotFormat::Png);
+    plan.add_plot("--ratio-svg", o->ratio_svg, PlotFormat::Svg);
+    plan.add_plot("--ratio-png", o->ratio_png, PlotFormat::Png);
+    plan.check();  // every destination writable, none twice, before the work
     const Mode mode = parse_mode(o->mode);
     const Geometry g = resolve_geometry(o->geometry, mode);
     ParameterBox box;
@@ -94,22 +144,35 @@ void add_envelope(CLI::App& app) {
     const EnvelopeProblem problem(mode, g, box);
     const std::vector<double> fan_k = parse_list(o->fan_k, "--fan-k");
 
-    // Solve, then compare with the references (no optimiser).
-    const Envelope structure = reference_envelope(problem, o->samples, Reference::Structure);
-    const Envelope grid = reference_envelope(problem, o->samples, Reference::Grid);
+    // Solve, then compare with the references (no optimiser). The grid is for
+    // information: its size is budgeted so that it costs about what a solver
+    // sweep does (2e7 line evaluations), never less than the box corners.
+    const int n_samples = static_cast<int>(o->samples);
+    Progress progress(o->solver == "both" ? 5 : 4);
+    progress.stage("structure reference");
+    const Envelope structure = reference_envelope(problem, n_samples, Reference::Structure);
+    int free = 0;
+    for (const auto& r : problem.share_box()) free += r.degenerate() ? 0 : 1;
+    const double budget = std::min(20000.0, 2e7 / n_samples);
+    const int grid_points =
+        free == 0 ? 1 : std::max(2, static_cast<int>(std::floor(std::pow(budget, 1.0 / free) + 1e-9)));
+    progress.stage("grid reference");
+    const Envelope grid = reference_envelope(problem, n_samples, Reference::Grid, grid_points);
     std::vector<SolverRun> runs;
     for (Solver s : {Solver::Ipopt, Solver::NLopt}) {
       if (o->solver != "both" && o->solver != solver_name(s)) continue;
+      progress.stage(fmt::format("{} sweep", solver_name(s)));
       EnvelopeOptions eo;
       eo.solver = s;
       eo.max_iterations = o->max_iterations;
       eo.nlopt_global = o->nlopt_global == "mlsl" ? NloptGlobal::MlslLds : NloptGlobal::DirectL;
-      SolverRun run{s, compute_envelope(problem, o->samples, eo)};
+      SolverRun run{s, compute_envelope(problem, n_samples, eo)};
       run.deviation = max_deviation(run.envelope, structure);
       run.deviation_grid = max_deviation(run.envelope, grid);
       runs.push_back(std::move(run));
     }
     const Envelope& env = runs.back().envelope;  // nlopt's when both ran
+    progress.stage("guaranteed region and worst case");
     const GuaranteedRegion gr = guaranteed_region(problem, env);
     const WorstCase worst = worst_case(problem);
     const double q_fan = problem.uses_q() ? problem.box().q->lo : 1.0;
@@ -152,7 +215,8 @@ void add_envelope(CLI::App& app) {
                          {"area", worst.area},
                          {"evaluations", worst.evaluations}};
       j["reference"] = {{"kind", "structure (t-vertices x {mu ends, mu*}), no optimiser"},
-                        {"grid", "every box corner plus a uniform grid in (t_k, t_q, mu)"}};
+                        {"grid", "every box corner plus a uniform grid in (t_k, t_q, mu)"},
+                        {"grid_points", grid_points}};
       for (const auto& r : runs)
         j["solvers"][std::string(solver_name(r.solver))] = {
             {"max_deviation", r.deviation},
@@ -207,8 +271,8 @@ void add_envelope(CLI::App& app) {
         p.point(fan_plus.apex->x(), fan_plus.apex->y(),
                 fmt::format("apex ({:.3g}, {:.4g})", fan_plus.apex->x(), fan_plus.apex->y()),
                 /*label_left=*/fan_plus.apex->x() > 0);
-      for (const auto& path : {o->svg, o->png})
-        if (!path.empty()) p.render(path);
+      if (!o->svg.empty()) p.render(o->svg, PlotFormat::Svg);
+      if (!o->png.empty()) p.render(o->png, PlotFormat::Png);
     }
     if (!o->ratio_svg.empty() || !o->ratio_png.empty()) {
       // (b) Y⁺ against the force ratio, as t = k/(1+k) ∈ [0, 1], at five X.
@@ -224,10 +288,12 @@ void add_envelope(CLI::App& app) {
         }
         p.curve(pts, fmt::format("X = {:.3g}", X));
       }
-      for (const auto& path : {o->ratio_svg, o->ratio_png})
-        if (!path.empty()) p.render(path);
+      if (!o->ratio_svg.empty()) p.render(o->ratio_svg, PlotFormat::Svg);
+      if (!o->ratio_png.empty()) p.render(o->ratio_png, PlotFormat::Png);
     }
-    if (o->json != "-" && o->csv != "-") {
+    const bool stdout_taken = o->json == "-" || o->csv == "-" || o->svg == "-" || o->png == "-" ||
+                              o->ratio_svg == "-" || o->ratio_png == "-";
+    if (!stdout_taken) {
       for (const auto& r : runs)
         std::cout << fmt::format("{}: max deviation {:.3g} from the structure reference ({:.3g} "
                                  "from the grid), {} iterations, {:.4f} s\n",

@@ -55,12 +55,16 @@ verify::Figure section_figure(Mode m, const std::string& dir) {
 }
 
 void run(const VerifyOptions& o) {
+  // Destinations first (output.hpp): a bad --report or --json is exit 2, early.
+  if (!o.report.empty()) prepare_output_directory(o.report, "--report");
+  OutputPlan plan;
+  plan.add("--json", o.json);
+  plan.check();
   const auto files = verify::load_derivations(o.derivations);
   verify::CheckReport rep = verify::check(files);
   rep.numeric = verify::cross_check(files, rep, o.samples, verify::kCrossCheckSeed,
                                     o.threads);
   if (!o.report.empty()) {
-    std::filesystem::create_directories(o.report);
     std::vector<verify::Figure> figs;
     for (Mode m : kAllModes) {
       if (m == Mode::OnePoint) continue;

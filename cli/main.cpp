@@ -1,35 +1,95 @@
 // dualpeg — the command. Subcommands register themselves (support/command.hpp).
-// Exit status: 0 done, 2 bad input (message on stderr), 3 internal or solver
-// failure.
+// Exit status: 0 done, 2 bad input or an output that cannot be written
+// (message on stderr), 3 internal or solver failure.
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <iostream>
+#include <string_view>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/command.hpp"
+#include "support/output.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+// Every option that takes a value refuses an empty one (`--json ''` would
+// otherwise read as "not given" and be silently ignored).
+void refuse_empty_values(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    if (opt->get_type_size() == 0) continue;  // a flag
+    opt->check(CLI::Validator(
+        [](std::string& value) {
+          return value.empty() ? std::string("the value is empty (give a file, a number or a word)")
+                               : std::string();
+        },
+        "", "non-empty"));
+  }
+  for (CLI::App* sub : app.get_subcommands({})) refuse_empty_values(*sub);
+}
+
+// The first argument names a subcommand unless it is an option.
+std::string unknown_subcommand(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return "";
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == argv[1]) return "";
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  return fmt::format("unknown subcommand '{}': expected one of {} (see --help)",
+                     dualpeg::echo(argv[1]), names);
+}
+
+int run(int argc, char** argv) {
   CLI::App app{
       "dualpeg: jamming analysis of dual peg-in-hole insertion (paper 'Jamming Diagram of Dual "
       "Pegs')"};
+  app.set_version_flag("--version", std::string("dualpeg ") + DUALPEG_VERSION);
   app.require_subcommand(1);
   for (auto add : dualpeg::cli::command_registry()) add(app);
+  refuse_empty_values(app);
+  if (const auto why = unknown_subcommand(app, argc, argv); !why.empty()) {
+    std::cerr << "dualpeg: " << why << "\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
-    return app.exit(e);
+    return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    // One line, like every other input error.
-    std::cerr << "dualpeg: " << e.what() << " (see --help)\n";
+    // One line, like every other input error; user text in it is cut.
+    std::cerr << "dualpeg: " << dualpeg::echo(e.what(), 300) << " (see --help)\n";
     return 2;
-  } catch (const dualpeg::InputError& e) {
-    std::cerr << "dualpeg: " << e.what() << "\n";
-    return 2;
-  } catch (const dualpeg::SolverError& e) {
-    std::cerr << "dualpeg: solver failure: " << e.what() << "\n";
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "dualpeg: internal error: " << e.what() << "\n";
-    return 3;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  dualpeg::cli::install_signal_guard();
+  int status = 0;
+  try {
+    status = run(argc, argv);
+    dualpeg::cli::finish_standard_output();
+  } catch (const dualpeg::InputError& e) {
+    std::cerr << "dualpeg: " << e.what() << "\n";
+    status = 2;
+  } catch (const dualpeg::SolverError& e) {
+    std::cerr << "dualpeg: solver failure: " << e.what() << "\n";
+    status = 3;
+  } catch (const std::exception& e) {
+    std::cerr << "dualpeg: internal error: " << e.what() << "\n";
+    status = 3;
+  }
+  if (status != 2) {
+    // What the command printed must have reached standard output.
+    try {
+      dualpeg::cli::finish_standard_output();
+    } catch (const dualpeg::InputError& e) {
+      std::cerr << "dualpeg: " << e.what() << "\n";
+      status = 2;
+    }
+  }
+  return status;
 }

@@ -1,7 +1,8 @@
-# libFuzzer targets: one program per reader. Build with the `fuzz` preset
-# (clang); run with scripts/fuzz.sh. Inputs that once crashed live in
-# fuzz/regressions/<target>/ and are replayed by the test suite.
-foreach(target geometry wrench_csv)
+# libFuzzer targets: one program per reader of user bytes. Build with the
+# `fuzz` preset (clang); run with scripts/fuzz.sh, which seeds them from the
+# real data folders (geometries/, derivations/). Inputs that once misbehaved
+# live in fuzz/regressions/<target>/ and are replayed by the test suite.
+foreach(target geometry wrench_csv csv_stream)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE dualpeg_cli_support)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

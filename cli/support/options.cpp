@@ -7,24 +7,29 @@
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/geometry.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/output.hpp"
 
 namespace dualpeg::cli {
 
 double parse_number(const std::string& text, const std::string& what) {
-  const auto v = parse_double(text);
-  if (!v) throw InputError(fmt::format("{} must be a number (got '{}')", what, text));
-  if (!std::isfinite(*v)) throw InputError(fmt::format("{} must be finite (got '{}')", what, text));
-  return *v;
+  const Number n = read_number(text);
+  if (n.status != NumberStatus::Ok)
+    throw InputError(fmt::format("{} {} (got '{}')", what, number_problem(n.status), echo(text)));
+  if (!std::isfinite(n.value)) throw InputError(fmt::format("{} must be finite (got '{}')", what, echo(text)));
+  return n.value;
 }
 
 double parse_ratio(const std::string& text, const std::string& what) {
-  const auto v = parse_double(text);
-  if (!v || std::isnan(*v))
-    throw InputError(fmt::format("{} must be a number >= 0 or 'inf' (got '{}')", what, text));
-  if (*v < 0) throw InputError(fmt::format("{} must be >= 0 (got '{}')", what, text));
-  return *v;
+  const Number n = read_number(text);
+  if (n.status == NumberStatus::Malformed)
+    throw InputError(fmt::format("{} must be a number >= 0 or 'inf' (got '{}')", what, echo(text)));
+  if (n.status != NumberStatus::Ok)
+    throw InputError(fmt::format("{} {} (got '{}'; write 'inf' for an infinite ratio)", what,
+                                 number_problem(n.status), echo(text)));
+  if (n.value < 0) throw InputError(fmt::format("{} must be >= 0 (got '{}')", what, echo(text)));
+  return n.value;
 }
 
 void add_geometry_options(CLI::App& cmd, GeometryOptions& o) {
@@ -157,13 +162,25 @@ void add_mode_option(CLI::App& cmd, std::string& mode) {
 }
 
 void add_ratio_options(CLI::App& cmd, RatioOptions& o) {
-  cmd.add_option("--k", o.k, "force ratio k >= 0 or inf (three-, four-point; default 1)")
+  cmd.add_option_function<std::string>(
+         "--k", [&o](const std::string& s) { o.k = s; },
+         "force ratio k >= 0 or inf (three-, four-point; default 1)")
       ->type_name("K");
-  cmd.add_option("--q", o.q, "force ratio q >= 0 or inf (four-point; default 1)")->type_name("Q");
+  cmd.add_option_function<std::string>(
+         "--q", [&o](const std::string& s) { o.q = s; }, "force ratio q >= 0 or inf (four-point; default 1)")
+      ->type_name("Q");
 }
 
-ForceRatios resolve_ratios(const RatioOptions& o) {
-  return {parse_ratio(o.k, "--k"), parse_ratio(o.q, "--q")};
+ForceRatios resolve_ratios(const RatioOptions& o, Mode m) {
+  // A ratio the mode does not have would be ignored: refuse it.
+  if (o.k && !mode_uses_k(m))
+    throw InputError(fmt::format("--k: {} contact has no force ratio k (only three- and four-point "
+                                 "contact have)",
+                                 mode_name(m)));
+  if (o.q && !mode_uses_q(m))
+    throw InputError(fmt::format("--q: {} contact has no force ratio q (only four-point contact has)",
+                                 mode_name(m)));
+  return {o.k ? parse_ratio(*o.k, "--k") : 1.0, o.q ? parse_ratio(*o.q, "--q") : 1.0};
 }
 
 }  // namespace dualpeg::cli

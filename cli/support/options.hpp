@@ -40,15 +40,18 @@ Geometry parse_geometry_toml(std::string_view text, const std::string& source_na
 // --mode MODE (required).
 void add_mode_option(CLI::App& cmd, std::string& mode);
 
-// --k, --q: a number >= 0 or "inf".
+// --k, --q: a number >= 0 or "inf" (default 1 each).
 struct RatioOptions {
-  std::string k = "1", q = "1";
+  std::optional<std::string> k, q;
 };
 void add_ratio_options(CLI::App& cmd, RatioOptions& o);
-ForceRatios resolve_ratios(const RatioOptions& o);
+// The ratios for mode m; throws InputError for a malformed value or for a ratio
+// the mode does not have (--k for a one- or two-point mode, --q but for four-point).
+ForceRatios resolve_ratios(const RatioOptions& o, Mode m);
 // Parses a force-ratio value ("inf" allowed); throws InputError naming `what`.
 double parse_ratio(const std::string& text, const std::string& what);
-// Parses a finite number; throws InputError naming `what`.
+// Parses a finite number by the one grammar (dualpeg/parse.hpp); throws
+// InputError naming `what`.
 double parse_number(const std::string& text, const std::string& what);
 
 }  // namespace dualpeg::cli

@@ -1,16 +1,133 @@
-// dualpeg CLI — writing results without partial files.
+// dualpeg CLI — every file the command writes or reads, in one place.
 //
-// write_output(path, text): "-" writes to stdout; any other path is written to
-// a temporary file in the same directory and renamed over the target, so a
-// reader never sees half a file. Compute everything first, then write.
+// Outputs. A destination is checked before anything is computed
+// (OutputPlan::check), so a bad path gives an early, clear error and no work
+// is wasted; then the result is written with write_output / OutputFile:
+//   "-"                          standard output (write errors are reported as
+//                                "cannot write standard output: ...");
+//   a regular file or a new name a temporary in the same directory, fsync'ed
+//                                and renamed over the target: a reader never
+//                                sees half a file, and an error leaves the old
+//                                file as it was. A replaced file keeps its mode;
+//   a symbolic link              its (final) target is written as above; the
+//                                link stays a link;
+//   a character device or FIFO   written directly, never replaced (as root too);
+//   a directory, block device,   refused.
+//   socket
+// Every failure to write is an InputError naming the path and the reason
+// (exit status 2): the destination the caller chose cannot take the output.
+//
+// Typical use, in a subcommand's callback:
+//   OutputPlan plan;
+//   plan.add("--json", o.json);
+//   plan.add_plot("--svg", o.svg, PlotFormat::Svg);
+//   plan.check();                       // throws InputError before any work
+//   ... compute ...
+//   write_output(o.json, text);
+//
+// Temporaries (and a running gnuplot) are registered with the signal guard:
+// SIGINT, SIGTERM and SIGHUP remove them and stop the child before the process
+// dies of the signal (install_signal_guard, called once by main).
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <string_view>
+#include <sys/types.h>
+#include <vector>
 
 namespace dualpeg::cli {
 
+// The largest file read_file accepts (geometry TOML, derivation files): 4 MiB.
+inline constexpr std::size_t kMaxInputFileBytes = std::size_t{4} << 20;
+
+// Reads a whole file of at most max_bytes; throws InputError naming the file
+// when it is missing, a directory, unreadable or larger than the cap.
+std::string read_file(const std::string& path, std::size_t max_bytes = kMaxInputFileBytes);
+
+// The image formats a plot option writes; the file name must end in the
+// format's extension (".svg", ".png", ".pdf"), or be "-" for stdout.
+enum class PlotFormat { Svg, Png, Pdf };
+std::string_view plot_extension(PlotFormat f);
+
+// The outputs one run will write, checked together before the work starts.
+class OutputPlan {
+ public:
+  // Adds the destination of `option`; an empty path means "not requested".
+  void add(std::string option, std::string path);
+  // Adds a plot destination whose extension must match the format.
+  void add_plot(std::string option, std::string path, PlotFormat format);
+  // Throws InputError when a destination cannot be written (missing or
+  // unwritable directory, a directory, a block device or socket), when a plot
+  // file name does not match its format, or when two options write to the
+  // same place (both "-", or one file under two names).
+  void check() const;
+
+ private:
+  struct Entry {
+    std::string option, path;
+  };
+  std::vector<Entry> entries_;
+};
+
+// Checks one destination as OutputPlan::check does (throws InputError).
+void check_output_path(const std::string& path, const std::string& option);
+
+// An output being written: open, write any number of times, commit. A
+// regular-file destination becomes visible only at commit(); destroying an
+// uncommitted OutputFile removes its temporary.
+class OutputFile {
+ public:
+  explicit OutputFile(const std::string& path);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  // Buffers text; writes out when the buffer is full. Throws InputError.
+  void write(std::string_view text);
+  // Writes the buffer out now (a stream consumer wants to see rows as they come).
+  void flush();
+  // Flushes, fsyncs and renames into place. Throws InputError.
+  void commit();
+
+ private:
+  void write_all(const char* data, std::size_t size);
+  [[noreturn]] void fail(int error_number);
+
+  std::string path_;    // as the user wrote it (for messages)
+  std::string target_;  // where the bytes end up (symlinks resolved)
+  std::string temp_;    // the temporary, for a regular-file target
+  int fd_ = -1;
+  int slot_ = -1;  // signal-guard registration of temp_
+  bool is_stdout_ = false, committed_ = false;
+  mode_t mode_ = 0;
+  std::string buffer_;
+};
+
+// Writes text to path ("-" = stdout) as described above; throws InputError.
 void write_output(const std::string& path, const std::string& text);
-// Reads a whole file; throws InputError naming the file when it cannot.
-std::string read_file(const std::string& path);
+
+// Makes sure dir is a directory the command can write files into (creating
+// it, and only it, when missing: its parent must exist). Throws InputError
+// naming `option` and the reason otherwise.
+void prepare_output_directory(const std::string& dir, const std::string& option);
+
+// --- process-wide guards (main.cpp) ----------------------------------------
+
+// Ignores SIGPIPE (a closed pipe becomes an EPIPE write error), installs the
+// SIGINT/SIGTERM/SIGHUP cleanup and makes sure descriptors 0, 1, 2 are open
+// (a closed one is taken by /dev/null, or /dev/full for stdout, so no file the
+// command opens can land on it; output to a closed stdout is then reported).
+void install_signal_guard();
+// Registers a path (file or empty directory) for removal on a fatal signal;
+// returns the slot for unregister_temporary (-1 when the table is full).
+int register_temporary(const std::string& path);
+void unregister_temporary(int slot);
+// The child process to kill (and reap) on a fatal signal; 0 for none.
+void register_child(pid_t pid);
+
+// Flushes std::cout and stdout; throws InputError "cannot write standard
+// output: ..." when anything written to them was lost.
+void finish_standard_output();
 
 }  // namespace dualpeg::cli

@@ -1,34 +1,180 @@
 #include "support/plot.hpp"
 
 #include <algorithm>
-#include <cstdio>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <fmt/format.h>
 #include <limits>
+#include <poll.h>
+#include <spawn.h>
+#include <stdexcept>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/output.hpp"
+
+extern char** environ;
 
 namespace dualpeg::cli {
 namespace {
 
+// A gnuplot string literal. Single quotes: gnuplot substitutes backquoted
+// commands and macros inside double quotes, never inside single quotes, where
+// the only special character is the quote itself (written twice). Control
+// characters could end the command line: our texts never hold them, and a
+// text that does is refused rather than spliced.
 std::string quoted(const std::string& s) {
-  std::string out = "\"";
+  std::string out = "'";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      throw std::invalid_argument(fmt::format("plot text with a control character: {}", echo(s)));
     out += c;
+    if (c == '\'') out += '\'';
   }
-  return out + "\"";
+  return out + "'";
 }
 
-std::string terminal_for(const std::string& path) {
-  const auto ext = std::filesystem::path(path).extension().string();
-  if (ext == ".svg") return "svg size 960,680 dynamic enhanced font 'Helvetica,14' background rgb 'white'";
-  if (ext == ".png") return "pngcairo size 1280,900 enhanced font 'Helvetica,14' background rgb 'white'";
-  if (ext == ".pdf") return "pdfcairo size 8in,5.6in enhanced font 'Helvetica,11'";
-  throw InputError(fmt::format("cannot plot to {}: the extension must be .svg, .png or .pdf", path));
+std::string terminal_for(PlotFormat f) {
+  switch (f) {
+    case PlotFormat::Svg:
+      return "svg size 960,680 dynamic enhanced font 'Helvetica,14' background rgb 'white'";
+    case PlotFormat::Png:
+      return "pngcairo size 1280,900 enhanced font 'Helvetica,14' background rgb 'white'";
+    case PlotFormat::Pdf: return "pdfcairo size 8in,5.6in enhanced font 'Helvetica,11'";
+  }
+  return "";
 }
+
+// Closes a descriptor once.
+void close_fd(int& fd) {
+  if (fd >= 0) ::close(fd);
+  fd = -1;
+}
+
+// Runs gnuplot in dir (argument vector, no shell; found on PATH), feeds it the
+// script on stdin and returns what it wrote on stderr (at most 64 KiB).
+// Throws SolverError when it cannot be started or does not exit with 0.
+void run_gnuplot(const std::string& dir, const std::string& script) {
+  int in[2], err[2];
+  if (::pipe2(in, O_CLOEXEC) != 0) throw SolverError(fmt::format("cannot start gnuplot: {}", std::strerror(errno)));
+  if (::pipe2(err, O_CLOEXEC) != 0) {
+    ::close(in[0]), ::close(in[1]);
+    throw SolverError(fmt::format("cannot start gnuplot: {}", std::strerror(errno)));
+  }
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, in[0], STDIN_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, err[1], STDERR_FILENO);
+  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults, none;
+  sigemptyset(&defaults);
+  for (int sig : {SIGPIPE, SIGINT, SIGTERM, SIGHUP}) sigaddset(&defaults, sig);
+  sigemptyset(&none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  char arg0[] = "gnuplot";
+  char* argv[] = {arg0, nullptr};
+  pid_t pid = 0;
+  const int spawned = ::posix_spawnp(&pid, "gnuplot", &actions, &attr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  ::close(in[0]);
+  ::close(err[1]);
+  if (spawned != 0) {
+    ::close(in[1]), ::close(err[0]);
+    throw SolverError(fmt::format("cannot start gnuplot: {} (install gnuplot-nox)", std::strerror(spawned)));
+  }
+  register_child(pid);
+  // Feed the script and drain stderr together, so neither pipe can fill up
+  // and stall the other.
+  std::string messages;
+  std::size_t sent = 0;
+  int to_child = in[1], from_child = err[0];
+  ::fcntl(to_child, F_SETFL, O_NONBLOCK);
+  while (to_child >= 0 || from_child >= 0) {
+    pollfd fds[2];
+    nfds_t n = 0;
+    if (to_child >= 0) fds[n++] = {to_child, POLLOUT, 0};
+    if (from_child >= 0) fds[n++] = {from_child, POLLIN, 0};
+    if (::poll(fds, n, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (nfds_t i = 0; i < n; ++i) {
+      if (fds[i].fd == to_child && (fds[i].revents & (POLLOUT | POLLERR | POLLHUP))) {
+        const ssize_t w = ::write(to_child, script.data() + sent, script.size() - sent);
+        if (w > 0) sent += static_cast<std::size_t>(w);
+        if ((w < 0 && errno != EAGAIN && errno != EINTR) || sent == script.size()) close_fd(to_child);
+      } else if (fds[i].fd == from_child && (fds[i].revents & (POLLIN | POLLERR | POLLHUP))) {
+        char buf[4096];
+        const ssize_t r = ::read(from_child, buf, sizeof buf);
+        if (r > 0 && messages.size() < 65536) messages.append(buf, static_cast<std::size_t>(r));
+        if (r == 0 || (r < 0 && errno != EINTR && errno != EAGAIN)) close_fd(from_child);
+      }
+    }
+  }
+  close_fd(to_child);
+  close_fd(from_child);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  register_child(0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    // gnuplot's own words, one line, cut.
+    std::string why = messages;
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    throw SolverError(fmt::format("gnuplot failed ({}): {}",
+                                  WIFEXITED(status) ? fmt::format("exit status {}", WEXITSTATUS(status))
+                                                    : fmt::format("signal {}", WTERMSIG(status)),
+                                  echo(why, 300)));
+  }
+}
+
+// A private directory for gnuplot to draw in, removed with what is in it
+// (also on SIGINT/SIGTERM, through the signal guard).
+class ScratchDir {
+ public:
+  ScratchDir() {
+    const char* base = std::getenv("TMPDIR");
+    std::string templ = std::string(base && *base ? base : "/tmp") + "/dualpeg-plot-XXXXXX";
+    if (!::mkdtemp(templ.data()))
+      throw SolverError(fmt::format("cannot make a temporary directory for gnuplot: {}", std::strerror(errno)));
+    dir_ = templ;
+    dir_slot_ = register_temporary(dir_);
+  }
+  ~ScratchDir() {
+    for (auto& [file, slot] : files_) {
+      ::unlink(file.c_str());
+      unregister_temporary(slot);
+    }
+    ::rmdir(dir_.c_str());
+    unregister_temporary(dir_slot_);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::string& path() const { return dir_; }
+  // A file in the directory, registered for removal.
+  std::string file(const std::string& name) {
+    const std::string p = dir_ + "/" + name;
+    files_.push_back({p, register_temporary(p)});
+    return p;
+  }
+
+ private:
+  std::string dir_;
+  int dir_slot_ = -1;
+  std::vector<std::pair<std::string, int>> files_;
+};
 
 }  // namespace
 
@@ -68,7 +214,14 @@ void Plot::set_axis_labels(std::string x, std::string y) {
 }
 
 void Plot::render(const std::string& path) const {
-  const std::string terminal = terminal_for(path);
+  const std::string lower = std::filesystem::path(path).extension().string();
+  for (PlotFormat f : {PlotFormat::Svg, PlotFormat::Png, PlotFormat::Pdf})
+    if (lower == plot_extension(f)) return render(path, f);
+  throw InputError(fmt::format("cannot plot to {}: the extension must be .svg, .png or .pdf", echo(path)));
+}
+
+void Plot::render(const std::string& path, PlotFormat format) const {
+  const std::string terminal = terminal_for(format);
   // The plot's range: given, or the data's bounding box with a margin.
   double x0 = x0_, x1 = x1_, y0 = y0_, y1 = y1_;
   if (!has_range_) {
@@ -83,10 +236,11 @@ void Plot::render(const std::string& path) const {
     const double mx = 0.08 * (x1 - x0 + 1e-12), my = 0.1 * (y1 - y0);
     x0 -= mx, x1 += mx, y0 -= my, y1 += my;
   }
-  const auto tmp = std::filesystem::path(path).parent_path() /
-                   fmt::format(".{}.tmp-{}", std::filesystem::path(path).filename().string(), ::getpid());
+  ScratchDir scratch;
+  const std::string image_name = fmt::format("plot{}", plot_extension(format));
+  const std::string image = scratch.file(image_name);
   std::string s;
-  s += fmt::format("set terminal {}\nset output {}\n", terminal, quoted(tmp.string()));
+  s += fmt::format("set terminal {}\nset output {}\n", terminal, quoted(image_name));
   s += fmt::format("set title {}\nset xlabel {}\nset ylabel {}\n", quoted(title_), quoted(xlabel_),
                    quoted(ylabel_));
   s += "set grid lc rgb '#dddddd'\nset xzeroaxis lt 1 lc rgb '#888888'\nset yzeroaxis lt 1 lc rgb '#888888'\n";
@@ -127,25 +281,15 @@ void Plot::render(const std::string& path) const {
   for (std::size_t i = 0; i < plots.size(); ++i) s += (i ? ", \\\n     " : "") + plots[i];
   s += "\nunset output\n";
 
-  const auto err = tmp.string() + ".err";
-  FILE* pipe = ::popen(fmt::format("gnuplot 2>{}", quoted(err)).c_str(), "w");
-  if (!pipe) throw SolverError("cannot start gnuplot (install gnuplot-nox)");
-  std::fwrite(s.data(), 1, s.size(), pipe);
-  const int status = ::pclose(pipe);
-  std::error_code ec;
-  if (status != 0 || !std::filesystem::exists(tmp)) {
-    std::string why;
-    try {
-      why = read_file(err);
-    } catch (...) {
-    }
-    std::filesystem::remove(tmp, ec);
-    std::filesystem::remove(err, ec);
-    throw SolverError(fmt::format("gnuplot failed to draw {}: {}", path, why));
+  run_gnuplot(scratch.path(), s);
+  std::string bytes;
+  try {
+    bytes = read_file(image, std::size_t{1} << 30);
+  } catch (const InputError& e) {
+    throw SolverError(fmt::format("gnuplot drew nothing for {}: {}", echo(path), e.what()));
   }
-  std::filesystem::remove(err, ec);
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError(fmt::format("cannot write {}: {}", path, ec.message()));
+  if (bytes.empty()) throw SolverError(fmt::format("gnuplot drew an empty file for {}", echo(path)));
+  write_output(path, bytes);
 }
 
 }  // namespace dualpeg::cli

@@ -1,8 +1,8 @@
 // dualpeg CLI — diagrams through gnuplot (driven through a pipe).
 //
 // A Plot collects layers in the normalised plane (X = Fx/Fz, Y = M/(r·Fz)) and
-// renders them to SVG, PNG or PDF by the file's extension. Rendering goes to a
-// temporary file that is renamed on success (no partial output).
+// renders them to SVG, PNG or PDF. gnuplot draws into a private temporary
+// directory; the image is then written like every other output (output.hpp).
 //
 //   Plot p("Two-point inner contact (eq. 7)");
 //   p.polygon(region.vertices, "slide region");
@@ -14,6 +14,8 @@
 #include <Eigen/Core>
 #include <string>
 #include <vector>
+
+#include "support/output.hpp"
 
 namespace dualpeg::cli {
 
@@ -37,8 +39,14 @@ class Plot {
   void label(double x, double y, const std::string& text);
   void set_range(double x0, double x1, double y0, double y1);
   void set_axis_labels(std::string x, std::string y);
-  // Renders to path (.svg, .png or .pdf). Throws InputError for another
-  // extension, SolverError when gnuplot fails.
+  // Renders in the format to path ("-" for stdout), through write_output.
+  // gnuplot is started with an argument vector (no shell), reads the script
+  // on a pipe and draws into a private temporary directory under a fixed
+  // name; no path reaches it. Throws SolverError when gnuplot fails,
+  // InputError when path cannot be written.
+  void render(const std::string& path, PlotFormat format) const;
+  // The same, the format taken from path's extension (.svg, .png or .pdf;
+  // InputError for another).
   void render(const std::string& path) const;
 
  private:

@@ -43,10 +43,14 @@ Range parse_range(std::string_view text, std::string_view what, RangeKind kind) 
                                                    : "LO:HI (numbers > 0)";
   if (colon == std::string_view::npos || text.find(':', colon + 1) != std::string_view::npos)
     throw InputError(fmt::format("{} must be {}, got '{}'", what, form, text));
-  const auto lo = parse_double(text.substr(0, colon));
-  const auto hi = parse_double(text.substr(colon + 1));
-  if (!lo || !hi) throw InputError(fmt::format("{} must be {}, got '{}'", what, form, text));
-  const Range r{*lo, *hi};
+  const Number lo = read_number(text.substr(0, colon)), hi = read_number(text.substr(colon + 1));
+  for (const Number& end : {lo, hi}) {
+    if (end.status == NumberStatus::Malformed)
+      throw InputError(fmt::format("{} must be {}, got '{}'", what, form, echo(text)));
+    if (end.status != NumberStatus::Ok)
+      throw InputError(fmt::format("{}: a range end {} (got '{}')", what, number_problem(end.status), echo(text)));
+  }
+  const Range r{lo.value, hi.value};
   validate(r, what, kind);
   return r;
 }
@@ -176,7 +180,19 @@ ParameterBox checked(Mode m, const Geometry& g, ParameterBox box) {
                                  mode_name(m)));
   if (mode_uses_q(m) && !box.q) box.q = Range{1, 1};
   if (box.q) validate(*box.q, "q range", RangeKind::ForceRatio);
-  if (box.mu) validate(*box.mu, "mu range", RangeKind::Friction);
+  if (box.mu) {
+    validate(*box.mu, "mu range", RangeKind::Friction);
+    // Each end must be a friction the geometry can be computed with.
+    for (double mu : {box.mu->lo, box.mu->hi}) {
+      Geometry gm = g;
+      gm.mu = mu;
+      try {
+        validate(gm);
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("mu range end {}: {}", mu, e.what()));
+      }
+    }
+  }
   return box;
 }
 
@@ -219,6 +235,11 @@ std::array<Range, 3> EnvelopeProblem::share_box() const {
   b[0] = {ratio_to_share(box_.k.lo), ratio_to_share(box_.k.hi)};
   b[1] = box_.q ? Range{ratio_to_share(box_.q->lo), ratio_to_share(box_.q->hi)} : Range{0.5, 0.5};
   b[2] = {mu_lo(), mu_hi()};
+  // A share range narrower than 1e-12 is one value: the line is affine in t
+  // (envelope structure), so it moves by < 1e-12·|dY/dt| across it, and the
+  // optimisers cannot tell its ends apart (issue 9: k in 1e-300:1e-299).
+  for (int i = 0; i < 2; ++i)
+    if (b[i].hi - b[i].lo < 1e-12) b[i].hi = b[i].lo;
   return b;
 }
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 
 namespace dualpeg {
 namespace {
@@ -48,11 +49,30 @@ void validate(const Geometry& g) {
     throw InputError(fmt::format(
         "geometry: sp (peg centre distance) must be >= r1 + r2 = {} or the pegs overlap (got {})",
         g.r1 + g.r2, g.sp));
-  if (!std::isfinite(g.lambda()) || !std::isfinite(g.sp / g.r()) || g.lambda() == 0)
+  // Scales double precision resolves (README "Scales"). The equilibrium rows
+  // mix lengths with friction moment arms, so the lines' coefficients are
+  // sums of terms of size μ·Sp/r, l/r and λ = l/(2rμ); the two-point band is
+  // 2λ high. Measured on eq. (7) (tests/cli/test_scales.cpp): verdicts are
+  // right up to λ ≈ 5e-15·Sp/r and down to 1/λ, μ·Sp/r, l/r ≈ 1e-14, then flip
+  // or the moment row degenerates. The bounds keep a factor >= 100 from there.
+  const auto within = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
+  const auto refuse = [](std::string_view what, double v, std::string_view bound) {
     throw InputError(fmt::format(
-        "geometry: the scales are too far apart to compute with (lambda = l/(2 r mu) = {}, "
-        "sp/r = {})",
-        g.lambda(), g.sp / g.r()));
+        "geometry: the scales are too far apart to compute with: {} = {:.3g} ({}; double "
+        "precision cannot resolve the diagram beyond)",
+        what, v, bound));
+  };
+  constexpr double kLo = 1e-12, kHi = 1e12;
+  if (!within(g.mu, kLo, kHi)) refuse("mu", g.mu, "allowed 1e-12 to 1e12");
+  if (!within(g.r1 / g.r2, kLo, kHi)) refuse("r1/r2", g.r1 / g.r2, "allowed 1e-12 to 1e12");
+  if (!within(g.l / g.r(), kLo, kHi)) refuse("l/r", g.l / g.r(), "allowed 1e-12 to 1e12");
+  if (!(g.sp / g.r() <= kHi)) refuse("sp/r", g.sp / g.r(), "allowed up to 1e12");
+  if (!within(g.sh / g.r(), kLo, kHi)) refuse("sh/r", g.sh / g.r(), "allowed 1e-12 to 1e12");
+  if (!(g.mu * g.sp / g.r() <= kHi)) refuse("mu*sp/r", g.mu * g.sp / g.r(), "allowed up to 1e12");
+  if (!(g.lambda() <= kHi)) refuse("lambda = l/(2 r mu)", g.lambda(), "allowed up to 1e12");
+  if (!(g.lambda() >= kLo * g.sp / g.r()))
+    refuse("lambda = l/(2 r mu)", g.lambda(),
+           fmt::format("the band 2 lambda must be at least 1e-12 * sp/r = {:.3g}", kLo * g.sp / g.r()));
 }
 
 std::string_view mode_name(Mode m) { return info(m).name; }
@@ -70,7 +90,7 @@ Mode parse_mode(std::string_view name) {
   throw InputError(fmt::format(
       "unknown mode '{}': expected one of one-point, two-point-inner, two-point-outer, "
       "three-point-outer, three-point-inner, four-point",
-      name));
+      echo(name)));
 }
 
 void check_mode_condition(const Geometry& g, Mode m) {
@@ -87,8 +107,8 @@ void check_mode_condition(const Geometry& g, Mode m) {
   }
   if (!holds)
     throw InputError(fmt::format(
-        "mode {} needs {} (paper §{}); got sp = {} and sh = {} (pass --any-spacing to "
-        "analyse it anyway)",
+        "mode {} needs {} (paper §{}; sp and sh within a relative 1e-9 count as equal); got "
+        "sp = {} and sh = {} (pass --any-spacing to analyse it anyway)",
         mode_name(m), mode_condition(m), mode_section(m), g.sp, g.sh));
 }
 

@@ -87,7 +87,8 @@ TEST_CASE("bad input: exit 2, one message, no output file") {
   const Case cases[] = {
       {"diagram --mode five-point", "unknown mode 'five-point'"},
       {"diagram --mode two-point-inner --mu 0 --l 5 --d 10 --sp 30 --sh 31", "mu (friction coefficient) must be > 0"},
-      {"diagram --mode two-point-inner --mu nan --l 5 --d 10 --sp 30 --sh 31", "--mu must be finite"},
+      {"diagram --mode two-point-inner --mu nan --l 5 --d 10 --sp 30 --sh 31", "--mu must be a number (got 'nan')"},
+      {"diagram --mode two-point-inner --mu inf --l 5 --d 10 --sp 30 --sh 31", "--mu must be finite"},
       {"diagram --mode two-point-inner --mu abc --l 5 --d 10 --sp 30 --sh 31", "--mu must be a number"},
       {"diagram --mode two-point-inner --mu 0.2 --l 5 --d 10 --sp 5 --sh 31", "the pegs overlap"},
       {"diagram --mode two-point-inner --mu 0.2 --l 5 --d 10 --sp 30", "missing --sh"},
@@ -150,7 +151,7 @@ TEST_CASE("the bundled geometry files are the built-in defaults") {
 TEST_CASE("the boundary tolerance must be a finite number >= 0") {
   auto r = run("classify --mode two-point-inner --wrench 1,10,3 --tol nan");
   REQUIRE(r.status == 2);
-  REQUIRE_THAT(r.err, Contains("--tol must be finite"));
+  REQUIRE_THAT(r.err, Contains("--tol must be a number (got 'nan')"));
   r = run("classify --mode two-point-inner --wrench 1,10,3 --tol -1");
   REQUIRE(r.status == 2);
   REQUIRE_THAT(r.err, Contains("--tol must be >= 0"));

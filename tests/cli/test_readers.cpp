@@ -26,7 +26,8 @@ TEST_CASE("wrench CSV: header in any order, rows without header, bad rows kept a
   REQUIRE_THAT(rows[1].error, Contains("expected at least 3"));
   REQUIRE_THROWS_WITH(cli::parse_wrench_csv("fx,fz,moment\n", "w.csv"),
                       Contains("w.csv:1: header has no column 'm'"));
-  REQUIRE_THAT(cli::parse_wrench_csv("1,nan,3\n", "w.csv")[0].error, Contains("fz must be finite"));
+  REQUIRE_THAT(cli::parse_wrench_csv("1,nan,3\n", "w.csv")[0].error, Contains("fz must be a number"));
+  REQUIRE_THAT(cli::parse_wrench_csv("1,inf,3\n", "w.csv")[0].error, Contains("fz must be finite"));
 }
 
 TEST_CASE("geometry TOML: d or r1 and r2, every key checked") {
@@ -47,10 +48,13 @@ TEST_CASE("geometry TOML: d or r1 and r2, every key checked") {
 }
 
 TEST_CASE("fuzzer regressions replay without crashing") {
+  // Every target's folder must exist and hold inputs: a replay of nothing
+  // would pass without testing anything.
   const fs::path root = fs::path(DUALPEG_SOURCE_DIR) / "fuzz" / "regressions";
-  int replayed = 0;
-  for (const char* target : {"geometry", "wrench_csv"}) {
-    if (!fs::exists(root / target)) continue;
+  for (const char* target : {"geometry", "wrench_csv", "csv_stream"}) {
+    INFO(target);
+    REQUIRE(fs::is_directory(root / target));
+    int replayed = 0;
     for (const auto& entry : fs::directory_iterator(root / target)) {
       const std::string text = cli_test::slurp(entry.path());
       INFO(entry.path());
@@ -58,13 +62,27 @@ TEST_CASE("fuzzer regressions replay without crashing") {
         if (std::string(target) == "geometry") {
           const Geometry g = cli::parse_geometry_toml(text, "regression");
           for (Mode m : kAllModes) (void)jamming_region(m, g);
-        } else {
+        } else if (std::string(target) == "wrench_csv") {
           (void)cli::parse_wrench_csv(text, "regression");
+        } else {
+          // The streamed path, through a pipe-like descriptor as classify reads it.
+          std::FILE* f = std::fopen(entry.path().c_str(), "rb");
+          REQUIRE(f != nullptr);
+          cli::WrenchCsvReader reader("regression");
+          cli::LineReader lines(::fileno(f), "regression", {}, 64);
+          std::string_view line;
+          try {
+            while (lines.next(line)) (void)reader.line(line);
+          } catch (...) {
+            std::fclose(f);
+            throw;
+          }
+          std::fclose(f);
         }
       } catch (const InputError&) {
       }
       ++replayed;
     }
+    REQUIRE(replayed > 0);
   }
-  SUCCEED("replayed " << replayed << " inputs");
 }

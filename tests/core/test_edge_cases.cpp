@@ -47,14 +47,18 @@ TEST_CASE("large friction: mu = 10") {
 }
 
 TEST_CASE("insertion depth near zero") {
-  // The two-point band has height 2λ = l/(rμ) = 2e-12 here: thin but real.
-  const Geometry g{.mu = 0.2, .l = 2e-12, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30};
+  // The two-point band has height 2λ = l/(rμ) = 2e-11 here, just above the
+  // refusal bound λ >= 1e-12·Sp/r = 6e-12 (geometry.cpp): thin but real.
+  const Geometry g{.mu = 0.2, .l = 1e-11 * 2, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30};
   check_geometry(g, 2, 0.5, 1e-12);
   const Region thin = jamming_region(Mode::TwoPointInner, g);
   REQUIRE_FALSE(thin.empty());
-  // The intercept λ = 1e-12 comes out of terms of size Sp/(4r) ≈ 1.5, so it
-  // carries an absolute error of a few 1e-17 (a relative 1e-4 here).
-  REQUIRE(thin.area == Approx(4 * g.lambda() / g.mu).epsilon(1e-4));
+  // The intercept λ = 1e-11 comes out of terms of size Sp/(4r) ≈ 1.5, so it
+  // carries an absolute error of a few 1e-17 (a relative 1e-5 here).
+  REQUIRE(thin.area == Approx(4 * g.lambda() / g.mu).epsilon(1e-5));
+  Geometry below = g;
+  below.l = 1e-11;  // λ = 5e-12 < 6e-12
+  REQUIRE_THROWS_WITH(validate(below), Contains("lambda = l/(2 r mu)"));
   Geometry zero = g;
   zero.l = 0;
   REQUIRE_THROWS_WITH(validate(zero), Contains("l (insertion depth) must be > 0"));

@@ -29,10 +29,10 @@ TEST_CASE("parse_range refuses invalid ranges with a clear message") {
                     Contains("--k-range") && Contains("greater than the upper end"));
   CHECK_THROWS_WITH(parse_range("-1:1", "--k-range", RangeKind::ForceRatio),
                     Contains(">= 0"));
+  // "nan" is not in the number grammar (dualpeg/parse.hpp).
   CHECK_THROWS_WITH(parse_range("nan:1", "--q-range", RangeKind::ForceRatio),
-                    Contains("--q-range") && Contains("must be numbers"));
-  CHECK_THROWS_WITH(parse_range("1:nan", "--k-range", RangeKind::ForceRatio),
-                    Contains("must be numbers"));
+                    Contains("--q-range") && Contains("'nan:1'"));
+  CHECK_THROWS_WITH(parse_range("1:nan", "--k-range", RangeKind::ForceRatio), Contains("LO:HI"));
   CHECK_THROWS_WITH(parse_range("1", "--k-range", RangeKind::ForceRatio), Contains("LO:HI"));
   CHECK_THROWS_WITH(parse_range("1:2:3", "--k-range", RangeKind::ForceRatio), Contains("LO:HI"));
   CHECK_THROWS_WITH(parse_range("a:2", "--k-range", RangeKind::ForceRatio), Contains("'a:2'"));
