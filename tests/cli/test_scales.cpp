@@ -86,8 +86,8 @@ TEST_CASE("the scale bounds, both sides, naming the fields") {
       // The band λ = l/(2rμ) >= 1e-12·Sp/r = 6e-12 (here l = 13e-12 gives 6.5e-12).
       {G{.mu = 0.2, .l = 1.3e-11, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30.02},
        G{.mu = 0.2, .l = 1.1e-11, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30.02}, "1e-12 * sp/r"},
-      {G{.mu = 1e-12, .l = 5e11, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30.02},
-       G{.mu = 1e-12, .l = 5e12, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30.02}, "lambda = l/(2 r mu) = 5e+23"},
+      {G{.mu = 1e-12, .l = 5, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30.02},
+       G{.mu = 1e-12, .l = 50, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30.02}, "lambda = l/(2 r mu) = 5e+12"},
       {G{.mu = 0.2, .l = 5, .r1 = 5e-12, .r2 = 5, .sp = 30, .sh = 30.02},
        G{.mu = 0.2, .l = 5, .r1 = 5e-13, .r2 = 5, .sp = 30, .sh = 30.02}, "r1/r2 = 1e-13"},
   };
