@@ -4,6 +4,7 @@
 // region it slides, outside it jams, within --tol of an edge it is on the
 // boundary. The margin is the signed distance to the nearest edge, > 0 inside.
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -51,6 +52,16 @@ std::string describe(const Verdict& v) {
                      *v.margin);
 }
 
+void append(fmt::memory_buffer& b, std::string_view s) { b.append(s.data(), s.data() + s.size()); }
+
+// A number to 10 significant digits ("%.10g", by std::to_chars), then a comma.
+void append_number(fmt::memory_buffer& b, double v, bool comma = true) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 10);
+  b.append(buf, res.ptr);
+  if (comma) b.push_back(',');
+}
+
 // Classifies every row of a wrench CSV as it arrives ("-" = stdin) and writes
 // each verdict out; memory does not grow with the input (wrench_csv.hpp).
 // Rows that cannot be read are reported on stderr (the first 20; then only
@@ -62,7 +73,7 @@ void classify_csv(const std::string& path, const std::string& out_path, const Re
   const bool from_stdin = path == "-";
   const std::string name = from_stdin ? "standard input" : path;
   const int fd = from_stdin ? STDIN_FILENO : ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(fmt::format("cannot read {}: {}", echo(path), std::strerror(errno)));
+  if (fd < 0) throw InputError(fmt::format("cannot read {}: {}", echo(path, 200), std::strerror(errno)));
   struct FdCloser {
     int fd;
     bool own;
@@ -70,7 +81,7 @@ void classify_csv(const std::string& path, const std::string& out_path, const Re
   } closer{fd, !from_stdin};
   struct stat st {};
   if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode))
-    throw InputError(fmt::format("cannot read {}: it is a directory", echo(path)));
+    throw InputError(fmt::format("cannot read {}: it is a directory", echo(path, 200)));
 
   OutputFile out(out_path);
   out.write("fx,fz,m,x,y,status,margin\n");
@@ -79,7 +90,7 @@ void classify_csv(const std::string& path, const std::string& out_path, const Re
   fmt::memory_buffer row_text;
   long invalid = 0, reported = 0;
   const auto report = [&](long line, const std::string& why) {
-    if (++reported <= 20) std::cerr << fmt::format("dualpeg: {}:{}: {}\n", echo(name), line, why);
+    if (++reported <= 20) std::cerr << fmt::format("dualpeg: {}:{}: {}\n", echo(name, 200), line, why);
   };
   std::string_view line;
   while (lines.next(line)) {
@@ -88,31 +99,38 @@ void classify_csv(const std::string& path, const std::string& out_path, const Re
     const Eigen::Vector3d& w = row->wrench;
     if (row->error.empty()) row->error = wrench_problem(w, r);
     row_text.clear();
-    auto it = std::back_inserter(row_text);
+    // fx, fz, m as they were written (numbers by the grammar: no other text
+    // of the input reaches a cell), then the verdict.
+    for (int c = 0; c < 3; ++c) {
+      const std::string_view t = row->text[static_cast<std::size_t>(c)];
+      row_text.append(t.data(), t.data() + t.size());
+      row_text.push_back(',');
+    }
     if (!row->error.empty()) {
       report(row->line, row->error);
       ++invalid;
-      for (int c = 0; c < 3; ++c)
-        it = row->read[static_cast<std::size_t>(c)] ? fmt::format_to(it, "{},", w(c)) : fmt::format_to(it, ",");
-      fmt::format_to(it, ",,invalid,\n");
+      append(row_text, ",,invalid,\n");
     } else {
       const Verdict v = classify(region, r, w, tol);
       if (v.status == Status::NoInsertionForce) {
         report(row->line, fmt::format("fz = {} <= 0: no insertion force, not classified", w(1)));
-        fmt::format_to(it, "{},{},{},,,{},\n", w(0), w(1), w(2), status_name(v.status));
-      } else if (v.margin) {
-        fmt::format_to(it, "{},{},{},{:.10g},{:.10g},{},{:.10g}\n", w(0), w(1), w(2), v.x, v.y,
-                       status_name(v.status), *v.margin);
+        append(row_text, ",,");
+        append(row_text, status_name(v.status));
+        append(row_text, ",\n");
       } else {
-        fmt::format_to(it, "{},{},{},{:.10g},{:.10g},{},\n", w(0), w(1), w(2), v.x, v.y,
-                       status_name(v.status));
+        append_number(row_text, v.x);
+        append_number(row_text, v.y);
+        append(row_text, status_name(v.status));
+        row_text.push_back(',');
+        if (v.margin) append_number(row_text, *v.margin, /*comma=*/false);
+        row_text.push_back('\n');
       }
     }
     out.write(std::string_view(row_text.data(), row_text.size()));
   }
   out.commit();
   if (reported > 20) std::cerr << fmt::format("dualpeg: ({} further messages not shown)\n", reported - 20);
-  if (invalid > 0) std::cerr << fmt::format("dualpeg: {} row(s) of {} could not be read\n", invalid, echo(name));
+  if (invalid > 0) std::cerr << fmt::format("dualpeg: {} row(s) of {} could not be read\n", invalid, echo(name, 200));
 }
 
 void add_classify(CLI::App& app) {

@@ -217,7 +217,7 @@ void Plot::render(const std::string& path) const {
   const std::string lower = std::filesystem::path(path).extension().string();
   for (PlotFormat f : {PlotFormat::Svg, PlotFormat::Png, PlotFormat::Pdf})
     if (lower == plot_extension(f)) return render(path, f);
-  throw InputError(fmt::format("cannot plot to {}: the extension must be .svg, .png or .pdf", echo(path)));
+  throw InputError(fmt::format("cannot plot to {}: the extension must be .svg, .png or .pdf", echo(path, 200)));
 }
 
 void Plot::render(const std::string& path, PlotFormat format) const {
@@ -286,9 +286,9 @@ void Plot::render(const std::string& path, PlotFormat format) const {
   try {
     bytes = read_file(image, std::size_t{1} << 30);
   } catch (const InputError& e) {
-    throw SolverError(fmt::format("gnuplot drew nothing for {}: {}", echo(path), e.what()));
+    throw SolverError(fmt::format("gnuplot drew nothing for {}: {}", echo(path, 200), e.what()));
   }
-  if (bytes.empty()) throw SolverError(fmt::format("gnuplot drew an empty file for {}", echo(path)));
+  if (bytes.empty()) throw SolverError(fmt::format("gnuplot drew an empty file for {}", echo(path, 200)));
   write_output(path, bytes);
 }
 

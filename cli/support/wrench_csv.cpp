@@ -80,11 +80,11 @@ std::optional<WrenchRow> WrenchCsvReader::line(std::string_view raw) {
         if (!same_name(fields[f], kColumns[c])) continue;
         if (at)
           throw InputError(fmt::format("{}:{}: header names column '{}' twice (fields {} and {})",
-                                       echo(source_), line_no_, kColumns[c], *at + 1, f + 1));
+                                       echo(source_, 200), line_no_, kColumns[c], *at + 1, f + 1));
         at = f;
       }
       if (!at)
-        throw InputError(fmt::format("{}:{}: header has no column '{}' (expected fx,fz,m)", echo(source_),
+        throw InputError(fmt::format("{}:{}: header has no column '{}' (expected fx,fz,m)", echo(source_, 200),
                                      line_no_, kColumns[c]));
       column_[static_cast<std::size_t>(c)] = *at;
     }
@@ -104,6 +104,7 @@ std::optional<WrenchRow> WrenchCsvReader::line(std::string_view raw) {
     if (n.status == NumberStatus::Ok && std::isfinite(n.value)) {
       r.wrench(c) = n.value;
       r.read[static_cast<std::size_t>(c)] = true;
+      r.text[static_cast<std::size_t>(c)] = fields[col];
     } else if (r.error.empty()) {
       r.error = n.status == NumberStatus::Ok
                     ? fmt::format("{} must be finite (got '{}')", kColumns[c], echo(fields[col]))
@@ -121,7 +122,7 @@ LineReader::LineReader(int fd, std::string source_name, std::function<void()> be
       source_(std::move(source_name)),
       before_wait_(std::move(before_wait)),
       max_line_(max_line),
-      buf_(std::max<std::size_t>(max_line + 1, 1 << 16)) {}
+      buf_(std::max<std::size_t>(2 * max_line + 1, 1 << 20)) {}
 
 bool LineReader::next(std::string_view& line) {
   while (true) {
@@ -131,7 +132,7 @@ bool LineReader::next(std::string_view& line) {
       const std::size_t len = nl ? static_cast<std::size_t>(nl - start) : end_ - begin_;
       ++line_no_;
       if (len > max_line_)
-        throw InputError(fmt::format("{}:{}: line longer than {} bytes: not a wrench CSV row", echo(source_),
+        throw InputError(fmt::format("{}:{}: line longer than {} bytes: not a wrench CSV row", echo(source_, 200),
                                      line_no_, max_line_));
       line = std::string_view(start, len);
       begin_ += nl ? len + 1 : len;
@@ -139,7 +140,7 @@ bool LineReader::next(std::string_view& line) {
     }
     if (eof_) return false;
     if (end_ - begin_ > max_line_)
-      throw InputError(fmt::format("{}:{}: line longer than {} bytes: not a wrench CSV row", echo(source_),
+      throw InputError(fmt::format("{}:{}: line longer than {} bytes: not a wrench CSV row", echo(source_, 200),
                                    line_no_ + 1, max_line_));
     // Keep the partial line, read more behind it.
     std::memmove(buf_.data(), buf_.data() + begin_, end_ - begin_);
@@ -149,7 +150,7 @@ bool LineReader::next(std::string_view& line) {
     ssize_t n;
     do n = ::read(fd_, buf_.data() + end_, buf_.size() - end_);
     while (n < 0 && errno == EINTR);
-    if (n < 0) throw InputError(fmt::format("cannot read {}: {}", echo(source_), std::strerror(errno)));
+    if (n < 0) throw InputError(fmt::format("cannot read {}: {}", echo(source_, 200), std::strerror(errno)));
     if (n == 0) eof_ = true;
     end_ += static_cast<std::size_t>(n > 0 ? n : 0);
   }
@@ -173,7 +174,7 @@ std::vector<WrenchRow> parse_wrench_csv(std::string_view text, const std::string
     auto nl = text.find('\n', start);
     if (nl == std::string_view::npos) nl = text.size();
     if (nl - start > kMaxCsvLineBytes)
-      throw InputError(fmt::format("{}: line longer than {} bytes: not a wrench CSV row", echo(source_name),
+      throw InputError(fmt::format("{}: line longer than {} bytes: not a wrench CSV row", echo(source_name, 200),
                                    kMaxCsvLineBytes));
     if (auto row = reader.line(text.substr(start, nl - start))) rows.push_back(std::move(*row));
     start = nl + 1;

@@ -42,6 +42,9 @@ struct WrenchRow {
   long line = 0;                            // 1-based line number in the input
   Eigen::Vector3d wrench = Eigen::Vector3d::Zero();  // the fields that were read
   std::array<bool, 3> read{};               // which of fx, fz, m were read
+  // The text of each field that was read (a number by the grammar), valid
+  // until the reader's next line() call: echoed as written, not reformatted.
+  std::array<std::string_view, 3> text{};
   std::string error;                        // why the row cannot be classified; empty if it can
 };
 

@@ -39,18 +39,23 @@ bool decimal_grammar(std::string_view s) {
 Number read_number(std::string_view text) {
   if (text == "inf" || text == "+inf") return {NumberStatus::Ok, std::numeric_limits<double>::infinity()};
   if (text == "-inf") return {NumberStatus::Ok, -std::numeric_limits<double>::infinity()};
-  if (!decimal_grammar(text)) return {NumberStatus::Malformed, 0};
-  // from_chars takes no leading '+'.
-  std::string_view body = text.front() == '+' ? text.substr(1) : text;
+  // from_chars (chars_format::general) reads exactly the decimal grammar plus
+  // the words inf, infinity and nan, and no leading '+': strip one '+', and
+  // refuse the words below (they come out non-finite).
+  std::string_view body = !text.empty() && text.front() == '+' ? text.substr(1) : text;
+  if (body.empty() || body.front() == '+' || (body.front() == '-' && text.front() == '+'))
+    return {NumberStatus::Malformed, 0};
   double v = 0;
   const auto [end, ec] = std::from_chars(body.data(), body.data() + body.size(), v);
   if (ec == std::errc::result_out_of_range) {
+    if (!decimal_grammar(text)) return {NumberStatus::Malformed, 0};
     // Overflow or underflow: strtod says which (it returns ±HUGE_VAL or a tiny value).
     const std::string s(body);
     const double approx = std::strtod(s.c_str(), nullptr);
     return {std::isinf(approx) ? NumberStatus::Overflow : NumberStatus::Underflow, 0};
   }
-  if (ec != std::errc() || end != body.data() + body.size()) return {NumberStatus::Malformed, 0};
+  if (ec != std::errc() || end != body.data() + body.size() || !std::isfinite(v))
+    return {NumberStatus::Malformed, 0};
   if (v != 0 && std::abs(v) < std::numeric_limits<double>::min()) return {NumberStatus::Underflow, 0};
   return {NumberStatus::Ok, v};
 }
