@@ -31,6 +31,9 @@ for b in bench_model bench_envelope bench_verify; do
     --benchmark_out="$out/$b.json" --benchmark_out_format=json >&2
 done
 
+# Streamed classify --csv against awk (issue 9): writes results/security.md.
+[[ -z ${SKIP_GBENCH:-} ]] && "$root/benchmarks/bench_classify_stream.sh" "$build" >&2
+
 # The symbolic check, cold (one fresh process per run), C++ and SymPy on the
 # same derivation files and the same contact sites.
 echo "== symbolic check: C++ (GiNaC) vs SymPy, $cold cold runs each" >&2

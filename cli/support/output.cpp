@@ -173,7 +173,10 @@ void OutputPlan::add_plot(std::string option, std::string path, PlotFormat forma
   if (path.empty()) return;
   std::string lower = path;
   for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (path != "-" && !ends_with(lower, plot_extension(format)))
+  // A device or FIFO has no extension to match (e.g. /dev/null, a pipe).
+  struct stat st {};
+  const bool special = ::stat(path.c_str(), &st) == 0 && (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode));
+  if (path != "-" && !special && !ends_with(lower, plot_extension(format)))
     throw InputError(fmt::format("{} writes {} images: the file name must end in {} (got {})", option,
                                  plot_extension(format).substr(1), plot_extension(format),
                                  quote(path)));
@@ -243,8 +246,7 @@ OutputFile::OutputFile(const std::string& path) : path_(path) {
     case Kind::RegularFile:
     case Kind::NewFile: {
       mode_ = kind == Kind::RegularFile ? static_cast<mode_t>(st.st_mode & 07777) : new_file_mode();
-      const fs::path t(target_);
-      std::string templ = (fs::path(parent_of(target_)) / ("." + t.filename().string() + ".tmp-XXXXXX")).string();
+      std::string templ = fmt::format("{}/.{}.tmp-XXXXXX", parent_of(target_), fs::path(target_).filename().string());
       fd_ = ::mkostemp(templ.data(), O_CLOEXEC);
       if (fd_ < 0) cannot_write(path, std::strerror(errno));
       temp_ = templ;

@@ -46,7 +46,8 @@ inline constexpr std::size_t kMaxInputFileBytes = std::size_t{4} << 20;
 std::string read_file(const std::string& path, std::size_t max_bytes = kMaxInputFileBytes);
 
 // The image formats a plot option writes; the file name must end in the
-// format's extension (".svg", ".png", ".pdf"), or be "-" for stdout.
+// format's extension (".svg", ".png", ".pdf"), or be "-" for stdout, or an
+// existing character device or FIFO.
 enum class PlotFormat { Svg, Png, Pdf };
 std::string_view plot_extension(PlotFormat f);
 

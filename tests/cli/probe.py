@@ -1,0 +1,254 @@
+#!/usr/bin/env python3
+"""Hostile-user probe of the dualpeg command (issue 9).
+
+Runs a few hundred invocations with bad input of every kind (numbers, paths,
+special files, files, ranges, options, CSV, TOML) and some valid ones, each with
+an argument vector (no shell), a timeout and a fresh scratch directory, and
+counts the outcomes:
+
+  clean refusal     bad input: exit 2, one line on stderr starting "dualpeg:"
+  accepted          valid input: exit 0 (and the expected output exists)
+  silently accepted bad input that exited 0
+  crash             killed by a signal, or exit 3 "internal error"
+  hang              did not finish within the timeout
+  wrong exit        any other status than the one expected (e.g. 3 for bad input)
+  partial file      a refused run left its output file or a temporary behind
+
+Usage: tests/cli/probe.py [path/to/dualpeg]   (default build/cli/dualpeg)
+Prints every failure and the counts; exit status 1 if any failure.
+"""
+import os
+import shutil
+import stat
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DUALPEG = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build/cli/dualpeg"))
+TIMEOUT = 60
+
+GEOM = ["--mu", "0.2", "--l", "5", "--d", "10", "--sp", "30", "--sh", "30.02"]
+BAD_NUMBERS = ["nan", "NaN", "inf", "-inf", "infinity", "1e999", "-1e999", "1e-320", "0x10", "0x1p3", " 1",
+               "1 ", "", "abc", "1,5", "1e", "--", "1_0", "٣", "1" * 5000, "\x1b[2J", "1\n2", "+-1"]
+MODES = ["one-point", "two-point-inner", "two-point-outer", "three-point-outer", "three-point-inner",
+         "four-point"]
+
+
+class Case:
+    def __init__(self, args, want, out=None, stdin=None, setup=None, label=None):
+        self.args, self.want, self.out, self.stdin, self.setup = args, want, out, stdin, setup
+        self.label = label or " ".join(a if len(a) < 40 else a[:37] + "..." for a in args)
+
+
+def cases(d):
+    c = []
+    # Numbers in every geometry flag.
+    for flag in ["--mu", "--l", "--d", "--sp", "--sh"]:
+        for bad in BAD_NUMBERS:
+            g = list(GEOM)
+            g[g.index(flag) + 1] = bad
+            c.append(Case(["diagram", "--mode", "two-point-inner"] + g, 2))
+    # Domain and scale limits.
+    for flag, bad in [("--mu", "0"), ("--mu", "-1"), ("--l", "0"), ("--d", "-10"), ("--sp", "5"),
+                      ("--mu", "1e-14"), ("--mu", "1e14"), ("--l", "1e-16"), ("--l", "1e308"),
+                      ("--d", "1e-30"), ("--sp", "1e20"), ("--sh", "1e-300"), ("--l", "1e-12")]:
+        g = list(GEOM)
+        g[g.index(flag) + 1] = bad
+        for mode in ["two-point-inner", "three-point-inner"]:
+            c.append(Case(["classify", "--mode", mode] + g + ["--wrench", "1,10,1000"], 2))
+    # Ratios.
+    for bad in BAD_NUMBERS + ["-1", "-0.5"]:
+        if bad not in ("inf",):
+            c.append(Case(["diagram", "--mode", "four-point", "--k", bad], 2))
+            c.append(Case(["diagram", "--mode", "four-point", "--q", bad], 2))
+    c.append(Case(["diagram", "--mode", "four-point", "--k", "inf", "--q", "inf"], 0))
+    for mode in MODES[:3]:
+        c.append(Case(["diagram", "--mode", mode, "--k", "2"], 2))
+    c.append(Case(["diagram", "--mode", "three-point-outer", "--q", "2"], 2))
+    # Modes and subcommands.
+    for bad in ["five-point", "", "ONE-POINT", "\x1b[31m", "one-point\n"]:
+        c.append(Case(["diagram", "--mode", bad], 2))
+    for argv in [["bogus"], [], ["diagram"], ["--bogus"], ["diagram", "--mode", "one-point", "--speed", "3"],
+                 ["diagram", "--mode", "one-point", "extra"]]:
+        c.append(Case(argv, 2))
+    c.append(Case(["--version"], 0))
+    c.append(Case(["--help"], 0))
+    # Output paths.
+    for opt, ext in [("--json", ".json"), ("--csv", ".csv"), ("--svg", ".svg"), ("--png", ".png"), ("--pdf", ".pdf")]:
+        for bad in ["nodir/x" + ext, d + "/ro/x" + ext if os.geteuid() != 0 else "/proc/x" + ext,
+                    d, "", d + "/file.txt/x" + ext, "/dev/full"]:
+            c.append(Case(["diagram", "--mode", "one-point", opt, bad], 2, out=bad if bad and bad != d else None))
+        c.append(Case(["diagram", "--mode", "one-point", opt, d + "/x$(touch PWNED)" + ext], 0, out=d + "/x$(touch PWNED)" + ext))
+        c.append(Case(["diagram", "--mode", "one-point", opt, d + "/q\"\n!touch PWNED\n" + ext], 0, out=d + "/q\"\n!touch PWNED\n" + ext))
+        c.append(Case(["diagram", "--mode", "one-point", opt, "/dev/null"], 0))
+    for opt, good in [("--svg", ".png"), ("--png", ".svg"), ("--pdf", ".txt")]:
+        c.append(Case(["diagram", "--mode", "one-point", opt, d + "/x" + good], 2, out=d + "/x" + good))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "-", "--csv", "-"], 2))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", d + "/a", "--csv", d + "/./a"], 2, out=d + "/a"))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", d + "/fifo"], 0, setup="fifo"))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", d + "/link"], 0, setup="link"))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", d + "/sock"], 2, setup="socket"))
+    for opt, ext in [("--svg", ".svg"), ("--png", ".png"), ("--ratio-svg", ".svg"), ("--ratio-png", ".png"),
+                     ("--json", ".json"), ("--csv", ".csv")]:
+        c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", opt, "nodir/x" + ext], 2))
+    c.append(Case(["verify", "--samples", "10", "--report", d + "/file.txt"], 2))
+    c.append(Case(["verify", "--samples", "10", "--report", d + "/nodir/sub"], 2))
+    c.append(Case(["verify", "--samples", "10", "--report", ""], 2))
+    c.append(Case(["verify", "--samples", "10", "--json", "nodir/v.json"], 2))
+    # Input files.
+    for bad in ["nope.toml", d, "/dev/zero", "", d + "/bin.toml", d + "/deep.toml", d + "/big.toml",
+                d + "/unknown.toml", d + "/nan.toml", d + "/tiny.toml"]:
+        c.append(Case(["diagram", "--mode", "two-point-inner", "--geometry", bad], 2))
+    # Ranges.
+    for bad in ["2:1", "-1:1", "nan:1", "1-2", "1:2:3", ":1", "1:", "0x0:1", " 0:1", "1e-320:1e-319", "0:1e999",
+                "a:b", "inf:inf:1", ""]:
+        c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", bad], 2))
+    for bad in ["0:0.3", "0.1:inf", "0.1:1e300", "-1:1", "0.3:0.1", "1e-14:1"]:
+        c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--mu-range", bad], 2))
+    for ok in ["1e-300:1e-299", "0:inf", "1e20:inf", "0:0"]:
+        c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", ok], 0))
+    for bad in ["1", "0", "-5", "1000001", "0x10", "2.5", "1e3.5", ""]:
+        c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--samples", bad], 2))
+    c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--samples", "1e3"], 0))
+    for bad in ["1,,2", "1,", "", "-1", "nan", "x"]:
+        c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--fan-k", bad], 2))
+    c.append(Case(["envelope", "--mode", "two-point-inner", "--k-range", "0:1"], 2))
+    c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--q-range", "0:1"], 2))
+    c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--solver", "ipopt",
+                   "--nlopt-global", "mlsl"], 2))
+    c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--solver", "magic"], 2))
+    c.append(Case(["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--max-iterations", "-1"], 2))
+    # Wrenches and CSV.
+    for bad in ["1,2", "1,2,3,4", "1,x,2", "nan,1,1", "1,inf,1", "1e10,1e-300,0", "", ",,", "0x1,1,1", "1;2;3"]:
+        c.append(Case(["classify", "--mode", "two-point-inner", "--wrench", bad], 2))
+    c.append(Case(["classify", "--mode", "two-point-inner"], 2))
+    c.append(Case(["classify", "--mode", "two-point-inner", "--wrench", "1,10,3", "--csv", d + "/w.csv"], 2))
+    c.append(Case(["classify", "--mode", "two-point-inner", "--csv", d + "/w.csv", "--json", d + "/j.json"], 2, out=d + "/j.json"))
+    c.append(Case(["classify", "--mode", "two-point-inner", "--wrench", "1,10,3", "--out", d + "/o.csv"], 2, out=d + "/o.csv"))
+    for bad in ["/dev/zero", d, "nope.csv", d + "/dup.csv", d + "/longline.csv", d + "/noheadercol.csv"]:
+        c.append(Case(["classify", "--mode", "two-point-inner", "--csv", bad, "--out", d + "/o.csv"], 2, out=d + "/o.csv"))
+    for ok in ["w.csv", "bom.csv", "garbage-rows.csv"]:
+        c.append(Case(["classify", "--mode", "two-point-inner", "--csv", d + "/" + ok, "--out", d + "/o.csv"], 0, out=d + "/o.csv"))
+    c.append(Case(["classify", "--mode", "two-point-inner", "--csv", "-"], 0, stdin=d + "/w.csv"))
+    c.append(Case(["classify", "--mode", "two-point-inner", "--csv", "-"], 2, stdin="/dev/zero"))
+    for bad in ["nan", "-1", "x", "inf"]:
+        c.append(Case(["classify", "--mode", "two-point-inner", "--wrench", "1,10,3", "--tol", bad], 2))
+    # Valid runs of every mode (must still work).
+    for mode in MODES:
+        c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
+    c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
+    return c
+
+
+def prepare(d):
+    os.makedirs(os.path.join(d, "ro"))
+    os.chmod(os.path.join(d, "ro"), 0o500)
+    files = {
+        "file.txt": "x",
+        "bin.toml": "\x00\xff\xfe" * 100,
+        "deep.toml": "mu = " + "[" * 10000 + "]" * 10000 + "\n",
+        "big.toml": "# " + "x" * (5 << 20) + "\n",
+        "unknown.toml": "mu = 0.2\nl = 5\nd = 10\nsp = 30\nsh = 30.02\nspeed = 3\n",
+        "nan.toml": "mu = nan\nl = 5\nd = 10\nsp = 30\nsh = 30.02\n",
+        "tiny.toml": "mu = 0.2\nl = 1e-16\nd = 10\nsp = 30\nsh = 30.02\n",
+        "w.csv": "fx,fz,m\n0,10,0\n1,10,300\n",
+        "bom.csv": "\ufefffx,fz,m\r\n\"0\",10,0\r\n",
+        "garbage-rows.csv": "fx,fz,m\n1,2\nabc,1,1\n=cmd|' /c calc'!A0,10,0\n1,1e-320,1\n1,0,1\n\x00\x01,\x02\n",
+        "dup.csv": "fx,fz,fx,m\n1,2,3,4\n",
+        "longline.csv": "1," + "9" * 70000 + ",3\n",
+        "noheadercol.csv": "fx,fz,moment\n1,2,3\n",
+    }
+    for name, text in files.items():
+        with open(os.path.join(d, name), "w", encoding="utf-8", errors="surrogateescape") as f:
+            f.write(text)
+
+
+def setup_special(d, kind):
+    if kind == "fifo":
+        p = os.path.join(d, "fifo")
+        os.mkfifo(p)
+        return subprocess.Popen(["cat", p], stdout=subprocess.DEVNULL)
+    if kind == "link":
+        os.symlink("target.json", os.path.join(d, "link"))
+    if kind == "socket":
+        import socket
+        s = socket.socket(socket.AF_UNIX)
+        s.bind(os.path.join(d, "sock"))
+        return s
+    return None
+
+
+def main():
+    counts = dict.fromkeys(["tried", "clean refusal", "accepted", "silently accepted", "crash", "hang",
+                            "wrong exit", "partial file"], 0)
+    failures = []
+    base = tempfile.mkdtemp(prefix="dualpeg-probe-")
+    try:
+        probe_dirs = []
+        n = len(cases(os.path.join(base, "x")))
+        for i in range(n):
+            d = os.path.join(base, f"c{i:04d}")
+            os.makedirs(d)
+            prepare(d)
+            case = cases(d)[i]
+            helper = setup_special(d, case.setup) if case.setup else None
+            before = set(os.listdir(d))
+            counts["tried"] += 1
+            stdin = open(case.stdin, "rb") if case.stdin else subprocess.DEVNULL
+            try:
+                p = subprocess.run([DUALPEG] + case.args, cwd=d, stdin=stdin, capture_output=True,
+                                   timeout=TIMEOUT)
+                status, err = p.returncode, p.stderr.decode("utf-8", "replace")
+            except subprocess.TimeoutExpired:
+                status, err = None, ""
+            finally:
+                if case.stdin:
+                    stdin.close()
+            if helper is not None:
+                if hasattr(helper, "wait"):
+                    try:
+                        helper.wait(timeout=5)
+                    except subprocess.TimeoutExpired:
+                        helper.kill()
+                else:
+                    helper.close()
+            if os.path.exists(os.path.join(d, "PWNED")) or os.path.exists("PWNED"):
+                failures.append(("INJECTION", case.label))
+            left = set(os.listdir(d)) - before
+            temps = [f for f in left if ".tmp" in f]
+            if status is None:
+                kind = "hang"
+            elif status < 0 or (status == 3 and "internal error" in err):
+                kind = "crash"
+            elif case.want == 2 and status == 0:
+                kind = "silently accepted"
+            elif status != case.want:
+                kind = "wrong exit"
+            elif case.want == 2:
+                lines = err.strip().split("\n")
+                kind = "clean refusal" if lines[0].startswith("dualpeg: ") and len(lines) == 1 else "wrong exit"
+            else:
+                kind = "accepted"
+                if case.out and not os.path.exists(case.out):
+                    kind = "wrong exit"
+            if temps or (status != 0 and case.out and case.out.startswith(d + "/") and os.path.exists(case.out)
+                         and os.path.basename(case.out) not in before):
+                counts["partial file"] += 1
+                failures.append(("partial file", case.label + f" left {temps or case.out}"))
+            counts[kind] += 1
+            if kind not in ("clean refusal", "accepted"):
+                failures.append((kind, f"{case.label} -> {status}: {err.strip()[:200]}"))
+            os.chmod(os.path.join(d, "ro"), 0o700)
+            probe_dirs.append(d)
+            shutil.rmtree(d, ignore_errors=True)
+    finally:
+        shutil.rmtree(base, ignore_errors=True)
+    for kind, what in failures:
+        print(f"{kind}: {what!r}")
+    print(" | ".join(f"{k} {v}" for k, v in counts.items()))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
