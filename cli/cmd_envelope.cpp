@@ -159,14 +159,28 @@ void add_envelope(CLI::App& app) {
     progress.stage("grid reference");
     const Envelope grid = reference_envelope(problem, n_samples, Reference::Grid, grid_points);
     std::vector<SolverRun> runs;
+    std::vector<std::string> notes;
+    bool nlopt_wanted = o->solver != "ipopt";
     for (Solver s : {Solver::Ipopt, Solver::NLopt}) {
-      if (o->solver != "both" && o->solver != solver_name(s)) continue;
+      if (s == Solver::Ipopt ? o->solver == "nlopt" : !nlopt_wanted) continue;
       progress.stage(fmt::format("{} sweep", solver_name(s)));
       EnvelopeOptions eo;
       eo.solver = s;
       eo.max_iterations = o->max_iterations;
       eo.nlopt_global = o->nlopt_global == "mlsl" ? NloptGlobal::MlslLds : NloptGlobal::DirectL;
-      SolverRun run{s, compute_envelope(problem, n_samples, eo)};
+      Envelope solved;
+      try {
+        solved = compute_envelope(problem, n_samples, eo);
+      } catch (const SolverError& e) {
+        // Ipopt is the exact-Hessian option; when it does not converge (e.g.
+        // four-point, k, q in 0:inf, mu in 0.01:10), NLopt answers, said so.
+        if (s != Solver::Ipopt) throw;
+        notes.push_back(fmt::format("Ipopt failed ({}); the envelope is NLopt's", e.what()));
+        std::cerr << "dualpeg: note: " << notes.back() << "\n";
+        nlopt_wanted = true;
+        continue;
+      }
+      SolverRun run{s, std::move(solved)};
       run.deviation = max_deviation(run.envelope, structure);
       run.deviation_grid = max_deviation(run.envelope, grid);
       runs.push_back(std::move(run));
@@ -214,6 +228,7 @@ void add_envelope(CLI::App& app) {
                          {"mu", worst.at.mu},
                          {"area", worst.area},
                          {"evaluations", worst.evaluations}};
+      j["notes"] = notes;
       j["reference"] = {{"kind", "structure (t-vertices x {mu ends, mu*}), no optimiser"},
                         {"grid", "every box corner plus a uniform grid in (t_k, t_q, mu)"},
                         {"grid_points", grid_points}};

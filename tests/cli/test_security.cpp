@@ -269,6 +269,17 @@ TEST_CASE("item 9: bad input is 2, and the valid tiny range is solved") {
   // k ≈ 0: the line at k = 0 (three-point outer, eq. 15, apex at (-1/mu, alpha)).
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j["samples"].size() == 201);
+  // Ipopt does not converge here (issue 9); NLopt answers, with a note.
+  r = run_argv({"envelope", "--mode", "four-point", "--k-range", "0:inf", "--q-range", "0:inf", "--mu-range",
+                "0.01:10", "--solver", "ipopt", "--json", "-"});
+  REQUIRE(r.status == 0);
+  const auto jf = nlohmann::json::parse(r.out);
+  if (!jf["notes"].empty()) {
+    REQUIRE_THAT(r.err, Contains("note: Ipopt failed"));
+    REQUIRE(jf["solvers"].contains("nlopt"));
+  } else {
+    REQUIRE(jf["solvers"].contains("ipopt"));
+  }
   r = run_argv({"envelope", "--mode", "three-point-outer", "--k-range", "1e-320:1e-319"});
   REQUIRE(r.status == 2);
   REQUIRE_THAT(r.err, Contains("too small for a double"));
