@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 
 namespace dualpeg {
 namespace {
@@ -129,7 +130,7 @@ std::string mode_name_list() {
 Mode parse_mode(std::string_view name) {
   for (const auto& row : kModes)
     if (row.name == name) return row.mode;
-  throw InputError(fmt::format("unknown mode '{}': expected one of {}", name, mode_name_list()));
+  throw InputError(fmt::format("unknown mode '{}': expected one of {}", echo(name), mode_name_list()));
 }
 
 }  // namespace dualpeg
