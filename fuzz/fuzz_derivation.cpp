@@ -2,7 +2,8 @@
 // file or throw InputError naming FILE:LINE — never crash, hang or throw
 // anything else. What loads is also linked and judged by the checker, which
 // likewise may only refuse a step with InputError.
-// Seeds: fuzz/corpus/derivation/ (the real derivations/*.toml).
+// Seeds: derivations/ itself (scripts/fuzz.sh passes the folder; no copy is
+// kept in fuzz/corpus/), plus fuzz/regressions/derivation/.
 #include <cstdint>
 #include <string>
 

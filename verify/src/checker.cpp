@@ -20,6 +20,26 @@ namespace {
 
 const Symbols& S() { return symbols(); }
 
+// An arms chain names arms and one value, in any order: r_b = r_d = Sp/2 - r,
+// r_c = Sp/2 - r = r_d (§2.5). The arms are the chain's symbols that occur in
+// the moment row `row`; the value is the last element that is not one.
+struct ArmChain {
+  std::vector<ex> names;
+  ex value;
+};
+ArmChain arm_chain(const Equation& eq, const ex& row) {
+  const auto is_arm = [&](const ex& e) { return is_a<symbol>(e) && row.has(e); };
+  ArmChain out{{eq.lhs}, eq.last()};
+  for (std::size_t j = eq.rhs.size(); j-- > 0;)
+    if (!is_arm(eq.rhs[j])) {
+      out.value = eq.rhs[j];
+      break;
+    }
+  for (const ex& e : eq.rhs)
+    if (is_arm(e) && !e.is_equal(out.value)) out.names.push_back(e);
+  return out;
+}
+
 lst main_vars() {
   const auto& s = S();
   return lst{s.M, s.Fx, s.Fz, s.f[0], s.f[1], s.f[2], s.f[3]};
@@ -154,10 +174,7 @@ class Checker {
     if (!sec.moment_row->arms.empty()) {
       const Step* arms = find_step(f, sec.moment_row->arms);
       for (const auto& eq : arms->printed) {
-        std::vector<ex> names{eq.lhs};
-        for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
-          if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
-        for (const auto& a : names) {
+        for (const auto& a : arm_chain(eq, P).names) {
           const ex c = P.coeff(a, 1);
           int which = -1;
           for (std::size_t i = 0; i < sec.plus.size(); ++i)
@@ -642,9 +659,7 @@ class Checker {
     std::vector<Equation> correct;
     std::string notes;
     for (const auto& eq : st.printed) {
-      std::vector<ex> names{eq.lhs};
-      for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
-        if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
+      const auto [names, value] = arm_chain(eq, sec.moment_row ? sec.moment_row->printed[0].lhs : ex(0));
       for (const auto& a : names) {
         const auto it = sec.arms.find(a);
         if (it == sec.arms.end()) {
@@ -655,7 +670,7 @@ class Checker {
           continue;
         }
         correct.push_back({a, {it->second}});
-        if (!is_identically_zero(in_model_terms(eq.last() - it->second, f.pegs))) {
+        if (!is_identically_zero(in_model_terms(value - it->second, f.pegs))) {
           res.holds = false;
           notes = append(notes, fmt::format("{} is the {}, {}", to_text(a),
                                             sec.arm_notes.at(to_text(a)), to_text(it->second)));
@@ -1060,7 +1075,9 @@ SymbolicLine model_line(const SectionFile& f, bool minus) {
 }
 
 CheckReport check(const std::vector<SectionFile>& files, const CheckOptions& options) {
-  return Checker(files, options).run();
+  CheckReport rep = Checker(files, options).run();
+  check_transcriptions(files, rep);
+  return rep;
 }
 
 std::vector<SectionSummary> CheckReport::summary() const {
@@ -1073,6 +1090,25 @@ std::vector<SectionSummary> CheckReport::summary() const {
     else {
       ++s.fail;
       s.failing.push_back(&r);
+    }
+  }
+  return out;
+}
+
+LatexSummary CheckReport::latex() const {
+  LatexSummary out;
+  for (const auto& r : steps) {
+    if (r.latex_agrees) {
+      if (*r.latex_agrees) ++out.agree;
+      else {
+        ++out.disagree;
+        out.disagreeing.push_back(&r);
+      }
+    } else if (r.kind == "claim") {
+      ++out.no_latex;
+    } else {
+      ++out.unreadable;
+      out.unreadable_steps.push_back(&r);
     }
   }
   return out;

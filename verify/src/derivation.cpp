@@ -170,6 +170,9 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
       s.row = r.str("row", true);
       if (s.row != "x" && s.row != "z" && s.row != "moment")
         r.fail("row", fmt::format("row must be \"x\", \"z\" or \"moment\"; got '{}'", s.row));
+      if (s.printed.size() != 1 || s.printed[0].rhs.size() != 1)
+        r.fail(s.unparsed ? "reading" : "printed",
+               "a row is one equation 'expr = 0' (or 'lhs = rhs'), with one '='");
       if (s.row == "moment") {
         s.convention = r.str("convention", true);
         s.arms = r.str("arms", false);
@@ -194,7 +197,8 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
         r.fail("meaning", fmt::format("unknown meaning '{}'; expected coefficient, value, "
                                       "intercept, x-crossing, abbreviation or tie",
                                       s.meaning));
-      if (s.printed.size() != 1 || !GiNaC::is_a<GiNaC::symbol>(s.printed[0].lhs))
+      if (s.printed.size() != 1 || s.printed[0].rhs.size() != 1 ||
+          !GiNaC::is_a<GiNaC::symbol>(s.printed[0].lhs))
         r.fail("printed", "a definition is written 'NAME = expression'");
       s.sign = r.integer("sign", 1);
       if (s.sign != 1 && s.sign != -1) r.fail("sign", "sign must be 1 or -1");

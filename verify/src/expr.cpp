@@ -39,18 +39,74 @@ const Symbols& symbols() {
   return s;
 }
 
+namespace {
+GiNaC::symtab& mutable_table() {
+  static GiNaC::symtab t = symbols().table;
+  return t;
+}
+}  // namespace
+
+const GiNaC::symtab& symbol_table() { return mutable_table(); }
+
+GiNaC::symbol declare_symbol(const std::string& name, const std::string& latex,
+                             const std::string& where) {
+  const bool identifier =
+      !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
+      std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+      });
+  if (!identifier || name.size() > 32)
+    throw InputError(fmt::format("{}: symbol name '{}' is not a name (a letter, then letters, "
+                                 "digits or '_'; at most 32)",
+                                 where, name.substr(0, 40)));
+  auto& t = mutable_table();
+  if (const auto it = t.find(name); it != t.end()) return ex_to<symbol>(it->second);
+  if (t.size() >= 512) throw InputError(fmt::format("{}: more than 512 symbols", where));
+  const symbol s = latex.empty() ? symbol(name) : symbol(name, latex);
+  t[name] = s;
+  return s;
+}
+
+void check_reader_limits(std::string_view text, const std::string& where,
+                         std::size_t max_length) {
+  const auto shown = [&] {
+    return text.size() > 60 ? std::string(text.substr(0, 60)) + "…" : std::string(text);
+  };
+  if (text.size() > max_length)
+    throw InputError(fmt::format("{}: expression of {} characters is longer than the {} a "
+                                 "reader accepts: '{}'",
+                                 where, text.size(), max_length, shown()));
+  int depth = 0, deepest = 0, signs = 0, most_signs = 0, powers = 0;
+  for (char c : text) {
+    if (c == '(' || c == '[' || c == '{') deepest = std::max(deepest, ++depth);
+    if (c == ')' || c == ']' || c == '}') --depth;
+    if (c == '^') ++powers;
+    if (c == '+' || c == '-') most_signs = std::max(most_signs, ++signs);
+    else if (c != ' ' && c != '\t') signs = 0;
+  }
+  if (deepest > kMaxNesting)
+    throw InputError(fmt::format("{}: expression nested {} brackets deep (at most {}): '{}'",
+                                 where, deepest, kMaxNesting, shown()));
+  if (most_signs > kMaxSignRun)
+    throw InputError(fmt::format("{}: {} signs in a row (at most {}): '{}'", where, most_signs,
+                                 kMaxSignRun, shown()));
+  if (powers > kMaxPowers)
+    throw InputError(fmt::format("{}: {} powers '^' in one expression (at most {}): '{}'", where,
+                                 powers, kMaxPowers, shown()));
+}
+
 ex parse_expr(const std::string& text, const std::string& where) {
   if (text.find_first_not_of(" \t") == std::string::npos)
     throw InputError(fmt::format("{}: empty expression", where));
-  parser p(symbols().table, true);
+  check_reader_limits(text, where, kMaxExpressionLength);
+  parser p(symbol_table(), true);
   ex out;
   try {
     out = p(text);
   } catch (const std::exception& e) {
     std::string why = e.what();
     if (why.find("not found") != std::string::npos)
-      why += fmt::format(" (known names: mu l r r1 r2 d Sp Sh k q lambda Fx Fz M X Y A B alpha "
-                         "beta gamma zeta m c f1..f4 r_a..r_f)");
+      why += " (declare it in the manifest's [[symbol]] list)";
     throw InputError(fmt::format("{}: cannot read '{}': {}", where, text, why));
   }
   // The derivations are rational expressions of modest size; anything else
@@ -103,11 +159,18 @@ std::vector<std::string> split_top(const std::string& s, char sep) {
 
 std::vector<Equation> parse_equations(const std::string& text, const std::string& where) {
   std::vector<Equation> eqs;
+  check_reader_limits(text, where, kMaxEquationLength);
+  if (text.find("==") != std::string::npos)
+    throw InputError(fmt::format("{}: cannot read '{}': '==' (write one '=' between the sides)",
+                                 where, text));
   for (const auto& chain : split_top(text, ',')) {
     const auto parts = split_top(chain, '=');
+    if (parts.size() == 1)
+      throw InputError(fmt::format("{}: cannot read '{}': expected an equation 'a = b' (a row "
+                                   "is written 'expr = 0')",
+                                   where, chain));
     Equation eq;
     eq.lhs = parse_expr(parts[0], where);
-    if (parts.size() == 1) eq.rhs.push_back(0);
     for (std::size_t i = 1; i < parts.size(); ++i) eq.rhs.push_back(parse_expr(parts[i], where));
     eqs.push_back(std::move(eq));
   }

@@ -99,7 +99,8 @@ SymbolicLine sliding_line(const std::vector<SymbolicContact>& cs, const ex& norm
   const ex M = lsolve(mrow.subs(sol) == 0, s.M);
   const ex Y = normal(M.subs(s.Fx == s.X * s.Fz) / (normaliser * s.Fz));
   if (Y.has(s.Fz) || !normal(diff(Y, s.X, 2)).is_zero())
-    throw SolverError("sliding line is not linear in X: " + to_text(Y));
+    throw InputError("contact set: its sliding line is not linear in X (does a position or "
+                     "ratio depend on the load?): Y = " + to_text(Y));
   line.m = normal(diff(Y, s.X));
   line.c = normal(Y.subs(s.X == 0));
   if (line.m.has(s.M) || line.c.has(s.M))

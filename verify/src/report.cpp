@@ -34,8 +34,24 @@ std::string correct_line(const StepResult& r) {
 }
 }  // namespace
 
+std::string transcription_line(const CheckReport& rep) {
+  const LatexSummary lx = rep.latex();
+  std::string out = fmt::format("transcription: {} steps' LaTeX agree with their transcription, {} "
+                                "disagree, {} unreadable as printed",
+                                lx.agree, lx.disagree, lx.unreadable);
+  if (!lx.unreadable_steps.empty()) {
+    std::vector<std::string> ids;
+    for (const auto* r : lx.unreadable_steps) ids.push_back(r->id);
+    out += fmt::format(" ({})", fmt::join(ids, ", "));
+  }
+  out += "\n";
+  for (const auto* r : lx.disagreeing)
+    out += fmt::format("        DISAGREE {:<10} {}\n", r->id, clip(r->latex_note, 120));
+  return out;
+}
+
 std::string summary_text(const CheckReport& rep) {
-  std::string out;
+  std::string out = transcription_line(rep);
   int total = 0, hold = 0;
   for (const auto& s : rep.summary()) {
     total += s.steps;
@@ -76,6 +92,9 @@ nlohmann::json to_json(const CheckReport& rep) {
                         {"unparsed", r.unparsed},
                         {"inheritance", r.inheritance},
                         {"failed_premises", r.failed_premises}};
+    j["latex_agrees"] = r.latex_agrees ? nlohmann::json(*r.latex_agrees) : nlohmann::json(nullptr);
+    j["latex_note"] = r.latex_note;
+    j["latex_read_as"] = r.latex_read;
     if (r.follows) j["follows_from_printed_premises"] = *r.follows;
     if (r.corrected_holds) j["holds_with_corrected_premises"] = *r.corrected_holds;
     steps.push_back(j);
@@ -93,6 +112,7 @@ nlohmann::json to_json(const CheckReport& rep) {
                        {"disagreeing_samples", n.disagreeing_samples},
                        {"agrees", n.agrees}});
   nlohmann::json sections = nlohmann::json::object();
+  const LatexSummary lx = rep.latex();
   int total = 0, hold = 0;
   for (const auto& s : rep.summary()) {
     std::vector<std::string> failing;
@@ -105,7 +125,11 @@ nlohmann::json to_json(const CheckReport& rep) {
   return {{"steps", steps},
           {"numeric", numeric},
           {"summary", {{"steps", total}, {"hold", hold}, {"fail", total - hold},
-                       {"sections", sections}}}};
+                       {"sections", sections},
+                       {"latex", {{"agree", lx.agree},
+                                  {"disagree", lx.disagree},
+                                  {"unreadable", lx.unreadable},
+                                  {"no_latex", lx.no_latex}}}}}};
 }
 
 namespace {

@@ -44,6 +44,13 @@ struct StepResult {
                                  // mu*r_c*f2 is meant"); "" otherwise
   std::string inheritance;       // "", "inherits", "recovers", "new error"
   std::vector<std::string> failed_premises;
+  // The print against its transcription (transcription.cpp): true when the
+  // LaTeX, read as printed (latex.hpp), says what `printed` says; false: a
+  // transcription error; nullopt: the LaTeX cannot be read as printed (the
+  // reason in latex_note) or the step has none (a claim in words).
+  std::optional<bool> latex_agrees;
+  std::string latex_note;
+  std::string latex_read;        // the LaTeX as read, GiNaC syntax ("" when unreadable)
 };
 
 struct NumericResult {
@@ -62,8 +69,15 @@ struct SectionSummary {
   std::vector<const StepResult*> failing;
 };
 
+// Counts of StepResult::latex_agrees over a report.
+struct LatexSummary {
+  int agree = 0, disagree = 0, unreadable = 0, no_latex = 0;
+  std::vector<const StepResult*> disagreeing, unreadable_steps;
+};
+
 struct CheckReport {
   std::vector<StepResult> steps;
+  LatexSummary latex() const;
   std::vector<NumericResult> numeric;
   std::vector<SectionSummary> summary() const;
   const StepResult* find(const std::string& id) const;
@@ -81,6 +95,10 @@ struct CheckOptions {
 // judged as written (e.g. a consequence whose premises cannot be solved),
 // naming its file:line.
 CheckReport check(const std::vector<SectionFile>& files, const CheckOptions& options = {});
+
+// Reads each step's LaTeX and compares it with its transcription: fills
+// latex_agrees, latex_note and latex_read of every result (check() calls it).
+void check_transcriptions(const std::vector<SectionFile>& files, CheckReport& report);
 
 // The sliding line of a section's mode (tilt "+", or "−" when minus) with
 // symbolic k, q, normalised by r — the model's closed form.

@@ -18,6 +18,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace dualpeg::verify {
@@ -32,6 +33,27 @@ struct Symbols {
 };
 const Symbols& symbols();
 
+// The names every reader knows: symbols() and those declared since. A
+// derivation folder's manifest and a contact set declare their own names
+// (kappa, h, t_1 …); one name is one symbol for the whole process, so that
+// expressions read from different files cancel.
+const GiNaC::symtab& symbol_table();
+// The symbol called `name` (made with LaTeX name `latex` if it is new).
+// Throws InputError "where: …" for a name that is not an identifier.
+GiNaC::symbol declare_symbol(const std::string& name, const std::string& latex = "",
+                             const std::string& where = "symbol");
+
+// Limits of every expression reader (GiNaC syntax and LaTeX): the readers
+// recurse, so a hostile file nested 10^4 deep would overflow the stack.
+inline constexpr std::size_t kMaxExpressionLength = 4000;  // one side of an equation
+inline constexpr std::size_t kMaxEquationLength = 16000;   // a step's whole text or LaTeX
+inline constexpr int kMaxNesting = 64;                     // brackets (), [], {}
+inline constexpr int kMaxSignRun = 4;                      // signs in a row: "- - -x"
+inline constexpr int kMaxPowers = 64;                      // '^' in one text
+// Throws InputError "where: …" when text breaks one of the limits above
+// (max_length: kMaxExpressionLength or kMaxEquationLength).
+void check_reader_limits(std::string_view text, const std::string& where, std::size_t max_length);
+
 // Parses one expression with the shared symbol table (strict: unknown names
 // are errors). Throws InputError "where: cannot read 'text': reason".
 GiNaC::ex parse_expr(const std::string& text, const std::string& where);
@@ -42,8 +64,9 @@ struct Equation {
   std::vector<GiNaC::ex> rhs;
   GiNaC::ex last() const { return rhs.back(); }
 };
-// Parses "a = b = c, d = e": comma-separated chains at bracket depth 0. An
-// expression without '=' is read as "expr = 0". Throws InputError.
+// Parses "a = b = c, d = e": comma-separated chains at bracket depth 0. Every
+// chain needs an '=' (a row is "expr = 0"); '==' and empty sides are refused.
+// Throws InputError.
 std::vector<Equation> parse_equations(const std::string& text, const std::string& where);
 
 // normal() of e after expanding; true when it is identically zero.
