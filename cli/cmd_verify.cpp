@@ -11,7 +11,9 @@
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/paper.hpp"
+#include "dualpeg/verify/coverage.hpp"
 #include "dualpeg/verify/numeric.hpp"
+#include "dualpeg/verify/paper.hpp"
 #include "dualpeg/verify/report.hpp"
 #include "support/command.hpp"
 #include "support/output.hpp"
@@ -22,7 +24,7 @@ namespace {
 
 struct VerifyOptions {
   std::string derivations = std::string(DUALPEG_DATA_DIR) + "/derivations";
-  std::string report, json;
+  std::string report, json, paper;
   long samples = 10000;
   int threads = 1;
 };
@@ -55,15 +57,29 @@ verify::Figure section_figure(Mode m, const std::string& dir) {
 }
 
 void run(const VerifyOptions& o) {
-  const auto files = verify::load_derivations(o.derivations);
+  const verify::Derivation d = verify::load_derivation_folder(o.derivations);
+  const auto& files = d.files;
+  // The paper's text is read before any work, so that a bad path costs nothing.
+  std::vector<verify::DisplayEquation> equations, formulas;
+  if (!o.paper.empty()) {
+    const std::string text = read_file(o.paper);
+    equations = verify::display_equations(text, o.paper);
+    formulas = verify::inline_math(text);
+  }
   verify::CheckReport rep = verify::check(files);
+  rep.title = d.paper.title;
+  rep.authors = d.paper.authors;
+  if (!o.paper.empty())
+    rep.coverage = std::make_shared<verify::Coverage>(
+        verify::coverage(equations, files, d.paper.not_checked, formulas));
   rep.numeric = verify::cross_check(files, rep, o.samples, verify::kCrossCheckSeed,
                                     o.threads);
   if (!o.report.empty()) {
     std::filesystem::create_directories(o.report);
     std::vector<verify::Figure> figs;
-    for (Mode m : kAllModes) {
-      if (m == Mode::OnePoint) continue;
+    for (const auto& f : files) {
+      if (!f.mode || *f.mode == Mode::OnePoint) continue;  // one-point: a vertical line only
+      const Mode m = *f.mode;
       try {
         figs.push_back(section_figure(m, o.report));
       } catch (const std::exception& e) {
@@ -84,6 +100,9 @@ void add_verify(CLI::App& app) {
       "verify", "Check the paper's derivation step by step against the contact model");
   cmd->add_option("--derivations", o->derivations, "Directory of derivation files (*.toml)");
   cmd->add_option("--report", o->report, "Write DIR/REPORT.md and its figures");
+  cmd->add_option("--paper", o->paper,
+                  "The paper's text ($$...$$ display math): report which equations the steps "
+                  "check");
   cmd->add_option("--json", o->json, "Write the verdicts as JSON to FILE (- = stdout)");
   cmd->add_option("--samples", o->samples, "Random geometries of the numeric cross-check")
       ->check(CLI::Range(1L, 10000000L));

@@ -5,10 +5,12 @@
 // Seeds: derivations/ itself (scripts/fuzz.sh passes the folder; no copy is
 // kept in fuzz/corpus/), plus fuzz/regressions/derivation/.
 #include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/verify/checker.hpp"
+#include "dualpeg/verify/paper.hpp"
 #include "dualpeg/verify/report.hpp"
 
 // GiNaC's parser leaks the partly built expression when evaluation throws
@@ -22,8 +24,12 @@ extern "C" const char* __lsan_default_suppressions() {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
+    // The section's contact sets come from the bundled manifest (read once).
+    static const dualpeg::verify::Paper paper = dualpeg::verify::read_manifest(
+        (std::filesystem::path(__FILE__).parent_path().parent_path() / "derivations/paper.toml")
+            .string());
     auto file = dualpeg::verify::parse_section_toml(text, "fuzz.toml");
-    const auto files = dualpeg::verify::link_derivations({std::move(file)});
+    const auto files = dualpeg::verify::link_with_paper({std::move(file)}, paper);
     const dualpeg::verify::CheckReport rep = dualpeg::verify::check(files);
     (void)dualpeg::verify::summary_text(rep);
     (void)dualpeg::verify::to_json(rep).dump();

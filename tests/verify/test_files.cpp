@@ -11,6 +11,7 @@
 #include "dualpeg/errors.hpp"
 #include "dualpeg/verify/checker.hpp"
 #include "dualpeg/verify/model.hpp"
+#include "dualpeg/verify/paper.hpp"
 
 using namespace dualpeg::verify;
 namespace fs = std::filesystem;
@@ -23,6 +24,12 @@ std::string slurp(const std::string& p) {
   return ss.str();
 }
 const std::string kDir = std::string(DUALPEG_SOURCE_DIR) + "/derivations";
+
+// A section file read on its own gets the contact sets of the bundled manifest.
+std::vector<SectionFile> with_paper(std::vector<SectionFile> files) {
+  static const Paper paper = read_manifest(kDir + "/paper.toml");
+  return link_with_paper(std::move(files), paper);
+}
 
 std::string error_of(const std::string& text) {
   try {
@@ -42,7 +49,7 @@ TEST_CASE("a deliberately wrong step is caught and its successor judged") {
   text.replace(text.find(good), good.size(),
                "printed = \"M/(r*Fz) = mu*(Sp/d - lambda - 1)*Fx/Fz + 2*lambda\"");
   auto f = parse_section_toml(text, "2.2.toml");
-  const auto files = link_derivations({f});
+  const auto files = with_paper({f});
   const CheckReport rep = check(files);
   CHECK_FALSE(rep.find("eq:7")->holds);
   // The other tilt's c = −λ rests on (7) but is right: it recovers.
@@ -54,7 +61,7 @@ TEST_CASE("a wrong sign in a row is caught") {
   std::string text = slurp(kDir + "/2.3-two-point-outer.toml");
   const std::string good = "printed = \"Fx + f1 - f2 = 0\"";
   text.replace(text.find(good), good.size(), "printed = \"Fx + f1 + f2 = 0\"");
-  const CheckReport rep = check(link_derivations({parse_section_toml(text, "2.3.toml")}));
+  const CheckReport rep = check(with_paper({parse_section_toml(text, "2.3.toml")}));
   CHECK_FALSE(rep.find("eq:8")->holds);
 }
 
@@ -115,6 +122,7 @@ TEST_CASE("dualpeg verify and derive") {
   CHECK(out.find("§2.1") == std::string::npos);  // stdout is only JSON
   const fs::path bad = fs::temp_directory_path() / "dualpeg_bad_derivations";
   fs::create_directories(bad);
+  fs::copy_file(kDir + "/paper.toml", bad / "paper.toml", fs::copy_options::overwrite_existing);
   std::ofstream(bad / "x.toml") << "section = \"2.2\"\ntitle = 1\n";
   CHECK(run("verify --derivations " + bad.string(), &out) == 2);
   CHECK(out.find("x.toml:2") != std::string::npos);

@@ -12,6 +12,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/verify/checker.hpp"
+#include "dualpeg/verify/paper.hpp"
 #include "dualpeg/verify/report.hpp"
 
 using namespace dualpeg::verify;
@@ -117,7 +118,9 @@ TEST_CASE("inputs the fuzzer found are refused with InputError or judged") {
     ++n;
     INFO(e.path().filename().string());
     try {
-      const auto files = link_derivations({parse_section_toml(slurp(e.path()), "fuzz.toml")});
+      static const Paper paper =
+          read_manifest(std::string(DUALPEG_SOURCE_DIR) + "/derivations/paper.toml");
+      const auto files = link_with_paper({parse_section_toml(slurp(e.path()), "fuzz.toml")}, paper);
       const CheckReport rep = check(files);
       (void)summary_text(rep);
       (void)to_json(rep).dump();

@@ -117,7 +117,7 @@ class Checker {
     // A step the algebra cannot judge as written (a premise that divides by
     // zero, an unsolvable system) is the file's problem: InputError at its line.
     for (const auto& f : files_) {
-      if (!f.mode) continue;
+      if (f.contacts.empty()) continue;
       try {
         sections_[f.section] = prepare(f);
       } catch (const dualpeg::InputError&) {
@@ -153,6 +153,18 @@ class Checker {
   mutable long explain_budget_ = 4000;
   mutable std::map<std::string, exmap> point_maps_;  // value_at's maps, by section and point
 
+  // The contact model of f's section; a step that needs one in a section the
+  // manifest gives none is the folder's error.
+  const Section& section_of(const SectionFile& f) const {
+    const auto it = sections_.find(f.section);
+    if (it == sections_.end())
+      throw InputError(fmt::format("{}:1: section {} has no contact set in the manifest "
+                                   "(paper.toml [[section]]): its rows, arms, conventions and "
+                                   "line definitions need one",
+                                   f.path, f.section));
+    return it->second;
+  }
+
   static const Step* find_step(const SectionFile& f, const std::string& id) {
     for (const auto& s : f.steps)
       if (s.id == id) return &s;
@@ -162,8 +174,8 @@ class Checker {
   Section prepare(const SectionFile& f) {
     Section sec;
     sec.file = &f;
-    sec.plus = symbolic_contacts(*f.mode, Tilt::Plus, f.pegs);
-    sec.minus = symbolic_contacts(*f.mode, Tilt::Minus, f.pegs);
+    sec.plus = f.contacts;
+    sec.minus = f.mirrored;
     sec.line_plus = sliding_line(sec.plus, S().r);
     sec.line_minus = sliding_line(sec.minus, S().r);
     for (const auto& s : f.steps)
@@ -582,7 +594,7 @@ class Checker {
   }
 
   void row(const SectionFile& f, const Step& st, StepResult& res, State& state) {
-    const Section& sec = sections_.at(f.section);
+    const Section& sec = section_of(f);
     const ex P = st.printed[0].lhs - st.printed[0].rhs[0];
     int stated = 1;
     if (st.row == "moment" && st.convention != "ccw") stated = find_step(f, st.convention)->moment_sign;
@@ -624,7 +636,7 @@ class Checker {
   }
 
   void convention(const SectionFile& f, const Step& st, StepResult& res) {
-    const Section& sec = sections_.at(f.section);
+    const Section& sec = section_of(f);
     res.printed_text = st.moment_sign > 0 ? "ccw" : "cw";
     if (!sec.moment_row || sec.moment_row->convention != st.id) {
       res.holds = false;
@@ -654,7 +666,7 @@ class Checker {
   }
 
   void arms(const SectionFile& f, const Step& st, StepResult& res, State& state) {
-    const Section& sec = sections_.at(f.section);
+    const Section& sec = section_of(f);
     res.holds = true;
     std::vector<Equation> correct;
     std::string notes;
@@ -799,6 +811,7 @@ class Checker {
     const ex m = normal(diff(y, s.X)), c = normal(y.subs(s.X == 0));
     if (st.meaning == "value") return st.sign * normal(m * st.at + c);
     if (st.meaning == "intercept") return st.sign * c;
+    if (st.meaning == "slope") return st.sign * m;
     if (st.meaning == "x-crossing") return st.sign * normal(-c / m);
     throw SolverError("meaning " + st.meaning);
   }
@@ -829,7 +842,7 @@ class Checker {
       return;
     }
     if (st.meaning == "tie") {
-      const Section& sec = sections_.at(f.section);
+      const Section& sec = section_of(f);
       std::string name = to_text(eq.lhs);
       const SymbolicContact* tied = nullptr;
       for (const auto& c : sec.plus)
@@ -850,7 +863,7 @@ class Checker {
       if (!res.holds) state.corrected = {{eq.lhs, {model}}};
       return;
     }
-    const Section& sec = sections_.at(f.section);
+    const Section& sec = section_of(f);
     const ex correct = meaning_value(
         f, st, (st.minus_tilt ? sec.line_minus : sec.line_plus).moment(S().r));
     ex printed_m = 0;
@@ -888,6 +901,7 @@ class Checker {
     if (st.meaning == "value")
       return fmt::format("{}(value of {} at X = {})", sg, line, to_text(st.at));
     if (st.meaning == "intercept") return sg + "intercept of " + line;
+    if (st.meaning == "slope") return sg + "slope of " + line;
     return sg + "X-axis crossing -c/m of " + line;
   }
 
@@ -900,8 +914,9 @@ class Checker {
     return it->second;
   }
   static std::pair<std::string, symbol> split_on(const std::string& o) {
-    const auto c = o.find(':');
-    return {o.substr(0, c), o.substr(c + 1) == "k" ? S().k : S().q};
+    // "2.4:k": the section and the parameter (any declared name).
+    const auto c = o.rfind(':');
+    return {o.substr(0, c), ex_to<symbol>(symbol_table().at(o.substr(c + 1)))};
   }
 
   // Sign of e on the valid geometries (μ, l, r… > 0, Sp ≥ r1 + r2, k, q ≥ 0):
@@ -986,7 +1001,12 @@ class Checker {
         const Section& sec = section_of(st, name);
         const Pegs pegs = sec.file->pegs;
         const SymbolicLine& L = sec.line_plus;
-        const bool constant = !L.m.has(s.k) && !L.m.has(s.q);
+        // The slope is constant when no parameter of the contacts' ties
+        // (the load split k, q … of the section) occurs in it.
+        bool constant = true;
+        for (const auto& c : sec.plus)
+          for (const_preorder_iterator it = c.ratio.preorder_begin(); it != c.ratio.preorder_end(); ++it)
+            if (is_a<symbol>(*it) && L.m.has(*it)) constant = false;
         const bool parallel =
             is_identically_zero(in_model_terms(L.m - sec.line_minus.m, pegs));
         ok = ok && constant && parallel;
@@ -1014,7 +1034,7 @@ class Checker {
         std::vector<std::pair<ex, ex>> out;
         for (const SymbolicLine* L : {&sec.line_plus, &sec.line_minus})
           for (const auto& fan : st.fans) {
-            const symbol p = fan == "k" ? s.k : s.q;
+            const symbol p = ex_to<symbol>(symbol_table().at(fan));
             const ex x0 = normal(-diff(L->c, p) / diff(L->m, p));
             out.emplace_back(in_model_terms(x0, pegs), in_model_terms(L->m * x0 + L->c, pegs));
           }
@@ -1069,9 +1089,10 @@ class Checker {
 }  // namespace
 
 SymbolicLine model_line(const SectionFile& f, bool minus) {
-  if (!f.mode) throw InputError("section " + f.section + " has no contact mode");
-  return sliding_line(symbolic_contacts(*f.mode, minus ? Tilt::Minus : Tilt::Plus, f.pegs),
-                      symbols().r);
+  if (f.contacts.empty())
+    throw InputError(fmt::format("{}:1: section {} has no contact set in the manifest", f.path,
+                                 f.section));
+  return sliding_line(minus ? f.mirrored : f.contacts, symbols().r);
 }
 
 CheckReport check(const std::vector<SectionFile>& files, const CheckOptions& options) {

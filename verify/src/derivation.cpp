@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/verify/paper.hpp"
 
 namespace dualpeg::verify {
 
@@ -191,11 +192,11 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
       break;
     case Kind::Definition: {
       s.meaning = r.str("meaning", true);
-      static const std::set<std::string> meanings = {"coefficient", "value",     "intercept",
+      static const std::set<std::string> meanings = {"coefficient", "value",        "intercept", "slope",
                                                      "x-crossing",  "abbreviation", "tie"};
       if (!meanings.contains(s.meaning))
         r.fail("meaning", fmt::format("unknown meaning '{}'; expected coefficient, value, "
-                                      "intercept, x-crossing, abbreviation or tie",
+                                      "intercept, slope, x-crossing, abbreviation or tie",
                                       s.meaning));
       if (s.printed.size() != 1 || s.printed[0].rhs.size() != 1 ||
           !GiNaC::is_a<GiNaC::symbol>(s.printed[0].lhs))
@@ -227,6 +228,9 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
       if (s.claim == "apex") {
         s.sections = {r.str("section", true)};
         s.fans = r.strings("fans", true);
+        for (const auto& fan : s.fans)
+          if (!GiNaC::is_a<GiNaC::symbol>(parse_expr(fan, r.where("fans"))))
+            r.fail("fans", fmt::format("'{}' is not the name of a parameter", fan));
         for (const auto& p : r.string_pairs("points")) {
           s.points.emplace_back(parse_expr(p[0], r.where("points")),
                                 parse_expr(p[1], r.where("points")));
@@ -236,9 +240,15 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
         s.sections = r.strings("sections", true);
       } else {
         s.on = r.strings("on", true);
-        for (const auto& o : s.on)
-          if (o.find(':') == std::string::npos || (!o.ends_with(":k") && !o.ends_with(":q")))
-            r.fail("on", fmt::format("expected entries 'SECTION:k' or 'SECTION:q'; got '{}'", o));
+        for (const auto& o : s.on) {
+          const auto colon = o.rfind(':');
+          if (colon == std::string::npos || colon == 0 || colon + 1 == o.size())
+            r.fail("on", fmt::format("expected entries 'SECTION:NAME' (a section and the "
+                                     "parameter, e.g. '2.4:k'); got '{}'", o));
+          const GiNaC::ex p = parse_expr(o.substr(colon + 1), r.where("on"));
+          if (!GiNaC::is_a<GiNaC::symbol>(p))
+            r.fail("on", fmt::format("'{}' does not name a parameter after ':'", o));
+        }
       }
       break;
     }
@@ -284,13 +294,6 @@ SectionFile parse_section_toml(const std::string& text, const std::string& path)
     throw InputError(fmt::format("{}:{}: pegs must be \"equal\" or \"unequal\"", path,
                                  root.get("pegs")->source().begin.line));
   f.pegs = pegs == "equal" ? Pegs::Equal : Pegs::Unequal;
-  if (f.section != "3") {
-    for (Mode m : kAllModes)
-      if (mode_section(m) == f.section) f.mode = m;
-    if (!f.mode)
-      throw InputError(fmt::format("{}:{}: section must be one of 2.1 … 2.6 or 3; got '{}'", path,
-                                   root.get("section")->source().begin.line, f.section));
-  }
   const toml::node* steps = root.get("step");
   if (!steps || !steps->is_array_of_tables())
     throw InputError(fmt::format("{}:1: expected [[step]] tables", path));
@@ -346,15 +349,7 @@ std::vector<SectionFile> link_derivations(std::vector<SectionFile> files) {
 }
 
 std::vector<SectionFile> load_derivations(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw InputError(fmt::format("{}: not a directory of derivation files", dir));
-  std::vector<SectionFile> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".toml") files.push_back(read_section_file(e.path().string()));
-  if (files.empty()) throw InputError(fmt::format("{}: no *.toml derivation files", dir));
-  return link_derivations(std::move(files));
+  return load_derivation_folder(dir).files;
 }
 
 }  // namespace dualpeg::verify

@@ -22,6 +22,7 @@
 //   rep.numeric = cross_check(files, rep);   // numeric.hpp
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -75,10 +76,15 @@ struct LatexSummary {
   std::vector<const StepResult*> disagreeing, unreadable_steps;
 };
 
+struct Coverage;  // coverage.hpp
+
 struct CheckReport {
+  std::string title;                  // the manifest's title and authors ("" when none)
+  std::vector<std::string> authors;
   std::vector<StepResult> steps;
   LatexSummary latex() const;
   std::vector<NumericResult> numeric;
+  std::shared_ptr<const Coverage> coverage;  // with --paper: which display equations are checked
   std::vector<SectionSummary> summary() const;
   const StepResult* find(const std::string& id) const;
 };

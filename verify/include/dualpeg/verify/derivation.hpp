@@ -4,7 +4,7 @@
 // printed (typos kept), with what it rests on. Format (see derivations/README
 // at the top of derivations/2.1-one-point.toml):
 //
-//   section = "2.2"                     # "2.1" … "2.6", or "3"
+//   section = "2.2"                     # any name; the manifest gives its contacts
 //   title   = "two-point inner contact"
 //   pegs    = "equal"                   # equal (r1 = r2 = r) | unequal (r = (r1+r2)/2)
 //
@@ -22,7 +22,7 @@
 //              that are not of the form `name = ...`); closed_form = true for a
 //              section's final line (numeric cross-check).
 // definition:  meaning = "coefficient" (of = "Fz + mu*Fx", other = "Fz - mu*Fx",
-//              sign = ±1) | "value" (at = "-1/mu", sign = ±1) | "intercept" |
+//              sign = ±1) | "value" (at = "-1/mu", sign = ±1) | "intercept" | "slope" |
 //              "x-crossing" | "abbreviation" | "tie"; rests_on = [ids];
 //              tilt = "-" for the other tilt's line (default "+").
 // claim:       claim = "slope-depends" | "constant-slope" | "shrinks" | "cone" |
@@ -82,7 +82,10 @@ struct Step {
 struct SectionFile {
   std::string path, section, title;
   Pegs pegs = Pegs::Equal;
-  std::optional<Mode> mode;          // none for section 3
+  // From the manifest (paper.hpp): the section's contact set (tilt "+") and
+  // its mirror (tilt "−"); empty for a section without one (findings).
+  std::vector<SymbolicContact> contacts, mirrored;
+  std::optional<Mode> mode;          // lib's mode for the numeric cross-check, if named
   std::vector<Step> steps;
 };
 
@@ -90,10 +93,13 @@ struct SectionFile {
 // between steps are checked by load_derivations.
 SectionFile read_section_file(const std::string& path);
 SectionFile parse_section_toml(const std::string& text, const std::string& path);
-// Every *.toml of dir, sorted by section; checks ids are unique and that each
-// reference names an earlier step. Throws InputError.
+// The section files of a derivation folder with their manifest's contact sets
+// (paper.hpp's load_derivation_folder(dir).files): sorted by section, ids
+// unique, each reference to an earlier step. Throws InputError.
 std::vector<SectionFile> load_derivations(const std::string& dir);
-// The same for files already read (sorted by section; references checked).
+// The same for files already read (sorted by section; references checked);
+// their contact sets are what the caller gave them (paper.hpp's
+// link_with_paper gives the manifest's).
 std::vector<SectionFile> link_derivations(std::vector<SectionFile> files);
 
 }  // namespace dualpeg::verify
