@@ -116,16 +116,22 @@ def read_step(t, section):
 
 
 class SectionFile:
-    def __init__(self, path):
+    def __init__(self, path, contact_sections):
         with open(path, "rb") as fh:
             root = tomllib.load(fh)
         self.path, self.section, self.pegs = path, root["section"], root["pegs"]
-        self.has_mode = self.section != "3"
+        # the manifest (paper.toml) gives the section a contact set
+        self.has_mode = self.section in contact_sections
         self.steps = [read_step(t, self.section) for t in root["step"]]
 
 
 def load_derivations(directory):
-    files = [SectionFile(p) for p in glob.glob(directory + "/*.toml")]
+    """The section files of a derivation folder; paper.toml is its manifest."""
+    with open(directory + "/paper.toml", "rb") as fh:
+        manifest = tomllib.load(fh)
+    contact_sections = {sec["id"] for sec in manifest.get("section", [])}
+    files = [SectionFile(p, contact_sections) for p in glob.glob(directory + "/*.toml")
+             if not p.endswith("/paper.toml")]
     return sorted(files, key=lambda f: f.section)
 
 
@@ -217,8 +223,17 @@ def in_model_terms(e, pegs):
 
 
 # ---- the checker (verify/src/checker.cpp) ------------------------------------------
-def names_of(eq):
-    return [eq.lhs] + [v for v in eq.rhs[:-1] if v.is_Symbol]
+def arm_chain(eq, row):
+    """An arms chain in any order (r_b = r_d = Sp/2 - r, r_c = Sp/2 - r = r_d): the
+    arms are the chain's symbols in the moment row, the value the last other element
+    (checker.cpp's arm_chain)."""
+    is_arm = lambda e: e.is_Symbol and row.has(e)
+    value = eq.last()
+    for e in reversed(eq.rhs):
+        if not is_arm(e):
+            value = e
+            break
+    return [eq.lhs] + [e for e in eq.rhs if is_arm(e) and e != value], value
 
 
 class Section:
@@ -270,7 +285,7 @@ class Checker:
         P = expand(sec.moment_row.printed[0].lhs - sec.moment_row.printed[0].rhs[0])
         if sec.moment_row.arms:
             for eq in self.find_step(f, sec.moment_row.arms).printed:
-                for a in names_of(eq):
+                for a in arm_chain(eq, P)[0]:
                     c = P.coeff(a, 1)
                     which = -1
                     for i, ct in enumerate(sec.plus):
@@ -311,9 +326,10 @@ class Checker:
             for eq in (ps.corrected if corrected else ps.printed):
                 has_unknown = any(eq.lhs.has(u) or eq.last().has(u) for u in st.solve_for)
                 if eq.lhs.is_Symbol and not has_unknown:
-                    for n in names_of(eq):
+                    names, value = arm_chain(eq, sympy.Add(*[e for e in eq.rhs if e.is_Symbol]))
+                    for n in names:
                         if n not in keep:
-                            m[n] = eq.last()
+                            m[n] = value
                 else:
                     to_solve.append(eq.lhs - eq.last())
         return m, to_solve
@@ -387,13 +403,15 @@ class Checker:
         sec = self.sections[f.section]
         res["holds"] = True
         correct = []
+        row = sec.moment_row.printed[0].lhs if sec.moment_row else sympy.Integer(0)
         for eq in st.printed:
-            for a in names_of(eq):
+            names, value = arm_chain(eq, row)
+            for a in names:
                 if a not in sec.arms:
                     res["holds"] = False
                     continue
                 correct.append(Eq(a, [sec.arms[a]]))
-                if not is_zero(in_model_terms(eq.last() - sec.arms[a], f.pegs)):
+                if not is_zero(in_model_terms(value - sec.arms[a], f.pegs)):
                     res["holds"] = False
         if not res["holds"]:
             state.corrected = correct
@@ -449,6 +467,8 @@ class Checker:
             return st.sign * cancel(m * st.at + c)
         if st.meaning == "intercept":
             return st.sign * c
+        if st.meaning == "slope":
+            return st.sign * m
         return st.sign * cancel(-c / m)  # x-crossing
 
     def definition(self, f, st, res, state):

@@ -268,11 +268,14 @@ class Checker {
         for (const auto& u : st.solve_for)
           if (eq.lhs.has(u) || eq.last().has(u)) has_unknown = true;
         if (is_a<symbol>(eq.lhs) && !has_unknown) {
-          std::vector<ex> names{eq.lhs};
-          for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
-            if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
-          for (const auto& n : names)
-            if (!keep.contains(n)) p.map[n] = eq.last();
+          // Every name of a chain gets its value: r_c = Sp/2 - r = r_d binds
+          // r_c and r_d to Sp/2 - r (arm_chain with every symbol a name).
+          ex symbols_of_chain = 0;
+          for (const ex& e : eq.rhs)
+            if (is_a<symbol>(e)) symbols_of_chain += e;
+          const ArmChain chain = arm_chain(eq, symbols_of_chain);
+          for (const auto& n : chain.names)
+            if (!keep.contains(n)) p.map[n] = chain.value;
         } else {
           p.to_solve.push_back(eq.lhs - eq.last());
         }
