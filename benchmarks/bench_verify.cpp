@@ -5,8 +5,14 @@
 // taken by symbolic_check.cpp, one process per run; here it runs warm.
 #include <benchmark/benchmark.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "dualpeg/verify/checker.hpp"
+#include "dualpeg/verify/coverage.hpp"
+#include "dualpeg/verify/latex.hpp"
 #include "dualpeg/verify/numeric.hpp"
+#include "dualpeg/verify/paper.hpp"
 
 using namespace dualpeg;
 
@@ -28,6 +34,41 @@ void symbolic_check_only(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(verify::check(files).steps.data());
 }
 
+// The print against its transcription: every step's LaTeX read and compared.
+void latex_transcriptions(benchmark::State& state) {
+  const auto files = verify::load_derivations(kDir);
+  verify::CheckReport rep = verify::check(files);
+  for (auto _ : state) {
+    verify::check_transcriptions(files, rep);
+    benchmark::DoNotOptimize(rep.steps.data());
+  }
+  state.counters["agree"] = rep.latex().agree;
+}
+
+// Coverage: the paper's display equations matched to the steps (the copy in
+// ../shared/paper/, as the tests use; skipped when absent).
+void paper_coverage(benchmark::State& state) {
+  // ../shared/paper beside the checkout (main) or beside the worktree folder.
+  std::ifstream in;
+  for (const char* up : {"/../shared", "/../../shared"}) {
+    in.open(std::string(DUALPEG_DATA_DIR) + up + "/paper/000_21d8f96ea123ff6d.txt");
+    if (in) break;
+  }
+  if (!in) {
+    state.SkipWithError("paper text not found");
+    return;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const auto d = verify::load_derivation_folder(kDir);
+  int covered = 0;
+  for (auto _ : state) {
+    const auto eqs = verify::display_equations(ss.str(), "paper");
+    covered = verify::coverage(eqs, d.files, d.paper.not_checked, verify::inline_math(ss.str())).covered;
+  }
+  state.counters["covered"] = covered;
+}
+
 // Arg: threads. 10^6 geometries per section, as `dualpeg verify --samples 1000000`.
 void numeric_cross_check(benchmark::State& state) {
   const auto files = verify::load_derivations(kDir);
@@ -44,6 +85,8 @@ void numeric_cross_check(benchmark::State& state) {
 
 BENCHMARK(symbolic_load_and_check)->Unit(benchmark::kMillisecond);
 BENCHMARK(symbolic_check_only)->Unit(benchmark::kMillisecond);
+BENCHMARK(latex_transcriptions)->Unit(benchmark::kMillisecond);
+BENCHMARK(paper_coverage)->Unit(benchmark::kMillisecond);
 BENCHMARK(numeric_cross_check)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1)
     ->UseRealTime();
 BENCHMARK_MAIN();

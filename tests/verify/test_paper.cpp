@@ -21,7 +21,15 @@ using Catch::Contains;
 
 namespace {
 const std::string kSrc = DUALPEG_SOURCE_DIR;
-const std::string kPaperText = "/work/shared/paper/000_21d8f96ea123ff6d.txt";
+// The paper's text: ../shared/paper beside the checkout (main) or beside the
+// worktree folder (/work/wt/NAME).
+const std::string kPaperText = [] {
+  for (const char* up : {"/../shared", "/../../shared"}) {
+    const std::string p = kSrc + up + "/paper/000_21d8f96ea123ff6d.txt";
+    if (fs::exists(p)) return p;
+  }
+  return kSrc + "/../shared/paper/000_21d8f96ea123ff6d.txt";
+}();
 std::string slurp(const std::string& p) {
   std::ifstream in(p);
   std::stringstream ss;
