@@ -3,13 +3,13 @@
 // third peg, another tilt. Contacts file (TOML):
 //   name = "single peg (Whitney)"
 //   [[contact]]
-//   name = "f1"        # f1 … f4
+//   name = "f1"        # any name, unique
 //   x = "-r"           # position p_OC in the frame of DESIGN.md (z down)
 //   z = "-l"
 //   n = 1              # normal direction along x: 1 or -1
 //   tied_to = "f1"     # optional: this force = ratio · that force
 //   ratio = "k"
-// Expressions use the checker's names (mu l r r1 r2 Sp k q …).
+// The format and its rules: verify/contact_set.hpp.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -44,12 +44,21 @@ std::string line_text(const std::string& label, const verify::SymbolicLine& L) {
 }
 
 void run(const DeriveOptions& o) {
-  const verify::ContactSet set = verify::read_contact_set(o.contacts);
-  const auto& cs = set.contacts;
+  const verify::ContactSet set = verify::parse_contact_set_toml(read_file(o.contacts), o.contacts);
   const std::string& name = set.name;
+  const auto& cs = set.contacts;
   const auto& s = verify::symbols();
-  const verify::SymbolicLine plus = verify::sliding_line(cs, s.r);
-  const verify::SymbolicLine minus = verify::sliding_line(verify::mirror_x(cs), s.r);
+  // The set's own faults (too many independent forces, a line not linear in
+  // X) are the user's: name the file.
+  const auto line_of = [&](const std::vector<verify::SymbolicContact>& c) {
+    try {
+      return verify::sliding_line(c, s.r);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}:1: {}", o.contacts, e.what()));
+    }
+  };
+  const verify::SymbolicLine plus = line_of(cs);
+  const verify::SymbolicLine minus = line_of(verify::mirror_x(cs));
   std::string out = fmt::format("{}: X = Fx/Fz, Y = M/(r Fz), lambda = l/(2 r mu), moments ccw "
                                 "(x right, z down)\n",
                                 name);

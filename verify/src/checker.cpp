@@ -20,6 +20,26 @@ namespace {
 
 const Symbols& S() { return symbols(); }
 
+// An arms chain names arms and one value, in any order: r_b = r_d = Sp/2 - r,
+// r_c = Sp/2 - r = r_d (§2.5). The arms are the chain's symbols that occur in
+// the moment row `row`; the value is the last element that is not one.
+struct ArmChain {
+  std::vector<ex> names;
+  ex value;
+};
+ArmChain arm_chain(const Equation& eq, const ex& row) {
+  const auto is_arm = [&](const ex& e) { return is_a<symbol>(e) && row.has(e); };
+  ArmChain out{{eq.lhs}, eq.last()};
+  for (std::size_t j = eq.rhs.size(); j-- > 0;)
+    if (!is_arm(eq.rhs[j])) {
+      out.value = eq.rhs[j];
+      break;
+    }
+  for (const ex& e : eq.rhs)
+    if (is_arm(e) && !e.is_equal(out.value)) out.names.push_back(e);
+  return out;
+}
+
 lst main_vars() {
   const auto& s = S();
   return lst{s.M, s.Fx, s.Fz, s.f[0], s.f[1], s.f[2], s.f[3]};
@@ -97,7 +117,7 @@ class Checker {
     // A step the algebra cannot judge as written (a premise that divides by
     // zero, an unsolvable system) is the file's problem: InputError at its line.
     for (const auto& f : files_) {
-      if (!f.mode) continue;
+      if (f.contacts.empty()) continue;
       try {
         sections_[f.section] = prepare(f);
       } catch (const dualpeg::InputError&) {
@@ -133,6 +153,18 @@ class Checker {
   mutable long explain_budget_ = 4000;
   mutable std::map<std::string, exmap> point_maps_;  // value_at's maps, by section and point
 
+  // The contact model of f's section; a step that needs one in a section the
+  // manifest gives none is the folder's error.
+  const Section& section_of(const SectionFile& f) const {
+    const auto it = sections_.find(f.section);
+    if (it == sections_.end())
+      throw InputError(fmt::format("{}:1: section {} has no contact set in the manifest "
+                                   "(paper.toml [[section]]): its rows, arms, conventions and "
+                                   "line definitions need one",
+                                   f.path, f.section));
+    return it->second;
+  }
+
   static const Step* find_step(const SectionFile& f, const std::string& id) {
     for (const auto& s : f.steps)
       if (s.id == id) return &s;
@@ -142,8 +174,8 @@ class Checker {
   Section prepare(const SectionFile& f) {
     Section sec;
     sec.file = &f;
-    sec.plus = symbolic_contacts(*f.mode, Tilt::Plus, f.pegs);
-    sec.minus = symbolic_contacts(*f.mode, Tilt::Minus, f.pegs);
+    sec.plus = f.contacts;
+    sec.minus = f.mirrored;
     sec.line_plus = sliding_line(sec.plus, S().r);
     sec.line_minus = sliding_line(sec.minus, S().r);
     for (const auto& s : f.steps)
@@ -154,10 +186,7 @@ class Checker {
     if (!sec.moment_row->arms.empty()) {
       const Step* arms = find_step(f, sec.moment_row->arms);
       for (const auto& eq : arms->printed) {
-        std::vector<ex> names{eq.lhs};
-        for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
-          if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
-        for (const auto& a : names) {
+        for (const auto& a : arm_chain(eq, P).names) {
           const ex c = P.coeff(a, 1);
           int which = -1;
           for (std::size_t i = 0; i < sec.plus.size(); ++i)
@@ -239,11 +268,14 @@ class Checker {
         for (const auto& u : st.solve_for)
           if (eq.lhs.has(u) || eq.last().has(u)) has_unknown = true;
         if (is_a<symbol>(eq.lhs) && !has_unknown) {
-          std::vector<ex> names{eq.lhs};
-          for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
-            if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
-          for (const auto& n : names)
-            if (!keep.contains(n)) p.map[n] = eq.last();
+          // Every name of a chain gets its value: r_c = Sp/2 - r = r_d binds
+          // r_c and r_d to Sp/2 - r (arm_chain with every symbol a name).
+          ex symbols_of_chain = 0;
+          for (const ex& e : eq.rhs)
+            if (is_a<symbol>(e)) symbols_of_chain += e;
+          const ArmChain chain = arm_chain(eq, symbols_of_chain);
+          for (const auto& n : chain.names)
+            if (!keep.contains(n)) p.map[n] = chain.value;
         } else {
           p.to_solve.push_back(eq.lhs - eq.last());
         }
@@ -565,7 +597,7 @@ class Checker {
   }
 
   void row(const SectionFile& f, const Step& st, StepResult& res, State& state) {
-    const Section& sec = sections_.at(f.section);
+    const Section& sec = section_of(f);
     const ex P = st.printed[0].lhs - st.printed[0].rhs[0];
     int stated = 1;
     if (st.row == "moment" && st.convention != "ccw") stated = find_step(f, st.convention)->moment_sign;
@@ -607,7 +639,7 @@ class Checker {
   }
 
   void convention(const SectionFile& f, const Step& st, StepResult& res) {
-    const Section& sec = sections_.at(f.section);
+    const Section& sec = section_of(f);
     res.printed_text = st.moment_sign > 0 ? "ccw" : "cw";
     if (!sec.moment_row || sec.moment_row->convention != st.id) {
       res.holds = false;
@@ -637,14 +669,12 @@ class Checker {
   }
 
   void arms(const SectionFile& f, const Step& st, StepResult& res, State& state) {
-    const Section& sec = sections_.at(f.section);
+    const Section& sec = section_of(f);
     res.holds = true;
     std::vector<Equation> correct;
     std::string notes;
     for (const auto& eq : st.printed) {
-      std::vector<ex> names{eq.lhs};
-      for (std::size_t j = 0; j + 1 < eq.rhs.size(); ++j)
-        if (is_a<symbol>(eq.rhs[j])) names.push_back(eq.rhs[j]);
+      const auto [names, value] = arm_chain(eq, sec.moment_row ? sec.moment_row->printed[0].lhs : ex(0));
       for (const auto& a : names) {
         const auto it = sec.arms.find(a);
         if (it == sec.arms.end()) {
@@ -655,7 +685,7 @@ class Checker {
           continue;
         }
         correct.push_back({a, {it->second}});
-        if (!is_identically_zero(in_model_terms(eq.last() - it->second, f.pegs))) {
+        if (!is_identically_zero(in_model_terms(value - it->second, f.pegs))) {
           res.holds = false;
           notes = append(notes, fmt::format("{} is the {}, {}", to_text(a),
                                             sec.arm_notes.at(to_text(a)), to_text(it->second)));
@@ -784,6 +814,7 @@ class Checker {
     const ex m = normal(diff(y, s.X)), c = normal(y.subs(s.X == 0));
     if (st.meaning == "value") return st.sign * normal(m * st.at + c);
     if (st.meaning == "intercept") return st.sign * c;
+    if (st.meaning == "slope") return st.sign * m;
     if (st.meaning == "x-crossing") return st.sign * normal(-c / m);
     throw SolverError("meaning " + st.meaning);
   }
@@ -814,7 +845,7 @@ class Checker {
       return;
     }
     if (st.meaning == "tie") {
-      const Section& sec = sections_.at(f.section);
+      const Section& sec = section_of(f);
       std::string name = to_text(eq.lhs);
       const SymbolicContact* tied = nullptr;
       for (const auto& c : sec.plus)
@@ -835,7 +866,7 @@ class Checker {
       if (!res.holds) state.corrected = {{eq.lhs, {model}}};
       return;
     }
-    const Section& sec = sections_.at(f.section);
+    const Section& sec = section_of(f);
     const ex correct = meaning_value(
         f, st, (st.minus_tilt ? sec.line_minus : sec.line_plus).moment(S().r));
     ex printed_m = 0;
@@ -873,6 +904,7 @@ class Checker {
     if (st.meaning == "value")
       return fmt::format("{}(value of {} at X = {})", sg, line, to_text(st.at));
     if (st.meaning == "intercept") return sg + "intercept of " + line;
+    if (st.meaning == "slope") return sg + "slope of " + line;
     return sg + "X-axis crossing -c/m of " + line;
   }
 
@@ -885,8 +917,9 @@ class Checker {
     return it->second;
   }
   static std::pair<std::string, symbol> split_on(const std::string& o) {
-    const auto c = o.find(':');
-    return {o.substr(0, c), o.substr(c + 1) == "k" ? S().k : S().q};
+    // "2.4:k": the section and the parameter (any declared name).
+    const auto c = o.rfind(':');
+    return {o.substr(0, c), ex_to<symbol>(symbol_table().at(o.substr(c + 1)))};
   }
 
   // Sign of e on the valid geometries (μ, l, r… > 0, Sp ≥ r1 + r2, k, q ≥ 0):
@@ -971,7 +1004,12 @@ class Checker {
         const Section& sec = section_of(st, name);
         const Pegs pegs = sec.file->pegs;
         const SymbolicLine& L = sec.line_plus;
-        const bool constant = !L.m.has(s.k) && !L.m.has(s.q);
+        // The slope is constant when no parameter of the contacts' ties
+        // (the load split k, q … of the section) occurs in it.
+        bool constant = true;
+        for (const auto& c : sec.plus)
+          for (const_preorder_iterator it = c.ratio.preorder_begin(); it != c.ratio.preorder_end(); ++it)
+            if (is_a<symbol>(*it) && L.m.has(*it)) constant = false;
         const bool parallel =
             is_identically_zero(in_model_terms(L.m - sec.line_minus.m, pegs));
         ok = ok && constant && parallel;
@@ -999,7 +1037,7 @@ class Checker {
         std::vector<std::pair<ex, ex>> out;
         for (const SymbolicLine* L : {&sec.line_plus, &sec.line_minus})
           for (const auto& fan : st.fans) {
-            const symbol p = fan == "k" ? s.k : s.q;
+            const symbol p = ex_to<symbol>(symbol_table().at(fan));
             const ex x0 = normal(-diff(L->c, p) / diff(L->m, p));
             out.emplace_back(in_model_terms(x0, pegs), in_model_terms(L->m * x0 + L->c, pegs));
           }
@@ -1054,13 +1092,16 @@ class Checker {
 }  // namespace
 
 SymbolicLine model_line(const SectionFile& f, bool minus) {
-  if (!f.mode) throw InputError("section " + f.section + " has no contact mode");
-  return sliding_line(symbolic_contacts(*f.mode, minus ? Tilt::Minus : Tilt::Plus, f.pegs),
-                      symbols().r);
+  if (f.contacts.empty())
+    throw InputError(fmt::format("{}:1: section {} has no contact set in the manifest", f.path,
+                                 f.section));
+  return sliding_line(minus ? f.mirrored : f.contacts, symbols().r);
 }
 
 CheckReport check(const std::vector<SectionFile>& files, const CheckOptions& options) {
-  return Checker(files, options).run();
+  CheckReport rep = Checker(files, options).run();
+  check_transcriptions(files, rep);
+  return rep;
 }
 
 std::vector<SectionSummary> CheckReport::summary() const {
@@ -1073,6 +1114,25 @@ std::vector<SectionSummary> CheckReport::summary() const {
     else {
       ++s.fail;
       s.failing.push_back(&r);
+    }
+  }
+  return out;
+}
+
+LatexSummary CheckReport::latex() const {
+  LatexSummary out;
+  for (const auto& r : steps) {
+    if (r.latex_agrees) {
+      if (*r.latex_agrees) ++out.agree;
+      else {
+        ++out.disagree;
+        out.disagreeing.push_back(&r);
+      }
+    } else if (r.kind == "claim") {
+      ++out.no_latex;
+    } else {
+      ++out.unreadable;
+      out.unreadable_steps.push_back(&r);
     }
   }
   return out;

@@ -4,6 +4,8 @@
 
 #include <map>
 
+#include "dualpeg/verify/coverage.hpp"
+
 namespace dualpeg::verify {
 
 namespace {
@@ -34,8 +36,40 @@ std::string correct_line(const StepResult& r) {
 }
 }  // namespace
 
+std::string transcription_line(const CheckReport& rep) {
+  const LatexSummary lx = rep.latex();
+  std::string out = fmt::format("transcription: {} steps' LaTeX agree with their transcription, {} "
+                                "disagree, {} unreadable as printed",
+                                lx.agree, lx.disagree, lx.unreadable);
+  if (!lx.unreadable_steps.empty()) {
+    std::vector<std::string> ids;
+    for (const auto* r : lx.unreadable_steps) ids.push_back(r->id);
+    out += fmt::format(" ({})", fmt::join(ids, ", "));
+  }
+  out += "\n";
+  for (const auto* r : lx.disagreeing)
+    out += fmt::format("        DISAGREE {:<10} {}\n", r->id, clip(r->latex_note, 120));
+  return out;
+}
+
+std::string coverage_line(const CheckReport& rep) {
+  if (!rep.coverage) return "";
+  const Coverage& c = *rep.coverage;
+  std::string out = fmt::format("coverage: {} of {} display equations checked by a step, {} not "
+                                "checkable (notation), {} uncovered; {} steps' LaTeX not in the "
+                                "paper\n",
+                                c.covered, c.equations, c.not_checkable, c.uncovered.size(),
+                                c.not_in_paper.size());
+  for (const auto& u : c.uncovered)
+    out += fmt::format("        UNCOVERED line {:<4} {}{}\n", u.eq.line, u.partly ? "(partly) " : "",
+                       clip(u.eq.latex, 100));
+  if (!c.not_in_paper.empty())
+    out += fmt::format("        not in the paper: {}\n", fmt::join(c.not_in_paper, ", "));
+  return out;
+}
+
 std::string summary_text(const CheckReport& rep) {
-  std::string out;
+  std::string out = transcription_line(rep) + coverage_line(rep);
   int total = 0, hold = 0;
   for (const auto& s : rep.summary()) {
     total += s.steps;
@@ -76,6 +110,9 @@ nlohmann::json to_json(const CheckReport& rep) {
                         {"unparsed", r.unparsed},
                         {"inheritance", r.inheritance},
                         {"failed_premises", r.failed_premises}};
+    j["latex_agrees"] = r.latex_agrees ? nlohmann::json(*r.latex_agrees) : nlohmann::json(nullptr);
+    j["latex_note"] = r.latex_note;
+    j["latex_read_as"] = r.latex_read;
     if (r.follows) j["follows_from_printed_premises"] = *r.follows;
     if (r.corrected_holds) j["holds_with_corrected_premises"] = *r.corrected_holds;
     steps.push_back(j);
@@ -93,6 +130,7 @@ nlohmann::json to_json(const CheckReport& rep) {
                        {"disagreeing_samples", n.disagreeing_samples},
                        {"agrees", n.agrees}});
   nlohmann::json sections = nlohmann::json::object();
+  const LatexSummary lx = rep.latex();
   int total = 0, hold = 0;
   for (const auto& s : rep.summary()) {
     std::vector<std::string> failing;
@@ -102,10 +140,35 @@ nlohmann::json to_json(const CheckReport& rep) {
     total += s.steps;
     hold += s.hold;
   }
-  return {{"steps", steps},
+  nlohmann::json out = {{"steps", steps},
           {"numeric", numeric},
           {"summary", {{"steps", total}, {"hold", hold}, {"fail", total - hold},
-                       {"sections", sections}}}};
+                       {"sections", sections},
+                       {"latex", {{"agree", lx.agree},
+                                  {"disagree", lx.disagree},
+                                  {"unreadable", lx.unreadable},
+                                  {"no_latex", lx.no_latex}}}}}};
+  if (!rep.title.empty()) out["paper"] = {{"title", rep.title}, {"authors", rep.authors}};
+  if (rep.coverage) {
+    const Coverage& c = *rep.coverage;
+    nlohmann::json uncovered = nlohmann::json::array(), explained = nlohmann::json::array();
+    for (const auto& u : c.uncovered)
+      uncovered.push_back({{"line", u.eq.line}, {"latex", u.eq.latex}, {"partly", u.partly}});
+    for (const auto& e : c.all)
+      if (!e.reason.empty())
+        explained.push_back({{"line", e.eq.line}, {"latex", e.eq.latex}, {"reason", e.reason}});
+    out["coverage"] = {{"equations", c.equations},
+                       {"covered", c.covered},
+                       {"uncovered", uncovered},
+                       {"not_in_paper", c.not_in_paper},
+                       {"not_checkable", explained}};
+    out["summary"]["coverage"] = {{"equations", c.equations},
+                                  {"covered", c.covered},
+                                  {"not_checkable", c.not_checkable},
+                                  {"uncovered", c.uncovered.size()},
+                                  {"not_in_paper", c.not_in_paper.size()}};
+  }
+  return out;
 }
 
 namespace {
@@ -131,11 +194,14 @@ std::string report_markdown(const CheckReport& rep, const std::vector<SectionFil
                             const std::vector<Figure>& figures) {
   std::map<std::string, std::string> titles;
   for (const auto& f : files) titles[f.section] = f.title;
-  std::string md = "# Verification of *Jamming Diagram of Dual Pegs*\n\n"
-                   "Generated by `dualpeg verify`: every step of sections 2.1–2.6 and the "
-                   "findings of section 3, as printed, judged against the contact model of "
-                   "`lib/` (GiNaC).\n\n## The paper's errors\n\n"
-                   "| id | section | as printed | correct form | note |\n|---|---|---|---|---|\n";
+  std::string md = fmt::format(
+      "# Verification of *{}*{}\n\n"
+      "Generated by `dualpeg verify`: every step of the derivation, as printed, judged against "
+      "the contact sets of its manifest (GiNaC); each step's LaTeX read as printed and compared "
+      "with its transcription.\n\n## The paper's errors\n\n"
+      "| id | section | as printed | correct form | note |\n|---|---|---|---|---|\n",
+      rep.title.empty() ? "a derivation" : rep.title,
+      rep.authors.empty() ? "" : fmt::format(" ({})", fmt::join(rep.authors, ", ")));
   for (const auto& r : rep.steps)
     if (!r.holds)
       md += fmt::format("| `{}` | {} | {} | {} | {} |\n", r.id, r.section,
@@ -156,6 +222,35 @@ std::string report_markdown(const CheckReport& rep, const std::vector<SectionFil
                         r.holds ? "" : (claim ? cell(r.derived_text) : math(r.derived_latex)),
                         cell(r.note));
     }
+  }
+  const LatexSummary lx = rep.latex();
+  md += fmt::format("\n## The print against its transcription\n\n{} steps' LaTeX, read as "
+                    "printed, agree with their transcription; {} disagree; {} cannot be read as "
+                    "printed (their readings are judged); {} claims are in words.\n\n",
+                    lx.agree, lx.disagree, lx.unreadable, lx.no_latex);
+  if (!lx.disagreeing.empty() || !lx.unreadable_steps.empty()) {
+    md += "| id | LaTeX | note |\n|---|---|---|\n";
+    for (const auto* v : {&lx.disagreeing, &lx.unreadable_steps})
+      for (const auto* r : *v)
+        md += fmt::format("| `{}` | {} | {} |\n", r->id, math(r->printed_latex), cell(r->latex_note));
+  }
+  if (rep.coverage) {
+    const Coverage& c = *rep.coverage;
+    md += fmt::format("\n## Coverage of the paper\n\n{} display equations: {} checked by a "
+                      "step, {} not checkable statements (below, with the reason), {} "
+                      "uncovered.\n\n",
+                      c.equations, c.covered, c.not_checkable, c.uncovered.size());
+    md += "| line | equation | checked by |\n|---|---|---|\n";
+    for (const auto& e : c.all) {
+      std::string by;
+      for (const auto& id : e.steps) by += (by.empty() ? "" : ", ") + fmt::format("`{}`", id);
+      if (!e.reason.empty()) by = "not checkable: " + cell(e.reason);
+      else if (e.steps.empty() || e.partly) by = (e.partly ? "**partly**: " : "**uncovered**") + by;
+      md += fmt::format("| {} | {} | {} |\n", e.eq.line, math(e.eq.latex), by);
+    }
+    if (!c.not_in_paper.empty())
+      md += fmt::format("\nSteps whose LaTeX is not in the paper verbatim: {}.\n",
+                        fmt::join(c.not_in_paper, ", "));
   }
   if (!rep.numeric.empty()) {
     md += fmt::format("\n## Numeric cross-check\n\n{} random valid geometries and force ratios "

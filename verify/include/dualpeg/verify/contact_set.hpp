@@ -1,19 +1,28 @@
-// dualpeg verify — a user's own contact set, the TOML format of `dualpeg derive`
-// (and `dualpeg wedge`), read into the checker's symbolic contacts.
+// dualpeg verify — a contact set as data: the `derive` TOML format, also used
+// by a derivation folder's manifest for each section (verify/paper.hpp).
+//
+// A contact set is a list of point contacts in the frame of DESIGN.md (x
+// right, z down, mouths at z = −l): each has a name, a position p_OC = (x, z)
+// given as expressions, a normal direction along x (n = 1 or −1, or an
+// expression), and optionally a tie f_this = ratio · f_base to another contact.
 //
 //   name = "single peg (Whitney)"
+//   symbols = ["h"]                    # optional: extra names the expressions use
 //   [[contact]]
-//   name = "f1"        # f1 … f4
-//   x = "-r"           # position p_OC in the frame of DESIGN.md (z down)
-//   z = "-l"
-//   n = 1              # normal direction along x: 1 or -1
-//   tied_to = "f1"     # optional: this force = ratio · that force
-//   ratio = "k"
-// Expressions use the checker's names (mu l r r1 r2 Sp k q …).
+//   name = "tip"                       # any name, unique in the set
+//   x = "r"
+//   z = "0"
+//   n = -1
+//   tied_to = "mouth"                  # optional
+//   ratio = "k"                        # with tied_to: a ratio ≥ 0 of normal forces
+//
+// Positions and ratios are geometry: they may not use the wrench (Fx, Fz, M),
+// the diagram's axes (X, Y) or a normal force. A ratio must be positive for
+// every positive value of its parameters (k, not −k or 1 − k).
 //
 // Typical use:
-//   ContactSet set = read_contact_set("my.toml");   // throws InputError
-//   SymbolicLine line = sliding_line(set.contacts, symbols().r);
+//   ContactSet set = read_contact_set("examples/contacts/single-peg.toml");
+//   SymbolicLine L = sliding_line(set.contacts, symbols().r);
 #pragma once
 
 #include <string>
@@ -24,15 +33,12 @@
 namespace dualpeg::verify {
 
 struct ContactSet {
-  std::string name;                       // the file's `name`, "contact set" if absent
-  std::vector<SymbolicContact> contacts;  // in file order, forces f1 … f4
+  std::string name;                       // the file's `name` ("contact set" if none)
+  std::vector<SymbolicContact> contacts;  // forces f1, f2, … in file order
 };
 
-// Reads a contacts file / parses its TOML text (`path` names it in messages).
-// Throws InputError "PATH:LINE: what is wrong" for an unreadable file,
-// malformed TOML, unknown keys, a missing or ill-typed field, more than 4
-// contacts, n not ±1, a tie to no other contact. (The same names as the
-// checker's richer reader on its branch, so that one replaces the other.)
+// Reads a contacts file. Throws InputError "FILE:LINE: what" for every
+// malformed or meaningless entry (see above); nothing is silently dropped.
 ContactSet read_contact_set(const std::string& path);
 ContactSet parse_contact_set_toml(const std::string& text, const std::string& path);
 
