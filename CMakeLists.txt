@@ -13,6 +13,8 @@ option(DUALPEG_BUILD_TESTS "Build the Catch2 tests" ON)
 option(DUALPEG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DUALPEG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DUALPEG_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+# DUALPEG_PYTHON (the pybind11 module in python/) is declared below, once we
+# know whether Python 3 and pybind11 are there.
 
 if(DUALPEG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -36,9 +38,48 @@ find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+# Install layout (bin/, lib/, include/, share/dualpeg/) and the data the
+# programs read at run time, found relative to the executable (cli/support/
+# data_dir.hpp): share/dualpeg/{derivations,geometries}. In the build tree the
+# same relative path leads to build/share/dualpeg, whose entries are symbolic
+# links to the source folders, so no source path is compiled into a binary.
+include(GNUInstallDirs)
+set(DUALPEG_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/dualpeg)
+set(DUALPEG_DATA_ITEMS derivations geometries)
+file(RELATIVE_PATH DUALPEG_DATA_FROM_BIN ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${DUALPEG_DATA_INSTALL_DIR})
+set(DUALPEG_BUILD_DATA_DIR ${PROJECT_BINARY_DIR}/${DUALPEG_DATA_INSTALL_DIR})
+file(MAKE_DIRECTORY ${DUALPEG_BUILD_DATA_DIR})
+foreach(item ${DUALPEG_DATA_ITEMS})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${item} ${DUALPEG_BUILD_DATA_DIR}/${item} SYMBOLIC)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${item} DESTINATION ${DUALPEG_DATA_INSTALL_DIR})
+endforeach()
+
 add_subdirectory(lib)
 add_subdirectory(verify)
 add_subdirectory(cli)
+include(cmake/package.cmake)  # dualpegConfig.cmake, version file, export
+
+# Python bindings: on by default when Python 3 (interpreter + headers) and
+# pybind11 are found. The interpreter is Debian's /usr/bin/python3 when it
+# exists — scripts/setup.sh installs numpy, pytest and pybind11 for it — unless
+# Python3_EXECUTABLE is given.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(DUALPEG_PYTHON_DEFAULT ON)
+else()
+  set(DUALPEG_PYTHON_DEFAULT OFF)
+endif()
+option(DUALPEG_PYTHON "Build the Python module (python/)" ${DUALPEG_PYTHON_DEFAULT})
+if(DUALPEG_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DUALPEG_FUZZ)
   add_subdirectory(fuzz)

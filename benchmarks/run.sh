@@ -31,6 +31,14 @@ for b in bench_model bench_envelope bench_verify; do
     --benchmark_out="$out/$b.json" --benchmark_out_format=json >&2
 done
 
+# The Python module's vectorised classify (benchmarks/bench_python.py), when
+# the module is built (DUALPEG_PYTHON).
+if [[ -z ${SKIP_GBENCH:-} ]] && cmake --build "$build" -j2 --target dualpeg_python >/dev/null 2>&1; then
+  echo "== bench_python" >&2
+  PYTHONPATH=$build/python $py "$root/benchmarks/bench_python.py" --reps "$reps" \
+    --json "$out/bench_python.json"
+fi
+
 # The symbolic check, cold (one fresh process per run), C++ and SymPy on the
 # same derivation files and the same contact sites.
 echo "== symbolic check: C++ (GiNaC) vs SymPy, $cold cold runs each" >&2

@@ -5,10 +5,11 @@
 file(GLOB DUALPEG_CLI_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(dualpeg_cli_support STATIC ${DUALPEG_CLI_SUPPORT})
 target_include_directories(dualpeg_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dualpeg_cli_support PUBLIC dualpeg CLI11::CLI11 tomlplusplus::tomlplusplus
+target_link_libraries(dualpeg_cli_support PUBLIC dualpeg_model dualpeg_solvers CLI11::CLI11 tomlplusplus::tomlplusplus
   fmt::fmt nlohmann_json::nlohmann_json)
-target_compile_definitions(dualpeg_cli_support PUBLIC
-  DUALPEG_DATA_DIR="${PROJECT_SOURCE_DIR}")
+# support/data_dir.cpp: the data directory relative to the executable's.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/support/data_dir.cpp PROPERTIES
+  COMPILE_DEFINITIONS DUALPEG_DATA_FROM_BIN="${DUALPEG_DATA_FROM_BIN}")
 
 file(GLOB DUALPEG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(dualpeg_cli ${DUALPEG_CLI_SOURCES})
@@ -17,3 +18,4 @@ target_link_libraries(dualpeg_cli PRIVATE dualpeg_cli_support)
 if(TARGET dualpeg_verify)
   target_link_libraries(dualpeg_cli PRIVATE dualpeg_verify)
 endif()
+install(TARGETS dualpeg_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -13,6 +13,7 @@
 #include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
+#include "support/sensor_csv.hpp"
 #include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
@@ -81,6 +82,10 @@ void add_classify(CLI::App& app) {
   auto* wrench = cmd->add_option("--wrench", o->wrench, "the wrench at O: FX,FZ,M")->type_name("FX,FZ,M");
   auto* csv = cmd->add_option("--csv", o->csv, "classify every row of a CSV (columns fx,fz,m)")->type_name("FILE");
   wrench->excludes(csv);
+  // --sensor FILE: a 6-axis F/T log moved to O first (support/sensor_csv.hpp).
+  auto sensor = std::make_shared<SensorCsvOptions>();
+  auto* sensor_file = add_sensor_options(*cmd, *sensor);
+  sensor_file->excludes(wrench)->excludes(csv);
   cmd->add_option("--out", o->out, "where the classified CSV goes (default stdout)")->type_name("FILE|-");
   cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
   cmd->add_option_function<std::string>(
@@ -103,8 +108,9 @@ void add_classify(CLI::App& app) {
   mu_range->needs(k_range);
   for (const char* single : {"--k", "--q"})
     if (auto* opt = cmd->get_option_no_throw(single)) k_range->excludes(opt);
-  cmd->callback([o] {
-    if (o->wrench.empty() && o->csv.empty()) throw InputError("give --wrench FX,FZ,M or --csv FILE");
+  cmd->callback([o, sensor] {
+    if (o->wrench.empty() && o->csv.empty() && sensor->file.empty())
+      throw InputError("give --wrench FX,FZ,M, --csv FILE or --sensor FILE");
     const Mode mode = parse_mode(o->mode);
     const Geometry g = resolve_geometry(o->geometry, mode);
     Region region;
@@ -116,6 +122,10 @@ void add_classify(CLI::App& app) {
       region = guaranteed_region(mode, g, box).region;
     } else {
       region = jamming_region(mode, g, resolve_ratios(o->ratios));
+    }
+    if (!sensor->file.empty()) {
+      classify_sensor_csv(*sensor, region, g.r(), o->tolerance, o->out);
+      return;
     }
     if (!o->csv.empty()) {
       write_output(o->out, classify_csv(o->csv, region, g.r(), o->tolerance));

@@ -14,6 +14,7 @@
 #include "dualpeg/verify/numeric.hpp"
 #include "dualpeg/verify/report.hpp"
 #include "support/command.hpp"
+#include "support/data_dir.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
 
@@ -21,7 +22,7 @@ namespace dualpeg::cli {
 namespace {
 
 struct VerifyOptions {
-  std::string derivations = std::string(DUALPEG_DATA_DIR) + "/derivations";
+  std::string derivations = (data_dir() / "derivations").string();
   std::string report, json;
   long samples = 10000;
   int threads = 1;

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libginac-dev coinor-libipopt-dev libnlopt-cxx-dev libnlopt-dev
   catch2 libbenchmark-dev libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
   gnuplot-nox
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib  # python/ bindings, tests/python, examples/python
 )
 if [[ "${1:-}" == "--bench" ]]; then packages+=(python3-sympy); fi
 

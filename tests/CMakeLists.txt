@@ -28,3 +28,10 @@ if(TARGET dualpeg_verify)
   dualpeg_test_program(test_verify verify dualpeg dualpeg_verify fmt::fmt nlohmann_json::nlohmann_json)
 endif()
 dualpeg_test_program(test_envelope envelope dualpeg fmt::fmt nlohmann_json::nlohmann_json)
+dualpeg_test_program(test_sensor sensor dualpeg_model fmt::fmt)
+dualpeg_test_program(test_classifier classifier dualpeg fmt::fmt)
+
+add_subdirectory(package)  # install + find_package consumer (not a Catch2 program)
+if(DUALPEG_PYTHON)
+  add_subdirectory(python)  # pytest over the Python module
+endif()

@@ -1,7 +1,17 @@
 # verify: the derivation checker (issue 3). GiNaC judges derivations/*.toml
 # against lib's contact model; the CLI's `verify` and `derive` use it.
+# Exported as dualpeg::verify. Its public headers include GiNaC (expr.hpp) and
+# nlohmann/json (report.hpp), so both are public dependencies; toml++ is
+# header-only and private (BUILD_INTERFACE: not needed by consumers).
 file(GLOB DUALPEG_VERIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(dualpeg_verify STATIC ${DUALPEG_VERIFY_SOURCES})
-target_include_directories(dualpeg_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(dualpeg_verify PUBLIC dualpeg PkgConfig::GINAC
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+add_library(dualpeg::verify ALIAS dualpeg_verify)
+target_include_directories(dualpeg_verify PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dualpeg_verify PUBLIC dualpeg_model PkgConfig::GINAC nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+set_target_properties(dualpeg_verify PROPERTIES EXPORT_NAME verify POSITION_INDEPENDENT_CODE ON)
+
+install(TARGETS dualpeg_verify EXPORT dualpegTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/dualpeg/verify
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dualpeg FILES_MATCHING PATTERN "*.hpp")

@@ -1,0 +1,51 @@
+#!/usr/bin/env python3
+"""Python-side throughput of dualpeg.classify (vectorised over an (N, 3) array, one core).
+
+Usage: PYTHONPATH=build/python python3 benchmarks/bench_python.py [--reps 5] [--json FILE]
+Prints wrenches/s (median over repetitions) per mode, from the process's CPU time
+(what one core delivers; the machine is shared, so wall time also counts time the
+process waited for a core — printed too); target >= 3e7 wrenches/s.
+"""
+import argparse
+import json
+import statistics
+import sys
+import time
+
+import numpy as np
+
+import dualpeg
+
+N = 2_000_000
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--json")
+    args = ap.parse_args()
+    rng = np.random.default_rng(1)
+    # the distribution of benchmarks/bench_model.cpp's classify_wrench
+    w = np.column_stack([50 * rng.uniform(-1, 1, N), 10 + 5 * rng.uniform(-1, 1, N),
+                         300 * rng.uniform(-1, 1, N)])
+    rows = []
+    for mode in dualpeg.MODES:
+        region = dualpeg.diagram(mode).region
+        dualpeg.classify(region, w[:1000])  # warm-up
+        cpu, wall = [], []
+        for _ in range(args.reps):
+            c0, t0 = time.process_time(), time.perf_counter()
+            dualpeg.classify(region, w)
+            cpu.append(time.process_time() - c0)
+            wall.append(time.perf_counter() - t0)
+        c, t = statistics.median(cpu), statistics.median(wall)
+        rows.append({"mode": mode, "wrenches": N, "cpu_seconds": c, "wall_seconds": t,
+                     "wrenches_per_cpu_s": N / c, "wrenches_per_wall_s": N / t})
+        print(f"python classify {mode:18s} {N / c / 1e6:8.1f} M wrenches/s of CPU time "
+              f"({c * 1e9 / N:.1f} ns each; wall {N / t / 1e6:.1f} M/s)", file=sys.stderr)
+    if args.json:
+        json.dump({"python_classify": rows}, open(args.json, "w"), indent=1)
+
+
+if __name__ == "__main__":
+    main()

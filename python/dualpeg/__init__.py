@@ -1,0 +1,135 @@
+"""dualpeg: jamming diagrams of dual peg-in-hole insertion, from Python.
+
+The numbers come from the C++ libraries (dualpeg::model, dualpeg::solvers,
+dualpeg::verify) through the extension module ``dualpeg._dualpeg``.
+
+Frame and signs (as everywhere in dualpeg): origin O midway between the peg
+tips, x right, z down (insertion), M counter-clockwise positive as drawn with x
+right and z down, M = p_z*F_x - p_x*F_z.  The diagram plane is X = Fx/Fz,
+Y = M/(r*Fz).
+
+Typical use::
+
+    import numpy as np, dualpeg
+    d = dualpeg.diagram("two-point-inner", k=1)
+    d.lines            # (2, 7): tilt +, tilt -; columns dualpeg.LINE_COLUMNS
+    d.region.vertices  # (n, 2) in (X, Y)
+    v = dualpeg.classify(d.region, np.array([[1.0, 10.0, 3.0]]))
+    dualpeg.STATUS_NAMES[v["status"][0]]   # 'slide'
+
+Errors: bad input raises ValueError, a solver failure RuntimeError, with the
+library's message (the text the CLI prints after "dualpeg: ").
+"""
+import json as _json
+import math as _math
+import os as _os
+import pathlib as _pathlib
+
+import numpy as _np
+
+from ._dualpeg import (LINE_COLUMNS, MODES, STATUS_NAMES, Diagram, Geometry, Region,  # noqa: F401
+                       diagram, torque_scale)
+from . import _dualpeg
+from ._paths import DATA_FROM_PACKAGE as _DATA_FROM_PACKAGE
+
+__all__ = ["MODES", "LINE_COLUMNS", "STATUS_NAMES", "Geometry", "Region", "Diagram", "diagram",
+           "classify", "envelope", "verify", "data_dir", "sensor_to_wrench", "classify_sensor",
+           "torque_scale"]
+
+INF = _math.inf
+
+
+def data_dir():
+    """The data directory (derivations/, geometries/): $DUALPEG_DATA_DIR when
+    set, else the share/dualpeg next to this package (build tree or install)."""
+    env = _os.environ.get("DUALPEG_DATA_DIR")
+    if env:
+        return _pathlib.Path(env)
+    return (_pathlib.Path(__file__).resolve().parent / _DATA_FROM_PACKAGE).resolve()
+
+
+def classify(region, wrenches, tol=1e-9):
+    """Classify wrenches (Fx, Fz, M) against a Region (from diagram() or envelope()).
+
+    wrenches: an (N, 3) array (or one wrench of shape (3,)).
+    Returns a dict of numpy arrays of length N: "status" (int8 codes, names in
+    STATUS_NAMES: 0 slide, 1 jam, 2 boundary, 3 no-insertion-force), "x", "y"
+    (NaN when Fz <= 0), "margin" (signed distance to the nearest edge, > 0
+    inside; NaN when Fz <= 0 or the region is empty). The loop runs in C++
+    (lib's Classifier: classify() with the region's edges precomputed).
+    For one wrench of shape (3,) the scalar classify() of the lib is called
+    (the CLI's --wrench path): the values are Python scalars and "status" is
+    its name.
+    """
+    w = _np.asarray(wrenches, dtype=_np.float64)
+    if w.ndim == 1:
+        if w.shape != (3,):
+            raise ValueError("a single wrench must be (Fx, Fz, M)")
+        return _dualpeg._classify_one(region, tuple(w), tol)
+    return _dualpeg._classify_many(region, w, tol)
+
+
+def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, samples=201,
+             solver="nlopt", nlopt_global="direct-l", max_iterations=200, any_spacing=False):
+    """Worst cases over k (and q, mu) ranges, as `dualpeg envelope` (envelope.hpp).
+
+    k_range, q_range, mu_range: (lo, hi) tuples (math.inf allowed for ratios).
+    Returns a dict: "x" and "upper_min", "upper_max", "lower_guard" (arrays over
+    the samples) with "<name>_at" dicts of "k", "q", "mu" arrays;
+    "guaranteed_region" (a Region), "outer_area", "worst_case", "x_range".
+    """
+    return _dualpeg._envelope(mode, geometry, tuple(k_range),
+                              None if q_range is None else tuple(q_range),
+                              None if mu_range is None else tuple(mu_range), samples, solver,
+                              nlopt_global, max_iterations, any_spacing)
+
+
+def verify(derivations=None, *, samples=10000, threads=1, full=False):
+    """Check the paper's derivation step by step (as `dualpeg verify --json -`).
+
+    Returns the steps as a list of dicts (id, verdict, …), or with full=True the
+    whole report {"steps", "numeric", "summary"}. derivations: a directory of
+    derivation files (default: the bundled ones, data_dir()/derivations).
+    """
+    path = _pathlib.Path(derivations) if derivations is not None else data_dir() / "derivations"
+    report = _json.loads(_dualpeg._verify_json(str(path), samples, threads))
+    return report if full else report["steps"]
+
+
+def sensor_to_wrench(samples, *, x_axis="+x", z_axis="+z", rotation_deg=0.0, offset=None,
+                     origin=(0.0, 0.0, 0.0), reports="on-tool", mass=0.0,
+                     center_of_mass=(0.0, 0.0, 0.0), gravity=(0.0, 0.0, 1.0),
+                     torque_unit="N*m", length_unit="mm", bias=None, bias_samples=0):
+    """6-axis sensor samples -> the diagram's wrenches (Fx, Fz, M) at O (sensor.hpp).
+
+    samples: (N, 6) array of (Fx, Fy, Fz, Tx, Ty, Tz) in the sensor frame,
+    forces in N, torques in torque_unit. x_axis, z_axis: the sensor axes along
+    the diagram's +x and the pegs' axis +z (down), e.g. "+x", "-z";
+    rotation_deg: the sensor's turn about the pegs' axis; offset: the sensor's
+    origin is this far ABOVE the tips' midpoint on the pegs' axis (same as
+    origin=(0, 0, -offset)); origin: p_OS in the pegs' frame, length_unit;
+    reports: "on-tool" or "by-tool"; mass (kg), center_of_mass (pegs' frame),
+    gravity (direction in the pegs' frame): the tool's weight; bias: six values
+    subtracted first, or bias_samples=N: the mean of the first N samples.
+    Returns {"wrench": (N, 3), "dropped": (N, 3) of (Fy, Mx, Mz) at O, "bias"}.
+    Lengths and the resulting M are in length_unit (N*length_unit).
+    """
+    if offset is not None:
+        origin = (0.0, 0.0, -float(offset))
+    model = _dualpeg._sensor_model(x_axis, z_axis, float(rotation_deg), tuple(map(float, origin)),
+                                   reports, float(mass), tuple(map(float, center_of_mass)),
+                                   tuple(map(float, gravity)),
+                                   torque_scale(torque_unit, length_unit),
+                                   None if bias is None else tuple(map(float, bias)))
+    return _dualpeg._sensor_to_wrench(_np.asarray(samples, dtype=_np.float64), model,
+                                      int(bias_samples))
+
+
+def classify_sensor(region, samples, tol=1e-9, **sensor_options):
+    """sensor_to_wrench(samples, **sensor_options) then classify(region, ...).
+
+    Returns the classify() dict plus "wrench" and "dropped"."""
+    s = sensor_to_wrench(samples, **sensor_options)
+    out = dict(classify(region, s["wrench"], tol))
+    out["wrench"], out["dropped"] = s["wrench"], s["dropped"]
+    return out

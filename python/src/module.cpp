@@ -1,0 +1,388 @@
+// dualpeg._dualpeg — the pybind11 module behind `import dualpeg` (python/dualpeg/__init__.py).
+//
+// A thin layer over the libraries: every number comes from lib's model
+// (dualpeg::model), the envelope from dualpeg::solvers, the check of the paper
+// from dualpeg::verify. Arrays cross the boundary as numpy float64 arrays;
+// vectorised calls run their loop in C++ with the GIL released.
+//
+// Errors: InputError → ValueError, SolverError → RuntimeError, with the
+// library's message — the same text the CLI prints after "dualpeg: " (the CLI's
+// own option parsing aside: Python arguments are named like the keywords).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <fmt/format.h>
+#include <optional>
+#include <string>
+
+#include "dualpeg/classifier.hpp"
+#include "dualpeg/diagram.hpp"
+#include "dualpeg/envelope.hpp"
+#include "dualpeg/errors.hpp"
+#include "dualpeg/sensor.hpp"
+#include "dualpeg/verify/numeric.hpp"
+#include "dualpeg/verify/report.hpp"
+
+namespace py = pybind11;
+using namespace dualpeg;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A slide region together with the moment normaliser r of its geometry, so
+// that classify(region, wrenches) needs nothing else.
+struct PyRegion {
+  Region region;
+  double r = 1;
+};
+
+struct PyDiagram {
+  Mode mode;
+  Geometry geometry;
+  ForceRatios ratios;
+  std::vector<SlidingLine> lines;  // tilt +, tilt −
+  PyRegion region;
+};
+
+Array vertices_array(const Region& region) {
+  Array out({static_cast<py::ssize_t>(region.vertices.size()), py::ssize_t{2}});
+  auto a = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < region.vertices.size(); ++i) {
+    a(i, 0) = region.vertices[i].x();
+    a(i, 1) = region.vertices[i].y();
+  }
+  return out;
+}
+
+Array half_planes_array(const Region& region) {
+  Array out({static_cast<py::ssize_t>(region.half_planes.size()), py::ssize_t{3}});
+  auto a = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < region.half_planes.size(); ++i) {
+    a(i, 0) = region.half_planes[i].a.x();
+    a(i, 1) = region.half_planes[i].a.y();
+    a(i, 2) = region.half_planes[i].b;
+  }
+  return out;
+}
+
+// One row per line: vertical, slope, intercept, x, x_min, x_max, jam_side
+// (the columns of LINE_COLUMNS; slope and intercept NaN for a vertical line,
+// x NaN for the others).
+constexpr const char* kLineColumns[] = {"vertical", "slope", "intercept", "x",
+                                        "x_min",    "x_max", "jam_side"};
+Array lines_array(const std::vector<SlidingLine>& lines) {
+  Array out({static_cast<py::ssize_t>(lines.size()), py::ssize_t{7}});
+  auto a = out.mutable_unchecked<2>();
+  const double nan = std::nan("");
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const SlidingLine& L = lines[i];
+    a(i, 0) = L.vertical ? 1 : 0;
+    a(i, 1) = L.vertical ? nan : L.slope;
+    a(i, 2) = L.vertical ? nan : L.intercept;
+    a(i, 3) = L.vertical ? L.x : nan;
+    a(i, 4) = L.vertical ? nan : L.x_min;
+    a(i, 5) = L.vertical ? nan : L.x_max;
+    a(i, 6) = L.jam_side;
+  }
+  return out;
+}
+
+Geometry make_geometry(double mu, double l, double sp, double sh, std::optional<double> d,
+                       std::optional<double> r1, std::optional<double> r2) {
+  if (d && (r1 || r2)) throw InputError("give either d or r1 and r2, not both");
+  if (!d && !(r1 && r2)) throw InputError("missing d: give d (or both r1 and r2)");
+  Geometry g{mu, l, d ? *d / 2 : *r1, d ? *d / 2 : *r2, sp, sh};
+  validate(g);
+  return g;
+}
+
+// The geometry of a call: the given one or the mode's default, validated, and
+// the mode's Sp/Sh condition unless any_spacing (as the CLI's resolve_geometry).
+Geometry resolve(Mode m, const std::optional<Geometry>& given, bool any_spacing) {
+  const Geometry g = given ? *given : default_geometry(m);
+  validate(g);
+  if (!any_spacing) check_mode_condition(g, m);
+  return g;
+}
+
+PyDiagram diagram(const std::string& mode, const std::optional<Geometry>& geometry, double k,
+                  double q, bool any_spacing) {
+  const Mode m = parse_mode(mode);
+  const Geometry g = resolve(m, geometry, any_spacing);
+  const ForceRatios kq{k, q};
+  validate(kq);
+  return {m, g, kq, {mode_line(m, Tilt::Plus, g, kq), mode_line(m, Tilt::Minus, g, kq)},
+          {jamming_region(m, g, kq), g.r()}};
+}
+
+// The vectorised classifier: one pass over an (N, 3) array of (Fx, Fz, M)
+// through lib's Classifier (classifier.hpp: classify() with the edges
+// precomputed), with the GIL released.
+py::dict classify_many(const PyRegion& region, const Array& wrenches, double tolerance) {
+  if (wrenches.ndim() != 2 || wrenches.shape(1) != 3)
+    throw InputError("wrenches must be an (N, 3) array of (Fx, Fz, M)");
+  if (!std::isfinite(tolerance) || tolerance < 0)
+    throw InputError(fmt::format("tol must be a finite number >= 0 (got {})", tolerance));
+  const Classifier judge(region.region, region.r, tolerance);
+  const auto n = static_cast<std::size_t>(wrenches.shape(0));
+  py::array_t<std::int8_t> status(static_cast<py::ssize_t>(n));
+  Array x(static_cast<py::ssize_t>(n)), y(static_cast<py::ssize_t>(n)), margin(static_cast<py::ssize_t>(n));
+  const double* w = wrenches.data();
+  std::size_t done = 0;
+  {
+    py::gil_scoped_release release;
+    done = judge.classify_all(n, w, status.mutable_data(), x.mutable_data(), y.mutable_data(),
+                              margin.mutable_data());
+  }
+  if (done < n)
+    throw InputError(fmt::format("wrenches row {}: ({}, {}, {}) must be finite", done, w[3 * done],
+                                 w[3 * done + 1], w[3 * done + 2]));
+  py::dict out;
+  out["status"] = status;
+  out["x"] = x;
+  out["y"] = y;
+  out["margin"] = margin;
+  return out;
+}
+
+// One wrench through lib's scalar classify() (diagram.hpp), as the CLI's --wrench.
+py::dict classify_one(const PyRegion& region, const std::array<double, 3>& w, double tolerance) {
+  if (!std::isfinite(tolerance) || tolerance < 0)
+    throw InputError(fmt::format("tol must be a finite number >= 0 (got {})", tolerance));
+  const Verdict v = classify(region.region, region.r, Eigen::Vector3d(w[0], w[1], w[2]), tolerance);
+  const double nan = std::nan("");
+  const bool placed = v.status != Status::NoInsertionForce;
+  py::dict out;
+  out["status"] = std::string(status_name(v.status));
+  out["x"] = placed ? v.x : nan;
+  out["y"] = placed ? v.y : nan;
+  out["margin"] = v.margin ? *v.margin : nan;
+  return out;
+}
+
+Range to_range(const std::pair<double, double>& r, const char* what, RangeKind kind) {
+  const Range range{r.first, r.second};
+  validate(range, what, kind);
+  return range;
+}
+
+py::dict envelope(const std::string& mode, const std::optional<Geometry>& geometry,
+                  std::pair<double, double> k_range, std::optional<std::pair<double, double>> q_range,
+                  std::optional<std::pair<double, double>> mu_range, int samples,
+                  const std::string& solver, const std::string& nlopt_global, int max_iterations,
+                  bool any_spacing) {
+  const Mode m = parse_mode(mode);
+  const Geometry g = resolve(m, geometry, any_spacing);
+  ParameterBox box;
+  box.k = to_range(k_range, "k_range", RangeKind::ForceRatio);
+  if (q_range) box.q = to_range(*q_range, "q_range", RangeKind::ForceRatio);
+  if (mu_range) box.mu = to_range(*mu_range, "mu_range", RangeKind::Friction);
+  if (nlopt_global != "direct-l" && nlopt_global != "mlsl")
+    throw InputError(fmt::format("nlopt_global must be direct-l or mlsl (got '{}')", nlopt_global));
+  EnvelopeOptions o;
+  o.solver = parse_solver(solver);
+  o.nlopt_global = nlopt_global == "mlsl" ? NloptGlobal::MlslLds : NloptGlobal::DirectL;
+  o.max_iterations = max_iterations;
+  const EnvelopeProblem problem(m, g, box);
+  Envelope env;
+  GuaranteedRegion gr;
+  WorstCase worst;
+  {
+    py::gil_scoped_release release;
+    env = compute_envelope(problem, samples, o);
+    gr = guaranteed_region(problem, env);
+    worst = worst_case(problem);
+  }
+  const auto n = static_cast<py::ssize_t>(env.samples.size());
+  const auto column = [&](auto get) {
+    Array a(n);
+    for (py::ssize_t i = 0; i < n; ++i) a.mutable_data()[i] = get(env.samples[i]);
+    return a;
+  };
+  const auto at = [&](auto extremum) {
+    py::dict d;
+    d["k"] = column([&](const EnvelopeSample& s) { return extremum(s).at.k; });
+    d["q"] = column([&](const EnvelopeSample& s) { return extremum(s).at.q; });
+    d["mu"] = column([&](const EnvelopeSample& s) { return extremum(s).at.mu; });
+    return d;
+  };
+  const auto upper_min = [](const EnvelopeSample& s) -> const Extremum& { return s.upper_min; };
+  const auto upper_max = [](const EnvelopeSample& s) -> const Extremum& { return s.upper_max; };
+  const auto lower_guard = [](const EnvelopeSample& s) -> const Extremum& { return s.lower_guard; };
+  py::dict out;
+  out["mode"] = std::string(mode_name(m));
+  out["geometry"] = g;
+  out["x_range"] = py::make_tuple(-env.x_limit, env.x_limit);
+  out["x"] = column([](const EnvelopeSample& s) { return s.x; });
+  out["upper_min"] = column([&](const EnvelopeSample& s) { return upper_min(s).value; });
+  out["upper_min_at"] = at(upper_min);
+  out["upper_max"] = column([&](const EnvelopeSample& s) { return upper_max(s).value; });
+  out["upper_max_at"] = at(upper_max);
+  out["lower_guard"] = column([&](const EnvelopeSample& s) { return lower_guard(s).value; });
+  out["lower_guard_at"] = at(lower_guard);
+  out["guaranteed_region"] = PyRegion{gr.region, g.r()};
+  out["outer_area"] = gr.outer_area;
+  py::dict wc;
+  wc["k"] = worst.at.k;
+  wc["q"] = problem.uses_q() ? py::object(py::float_(worst.at.q)) : py::object(py::none());
+  wc["mu"] = worst.at.mu;
+  wc["area"] = worst.area;
+  out["worst_case"] = wc;
+  return out;
+}
+
+// The check of the paper as the CLI's `verify --json` writes it (the same
+// function, verify::to_json); __init__.py turns the text into Python objects.
+std::string verify_json(const std::string& derivations, long samples, int threads) {
+  if (samples < 1) throw InputError(fmt::format("samples must be >= 1 (got {})", samples));
+  if (threads < 1) throw InputError(fmt::format("threads must be >= 1 (got {})", threads));
+  py::gil_scoped_release release;
+  const auto files = verify::load_derivations(derivations);
+  verify::CheckReport rep = verify::check(files);
+  rep.numeric = verify::cross_check(files, rep, samples, verify::kCrossCheckSeed, threads);
+  return verify::to_json(rep).dump(2);
+}
+
+SensorModel sensor_model(const std::string& x_axis, const std::string& z_axis, double rotation_deg,
+                         const std::array<double, 3>& origin, const std::string& reports,
+                         double mass, const std::array<double, 3>& center_of_mass,
+                         const std::array<double, 3>& gravity, double torque_scale,
+                         const std::optional<std::array<double, 6>>& bias) {
+  SensorModel m;
+  m.pose.x_axis = parse_sensor_axis(x_axis, "x_axis");
+  m.pose.z_axis = parse_sensor_axis(z_axis, "z_axis");
+  m.pose.rotation = rotation_deg * M_PI / 180;
+  m.pose.origin = Eigen::Vector3d(origin[0], origin[1], origin[2]);
+  m.convention = parse_force_convention(reports);
+  m.gravity.mass = mass;
+  m.gravity.center_of_mass = Eigen::Vector3d(center_of_mass[0], center_of_mass[1], center_of_mass[2]);
+  m.gravity.direction = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
+  m.torque_scale = torque_scale;
+  if (bias)
+    for (int i = 0; i < 6; ++i) m.bias(i) = (*bias)[static_cast<std::size_t>(i)];
+  return m;
+}
+
+// (N, 6) samples → (N, 3) wrenches at O and (N, 3) dropped parts.
+py::dict sensor_to_wrench(const Array& samples, SensorModel m, long bias_samples) {
+  if (samples.ndim() != 2 || samples.shape(1) != 6)
+    throw InputError("samples must be an (N, 6) array of (Fx, Fy, Fz, Tx, Ty, Tz)");
+  const py::ssize_t n = samples.shape(0);
+  const double* s = samples.data();
+  const auto sample = [&](py::ssize_t i) { return Eigen::Map<const SensorSample>(s + 6 * i); };
+  if (bias_samples < 0) throw InputError("bias_samples must be >= 0");
+  if (bias_samples > 0) {
+    if (bias_samples > n)
+      throw InputError(fmt::format("bias_samples = {} but there are only {} samples", bias_samples, n));
+    BiasEstimator bias;
+    for (py::ssize_t i = 0; i < bias_samples; ++i) bias.add(sample(i));
+    m.bias = bias.mean();
+  }
+  const SensorTransform to_o(m);
+  Array wrench({n, py::ssize_t{3}}), dropped({n, py::ssize_t{3}});
+  double *pw = wrench.mutable_data(), *pd = dropped.mutable_data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const PlanarWrench p = [&] {
+      try {
+        return to_o(sample(i));
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("samples row {}: {}", i, e.what()));
+      }
+    }();
+    for (int c = 0; c < 3; ++c) {
+      pw[3 * i + c] = p.wrench(c);
+      pd[3 * i + c] = p.dropped(c);
+    }
+  }
+  py::dict out;
+  out["wrench"] = wrench;
+  out["dropped"] = dropped;
+  out["bias"] = py::make_tuple(m.bias(0), m.bias(1), m.bias(2), m.bias(3), m.bias(4), m.bias(5));
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_dualpeg, mod) {
+  mod.doc() = "dualpeg: jamming diagrams of dual peg-in-hole insertion (C++ core)";
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const SolverError& e) {
+      PyErr_SetString(PyExc_RuntimeError, e.what());
+    }
+  });
+
+  py::list modes, line_columns, statuses;
+  for (Mode m : kAllModes) modes.append(std::string(mode_name(m)));
+  for (const char* c : kLineColumns) line_columns.append(c);
+  for (Status s : {Status::Slide, Status::Jam, Status::Boundary, Status::NoInsertionForce})
+    statuses.append(std::string(status_name(s)));
+  mod.attr("MODES") = py::tuple(modes);
+  mod.attr("LINE_COLUMNS") = py::tuple(line_columns);
+  mod.attr("STATUS_NAMES") = py::tuple(statuses);  // index = the status code of classify()
+
+  py::class_<Geometry>(mod, "Geometry",
+                       "Peg and hole dimensions (geometry.hpp); lengths in one unit (mm in the "
+                       "bundled files). Give d for equal pegs or r1 and r2.")
+      .def(py::init(&make_geometry), py::kw_only(), py::arg("mu"), py::arg("l"), py::arg("sp"),
+           py::arg("sh"), py::arg("d") = py::none(), py::arg("r1") = py::none(),
+           py::arg("r2") = py::none())
+      .def_static("default", [](const std::string& mode) { return default_geometry(parse_mode(mode)); },
+                  py::arg("mode"), "The bundled default geometry of a mode")
+      .def_readonly("mu", &Geometry::mu)
+      .def_readonly("l", &Geometry::l)
+      .def_readonly("r1", &Geometry::r1)
+      .def_readonly("r2", &Geometry::r2)
+      .def_readonly("sp", &Geometry::sp)
+      .def_readonly("sh", &Geometry::sh)
+      .def_property_readonly("r", &Geometry::r, "(r1 + r2)/2, the moment normaliser")
+      .def_property_readonly("lambda_", &Geometry::lambda, "l/(2 r mu)")
+      .def("__repr__", [](const Geometry& g) {
+        return fmt::format("Geometry(mu={:g}, l={:g}, r1={:g}, r2={:g}, sp={:g}, sh={:g})", g.mu, g.l,
+                           g.r1, g.r2, g.sp, g.sh);
+      });
+
+  py::class_<PyRegion>(mod, "Region", "A slide region (diagram.hpp) with its moment normaliser r")
+      .def_property_readonly("vertices", [](const PyRegion& r) { return vertices_array(r.region); },
+                             "(n, 2) counter-clockwise vertices in (X, Y); empty when empty")
+      .def_property_readonly("half_planes", [](const PyRegion& r) { return half_planes_array(r.region); },
+                             "(n, 3) rows (a_X, a_Y, b): the region is a·(X, Y) <= b")
+      .def_property_readonly("area", [](const PyRegion& r) { return r.region.area; })
+      .def_property_readonly("bounded", [](const PyRegion& r) { return r.region.bounded; })
+      .def_property_readonly("empty", [](const PyRegion& r) { return r.region.empty(); })
+      .def_readonly("r", &PyRegion::r);
+
+  py::class_<PyDiagram>(mod, "Diagram", "The jamming diagram of one mode")
+      .def_property_readonly("mode", [](const PyDiagram& d) { return std::string(mode_name(d.mode)); })
+      .def_readonly("geometry", &PyDiagram::geometry)
+      .def_property_readonly("k", [](const PyDiagram& d) { return d.ratios.k; })
+      .def_property_readonly("q", [](const PyDiagram& d) { return d.ratios.q; })
+      .def_property_readonly("lines", [](const PyDiagram& d) { return lines_array(d.lines); },
+                             "(2, 7) rows tilt +, tilt -; columns LINE_COLUMNS")
+      .def_readonly("region", &PyDiagram::region);
+
+  mod.def("diagram", &diagram, py::arg("mode"), py::arg("geometry") = py::none(), py::kw_only(),
+          py::arg("k") = 1.0, py::arg("q") = 1.0, py::arg("any_spacing") = false);
+  mod.def("_classify_many", &classify_many, py::arg("region"), py::arg("wrenches"),
+          py::arg("tol") = 1e-9);
+  mod.def("_classify_one", &classify_one, py::arg("region"), py::arg("wrench"), py::arg("tol") = 1e-9);
+  mod.def("_envelope", &envelope, py::arg("mode"), py::arg("geometry"), py::arg("k_range"),
+          py::arg("q_range"), py::arg("mu_range"), py::arg("samples"), py::arg("solver"),
+          py::arg("nlopt_global"), py::arg("max_iterations"), py::arg("any_spacing"));
+  mod.def("_verify_json", &verify_json, py::arg("derivations"), py::arg("samples"),
+          py::arg("threads"));
+
+  py::class_<SensorModel>(mod, "SensorModel", "How a 6-axis sensor sits on the tool (sensor.hpp)");
+  mod.def("_sensor_model", &sensor_model);
+  mod.def("torque_scale", [](const std::string& t, const std::string& l) { return torque_scale(t, l); },
+          py::arg("torque_unit") = "N*m", py::arg("length_unit") = "mm",
+          "Factor from a torque unit (N*m, N*mm) to N*(length unit: mm, m)");
+  mod.def("_sensor_to_wrench", &sensor_to_wrench);
+}
