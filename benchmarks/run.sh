@@ -31,12 +31,18 @@ for b in bench_model bench_envelope bench_verify; do
     --benchmark_out="$out/$b.json" --benchmark_out_format=json >&2
 done
 
-# The Python module's vectorised classify (benchmarks/bench_python.py), when
-# the module is built (DUALPEG_PYTHON).
-if [[ -z ${SKIP_GBENCH:-} ]] && cmake --build "$build" -j2 --target dualpeg_python >/dev/null 2>&1; then
-  echo "== bench_python" >&2
-  PYTHONPATH=$build/python $py "$root/benchmarks/bench_python.py" --reps "$reps" \
-    --json "$out/bench_python.json"
+# The batch classifier and the sensor transform (bench_package), and the Python
+# module's vectorised classify (bench_python.py) when the module is built.
+if [[ -z ${SKIP_GBENCH:-} ]]; then
+  cmake --build "$build" -j2 --target bench_package >/dev/null
+  echo "== bench_package" >&2
+  "$build/benchmarks/bench_package" --benchmark_repetitions="$reps" --benchmark_display_aggregates_only=true \
+    --benchmark_out="$out/bench_package.json" --benchmark_out_format=json >&2
+  if cmake --build "$build" -j2 --target dualpeg_python >/dev/null 2>&1; then
+    echo "== bench_python" >&2
+    PYTHONPATH=$build/python $py "$root/benchmarks/bench_python.py" --reps "$reps" \
+      --json "$out/bench_python.json"
+  fi
 fi
 
 # The symbolic check, cold (one fresh process per run), C++ and SymPy on the

@@ -128,14 +128,21 @@ py::dict classify_many(const PyRegion& region, const Array& wrenches, double tol
     throw InputError(fmt::format("tol must be a finite number >= 0 (got {})", tolerance));
   const Classifier judge(region.region, region.r, tolerance);
   const auto n = static_cast<std::size_t>(wrenches.shape(0));
-  py::array_t<std::int8_t> status(static_cast<py::ssize_t>(n));
-  Array x(static_cast<py::ssize_t>(n)), y(static_cast<py::ssize_t>(n)), margin(static_cast<py::ssize_t>(n));
+  // One allocation holds all four outputs (x, y, margin as doubles, then the
+  // status bytes), handed out as views: a fresh large allocation per output
+  // costs more in page faults than the classification itself.
+  const auto pn = static_cast<py::ssize_t>(n);
+  py::array_t<std::uint8_t> block(std::max<py::ssize_t>(pn * 25, 1));
+  auto* doubles = reinterpret_cast<double*>(block.mutable_data());
+  auto* status_data = reinterpret_cast<std::int8_t*>(block.mutable_data() + 24 * n);
+  const auto view = [&](double* p) { return py::array_t<double>({pn}, {py::ssize_t{8}}, p, block); };
+  py::array x = view(doubles), y = view(doubles + n), margin = view(doubles + 2 * n);
+  py::array status = py::array_t<std::int8_t>({pn}, {py::ssize_t{1}}, status_data, block);
   const double* w = wrenches.data();
   std::size_t done = 0;
   {
     py::gil_scoped_release release;
-    done = judge.classify_all(n, w, status.mutable_data(), x.mutable_data(), y.mutable_data(),
-                              margin.mutable_data());
+    done = judge.classify_all(n, w, status_data, doubles, doubles + n, doubles + 2 * n);
   }
   if (done < n)
     throw InputError(fmt::format("wrenches row {}: ({}, {}, {}) must be finite", done, w[3 * done],

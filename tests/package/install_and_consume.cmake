@@ -3,7 +3,7 @@
 # find_package(dualpeg CONFIG REQUIRED) against the moved prefix and run the
 # installed `dualpeg` from there. Run by ctest as
 #   cmake -DBUILD_DIR=… -DSOURCE_DIR=… -DWORK_DIR=… -DGENERATOR=… -DCHECK_NO_SOURCE_PATH=ON|OFF
-#         -DCONSUMER_LINK_FLAGS=… -DCXX_COMPILER=… -P install_and_consume.cmake
+#         -DCONSUMER_LINK_FLAGS=… -DCXX_COMPILER=… [-DPYTHON=… -DPYTHON_DIR=…] -P install_and_consume.cmake
 foreach(var BUILD_DIR SOURCE_DIR WORK_DIR GENERATOR CHECK_NO_SOURCE_PATH)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "install_and_consume.cmake: -D${var}=… missing")
@@ -65,5 +65,14 @@ endif()
 run(${moved}/bin/dualpeg classify --mode two-point-inner --wrench 1,10,3)
 if(NOT out MATCHES "^slide")
   message(FATAL_ERROR "installed dualpeg classify printed: ${out}")
+endif()
+# The Python package of the moved prefix finds the moved data too.
+if(DEFINED PYTHON)
+  set(ENV{PYTHONPATH} ${moved}/${PYTHON_DIR})
+  # (no ';' in the code: CMake would split the argument there)
+  run(${PYTHON} -c "d = __import__('dualpeg')\nprint(d.data_dir(), len(d.verify(samples=5)))")
+  if(NOT out MATCHES "^${moved}/share/dualpeg [0-9]+\n$")
+    message(FATAL_ERROR "the installed Python package printed: ${out}")
+  endif()
 endif()
 message(STATUS "installed to a moved prefix, consumer and command ran: ${moved}")
