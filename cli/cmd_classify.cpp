@@ -82,12 +82,11 @@ void add_classify(CLI::App& app) {
   auto* wrench = cmd->add_option("--wrench", o->wrench, "the wrench at O: FX,FZ,M")->type_name("FX,FZ,M");
   auto* csv = cmd->add_option("--csv", o->csv, "classify every row of a CSV (columns fx,fz,m)")->type_name("FILE");
   wrench->excludes(csv);
+  cmd->add_option("--out", o->out, "where the classified CSV goes (default stdout)")->type_name("FILE|-");
+  auto* json = cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
   // --sensor FILE: a 6-axis F/T log moved to O first (support/sensor_csv.hpp).
   auto sensor = std::make_shared<SensorCsvOptions>();
-  auto* sensor_file = add_sensor_options(*cmd, *sensor);
-  sensor_file->excludes(wrench)->excludes(csv);
-  cmd->add_option("--out", o->out, "where the classified CSV goes (default stdout)")->type_name("FILE|-");
-  cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
+  add_sensor_options(*cmd, *sensor)->excludes(wrench)->excludes(csv)->excludes(json);
   cmd->add_option_function<std::string>(
          "--tol",
          [o](const std::string& text) {

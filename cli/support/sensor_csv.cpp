@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <optional>
 
 #include "dualpeg/errors.hpp"
@@ -161,7 +162,7 @@ SensorModel resolve_sensor_model(const SensorCsvOptions& o) {
   SensorModel m;
   m.pose.x_axis = parse_sensor_axis(o.x_axis, "--sensor-x");
   m.pose.z_axis = parse_sensor_axis(o.z_axis, "--sensor-z");
-  m.pose.rotation = parse_number(o.rotation_deg, "--sensor-rotation") * M_PI / 180;
+  m.pose.rotation = parse_number(o.rotation_deg, "--sensor-rotation") * std::numbers::pi / 180;
   if (!o.offset.empty()) m.pose.origin = {0, 0, -parse_number(o.offset, "--sensor-offset")};
   if (!o.origin.empty()) m.pose.origin = parse_vector<3>(o.origin, "--sensor-origin");
   if (o.reports != "on-tool" && o.reports != "by-tool")

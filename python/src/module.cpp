@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -261,7 +262,7 @@ SensorModel sensor_model(const std::string& x_axis, const std::string& z_axis, d
   SensorModel m;
   m.pose.x_axis = parse_sensor_axis(x_axis, "x_axis");
   m.pose.z_axis = parse_sensor_axis(z_axis, "z_axis");
-  m.pose.rotation = rotation_deg * M_PI / 180;
+  m.pose.rotation = rotation_deg * std::numbers::pi / 180;
   m.pose.origin = Eigen::Vector3d(origin[0], origin[1], origin[2]);
   m.convention = parse_force_convention(reports);
   m.gravity.mass = mass;
