@@ -16,7 +16,9 @@ import numpy as np
 
 import dualpeg
 
-N = 2_000_000
+# 10^5 wrenches: a 100 s trace at 1 kHz (its outputs are reused from the heap);
+# 2*10^6: arrays far beyond the caches, fresh pages for the outputs every call.
+SIZES = (100_000, 2_000_000)
 
 
 def main():
@@ -25,24 +27,27 @@ def main():
     ap.add_argument("--json")
     args = ap.parse_args()
     rng = np.random.default_rng(1)
-    # the distribution of benchmarks/bench_model.cpp's classify_wrench
-    w = np.column_stack([50 * rng.uniform(-1, 1, N), 10 + 5 * rng.uniform(-1, 1, N),
-                         300 * rng.uniform(-1, 1, N)])
     rows = []
-    for mode in dualpeg.MODES:
-        region = dualpeg.diagram(mode).region
-        dualpeg.classify(region, w[:1000])  # warm-up
-        cpu, wall = [], []
-        for _ in range(args.reps):
-            c0, t0 = time.process_time(), time.perf_counter()
-            dualpeg.classify(region, w)
-            cpu.append(time.process_time() - c0)
-            wall.append(time.perf_counter() - t0)
-        c, t = statistics.median(cpu), statistics.median(wall)
-        rows.append({"mode": mode, "wrenches": N, "cpu_seconds": c, "wall_seconds": t,
-                     "wrenches_per_cpu_s": N / c, "wrenches_per_wall_s": N / t})
-        print(f"python classify {mode:18s} {N / c / 1e6:8.1f} M wrenches/s of CPU time "
-              f"({c * 1e9 / N:.1f} ns each; wall {N / t / 1e6:.1f} M/s)", file=sys.stderr)
+    for n in SIZES:
+        # the distribution of benchmarks/bench_model.cpp's classify_wrench
+        w = np.column_stack([50 * rng.uniform(-1, 1, n), 10 + 5 * rng.uniform(-1, 1, n),
+                             300 * rng.uniform(-1, 1, n)])
+        reps = max(1, 2_000_000 // n)  # calls per timing, so each timing covers 2*10^6 wrenches
+        for mode in dualpeg.MODES:
+            region = dualpeg.diagram(mode).region
+            dualpeg.classify(region, w)  # warm-up
+            cpu, wall = [], []
+            for _ in range(args.reps):
+                c0, t0 = time.process_time(), time.perf_counter()
+                for _ in range(reps):
+                    dualpeg.classify(region, w)
+                cpu.append((time.process_time() - c0) / reps)
+                wall.append((time.perf_counter() - t0) / reps)
+            c, t = statistics.median(cpu), statistics.median(wall)
+            rows.append({"mode": mode, "wrenches": n, "cpu_seconds": c, "wall_seconds": t,
+                         "wrenches_per_cpu_s": n / c, "wrenches_per_wall_s": n / t})
+            print(f"python classify N={n:<8d} {mode:18s} {n / c / 1e6:6.1f} M wrenches/s of CPU time "
+                  f"({c * 1e9 / n:.1f} ns each; wall {n / t / 1e6:.1f} M/s)", file=sys.stderr)
     if args.json:
         json.dump({"python_classify": rows}, open(args.json, "w"), indent=1)
 
