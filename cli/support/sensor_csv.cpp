@@ -3,18 +3,21 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
+#include <cstring>
+#include <fcntl.h>
 #include <fmt/format.h>
-#include <fstream>
 #include <iostream>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <numbers>
 #include <optional>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/options.hpp"
+#include "support/output.hpp"
 #include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
@@ -25,68 +28,16 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  const auto e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
-}
-
 // "X,Y,Z" (n numbers) for an option; throws InputError naming it.
 template <int N>
 Eigen::Matrix<double, N, 1> parse_vector(const std::string& text, const std::string& what) {
   const auto parts = split_fields(text);
-  if (static_cast<int>(parts.size()) != N)
-    throw InputError(fmt::format("{} must be {} comma-separated numbers (got '{}')", what, N, text));
+  if (!parts || static_cast<int>(parts->size()) != N)
+    throw InputError(fmt::format("{} must be {} comma-separated numbers (got '{}')", what, N, echo(text)));
   Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v(i) = parse_number(parts[static_cast<std::size_t>(i)], what);
+  for (int i = 0; i < N; ++i) v(i) = parse_number(std::string((*parts)[static_cast<std::size_t>(i)]), what);
   return v;
 }
-
-// The output, staged in a temporary file (constant memory) and moved to its
-// place — renamed over a file, or copied to stdout — only on commit().
-class StagedOutput {
- public:
-  explicit StagedOutput(const std::string& target) : target_(target) {
-    if (target_ == "-") {
-      file_ = std::tmpfile();
-      if (file_ == nullptr) throw InputError("cannot create a temporary file for the output");
-    } else {
-      const std::filesystem::path t(target_);
-      staged_ = (t.parent_path() / ("." + t.filename().string() + ".dualpeg-partial")).string();
-      file_ = std::fopen(staged_.c_str(), "wb");
-      if (file_ == nullptr) throw InputError(fmt::format("cannot write '{}'", target_));
-    }
-  }
-  StagedOutput(const StagedOutput&) = delete;
-  StagedOutput& operator=(const StagedOutput&) = delete;
-  ~StagedOutput() {
-    if (file_ != nullptr) std::fclose(file_);
-    if (!staged_.empty() && !committed_) std::remove(staged_.c_str());
-  }
-  void write(const std::string& s) {
-    if (std::fwrite(s.data(), 1, s.size(), file_) != s.size())
-      throw InputError(fmt::format("cannot write '{}'", target_));
-  }
-  void commit() {
-    if (target_ == "-") {
-      std::rewind(file_);
-      std::array<char, 1 << 16> buf;
-      std::size_t n;
-      while ((n = std::fread(buf.data(), 1, buf.size(), file_)) > 0) std::cout.write(buf.data(), static_cast<std::streamsize>(n));
-      std::cout.flush();
-    } else {
-      if (std::fclose(std::exchange(file_, nullptr)) != 0 ||
-          std::rename(staged_.c_str(), target_.c_str()) != 0)
-        throw InputError(fmt::format("cannot write '{}'", target_));
-    }
-    committed_ = true;
-  }
-
- private:
-  std::string target_, staged_;
-  std::FILE* file_ = nullptr;
-  bool committed_ = false;
-};
 
 constexpr std::array<const char*, 6> kComponents = {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"};
 
@@ -96,14 +47,16 @@ struct Columns {
   std::size_t needed = 0;  // fields a row must have
 };
 
-Columns find_columns(const std::vector<std::string>& header, const SensorCsvOptions& o, int line) {
-  const auto names = split_fields(o.columns);
-  if (names.size() != 6)
+Columns find_columns(const std::vector<std::string_view>& header, const SensorCsvOptions& o,
+                     const std::string& source, long line) {
+  const auto parsed = split_fields(o.columns);
+  if (!parsed || parsed->size() != 6)
     throw InputError(fmt::format("--sensor-columns must name six columns FX,FY,FZ,TX,TY,TZ (got '{}')",
-                                 o.columns));
+                                 echo(o.columns)));
+  std::vector<std::string> names(parsed->begin(), parsed->end());
   const auto find = [&](const std::string& name) -> std::optional<std::size_t> {
     for (std::size_t i = 0; i < header.size(); ++i)
-      if (lower(header[i]) == lower(name)) return i;
+      if (lower(std::string(header[i])) == lower(name)) return i;
     return std::nullopt;
   };
   Columns c;
@@ -112,7 +65,7 @@ Columns find_columns(const std::vector<std::string>& header, const SensorCsvOpti
     if (!at)
       throw InputError(fmt::format("{}:{}: header has no column '{}' ({} of the sensor; "
                                    "--sensor-columns names them)",
-                                   o.file, line, names[i], kComponents[i]));
+                                   source, line, echo(names[i]), kComponents[i]));
     c.sample[i] = *at;
     c.needed = std::max(c.needed, *at + 1);
   }
@@ -128,8 +81,8 @@ std::string g10(double v) { return fmt::format("{:.10g}", v); }
 CLI::Option* add_sensor_options(CLI::App& cmd, SensorCsvOptions& o) {
   auto* sensor = cmd.add_option("--sensor", o.file,
                                 "classify every sample of a 6-axis F/T log (CSV with a header "
-                                "time,Fx,Fy,Fz,Tx,Ty,Tz)")
-                     ->type_name("FILE");
+                                "time,Fx,Fy,Fz,Tx,Ty,Tz; - = stdin), streamed")
+                     ->type_name("FILE|-");
   const auto add = [&](const char* name, std::string& target, const char* help, const char* type) {
     cmd.add_option(name, target, help)->type_name(type)->needs(sensor);
   };
@@ -187,53 +140,83 @@ SensorModel resolve_sensor_model(const SensorCsvOptions& o) {
 void classify_sensor_csv(const SensorCsvOptions& o, const Region& region, double r, double tolerance,
                          const std::string& out_path) {
   SensorModel model = resolve_sensor_model(o);
-  std::ifstream in(o.file, std::ios::binary);
-  if (!in) throw InputError(fmt::format("cannot read '{}'", o.file));
-  StagedOutput out(out_path);
-  out.write("line,time,fx,fz,m,fy,mx,mz,x,y,status,margin\n");
+  const bool from_stdin = o.file == "-";
+  const std::string name = from_stdin ? "standard input" : echo(o.file);
+  const int fd = from_stdin ? STDIN_FILENO : ::open(o.file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(fmt::format("cannot read {}: {}", name, std::strerror(errno)));
+  struct FdCloser {
+    int fd;
+    bool own;
+    ~FdCloser() {
+      if (own) ::close(fd);
+    }
+  } closer{fd, !from_stdin};
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode))
+    throw InputError(fmt::format("cannot read {}: it is a directory", name));
 
+  // Streamed (support/wrench_csv.hpp's LineReader: one line at a time, lines
+  // capped) into an OutputFile (support/output.hpp: a file appears at commit).
+  // The output is opened once the input's header has been read, so a log
+  // that is refused at its header leaves stdout empty.
+  std::optional<OutputFile> out;
+  LineReader lines(fd, name, [&out] {
+    if (out) out->flush();
+  });
   std::optional<Columns> columns;
   std::optional<SensorTransform> to_o;
   if (o.bias_samples == 0) to_o.emplace(model);
   BiasEstimator bias;
-  long rows = 0, invalid = 0, placed = 0;
+  long line = 0, rows = 0, invalid = 0, reported = 0, placed = 0;
   std::array<long, 4> by_status{};
   Eigen::Vector3d max_dropped = Eigen::Vector3d::Zero();
-  std::string raw;
-  int line = 0;
-  while (std::getline(in, raw)) {
+  const auto report = [&](const std::string& why) {
+    if (++reported <= 20) std::cerr << fmt::format("dualpeg: {}:{}: {}\n", name, line, why);
+  };
+  std::string_view raw;
+  while (lines.next(raw)) {
     ++line;
-    const std::string row = trim(raw);
-    if (row.empty()) continue;
-    const auto fields = split_fields(row);
+    if (line == 1 && raw.substr(0, 3) == "\xEF\xBB\xBF") raw.remove_prefix(3);  // UTF-8 byte-order mark
+    while (!raw.empty() && (raw.back() == '\r' || raw.back() == ' ' || raw.back() == '\t')) raw.remove_suffix(1);
+    if (raw.find_first_not_of(" \t") == std::string_view::npos) continue;
+    const auto fields = split_fields(raw);
     if (!columns) {
-      columns = find_columns(fields, o, line);
+      if (!fields) throw InputError(fmt::format("{}:{}: unterminated quote in the header", name, line));
+      columns = find_columns(*fields, o, name, line);
+      out.emplace(out_path);
+      out->write("line,time,fx,fz,m,fy,mx,mz,x,y,status,margin\n");
       continue;
     }
     ++rows;
-    const std::string time = columns->time && *columns->time < fields.size() ? fields[*columns->time] : "";
+    std::string time;
     SensorSample s;
     std::string error;
-    if (fields.size() < columns->needed) {
-      error = fmt::format("{} fields, the header has at least {}", fields.size(), columns->needed);
+    if (!fields) {
+      error = "unterminated quote";
+    } else if (fields->size() < columns->needed) {
+      error = fmt::format("{} fields, the header has at least {}", fields->size(), columns->needed);
     } else {
+      if (columns->time) {
+        const auto t = parse_double((*fields)[*columns->time]);
+        if (t) time = fmt::format("{}", *t);  // only a number is echoed into the output
+      }
       for (std::size_t i = 0; i < 6 && error.empty(); ++i) {
-        const auto v = parse_double(fields[columns->sample[i]]);
+        const auto v = parse_double((*fields)[columns->sample[i]]);
         if (!v || !std::isfinite(*v))
-          error = fmt::format("{} '{}' is not a finite number", kComponents[i], fields[columns->sample[i]]);
+          error = fmt::format("{} '{}' is not a finite number", kComponents[i], echo((*fields)[columns->sample[i]]));
         else
           s(static_cast<Eigen::Index>(i)) = *v;
       }
     }
     if (!error.empty()) {
-      std::cerr << fmt::format("dualpeg: {}:{}: {}\n", o.file, line, error);
+      report(error);
       ++invalid;
-      out.write(fmt::format("{},{},,,,,,,,,invalid,\n", line, time));
+      out->write(fmt::format("{},{},,,,,,,,,invalid,\n", line, time));
       continue;
     }
     if (!to_o) {  // still collecting the bias
       bias.add(s);
-      out.write(fmt::format("{},{},,,,,,,,,bias,\n", line, time));
+      out->write(fmt::format("{},{},,,,,,,,,bias,\n", line, time));
       if (bias.count() == o.bias_samples) {
         model.bias = bias.mean();
         to_o.emplace(model);
@@ -247,14 +230,14 @@ void classify_sensor_csv(const SensorCsvOptions& o, const Region& region, double
     const auto& w = p.wrench;
     const bool in_plane = v.status != Status::NoInsertionForce;
     placed += in_plane;
-    out.write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", line, time, g10(w(0)), g10(w(1)),
+    out->write(fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", line, time, g10(w(0)), g10(w(1)),
                           g10(w(2)), g10(p.dropped(0)), g10(p.dropped(1)), g10(p.dropped(2)),
                           in_plane ? g10(v.x) : "", in_plane ? g10(v.y) : "", status_name(v.status),
                           v.margin ? g10(*v.margin) : ""));
   }
-  if (!columns) throw InputError(fmt::format("{}: no header row (expected time,Fx,Fy,Fz,Tx,Ty,Tz)", o.file));
+  if (!columns) throw InputError(fmt::format("{}: no header row (expected time,Fx,Fy,Fz,Tx,Ty,Tz)", name));
   if (!to_o)
-    throw InputError(fmt::format("{}: --bias-samples {} but only {} readable rows", o.file,
+    throw InputError(fmt::format("{}: --bias-samples {} but only {} readable rows", name,
                                  o.bias_samples, bias.count()));
   const long classified = rows - invalid - bias.count();
   if (classified > 0 && placed == 0)
@@ -262,12 +245,13 @@ void classify_sensor_csv(const SensorCsvOptions& o, const Region& region, double
         "{}: no row has Fz > 0 at O (all {} push the pegs out of the holes): the sensor frame or "
         "convention is probably given wrongly — check --sensor-z (the axis pointing down the pegs) "
         "and --sensor-reports (on-tool/by-tool)",
-        o.file, classified));
-  out.commit();
+        name, classified));
+  out->commit();
+  if (reported > 20) std::cerr << fmt::format("dualpeg: ({} further messages not shown)\n", reported - 20);
   std::cerr << fmt::format(
       "dualpeg: {}: {} rows: {} slide, {} jam, {} boundary, {} no-insertion-force, {} bias, {} invalid; "
       "dropped out-of-plane parts at most |Fy| = {:.4g} N, |Mx| = {:.4g}, |Mz| = {:.4g} N*{}\n",
-      o.file, rows, by_status[0], by_status[1], by_status[2], by_status[3], bias.count(), invalid,
+      name, rows, by_status[0], by_status[1], by_status[2], by_status[3], bias.count(), invalid,
       max_dropped(0), max_dropped(1), max_dropped(2), o.length_unit);
 }
 

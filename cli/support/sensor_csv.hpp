@@ -2,19 +2,22 @@
 // streamed row by row (constant memory), each sample moved to the diagram's
 // wrench at O (dualpeg/sensor.hpp) and classified.
 //
-// Input: a header row naming the columns (default time,Fx,Fy,Fz,Tx,Ty,Tz; the
-// names are matched without regard to case, in any order, other columns are
-// ignored; the time column is optional), then one sample per row. Forces in N,
-// torques in --torque-unit. Blank lines are skipped; a row that does not parse
-// is reported on stderr with its line number and written back as "invalid".
-// With --bias-samples N the first N readable rows are the bias (status "bias").
+// Input (a file, or "-" for stdin; lines read by wrench_csv.hpp's LineReader,
+// fields split by its split_fields: quotes, CRLF, a byte-order mark): a header
+// row naming the columns (default time,Fx,Fy,Fz,Tx,Ty,Tz; matched without
+// regard to case, in any order, other columns ignored; the time column is
+// optional), then one sample per row. Forces in N, torques in --torque-unit.
+// Blank lines are skipped; a row that does not parse is reported on stderr
+// with its line number (the first 20) and written back as "invalid". With
+// --bias-samples N the first N readable rows are the bias (status "bias").
 //
-// Output (CSV, to --out or stdout, all or nothing: staged in a temporary file):
+// Output (CSV, to --out or stdout, through output.hpp's OutputFile: a file
+// appears whole at the end or not at all; stdout streams):
 //   line,time,fx,fz,m,fy,mx,mz,x,y,status,margin
 // fx, fz, m: the wrench at O (N, N·length unit); fy, mx, mz: the out-of-plane
 // parts dropped by the planar model. A summary goes to stderr. When no row has
 // Fz > 0 at O the frame or the convention is almost surely given wrongly: that
-// is an input error (exit 2) and nothing is written.
+// is an input error (exit 2) and an --out file is not written.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -271,12 +271,15 @@ TEST_CASE("classify --sensor: a frame given wrongly is caught when no row pushes
 TEST_CASE("classify --sensor: bad options and files name the problem") {
   const Log log = write_log("ok.csv", false);
   const std::string base = "classify --mode two-point-inner --sensor " + log.path.string() + " ";
+  const auto target = cli_test::scratch_dir() / "refused.csv";
   const auto check = [&](const std::string& opts, const std::string& message) {
-    const auto r = cli_test::run(base + opts);
+    std::filesystem::remove(target);
+    const auto r = cli_test::run(base + opts + " --out " + target.string());
     INFO(opts << " → " << r.err);
     REQUIRE(r.status == 2);
     REQUIRE_THAT(r.err, Catch::Contains(message));
     REQUIRE(r.out.empty());
+    REQUIRE(!std::filesystem::exists(target));  // no partial output file
   };
   check("--sensor-x +z", "different sensor axes");
   check("--sensor-x up", "--sensor-x");
