@@ -11,7 +11,7 @@ Y = M/(r*Fz).
 Typical use::
 
     import numpy as np, dualpeg
-    d = dualpeg.diagram("two-point-inner", k=1)
+    d = dualpeg.diagram("two-point-inner")
     d.lines            # (2, 7): tilt +, tilt -; columns dualpeg.LINE_COLUMNS
     d.region.vertices  # (n, 2) in (X, Y)
     v = dualpeg.classify(d.region, np.array([[1.0, 10.0, 3.0]]))

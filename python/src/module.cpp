@@ -109,11 +109,23 @@ Geometry resolve(Mode m, const std::optional<Geometry>& given, bool any_spacing)
   return g;
 }
 
-PyDiagram diagram(const std::string& mode, const std::optional<Geometry>& geometry, double k,
-                  double q, bool any_spacing) {
+// k, q: given only for a mode that has them (a ratio the mode does not have
+// would be ignored: refused, as the CLI's --k/--q); default 1.
+ForceRatios resolve_ratios(Mode m, std::optional<double> k, std::optional<double> q) {
+  if (k && !mode_uses_k(m))
+    throw InputError(fmt::format("k: {} contact has no force ratio k (only three- and four-point "
+                                 "contact have)", mode_name(m)));
+  if (q && !mode_uses_q(m))
+    throw InputError(fmt::format("q: {} contact has no force ratio q (only four-point contact has)",
+                                 mode_name(m)));
+  return {k.value_or(1.0), q.value_or(1.0)};
+}
+
+PyDiagram diagram(const std::string& mode, const std::optional<Geometry>& geometry,
+                  std::optional<double> k, std::optional<double> q, bool any_spacing) {
   const Mode m = parse_mode(mode);
   const Geometry g = resolve(m, geometry, any_spacing);
-  const ForceRatios kq{k, q};
+  const ForceRatios kq = resolve_ratios(m, k, q);
   validate(kq);
   return {m, g, kq, {mode_line(m, Tilt::Plus, g, kq), mode_line(m, Tilt::Minus, g, kq)},
           {jamming_region(m, g, kq), g.r()}};
@@ -377,7 +389,9 @@ PYBIND11_MODULE(_dualpeg, mod) {
       .def_readonly("region", &PyDiagram::region);
 
   mod.def("diagram", &diagram, py::arg("mode"), py::arg("geometry") = py::none(), py::kw_only(),
-          py::arg("k") = 1.0, py::arg("q") = 1.0, py::arg("any_spacing") = false);
+          py::arg("k") = py::none(), py::arg("q") = py::none(), py::arg("any_spacing") = false,
+          "The jamming diagram of a mode; k, q (>= 0, math.inf allowed; default 1) only for the "
+          "modes that have them");
   mod.def("_classify_many", &classify_many, py::arg("region"), py::arg("wrenches"),
           py::arg("tol") = 1e-9);
   mod.def("_classify_one", &classify_one, py::arg("region"), py::arg("wrench"), py::arg("tol") = 1e-9);

@@ -39,7 +39,8 @@ def margin_by_numpy(region, xy):
 @pytest.mark.parametrize("mode", dualpeg.MODES)
 def test_vectorised_equals_scalar_and_numpy(mode):
     rng = np.random.default_rng(12)
-    d = dualpeg.diagram(mode, k=2, q=0.5)
+    ratios = {"three-point-outer": dict(k=2), "three-point-inner": dict(k=2), "four-point": dict(k=2, q=0.5)}
+    d = dualpeg.diagram(mode, **ratios.get(mode, {}))
     w = random_wrenches(rng, N)
     v = dualpeg.classify(d.region, w)
     assert v["status"].shape == (N,) and v["margin"].dtype == np.float64

@@ -7,20 +7,24 @@ import pytest
 import dualpeg
 from conftest import cli_json
 
-CASES = [
-    ("one-point", None, 1, 1),
-    ("two-point-inner", None, 1, 1),
-    ("two-point-outer", None, 1, 1),
-    ("three-point-outer", None, 2, 1),
-    ("three-point-inner", None, 0.5, 1),
+CASES = [  # k, q only where the mode has them (None: not given)
+    ("one-point", None, None, None),
+    ("two-point-inner", None, None, None),
+    ("two-point-outer", None, None, None),
+    ("three-point-outer", None, 2, None),
+    ("three-point-inner", None, 0.5, None),
     ("four-point", None, 3, 0.25),
     # a geometry of one's own (unequal pegs, wider pitch)
-    ("three-point-inner", dict(mu=0.3, l=4, r1=6, r2=4, sp=40, sh=40.1), 1.5, 1),
+    ("three-point-inner", dict(mu=0.3, l=4, r1=6, r2=4, sp=40, sh=40.1), 1.5, None),
 ]
 
 
 def cli_args(mode, geom, k, q):
-    args = ["diagram", "--mode", mode, "--k", k, "--q", q, "--json", "-"]
+    args = ["diagram", "--mode", mode, "--json", "-"]
+    if k is not None:
+        args += ["--k", k]
+    if q is not None:
+        args += ["--q", q]
     if geom:
         for key in ("mu", "l", "r1", "r2", "sp", "sh"):
             args += [f"--{key}", geom[key]]
@@ -65,5 +69,12 @@ def test_geometry_object():
     assert (g.r1, g.r2, g.r) == (5, 5, 5)
     assert g.lambda_ == pytest.approx(5 / (2 * 5 * 0.2), rel=1e-15)
     assert dualpeg.Geometry.default("four-point").r2 == 4  # the paper's 10 mm and 8 mm pegs
+
+
+def test_ratio_the_mode_does_not_have_is_refused():
+    with pytest.raises(ValueError, match="one-point contact has no force ratio k"):
+        dualpeg.diagram("one-point", k=2)
+    with pytest.raises(ValueError, match="three-point-outer contact has no force ratio q"):
+        dualpeg.diagram("three-point-outer", q=2)
     assert set(dualpeg.MODES) == {"one-point", "two-point-inner", "two-point-outer",
                                   "three-point-outer", "three-point-inner", "four-point"}
