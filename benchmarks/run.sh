@@ -33,6 +33,19 @@ done
 
 # Streamed classify --csv against awk (issue 9): writes results/security.md.
 [[ -z ${SKIP_GBENCH:-} ]] && "$root/benchmarks/bench_classify_stream.sh" "$build" >&2
+# The batch classifier and the sensor transform (bench_package), and the Python
+# module's vectorised classify (bench_python.py) when the module is built.
+if [[ -z ${SKIP_GBENCH:-} ]]; then
+  cmake --build "$build" -j2 --target bench_package >/dev/null
+  echo "== bench_package" >&2
+  "$build/benchmarks/bench_package" --benchmark_repetitions="$reps" --benchmark_display_aggregates_only=true \
+    --benchmark_out="$out/bench_package.json" --benchmark_out_format=json >&2
+  if cmake --build "$build" -j2 --target dualpeg_python >/dev/null 2>&1; then
+    echo "== bench_python" >&2
+    PYTHONPATH=$build/python $py "$root/benchmarks/bench_python.py" --reps "$reps" \
+      --json "$out/bench_python.json"
+  fi
+fi
 
 # The symbolic check, cold (one fresh process per run), C++ and SymPy on the
 # same derivation files and the same contact sites.

@@ -21,6 +21,7 @@
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/wedging_report.hpp"
+#include "support/sensor_csv.hpp"
 #include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
@@ -146,6 +147,9 @@ void add_classify(CLI::App& app) {
   wrench->excludes(csv);
   auto* out = cmd->add_option("--out", o->out, "where the classified CSV goes (default stdout)")->type_name("FILE|-");
   auto* json = cmd->add_option("--json", o->json, "write the verdict on --wrench as JSON")->type_name("FILE|-");
+  // --sensor FILE: a 6-axis F/T log moved to O first (support/sensor_csv.hpp).
+  auto sensor = std::make_shared<SensorCsvOptions>();
+  add_sensor_options(*cmd, *sensor)->excludes(wrench)->excludes(csv)->excludes(json);
   cmd->add_option_function<std::string>(
          "--tol",
          [o](const std::string& text) {
@@ -166,15 +170,17 @@ void add_classify(CLI::App& app) {
   mu_range->needs(k_range);
   for (const char* single : {"--k", "--q"})
     if (auto* opt = cmd->get_option_no_throw(single)) k_range->excludes(opt);
-  cmd->callback([o, out, json] {
-    if (o->wrench.empty() && o->csv.empty()) throw InputError("give --wrench FX,FZ,M or --csv FILE");
+  cmd->callback([o, out, json, sensor] {
+    if (o->wrench.empty() && o->csv.empty() && sensor->file.empty())
+      throw InputError("give --wrench FX,FZ,M, --csv FILE or --sensor FILE");
+    const bool rows = !o->csv.empty() || !sensor->file.empty();  // verdicts go to --out
     // Options that would be ignored are refused.
     if (!o->csv.empty() && json->count() > 0)
       throw InputError("--json is for --wrench; with --csv the verdicts go to --out (CSV)");
-    if (o->csv.empty() && out->count() > 0)
+    if (!rows && out->count() > 0)
       throw InputError("--out is for --csv; with --wrench use --json FILE (or read stdout)");
     OutputPlan plan;
-    plan.add(o->csv.empty() ? "--json" : "--out", o->csv.empty() ? o->json : o->out);
+    plan.add(rows ? "--out" : "--json", rows ? o->out : o->json);
     plan.check();
     const Mode mode = parse_mode(o->mode);
     const Geometry g = resolve_geometry(o->geometry, mode);
@@ -192,10 +198,13 @@ void add_classify(CLI::App& app) {
       region = jamming_region(mode, g, resolve_ratios(o->ratios, mode));
     }
     const ModeWedging wedging = mode_wedging(mode, wedge_g);
+    if (wedging.possible() && (!sensor->file.empty() || !o->csv.empty()))
+      std::cerr << "dualpeg: " << wedging_words(wedging, true) << "\n";
+    if (!sensor->file.empty()) {
+      classify_sensor_csv(*sensor, region, g.r(), o->tolerance, o->out);
+      return;
+    }
     if (!o->csv.empty()) {
-      if (wedging.possible())
-        std::cerr << "dualpeg: " << wedging_words(wedging, true) << "
-";
       classify_csv(o->csv, o->out, region, g.r(), o->tolerance);
       return;
     }
