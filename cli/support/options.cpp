@@ -44,12 +44,16 @@ void add_geometry_options(CLI::App& cmd, GeometryOptions& o) {
   number("--r2", o.r2, "right peg radius (> 0)");
   number("--sp", o.sp, "peg centre distance (>= r1 + r2)");
   number("--sh", o.sh, "hole centre distance (> 0)");
+  number("--D", o.hole_d, "hole diameter, both holes (> peg diameter)");
+  number("--R1", o.hole_r1, "left hole radius (> r1)");
+  number("--R2", o.hole_r2, "right hole radius (> r2)");
   cmd.add_flag("--any-spacing", o.any_spacing,
                "analyse the mode even when Sp/Sh violate its condition (paper §2)")
       ->group("Geometry");
 }
 
-Geometry parse_geometry_toml(std::string_view text, const std::string& source_name) {
+Geometry parse_geometry_toml(std::string_view text, const std::string& source_name,
+                             std::optional<Holes>* holes) {
   toml::table table;
   try {
     table = toml::parse(text, source_name);
@@ -57,10 +61,16 @@ Geometry parse_geometry_toml(std::string_view text, const std::string& source_na
     throw InputError(fmt::format("{}:{}: malformed TOML: {}", source_name,
                                  e.source().begin.line, e.description()));
   }
-  std::optional<double> mu, l, d, r1, r2, sp, sh;
+  std::optional<double> mu, l, d, r1, r2, sp, sh, hole_d, hole_r1, hole_r2;
   for (const auto& [key, node] : table) {
     const auto line = node.source().begin.line;
-    std::optional<double>* target = key == "mu"   ? &mu
+    if ((key == "D" || key == "R1" || key == "R2") && !holes)
+      throw InputError(fmt::format("{}:{}: '{}' (holes) is not used by this command", source_name,
+                                   line, key.str()));
+    std::optional<double>* target = key == "D"    ? &hole_d
+                                    : key == "R1" ? &hole_r1
+                                    : key == "R2" ? &hole_r2
+                                    : key == "mu" ? &mu
                                     : key == "l"  ? &l
                                     : key == "d"  ? &d
                                     : key == "r1" ? &r1
@@ -75,7 +85,8 @@ Geometry parse_geometry_toml(std::string_view text, const std::string& source_na
     }
     if (!target)
       throw InputError(fmt::format(
-          "{}:{}: unknown key '{}' (expected mu, l, d or r1 and r2, sp, sh)", source_name, line,
+          "{}:{}: unknown key '{}' (expected mu, l, d or r1 and r2, sp, sh; holes D or R1 and R2)",
+          source_name, line,
           key.str()));
     const auto v = node.value<double>();
     if (!v || !(node.is_floating_point() || node.is_integer()))
@@ -102,19 +113,27 @@ Geometry parse_geometry_toml(std::string_view text, const std::string& source_na
     g.r1 = *r1;
     g.r2 = *r2;
   }
+  if (hole_d && (hole_r1 || hole_r2))
+    throw InputError(fmt::format("{}: give either D or R1 and R2, not both", source_name));
+  if ((hole_r1 || hole_r2) && !(hole_r1 && hole_r2))
+    throw InputError(fmt::format("{}: give both R1 and R2 (or D)", source_name));
   try {
     validate(g);
+    if (hole_d) *holes = Holes{*hole_d / 2, *hole_d / 2};
+    if (hole_r1) *holes = Holes{*hole_r1, *hole_r2};
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}", source_name, e.what()));
   }
   return g;
 }
 
-Geometry read_geometry_file(const std::string& path) {
-  return parse_geometry_toml(read_file(path), path);
+Geometry read_geometry_file(const std::string& path, std::optional<Holes>* holes) {
+  return parse_geometry_toml(read_file(path), path, holes);
 }
 
 Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
+  if (o.hole_d || o.hole_r1 || o.hole_r2)
+    throw InputError("holes (--D, --R1, --R2) are not used by this command");
   if (o.d && (o.r1 || o.r2)) throw InputError("give either --d or --r1 and --r2, not both");
   const bool any_flag = o.mu || o.l || o.d || o.r1 || o.r2 || o.sp || o.sh;
   Geometry g;
@@ -146,6 +165,35 @@ Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
   validate(g);
   if (!o.any_spacing) check_mode_condition(g, m);
   return g;
+}
+
+PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback) {
+  PartsSpec parts;
+  GeometryOptions pegs = o;
+  pegs.hole_d = pegs.hole_r1 = pegs.hole_r2 = std::nullopt;
+  pegs.any_spacing = true;  // the condition is the mode's, not the parts'
+  if (!o.file.empty()) {
+    pegs.file.clear();
+    const Geometry from_file = read_geometry_file(o.file, &parts.holes);
+    // Flags override the file (resolve_geometry's rule), so start from it.
+    if (!pegs.mu) pegs.mu = from_file.mu;
+    if (!pegs.l) pegs.l = from_file.l;
+    if (!pegs.sp) pegs.sp = from_file.sp;
+    if (!pegs.sh) pegs.sh = from_file.sh;
+    if (!pegs.d) {
+      if (!pegs.r1) pegs.r1 = from_file.r1;
+      if (!pegs.r2) pegs.r2 = from_file.r2;
+    }
+  }
+  parts.g = resolve_geometry(pegs, fallback);
+  if (o.hole_d && (o.hole_r1 || o.hole_r2))
+    throw InputError("give either --D or --R1 and --R2, not both");
+  if ((o.hole_r1 || o.hole_r2) && !(o.hole_r1 && o.hole_r2))
+    throw InputError("give both --R1 and --R2 (or --D)");
+  if (o.hole_d) parts.holes = Holes{*o.hole_d / 2, *o.hole_d / 2};
+  if (o.hole_r1) parts.holes = Holes{*o.hole_r1, *o.hole_r2};
+  if (parts.holes) validate(parts.g, *parts.holes);
+  return parts;
 }
 
 void add_mode_option(CLI::App& cmd, std::string& mode) {

@@ -21,21 +21,36 @@
 #include <string>
 
 #include "dualpeg/equilibrium.hpp"
+#include "dualpeg/parts.hpp"
 
 namespace dualpeg::cli {
 
 struct GeometryOptions {
   std::string file;
   std::optional<double> mu, l, d, r1, r2, sp, sh;
+  std::optional<double> hole_d, hole_r1, hole_r2;  // --D | --R1 --R2 (parts.hpp: Holes)
   bool any_spacing = false;
 };
 void add_geometry_options(CLI::App& cmd, GeometryOptions& o);
 // The validated geometry for the mode (file, flags, defaults; condition check).
 Geometry resolve_geometry(const GeometryOptions& o, Mode m);
 // Reads a geometry file; throws InputError "FILE:LINE: ..." on bad content.
-Geometry read_geometry_file(const std::string& path);
-// Parses geometry TOML text (used by read_geometry_file and the fuzzer).
-Geometry parse_geometry_toml(std::string_view text, const std::string& source_name);
+Geometry read_geometry_file(const std::string& path, std::optional<Holes>* holes = nullptr);
+// Parses geometry TOML text (used by read_geometry_file and the fuzzer). The
+// hole keys D (both holes' diameter) or R1 and R2 are read into *holes; when
+// holes is null they are refused (the command does not use holes).
+Geometry parse_geometry_toml(std::string_view text, const std::string& source_name,
+                             std::optional<Holes>* holes = nullptr);
+
+// The pegs and, when given (--D | --R1 --R2, or the file's D | R1, R2), the
+// holes, validated together (parts.hpp: validate). Without pegs' options or a
+// file the pegs are default_geometry(fallback). The mode condition is not
+// checked: with holes the state follows from the parts (states.hpp).
+struct PartsSpec {
+  Geometry g;
+  std::optional<Holes> holes;
+};
+PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback);
 
 // --mode MODE (required).
 void add_mode_option(CLI::App& cmd, std::string& mode);

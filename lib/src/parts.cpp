@@ -1,0 +1,186 @@
+#include "dualpeg/parts.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+#include <vector>
+
+#include "dualpeg/errors.hpp"
+
+namespace dualpeg {
+namespace {
+
+constexpr std::array<std::string_view, 8> kSiteNames = {
+    "left.outer.tip",  "left.outer.mouth",  "left.inner.tip",  "left.inner.mouth",
+    "right.outer.tip", "right.outer.mouth", "right.inner.tip", "right.inner.mouth"};
+
+void require_finite(double v, std::string_view field) {
+  if (!std::isfinite(v))
+    throw InputError(fmt::format("{} must be a finite number (got {})", field, v));
+}
+
+// −1 for the left peg, +1 for the right one.
+double peg_sign(Peg p) { return p == Peg::Left ? -1.0 : 1.0; }
+// Sign of the side's offset from its peg's axis: the outer side of the left peg
+// is at −x, its inner side at +x (and the other way round on the right peg).
+double side_sign(Site s) { return s.side == Side::Outer ? peg_sign(s.peg) : -peg_sign(s.peg); }
+
+// x of the peg's side in P, and of its hole's wall on the same side in H.
+double side_x(const Geometry& g, Site s) {
+  return peg_sign(s.peg) * g.sp / 2 + side_sign(s) * (s.peg == Peg::Left ? g.r1 : g.r2);
+}
+double wall_x(const Geometry& g, const Holes& h, Site s) {
+  return peg_sign(s.peg) * g.sh / 2 + side_sign(s) * (s.peg == Peg::Left ? h.R1 : h.R2);
+}
+
+}  // namespace
+
+void validate(const Geometry& g, const Holes& h) {
+  validate(g);
+  require_finite(h.R1, "R1 (left hole radius)");
+  require_finite(h.R2, "R2 (right hole radius)");
+  if (!(h.R1 > g.r1))
+    throw InputError(fmt::format(
+        "holes: R1 (left hole radius) = {} must be larger than its peg's radius r1 = {}", h.R1,
+        g.r1));
+  if (!(h.R2 > g.r2))
+    throw InputError(fmt::format(
+        "holes: R2 (right hole radius) = {} must be larger than its peg's radius r2 = {}", h.R2,
+        g.r2));
+  if (!(g.sh > h.R1 + h.R2))
+    throw InputError(fmt::format(
+        "holes: the holes overlap: sh (hole centre distance) = {} must be > R1 + R2 = {}", g.sh,
+        h.R1 + h.R2));
+  // At θ = 0 the pair fits iff the offsets allowed by the two holes overlap:
+  // |Sh − Sp| ≤ c1 + c2 (docs/states-closed-forms.md, eq. 3).
+  const double room = clearance_left(g, h) + clearance_right(g, h);
+  const double misfit = std::abs(g.sh - g.sp) - room;
+  if (misfit > 0)
+    throw InputError(fmt::format(
+        "holes: the pegs do not fit even untilted: |sh - sp| = {} exceeds the clearances "
+        "c1 + c2 = {} by {}",
+        std::abs(g.sh - g.sp), room, misfit));
+}
+
+void validate(const Pose& p) {
+  require_finite(p.x0, "pose: offset x0");
+  require_finite(p.l, "pose: depth");
+  require_finite(p.theta, "pose: tilt theta");
+  if (!(p.l > 0)) throw InputError(fmt::format("pose: depth must be > 0 (got {})", p.l));
+  if (!(std::abs(p.theta) < std::numbers::pi / 2))
+    throw InputError(fmt::format("pose: |tilt theta| must be < pi/2 (got {})", p.theta));
+}
+
+int index(Site s) {
+  return (s.peg == Peg::Right ? 4 : 0) + (s.side == Side::Inner ? 2 : 0) +
+         (s.level == Level::Mouth ? 1 : 0);
+}
+
+std::string_view site_name(Site s) { return kSiteNames[static_cast<std::size_t>(index(s))]; }
+
+Site parse_site(std::string_view name) {
+  for (Site s : kAllSites)
+    if (site_name(s) == name) return s;
+  throw InputError(fmt::format("unknown contact site '{}' (expected {})", name,
+                               fmt::join(kSiteNames, ", ")));
+}
+
+Site mirrored(Site s) {
+  s.peg = s.peg == Peg::Left ? Peg::Right : Peg::Left;
+  return s;
+}
+
+int SiteSet::size() const { return std::popcount(bits); }
+
+std::string site_names(SiteSet set, std::string_view sep) {
+  std::vector<std::string_view> names;
+  for (Site s : kAllSites)
+    if (set.contains(s)) names.push_back(site_name(s));
+  std::sort(names.begin(), names.end());
+  return fmt::format("{}", fmt::join(names, sep));
+}
+
+namespace {
+// p_H = (x0, l) + R(θ)·p_P and its inverse, with c = cos θ, s = sin θ.
+Eigen::Vector2d to_hole_frame(const Pose& pose, const Eigen::Vector2d& p_P, double c, double s) {
+  return {pose.x0 + c * p_P.x() + s * p_P.y(), pose.l - s * p_P.x() + c * p_P.y()};
+}
+Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H, double c, double s) {
+  const Eigen::Vector2d d(p_H.x() - pose.x0, p_H.y() - pose.l);
+  return {c * d.x() - s * d.y(), s * d.x() + c * d.y()};  // R(θ)ᵀ·d
+}
+}  // namespace
+
+Eigen::Vector2d to_hole_frame(const Pose& pose, const Eigen::Vector2d& p_P) {
+  return to_hole_frame(pose, p_P, std::cos(pose.theta), std::sin(pose.theta));
+}
+
+Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H) {
+  return to_peg_frame(pose, p_H, std::cos(pose.theta), std::sin(pose.theta));
+}
+
+namespace {
+// site_state with cos θ and sin θ given (shared by site_state and offset_bounds).
+SiteState site_state(const Geometry& g, const Holes& h, const Pose& pose, Site site, double c,
+                     double s) {
+  const double xs = side_x(g, site), xw = wall_x(g, h, site), sigma = side_sign(site);
+  SiteState st;
+  if (site.level == Level::Tip) {
+    // The corner (xs, 0) of P against the vertical wall x = xw of H; the wall
+    // pushes horizontally towards the peg's axis, −sigma·x̂ in H, R(θ)ᵀ of it in P.
+    st.p_OC = {xs, 0.0};
+    st.p_H = to_hole_frame(pose, st.p_OC, c, s);
+    st.gap = sigma * (xw - st.p_H.x());
+    st.gap_per_x0 = -sigma;
+    st.n = {-sigma * c, -sigma * s};
+  } else {
+    // The edge (xw, 0) of H against the side x = xs of P, measured in P along
+    // the side's normal; the force is perpendicular to the side.
+    const Eigen::Vector2d e = to_peg_frame(pose, {xw, 0.0}, c, s);
+    st.gap = sigma * (e.x() - xs);
+    st.gap_per_x0 = -sigma * c;
+    st.p_OC = {xs, e.y()};
+    st.p_H = to_hole_frame(pose, st.p_OC, c, s);
+    st.n = {-sigma, 0.0};
+  }
+  return st;
+}
+}  // namespace
+
+SiteState site_state(const Geometry& g, const Holes& h, const Pose& pose, Site site) {
+  return site_state(g, h, pose, site, std::cos(pose.theta), std::sin(pose.theta));
+}
+
+std::array<OffsetBound, 8> offset_bounds(const Geometry& g, const Holes& h, double l,
+                                         double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  const Pose at_zero{0.0, l, theta};
+  std::array<OffsetBound, 8> out{};
+  for (Site site : kAllSites) {
+    const SiteState st = site_state(g, h, at_zero, site, c, s);
+    // gap = gap(0) + a·x0 ≥ 0  ⇔  x0 ≥ −gap(0)/a when a > 0, x0 ≤ −gap(0)/a when a < 0.
+    out[static_cast<std::size_t>(index(site))] = {-st.gap / st.gap_per_x0, st.gap_per_x0 > 0,
+                                                     st.gap_per_x0};
+  }
+  return out;
+}
+
+std::array<double, 8> gaps(const Geometry& g, const Holes& h, const Pose& pose) {
+  std::array<double, 8> out{};
+  for (Site s : kAllSites) out[static_cast<std::size_t>(index(s))] = site_state(g, h, pose, s).gap;
+  return out;
+}
+
+double tilt_limit_in_hole(const Geometry& g, double l, Tilt tilt) {
+  // A tip corner at x_P rises to z_H = l − sin θ·x_P; the outer corner of the
+  // peg on the rising side (x_P = +(Sp/2 + r2) for θ > 0) reaches z = 0 first.
+  const double reach = g.sp / 2 + (tilt == Tilt::Plus ? g.r2 : g.r1);
+  const double ratio = l / reach;
+  return ratio >= 1 ? std::numbers::pi / 2 : std::asin(ratio);
+}
+
+double touch_tolerance(const Geometry& g, const Holes& h) { return 1e-9 * (g.sh + h.R1 + h.R2); }
+
+}  // namespace dualpeg
