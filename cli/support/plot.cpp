@@ -34,8 +34,9 @@ std::string terminal_for(const std::string& path) {
 
 Plot::Plot(std::string title) : title_(std::move(title)) {}
 
-void Plot::polygon(const std::vector<Eigen::Vector2d>& vertices, const std::string& title) {
-  layers_.push_back({"polygon", title, "", vertices});
+void Plot::polygon(const std::vector<Eigen::Vector2d>& vertices, const std::string& title,
+                   const std::string& fill) {
+  layers_.push_back({"polygon", title, fill, vertices});
 }
 
 void Plot::line(double x0, double x1, double m, double c, const std::string& title,
@@ -113,8 +114,10 @@ void Plot::render(const std::string& path) const {
     s += "EOD\n";
     const std::string title = layer.title.empty() ? "notitle" : "title " + quoted(layer.title);
     if (layer.kind == "polygon") {
-      plots.push_back(fmt::format(
-          "$d{} with filledcurves closed fc rgb '#bfe3bf' fs solid 0.7 border lc rgb '#3c8d3c' {}", i, title));
+      const std::string fill = !layer.style.empty()
+                                   ? layer.style
+                                   : "fc rgb '#bfe3bf' fs solid 0.7 border lc rgb '#3c8d3c'";
+      plots.push_back(fmt::format("$d{} with filledcurves closed {} {}", i, fill, title));
     } else {
       const std::string style = !layer.style.empty()
                                     ? layer.style

@@ -20,8 +20,10 @@ namespace dualpeg::cli {
 class Plot {
  public:
   explicit Plot(std::string title);
-  // A filled polygon (the slide region).
-  void polygon(const std::vector<Eigen::Vector2d>& vertices, const std::string& title);
+  // A filled polygon (by default the slide region's green; `fill` replaces the
+  // fill and border style, e.g. "fc rgb '#f4c7c3' fs solid 0.6 noborder").
+  void polygon(const std::vector<Eigen::Vector2d>& vertices, const std::string& title,
+               const std::string& fill = "");
   // The segment of Y = m·X + c between x0 and x1.
   void line(double x0, double x1, double m, double c, const std::string& title,
             const std::string& style = "");

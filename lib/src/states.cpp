@@ -146,33 +146,30 @@ LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt)
     out.limit = cap < kSearchLimit ? TiltLimit::LeavesHole : TiltLimit::SearchLimit;
   } else if (wa > 0) {
     // Polish: w(a) > 0 is tiny; bracket the zero just ahead and close it by
-    // regula falsi (Illinois) to round-off.
+    // regula falsi to round-off.
     // |w′| ≈ L/2 at a simple zero, so 4·w/L is just past it; double until it is.
     double b = std::min(cap, a + 4 * wa / width_slope_bound(g, l, std::min(cap, 2 * a)));
     double wb = w(b);
     for (int expand = 0; expand < 60 && wb > 0 && b < cap; ++expand) {
+      const double step = 2 * (b - a);
       a = b, wa = wb;
-      b = std::min(cap, a + 2 * (b - a));
+      b = std::min(cap, a + step);
       wb = w(b);
     }
     if (wb > 0) {
       a = b, wa = wb;
       out.limit = cap < kSearchLimit ? TiltLimit::LeavesHole : TiltLimit::SearchLimit;
     } else {
-      int side = 0;
-      for (int it = 0; it < 200 && b - a > 4 * std::numeric_limits<double>::epsilon() * b; ++it) {
-        const double m = (a * wb - b * wa) / (wb - wa);
-        if (!(m > a && m < b)) break;
+      // Regula falsi, every third step a bisection so the bracket keeps
+      // shrinking; w = 0 counts as fitting.
+      for (int it = 0; it < 300 && b - a > 4 * std::numeric_limits<double>::epsilon() * b; ++it) {
+        double m = it % 3 == 2 ? 0.5 * (a + b) : (a * wb - b * wa) / (wb - wa);
+        if (!(m > a && m < b)) m = 0.5 * (a + b);
         const double wm = w(m);
-        if (wm > 0) {
+        if (wm >= 0)
           a = m, wa = wm;
-          if (side == -1) wb /= 2;
-          side = -1;
-        } else {
+        else
           b = m, wb = wm;
-          if (side == +1) wa /= 2;
-          side = +1;
-        }
       }
     }
   }
