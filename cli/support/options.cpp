@@ -197,9 +197,7 @@ PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback) {
 }
 
 void add_mode_option(CLI::App& cmd, std::string& mode) {
-  cmd.add_option("--mode", mode,
-                 "one-point, two-point-inner, two-point-outer, three-point-outer, "
-                 "three-point-inner or four-point")
+  cmd.add_option("--mode", mode, mode_name_list())
       ->required()
       ->type_name("MODE");
 }
