@@ -1,6 +1,7 @@
 #include "dualpeg/states.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -69,12 +70,11 @@ double width_slope_bound(const Geometry& g, double l, double theta_hi) {
 
 std::string_view peg_word(Peg p) { return p == Peg::Left ? "left" : "right"; }
 
-// "two-point-outer" → "two-point outer" (the mode's name as words).
+// The mode's title from the one mode table (modes.hpp) as words in a sentence:
+// "Two-point inner" → "two-point inner".
 std::string mode_words(Mode m) {
-  std::string s(mode_name(m));
-  const auto first = s.find('-');
-  const auto last = s.rfind('-');
-  if (first != last) s[last] = ' ';
+  std::string s(mode_title(m));
+  if (!s.empty()) s[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(s[0])));
   return s;
 }
 

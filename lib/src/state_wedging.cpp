@@ -1,0 +1,172 @@
+#include "dualpeg/state_wedging.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "dualpeg/errors.hpp"
+
+namespace dualpeg {
+
+std::vector<FrictionContact> site_contacts(const Geometry& g, const Holes& h, const Pose& pose,
+                                           SiteSet sites) {
+  std::vector<FrictionContact> out;
+  for (Site s : kAllSites)
+    if (sites.contains(s)) {
+      const SiteState st = site_state(g, h, pose, s);
+      out.push_back({std::string(site_name(s)), st.p_OC, st.n, g.mu});
+    }
+  return out;
+}
+
+StateWedging state_wedging(const Geometry& g, const Holes& h, const Pose& pose, SiteSet sites,
+                           bool witness) {
+  StateWedging w;
+  w.contacts = site_contacts(g, h, pose, sites);
+  if (w.contacts.size() < 2) {
+    w.result.possible = false;
+    w.result.reason = w.contacts.empty() ? "no contact" : "a single contact cannot wedge";
+    return w;
+  }
+  if (!witness && w.contacts.size() == 2) {
+    w.result.possible = two_contact_wedging(w.contacts[0], w.contacts[1]);
+    return w;
+  }
+  w.result = wedging_test(w.contacts);
+  return w;
+}
+
+FormingState forming_state(const Geometry& g, const Holes& h, double theta) {
+  FormingState f;
+  f.depth = forming_depth(g, h, theta);
+  const Tilt tilt = theta >= 0 ? Tilt::Plus : Tilt::Minus;
+  if (!f.depth.exists) {
+    f.state = name_state({}, tilt);
+    f.wedging.result.reason = f.depth.reason;
+    return f;
+  }
+  f.state = name_state(f.depth.active, tilt);
+  f.wedging = state_wedging(g, h, {f.depth.x0, f.depth.l, theta}, f.depth.active);
+  return f;
+}
+
+namespace {
+
+struct Pair {
+  Site a, b;
+};
+
+// The two-point states of tilt "+" (docs/states-closed-forms.md, eqs. 5–8);
+// tilt "−" uses the mirrored sites.
+constexpr std::array<Pair, 4> kPlusPairs = {{
+    {{Peg::Left, Side::Inner, Level::Tip}, {Peg::Right, Side::Inner, Level::Mouth}},  // inner
+    {{Peg::Left, Side::Outer, Level::Mouth}, {Peg::Right, Side::Outer, Level::Tip}},  // outer
+    {{Peg::Left, Side::Inner, Level::Tip}, {Peg::Left, Side::Outer, Level::Mouth}},   // own, left
+    {{Peg::Right, Side::Outer, Level::Tip}, {Peg::Right, Side::Inner, Level::Mouth}}, // own, right
+}};
+
+// The depth at which the pair alone closes at tilt θ, and the offset there:
+// the pair's two bounds A + B·l meet (B = tan θ for a mouth site).
+struct PairClosure {
+  bool closes = false;
+  double l = 0, x0 = 0;
+};
+PairClosure close_pair(const Geometry& g, const Holes& h, const Pair& p, double theta) {
+  const auto b = offset_bounds(g, h, 0.0, theta);
+  const auto& ba = b[static_cast<std::size_t>(index(p.a))];
+  const auto& bb = b[static_cast<std::size_t>(index(p.b))];
+  if (ba.lower == bb.lower) return {};
+  const Site up = ba.lower ? p.b : p.a, lo = ba.lower ? p.a : p.b;
+  const auto& bu = ba.lower ? bb : ba;
+  const auto& bl = ba.lower ? ba : bb;
+  const double t = std::tan(theta);
+  const double rate = (up.level == Level::Mouth ? t : 0.0) - (lo.level == Level::Mouth ? t : 0.0);
+  if (!(rate < 0)) return {};
+  PairClosure c;
+  c.l = (bu.x0_bound - bl.x0_bound) / -rate;
+  c.closes = c.l > 0;
+  c.x0 = bu.x0_bound + (up.level == Level::Mouth ? t * c.l : 0.0);
+  return c;
+}
+
+}  // namespace
+
+std::vector<TwoPointOnset> wedging_onsets(const Geometry& g, const Holes& h, Tilt tilt) {
+  validate(g, h);
+  const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
+  std::vector<TwoPointOnset> out;
+  for (Pair p : kPlusPairs) {
+    if (tilt == Tilt::Minus) p = {mirrored(p.a), mirrored(p.b)};
+    TwoPointOnset o;
+    o.pair.insert(p.a);
+    o.pair.insert(p.b);
+    o.name = name_state(o.pair, tilt).name;
+    // Small angle: the room G is the pair's bound difference at θ = 0, the
+    // spread the horizontal distance of the two sides (eq. 11: θ_w = G/(μ·Δx)).
+    const auto b0 = offset_bounds(g, h, 1.0, 0.0);
+    const auto& ba = b0[static_cast<std::size_t>(index(p.a))];
+    const auto& bb = b0[static_cast<std::size_t>(index(p.b))];
+    o.room = std::abs(ba.x0_bound - bb.x0_bound);
+    o.spread = std::abs(site_state(g, h, {0, 1, 0}, p.a).p_OC.x() -
+                        site_state(g, h, {0, 1, 0}, p.b).p_OC.x());
+    o.theta_small_angle = sign * o.room / (g.mu * o.spread);
+    // Exact: wedges(θ) is false at small |θ| (the pair closes deep, l > μ·Δx)
+    // and true once the closing depth is shallow enough; bisect on |θ|.
+    const auto wedges = [&](double a, PairClosure* at) {
+      const PairClosure c = close_pair(g, h, p, sign * a);
+      if (at) *at = c;
+      if (!c.closes) return false;
+      if (a >= tilt_limit_in_hole(g, c.l, tilt)) return false;  // a peg has left its hole
+      const auto cs = site_contacts(g, h, {c.x0, c.l, sign * a}, o.pair);
+      return two_contact_wedging(cs[0], cs[1]);
+    };
+    // Scan up from well below the small-angle value in steps of 2% (the
+    // window can be closed above by a peg leaving its hole), then bisect.
+    double lo = std::abs(o.theta_small_angle) / 64, hi = lo;
+    while (wedges(lo, nullptr) && lo > 1e-300) lo /= 2;
+    hi = lo;
+    while (!wedges(hi, nullptr) && hi < 1.4) lo = hi, hi *= 1.02;
+    if (wedges(hi, nullptr)) {
+      for (int it = 0; it < 200 && hi - lo > 4e-16 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (wedges(mid, nullptr) ? hi : lo) = mid;
+      }
+      PairClosure c;
+      wedges(hi, &c);
+      o.found = true;
+      o.theta_exact = sign * hi;
+      o.depth_at_onset = c.l;
+      const FormingDepth f = forming_depth(g, h, sign * hi);
+      o.forms_first = f.exists && f.active == o.pair;
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+DepthStates states_at_depth(const Geometry& g_in, const Holes& h, double l, bool witness) {
+  Geometry g = g_in;
+  g.l = l;
+  DepthStates d;
+  d.depth = l;
+  for (Tilt t : {Tilt::Plus, Tilt::Minus}) {
+    TiltState& r = d.tilts[t == Tilt::Plus ? 0 : 1];
+    r.largest = largest_tilt(g, h, l, t);
+    r.state = name_state(r.largest.active, t, r.largest.limit);
+    r.line = state_line(r.state, g);
+    r.wedging =
+        state_wedging(g, h, {r.largest.x0, l, r.largest.theta}, r.largest.active, witness);
+  }
+  return d;
+}
+
+std::vector<DepthStates> sweep_depths(const Geometry& g, const Holes& h, double lo, double hi,
+                                      int samples) {
+  if (!(samples >= 2)) throw InputError(fmt::format("samples must be >= 2 (got {})", samples));
+  std::vector<DepthStates> out;
+  out.reserve(static_cast<std::size_t>(samples));
+  for (int i = 0; i < samples; ++i)
+    out.push_back(states_at_depth(g, h, lo + (hi - lo) * i / (samples - 1), false));
+  return out;
+}
+
+}  // namespace dualpeg
