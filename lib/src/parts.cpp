@@ -155,21 +155,27 @@ SiteState site_state(const Geometry& g, const Holes& h, const Pose& pose, Site s
 
 std::array<OffsetBound, 8> offset_bounds(const Geometry& g, const Holes& h, double l,
                                          double theta) {
+  // site_state's gaps solved for x0 (gap = 0), written out so that one cos/sin
+  // serves all eight (tests/states checks them against site_state):
+  //   tip:   sigma·(x_wall − x0 − c·x_side) = 0      ⇒ x0 = x_wall − c·x_side
+  //   mouth: sigma·(c·(x_wall − x0) + s·l − x_side) = 0 ⇒ x0 = x_wall + (s·l − x_side)/c
   const double c = std::cos(theta), s = std::sin(theta);
-  const Pose at_zero{0.0, l, theta};
   std::array<OffsetBound, 8> out{};
   for (Site site : kAllSites) {
-    const SiteState st = site_state(g, h, at_zero, site, c, s);
-    // gap = gap(0) + a·x0 ≥ 0  ⇔  x0 ≥ −gap(0)/a when a > 0, x0 ≤ −gap(0)/a when a < 0.
-    out[static_cast<std::size_t>(index(site))] = {-st.gap / st.gap_per_x0, st.gap_per_x0 > 0,
-                                                     st.gap_per_x0};
+    const double xs = side_x(g, site), xw = wall_x(g, h, site), sigma = side_sign(site);
+    const bool tip = site.level == Level::Tip;
+    const double a = tip ? -sigma : -sigma * c;
+    out[static_cast<std::size_t>(index(site))] = {tip ? xw - c * xs : xw + (s * l - xs) / c,
+                                                  a > 0, a};
   }
   return out;
 }
 
 std::array<double, 8> gaps(const Geometry& g, const Holes& h, const Pose& pose) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   std::array<double, 8> out{};
-  for (Site s : kAllSites) out[static_cast<std::size_t>(index(s))] = site_state(g, h, pose, s).gap;
+  for (Site site : kAllSites)
+    out[static_cast<std::size_t>(index(site))] = site_state(g, h, pose, site, c, s).gap;
   return out;
 }
 

@@ -21,16 +21,25 @@ std::vector<FrictionContact> site_contacts(const Geometry& g, const Holes& h, co
 StateWedging state_wedging(const Geometry& g, const Holes& h, const Pose& pose, SiteSet sites,
                            bool witness) {
   StateWedging w;
-  w.contacts = site_contacts(g, h, pose, sites);
-  if (w.contacts.size() < 2) {
+  if (sites.size() < 2) {
     w.result.possible = false;
-    w.result.reason = w.contacts.empty() ? "no contact" : "a single contact cannot wedge";
+    w.result.reason = sites.empty() ? "no contact" : "a single contact cannot wedge";
     return w;
   }
-  if (!witness && w.contacts.size() == 2) {
-    w.result.possible = two_contact_wedging(w.contacts[0], w.contacts[1]);
+  if (!witness && sites.size() == 2) {
+    // The closed form, without keeping the contacts (the sweep's hot path).
+    std::array<FrictionContact, 2> pair;
+    std::size_t k = 0;
+    for (Site s : kAllSites)
+      if (sites.contains(s)) {
+        const SiteState st = site_state(g, h, pose, s);
+        pair[k].p = st.p_OC, pair[k].n = st.n, pair[k].mu = g.mu;
+        ++k;
+      }
+    w.result.possible = two_contact_wedging(pair[0], pair[1]);
     return w;
   }
+  w.contacts = site_contacts(g, h, pose, sites);
   w.result = wedging_test(w.contacts);
   return w;
 }

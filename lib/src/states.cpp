@@ -122,7 +122,7 @@ LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt)
   const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
   const double cap = std::min(tilt_limit_in_hole(g, l, tilt), kSearchLimit);
   const double scale = g.sh + h.R1 + h.R2;
-  const double converged = 1e-9 * scale;  // then a bracketed polish to round-off
+  const double converged = 1e-7 * scale;  // then a bracketed polish to round-off
   const auto w = [&](double a) { return width(g, h, l, sign * a); };
 
   LargestTilt out;
@@ -160,16 +160,26 @@ LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt)
       a = b, wa = wb;
       out.limit = cap < kSearchLimit ? TiltLimit::LeavesHole : TiltLimit::SearchLimit;
     } else {
-      // Regula falsi, every third step a bisection so the bracket keeps
-      // shrinking; w = 0 counts as fitting.
-      for (int it = 0; it < 300 && b - a > 4 * std::numeric_limits<double>::epsilon() * b; ++it) {
-        double m = it % 3 == 2 ? 0.5 * (a + b) : (a * wb - b * wa) / (wb - wa);
-        if (!(m > a && m < b)) m = 0.5 * (a + b);
+      // Illinois (regula falsi halving the weight of a stale end), a bisection
+      // whenever the bracket fails to halve; w = 0 counts as fitting. Stops at
+      // round-off of θ or of w.
+      const double w_floor = 1e-15 * scale;
+      int stale = 0;
+      double last_width = b - a;
+      for (int it = 0; it < 200 && b - a > 4 * std::numeric_limits<double>::epsilon() * b; ++it) {
+        double m = (a * wb - b * wa) / (wb - wa);
+        if (!(m > a && m < b) || stale >= 3) m = 0.5 * (a + b), stale = 0;
         const double wm = w(m);
-        if (wm >= 0)
+        if (wm >= 0) {
           a = m, wa = wm;
-        else
+          wb /= 2;  // Illinois: the end that stayed weighs less
+          if (wm <= w_floor) break;
+        } else {
           b = m, wb = wm;
+          wa /= 2;
+        }
+        if (b - a > 0.5 * last_width) ++stale;
+        else stale = 0, last_width = b - a;
       }
     }
   }
@@ -239,6 +249,25 @@ SiteSet mode_sites(Mode m, Tilt t) {
   return set;
 }
 
+std::optional<Mode> paper_mode(SiteSet active, Tilt t) {
+  // The sites of every mode and tilt, read once from the mode table.
+  static const auto table = [] {
+    std::array<std::array<SiteSet, 2>, kAllModes.size()> sets{};
+    for (std::size_t m = 0; m < kAllModes.size(); ++m)
+      for (Tilt tt : {Tilt::Plus, Tilt::Minus})
+        sets[m][tt == Tilt::Plus ? 0 : 1] = mode_sites(kAllModes[m], tt);
+    return sets;
+  }();
+  for (std::size_t m = 0; m < kAllModes.size(); ++m)
+    if (table[m][t == Tilt::Plus ? 0 : 1] == active) return kAllModes[m];
+  return std::nullopt;
+}
+
+SiteSet touching_sites(const Geometry& g, const Holes& h, const Pose& pose) {
+  const auto b = offset_bounds(g, h, pose.l, pose.theta);
+  return touching_at(b, pose.x0, touch_tolerance(g, h));
+}
+
 State name_state(SiteSet active, Tilt tilt, TiltLimit limit) {
   State st;
   st.active = active;
@@ -252,12 +281,11 @@ State name_state(SiteSet active, Tilt tilt, TiltLimit limit) {
     st.name = "no contact up to 1.4 rad";
     return st;
   }
-  for (Mode m : kAllModes)
-    if (mode_sites(m, tilt) == active) {
-      st.mode = m;
-      st.name = fmt::format("{} contact (paper §{})", mode_words(m), mode_section(m));
-      return st;
-    }
+  if (const auto m = paper_mode(active, tilt)) {
+    st.mode = m;
+    st.name = fmt::format("{} contact (paper §{})", mode_words(*m), mode_section(*m));
+    return st;
+  }
   for (Peg p : {Peg::Left, Peg::Right}) {
     SiteSet a, b;
     a.insert({p, Side::Inner, Level::Tip});

@@ -181,3 +181,18 @@ TEST_CASE("bad parts and poses are refused naming the field", "[parts][input]") 
   CHECK_THROWS_WITH(largest_tilt(g, kHoles, 0.0, Tilt::Plus), Contains("depth"));
   CHECK_THROWS_WITH(parse_site("left.middle.tip"), Contains("left.outer.tip"));
 }
+
+TEST_CASE("offset bounds are the zeros of site_state's gaps", "[parts][fit]") {
+  const Geometry g = pegs();
+  for (double theta : {-0.03, -1e-5, 0.0, 0.002, 0.4})
+    for (double l : {0.3, 5.0}) {
+      const auto b = offset_bounds(g, kHoles, l, theta);
+      for (Site s : kAllSites) {
+        const auto& bi = b[static_cast<std::size_t>(index(s))];
+        const SiteState at = site_state(g, kHoles, {bi.x0_bound, l, theta}, s);
+        CHECK(std::abs(at.gap) < 1e-13);
+        CHECK(bi.gap_per_x0 == Approx(at.gap_per_x0).epsilon(1e-15));
+        CHECK(bi.lower == (at.gap_per_x0 > 0));
+      }
+    }
+}

@@ -37,7 +37,7 @@ struct StateWedging {
 };
 // wedging_test over site_contacts (none possible for fewer than two contacts).
 // With witness = false two contacts are decided by the closed form
-// two_contact_wedging (no forces reported; 50 ns instead of an LP).
+// two_contact_wedging (no forces and no contacts kept; 50 ns instead of an LP).
 StateWedging state_wedging(const Geometry& g, const Holes& h, const Pose& pose, SiteSet sites,
                            bool witness = true);
 

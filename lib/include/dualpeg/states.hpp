@@ -102,5 +102,9 @@ std::optional<SlidingLine> state_line(const State& st, const Geometry& g, ForceR
 
 // Contact sites of a paper mode and tilt as a set.
 SiteSet mode_sites(Mode m, Tilt t);
+// The paper mode whose sites are exactly `active` (no allocation).
+std::optional<Mode> paper_mode(SiteSet active, Tilt t);
+// The sites touching (gap ≤ touch_tolerance) at a pose: the state at one pose.
+SiteSet touching_sites(const Geometry& g, const Holes& h, const Pose& pose);
 
 }  // namespace dualpeg
