@@ -1,0 +1,155 @@
+// dualpeg states on the command line: the JSON contract, CSV, the sweep, and
+// bad input (exit 2 naming the field, no output file).
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs DUALPEG_CLI with an argument vector (no shell), capturing stdout and
+// stderr through files.
+Result run(std::vector<std::string> args) {
+  const auto dir = std::filesystem::temp_directory_path() / "dualpeg_states_cli";
+  std::filesystem::create_directories(dir);
+  const auto out = dir / ("out" + std::to_string(::getpid()));
+  const auto err = dir / ("err" + std::to_string(::getpid()));
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  args.insert(args.begin(), DUALPEG_CLI);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  Result r;
+  if (posix_spawn(&pid, DUALPEG_CLI, &fa, nullptr, argv.data(), environ) == 0) {
+    int st = 0;
+    waitpid(pid, &st, 0);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  }
+  posix_spawn_file_actions_destroy(&fa);
+  const auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("states --json: the contract of issue 10", "[cli][states]") {
+  const auto r = run({"states", "--D", "10.05", "--depth", "5", "--tilt", "0.004", "--json", "-"});
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["depth"] == 5.0);
+  CHECK(j["geometry"]["R1"] == 5.025);
+  REQUIRE(j["tilts"].size() == 2);
+  const auto& plus = j["tilts"][0];
+  CHECK(plus["tilt"] == "+");
+  CHECK(plus["mode"] == "two-point-outer");
+  CHECK(plus["active"] == nlohmann::json({"left.outer.mouth", "right.outer.tip"}));
+  CHECK(plus["theta_max"].get<double>() == Approx(0.006).epsilon(1e-3));
+  CHECK(plus["offset"].is_number());
+  CHECK(plus["name"].is_string());
+  CHECK(plus["wedging"]["possible"] == true);
+  CHECK(plus["wedging"]["witness"].size() == 2);
+  const auto& minus = j["tilts"][1];
+  CHECK(minus["tilt"] == "-");
+  CHECK(minus["active"] == nlohmann::json({"left.outer.tip", "right.outer.mouth"}));
+  CHECK(minus["theta_max"].get<double>() < 0);
+  // --tilt: the fit interval with the touching sites at each end.
+  CHECK(j["fit"]["empty"] == false);
+  CHECK(j["fit"]["lo"].get<double>() < j["fit"]["hi"].get<double>());
+  CHECK(j["fit"]["at_lo"] == nlohmann::json({"left.outer.mouth"}));
+  CHECK(j["fit"]["at_hi"] == nlohmann::json({"right.outer.tip"}));
+  // Where pegs at that tilt get stuck: θ·l ≈ 0.03 (docs eq. 6).
+  CHECK(j["forming"]["depth"].get<double>() == Approx(0.03 / 0.004).epsilon(1e-3));
+}
+
+TEST_CASE("states: a deep insertion does not wedge", "[cli][states]") {
+  const auto r = run({"states", "--D", "10.05", "--depth", "12", "--json", "-"});
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["tilts"][0]["mode"] == "two-point-outer");
+  CHECK(j["tilts"][0]["wedging"]["possible"] == false);  // l = 12 > μ(Sp + d) = 8
+}
+
+TEST_CASE("states --depth-range: samples and CSV", "[cli][states]") {
+  const auto dir = std::filesystem::temp_directory_path() / "dualpeg_states_cli";
+  std::filesystem::create_directories(dir);
+  const auto csv = (dir / "sweep.csv").string();
+  const auto r = run({"states", "--D", "10.05", "--depth-range", "0.5:10", "--samples", "20",
+                      "--json", "-", "--csv", csv});
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["samples"].size() == 20);
+  CHECK(j["samples"][0]["depth"] == 0.5);
+  CHECK(j["samples"][19]["depth"] == 10.0);
+  CHECK(j["samples"][19]["tilts"][0]["mode"] == "two-point-outer");
+  std::ifstream f(csv);
+  std::string line;
+  int rows = 0;
+  std::getline(f, line);
+  CHECK(line.rfind("depth,tilt,theta_max,offset,active,mode,name", 0) == 0);
+  while (std::getline(f, line)) ++rows;
+  CHECK(rows == 40);
+}
+
+TEST_CASE("states: bad input exits 2 naming the field, no output written", "[cli][states]") {
+  const auto dir = std::filesystem::temp_directory_path() / "dualpeg_states_cli";
+  std::filesystem::create_directories(dir);
+  const auto out = (dir / "never.json").string();
+  std::filesystem::remove(out);
+  struct Case {
+    std::vector<std::string> args;
+    const char* field;
+  };
+  const std::vector<Case> cases = {
+      {{"--D", "9.99", "--depth", "5"}, "R1"},                      // hole not larger than its peg
+      {{"--R1", "5.1", "--R2", "4.9", "--depth", "5"}, "R2"},
+      {{"--mu", "0.2", "--d", "10", "--sp", "10.5", "--sh", "10.5", "--D", "10.6", "--depth", "5"},
+       "overlap"},
+      {{"--D", "10.05", "--depth", "0"}, "--depth"},
+      {{"--D", "10.05", "--depth", "-1"}, "--depth"},
+      {{"--D", "10.05", "--depth", "nan"}, "--depth"},
+      {{"--D", "nan", "--depth", "5"}, "--D"},
+      {{"--D", "10.05", "--depth", "5", "--tilt", "1.6"}, "--tilt"},
+      {{"--D", "10.05", "--depth", "5", "--tilt", "nan"}, "--tilt"},
+      {{"--D", "10.05", "--depth", "5", "--mu", "nan"}, "--mu"},
+      {{"--D", "10.05", "--depth-range", "5:1"}, "--depth-range"},
+      {{"--D", "10.05", "--depth-range", "1:5", "--samples", "1"}, "--samples"},
+      {{"--depth", "5"}, "holes"},
+      {{"--D", "10.05", "--depth", "5", "--l", "5"}, "--l"},
+      {{"--D", "10.2", "--mu", "0.2", "--d", "10", "--sp", "30", "--sh", "30.3", "--depth", "5"},
+       "do not fit"},
+  };
+  for (const auto& c : cases) {
+    std::vector<std::string> args = {"states"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    args.insert(args.end(), {"--json", out});
+    const auto r = run(args);
+    INFO(c.field << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(c.field) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+}
