@@ -13,6 +13,7 @@
 #include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
+#include "support/parts_mode.hpp"
 #include "support/wedging_report.hpp"
 #include "support/wrench_csv.hpp"
 
@@ -20,7 +21,7 @@ namespace dualpeg::cli {
 namespace {
 
 struct ClassifyOptions {
-  std::string mode;
+  ModeOptions mode;
   GeometryOptions geometry;
   RatioOptions ratios;
   std::string k_range, q_range, mu_range;  // envelope.hpp: the guaranteed region
@@ -76,7 +77,7 @@ std::string classify_csv(const std::string& path, const Region& region, double r
 void add_classify(CLI::App& app) {
   auto o = std::make_shared<ClassifyOptions>();
   auto* cmd = app.add_subcommand("classify", "does a wrench (Fx, Fz, M) slide or jam?");
-  add_mode_option(*cmd, o->mode);
+  add_mode_options(*cmd, o->mode);
   add_geometry_options(*cmd, o->geometry);
   add_ratio_options(*cmd, o->ratios);
   auto* wrench = cmd->add_option("--wrench", o->wrench, "the wrench at O: FX,FZ,M")->type_name("FX,FZ,M");
@@ -106,8 +107,9 @@ void add_classify(CLI::App& app) {
     if (auto* opt = cmd->get_option_no_throw(single)) k_range->excludes(opt);
   cmd->callback([o] {
     if (o->wrench.empty() && o->csv.empty()) throw InputError("give --wrench FX,FZ,M or --csv FILE");
-    const Mode mode = parse_mode(o->mode);
-    const Geometry g = resolve_geometry(o->geometry, mode);
+    const ResolvedParts parts = resolve_mode_and_parts(o->mode, o->geometry);
+    const Mode mode = parts.mode;
+    const Geometry g = parts.g;
     Region region;
     Geometry wedge_g = g;  // wedging at the largest friction the options allow
     if (!o->k_range.empty()) {
@@ -120,7 +122,9 @@ void add_classify(CLI::App& app) {
     } else {
       region = jamming_region(mode, g, resolve_ratios(o->ratios));
     }
-    const ModeWedging wedging = mode_wedging(mode, wedge_g);
+    const ModeWedging wedging = parts.exact_wedging && wedge_g.mu == g.mu
+                                    ? *parts.exact_wedging  // the parts' exact contacts
+                                    : mode_wedging(mode, wedge_g);
     if (!o->csv.empty()) {
       if (wedging.possible())
         std::cerr << "dualpeg: " << wedging_words(wedging, true) << "\n";
@@ -137,6 +141,7 @@ void add_classify(CLI::App& app) {
       j["margin"] = v.margin ? nlohmann::json(*v.margin) : nlohmann::json(nullptr);
       j["wedging"] = wedging_json(wedging);
       j["wedging"]["mu"] = wedge_g.mu;
+      if (parts.exact_wedging && wedge_g.mu == g.mu) j["wedging"]["contacts"] = "exact";
       write_output(o->json, j.dump(2) + "\n");
     }
     if (o->json != "-")

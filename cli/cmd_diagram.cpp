@@ -11,6 +11,7 @@
 #include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
+#include "support/parts_mode.hpp"
 #include "support/plot.hpp"
 #include "support/wedging_report.hpp"
 
@@ -18,7 +19,7 @@ namespace dualpeg::cli {
 namespace {
 
 struct DiagramOptions {
-  std::string mode;
+  ModeOptions mode;
   GeometryOptions geometry;
   RatioOptions ratios;
   std::string json, csv, svg, png, pdf;
@@ -32,7 +33,9 @@ struct Diagram {
   paper::PrintedLine paper_plus, paper_minus;
   double paper_deviation;
   Region region;
-  ModeWedging wedging;  // small-angle contacts, both tilts
+  ModeWedging wedging;  // small-angle contacts, both tilts; with holes the exact ones
+  std::optional<Holes> holes;
+  std::string state_text;  // with holes: the state found (parts_mode.hpp)
 };
 
 // Largest |Y_model − Y_paper| over the model line's valid X-range (both are
@@ -49,8 +52,11 @@ double deviation(const SlidingLine& model, const paper::PrintedLine& printed) {
 
 Diagram compute(const DiagramOptions& o) {
   Diagram d;
-  d.mode = parse_mode(o.mode);
-  d.g = resolve_geometry(o.geometry, d.mode);
+  const ResolvedParts parts = resolve_mode_and_parts(o.mode, o.geometry);
+  d.mode = parts.mode;
+  d.g = parts.g;
+  d.holes = parts.holes;
+  d.state_text = parts.state_text;
   d.kq = resolve_ratios(o.ratios);
   d.plus = mode_line(d.mode, Tilt::Plus, d.g, d.kq);
   d.minus = mode_line(d.mode, Tilt::Minus, d.g, d.kq);
@@ -60,7 +66,7 @@ Diagram compute(const DiagramOptions& o) {
       std::max(deviation(d.plus, d.paper_plus), deviation(d.minus, d.paper_minus));
   const SlidingLine lines[] = {d.plus, d.minus};
   d.region = region_of_lines(lines, 1.0 / d.g.mu);
-  d.wedging = mode_wedging(d.mode, d.g);
+  d.wedging = parts.exact_wedging ? *parts.exact_wedging : mode_wedging(d.mode, d.g);
   return d;
 }
 
@@ -78,6 +84,11 @@ nlohmann::json to_json(const Diagram& d) {
                 {"assumes_equal_pegs", mode_assumes_equal_pegs(d.mode)}};
   j["region"] = region_json(d.region);
   j["wedging"] = wedging_json(d.wedging);
+  if (d.holes) {
+    j["wedging"]["contacts"] = "exact";
+    j["holes"] = {{"R1", d.holes->R1}, {"R2", d.holes->R2}};
+    j["state"] = d.state_text;
+  }
   return j;
 }
 
@@ -115,6 +126,7 @@ std::string summary(const Diagram& d) {
   else
     s += fmt::format("  slide region: {} vertices, area {:.6g}\n", d.region.vertices.size(),
                      d.region.area);
+  if (d.holes) s += fmt::format("  {}\n", d.state_text);
   s += fmt::format("  {} ({})\n", wedging_words(d.wedging, false), d.wedging.reason());
   return s;
 }
@@ -163,7 +175,7 @@ void plot(const Diagram& d, const std::string& path) {
 void add_diagram(CLI::App& app) {
   auto o = std::make_shared<DiagramOptions>();
   auto* cmd = app.add_subcommand("diagram", "jamming diagram of one contact mode (figures 4-12)");
-  add_mode_option(*cmd, o->mode);
+  add_mode_options(*cmd, o->mode);
   add_geometry_options(*cmd, o->geometry);
   add_ratio_options(*cmd, o->ratios);
   cmd->add_option("--json", o->json, "write the diagram as JSON (- for stdout)")->type_name("FILE|-");

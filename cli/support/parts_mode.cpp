@@ -1,0 +1,60 @@
+#include "support/parts_mode.hpp"
+
+#include <fmt/format.h>
+
+#include "dualpeg/errors.hpp"
+
+namespace dualpeg::cli {
+
+void add_mode_options(CLI::App& cmd, ModeOptions& o) {
+  cmd.add_option("--mode", o.mode,
+                 "one-point, two-point-inner, two-point-outer, three-point-outer, "
+                 "three-point-inner, four-point, or auto (from the parts; needs the holes, "
+                 "the default when they are given)")
+      ->type_name("MODE");
+  cmd.add_option("--tilt-sign", o.tilt_sign,
+                 "with holes: the tilt sign whose state --mode auto takes (+ or -, default +)")
+      ->type_name("+|-");
+}
+
+ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions& go) {
+  const bool holes_given = go.hole_d || go.hole_r1 || go.hole_r2 || [&] {
+    if (go.file.empty()) return false;
+    std::optional<Holes> h;
+    read_geometry_file(go.file, &h);
+    return h.has_value();
+  }();
+  if (m.tilt_sign != "+" && m.tilt_sign != "-")
+    throw InputError(fmt::format("--tilt-sign must be + or - (got '{}')", m.tilt_sign));
+  ResolvedParts out;
+  if (!holes_given) {
+    if (m.mode.empty()) throw InputError("--mode is required (or give the holes: --D or --R1 --R2)");
+    if (m.mode == "auto")
+      throw InputError("--mode auto needs the holes (--D or --R1 --R2, or D / R1, R2 in the file)");
+    out.mode = parse_mode(m.mode);
+    out.g = resolve_geometry(go, out.mode);
+    return out;
+  }
+  const std::optional<Mode> asked =
+      m.mode.empty() || m.mode == "auto" ? std::nullopt : std::optional<Mode>(parse_mode(m.mode));
+  const PartsSpec parts = resolve_parts(go, asked.value_or(Mode::TwoPointOuter));
+  out.g = parts.g;
+  out.holes = parts.holes;
+  const Tilt chosen = m.tilt_sign == "+" ? Tilt::Plus : Tilt::Minus;
+  const DepthStates at = states_at_depth(out.g, *out.holes, out.g.l);
+  const TiltState& st = at.tilts[chosen == Tilt::Plus ? 0 : 1];
+  out.state_text = fmt::format("at depth {}, tilt {}, the parts reach {}", out.g.l,
+                               tilt_sign(chosen), st.state.name);
+  if (!st.state.mode)
+    throw InputError(fmt::format(
+        "{}, not one of the paper's modes (see `dualpeg states`, which gives its line)",
+        out.state_text));
+  if (asked && *asked != *st.state.mode)
+    throw InputError(fmt::format("--mode {} contradicts the parts: {}", mode_name(*asked),
+                                 out.state_text));
+  out.mode = *st.state.mode;
+  out.exact_wedging = ModeWedging{at.tilts[0].wedging.result, at.tilts[1].wedging.result};
+  return out;
+}
+
+}  // namespace dualpeg::cli
