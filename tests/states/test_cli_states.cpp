@@ -153,3 +153,42 @@ TEST_CASE("states: bad input exits 2 naming the field, no output written", "[cli
     CHECK_FALSE(std::filesystem::exists(out));
   }
 }
+
+TEST_CASE("diagram and classify with holes: --mode auto from the parts", "[cli][states]") {
+  const std::string outer = std::string(DUALPEG_SOURCE_DIR) + "/geometries/outer.toml";
+  // auto is the default with holes: the state at l = 5 is two-point outer.
+  auto r = run({"diagram", "--geometry", outer, "--D", "10.05", "--json", "-"});
+  REQUIRE(r.status == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["mode"] == "two-point-outer");
+  CHECK(j["wedging"]["contacts"] == "exact");
+  CHECK(j["wedging"]["possible"] == true);
+  // A --mode that contradicts the parts is refused with both named.
+  r = run({"diagram", "--geometry", outer, "--D", "10.05", "--mode", "two-point-inner"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("two-point-inner") != std::string::npos);
+  CHECK(r.err.find("two-point outer") != std::string::npos);
+  // The same --mode as the parts is accepted.
+  r = run({"classify", "--geometry", outer, "--D", "10.05", "--mode", "two-point-outer",
+           "--wrench", "0,10,0", "--json", "-"});
+  REQUIRE(r.status == 0);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["status"] == "slide");
+  CHECK(j["wedging"]["possible"] == true);
+  // A state that is not a paper mode is named and refused.
+  r = run({"diagram", "--mu", "0.2", "--l", "0.8", "--d", "10", "--sp", "30", "--sh", "29.98",
+           "--D", "10.05"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("left peg's own two-point contact") != std::string::npos);
+  // Without holes nothing changes: --mode is required, auto needs holes.
+  r = run({"diagram"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("--mode") != std::string::npos);
+  r = run({"diagram", "--mode", "auto"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("holes") != std::string::npos);
+  // Commands that do not use holes refuse them.
+  r = run({"envelope", "--mode", "two-point-inner", "--k-range", "0:1", "--D", "10.05"});
+  CHECK(r.status == 2);
+  CHECK(r.err.find("holes") != std::string::npos);
+}
