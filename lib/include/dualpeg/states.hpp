@@ -16,9 +16,10 @@
 //     the largest tilt is the first zero of w on the way from θ = 0. It is found
 //     by certified steps θ ← θ + w(θ)/L, where L bounds |w′| on [0, θ + Δ]
 //     (each bound's derivative is bounded in closed form), so no zero can be
-//     stepped over; the steps contract geometrically onto the zero (about 40
-//     steps to 1e-13 of the parts' size). At a simple zero this is the exact
-//     root to round-off. The search stops at the tilt where a tip corner
+//     stepped over; the steps contract geometrically onto the zero (w about
+//     halves per step). Once w ≤ 1e-7 of the parts' extent, the zero just
+//     ahead is bracketed and closed to round-off by regula falsi (Illinois,
+//     with bisection fallback). The search stops at the tilt where a tip corner
 //     reaches the mouth plane (parts.hpp: tilt_limit_in_hole) or at 1.4 rad.
 //   • At fixed θ every bound is affine in l too (a mouth bound moves by tan θ
 //     per unit depth, a tip bound not at all), so the depth at which the fit
