@@ -20,6 +20,7 @@
 #include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
+#include "support/parts_mode.hpp"
 #include "support/wedging_report.hpp"
 #include "support/sensor_csv.hpp"
 #include "support/wrench_csv.hpp"
@@ -28,7 +29,7 @@ namespace dualpeg::cli {
 namespace {
 
 struct ClassifyOptions {
-  std::string mode;
+  ModeOptions mode;
   GeometryOptions geometry;
   RatioOptions ratios;
   std::string k_range, q_range, mu_range;  // envelope.hpp: the guaranteed region
@@ -138,7 +139,7 @@ void classify_csv(const std::string& path, const std::string& out_path, const Re
 void add_classify(CLI::App& app) {
   auto o = std::make_shared<ClassifyOptions>();
   auto* cmd = app.add_subcommand("classify", "does a wrench (Fx, Fz, M) slide or jam?");
-  add_mode_option(*cmd, o->mode);
+  add_mode_options(*cmd, o->mode);
   add_geometry_options(*cmd, o->geometry);
   add_ratio_options(*cmd, o->ratios);
   auto* wrench = cmd->add_option("--wrench", o->wrench, "the wrench at O: FX,FZ,M")->type_name("FX,FZ,M");
@@ -182,8 +183,9 @@ void add_classify(CLI::App& app) {
     OutputPlan plan;
     plan.add(rows ? "--out" : "--json", rows ? o->out : o->json);
     plan.check();
-    const Mode mode = parse_mode(o->mode);
-    const Geometry g = resolve_geometry(o->geometry, mode);
+    const ResolvedParts parts = resolve_mode_and_parts(o->mode, o->geometry);
+    const Mode mode = parts.mode;
+    const Geometry g = parts.g;
     const Eigen::Vector3d w = o->wrench.empty() ? Eigen::Vector3d::Zero() : parse_wrench(o->wrench, g.r());
     Region region;
     Geometry wedge_g = g;  // wedging at the largest friction the options allow
@@ -197,7 +199,9 @@ void add_classify(CLI::App& app) {
     } else {
       region = jamming_region(mode, g, resolve_ratios(o->ratios, mode));
     }
-    const ModeWedging wedging = mode_wedging(mode, wedge_g);
+    const ModeWedging wedging = parts.exact_wedging && wedge_g.mu == g.mu
+                                    ? *parts.exact_wedging  // the parts' exact contacts
+                                    : mode_wedging(mode, wedge_g);
     if (wedging.possible() && (!sensor->file.empty() || !o->csv.empty()))
       std::cerr << "dualpeg: " << wedging_words(wedging, true) << "\n";
     if (!sensor->file.empty()) {
@@ -217,6 +221,7 @@ void add_classify(CLI::App& app) {
       j["margin"] = v.margin ? nlohmann::json(*v.margin) : nlohmann::json(nullptr);
       j["wedging"] = wedging_json(wedging);
       j["wedging"]["mu"] = wedge_g.mu;
+      if (parts.exact_wedging && wedge_g.mu == g.mu) j["wedging"]["contacts"] = "exact";
       write_output(o->json, j.dump(2) + "\n");
     }
     if (o->json != "-")
