@@ -1,0 +1,78 @@
+// dualpeg — chamfered hole mouths: the exact gap, contact point and normal of
+// each of the eight sites when the mouth edges are cut back by a chamfer.
+//
+// What it is for: a chamfer lets pegs that arrive with a lateral error larger
+// than the clearance slide into their holes (Whitney 1982, "chamfer
+// crossing"). The insertion solver (insertion.hpp) needs, for every site, a
+// smooth signed gap with its contact point and normal; this header supplies
+// them for chamfered mouths and hands everything else to parts.hpp.
+//
+// Geometry (hole frame H of parts.hpp, z down, the top surface at z = 0):
+//   Each hole wall x = x_w (σ = −1 for a wall left of its hole's axis, +1 for
+//   one right of it: the site's side sign) keeps its vertical part below z = h_c
+//   and is cut by a
+//   straight chamfer face from the lower edge B = (x_w, h_c) on the wall to the
+//   upper edge A = (x_w + σ·W, 0) on the top surface. W is the chamfer's width,
+//   α its angle from the hole axis, h_c = W / tan α its height (45°: h_c = W).
+//   Every hole mouth carries the same chamfer (the four walls' edges).
+//
+// Contact kinds of a site (the branch its gap is measured on):
+//   Wall         tip corner below B against the vertical wall (parts.hpp)
+//   ChamferFace  tip corner above B against the face's line: gap = n·(c − B),
+//                n = (−σ·h_c, −W)/|(W, h_c)| (towards the axis and up)
+//   MouthEdge    the lower edge B against the peg's side (parts.hpp's mouth
+//                site with its mouth plane moved down to z = h_c)
+//   Open         a mouth site whose edge B is still below the peg's tip plane:
+//                no contact possible there (its tip site is the contact)
+// Without a chamfer (W = 0) the kinds are Wall and MouthEdge with B at z = 0:
+// exactly parts.hpp.
+//
+// Limits (stated, not checked per call): the face is a line, so a corner above
+// the top surface (z < 0) outside A would be reported as touching the face's
+// extension; insertion.hpp refuses errors that land outside the chamfer
+// ("does not enter"). The upper edge A against a peg side is not a candidate
+// (it needs a tilt steeper than the face, π/2 − α).
+//
+// Typical use:
+//   Chamfer ch{0.5, std::numbers::pi / 4};
+//   validate(g, h, ch);
+//   ChamferKind k = natural_kind(g, h, ch, pose, site);
+//   SiteState s = chamfered_site_state(g, h, ch, pose, site, k);
+#pragma once
+
+#include <numbers>
+#include <string_view>
+
+#include "dualpeg/parts.hpp"
+
+namespace dualpeg {
+
+struct Chamfer {
+  double width = 0;                      // W ≥ 0 (0: sharp mouth edges)
+  double angle = std::numbers::pi / 4;   // α, rad, from the hole axis, 0 < α < π/2
+  // h_c = W / tan α: depth of the lower edge B below the top surface.
+  double height() const;
+};
+
+// Throws InputError naming the field: W finite ≥ 0, 0 < α < π/2, and room for
+// the two inner chamfers on the wall between the holes: 2·W < Sh − R1 − R2.
+void validate(const Geometry& g, const Holes& h, const Chamfer& ch);
+
+enum class ChamferKind { Wall, ChamferFace, MouthEdge, Open };
+std::string_view chamfer_kind_name(ChamferKind k);  // "wall", "chamfer-face", "mouth-edge", "open"
+
+// The branch a site is on at a pose (see the file comment): a tip site is on
+// the face while its corner is above B (z_H < h_c), a mouth site is Open while
+// B is below the tip plane of the pegs (in P, z_P(B) ≥ 0).
+ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
+                         Site s);
+
+// The site's state measured on the given branch (for Open: gap = +∞, the rest
+// zero). gap_per_x0 = ∂gap/∂x0. n is in P (as parts.hpp) and p_H in H.
+SiteState chamfered_site_state(const Geometry& g, const Holes& h, const Chamfer& ch,
+                               const Pose& pose, Site s, ChamferKind kind);
+
+// The site's normal in H (the direction of the hole's force on the pegs).
+Eigen::Vector2d normal_in_hole_frame(const Pose& pose, const SiteState& s);
+
+}  // namespace dualpeg

@@ -1,0 +1,107 @@
+#include "dualpeg/chamfer.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+#include "dualpeg/errors.hpp"
+
+namespace dualpeg {
+namespace {
+
+// The same signs as parts.cpp (kept local: parts.cpp's are internal).
+double peg_sign(Peg p) { return p == Peg::Left ? -1.0 : 1.0; }
+double side_sign(Site s) { return s.side == Side::Outer ? peg_sign(s.peg) : -peg_sign(s.peg); }
+double side_x(const Geometry& g, Site s) {
+  return peg_sign(s.peg) * g.sp / 2 + side_sign(s) * (s.peg == Peg::Left ? g.r1 : g.r2);
+}
+double wall_x(const Geometry& g, const Holes& h, Site s) {
+  return peg_sign(s.peg) * g.sh / 2 + side_sign(s) * (s.peg == Peg::Left ? h.R1 : h.R2);
+}
+
+}  // namespace
+
+double Chamfer::height() const { return width == 0 ? 0.0 : width / std::tan(angle); }
+
+void validate(const Geometry& g, const Holes& h, const Chamfer& ch) {
+  if (!std::isfinite(ch.width) || ch.width < 0)
+    throw InputError(fmt::format("chamfer: width must be a finite number >= 0 (got {})", ch.width));
+  if (!std::isfinite(ch.angle) || !(ch.angle > 0) || !(ch.angle < std::numbers::pi / 2))
+    throw InputError(fmt::format(
+        "chamfer: angle must be between 0 and 90 degrees from the hole axis (got {} deg)",
+        ch.angle * 180 / std::numbers::pi));
+  const double wall = g.sh - h.R1 - h.R2;
+  if (!(2 * ch.width < wall))
+    throw InputError(fmt::format(
+        "chamfer: width {} leaves no wall between the holes: 2 x width must be < sh - R1 - R2 = {}",
+        ch.width, wall));
+}
+
+std::string_view chamfer_kind_name(ChamferKind k) {
+  switch (k) {
+    case ChamferKind::Wall: return "wall";
+    case ChamferKind::ChamferFace: return "chamfer-face";
+    case ChamferKind::MouthEdge: return "mouth-edge";
+    case ChamferKind::Open: return "open";
+  }
+  return "?";
+}
+
+ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
+                         Site s) {
+  const double hc = ch.height();
+  if (s.level == Level::Tip) {
+    if (ch.width == 0) return ChamferKind::Wall;
+    const Eigen::Vector2d c = to_hole_frame(pose, {side_x(g, s), 0.0});
+    return c.y() >= hc ? ChamferKind::Wall : ChamferKind::ChamferFace;
+  }
+  const Eigen::Vector2d b = to_peg_frame(pose, {wall_x(g, h, s), hc});
+  return b.y() < 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
+}
+
+SiteState chamfered_site_state(const Geometry& g, const Holes& h, const Chamfer& ch,
+                               const Pose& pose, Site s, ChamferKind kind) {
+  const double hc = ch.height();
+  switch (kind) {
+    case ChamferKind::Wall:
+      // A tip gap is horizontal and does not depend on the depth (parts.hpp).
+      return site_state(g, h, pose, s);
+    case ChamferKind::MouthEdge: {
+      // parts.hpp's mouth edge sits at z = 0; ours at z = h_c: measure in a
+      // hole frame moved down by h_c, then move the point back.
+      SiteState st = site_state(g, h, Pose{pose.x0, pose.l - hc, pose.theta}, s);
+      st.p_H.y() += hc;
+      return st;
+    }
+    case ChamferKind::ChamferFace: {
+      const double sigma = side_sign(s), xw = wall_x(g, h, s);
+      const double len = std::hypot(ch.width, hc);
+      const Eigen::Vector2d n_H(-sigma * hc / len, -ch.width / len);
+      const Eigen::Vector2d b(xw, hc);
+      SiteState st;
+      st.p_OC = {side_x(g, s), 0.0};
+      st.p_H = to_hole_frame(pose, st.p_OC);
+      st.gap = n_H.dot(st.p_H - b);
+      st.gap_per_x0 = n_H.x();
+      const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+      st.n = {c * n_H.x() - sn * n_H.y(), sn * n_H.x() + c * n_H.y()};  // R(θ)ᵀ·n_H
+      return st;
+    }
+    case ChamferKind::Open: {
+      SiteState st;
+      st.gap = std::numeric_limits<double>::infinity();
+      st.p_OC = Eigen::Vector2d::Zero();
+      st.n = Eigen::Vector2d::Zero();
+      st.p_H = Eigen::Vector2d::Zero();
+      return st;
+    }
+  }
+  throw SolverError("chamfered_site_state: unknown kind");
+}
+
+Eigen::Vector2d normal_in_hole_frame(const Pose& pose, const SiteState& s) {
+  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+  return {c * s.n.x() + sn * s.n.y(), -sn * s.n.x() + c * s.n.y()};  // R(θ)·n
+}
+
+}  // namespace dualpeg
