@@ -1,0 +1,277 @@
+// dualpeg insert — quasi-static insertion through a compliant support
+// (insertion.hpp, Whitney 1982 carried to dual pegs): the pose, state and
+// forces at every depth step, where it jams or wedges, and two figures.
+#include <cmath>
+#include <fmt/format.h>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "dualpeg/errors.hpp"
+#include "dualpeg/insertion.hpp"
+#include "support/command.hpp"
+#include "support/json.hpp"
+#include "support/options.hpp"
+#include "support/output.hpp"
+#include "support/plot.hpp"
+
+namespace dualpeg::cli {
+namespace {
+
+struct InsertOptions {
+  GeometryOptions geometry;
+  std::string chamfer = "0", compliance, error = "0,0", depth_max, steps = "200";
+  std::string json, csv, svg, png;
+};
+
+// "A,B,C" into numbers, each named for the message.
+std::vector<double> parse_list(const std::string& text, const std::string& flag,
+                               const std::vector<std::string>& names, std::size_t required) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
+  if (parts.size() < required || parts.size() > names.size())
+    throw InputError(fmt::format("{} expects {} (got '{}')", flag, fmt::join(names, ","), text));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    out.push_back(parse_number(parts[i], fmt::format("{} {}", flag, names[i])));
+  return out;
+}
+
+InsertionProblem problem_from(const InsertOptions& o) {
+  InsertionProblem p;
+  const PartsSpec parts = resolve_parts(o.geometry, Mode::TwoPointInner);
+  if (!parts.holes)
+    throw InputError("insert needs the holes: give --D (or --R1 and --R2) or D, R1, R2 in --geometry");
+  p.g = parts.g;
+  p.holes = *parts.holes;
+  const auto ch = parse_list(o.chamfer, "--chamfer", {"W", "ANGLE"}, 1);
+  p.chamfer.width = ch[0];
+  if (ch.size() > 1) {
+    if (!(ch[1] > 0 && ch[1] < 90))
+      throw InputError(fmt::format("--chamfer ANGLE must be between 0 and 90 degrees (got {})", ch[1]));
+    p.chamfer.angle = ch[1] * std::numbers::pi / 180;
+  }
+  const auto k = parse_list(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
+  p.compliance = {k[0], k[1], k[2]};
+  const auto e = parse_list(o.error, "--error", {"EPS0", "THETA0"}, 2);
+  p.error = {e[0], e[1]};
+  p.depth_max = parse_number(o.depth_max, "--depth-max");
+  const double steps = parse_number(o.steps, "--steps");
+  if (steps != std::floor(steps) || steps < 1 || steps > 1e6)
+    throw InputError(fmt::format("--steps must be a whole number between 1 and 1000000 (got {})", o.steps));
+  p.steps = static_cast<int>(steps);
+  validate(p);
+  return p;
+}
+
+nlohmann::json to_json(const InsertionProblem& p, const InsertionResult& r) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const InsertionStep& s : r.steps) {
+    nlohmann::json active = nlohmann::json::array(), forces = nlohmann::json::array(),
+                   chamfer = nlohmann::json::array();
+    for (const SiteForce& f : s.forces) {
+      active.push_back(site_name(f.site));
+      if (f.kind == ChamferKind::ChamferFace) chamfer.push_back(site_name(f.site));
+      forces.push_back({{"site", site_name(f.site)}, {"normal", f.normal},
+                        {"tangential", f.tangential}, {"kind", chamfer_kind_name(f.kind)},
+                        {"slip", f.slip}});
+    }
+    nlohmann::json j = {
+        {"depth", s.pose.l},
+        {"offset", s.pose.x0},
+        {"theta", s.pose.theta},
+        {"state", {{"active", active},
+                   {"mode", s.state.mode && !s.on_chamfer ? nlohmann::json(mode_name(*s.state.mode))
+                                                          : nlohmann::json(nullptr)},
+                   {"label", s.label},
+                   {"name", s.state.name},
+                   {"on_chamfer", chamfer}}},
+        {"forces", forces},
+        {"wrench", {{"fx", s.wrench[0]}, {"fz", s.wrench[1]}, {"m", s.wrench[2]}}},
+        {"diagram_point", s.diagram_point ? nlohmann::json{{"x", s.diagram_point->x()},
+                                                           {"y", s.diagram_point->y()}}
+                                          : nlohmann::json(nullptr)},
+        {"margin", s.margin ? nlohmann::json(*s.margin) : nlohmann::json(nullptr)},
+        {"support_depth", s.support_depth},
+        {"sliding", s.sliding},
+        {"balance_residual", s.balance_residual},
+        {"min_gap", number(s.min_gap)}};
+    steps.push_back(std::move(j));
+  }
+  nlohmann::json phases = nlohmann::json::array();
+  for (const Phase& ph : r.phases) phases.push_back({{"state", ph.state}, {"from", ph.from}, {"to", ph.to}});
+  nlohmann::json summary = {{"outcome", outcome_name(r.outcome)},
+                            {"depth", r.depth},
+                            {"peak_fz", r.peak_fz},
+                            {"phases", phases},
+                            {"reason", r.reason},
+                            {"ipopt_solves", r.stats.ipopt_solves},
+                            {"reversed_slips", r.stats.reversed_slips}};
+  nlohmann::json input = {
+      {"geometry", geometry_json(p.g)},
+      {"holes", {{"R1", p.holes.R1}, {"R2", p.holes.R2}}},
+      {"chamfer", {{"width", p.chamfer.width}, {"angle_deg", p.chamfer.angle * 180 / std::numbers::pi}}},
+      {"compliance", {{"kx", p.compliance.kx}, {"ktheta", p.compliance.ktheta}, {"lc", p.compliance.lc}}},
+      {"error", {{"eps0", p.error.eps0}, {"theta0", p.error.theta0}}}};
+  return {{"steps", steps}, {"summary", summary}, {"input", input}};
+}
+
+std::string to_csv(const InsertionResult& r) {
+  std::string s = "depth,offset,theta,state,fx,fz,m,x,y,margin\n";
+  const auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.17g}", *v) : std::string(); };
+  for (const InsertionStep& st : r.steps)
+    s += fmt::format("{:.17g},{:.17g},{:.17g},\"{}\",{:.17g},{:.17g},{:.17g},{},{},{}\n", st.pose.l,
+                     st.pose.x0, st.pose.theta, st.label, st.wrench[0], st.wrench[1], st.wrench[2],
+                     opt(st.diagram_point ? std::optional(st.diagram_point->x()) : std::nullopt),
+                     opt(st.diagram_point ? std::optional(st.diagram_point->y()) : std::nullopt),
+                     opt(st.margin));
+  return s;
+}
+
+const char* kStateColours[] = {"#e8f1fa", "#fdebd0", "#e8f6e8", "#f5e6f5", "#fff8dc", "#eaeaea", "#fde2e2"};
+
+// Figure 1: Fz, Fx and M/r against depth over bands coloured by state.
+void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std::string& path) {
+  Plot plot(fmt::format("Insertion: Kx = {}, Ktheta = {}, Lc = {}, eps0 = {}, theta0 = {} -> {} at l = {:.4g}",
+                        p.compliance.kx, p.compliance.ktheta, p.compliance.lc, p.error.eps0,
+                        p.error.theta0, outcome_name(r.outcome), r.depth));
+  plot.set_axis_labels("depth l of the tips", "force (M / r in force units)");
+  double lo = 0, hi = 0;
+  for (const auto& s : r.steps)
+    lo = std::min({lo, s.wrench[0], s.wrench[1], s.wrench[2] / p.g.r()}),
+    hi = std::max({hi, s.wrench[0], s.wrench[1], s.wrench[2] / p.g.r()});
+  if (!(hi > lo)) hi = lo + 1;
+  const double pad = 0.08 * (hi - lo);
+  lo -= pad, hi += pad;
+  const double x0 = r.steps.front().pose.l, x1 = r.steps.back().pose.l;
+  plot.set_range(x0, x1 > x0 ? x1 : x0 + 1, lo, hi);
+  // Bands: one colour per state; a dense zig-zag of a wide light line fills the band.
+  std::map<std::string, int> colour;
+  std::map<std::string, bool> titled;
+  const double width = std::max(x1 - x0, 1e-12);
+  for (const Phase& ph : r.phases) {
+    const int c = colour.emplace(ph.state, static_cast<int>(colour.size())).first->second;
+    std::vector<Eigen::Vector2d> zig;
+    const int n = std::max(2, static_cast<int>(400 * (ph.to - ph.from) / width));
+    for (int i = 0; i <= n; ++i)
+      zig.push_back({ph.from + (ph.to - ph.from) * i / n, i % 2 ? hi : lo});
+    plot.curve(zig, titled[ph.state] ? "" : ph.state,
+               fmt::format("lw 6 lc rgb '{}'", kStateColours[c % 7]));
+    titled[ph.state] = true;
+  }
+  std::vector<Eigen::Vector2d> fz, fx, m;
+  for (const auto& s : r.steps) {
+    fz.push_back({s.pose.l, s.wrench[1]});
+    fx.push_back({s.pose.l, s.wrench[0]});
+    m.push_back({s.pose.l, s.wrench[2] / p.g.r()});
+  }
+  plot.curve(fz, "F_z (insertion force)", "lw 2.6 lc rgb '#1f4e9c'");
+  plot.curve(fx, "F_x", "lw 2.2 lc rgb '#c0392b'");
+  plot.curve(m, "M / r", "lw 2.2 lc rgb '#2c7a2c'");
+  if (r.outcome != Outcome::Inserted) {
+    plot.vertical(r.depth, fmt::format("{} at l = {:.4g}", outcome_name(r.outcome), r.depth),
+                  "dt 2 lw 2 lc rgb '#000000'");
+    plot.point(r.depth, r.steps.back().wrench[1], std::string(outcome_name(r.outcome)), true);
+  }
+  plot.render(path);
+}
+
+// Figure 2: the wrench point (X, Y) over the jamming diagram of each state.
+void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std::string& path) {
+  Plot plot("Wrench point path over the states' jamming diagrams");
+  const double xl = 1 / p.g.mu;
+  std::map<std::string, std::vector<Eigen::Vector2d>> paths;
+  std::vector<std::string> order;
+  double ymax = 1;
+  for (const auto& s : r.steps) {
+    if (!s.diagram_point) continue;
+    if (!paths.count(s.label)) order.push_back(s.label);
+    paths[s.label].push_back(*s.diagram_point);
+    ymax = std::max(ymax, std::abs(s.diagram_point->y()));
+  }
+  // Each state's region at the depth where the state was last seen.
+  std::map<std::string, const InsertionStep*> last;
+  for (const auto& s : r.steps) last[s.label] = &s;
+  for (const auto& name : order) {
+    const InsertionStep& s = *last[name];
+    Geometry g = p.g;
+    g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
+    if (s.state.mode && !s.on_chamfer) {
+      const Region region = jamming_region(*s.state.mode, g);
+      if (region.bounded && !region.empty()) {
+        plot.polygon(region.vertices, fmt::format("slide region: {} (l = {:.3g})", name, g.l));
+        for (const auto& v : region.vertices) ymax = std::max(ymax, std::abs(v.y()));
+      }
+    }
+  }
+  ymax = std::min(ymax * 1.15, 1e6);
+  plot.set_range(-1.3 * xl, 1.3 * xl, -ymax, ymax);
+  plot.vertical(-xl, "X = ±1/μ (one-point boundaries)", "dt 2 lw 1.6 lc rgb '#555555'");
+  plot.vertical(xl, "", "dt 2 lw 1.6 lc rgb '#555555'");
+  for (const auto& name : order) plot.curve(paths[name], "path: " + name);
+  const auto& end = r.steps.back();
+  if (r.outcome != Outcome::Inserted && end.diagram_point)
+    plot.point(end.diagram_point->x(), end.diagram_point->y(),
+               fmt::format("{} (l = {:.3g})", outcome_name(r.outcome), end.pose.l));
+  plot.render(path);
+}
+
+std::string summary(const InsertionResult& r) {
+  std::string s = fmt::format("{} at depth {:.6g}; peak insertion force {:.6g}\n", outcome_name(r.outcome),
+                              r.depth, r.peak_fz);
+  for (const Phase& ph : r.phases) s += fmt::format("  {:.6g} .. {:.6g}  {}\n", ph.from, ph.to, ph.state);
+  if (!r.reason.empty()) s += "  " + r.reason + "\n";
+  if (r.stats.reversed_slips > 0)
+    s += fmt::format("  note: {} contact-steps slipped against the insertion sense (outside the model)\n",
+                     r.stats.reversed_slips);
+  return s;
+}
+
+std::string figure_path(const std::string& path, int n) {
+  // The first figure at the path, the second beside it: a.svg -> a-diagram.svg.
+  if (n == 1) return path;
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos) return path + "-diagram";
+  return path.substr(0, dot) + "-diagram" + path.substr(dot);
+}
+
+void add_insert(CLI::App& app) {
+  auto o = std::make_shared<InsertOptions>();
+  auto* cmd = app.add_subcommand(
+      "insert", "quasi-static insertion through a compliant support (Whitney 1982, dual pegs)");
+  add_geometry_options(*cmd, o->geometry);
+  cmd->add_option("--chamfer", o->chamfer, "chamfer width at each hole mouth and angle from the axis in degrees (default 45)")
+      ->type_name("W[,ANGLE]");
+  cmd->add_option("--compliance", o->compliance, "lateral and angular stiffness, height of the compliance centre above the tips")
+      ->type_name("KX,KTHETA,LC")
+      ->required();
+  cmd->add_option("--error", o->error, "initial lateral error and tilt (rad) of the support")
+      ->type_name("EPS0,THETA0");
+  cmd->add_option("--depth-max", o->depth_max, "nominal depth of the tips at the last step")
+      ->type_name("L")
+      ->required();
+  cmd->add_option("--steps", o->steps, "number of depth steps (default 200)")->type_name("N");
+  cmd->add_option("--json", o->json, "write steps and summary as JSON (- for stdout)")->type_name("FILE|-");
+  cmd->add_option("--csv", o->csv, "write one line per step")->type_name("FILE");
+  cmd->add_option("--svg", o->svg, "draw force against depth (FILE) and the diagram path (FILE-diagram.svg)")
+      ->type_name("FILE");
+  cmd->add_option("--png", o->png, "the same figures as PNG")->type_name("FILE");
+  cmd->callback([o] {
+    const InsertionProblem p = problem_from(*o);
+    const InsertionResult r = insert(p);
+    for (const auto& path : {o->svg, o->png})
+      if (!path.empty()) {
+        plot_forces(p, r, figure_path(path, 1));
+        plot_diagram(p, r, figure_path(path, 2));
+      }
+    if (!o->csv.empty()) write_output(o->csv, to_csv(r));
+    if (!o->json.empty()) write_output(o->json, to_json(p, r).dump(2) + "\n");
+    if (o->json != "-" && o->csv != "-") std::cout << summary(r);
+  });
+}
+DUALPEG_COMMAND(add_insert);
+
+}  // namespace
+}  // namespace dualpeg::cli

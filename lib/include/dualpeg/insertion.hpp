@@ -1,0 +1,181 @@
+// dualpeg — quasi-static insertion of dual pegs held by a compliant support:
+// the pose, contact forces and insertion force at every depth step, and where
+// (if anywhere) the pegs jam or wedge.
+//
+// What it is for: a jamming diagram (diagram.hpp) says whether a given wrench
+// jams in a given contact state. A user who holds the pegs through a
+// compliance (a remote centre compliance, RCC, or a compliant wrist) with some
+// lateral and angular error asks what happens as the robot pushes them in:
+// which states occur (chamfer crossing, one-point, two-point, ...), what force
+// it takes, and whether it jams or wedges. This is Whitney's quasi-static
+// insertion model (D. E. Whitney, "Quasi-static assembly of compliantly
+// supported rigid parts", ASME J. Dyn. Sys. Meas. Control 104:65–77, 1982),
+// carried to two pegs with exact planar kinematics (parts.hpp, chamfer.hpp).
+//
+// The model (frames of parts.hpp: hole frame H, pegs' frame P with origin O
+// midway between the tips; pose (x0, l, θ) of O in H):
+//   • The support point S is on the pegs' axis at height Lc above O:
+//       S_H = (x0 − Lc·sin θ, l − Lc·cos θ).
+//     The robot holds S through a lateral spring Kx and an angular spring Kθ
+//     around a reference that starts at lateral error ε0 and angular error θ0
+//     and moves straight down; axially the support is rigid: the robot
+//     prescribes S's depth z_S (so l = z_S + Lc·cos θ). On the pegs the support
+//     applies F_x = −Kx·(S_x − ε0), the axial reaction F_z (unknown, > 0
+//     pushes in) at S, and the moment −Kθ·(θ − θ0).
+//   • Each touching site i carries N_i ≥ 0 along its exact normal n_i
+//     (chamfer.hpp) and, sliding, the friction μ·N_i along the tangent t_i that
+//     opposes insertion (t_i ⊥ n_i, t_i pointing up, −z). Quasi-static: no
+//     inertia; static = kinetic friction (as the paper).
+//   • At each step the pose is the equilibrium: support wrench + contact
+//     forces = 0 (3 rows at O), every gap ≥ 0, the touching gaps = 0, and the
+//     axial constraint. It is found in two stages:
+//       1. Ipopt minimises the elastic energy plus the friction work,
+//            ½Kx·(S_x − ε0)² + ½Kθ·(θ − θ0)² − Σ μ·N̂_i·t̂_i·p_i(q),
+//          over q = (x0, θ, l) subject to gap_i(q) ≥ 0 and S_z(q) = z_S, with
+//          the friction forces N̂_i, t̂_i frozen at the previous step (the
+//          incremental form of frictional contact); its multipliers are the
+//          normal forces. It names the touching sites (the active set).
+//       2. The exact equilibrium on that active set — (3 + k + 1) equations in
+//          x0, θ, l, the k normal forces and F_z, friction at its limit with
+//          the normal forces of the solution itself — is solved by Newton to
+//          round-off, and CHECKED: N_i ≥ 0, every gap ≥ −1e-12·scale, the
+//          balance residual ≤ 1e-9 relative, the sites on the branch their
+//          pose puts them on (chamfer.hpp). Nearby active sets are tried when
+//          Ipopt's is not consistent. While a step's active set is the
+//          previous one's and passes the checks, stage 1 is skipped (Newton
+//          from the previous step); InsertionOptions::always_ipopt turns that
+//          off.
+//   • No sliding equilibrium at a step: every consistent active set needs
+//     F_z < 0 (pulling) or a negative normal force. Then the touching contacts
+//     are tested for wedging (a self-balanced force set inside their friction
+//     cones); if they can wedge the outcome is Wedged, otherwise Jammed. The
+//     support wrench at O (F_z = the push of the last sliding step) is placed
+//     on the state's jamming diagram (diagram.hpp); as the robot pushes harder
+//     the point moves toward (0, Lc·sin θ / r).
+//
+// Validity: rigid parts, planar, quasi-static, Coulomb friction with the
+// sliding sense fixed (insertion): InsertionStep::slip reports the actual slip
+// of each contact so that a reversed slip (which the model does not cover) is
+// seen; small-angle diagrams (the jamming region of the state) for the
+// diagram point only — the forces are exact. No dynamics, no elastic parts
+// (a wedged pair in reality deforms), axial support rigid.
+//
+// Typical use:
+//   InsertionProblem p{g, Holes{5.025, 5.025}, Chamfer{0.5}, {kx, kθ, lc}, {ε0, θ0}, 10.0, 200};
+//   validate(p);                       // InputError naming the field
+//   InsertionResult r = insert(p);     // SolverError (with the depth) on failure
+//   r.outcome == Outcome::Inserted, r.peak_fz, r.steps[i].forces ...
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dualpeg/chamfer.hpp"
+#include "dualpeg/diagram.hpp"
+#include "dualpeg/states.hpp"
+
+namespace dualpeg {
+
+// The compliant support.
+struct Compliance {
+  double kx = 0;      // lateral stiffness at S (force / length), > 0
+  double ktheta = 0;  // angular stiffness (moment / rad), > 0
+  double lc = 0;      // height of S above O (the compliance centre), ≥ 0
+};
+
+// The robot's error relative to the holes when the pegs arrive.
+struct SupportError {
+  double eps0 = 0;    // lateral: the reference of S at x = ε0 in H
+  double theta0 = 0;  // angular, rad (sign as Pose::theta)
+};
+
+struct InsertionProblem {
+  Geometry g;           // pegs and μ (g.l is not used: the depth is the run's)
+  Holes holes;
+  Chamfer chamfer;
+  Compliance compliance;
+  SupportError error;
+  double depth_max = 0;  // the tips' nominal depth at the last step, > 0
+  int steps = 0;         // number of depth steps, > 0 (steps + 1 records with the start)
+};
+
+// Throws InputError naming the field: the parts (parts.hpp, chamfer.hpp),
+// stiffnesses > 0 and finite, Lc ≥ 0, depth_max > 0, steps in 1..10^6,
+// |θ0| < 0.2 rad, and the error within the chamfer: "does not enter: lateral
+// error 1.2 > chamfer 0.5 + clearance 0.05" (the tips' midpoint must land
+// within W of the offsets that fit untilted).
+void validate(const InsertionProblem& p);
+
+struct InsertionOptions {
+  bool always_ipopt = false;  // stage 1 at every step (benchmarks, checks)
+};
+
+// One touching site's forces on the pegs.
+struct SiteForce {
+  Site site;
+  ChamferKind kind = ChamferKind::Wall;
+  double normal = 0;      // N ≥ 0
+  double tangential = 0;  // friction magnitude along t (= μ·N, opposing insertion)
+  Eigen::Vector2d p_H;    // contact point in H
+  Eigen::Vector2d n_H;    // unit normal in H
+  Eigen::Vector2d t_H;    // unit friction direction in H
+  double slip = 0;        // slip since the previous step along −t (> 0: sliding in, as assumed)
+};
+
+struct InsertionStep {
+  double support_depth = 0;  // z_S − z_S(start) + start depth: the nominal tip depth
+  Pose pose;                 // depth l (of O), offset x0, tilt θ
+  SiteSet active;
+  bool on_chamfer = false;        // some active site is on a chamfer face
+  State state;                    // name_state of the active sites (tilt: sign of θ)
+  std::string label;              // "free", "chamfer crossing", a mode name, or the state's name
+  std::vector<SiteForce> forces;  // in kAllSites order
+  Eigen::Vector3d wrench = Eigen::Vector3d::Zero();  // support wrench at O, H axes: (Fx, Fz, M)
+  std::optional<Eigen::Vector2d> diagram_point;      // (Fx/Fz, M/(r·Fz)) when Fz > 0
+  std::optional<double> margin;                      // signed distance to the state's region
+  double balance_residual = 0;                       // relative (see file comment)
+  double min_gap = 0;                                // smallest gap of all sites
+  bool sliding = true;                               // false on the final jam/wedge step
+  bool ipopt = false;                                // stage 1 ran at this step
+};
+
+enum class Outcome { Inserted, Jammed, Wedged };
+std::string_view outcome_name(Outcome o);  // "inserted", "jammed", "wedged"
+
+struct Phase {
+  std::string state;  // the steps' label
+  double from = 0, to = 0;  // depths l
+};
+
+struct InsertionStats {
+  int ipopt_solves = 0;
+  double ipopt_seconds = 0;    // inside OptimizeTNLP
+  double setup_seconds = 0;    // IpoptApplication creation and Initialize
+  int newton_solves = 0;
+  int reversed_slips = 0;      // contact-steps whose slip was against the assumed sense
+};
+
+struct InsertionResult {
+  std::vector<InsertionStep> steps;
+  Outcome outcome = Outcome::Inserted;
+  double depth = 0;     // where it ended (l of the last step)
+  double peak_fz = 0;
+  std::vector<Phase> phases;
+  std::string reason;   // for a jam/wedge: which contacts, why
+  InsertionStats stats;
+};
+
+// Runs the insertion (validates p). Throws SolverError naming the depth when
+// no checked equilibrium and no jam/wedge verdict can be established.
+InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt = {});
+
+// Two contacts can wedge (hold a self-balanced force pair inside their cones,
+// friction either way): the forces must lie on the line through both points,
+// so it is possible iff that line is within both cones (half-angle atan μ).
+// Exact closed form; used until wedging.hpp's general test is merged.
+bool two_contacts_can_wedge(const Eigen::Vector2d& p1, const Eigen::Vector2d& n1,
+                            const Eigen::Vector2d& p2, const Eigen::Vector2d& n2, double mu);
+
+}  // namespace dualpeg

@@ -1,0 +1,719 @@
+// The quasi-static insertion of insertion.hpp: Ipopt names the active set,
+// Newton solves the exact frictional equilibrium on it, every step is checked.
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpTNLP.hpp>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <numbers>
+
+#include "dualpeg/errors.hpp"
+#include "dualpeg/insertion.hpp"
+
+namespace dualpeg {
+namespace {
+
+using Kinds = std::array<ChamferKind, 8>;
+constexpr std::size_t kSites = 8;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The problem's fixed numbers and the pieces of the model every stage shares.
+struct Model {
+  const InsertionProblem& p;
+  double length_scale;  // Sh + R1 + R2: the parts' extent
+  double force_scale;   // typical support force: normalises the residual rows
+  double gap_floor;     // −1e-12·length_scale: the most negative gap a check accepts
+
+  explicit Model(const InsertionProblem& pr) : p(pr) {
+    length_scale = pr.g.sh + pr.holes.R1 + pr.holes.R2;
+    const double room = std::max({std::abs(pr.error.eps0), pr.chamfer.width,
+                                  clearance_left(pr.g, pr.holes), 1e-3 * length_scale});
+    force_scale = pr.compliance.kx * room +
+                  pr.compliance.ktheta * std::max(std::abs(pr.error.theta0), 1e-3) / pr.g.r();
+    gap_floor = -1e-12 * length_scale;
+  }
+
+  Pose pose(const Eigen::Vector3d& q) const { return {q[0], q[2], q[1]}; }  // q = (x0, θ, l)
+
+  Kinds kinds_at(const Eigen::Vector3d& q) const {
+    Kinds k{};
+    for (Site s : kAllSites)
+      k[static_cast<std::size_t>(index(s))] = natural_kind(p.g, p.holes, p.chamfer, pose(q), s);
+    return k;
+  }
+  SiteState site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
+    return chamfered_site_state(p.g, p.holes, p.chamfer, pose(q), kAllSites[i], kind);
+  }
+
+  // Support point S in H and the spring forces on the pegs.
+  Eigen::Vector2d support_point(const Eigen::Vector3d& q) const {
+    return {q[0] - p.compliance.lc * std::sin(q[1]), q[2] - p.compliance.lc * std::cos(q[1])};
+  }
+  double spring_fx(const Eigen::Vector3d& q) const {
+    return -p.compliance.kx * (support_point(q).x() - p.error.eps0);
+  }
+  double spring_moment(const Eigen::Vector3d& q) const {
+    return -p.compliance.ktheta * (q[1] - p.error.theta0);
+  }
+  // The support wrench at O in H axes, (Fx, Fz, M): the lateral spring force and
+  // the axial reaction fz applied at S, plus the angular spring's moment.
+  Eigen::Vector3d support_wrench(const Eigen::Vector3d& q, double fz) const {
+    const Eigen::Vector2d d = support_point(q) - Eigen::Vector2d(q[0], q[2]);
+    const double fx = spring_fx(q);
+    return {fx, fz, spring_moment(q) + d.y() * fx - d.x() * fz};  // M = p_z·F_x − p_x·F_z
+  }
+  // The rest pose for a support depth z_S (no contact).
+  Eigen::Vector3d rest(double z_s) const {
+    const double th = p.error.theta0, lc = p.compliance.lc;
+    return {p.error.eps0 + lc * std::sin(th), th, z_s + lc * std::cos(th)};
+  }
+};
+
+// Friction direction: ⊥ n, pointing up (−z in H): opposes insertion.
+Eigen::Vector2d friction_direction(const Eigen::Vector2d& n_H) {
+  Eigen::Vector2d t(-n_H.y(), n_H.x());
+  return t.y() < 0 ? t : Eigen::Vector2d(-t);
+}
+
+// A contact's force on the pegs and its moment about O = (x0, l).
+Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& p_H,
+                               const Eigen::Vector2d& f) {
+  const Eigen::Vector2d d = p_H - Eigen::Vector2d(q[0], q[2]);
+  return {f.x(), f.y(), d.y() * f.x() - d.x() * f.y()};
+}
+
+// A candidate equilibrium.
+struct Solution {
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  std::array<double, kSites> normal{};  // 0 for inactive sites
+  double fz = 0;
+  SiteSet active;
+  Kinds kinds{};
+};
+
+// ---------------------------------------------------------------------------
+// Stage 2: Newton on the exact equilibrium of an active set.
+// Unknowns u = (x0, θ, l, N_1..N_k, F_z); rows: balance (3, forces / F, moment
+// / (F·r)), gaps (k, / L), axial constraint (1, / L).
+class ActiveSetEquations {
+ public:
+  ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s)
+      : m_(m), kinds_(kinds), z_s_(z_s) {
+    for (Site s : kAllSites)
+      if (active.contains(s)) sites_.push_back(static_cast<std::size_t>(index(s)));
+  }
+  int size() const { return 4 + static_cast<int>(sites_.size()); }
+  const std::vector<std::size_t>& sites() const { return sites_; }
+
+  Eigen::VectorXd residual(const Eigen::VectorXd& u) const {
+    const Eigen::Vector3d q = u.head<3>();
+    const int k = static_cast<int>(sites_.size());
+    Eigen::Vector3d w = m_.support_wrench(q, u[3 + k]);
+    Eigen::VectorXd r(size());
+    for (int j = 0; j < k; ++j) {
+      const SiteState st = m_.site(q, sites_[static_cast<std::size_t>(j)],
+                                   kinds_[sites_[static_cast<std::size_t>(j)]]);
+      const Eigen::Vector2d n = normal_in_hole_frame(m_.pose(q), st);
+      const Eigen::Vector2d f = u[3 + j] * (n + m_.p.g.mu * friction_direction(n));
+      w += contact_wrench(q, st.p_H, f);
+      r[3 + j] = st.gap / m_.length_scale;
+    }
+    r[0] = w[0] / m_.force_scale;
+    r[1] = w[1] / m_.force_scale;
+    r[2] = w[2] / (m_.force_scale * m_.p.g.r());
+    r[3 + k] = (m_.support_point(q).y() - z_s_) / m_.length_scale;
+    return r;
+  }
+
+  // Newton with a central-difference Jacobian; true when the scaled residual
+  // reaches round-off.
+  bool solve(Eigen::VectorXd& u) const {
+    const int n = size();
+    Eigen::VectorXd typical(n);
+    typical << m_.length_scale, 1.0, m_.length_scale, Eigen::VectorXd::Constant(n - 4, m_.force_scale),
+        m_.force_scale;
+    Eigen::VectorXd r = residual(u);
+    for (int it = 0; it < 40; ++it) {
+      if (!r.allFinite()) return false;
+      if (r.lpNorm<Eigen::Infinity>() <= 1e-14) return true;
+      Eigen::MatrixXd jac(n, n);
+      for (int c = 0; c < n; ++c) {
+        const double h = 1e-7 * (std::abs(u[c]) + 1e-3 * typical[c]);
+        Eigen::VectorXd up = u, um = u;
+        up[c] += h;
+        um[c] -= h;
+        jac.col(c) = (residual(up) - residual(um)) / (2 * h);
+      }
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(jac);
+      if (lu.rank() < n) return false;
+      Eigen::VectorXd step = lu.solve(-r);
+      // Backtrack on the residual norm (the kinematics is nonlinear in θ).
+      double t = 1.0;
+      Eigen::VectorXd trial, rt;
+      for (int b = 0; b < 30; ++b, t *= 0.5) {
+        trial = u + t * step;
+        rt = residual(trial);
+        if (rt.allFinite() && rt.norm() < r.norm()) break;
+      }
+      if (!(rt.allFinite() && rt.norm() < r.norm())) return r.lpNorm<Eigen::Infinity>() <= 1e-12;
+      u = trial;
+      r = rt;
+    }
+    return r.lpNorm<Eigen::Infinity>() <= 1e-12;
+  }
+
+ private:
+  const Model& m_;
+  Kinds kinds_;
+  double z_s_;
+  std::vector<std::size_t> sites_;
+};
+
+enum class Check { Ok, NotConverged, NegativeNormal, Pulling, Penetration, KindChanged };
+
+// Solves an active set from a start and checks the result (insertion.hpp).
+// `offender`: the most penetrating inactive site, or the most negative normal.
+Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, Solution start,
+                       Solution& out, int& newton_solves, std::size_t* offender = nullptr) {
+  for (int round = 0; round < 4; ++round) {
+    ActiveSetEquations eq(m, active, kinds, z_s);
+    const int k = static_cast<int>(eq.sites().size());
+    Eigen::VectorXd u(eq.size());
+    u.head<3>() = start.q;
+    for (int j = 0; j < k; ++j) u[3 + j] = std::max(start.normal[eq.sites()[static_cast<std::size_t>(j)]], 0.0);
+    u[3 + k] = start.fz;
+    ++newton_solves;
+    if (!eq.solve(u)) return Check::NotConverged;
+    out = Solution{};
+    out.q = u.head<3>();
+    out.active = active;
+    out.kinds = kinds;
+    out.fz = u[3 + k];
+    for (int j = 0; j < k; ++j) out.normal[eq.sites()[static_cast<std::size_t>(j)]] = u[3 + j];
+    const Kinds now = m.kinds_at(out.q);
+    if (now != kinds) {  // a corner passed B, or B passed the tip plane: re-solve on the new branch
+      kinds = now;
+      start = out;
+      continue;
+    }
+    double worst = 0;
+    std::size_t who = kSites;
+    for (std::size_t i = 0; i < kSites; ++i) {
+      if (active.contains(kAllSites[i])) continue;
+      const double gap = m.site(out.q, i, kinds[i]).gap;
+      if (gap < m.gap_floor && gap < worst) worst = gap, who = i;
+    }
+    if (who < kSites) {
+      if (offender) *offender = who;
+      return Check::Penetration;
+    }
+    for (std::size_t i : eq.sites())
+      if (out.normal[i] < worst) worst = out.normal[i], who = i;
+    if (who < kSites) {
+      if (offender) *offender = who;
+      return Check::NegativeNormal;
+    }
+    if (k > 0 && out.fz < 0) return Check::Pulling;
+    return Check::Ok;
+  }
+  return Check::KindChanged;
+}
+
+// ---------------------------------------------------------------------------
+// Stage 1: Ipopt on the energy with the friction work frozen.
+struct FrozenFriction {
+  Eigen::Vector2d p_P;  // the material point of the pegs at the contact (P)
+  Eigen::Vector2d force;  // μ·N̂·t̂ in H
+};
+
+class StepNLP : public Ipopt::TNLP {
+ public:
+  StepNLP(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
+          std::vector<FrozenFriction> friction)
+      : m_(m), kinds_(kinds), z_s_(z_s), start_(start), friction_(std::move(friction)) {
+    for (std::size_t i = 0; i < kSites; ++i)
+      if (kinds_[i] != ChamferKind::Open) rows_.push_back(i);
+  }
+  Eigen::Vector3d q;                    // the solution
+  std::array<double, kSites> normal{};  // −multiplier of each gap row
+  bool finished = false;
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& mm, Ipopt::Index& nnz_jac,
+                    Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+    n = 3;
+    mm = static_cast<Ipopt::Index>(rows_.size()) + 1;
+    nnz_jac = 3 * mm;
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index mm,
+                       Ipopt::Number* gl, Ipopt::Number* gu) override {
+    for (int i = 0; i < 3; ++i) xl[i] = -1e19, xu[i] = 1e19;
+    xl[1] = -1.0, xu[1] = 1.0;  // |θ| < 1 rad keeps the kinematics away from π/2
+    for (Ipopt::Index r = 0; r + 1 < mm; ++r) gl[r] = 0, gu[r] = 1e19;
+    gl[mm - 1] = gu[mm - 1] = 0;  // axial: S_z − z_S = 0
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+    for (int i = 0; i < 3; ++i) x[i] = start_[i];
+    return true;
+  }
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    const Eigen::Vector3d qq(x[0], x[1], x[2]);
+    const double dx = m_.support_point(qq).x() - m_.p.error.eps0, dth = qq[1] - m_.p.error.theta0;
+    f = 0.5 * m_.p.compliance.kx * dx * dx + 0.5 * m_.p.compliance.ktheta * dth * dth;
+    for (const auto& fr : friction_) f -= fr.force.dot(to_hole_frame(m_.pose(qq), fr.p_P));
+    f /= energy_scale();
+    return true;
+  }
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    const Eigen::Vector3d qq(x[0], x[1], x[2]);
+    const double lc = m_.p.compliance.lc, c = std::cos(qq[1]), s = std::sin(qq[1]);
+    const double dx = m_.support_point(qq).x() - m_.p.error.eps0, dth = qq[1] - m_.p.error.theta0;
+    Eigen::Vector3d grad(m_.p.compliance.kx * dx, -m_.p.compliance.kx * dx * lc * c + m_.p.compliance.ktheta * dth, 0);
+    for (const auto& fr : friction_) {
+      // ∂p_H/∂(x0, θ, l) for p_H = (x0 + c·px + s·pz, l − s·px + c·pz).
+      const Eigen::Vector2d dth_p(-s * fr.p_P.x() + c * fr.p_P.y(), -c * fr.p_P.x() - s * fr.p_P.y());
+      grad -= Eigen::Vector3d(fr.force.x(), fr.force.dot(dth_p), fr.force.y());
+    }
+    for (int i = 0; i < 3; ++i) g[i] = grad[i] / energy_scale();
+    return true;
+  }
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index mm, Ipopt::Number* g) override {
+    const Eigen::Vector3d qq(x[0], x[1], x[2]);
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+      g[r] = m_.site(qq, rows_[r], kinds_[rows_[r]]).gap / m_.length_scale;
+    g[mm - 1] = (m_.support_point(qq).y() - z_s_) / m_.length_scale;
+    return true;
+  }
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index mm, Ipopt::Index,
+                  Ipopt::Index* row, Ipopt::Index* col, Ipopt::Number* v) override {
+    if (!v) {
+      for (Ipopt::Index r = 0; r < mm; ++r)
+        for (int c = 0; c < 3; ++c) row[3 * r + c] = r, col[3 * r + c] = c;
+      return true;
+    }
+    const Eigen::Vector3d qq(x[0], x[1], x[2]);
+    for (std::size_t r = 0; r < rows_.size(); ++r) {
+      const Eigen::Vector3d gr = gap_gradient(qq, rows_[r]);
+      for (int c = 0; c < 3; ++c) v[3 * r + static_cast<std::size_t>(c)] = gr[c] / m_.length_scale;
+    }
+    const double lc = m_.p.compliance.lc;
+    const std::size_t a = 3 * rows_.size();
+    v[a] = 0;
+    v[a + 1] = lc * std::sin(qq[1]) / m_.length_scale;
+    v[a + 2] = 1.0 / m_.length_scale;
+    (void)mm;
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    q = {x[0], x[1], x[2]};
+    normal.fill(0);
+    // Ipopt's Lagrangian is f + λᵀg: an active lower bound has λ ≤ 0. Undo the
+    // scaling: the gap row is gap/L, the objective U/E.
+    for (std::size_t r = 0; r < rows_.size(); ++r)
+      normal[rows_[r]] = -lambda[r] * energy_scale() / m_.length_scale;
+    finished = true;
+  }
+
+ private:
+  double energy_scale() const { return m_.force_scale * m_.length_scale; }
+  // Exact gradient of a site's gap in (x0, θ, l) on its branch (chamfer.hpp).
+  Eigen::Vector3d gap_gradient(const Eigen::Vector3d& qq, std::size_t i) const {
+    const double c = std::cos(qq[1]), s = std::sin(qq[1]);
+    const SiteState st = m_.site(qq, i, kinds_[i]);
+    const Eigen::Vector2d n = normal_in_hole_frame(m_.pose(qq), st);
+    switch (kinds_[i]) {
+      case ChamferKind::Wall:
+      case ChamferKind::ChamferFace: {
+        // gap = n_H·(c_H − B) with n_H fixed (horizontal on the wall):
+        // ∂c_H/∂θ = (−s·xs, −c·xs) for the corner (xs, 0).
+        const double xs = st.p_OC.x();
+        return {n.x(), n.dot(Eigen::Vector2d(-s * xs, -c * xs)), n.y()};
+      }
+      case ChamferKind::MouthEdge: {
+        // gap = σ·(e_x − xs), e = R(θ)ᵀ·(B − O); n_P = (−σ, 0).
+        const double sigma = -st.n.x();
+        const Eigen::Vector2d e = to_peg_frame(m_.pose(qq), st.p_H);  // (xs, e_y): the edge in P
+        const double ey = e.y();
+        return {-sigma * c, -sigma * ey, sigma * s};
+      }
+      case ChamferKind::Open: break;
+    }
+    return Eigen::Vector3d::Zero();
+  }
+
+  const Model& m_;
+  Kinds kinds_;
+  double z_s_;
+  Eigen::Vector3d start_;
+  std::vector<FrozenFriction> friction_;
+  std::vector<std::size_t> rows_;
+};
+
+class IpoptStage {
+ public:
+  explicit IpoptStage(InsertionStats& stats) : stats_(stats) {
+    const auto t0 = std::chrono::steady_clock::now();
+    app_ = IpoptApplicationFactory();
+    auto o = app_->Options();
+    o->SetStringValue("sb", "yes");
+    o->SetIntegerValue("print_level", 0);
+    o->SetStringValue("hessian_approximation", "limited-memory");
+    o->SetNumericValue("tol", 1e-11);
+    o->SetNumericValue("bound_relax_factor", 0.0);
+    o->SetStringValue("honor_original_bounds", "yes");
+    o->SetIntegerValue("max_iter", 500);
+    if (app_->Initialize("") != Ipopt::Solve_Succeeded)
+      throw SolverError("Ipopt could not be initialised");
+    stats_.setup_seconds += seconds_since(t0);
+  }
+  // False when Ipopt fails.
+  bool solve(Ipopt::SmartPtr<StepNLP> nlp) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto status = app_->OptimizeTNLP(nlp);
+    stats_.ipopt_seconds += seconds_since(t0);
+    ++stats_.ipopt_solves;
+    return nlp->finished && (status == Ipopt::Solve_Succeeded ||
+                             status == Ipopt::Solved_To_Acceptable_Level);
+  }
+
+ private:
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  InsertionStats& stats_;
+};
+
+// ---------------------------------------------------------------------------
+// The step outcome.
+struct StepResult {
+  bool sliding = false;
+  Solution sol;     // sliding: the checked equilibrium; not sliding: the stuck pose
+  SiteSet touching; // not sliding: the contacts that hold
+  bool ipopt = false;
+};
+
+std::vector<FrozenFriction> frozen_friction(const Model& m, const Solution& prev) {
+  std::vector<FrozenFriction> out;
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (!prev.active.contains(kAllSites[i]) || prev.normal[i] <= 0) continue;
+    const SiteState st = m.site(prev.q, i, prev.kinds[i]);
+    const Eigen::Vector2d n = normal_in_hole_frame(m.pose(prev.q), st);
+    out.push_back({st.p_OC, m.p.g.mu * prev.normal[i] * friction_direction(n)});
+  }
+  return out;
+}
+
+StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptStage& ipopt,
+                      const InsertionOptions& opt, InsertionStats& stats) {
+  StepResult res;
+  Solution start = prev;
+  start.q[2] += z_s - m.support_point(prev.q).y();  // move down with the support
+  // Continuation: the previous active set (or none) from the previous pose.
+  if (!opt.always_ipopt) {
+    if (prev.active.empty()) {
+      Solution free;
+      free.q = m.rest(z_s);
+      free.kinds = m.kinds_at(free.q);
+      bool clear = true;
+      for (std::size_t i = 0; i < kSites; ++i)
+        clear = clear && m.site(free.q, i, free.kinds[i]).gap >= m.gap_floor;
+      if (clear) {
+        res.sliding = true;
+        res.sol = free;
+        return res;
+      }
+    } else if (solve_active_set(m, prev.active, m.kinds_at(start.q), z_s, start, res.sol,
+                                stats.newton_solves) == Check::Ok) {
+      res.sliding = true;
+      return res;
+    }
+  }
+  // Stage 1.
+  res.ipopt = true;
+  const Kinds kinds = m.kinds_at(start.q);
+  Ipopt::SmartPtr<StepNLP> nlp = new StepNLP(m, kinds, z_s, start.q, frozen_friction(m, prev));
+  if (!ipopt.solve(nlp))
+    throw SolverError(fmt::format("Ipopt did not converge at depth {:.6g}", start.q[2]));
+  Solution guess = start;
+  guess.q = nlp->q;
+  guess.kinds = m.kinds_at(nlp->q);
+  SiteSet named, near;
+  for (std::size_t i = 0; i < kSites; ++i) {
+    const double gap = m.site(nlp->q, i, guess.kinds[i]).gap;
+    if (gap <= 1e-6 * m.length_scale && nlp->normal[i] > 1e-9 * m.force_scale)
+      named.insert(kAllSites[i]);
+    if (gap <= 1e-4 * m.length_scale) near.insert(kAllSites[i]);
+    guess.normal[i] = std::max(nlp->normal[i], prev.normal[i]);
+  }
+  guess.fz = std::max(prev.fz, 0.0);
+  // A primal active-set search from Ipopt's set: add the most penetrating
+  // site, drop the most negative normal force, until consistent.
+  bool stuck_pose_found = false;
+  std::vector<SiteSet> visited;
+  SiteSet current = named;
+  for (int it = 0; it < 16; ++it) {
+    if (std::find(visited.begin(), visited.end(), current) != visited.end()) break;
+    visited.push_back(current);
+    Solution sol;
+    std::size_t who = kSites;
+    const Check c = solve_active_set(m, current, guess.kinds, z_s, guess, sol, stats.newton_solves, &who);
+    if (c == Check::Ok) {
+      res.sliding = true;
+      res.sol = sol;
+      return res;
+    }
+    if (c == Check::Pulling) {
+      res.sol = sol;  // the pose the touching contacts fix: where the pegs stick
+      stuck_pose_found = true;
+      named = current;
+      break;
+    }
+    if (c == Check::Penetration) {
+      current.insert(kAllSites[who]);
+      near.insert(kAllSites[who]);
+      guess.q = sol.q;
+    } else if (c == Check::NegativeNormal) {
+      current.bits = static_cast<std::uint8_t>(current.bits & ~(1u << who));
+    } else {
+      break;
+    }
+  }
+  // Then every subset of the near sites, by how much it differs from Ipopt's.
+  std::vector<std::uint8_t> subsets;
+  for (unsigned b = 0; b < 256; ++b)
+    if ((b & ~near.bits) == 0) subsets.push_back(static_cast<std::uint8_t>(b));
+  std::stable_sort(subsets.begin(), subsets.end(), [&](std::uint8_t a, std::uint8_t b) {
+    return std::popcount(static_cast<unsigned>(a ^ named.bits)) <
+           std::popcount(static_cast<unsigned>(b ^ named.bits));
+  });
+  for (auto b : subsets) {
+    const SiteSet cand{b};
+    if (std::find(visited.begin(), visited.end(), cand) != visited.end()) continue;
+    Solution sol;
+    const Check c = solve_active_set(m, cand, guess.kinds, z_s, guess, sol, stats.newton_solves);
+    if (c == Check::Ok) {
+      res.sliding = true;
+      res.sol = sol;
+      return res;
+    }
+    if (!stuck_pose_found && c == Check::Pulling) {
+      res.sol = sol;
+      stuck_pose_found = true;
+      named = cand;
+    }
+  }
+  res.touching = named.empty() ? near : named;
+  if (!stuck_pose_found) {
+    res.sol = guess;
+    res.sol.active = res.touching;
+  }
+  res.sol.active = res.touching;
+  return res;
+}
+
+std::string step_label(const InsertionStep& s) {
+  if (s.active.empty()) return "free";
+  if (s.on_chamfer) return "chamfer crossing";
+  if (s.state.mode) return std::string(mode_name(*s.state.mode));
+  return s.state.name;
+}
+
+// The slide region of the step's state, for its diagram point: the paper
+// mode's region, the one line of a two-site state, or none.
+std::optional<Region> state_region(const InsertionStep& s, const InsertionProblem& p) {
+  if (s.active.empty() || s.on_chamfer) return std::nullopt;
+  Geometry g = p.g;
+  g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * p.g.sp);
+  try {
+    if (s.state.mode) return jamming_region(*s.state.mode, g);
+    const auto line = state_line(s.state, g);
+    if (line) {
+      const SlidingLine lines[] = {*line};
+      return region_of_lines(lines, 1.0 / g.mu);
+    }
+    if (s.active.size() == 1) return jamming_region(Mode::OnePoint, g);
+  } catch (const InputError&) {
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+bool two_contacts_can_wedge(const Eigen::Vector2d& p1, const Eigen::Vector2d& n1,
+                            const Eigen::Vector2d& p2, const Eigen::Vector2d& n2, double mu) {
+  const Eigen::Vector2d d = p2 - p1;
+  if (d.norm() == 0) return false;
+  const Eigen::Vector2d u = d.normalized();
+  const double cone = 1.0 / std::sqrt(1.0 + mu * mu);  // cos(atan μ)
+  // The pair f at p1, −f at p2 with f ∥ u; either sign of f.
+  for (double sgn : {1.0, -1.0})
+    if (sgn * u.dot(n1) >= cone && -sgn * u.dot(n2) >= cone) return true;
+  return false;
+}
+
+std::string_view outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::Inserted: return "inserted";
+    case Outcome::Jammed: return "jammed";
+    case Outcome::Wedged: return "wedged";
+  }
+  return "?";
+}
+
+void validate(const InsertionProblem& p) {
+  validate(p.g, p.holes);
+  validate(p.g, p.holes, p.chamfer);
+  const auto positive = [](double v, const char* field) {
+    if (!std::isfinite(v) || !(v > 0))
+      throw InputError(fmt::format("{} must be a finite number > 0 (got {})", field, v));
+  };
+  positive(p.compliance.kx, "compliance: KX (lateral stiffness)");
+  positive(p.compliance.ktheta, "compliance: KTHETA (angular stiffness)");
+  if (!std::isfinite(p.compliance.lc) || p.compliance.lc < 0)
+    throw InputError(fmt::format("compliance: LC (height of the compliance centre above the tips) "
+                                 "must be a finite number >= 0 (got {})", p.compliance.lc));
+  if (!std::isfinite(p.error.eps0))
+    throw InputError(fmt::format("error: EPS0 (lateral error) must be finite (got {})", p.error.eps0));
+  if (!std::isfinite(p.error.theta0) || !(std::abs(p.error.theta0) < 0.2))
+    throw InputError(fmt::format(
+        "error: THETA0 (angular error) must be finite with |THETA0| < 0.2 rad (got {})",
+        p.error.theta0));
+  positive(p.depth_max, "depth-max");
+  if (p.steps <= 0 || p.steps > 1000000)
+    throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", p.steps));
+  // The tips' midpoint lands at x = ε0 + Lc·sin θ0; the offsets that fit
+  // untilted are [lo, hi] (states.hpp: fit at θ = 0, independent of depth).
+  const FitInterval f = fit(p.g, p.holes, 1.0, 0.0);
+  const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
+  const double clearance = x_land >= 0 ? f.hi : -f.lo;
+  if (std::abs(x_land) > clearance + p.chamfer.width)
+    throw InputError(fmt::format(
+        "does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (--error EPS0)",
+        std::abs(x_land), p.chamfer.width, clearance));
+  if (p.chamfer.width == 0) {
+    const double start = std::sin(std::abs(p.error.theta0)) * (p.g.sp / 2 + std::max(p.g.r1, p.g.r2));
+    if (!(p.depth_max > start))
+      throw InputError(fmt::format(
+          "depth-max {} must exceed the depth {:.6g} at which the tilted tips are below the "
+          "sharp mouth edges", p.depth_max, start));
+  }
+}
+
+InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
+  validate(p);
+  const Model m(p);
+  InsertionResult out;
+  IpoptStage ipopt(out.stats);
+  // The nominal tip depth of the first record: the top surface with a chamfer,
+  // just below the sharp edges without one (tilted tips all in their holes).
+  const double start =
+      p.chamfer.width > 0
+          ? 0.0
+          : std::sin(std::abs(p.error.theta0)) * (p.g.sp / 2 + std::max(p.g.r1, p.g.r2)) * (1 + 1e-9) +
+                1e-9 * m.length_scale;
+  const double lc = p.compliance.lc, th0 = p.error.theta0;
+  Solution prev;
+  prev.q = m.rest(start - lc * std::cos(th0));
+  prev.kinds = m.kinds_at(prev.q);
+  double last_fz = 0;
+  for (int k = 0; k <= p.steps; ++k) {
+    const double nominal = start + (p.depth_max - start) * k / p.steps;
+    const double z_s = nominal - lc * std::cos(th0);
+    const StepResult sr = solve_step(m, z_s, prev, ipopt, opt, out.stats);
+    InsertionStep st;
+    st.support_depth = nominal;
+    st.ipopt = sr.ipopt;
+    st.sliding = sr.sliding;
+    st.pose = m.pose(sr.sol.q);
+    st.active = sr.sliding ? sr.sol.active : sr.touching;
+    st.state = name_state(st.active, st.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double magnitude = 0;
+    const double r = p.g.r();
+    const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
+    const Kinds kinds = m.kinds_at(sr.sol.q);
+    for (std::size_t i = 0; i < kSites; ++i) {
+      if (!st.active.contains(kAllSites[i])) continue;
+      const SiteState ss = m.site(sr.sol.q, i, kinds[i]);
+      if (kinds[i] == ChamferKind::ChamferFace) st.on_chamfer = true;
+      SiteForce f;
+      f.site = kAllSites[i];
+      f.kind = kinds[i];
+      f.p_H = ss.p_H;
+      f.n_H = normal_in_hole_frame(st.pose, ss);
+      f.t_H = friction_direction(f.n_H);
+      if (sr.sliding) {
+        f.normal = sr.sol.normal[i];
+        f.tangential = p.g.mu * f.normal;
+        const Eigen::Vector3d w = contact_wrench(sr.sol.q, f.p_H, f.normal * f.n_H + f.tangential * f.t_H);
+        sum += scaled(w);
+        magnitude += scaled(w).norm();
+        if (k > 0) {
+          const Eigen::Vector2d before = to_hole_frame(m.pose(prev.q), ss.p_OC);
+          f.slip = -(f.p_H - before).dot(f.t_H);
+          if (prev.active.contains(kAllSites[i]) && f.slip < -1e-12 * m.length_scale)
+            ++out.stats.reversed_slips;
+        }
+      }
+      st.forces.push_back(f);
+    }
+    st.wrench = m.support_wrench(sr.sol.q, sr.sliding ? sr.sol.fz : last_fz);
+    if (sr.sliding) {
+      sum += scaled(st.wrench);
+      magnitude += scaled(st.wrench).norm();
+      st.balance_residual = magnitude > 0 ? sum.norm() / magnitude : 0.0;
+    }
+    st.min_gap = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < kSites; ++i)
+      st.min_gap = std::min(st.min_gap, m.site(sr.sol.q, i, kinds[i]).gap);
+    st.label = step_label(st);
+    if (st.wrench[1] > 0) {
+      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (r * st.wrench[1]));
+      if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
+    }
+    out.peak_fz = std::max(out.peak_fz, st.wrench[1]);
+    out.steps.push_back(st);
+    if (!sr.sliding) {
+      // Wedging: can the touching contacts hold a self-balanced force set?
+      // (pairs, closed form; wedging.hpp's LP covers more contacts).
+      bool wedge = false;
+      for (std::size_t a = 0; a < st.forces.size(); ++a)
+        for (std::size_t b = a + 1; b < st.forces.size(); ++b)
+          wedge = wedge || two_contacts_can_wedge(st.forces[a].p_H, st.forces[a].n_H,
+                                                  st.forces[b].p_H, st.forces[b].n_H, p.g.mu);
+      out.outcome = wedge ? Outcome::Wedged : Outcome::Jammed;
+      out.reason = fmt::format(
+          "{} at depth {:.6g}: no sliding equilibrium with a push on {} ({})",
+          wedge ? "wedged" : "jammed", st.pose.l, site_names(st.active),
+          wedge ? "the contacts can hold a self-balanced force pair inside their friction cones"
+                : "the support wrench is outside the state's slide region");
+      break;
+    }
+    last_fz = sr.sol.fz;
+    prev = sr.sol;
+  }
+  out.depth = out.steps.back().pose.l;
+  for (const InsertionStep& s : out.steps) {
+    if (out.phases.empty() || out.phases.back().state != s.label)
+      out.phases.push_back({s.label, s.pose.l, s.pose.l});
+    else
+      out.phases.back().to = s.pose.l;
+  }
+  return out;
+}
+
+}  // namespace dualpeg
+
