@@ -41,7 +41,11 @@ std::vector<double> parse_list(const std::string& text, const std::string& flag,
 
 InsertionProblem problem_from(const InsertOptions& o) {
   InsertionProblem p;
-  const PartsSpec parts = resolve_parts(o.geometry, Mode::TwoPointInner);
+  // The depth is the run's: --l is not asked for (the geometry needs a value).
+  GeometryOptions geometry = o.geometry;
+  if (!geometry.l && (geometry.mu || geometry.d || geometry.r1 || geometry.sp || geometry.sh))
+    geometry.l = 1.0;
+  const PartsSpec parts = resolve_parts(geometry, Mode::TwoPointInner);
   if (!parts.holes)
     throw InputError("insert needs the holes: give --D (or --R1 and --R2) or D, R1, R2 in --geometry");
   p.g = parts.g;

@@ -242,6 +242,24 @@ class StepNLP : public Ipopt::TNLP {
     for (std::size_t i = 0; i < kSites; ++i)
       if (kinds_[i] != ChamferKind::Open) rows_.push_back(i);
   }
+  // Ipopt's variables u are the spring deflections scaled to unit energy,
+  //   u0 = √Kx·(S_x − ε0),  u1 = √Kθ·(θ − θ0),  u2 = l,
+  // so that the elastic energy is ½(u0² + u1²): well conditioned for any
+  // stiffnesses and Lc (in (x0, θ) a large Lc makes a long flat valley).
+  Eigen::Vector3d q_of(const double* u) const {
+    const double th = m_.p.error.theta0 + u[1] / std::sqrt(m_.p.compliance.ktheta);
+    return {m_.p.error.eps0 + u[0] / std::sqrt(m_.p.compliance.kx) + m_.p.compliance.lc * std::sin(th),
+            th, u[2]};
+  }
+  Eigen::Vector3d u_of(const Eigen::Vector3d& qq) const {
+    return {std::sqrt(m_.p.compliance.kx) * (m_.support_point(qq).x() - m_.p.error.eps0),
+            std::sqrt(m_.p.compliance.ktheta) * (qq[1] - m_.p.error.theta0), qq[2]};
+  }
+  // Jᵀ·g for J = ∂q/∂u: a gradient in q to one in u.
+  Eigen::Vector3d to_u(const Eigen::Vector3d& qq, const Eigen::Vector3d& g_q) const {
+    const double a = 1 / std::sqrt(m_.p.compliance.kx), b = 1 / std::sqrt(m_.p.compliance.ktheta);
+    return {a * g_q[0], m_.p.compliance.lc * std::cos(qq[1]) * b * g_q[0] + b * g_q[1], g_q[2]};
+  }
   Eigen::Vector3d q;                    // the solution
   std::array<double, kSites> normal{};  // −multiplier of each gap row
   bool finished = false;
@@ -258,39 +276,41 @@ class StepNLP : public Ipopt::TNLP {
   bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index mm,
                        Ipopt::Number* gl, Ipopt::Number* gu) override {
     for (int i = 0; i < 3; ++i) xl[i] = -1e19, xu[i] = 1e19;
-    xl[1] = -1.0, xu[1] = 1.0;  // |θ| < 1 rad keeps the kinematics away from π/2
+    // |θ| < 1 rad keeps the kinematics away from π/2.
+    const double sk = std::sqrt(m_.p.compliance.ktheta);
+    xl[1] = sk * (-1.0 - m_.p.error.theta0), xu[1] = sk * (1.0 - m_.p.error.theta0);
     for (Ipopt::Index r = 0; r + 1 < mm; ++r) gl[r] = 0, gu[r] = 1e19;
     gl[mm - 1] = gu[mm - 1] = 0;  // axial: S_z − z_S = 0
     return true;
   }
   bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*,
                           Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
-    for (int i = 0; i < 3; ++i) x[i] = start_[i];
+    const Eigen::Vector3d u = u_of(start_);
+    for (int i = 0; i < 3; ++i) x[i] = u[i];
     return true;
   }
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
-    const Eigen::Vector3d qq(x[0], x[1], x[2]);
-    const double dx = m_.support_point(qq).x() - m_.p.error.eps0, dth = qq[1] - m_.p.error.theta0;
-    f = 0.5 * m_.p.compliance.kx * dx * dx + 0.5 * m_.p.compliance.ktheta * dth * dth;
+    const Eigen::Vector3d qq = q_of(x);
+    f = 0.5 * (x[0] * x[0] + x[1] * x[1]);
     for (const auto& fr : friction_) f -= fr.force.dot(to_hole_frame(m_.pose(qq), fr.p_P));
     f /= energy_scale();
     return true;
   }
   bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
-    const Eigen::Vector3d qq(x[0], x[1], x[2]);
-    const double lc = m_.p.compliance.lc, c = std::cos(qq[1]), s = std::sin(qq[1]);
-    const double dx = m_.support_point(qq).x() - m_.p.error.eps0, dth = qq[1] - m_.p.error.theta0;
-    Eigen::Vector3d grad(m_.p.compliance.kx * dx, -m_.p.compliance.kx * dx * lc * c + m_.p.compliance.ktheta * dth, 0);
+    const Eigen::Vector3d qq = q_of(x);
+    const double c = std::cos(qq[1]), s = std::sin(qq[1]);
+    Eigen::Vector3d grad = Eigen::Vector3d::Zero();  // of the friction work, in q
     for (const auto& fr : friction_) {
       // ∂p_H/∂(x0, θ, l) for p_H = (x0 + c·px + s·pz, l − s·px + c·pz).
       const Eigen::Vector2d dth_p(-s * fr.p_P.x() + c * fr.p_P.y(), -c * fr.p_P.x() - s * fr.p_P.y());
       grad -= Eigen::Vector3d(fr.force.x(), fr.force.dot(dth_p), fr.force.y());
     }
-    for (int i = 0; i < 3; ++i) g[i] = grad[i] / energy_scale();
+    const Eigen::Vector3d gu = to_u(qq, grad) + Eigen::Vector3d(x[0], x[1], 0);
+    for (int i = 0; i < 3; ++i) g[i] = gu[i] / energy_scale();
     return true;
   }
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index mm, Ipopt::Number* g) override {
-    const Eigen::Vector3d qq(x[0], x[1], x[2]);
+    const Eigen::Vector3d qq = q_of(x);
     for (std::size_t r = 0; r < rows_.size(); ++r)
       g[r] = m_.site(qq, rows_[r], kinds_[rows_[r]]).gap / m_.length_scale;
     g[mm - 1] = (m_.support_point(qq).y() - z_s_) / m_.length_scale;
@@ -303,16 +323,15 @@ class StepNLP : public Ipopt::TNLP {
         for (int c = 0; c < 3; ++c) row[3 * r + c] = r, col[3 * r + c] = c;
       return true;
     }
-    const Eigen::Vector3d qq(x[0], x[1], x[2]);
+    const Eigen::Vector3d qq = q_of(x);
     for (std::size_t r = 0; r < rows_.size(); ++r) {
-      const Eigen::Vector3d gr = gap_gradient(qq, rows_[r]);
+      const Eigen::Vector3d gr = to_u(qq, gap_gradient(qq, rows_[r]));
       for (int c = 0; c < 3; ++c) v[3 * r + static_cast<std::size_t>(c)] = gr[c] / m_.length_scale;
     }
-    const double lc = m_.p.compliance.lc;
+    // S_z = l − Lc·cos θ.
+    const Eigen::Vector3d ga = to_u(qq, {0.0, m_.p.compliance.lc * std::sin(qq[1]), 1.0});
     const std::size_t a = 3 * rows_.size();
-    v[a] = 0;
-    v[a + 1] = lc * std::sin(qq[1]) / m_.length_scale;
-    v[a + 2] = 1.0 / m_.length_scale;
+    for (std::size_t c = 0; c < 3; ++c) v[a + c] = ga[static_cast<Eigen::Index>(c)] / m_.length_scale;
     (void)mm;
     return true;
   }
@@ -320,7 +339,7 @@ class StepNLP : public Ipopt::TNLP {
                          const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
                          const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    q = {x[0], x[1], x[2]};
+    q = q_of(x);
     normal.fill(0);
     // Ipopt's Lagrangian is f + λᵀg: an active lower bound has λ ≤ 0. Undo the
     // scaling: the gap row is gap/L, the objective U/E.
@@ -516,6 +535,10 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
     }
   }
   res.touching = named.empty() ? near : named;
+  if (res.touching.empty())
+    throw SolverError(fmt::format(
+        "no checked equilibrium at depth {:.6g}: Ipopt's pose touches nothing but the free pose "
+        "penetrates", guess.q[2]));
   if (!stuck_pose_found) {
     res.sol = guess;
     res.sol.active = res.touching;
