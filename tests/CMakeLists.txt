@@ -32,3 +32,4 @@ dualpeg_test_program(test_wedging wedging dualpeg fmt::fmt nlohmann_json::nlohma
 if(TARGET dualpeg_verify)
   dualpeg_test_program(test_states states dualpeg dualpeg_verify fmt::fmt nlohmann_json::nlohmann_json)
 endif()
+dualpeg_test_program(test_insertion insertion dualpeg fmt::fmt nlohmann_json::nlohmann_json)

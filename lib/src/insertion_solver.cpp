@@ -14,6 +14,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/wedging.hpp"
 
 namespace dualpeg {
 namespace {
@@ -57,18 +58,24 @@ struct Model {
   Eigen::Vector2d support_point(const Eigen::Vector3d& q) const {
     return {q[0] - p.compliance.lc * std::sin(q[1]), q[2] - p.compliance.lc * std::cos(q[1])};
   }
-  double spring_fx(const Eigen::Vector3d& q) const {
-    return -p.compliance.kx * (support_point(q).x() - p.error.eps0);
+  // The springs' deflections (δx, δθ) = (S_x − ε0, θ − θ0) of a pose, and the
+  // pose of deflections at depth l. Newton works in deflections: a stiff
+  // spring times a deflection formed as a difference of poses would lose the
+  // balance to round-off (Kθ = 1e9 and θ ≈ θ0 to 1e-16 of θ).
+  Eigen::Vector2d deflection_of(const Eigen::Vector3d& q) const {
+    return {support_point(q).x() - p.error.eps0, q[1] - p.error.theta0};
   }
-  double spring_moment(const Eigen::Vector3d& q) const {
-    return -p.compliance.ktheta * (q[1] - p.error.theta0);
+  Eigen::Vector3d pose_of(const Eigen::Vector2d& dfl, double l) const {
+    const double th = p.error.theta0 + dfl[1];
+    return {p.error.eps0 + dfl[0] + p.compliance.lc * std::sin(th), th, l};
   }
   // The support wrench at O in H axes, (Fx, Fz, M): the lateral spring force and
   // the axial reaction fz applied at S, plus the angular spring's moment.
-  Eigen::Vector3d support_wrench(const Eigen::Vector3d& q, double fz) const {
+  Eigen::Vector3d support_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& dfl,
+                                 double fz) const {
     const Eigen::Vector2d d = support_point(q) - Eigen::Vector2d(q[0], q[2]);
-    const double fx = spring_fx(q);
-    return {fx, fz, spring_moment(q) + d.y() * fx - d.x() * fz};  // M = p_z·F_x − p_x·F_z
+    const double fx = -p.compliance.kx * dfl[0];
+    return {fx, fz, -p.compliance.ktheta * dfl[1] + d.y() * fx - d.x() * fz};  // M = p_z·F_x − p_x·F_z
   }
   // The rest pose for a support depth z_S (no contact).
   Eigen::Vector3d rest(double z_s) const {
@@ -93,6 +100,7 @@ Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& 
 // A candidate equilibrium.
 struct Solution {
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  Eigen::Vector2d deflection = Eigen::Vector2d::Zero();  // (δx, δθ): Model::deflection_of(q)
   std::array<double, kSites> normal{};  // 0 for inactive sites
   double fz = 0;
   SiteSet active;
@@ -101,7 +109,7 @@ struct Solution {
 
 // ---------------------------------------------------------------------------
 // Stage 2: Newton on the exact equilibrium of an active set.
-// Unknowns u = (x0, θ, l, N_1..N_k, F_z); rows: balance (3, forces / F, moment
+// Unknowns u = (δx, δθ, l, N_1..N_k, F_z); rows: balance (3, forces / F, moment
 // / (F·r)), gaps (k, / L), axial constraint (1, / L).
 class ActiveSetEquations {
  public:
@@ -114,9 +122,9 @@ class ActiveSetEquations {
   const std::vector<std::size_t>& sites() const { return sites_; }
 
   Eigen::VectorXd residual(const Eigen::VectorXd& u) const {
-    const Eigen::Vector3d q = u.head<3>();
+    const Eigen::Vector3d q = m_.pose_of(u.head<2>(), u[2]);
     const int k = static_cast<int>(sites_.size());
-    Eigen::Vector3d w = m_.support_wrench(q, u[3 + k]);
+    Eigen::Vector3d w = m_.support_wrench(q, u.head<2>(), u[3 + k]);
     Eigen::VectorXd r(size());
     for (int j = 0; j < k; ++j) {
       const SiteState st = m_.site(q, sites_[static_cast<std::size_t>(j)],
@@ -133,8 +141,9 @@ class ActiveSetEquations {
     return r;
   }
 
-  // Newton with a central-difference Jacobian; true when the scaled residual
-  // reaches round-off.
+  // Newton with a central-difference Jacobian, run until the residual stops
+  // falling (round-off of the actual forces, whatever their size); true when it
+  // got there and the scaled residual is small.
   bool solve(Eigen::VectorXd& u) const {
     const int n = size();
     Eigen::VectorXd typical(n);
@@ -143,7 +152,7 @@ class ActiveSetEquations {
     Eigen::VectorXd r = residual(u);
     for (int it = 0; it < 40; ++it) {
       if (!r.allFinite()) return false;
-      if (r.lpNorm<Eigen::Infinity>() <= 1e-14) return true;
+      if (r.lpNorm<Eigen::Infinity>() == 0) return true;
       Eigen::MatrixXd jac(n, n);
       for (int c = 0; c < n; ++c) {
         const double h = 1e-7 * (std::abs(u[c]) + 1e-3 * typical[c]);
@@ -154,20 +163,21 @@ class ActiveSetEquations {
       }
       Eigen::FullPivLU<Eigen::MatrixXd> lu(jac);
       if (lu.rank() < n) return false;
-      Eigen::VectorXd step = lu.solve(-r);
+      const Eigen::VectorXd step = lu.solve(-r);
       // Backtrack on the residual norm (the kinematics is nonlinear in θ).
       double t = 1.0;
       Eigen::VectorXd trial, rt;
-      for (int b = 0; b < 30; ++b, t *= 0.5) {
+      bool better = false;
+      for (int b = 0; b < 30 && !better; ++b, t *= 0.5) {
         trial = u + t * step;
         rt = residual(trial);
-        if (rt.allFinite() && rt.norm() < r.norm()) break;
+        better = rt.allFinite() && rt.norm() < r.norm();
       }
-      if (!(rt.allFinite() && rt.norm() < r.norm())) return r.lpNorm<Eigen::Infinity>() <= 1e-12;
+      if (!better) break;  // stagnation: round-off reached
       u = trial;
       r = rt;
     }
-    return r.lpNorm<Eigen::Infinity>() <= 1e-12;
+    return r.lpNorm<Eigen::Infinity>() <= 1e-10;
   }
 
  private:
@@ -176,6 +186,25 @@ class ActiveSetEquations {
   double z_s_;
   std::vector<std::size_t> sites_;
 };
+
+// |Σ wrenches| / Σ |wrench| over the support and the contact forces, moments
+// divided by r: the balance check of insertion.hpp.
+double relative_balance(const Model& m, const Solution& sol) {
+  const double r = m.p.g.r();
+  const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
+  Eigen::Vector3d sum = scaled(m.support_wrench(sol.q, sol.deflection, sol.fz));
+  double size = sum.norm();
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (!sol.active.contains(kAllSites[i])) continue;
+    const SiteState st = m.site(sol.q, i, sol.kinds[i]);
+    const Eigen::Vector2d n = normal_in_hole_frame(m.pose(sol.q), st);
+    const Eigen::Vector3d w =
+        scaled(contact_wrench(sol.q, st.p_H, sol.normal[i] * (n + m.p.g.mu * friction_direction(n))));
+    sum += w;
+    size += w.norm();
+  }
+  return size > 0 ? sum.norm() / size : 0.0;
+}
 
 enum class Check { Ok, NotConverged, NegativeNormal, Pulling, Penetration, KindChanged };
 
@@ -187,17 +216,20 @@ Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, 
     ActiveSetEquations eq(m, active, kinds, z_s);
     const int k = static_cast<int>(eq.sites().size());
     Eigen::VectorXd u(eq.size());
-    u.head<3>() = start.q;
+    u.head<2>() = start.deflection;
+    u[2] = start.q[2];
     for (int j = 0; j < k; ++j) u[3 + j] = std::max(start.normal[eq.sites()[static_cast<std::size_t>(j)]], 0.0);
     u[3 + k] = start.fz;
     ++newton_solves;
     if (!eq.solve(u)) return Check::NotConverged;
     out = Solution{};
-    out.q = u.head<3>();
+    out.q = m.pose_of(u.head<2>(), u[2]);
+    out.deflection = u.head<2>();
     out.active = active;
     out.kinds = kinds;
     out.fz = u[3 + k];
     for (int j = 0; j < k; ++j) out.normal[eq.sites()[static_cast<std::size_t>(j)]] = u[3 + j];
+    if (relative_balance(m, out) > 1e-10) return Check::NotConverged;
     const Kinds now = m.kinds_at(out.q);
     if (now != kinds) {  // a corner passed B, or B passed the tip plane: re-solve on the new branch
       kinds = now;
@@ -424,6 +456,35 @@ struct StepResult {
   bool ipopt = false;
 };
 
+// The pose nearest q (least-norm Gauss–Newton steps) on which the touching
+// sites' gaps and the axial constraint are zero: where Ipopt's approximate pose
+// of a stuck step (gaps met to its tolerance only) puts the pegs exactly.
+Eigen::Vector3d project_onto_contacts(const Model& m, SiteSet touching, const Kinds& kinds,
+                                      double z_s, Eigen::Vector3d q) {
+  const auto constraints = [&](const Eigen::Vector3d& qq) {
+    Eigen::VectorXd c(1 + touching.size());
+    int j = 0;
+    for (std::size_t i = 0; i < kSites; ++i)
+      if (touching.contains(kAllSites[i])) c[j++] = m.site(qq, i, kinds[i]).gap / m.length_scale;
+    c[j] = (m.support_point(qq).y() - z_s) / m.length_scale;
+    return c;
+  };
+  for (int it = 0; it < 20; ++it) {
+    const Eigen::VectorXd c = constraints(q);
+    if (c.lpNorm<Eigen::Infinity>() <= 1e-15) break;
+    Eigen::MatrixXd jac(c.size(), 3);
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-7 * (std::abs(q[k]) + (k == 1 ? 1e-3 : 1e-3 * m.length_scale));
+      Eigen::Vector3d qp = q, qm = q;
+      qp[k] += h;
+      qm[k] -= h;
+      jac.col(k) = (constraints(qp) - constraints(qm)) / (2 * h);
+    }
+    q += jac.completeOrthogonalDecomposition().solve(-c);
+  }
+  return q;
+}
+
 std::vector<FrozenFriction> frozen_friction(const Model& m, const Solution& prev) {
   std::vector<FrozenFriction> out;
   for (std::size_t i = 0; i < kSites; ++i) {
@@ -468,6 +529,7 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
     throw SolverError(fmt::format("Ipopt did not converge at depth {:.6g}", start.q[2]));
   Solution guess = start;
   guess.q = nlp->q;
+  guess.deflection = m.deflection_of(nlp->q);
   guess.kinds = m.kinds_at(nlp->q);
   SiteSet named, near;
   for (std::size_t i = 0; i < kSites; ++i) {
@@ -504,6 +566,7 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
       current.insert(kAllSites[who]);
       near.insert(kAllSites[who]);
       guess.q = sol.q;
+      guess.deflection = sol.deflection;
     } else if (c == Check::NegativeNormal) {
       current.bits = static_cast<std::uint8_t>(current.bits & ~(1u << who));
     } else {
@@ -541,7 +604,8 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
         "penetrates", guess.q[2]));
   if (!stuck_pose_found) {
     res.sol = guess;
-    res.sol.active = res.touching;
+    res.sol.q = project_onto_contacts(m, res.touching, guess.kinds, z_s, guess.q);
+    res.sol.deflection = m.deflection_of(res.sol.q);
   }
   res.sol.active = res.touching;
   return res;
@@ -574,18 +638,6 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
 }
 
 }  // namespace
-
-bool two_contacts_can_wedge(const Eigen::Vector2d& p1, const Eigen::Vector2d& n1,
-                            const Eigen::Vector2d& p2, const Eigen::Vector2d& n2, double mu) {
-  const Eigen::Vector2d d = p2 - p1;
-  if (d.norm() == 0) return false;
-  const Eigen::Vector2d u = d.normalized();
-  const double cone = 1.0 / std::sqrt(1.0 + mu * mu);  // cos(atan μ)
-  // The pair f at p1, −f at p2 with f ∥ u; either sign of f.
-  for (double sgn : {1.0, -1.0})
-    if (sgn * u.dot(n1) >= cone && -sgn * u.dot(n2) >= cone) return true;
-  return false;
-}
 
 std::string_view outcome_name(Outcome o) {
   switch (o) {
@@ -693,7 +745,7 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
       }
       st.forces.push_back(f);
     }
-    st.wrench = m.support_wrench(sr.sol.q, sr.sliding ? sr.sol.fz : last_fz);
+    st.wrench = m.support_wrench(sr.sol.q, sr.sol.deflection, sr.sliding ? sr.sol.fz : last_fz);
     if (sr.sliding) {
       sum += scaled(st.wrench);
       magnitude += scaled(st.wrench).norm();
@@ -710,19 +762,20 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
     out.peak_fz = std::max(out.peak_fz, st.wrench[1]);
     out.steps.push_back(st);
     if (!sr.sliding) {
-      // Wedging: can the touching contacts hold a self-balanced force set?
-      // (pairs, closed form; wedging.hpp's LP covers more contacts).
-      bool wedge = false;
-      for (std::size_t a = 0; a < st.forces.size(); ++a)
-        for (std::size_t b = a + 1; b < st.forces.size(); ++b)
-          wedge = wedge || two_contacts_can_wedge(st.forces[a].p_H, st.forces[a].n_H,
-                                                  st.forces[b].p_H, st.forces[b].n_H, p.g.mu);
+      // Wedging: can the touching contacts hold a self-balanced force set
+      // inside their friction cones (wedging.hpp, exact LP)?
+      std::vector<FrictionContact> contacts;
+      for (const SiteForce& f : st.forces)
+        contacts.push_back({std::string(site_name(f.site)),
+                            f.p_H - Eigen::Vector2d(st.pose.x0, st.pose.l), f.n_H, p.g.mu});
+      const WedgingResult wr = wedging_test(contacts);
+      const bool wedge = wr.possible;
       out.outcome = wedge ? Outcome::Wedged : Outcome::Jammed;
       out.reason = fmt::format(
           "{} at depth {:.6g}: no sliding equilibrium with a push on {} ({})",
           wedge ? "wedged" : "jammed", st.pose.l, site_names(st.active),
-          wedge ? "the contacts can hold a self-balanced force pair inside their friction cones"
-                : "the support wrench is outside the state's slide region");
+          wedge ? "the contacts wedge: " + wr.reason
+                : std::string("the support wrench is outside the state's slide region"));
       break;
     }
     last_fz = sr.sol.fz;

@@ -171,11 +171,4 @@ struct InsertionResult {
 // no checked equilibrium and no jam/wedge verdict can be established.
 InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt = {});
 
-// Two contacts can wedge (hold a self-balanced force pair inside their cones,
-// friction either way): the forces must lie on the line through both points,
-// so it is possible iff that line is within both cones (half-angle atan μ).
-// Exact closed form; used until wedging.hpp's general test is merged.
-bool two_contacts_can_wedge(const Eigen::Vector2d& p1, const Eigen::Vector2d& n1,
-                            const Eigen::Vector2d& p2, const Eigen::Vector2d& n2, double mu);
-
 }  // namespace dualpeg

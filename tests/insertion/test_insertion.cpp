@@ -1,0 +1,429 @@
+// Checks of the quasi-static insertion (insertion.hpp) and the chamfer
+// geometry (chamfer.hpp) against answers derived by hand here, Whitney's
+// single-peg results (D. E. Whitney, "Quasi-static assembly of compliantly
+// supported rigid parts", ASME J. Dyn. Sys. Meas. Control 104:65–77, 1982),
+// and the states helper's largest tilt (states.hpp, a different algorithm).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <nlohmann/json.hpp>
+
+#include "../cli/run.hpp"
+#include "dualpeg/chamfer.hpp"
+#include "dualpeg/errors.hpp"
+#include "dualpeg/insertion.hpp"
+#include "dualpeg/states.hpp"
+
+using namespace dualpeg;
+
+namespace {
+
+// 10 mm pegs on a 30 mm pitch, holes 30.02 apart (the bundled two-point-inner
+// geometry), μ = 0.2, holes 10.05 mm.
+InsertionProblem dual_problem() {
+  InsertionProblem p;
+  p.g = default_geometry(Mode::TwoPointInner);
+  p.holes = {5.025, 5.025};
+  p.chamfer = {0.5, std::numbers::pi / 4};
+  p.compliance = {10, 1e4, 50};
+  p.error = {0.3, 0.002};
+  p.depth_max = 12;
+  p.steps = 240;
+  return p;
+}
+
+// A single peg through the same code: the right hole is so large (R2 = 8 for
+// a 5 mm peg) that the right peg never touches; the left peg (d = 10, D = 10.1)
+// is Whitney's peg, its axis 7 to the left of O.
+InsertionProblem single_peg_problem() {
+  InsertionProblem p;
+  p.g = {0.2, 1.0, 5.0, 5.0, 14.0, 14.0};
+  p.holes = {5.05, 8.0};
+  p.chamfer = {0.0};
+  p.compliance = {10, 1e4, 2};
+  p.error = {0.0, 0.01};
+  p.depth_max = 30;
+  p.steps = 300;
+  return p;
+}
+
+// Every step: the support wrench is the springs' at the pose (by hand), the
+// contact forces plus the support wrench balance to 1e-9 relative, normals
+// ≥ 0, friction μ·N on the tangent pointing up, no gap below −1e-12, touching
+// gaps zero.
+void check_every_step(const InsertionProblem& p, const InsertionResult& r) {
+  const double mu = p.g.mu, rr = p.g.r(), lc = p.compliance.lc;
+  for (const InsertionStep& s : r.steps) {
+    INFO("depth " << s.pose.l);
+    const double th = s.pose.theta;
+    const double fx = -p.compliance.kx * (s.pose.x0 - lc * std::sin(th) - p.error.eps0);
+    // Round-off of the deflection formed here from the pose (the solver keeps
+    // the deflections themselves).
+    const double fx_round = 1e-13 * p.compliance.kx * (std::abs(s.pose.x0) + lc + std::abs(p.error.eps0));
+    REQUIRE(std::abs(s.wrench[0] - fx) <= fx_round);
+    // S − O = (−Lc sin θ, −Lc cos θ); M = p_z·F_x − p_x·F_z + the angular spring.
+    const double spring = -p.compliance.ktheta * (th - p.error.theta0);
+    const double m = spring - lc * std::cos(th) * fx + lc * std::sin(th) * s.wrench[1];
+    REQUIRE(std::abs(s.wrench[2] - m) <=
+            lc * fx_round + 1e-13 * p.compliance.ktheta * std::abs(th) +
+                1e-12 * (std::abs(spring) + lc * std::abs(fx) + lc * std::abs(s.wrench[1])));
+    Eigen::Vector3d sum(s.wrench[0], s.wrench[1], s.wrench[2] / rr);
+    double size = sum.norm();
+    for (const SiteForce& f : s.forces) {
+      REQUIRE(f.n_H.norm() == Approx(1.0).epsilon(1e-12));
+      REQUIRE(std::abs(f.n_H.dot(f.t_H)) < 1e-12);
+      REQUIRE(f.t_H.y() < 0);  // up: opposes insertion
+      if (!s.sliding) continue;
+      REQUIRE(f.normal >= 0);
+      REQUIRE(f.tangential == Approx(mu * f.normal).margin(1e-15));
+      const Eigen::Vector2d F = f.normal * f.n_H + f.tangential * f.t_H;
+      const Eigen::Vector2d d = f.p_H - Eigen::Vector2d(s.pose.x0, s.pose.l);
+      const Eigen::Vector3d w(F.x(), F.y(), (d.y() * F.x() - d.x() * F.y()) / rr);
+      sum += w;
+      size += w.norm();
+    }
+    if (s.sliding && size > 0) REQUIRE(sum.norm() / size <= 1e-9);
+    for (Site site : kAllSites) {
+      const ChamferKind k = natural_kind(p.g, p.holes, p.chamfer, s.pose, site);
+      const double gap = chamfered_site_state(p.g, p.holes, p.chamfer, s.pose, site, k).gap;
+      REQUIRE(gap >= -1e-12);
+      if (s.sliding && s.active.contains(site)) REQUIRE(std::abs(gap) <= 1e-12);
+    }
+  }
+}
+
+// Whether a step is a two-point contact in Whitney's sense: touching sites
+// pushed from opposite sides (normals with opposite x components).
+bool opposed_contacts(const InsertionStep& s) {
+  bool left = false, right = false;
+  for (const SiteForce& f : s.forces) (f.n_H.x() > 0 ? right : left) = true;
+  return left && right;
+}
+
+}  // namespace
+
+TEST_CASE("chamfer face: gap and normal of an untilted tip corner, by hand", "[chamfer]") {
+  const Geometry g = default_geometry(Mode::TwoPointInner);
+  const Holes h{5.025, 5.025};
+  for (double deg : {30.0, 45.0, 60.0}) {
+    const double a = deg * std::numbers::pi / 180;
+    const Chamfer ch{0.5, a};
+    const double hc = 0.5 / std::tan(a);
+    // The left peg's inner corner at x = −15 + 5 + x0, depth z = l (untilted);
+    // the left hole's inner wall at x_w = −15.01 + 5.025, its face at depth z
+    // at x_w + W − z·tan α; the perpendicular distance is the horizontal one
+    // times cos α; the normal points to the axis (−x) and up: (−cos α, −sin α).
+    const double x0 = 0.2, l = 0.4 * hc;
+    const Pose pose{x0, l, 0.0};
+    const Site s{Peg::Left, Side::Inner, Level::Tip};
+    REQUIRE(natural_kind(g, h, ch, pose, s) == ChamferKind::ChamferFace);
+    const SiteState st = chamfered_site_state(g, h, ch, pose, s, ChamferKind::ChamferFace);
+    const double xw = -15.01 + 5.025, x_face = xw + 0.5 - l * std::tan(a), x = -10 + x0;
+    CHECK(st.gap == Approx((x_face - x) * std::cos(a)).margin(1e-14));
+    const Eigen::Vector2d n = normal_in_hole_frame(pose, st);
+    CHECK(n.x() == Approx(-std::cos(a)).margin(1e-14));
+    CHECK(n.y() == Approx(-std::sin(a)).margin(1e-14));
+  }
+}
+
+TEST_CASE("chamfer: the mouth edge is the chamfer's lower edge, distance to the tilted side by hand",
+          "[chamfer]") {
+  const Geometry g = default_geometry(Mode::TwoPointInner);
+  const Holes h{5.025, 5.025};
+  const Chamfer ch{0.5, std::numbers::pi / 4};
+  const Pose pose{0.01, 3.0, 0.004};
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (Site site : kAllSites) {
+    if (site.level != Level::Mouth) continue;
+    REQUIRE(natural_kind(g, h, ch, pose, site) == ChamferKind::MouthEdge);
+    // The side x = xs of P passes through its corner; B = (x_w, h_c); the
+    // signed distance of B from the side along +x of P, (c, −s) in H, times
+    // the site's sign σ (positive on the side away from the wall).
+    const double peg = site.peg == Peg::Left ? -1 : 1;
+    const double sigma = site.side == Side::Outer ? peg : -peg;
+    const double xs = peg * 15 + sigma * 5, xw = peg * 15.01 + sigma * 5.025;
+    const Eigen::Vector2d corner(pose.x0 + c * xs, pose.l - s * xs);
+    const Eigen::Vector2d b(xw, 0.5);
+    const double expected = sigma * (b - corner).dot(Eigen::Vector2d(c, -s));
+    const SiteState st = chamfered_site_state(g, h, ch, pose, site, ChamferKind::MouthEdge);
+    CHECK(st.gap == Approx(expected).margin(1e-13));
+    // The contact point is B's foot on the side: B = foot + σ·gap·(c, −s).
+    CHECK((st.p_H + sigma * st.gap * Eigen::Vector2d(c, -s) - b).norm() < 1e-13);
+  }
+}
+
+TEST_CASE("chamfer: without a chamfer every site is parts.hpp's", "[chamfer]") {
+  const Geometry g = default_geometry(Mode::TwoPointOuter);
+  const Holes h{5.03, 5.03};
+  const Chamfer none{0.0};
+  for (const Pose& pose : {Pose{0.0, 2.0, 0.001}, Pose{-0.01, 6.0, -0.003}}) {
+    for (Site s : kAllSites) {
+      const ChamferKind k = natural_kind(g, h, none, pose, s);
+      CHECK(k == (s.level == Level::Tip ? ChamferKind::Wall : ChamferKind::MouthEdge));
+      const SiteState a = chamfered_site_state(g, h, none, pose, s, k), b = site_state(g, h, pose, s);
+      CHECK(a.gap == b.gap);
+      CHECK((a.p_H - b.p_H).norm() == 0);
+    }
+  }
+}
+
+TEST_CASE("chamfer validation names the field", "[chamfer]") {
+  const Geometry g = default_geometry(Mode::TwoPointInner);
+  const Holes h{5.025, 5.025};
+  CHECK_THROWS_WITH(validate(g, h, Chamfer{-0.1}), Catch::Contains("width"));
+  CHECK_THROWS_WITH(validate(g, h, Chamfer{0.1, 0.0}), Catch::Contains("angle"));
+  CHECK_THROWS_WITH(validate(g, h, Chamfer{10.0}), Catch::Contains("no wall between the holes"));
+}
+
+TEST_CASE("dual pegs with a chamfer: checked at every step, centre far above gives two-point "
+          "contact, centre at the tips does not (the RCC)", "[insertion]") {
+  InsertionProblem far = dual_problem();
+  const InsertionResult a = insert(far);
+  check_every_step(far, a);
+  REQUIRE(a.outcome == Outcome::Inserted);
+  bool crossing = false, two_point = false;
+  for (const auto& s : a.steps) {
+    crossing = crossing || s.on_chamfer;
+    two_point = two_point || (opposed_contacts(s) && s.state.mode == Mode::TwoPointInner);
+  }
+  CHECK(crossing);
+  CHECK(two_point);
+
+  InsertionProblem rcc = dual_problem();
+  rcc.compliance = {10, 1e3, 0.0};
+  const InsertionResult b = insert(rcc);
+  check_every_step(rcc, b);
+  REQUIRE(b.outcome == Outcome::Inserted);
+  for (const auto& s : b.steps) {
+    INFO("depth " << s.pose.l);
+    CHECK_FALSE(opposed_contacts(s));
+  }
+  CHECK(b.stats.reversed_slips == 0);
+}
+
+TEST_CASE("continuation and Ipopt at every step reach the same equilibria", "[insertion]") {
+  InsertionProblem p = dual_problem();
+  p.steps = 60;
+  const InsertionResult a = insert(p);
+  const InsertionResult b = insert(p, InsertionOptions{true});
+  REQUIRE(a.steps.size() == b.steps.size());
+  CHECK(b.stats.ipopt_solves >= static_cast<int>(b.steps.size()) - 1);
+  CHECK(a.stats.ipopt_solves < b.stats.ipopt_solves);
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    INFO("step " << i);
+    CHECK(a.steps[i].active == b.steps[i].active);
+    CHECK(a.steps[i].pose.x0 == Approx(b.steps[i].pose.x0).margin(1e-10));
+    CHECK(a.steps[i].pose.theta == Approx(b.steps[i].pose.theta).margin(1e-12));
+    CHECK(a.steps[i].wrench[1] == Approx(b.steps[i].wrench[1]).margin(1e-8));
+  }
+}
+
+TEST_CASE("single peg, rigid tilt: two-point contact begins where the tilted peg spans the hole "
+          "(Whitney: l = c·D/θ in small angle)", "[insertion][whitney]") {
+  InsertionProblem p = single_peg_problem();
+  const double theta = 0.005, d = 10, D = 10.1;
+  p.compliance = {10, 1e9, 0.0};  // Kθ → ∞: the tilt stays θ0
+  p.error = {0.0, theta};
+  p.depth_max = 22;
+  p.steps = 2200;
+  const InsertionResult r = insert(p);
+  check_every_step(p, r);
+  // Exact by hand: a peg of width d tilted by θ spans D when
+  //   D = d / cos θ + l_c·tan θ,
+  // l_c the depth of its tip corner on the far wall (the side through the
+  // mouth edge meets the wall l_c lower, tan θ per unit depth). That corner is
+  // the left peg's inner corner at x_P = −Sp/2 + r = −2: z_H = l + 2·sin θ.
+  const double l_corner = (D - d / std::cos(theta)) / std::tan(theta);
+  const double l_expected = l_corner - 2 * std::sin(theta);
+  // Whitney's small-angle form, with the clearance ratio c = (D − d)/D:
+  // l ≈ c·D/θ = (D − d)/θ (equal to c·d/θ to first order in c).
+  const double whitney = (D - d) / theta;
+  CHECK(std::abs(l_expected - whitney) / whitney < theta);
+  const InsertionStep* first = nullptr;
+  for (const auto& s : r.steps)
+    if (opposed_contacts(s)) {
+      first = &s;
+      break;
+    }
+  REQUIRE(first);
+  const double step = (p.depth_max - r.steps.front().support_depth) / p.steps;
+  CHECK(first->pose.l >= l_expected - 1e-6);
+  CHECK(first->pose.l <= l_expected + step + 1e-6);
+  CHECK(first->active.contains({Peg::Left, Side::Inner, Level::Tip}));
+  CHECK(first->active.contains({Peg::Left, Side::Outer, Level::Mouth}));
+}
+
+TEST_CASE("single peg, two-point contact: the insertion force follows Whitney's closed form",
+          "[insertion][whitney]") {
+  const InsertionProblem p = single_peg_problem();
+  const InsertionResult r = insert(p);
+  check_every_step(p, r);
+  REQUIRE(r.outcome == Outcome::Inserted);
+  // Small angle, by hand (after Whitney 1982's two-point analysis), in the
+  // frame O: the tip contact N1 at (x_t, 0) with normal −x, the mouth contact
+  // N2 at (x_m, −l) with normal +x, friction μ·N up at both; the support at
+  // S = (−Lc·θ, −Lc) carries F_x = −Kx·(x0 − Lc·θ − ε0), the push F_z and
+  // M_s = −Kθ·(θ − θ0). The geometry fixes x0 = x_w − x_t and the tilt
+  // (exactly: D = d/cos θ + l_c·tan θ with l_c = l + 2·sin θ, see the test
+  // above; θ ≈ (D − d)/l in small angle). The law is evaluated at the run's
+  // tilt: F_z depends on θ − θ0, which is small just after the contact forms,
+  // so the small-angle tilt would be a poor stand-in there.
+  //   ΣFx:  F_x − N1 + N2 = 0
+  //   ΣFz:  F_z − μ·N1 − μ·N2 = 0
+  //   ΣM:   M_s − Lc·F_x + Lc·θ·F_z + μ·x_t·N1 + (μ·x_m − l)·N2 = 0
+  // give N1 = F_x + N2, F_z = μ·(F_x + 2·N2) and
+  //   N2 = (Lc·F_x − M_s − μ·Lc·θ·F_x − μ·x_t·F_x) / (2μ·Lc·θ + μ·(x_t + x_m) − l).
+  const double mu = 0.2, d = 10, D = 10.1, Lc = 2, kx = 10, kt = 1e4, th0 = 0.01;
+  const double xt = -7 + 5, xm = -7 - 5, xw = -7 + 5.05;
+  int compared = 0;
+  double last_relative = 1;
+  for (const auto& s : r.steps) {
+    if (!opposed_contacts(s)) continue;
+    const double l = s.pose.l, th = s.pose.theta, x0 = xw - xt;
+    CHECK(d / std::cos(th) + (l + 2 * std::sin(th)) * std::tan(th) == Approx(D).epsilon(1e-12));
+    CHECK(th == Approx((D - d) / l).epsilon(d * th * th / (D - d) + 2 * th));
+    const double Fx = -kx * (x0 - Lc * th), Ms = -kt * (th - th0);
+    const double N2 = (Lc * Fx - Ms - mu * Lc * th * Fx - mu * xt * Fx) /
+                      (2 * mu * Lc * th + mu * (xt + xm) - l);
+    const double Fz = mu * (Fx + 2 * N2);
+    // The small-angle form drops terms of relative order θ (normals tilted by
+    // θ, friction along the tilted side, sin θ ≈ θ): allow 10·θ of the size of
+    // the terms that make F_z.
+    INFO("depth " << l << ": exact " << s.wrench[1] << ", small-angle " << Fz);
+    CHECK(std::abs(s.wrench[1] - Fz) <= 10 * th * mu * (std::abs(Fx) + 2 * std::abs(N2)));
+    last_relative = std::abs(s.wrench[1] / Fz - 1);
+    ++compared;
+  }
+  CHECK(compared > 100);
+  CHECK(last_relative < 0.01);  // at l = 30, θ ≈ 0.0033
+}
+
+TEST_CASE("dual pegs, rigid tilt: two-point contact begins where the largest tilt equals θ0",
+          "[insertion][states]") {
+  InsertionProblem p = dual_problem();
+  const double theta0 = 0.003;
+  p.chamfer = {0.0};
+  p.compliance = {10, 1e9, 0.0};
+  p.error = {0.0, theta0};
+  p.depth_max = 14;
+  p.steps = 1400;
+  const InsertionResult r = insert(p);
+  check_every_step(p, r);
+  // The states helper's largest tilt decreases with depth: bisect for the
+  // depth where it equals θ0.
+  Geometry g = p.g;
+  g.l = 5;
+  double lo = 1, hi = 14;
+  REQUIRE(largest_tilt(g, p.holes, lo, Tilt::Plus).theta > theta0);
+  REQUIRE(largest_tilt(g, p.holes, hi, Tilt::Plus).theta < theta0);
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (largest_tilt(g, p.holes, mid, Tilt::Plus).theta > theta0 ? lo : hi) = mid;
+  }
+  const LargestTilt lt = largest_tilt(g, p.holes, hi, Tilt::Plus);
+  const InsertionStep* first = nullptr;
+  for (const auto& s : r.steps)
+    if (s.active.size() >= 2) {
+      first = &s;
+      break;
+    }
+  REQUIRE(first);
+  const double step = (p.depth_max - r.steps.front().support_depth) / p.steps;
+  INFO("largest tilt = theta0 at l = " << hi << ", first two-site step at " << first->pose.l);
+  CHECK(first->pose.l >= hi - 1e-6);
+  CHECK(first->pose.l <= hi + step + 1e-6);
+  CHECK(first->active == lt.active);
+}
+
+TEST_CASE("a centre far above the tips with a tilt error: wedged shallow, jammed deeper",
+          "[insertion]") {
+  // Wedging (wedging.hpp) of two-point inner contact: the contacts are about
+  // Sp − d = 20 apart, so they can wedge while the mouth contact is less than
+  // μ·20 = 4 above the tip contact (DESIGN.md: l < μ(Sp − d)).
+  InsertionProblem p = dual_problem();
+  p.depth_max = 15;
+  p.steps = 300;
+  p.compliance = {10, 1e5, 1000};
+  p.error = {-10, 0.01};  // the tips land centred: ε0 + Lc·sin θ0 ≈ 0
+  const InsertionResult w = insert(p);
+  check_every_step(p, w);
+  CHECK(w.outcome == Outcome::Wedged);
+  CHECK(w.depth < 4.0);
+  CHECK_FALSE(w.steps.back().sliding);
+  CHECK(w.steps.back().state.mode == Mode::TwoPointInner);
+
+  // With a smaller tilt error the two-point contact forms deeper than 4,
+  // where it cannot wedge: the push through a centre 4000 above the tips
+  // puts the wrench outside the two-point region — a jam.
+  p.compliance = {10, 1e4, 4000};
+  p.error = {-20, 0.005};
+  const InsertionResult j = insert(p);
+  check_every_step(p, j);
+  CHECK(j.outcome == Outcome::Jammed);
+  CHECK(j.depth > 4.0);
+  REQUIRE(j.steps.back().margin);
+  CHECK(*j.steps.back().margin < 0);
+}
+
+TEST_CASE("insertion input is validated, naming the field", "[insertion]") {
+  InsertionProblem p = dual_problem();
+  p.compliance.kx = 0;
+  CHECK_THROWS_WITH(validate(p), Catch::Contains("KX"));
+  p = dual_problem();
+  p.compliance.ktheta = -1;
+  CHECK_THROWS_WITH(validate(p), Catch::Contains("KTHETA"));
+  p = dual_problem();
+  p.steps = 0;
+  CHECK_THROWS_WITH(validate(p), Catch::Contains("steps"));
+  p = dual_problem();
+  p.error.eps0 = std::nan("");
+  CHECK_THROWS_WITH(validate(p), Catch::Contains("EPS0"));
+  p = dual_problem();
+  p.error = {1.2, 0.0};
+  CHECK_THROWS_WITH(validate(p), Catch::Contains("does not enter: lateral error 1.2 > chamfer 0.5"));
+}
+
+TEST_CASE("dualpeg insert: JSON contract on a clean stdout, bad input exit 2", "[insertion][cli]") {
+  const std::string base =
+      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 10 "
+      "--steps 50";
+  const auto ok = cli_test::run(base + " --json -");
+  REQUIRE(ok.status == 0);
+  const auto j = nlohmann::json::parse(ok.out);  // the whole stdout: no Ipopt banner
+  REQUIRE(j["steps"].size() == 51);
+  for (const char* key : {"depth", "offset", "theta", "state", "forces", "wrench", "diagram_point", "margin"})
+    CHECK(j["steps"][10].contains(key));
+  CHECK(j["steps"][10]["state"].contains("active"));
+  CHECK(j["steps"][10]["state"].contains("mode"));
+  CHECK(j["steps"][10]["wrench"].contains("fz"));
+  for (const char* key : {"outcome", "depth", "peak_fz", "phases"}) CHECK(j["summary"].contains(key));
+  CHECK(j["summary"]["outcome"] == "inserted");
+  CHECK(j["summary"]["phases"][0].contains("from"));
+
+  // One flag replaced at a time.
+  struct Bad {
+    std::string flag, value, says;
+  };
+  for (const Bad& b : {Bad{"--compliance", "0,1e4,50", "KX"}, Bad{"--compliance", "10,-5,50", "KTHETA"},
+                       Bad{"--compliance", "10,1e4", "KX,KTHETA,LC"}, Bad{"--steps", "0", "steps"},
+                       Bad{"--steps", "2.5", "steps"}, Bad{"--error", "nan,0", "EPS0"},
+                       Bad{"--error", "1.2,0", "does not enter: lateral error 1.2 > chamfer 0.5 + clearance"},
+                       Bad{"--chamfer", "0.5,95", "ANGLE"}, Bad{"--depth-max", "-1", "depth-max"}}) {
+    std::map<std::string, std::string> flags = {{"--D", "10.05"},          {"--chamfer", "0.5"},
+                                                {"--compliance", "10,1e4,50"}, {"--error", "0.3,0.002"},
+                                                {"--depth-max", "10"},     {"--steps", "50"}};
+    flags[b.flag] = b.value;
+    std::string args = "insert --json -";
+    for (const auto& [f, v] : flags) args += " " + f + " " + v;
+    INFO(args);
+    const auto r = cli_test::run(args);
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    CHECK(r.err.find(b.says) != std::string::npos);
+  }
+  const auto no_holes = cli_test::run("insert --compliance 10,1e4,50 --depth-max 10");
+  CHECK(no_holes.status == 2);
+  CHECK(no_holes.err.find("holes") != std::string::npos);
+}
