@@ -31,7 +31,8 @@ struct Model {
   const InsertionProblem& p;
   double length_scale;  // Sh + R1 + R2: the parts' extent
   double force_scale;   // typical support force: normalises the residual rows
-  double gap_floor;     // −1e-12·length_scale: the most negative gap a check accepts
+  double gap_floor;     // −2.5e-14·length_scale (−1e-12 for parts 40 units across):
+                        // the most negative gap a check accepts
 
   explicit Model(const InsertionProblem& pr) : p(pr) {
     length_scale = pr.g.sh + pr.holes.R1 + pr.holes.R2;
@@ -39,7 +40,7 @@ struct Model {
                                   clearance_left(pr.g, pr.holes), 1e-3 * length_scale});
     force_scale = pr.compliance.kx * room +
                   pr.compliance.ktheta * std::max(std::abs(pr.error.theta0), 1e-3) / pr.g.r();
-    gap_floor = -1e-12 * length_scale;
+    gap_floor = -2.5e-14 * length_scale;
   }
 
   Pose pose(const Eigen::Vector3d& q) const { return {q[0], q[2], q[1]}; }  // q = (x0, θ, l)
@@ -424,7 +425,8 @@ class IpoptStage {
     o->SetStringValue("sb", "yes");
     o->SetIntegerValue("print_level", 0);
     o->SetStringValue("hessian_approximation", "limited-memory");
-    o->SetNumericValue("tol", 1e-11);
+    o->SetNumericValue("tol", 1e-8);  // Ipopt names the active set; Newton polishes
+    o->SetStringValue("mu_strategy", "adaptive");
     o->SetNumericValue("bound_relax_factor", 0.0);
     o->SetStringValue("honor_original_bounds", "yes");
     o->SetIntegerValue("max_iter", 500);

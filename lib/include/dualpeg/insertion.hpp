@@ -36,12 +36,16 @@
 //          incremental form of frictional contact); its multipliers are the
 //          normal forces. It names the touching sites (the active set).
 //       2. The exact equilibrium on that active set — (3 + k + 1) equations in
-//          x0, θ, l, the k normal forces and F_z, friction at its limit with
-//          the normal forces of the solution itself — is solved by Newton to
-//          round-off, and CHECKED: N_i ≥ 0, every gap ≥ −1e-12·scale, the
-//          balance residual ≤ 1e-9 relative, the sites on the branch their
-//          pose puts them on (chamfer.hpp). Nearby active sets are tried when
-//          Ipopt's is not consistent. While a step's active set is the
+//          the spring deflections (S_x − ε0, θ − θ0), l, the k normal forces
+//          and F_z, friction at its limit with the normal forces of the
+//          solution itself — is solved by Newton to round-off, and CHECKED:
+//          N_i ≥ 0, every gap ≥ −2.5e-14·(Sh + R1 + R2) (−1e-12 for the
+//          bundled parts), the balance residual ≤ 1e-10 relative
+//          (|Σ wrench| / Σ |wrench|, moments divided by r), the sites on the
+//          branch their pose puts them on (chamfer.hpp). When Ipopt's set is
+//          not consistent, a primal active-set search follows (add the most
+//          penetrating site, drop the most negative normal force), then every
+//          subset of the sites Ipopt left within 1e-4 of touching. While a step's active set is the
 //          previous one's and passes the checks, stage 1 is skipped (Newton
 //          from the previous step); InsertionOptions::always_ipopt turns that
 //          off.
