@@ -210,6 +210,17 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
       }
     }
   }
+  // Small pushes put Y = M/(r·Fz) far out: keep the regions in view (at most
+  // three times their extent; points beyond are clipped).
+  double region_y = 0;
+  for (const auto& name : order) {
+    const InsertionStep& s = *last[name];
+    if (!s.state.mode || s.on_chamfer) continue;
+    Geometry g = p.g;
+    g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
+    for (const auto& v : jamming_region(*s.state.mode, g).vertices) region_y = std::max(region_y, std::abs(v.y()));
+  }
+  if (region_y > 0) ymax = std::min(ymax, 3 * region_y);
   ymax = std::min(ymax * 1.15, 1e6);
   plot.set_range(-1.3 * xl, 1.3 * xl, -ymax, ymax);
   plot.vertical(-xl, "X = ±1/μ (one-point boundaries)", "dt 2 lw 1.6 lc rgb '#555555'");
