@@ -1,0 +1,60 @@
+// dualpeg CLI — the tolerance study file (TOML) and the JSON of studies, tallies
+// and reports of `dualpeg tolerance` (lib: tolerance.hpp).
+//
+// Study file (lengths in one unit, angles in rad; README "How often will it jam?"):
+//   name = "10 mm pins 10 h6 in 10 H7 holes"
+//   samples = 100000          # defaults for --samples and --seed
+//   seed = 1
+//   capture = 0.0             # lateral error absorbed at entry (lead-in, compliance), >= 0
+//   depth_bins = 100          # histogram of the two-point depth
+//   sp = { dist = "band", nominal = 30.0, tol = 0.01, read = "normal" }   # ±t, t = 3 sd
+//   sh = 30.0                                                              # fixed
+//   d  = { dist = "band", nominal = 10.0, dev = [-0.009, 0.0], read = "uniform" }
+//   D  = { dist = "band", nominal = 10.0, dev = [0.0, 0.015], read = "uniform" }
+//   mu = { dist = "normal", mean = 0.2, sd = 0.03, truncate = [0.05, 0.5] }
+//   eps0   = { dist = "uniform", lo = -0.02, hi = 0.02 }
+//   theta0 = { dist = "normal", mean = 0.0, sd = 0.0005 }
+//   depth  = 8.0              # the target insertion depth
+//   [wrench]                  # optional: X = Fx/Fz, Y = M/(r·Fz) during the push (jams)
+//   X = 0.0
+//   Y = 0.0
+// Each input is a number (fixed) or a table with dist = "fixed" (value),
+// "normal" (mean, sd, optional truncate = [lo, hi]), "uniform" (lo, hi) or
+// "band" (nominal, tol = t for ±t or dev = [lower, upper] for ISO deviations
+// ei, es; read = "uniform" | "normal" (t = 3 sd); optional truncate = true for
+// the normal reading). The pegs are d (both, drawn independently), d1 and d2,
+// or r1 and r2; the holes D, D1 and D2, or R1 and R2. A diameter's law is
+// halved to the radius's. eps0 and theta0 default to 0, the wrench to none.
+// [compliance] is refused: it needs the insertion model (issue 13).
+// Errors: InputError "FILE:LINE: key: what is wrong".
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+
+#include "dualpeg/tolerance.hpp"
+
+namespace dualpeg::cli {
+
+Study parse_study_toml(std::string_view text, const std::string& source_name);
+Study read_study_file(const std::string& path);
+
+// The study as JSON: {"name", "capture", "depth_bins", "wrench", "inputs": {key: law}}.
+nlohmann::json study_json(const Study& st);
+
+// A tally as JSON and back (partials of --shard). from_json throws InputError
+// naming `source` when the shape is wrong.
+nlohmann::json tally_json(const Tally& t);
+Tally tally_from_json(const nlohmann::json& j, int depth_bins, const std::string& source);
+
+// The report of a whole run (the same for one run and for merged shards):
+// study, samples, seed, outcomes with Wilson intervals, no-entry reasons,
+// depth histograms and quantiles, sensitivity.
+nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t seed,
+                           const Tally& t, const Summary& s);
+// The same as readable text.
+std::string report_text(const Study& st, std::uint64_t samples, std::uint64_t seed,
+                        const Tally& t, const Summary& s);
+
+}  // namespace dualpeg::cli

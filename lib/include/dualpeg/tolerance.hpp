@@ -1,0 +1,303 @@
+// dualpeg — tolerance analysis at scale: how often a batch of real parts fails
+// to enter, or reaches a two-point contact that can wedge (or jam under the
+// robot's wrench), when every dimension, the friction and the robot's error
+// are drawn from distributions.
+//
+// What it is for: a designer of a dual-pin fixture, a connector or a doweled
+// joint knows tolerances, not exact parts. A Study gives each input as a fixed
+// value or a distribution; run() draws samples, evaluates each one with the
+// exact kinematics of states.hpp, and returns a Tally of counts from which the
+// outcome probabilities (Wilson 95 % intervals), the depth distribution and the
+// sensitivity ranking follow (summarise()).
+//
+// Typical use:
+//   Study st;                                       // or the CLI's TOML reader
+//   st.input(Input::Sp) = Distribution::normal(30.0, 0.01 / 3);
+//   ...
+//   Tally t = run(st, /*seed=*/1, /*first=*/0, /*end=*/100000, /*threads=*/2);
+//   Summary s = summarise(st, t);
+//   s.outcomes[index(Outcome::Wedges)].wilson95   // {lo, hi}
+//
+// Reproducibility (the design, not an accident): sample i draws its inputs from
+// Philox4x32-10 (Salmon et al., "Parallel random numbers: as easy as 1, 2, 3",
+// SC'11) keyed by the seed with the counter (i, input block), so sample i is the
+// same whichever run, shard or thread evaluates it, and a Tally holds only
+// integer counts and exact minima/maxima: merging tallies of any split of the
+// indices gives the result of one run bit for bit. Each input has its own
+// stream position, so two studies that differ in one input's spread draw the
+// same numbers for every other input (common random numbers: "what does halving
+// the pitch tolerance buy" is a paired comparison).
+//
+// Definitions used for every sample (README "How often will it jam?"):
+//   • Kinematics: the robot holds the tilt θ0 (angularly stiff); laterally the
+//     walls guide the pegs (one-point contact slides them across), so at tilt
+//     θ0 the pegs stop where the fit interval of states.hpp closes: the
+//     "first two-point contact" is forming_depth(g, h, θ0) — its depth and its
+//     touching sites. It does not depend on ε0.
+//   • ε0 decides entry: at the entry depth l_e, where both pegs' tip corners are
+//     just below the mouth plane (l_e = sin|θ0|·(Sp/2 + r of the rising peg)),
+//     the offset ε0 must lie in the fit interval at (l_e, θ0), widened on both
+//     sides by the study's `capture` (the lateral error a lead-in and the
+//     robot's lateral compliance absorb; 0 = sharp mouths).
+//   • Outcomes: does-not-enter (parts that do not fit even untilted, ε0 outside
+//     the entry window, or a tilt that gets stuck before both pegs are in);
+//     inserted (the target depth is reached before any two-point contact, θ0 = 0
+//     included); wedges (two-point contact before the target depth whose
+//     touching sites can hold a self-balanced set of forces inside their
+//     friction cones); jams (only with a wrench: the contact cannot wedge but
+//     the applied wrench (X, Y) is on the jam side of the state's sliding line
+//     or beyond |X| = 1/μ, paper's small-angle model, states.hpp: state_line);
+//     two-point (the contact forms, cannot wedge, and slides under the wrench
+//     or no wrench is given).
+//   • Wedging-free depth of an entering sample: the two-point depth when it
+//     wedges, the target depth otherwise — how deep the parts go without a
+//     state that no applied wrench can cure.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "dualpeg/parts.hpp"
+#include "dualpeg/states.hpp"
+
+namespace dualpeg {
+
+// ---------------------------------------------------------------- distributions
+
+// One input's law. Every draw is quantile(u) of a uniform u in (0, 1), so the
+// input's decile bin of a draw is floor(10·u) whatever the law.
+struct Distribution {
+  enum class Kind { Fixed, Normal, Uniform };
+  Kind kind = Kind::Fixed;
+  double value = 0;            // Fixed
+  double mean = 0, sd = 0;     // Normal
+  double lo = 0, hi = 0;       // Uniform support; Normal truncation when truncated
+  bool truncated = false;      // Normal only
+  std::string origin;          // how the study gave it ("±0.01 as normal, t = 3 sd"), for reports
+  double mass_lo = 0, mass_hi = 1;  // Φ at the truncation ends (set by truncated_normal)
+
+  static Distribution fixed(double v);
+  static Distribution normal(double mean, double sd);
+  static Distribution truncated_normal(double mean, double sd, double lo, double hi);
+  static Distribution uniform(double lo, double hi);
+  // A tolerance band nominal + [lower, upper] read as uniform on the band, or
+  // as normal centred on the band with half-width = 3σ (truncated to the band
+  // when truncate is set).
+  static Distribution band_uniform(double nominal, double lower, double upper);
+  static Distribution band_normal(double nominal, double lower, double upper, bool truncate);
+
+  // Throws InputError (message without the field name; the reader adds it):
+  // non-finite parameters, sd < 0, hi < lo, a truncation whose probability
+  // mass is below 1e-12.
+  void validate() const;
+  bool spread() const { return kind != Kind::Fixed; }
+  // The inverse CDF at u ∈ (0, 1) (truncated normal: of the truncated law).
+  double quantile(double u) const;
+  // The same law scaled by a > 0 (a diameter's law → the radius's).
+  Distribution scaled(double a) const;
+  // The smallest and largest value a draw can take. The stream's uniforms lie
+  // in [2⁻⁵³, 1 − 2⁻⁵³] (sample_uniform), so an untruncated normal draws within
+  // mean ± 8.21σ exactly: these are those ends, not a rule of thumb.
+  double low() const;
+  double high() const;
+};
+
+// The standard normal CDF Φ and its inverse (Acklam's rational approximation
+// refined by one Halley step on erfc: relative error ~1e-15).
+double normal_cdf(double z);
+double normal_quantile(double p);
+
+// ---------------------------------------------------------------- the study
+
+// The inputs, in stream order (each has its own Philox words, see above).
+enum class Input { Sp, Sh, R1Peg, R2Peg, R1Hole, R2Hole, Mu, Eps0, Theta0, Depth, WrenchX, WrenchY };
+inline constexpr int kInputs = 12;
+// The study-file keys: "sp", "sh", "r1", "r2", "R1", "R2", "mu", "eps0",
+// "theta0", "depth", "X", "Y".
+std::string_view input_key(Input i);
+// A readable name with units: "peg pitch Sp", ..., "angular error theta0 (rad)".
+std::string_view input_title(Input i);
+inline int index(Input i) { return static_cast<int>(i); }
+
+struct Study {
+  std::string name;
+  std::array<Distribution, kInputs> inputs;  // by index(Input)
+  double capture = 0;          // lateral error absorbed at entry (lead-in + compliance), ≥ 0
+  bool has_wrench = false;     // X, Y given: jams is an outcome
+  int depth_bins = 100;        // histogram of the two-point depth over [0, max target depth]
+  std::uint64_t samples = 100000;  // defaults for the CLI
+  std::uint64_t seed = 1;
+
+  Distribution& input(Input i) { return inputs[static_cast<std::size_t>(index(i))]; }
+  const Distribution& input(Input i) const { return inputs[static_cast<std::size_t>(index(i))]; }
+  // The histogram's upper end: the largest target depth the study can draw.
+  double depth_range() const { return input(Input::Depth).high(); }
+};
+
+// Throws InputError naming the field (its study key) for an invalid law, a
+// depth that can be ≤ 0, μ that can be ≤ 0, radii that can be ≤ 0, capture < 0,
+// depth_bins outside [1, 10000], and — when every geometry input is fixed —
+// parts that cannot be inserted at all (parts.hpp: validate(g, h)).
+void validate(const Study& st);
+
+// ---------------------------------------------------------------- random stream
+
+// Philox4x32-10: the 128-bit block for counter ctr and key key (Random123's
+// reference algorithm; known-answer vectors in tests/tolerance).
+std::array<std::uint32_t, 4> philox4x32_10(std::array<std::uint32_t, 4> ctr,
+                                           std::array<std::uint32_t, 2> key);
+// The uniform in (0, 1) that sample number `sample` uses for input i: the top
+// 52 bits k of words 2(i mod 2), 2(i mod 2)+1 of the Philox block (sample, i / 2)
+// under key seed, as (k + 0.5)·2⁻⁵² — exact, never 0 or 1, in [2⁻⁵³, 1 − 2⁻⁵³].
+double sample_uniform(std::uint64_t seed, std::uint64_t sample, Input i);
+
+// ---------------------------------------------------------------- one sample
+
+enum class Outcome { DoesNotEnter, Inserted, TwoPoint, Jams, Wedges };
+inline constexpr int kOutcomes = 5;
+inline constexpr std::array<Outcome, kOutcomes> kAllOutcomes = {
+    Outcome::DoesNotEnter, Outcome::Inserted, Outcome::TwoPoint, Outcome::Jams, Outcome::Wedges};
+// "does-not-enter", "inserted", "two-point", "jams", "wedges".
+std::string_view outcome_name(Outcome o);
+inline int index(Outcome o) { return static_cast<int>(o); }
+
+// Why a sample does not enter.
+enum class NoEntry { None, Parts, Offset, Tilt };
+inline constexpr int kNoEntryReasons = 3;  // Parts, Offset, Tilt
+// "parts" (do not fit even untilted, or cannot be made: R ≤ r, Sp < r1 + r2,
+// overlapping holes), "offset" (ε0 outside the entry window), "tilt" (stuck
+// before both pegs are in their holes).
+std::string_view no_entry_name(NoEntry r);
+
+// The drawn inputs of one sample (radii, not diameters).
+struct SampleInputs {
+  std::array<double, kInputs> value{};
+  std::array<std::uint8_t, kInputs> bin{};  // decile of the draw (floor(10·u)), 0 for fixed inputs
+  double operator[](Input i) const { return value[static_cast<std::size_t>(index(i))]; }
+};
+SampleInputs draw(const Study& st, std::uint64_t seed, std::uint64_t sample);
+
+struct SampleResult {
+  Outcome outcome = Outcome::DoesNotEnter;
+  NoEntry no_entry = NoEntry::None;
+  bool two_point = false;     // a two-point contact forms before the target depth
+  double depth = 0;           // its depth (when two_point)
+  SiteSet active;             // its touching sites (when two_point)
+  bool can_wedge = false;     // (when two_point)
+  double wedging_free_depth = 0;  // entering samples (see the file comment)
+};
+// Evaluates one sample by the definitions of the file comment. Never throws
+// for a sample's parts (they are an outcome); throws SolverError only when the
+// kinematics contradict themselves (a bug).
+SampleResult evaluate(const Study& st, const SampleInputs& in);
+
+// Whether the touching sites at the pose can wedge, on their exact contacts
+// (site_state: points and normals of the tilted parts): wedging.hpp's
+// two-contact closed form for two sites (the hot path, no LP), its exact LP
+// (wedging_possible) for three or more. Friction μ = g.mu at every contact.
+bool sites_can_wedge(const Geometry& g, const Holes& h, const Pose& pose, SiteSet active);
+
+// ---------------------------------------------------------------- counts
+
+inline constexpr int kBins = 10;  // decile bins of each input, for the sensitivity
+
+// Everything a run keeps: integer counts and exact extremes, so that merging is
+// exact and associative (any split of the samples gives the same Tally).
+struct Tally {
+  std::uint64_t samples = 0;
+  std::array<std::uint64_t, kOutcomes> outcomes{};
+  std::array<std::uint64_t, kNoEntryReasons> no_entry{};
+  // Histograms over [0, Study::depth_range()] in Study::depth_bins bins (the
+  // last bin closed): the two-point depth of the samples that wedge, of those
+  // that do not, and the target depth of the entering samples that do not wedge
+  // (the wedging-free depth is wedges + not_wedging_target).
+  std::vector<std::uint64_t> depth_wedges, depth_no_wedge, depth_target;
+  std::uint64_t two_points = 0;                 // samples with a two-point contact
+  double two_point_min = 0, two_point_max = 0;  // exact, over those samples (when any)
+  // by_bin[input][decile][outcome]
+  std::array<std::array<std::array<std::uint64_t, kOutcomes>, kBins>, kInputs> by_bin{};
+
+  explicit Tally(int depth_bins = 0);
+  void add(const SampleResult& r, const SampleInputs& in, const Study& st);
+  // Adds another tally of the same study (throws InputError for a different
+  // histogram size).
+  void merge(const Tally& other);
+  friend bool operator==(const Tally&, const Tally&) = default;
+};
+
+// Evaluates samples [first, end) with `threads` threads (≥ 1) and returns their
+// tally. progress(done, total) is called from the calling thread now and then
+// when given. each(index, inputs, result) is called for every sample in index
+// order when given (the CLI's per-sample CSV); it makes the run keep the
+// results in memory.
+using Progress = std::function<void(std::uint64_t done, std::uint64_t total)>;
+using EachSample =
+    std::function<void(std::uint64_t index, const SampleInputs&, const SampleResult&)>;
+Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_t end,
+          int threads = 1, const Progress& progress = {}, const EachSample& each = {});
+
+// The indices of shard i of n over `samples`: [⌊i·samples/n⌋, ⌊(i+1)·samples/n⌋).
+struct IndexRange {
+  std::uint64_t first = 0, end = 0;
+};
+IndexRange shard_range(std::uint64_t samples, std::uint64_t i, std::uint64_t n);
+
+// ---------------------------------------------------------------- statistics
+
+// The Wilson score interval for k successes in n trials at z (Wilson 1927;
+// z = 1.959963984540054 for 95 %): centre (p̂ + z²/2n)/(1 + z²/n), half-width
+// z/(1 + z²/n)·√(p̂(1 − p̂)/n + z²/4n²). n = 0 gives [0, 1].
+struct Interval {
+  double lo = 0, hi = 1;
+};
+Interval wilson(std::uint64_t k, std::uint64_t n, double z = 1.959963984540054);
+
+struct OutcomeRate {
+  Outcome outcome;
+  std::uint64_t count = 0;
+  double probability = 0;
+  Interval wilson95;
+};
+
+// The sensitivity of one input: the first-order (main-effect) index of an
+// outcome indicator Y on the input, Var(E[Y | decile of X]) / Var(Y),
+// estimated from the decile counts (the correlation ratio η², Pearson 1903),
+// minus its expectation (B − 1)/(N − 1) when Y does not depend on X and
+// rescaled, like an adjusted R²; 0 when Y does not vary. Why binned rates and
+// not a logistic fit: the outcomes are discontinuous and often non-monotone in
+// an input (the pitch mismatch Sp − Sh matters by its magnitude, so the jam
+// rate is U-shaped in Sp) where a logistic fit on the standardised input sees
+// no slope; the decile counts are exact integers, so partial results merge.
+struct InputSensitivity {
+  Input input;
+  double failure = 0;   // Y = does-not-enter or jams or wedges
+  std::array<double, kOutcomes> by_outcome{};  // Y = that outcome
+  // Per decile: the input's range [lo, hi) and the samples/outcome counts there.
+  struct Bin {
+    double lo = 0, hi = 0;
+    std::uint64_t samples = 0;
+    std::array<std::uint64_t, kOutcomes> outcomes{};
+  };
+  std::array<Bin, kBins> bins;
+};
+
+struct Summary {
+  std::uint64_t samples = 0;
+  std::array<OutcomeRate, kOutcomes> outcomes;
+  std::array<std::uint64_t, kNoEntryReasons> no_entry{};
+  OutcomeRate failure;   // does-not-enter + jams + wedges
+  // Quantiles of the wedging-free depth over the entering samples, from its
+  // histogram (linear inside a bin: good to one bin width, `resolution`).
+  std::vector<std::pair<double, double>> wedging_free_quantiles;  // (p, depth)
+  double resolution = 0;
+  // Sorted by `failure`, largest first; only inputs with spread.
+  std::vector<InputSensitivity> sensitivity;
+};
+Summary summarise(const Study& st, const Tally& t);
+
+}  // namespace dualpeg

@@ -1,0 +1,703 @@
+#include "dualpeg/tolerance.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <fmt/format.h>
+#include <limits>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "dualpeg/errors.hpp"
+#include "dualpeg/wedging.hpp"
+
+namespace dualpeg {
+namespace {
+
+constexpr double kTwoPow52 = 4503599627370496.0;
+// The extreme uniforms of the stream, (0 + 0.5)·2⁻⁵² and (2⁵² − 0.5)·2⁻⁵²,
+// both exact doubles (with 53 bits the top one would round to 1).
+constexpr double kUMin = 0.5 / kTwoPow52;
+constexpr double kUMax = 1.0 - 0.5 / kTwoPow52;
+// Tilts beyond this are not a peg-in-hole problem (states.cpp stops there too).
+constexpr double kTiltLimit = 1.4;
+
+void require(bool ok, std::string_view what) {
+  if (!ok) throw InputError(std::string(what));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- distributions
+
+double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
+
+double normal_quantile(double p) {
+  // P. J. Acklam, "An algorithm for computing the inverse normal cumulative
+  // distribution function" (2003): rational approximations, relative error
+  // 1.15e-9, then one Halley step on Φ (via erfc) to full double precision.
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
+  if (!(p > 0 && p < 1)) {
+    if (p == 0) return -std::numeric_limits<double>::infinity();
+    if (p == 1) return std::numeric_limits<double>::infinity();
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  constexpr double p_low = 0.02425;
+  double x;
+  if (p < p_low) {
+    const double q = std::sqrt(-2 * std::log(p));
+    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  } else if (p <= 1 - p_low) {
+    const double q = p - 0.5, r = q * q;
+    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
+  } else {
+    const double q = std::sqrt(-2 * std::log1p(-p));
+    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
+  }
+  // Halley: e = Φ(x) − p, u = e/φ(x), x ← x − u/(1 + x·u/2). Above the median
+  // e is taken as (1 − p) − Q(x), Q = 1 − Φ, to keep the tail's digits.
+  const double e = p > 0.5 ? (1 - p) - 0.5 * std::erfc(x / std::numbers::sqrt2)
+                           : 0.5 * std::erfc(-x / std::numbers::sqrt2) - p;
+  const double u = e * std::sqrt(2 * std::numbers::pi) * std::exp(x * x / 2);
+  return x - u / (1 + x * u / 2);
+}
+
+Distribution Distribution::fixed(double v) {
+  Distribution d;
+  d.kind = Kind::Fixed;
+  d.value = v;
+  d.origin = "fixed";
+  return d;
+}
+Distribution Distribution::normal(double mean, double sd) {
+  Distribution d;
+  d.kind = Kind::Normal;
+  d.mean = mean;
+  d.sd = sd;
+  d.origin = "normal";
+  return d;
+}
+Distribution Distribution::truncated_normal(double mean, double sd, double lo, double hi) {
+  Distribution d = normal(mean, sd);
+  d.truncated = true;
+  d.lo = lo;
+  d.hi = hi;
+  d.origin = "truncated normal";
+  if (sd > 0) {
+    d.mass_lo = normal_cdf((lo - mean) / sd);
+    d.mass_hi = normal_cdf((hi - mean) / sd);
+  }
+  return d;
+}
+Distribution Distribution::uniform(double lo, double hi) {
+  Distribution d;
+  d.kind = Kind::Uniform;
+  d.lo = lo;
+  d.hi = hi;
+  d.origin = "uniform";
+  return d;
+}
+Distribution Distribution::band_uniform(double nominal, double lower, double upper) {
+  Distribution d = uniform(nominal + lower, nominal + upper);
+  d.origin = fmt::format("band {:+g}/{:+g} read as uniform", lower, upper);
+  return d;
+}
+Distribution Distribution::band_normal(double nominal, double lower, double upper, bool truncate) {
+  const double centre = nominal + 0.5 * (lower + upper), sigma = (upper - lower) / 6;
+  Distribution d = truncate ? truncated_normal(centre, sigma, nominal + lower, nominal + upper)
+                            : normal(centre, sigma);
+  d.origin = fmt::format("band {:+g}/{:+g} read as normal, half-width = 3 sd{}", lower, upper,
+                         truncate ? ", truncated to the band" : "");
+  return d;
+}
+
+void Distribution::validate() const {
+  switch (kind) {
+    case Kind::Fixed: require(std::isfinite(value), "the value must be a finite number"); return;
+    case Kind::Uniform:
+      require(std::isfinite(lo) && std::isfinite(hi), "lo and hi must be finite numbers");
+      require(hi >= lo, fmt::format("the interval is empty: hi = {} < lo = {}", hi, lo));
+      return;
+    case Kind::Normal:
+      require(std::isfinite(mean) && std::isfinite(sd), "mean and sd must be finite numbers");
+      require(sd >= 0, fmt::format("negative spread: sd = {} (must be >= 0)", sd));
+      if (truncated) {
+        require(std::isfinite(lo) && std::isfinite(hi), "truncation lo and hi must be finite");
+        require(hi > lo, fmt::format("the truncation [{}, {}] is empty", lo, hi));
+        if (sd == 0)
+          require(lo <= mean && mean <= hi,
+                  fmt::format("the truncation [{}, {}] leaves no mass: sd = 0 at mean {}", lo, hi,
+                              mean));
+        else
+          require(mass_hi - mass_lo >= 1e-12,
+                  fmt::format("the truncation [{}, {}] leaves no mass ({:.3g} of the normal law)",
+                              lo, hi, mass_hi - mass_lo));
+      }
+      return;
+  }
+}
+
+double Distribution::quantile(double u) const {
+  switch (kind) {
+    case Kind::Fixed: return value;
+    case Kind::Uniform: return lo + u * (hi - lo);
+    case Kind::Normal: {
+      if (sd == 0) return mean;
+      if (!truncated) return mean + sd * normal_quantile(u);
+      // Inverse CDF of the truncated law: Φ⁻¹(Φ(a) + u·(Φ(b) − Φ(a))); in the
+      // upper tail on the complements, where Φ has no digits left.
+      double z;
+      const double a = (lo - mean) / sd;
+      if (a > 0) {
+        const double qa = 0.5 * std::erfc(a / std::numbers::sqrt2);  // Q(a) = 1 − Φ(a)
+        const double qb = 0.5 * std::erfc((hi - mean) / sd / std::numbers::sqrt2);
+        z = -normal_quantile(qa - u * (qa - qb));
+      } else {
+        z = normal_quantile(mass_lo + u * (mass_hi - mass_lo));
+      }
+      // Round-off at the ends may step a hair outside: keep the law's support.
+      return std::clamp(mean + sd * z, lo, hi);
+    }
+  }
+  return 0;
+}
+
+Distribution Distribution::scaled(double f) const {
+  Distribution d = *this;
+  d.value *= f;
+  d.mean *= f;
+  d.sd *= f;
+  d.lo *= f;
+  d.hi *= f;
+  return d;
+}
+
+double Distribution::low() const {
+  switch (kind) {
+    case Kind::Fixed: return value;
+    case Kind::Uniform: return lo;
+    case Kind::Normal: return truncated ? lo : mean + sd * normal_quantile(kUMin);
+  }
+  return 0;
+}
+double Distribution::high() const {
+  switch (kind) {
+    case Kind::Fixed: return value;
+    case Kind::Uniform: return hi;
+    case Kind::Normal: return truncated ? hi : mean + sd * normal_quantile(kUMax);
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- the study
+
+std::string_view input_key(Input i) {
+  static constexpr std::array<std::string_view, kInputs> keys = {
+      "sp", "sh", "r1", "r2", "R1", "R2", "mu", "eps0", "theta0", "depth", "X", "Y"};
+  return keys[static_cast<std::size_t>(index(i))];
+}
+std::string_view input_title(Input i) {
+  static constexpr std::array<std::string_view, kInputs> titles = {
+      "peg pitch Sp",         "hole pitch Sh",          "left peg radius r1",
+      "right peg radius r2",  "left hole radius R1",    "right hole radius R2",
+      "friction mu",          "lateral error eps0",     "angular error theta0 (rad)",
+      "target depth",         "wrench X = Fx/Fz",       "wrench Y = M/(r Fz)"};
+  return titles[static_cast<std::size_t>(index(i))];
+}
+
+void validate(const Study& st) {
+  const auto field = [](Input i, const std::string& what) {
+    return InputError(fmt::format("{}: {}", input_key(i), what));
+  };
+  for (int k = 0; k < kInputs; ++k) {
+    const auto i = static_cast<Input>(k);
+    try {
+      st.input(i).validate();
+    } catch (const InputError& e) {
+      throw field(i, e.what());
+    }
+  }
+  const auto positive = [&](Input i, const char* what) {
+    const double low = st.input(i).low();
+    if (!(low > 0))
+      throw field(i, fmt::format("{} must be > 0, but the law can draw {} (truncate it, lo > 0)",
+                                 what, low));
+  };
+  positive(Input::Depth, "the target depth");
+  positive(Input::Mu, "friction");
+  for (Input i : {Input::R1Peg, Input::R2Peg, Input::R1Hole, Input::R2Hole, Input::Sp, Input::Sh})
+    positive(i, "a length");
+  const double theta_max = std::max(std::abs(st.input(Input::Theta0).low()),
+                                    std::abs(st.input(Input::Theta0).high()));
+  if (!(theta_max < kTiltLimit))
+    throw field(Input::Theta0,
+                fmt::format("the tilt can reach {} rad; it must stay below {} rad", theta_max,
+                            kTiltLimit));
+  if (!(std::isfinite(st.capture) && st.capture >= 0))
+    throw InputError(fmt::format("capture: must be a finite number >= 0 (got {})", st.capture));
+  if (st.depth_bins < 1 || st.depth_bins > 10000)
+    throw InputError(fmt::format("depth_bins: must be in [1, 10000] (got {})", st.depth_bins));
+  const bool fixed_parts = std::none_of(
+      st.inputs.begin(), st.inputs.begin() + index(Input::Mu),
+      [](const Distribution& d) { return d.spread(); });
+  if (fixed_parts) {
+    Geometry g;
+    g.sp = st.input(Input::Sp).value;
+    g.sh = st.input(Input::Sh).value;
+    g.r1 = st.input(Input::R1Peg).value;
+    g.r2 = st.input(Input::R2Peg).value;
+    g.mu = std::max(st.input(Input::Mu).low(), 1e-300);
+    g.l = st.input(Input::Depth).low();
+    try {
+      validate(g, Holes{st.input(Input::R1Hole).value, st.input(Input::R2Hole).value});
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("the fixed parts cannot be inserted at all: {}", e.what()));
+    }
+  }
+}
+
+// ---------------------------------------------------------------- random stream
+
+std::array<std::uint32_t, 4> philox4x32_10(std::array<std::uint32_t, 4> ctr,
+                                           std::array<std::uint32_t, 2> key) {
+  // Salmon, Moraes, Dror, Shaw (SC'11), Random123's philox4x32 with R = 10.
+  constexpr std::uint32_t M0 = 0xD2511F53u, M1 = 0xCD9E8D57u;
+  constexpr std::uint32_t W0 = 0x9E3779B9u, W1 = 0xBB67AE85u;
+  for (int round = 0; round < 10; ++round) {
+    if (round > 0) key[0] += W0, key[1] += W1;
+    const std::uint64_t p0 = std::uint64_t{M0} * ctr[0];
+    const std::uint64_t p1 = std::uint64_t{M1} * ctr[2];
+    const auto hi0 = static_cast<std::uint32_t>(p0 >> 32), lo0 = static_cast<std::uint32_t>(p0);
+    const auto hi1 = static_cast<std::uint32_t>(p1 >> 32), lo1 = static_cast<std::uint32_t>(p1);
+    ctr = {hi1 ^ ctr[1] ^ key[0], lo1, hi0 ^ ctr[3] ^ key[1], lo0};
+  }
+  return ctr;
+}
+
+namespace {
+std::array<std::uint32_t, 4> block(std::uint64_t seed, std::uint64_t sample, int b) {
+  return philox4x32_10({static_cast<std::uint32_t>(sample), static_cast<std::uint32_t>(sample >> 32),
+                        static_cast<std::uint32_t>(b), 0u},
+                       {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)});
+}
+double to_uniform(std::uint32_t hi, std::uint32_t lo) {
+  const std::uint64_t k = ((std::uint64_t{hi} << 32) | lo) >> 12;  // 52 bits
+  return (static_cast<double>(k) + 0.5) / kTwoPow52;
+}
+}  // namespace
+
+double sample_uniform(std::uint64_t seed, std::uint64_t sample, Input i) {
+  const int k = index(i);
+  const auto w = block(seed, sample, k / 2);
+  const auto j = static_cast<std::size_t>(2 * (k % 2));
+  return to_uniform(w[j], w[j + 1]);
+}
+
+// ---------------------------------------------------------------- one sample
+
+std::string_view outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::DoesNotEnter: return "does-not-enter";
+    case Outcome::Inserted: return "inserted";
+    case Outcome::TwoPoint: return "two-point";
+    case Outcome::Jams: return "jams";
+    case Outcome::Wedges: return "wedges";
+  }
+  return "";
+}
+std::string_view no_entry_name(NoEntry r) {
+  switch (r) {
+    case NoEntry::None: return "none";
+    case NoEntry::Parts: return "parts";
+    case NoEntry::Offset: return "offset";
+    case NoEntry::Tilt: return "tilt";
+  }
+  return "";
+}
+
+SampleInputs draw(const Study& st, std::uint64_t seed, std::uint64_t sample) {
+  SampleInputs in;
+  for (int b = 0; b < kInputs / 2; ++b) {
+    const auto& d0 = st.inputs[static_cast<std::size_t>(2 * b)];
+    const auto& d1 = st.inputs[static_cast<std::size_t>(2 * b + 1)];
+    if (!d0.spread() && !d1.spread()) {
+      in.value[static_cast<std::size_t>(2 * b)] = d0.value;
+      in.value[static_cast<std::size_t>(2 * b + 1)] = d1.value;
+      continue;
+    }
+    const auto w = block(seed, sample, b);
+    for (int j = 0; j < 2; ++j) {
+      const auto k = static_cast<std::size_t>(2 * b + j);
+      const auto& d = st.inputs[k];
+      if (!d.spread()) {
+        in.value[k] = d.value;
+        continue;
+      }
+      const double u = to_uniform(w[static_cast<std::size_t>(2 * j)],
+                                  w[static_cast<std::size_t>(2 * j + 1)]);
+      in.value[k] = d.quantile(u);
+      in.bin[k] = static_cast<std::uint8_t>(std::min(kBins - 1, static_cast<int>(u * kBins)));
+    }
+  }
+  return in;
+}
+
+bool sites_can_wedge(const Geometry& g, const Holes& h, const Pose& pose, SiteSet active) {
+  // The exact contacts at the pose (names left empty: no allocation on the hot path).
+  std::array<FrictionContact, 8> cs;
+  std::size_t n = 0;
+  for (Site s : kAllSites)
+    if (active.contains(s)) {
+      const SiteState at = site_state(g, h, pose, s);
+      cs[n].p = at.p_OC;
+      cs[n].n = at.n;
+      cs[n].mu = g.mu;
+      ++n;
+    }
+  if (n < 2) return false;  // one contact cannot balance itself
+  if (n == 2) return two_contact_wedging(cs[0], cs[1]);
+  return wedging_possible(std::span<const FrictionContact>(cs.data(), n));
+}
+
+namespace {
+
+// Whether the wrench (X, Y) jams the two-point state: outside the slide region
+// of its sliding line (jam side) or beyond the one-point limits |X| = 1/μ
+// (DESIGN.md, Whitney's reading). The paper's small-angle model at depth l.
+bool wrench_jams(const Geometry& g, SiteSet active, Tilt tilt, double X, double Y) {
+  if (std::abs(X) > 1 / g.mu) return true;
+  State st;
+  st.active = active;
+  st.tilt = tilt;
+  for (Mode m : kAllModes)
+    if (mode_sites(m, tilt) == active) st.mode = m;
+  const auto line = state_line(st, g);
+  if (!line) return false;  // no line (one site or an unknown split): nothing says it jams
+  const double side = line->vertical ? X - line->x : Y - line->at(X);
+  return line->jam_side * side > 0;
+}
+
+}  // namespace
+
+SampleResult evaluate(const Study& st, const SampleInputs& in) {
+  SampleResult out;
+  Geometry g;
+  g.sp = in[Input::Sp];
+  g.sh = in[Input::Sh];
+  g.r1 = in[Input::R1Peg];
+  g.r2 = in[Input::R2Peg];
+  g.mu = in[Input::Mu];
+  g.l = in[Input::Depth];
+  const Holes h{in[Input::R1Hole], in[Input::R2Hole]};
+  const double theta = in[Input::Theta0], eps0 = in[Input::Eps0];
+
+  // Parts that cannot be made or do not fit untilted (the rules of
+  // parts.hpp: validate, checked here without exceptions).
+  const double c1 = h.R1 - g.r1, c2 = h.R2 - g.r2;
+  if (!(g.r1 > 0 && g.r2 > 0 && g.sp >= g.r1 + g.r2 && c1 > 0 && c2 > 0 && g.sh > h.R1 + h.R2 &&
+        std::abs(g.sh - g.sp) <= c1 + c2)) {
+    out.no_entry = NoEntry::Parts;
+    return out;
+  }
+  // Entry window at the depth where both tip corners are just inside.
+  const double scale = g.sh + h.R1 + h.R2;
+  const double l_entry =
+      std::sin(std::abs(theta)) * (g.sp / 2 + (theta >= 0 ? g.r2 : g.r1)) + 1e-9 * scale;
+  const auto bounds = offset_bounds(g, h, l_entry, theta);
+  double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& b : bounds) (b.lower ? lo = std::max(lo, b.x0_bound) : hi = std::min(hi, b.x0_bound));
+  if (!(lo <= hi)) {
+    out.no_entry = NoEntry::Tilt;
+    return out;
+  }
+  if (eps0 < lo - st.capture || eps0 > hi + st.capture) {
+    out.no_entry = NoEntry::Offset;
+    return out;
+  }
+  out.wedging_free_depth = g.l;
+  out.outcome = Outcome::Inserted;
+  if (theta == 0) return out;  // an untilted pair fits at every depth
+  const FormingDepth fd = forming_depth(g, h, theta);
+  if (!fd.exists) {
+    // Entry fitted but the pair gets stuck before both pegs are in (only a hair
+    // past l_entry): it does not enter.
+    out.outcome = Outcome::DoesNotEnter;
+    out.no_entry = NoEntry::Tilt;
+    out.wedging_free_depth = 0;
+    return out;
+  }
+  if (!(fd.l < g.l)) return out;  // the target depth comes first
+  out.two_point = true;
+  out.depth = fd.l;
+  out.active = fd.active;
+  out.can_wedge = sites_can_wedge(g, h, Pose{fd.x0, fd.l, theta}, fd.active);
+  if (out.can_wedge) {
+    out.outcome = Outcome::Wedges;
+    out.wedging_free_depth = fd.l;
+  } else if (st.has_wrench) {
+    Geometry at = g;
+    at.l = fd.l;
+    out.outcome = wrench_jams(at, fd.active, theta > 0 ? Tilt::Plus : Tilt::Minus,
+                              in[Input::WrenchX], in[Input::WrenchY])
+                      ? Outcome::Jams
+                      : Outcome::TwoPoint;
+  } else {
+    out.outcome = Outcome::TwoPoint;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------- counts
+
+Tally::Tally(int depth_bins)
+    : depth_wedges(static_cast<std::size_t>(depth_bins)),
+      depth_no_wedge(static_cast<std::size_t>(depth_bins)),
+      depth_target(static_cast<std::size_t>(depth_bins)) {}
+
+namespace {
+std::size_t depth_bin(double v, double range, std::size_t bins) {
+  if (!(v > 0) || !(range > 0)) return 0;
+  const double b = std::floor(v / range * static_cast<double>(bins));
+  return std::min(bins - 1, static_cast<std::size_t>(b));
+}
+}  // namespace
+
+void Tally::add(const SampleResult& r, const SampleInputs& in, const Study& st) {
+  ++samples;
+  const auto o = static_cast<std::size_t>(index(r.outcome));
+  ++outcomes[o];
+  if (r.no_entry != NoEntry::None) ++no_entry[static_cast<std::size_t>(r.no_entry) - 1];
+  const double range = st.depth_range();
+  const std::size_t bins = depth_wedges.size();
+  if (r.two_point) {
+    two_point_min = two_points ? std::min(two_point_min, r.depth) : r.depth;
+    two_point_max = two_points ? std::max(two_point_max, r.depth) : r.depth;
+    ++two_points;
+    (r.can_wedge ? depth_wedges : depth_no_wedge)[depth_bin(r.depth, range, bins)]++;
+  }
+  if (r.outcome != Outcome::DoesNotEnter && !r.can_wedge)
+    ++depth_target[depth_bin(r.wedging_free_depth, range, bins)];
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kInputs); ++i)
+    if (st.inputs[i].spread()) ++by_bin[i][in.bin[i]][o];
+}
+
+void Tally::merge(const Tally& other) {
+  if (other.depth_wedges.size() != depth_wedges.size())
+    throw InputError(fmt::format("cannot merge tallies with {} and {} depth bins",
+                                 depth_wedges.size(), other.depth_wedges.size()));
+  if (other.two_points) {
+    two_point_min = two_points ? std::min(two_point_min, other.two_point_min) : other.two_point_min;
+    two_point_max = two_points ? std::max(two_point_max, other.two_point_max) : other.two_point_max;
+  }
+  two_points += other.two_points;
+  samples += other.samples;
+  for (std::size_t k = 0; k < outcomes.size(); ++k) outcomes[k] += other.outcomes[k];
+  for (std::size_t k = 0; k < no_entry.size(); ++k) no_entry[k] += other.no_entry[k];
+  for (std::size_t b = 0; b < depth_wedges.size(); ++b) {
+    depth_wedges[b] += other.depth_wedges[b];
+    depth_no_wedge[b] += other.depth_no_wedge[b];
+    depth_target[b] += other.depth_target[b];
+  }
+  for (std::size_t i = 0; i < by_bin.size(); ++i)
+    for (std::size_t b = 0; b < by_bin[i].size(); ++b)
+      for (std::size_t k = 0; k < by_bin[i][b].size(); ++k) by_bin[i][b][k] += other.by_bin[i][b][k];
+}
+
+IndexRange shard_range(std::uint64_t samples, std::uint64_t i, std::uint64_t n) {
+  if (n == 0 || i >= n)
+    throw InputError(fmt::format("shard {}/{}: need 0 <= I < N", i, n));
+  if (n > (std::uint64_t{1} << 32)) throw InputError(fmt::format("shard {}/{}: N must be <= 2^32", i, n));
+  // ⌊k·samples/n⌋ = k·q + ⌊k·r/n⌋ with samples = q·n + r, exact without overflow.
+  const std::uint64_t q = samples / n, r = samples % n;
+  const auto at = [&](std::uint64_t k) { return k * q + (k * r) / n; };
+  return {at(i), at(i + 1)};
+}
+
+Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_t end,
+          int threads, const Progress& progress, const EachSample& each) {
+  validate(st);
+  if (end < first) throw InputError("samples: the range is reversed");
+  if (threads < 1) throw InputError(fmt::format("threads: must be >= 1 (got {})", threads));
+  const std::uint64_t total = end - first;
+  constexpr std::uint64_t kChunk = 4096;
+  const std::uint64_t chunks = (total + kChunk - 1) / kChunk;
+  struct Kept {
+    SampleInputs in;
+    SampleResult r;
+  };
+  std::vector<Kept> kept(each ? total : 0);
+  std::atomic<std::uint64_t> next{0}, done{0};
+  std::atomic<int> running{threads};
+  std::vector<Tally> tallies(static_cast<std::size_t>(threads), Tally(st.depth_bins));
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&](std::size_t t) {
+    try {
+      for (std::uint64_t c; (c = next.fetch_add(1)) < chunks;) {
+        const std::uint64_t b = first + c * kChunk, e = std::min(end, b + kChunk);
+        for (std::uint64_t i = b; i < e; ++i) {
+          const SampleInputs in = draw(st, seed, i);
+          const SampleResult r = evaluate(st, in);
+          tallies[t].add(r, in, st);
+          if (each) kept[i - first] = {in, r};
+        }
+        done.fetch_add(e - b);
+      }
+    } catch (...) {
+      std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(chunks);
+    }
+    running.fetch_sub(1);
+  };
+  if (threads == 1 && !progress) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work, static_cast<std::size_t>(t));
+    if (progress)
+      while (running.load() > 0) {
+        progress(done.load(), total);
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    for (auto& th : pool) th.join();
+    if (progress && !failure) progress(total, total);
+  }
+  if (failure) std::rethrow_exception(failure);
+  Tally out(st.depth_bins);
+  for (const auto& t : tallies) out.merge(t);
+  if (each)
+    for (std::uint64_t i = 0; i < total; ++i) each(first + i, kept[i].in, kept[i].r);
+  return out;
+}
+
+// ---------------------------------------------------------------- statistics
+
+Interval wilson(std::uint64_t k, std::uint64_t n, double z) {
+  if (n == 0) return {0, 1};
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double denom = 1 + z2 / nn;
+  const double centre = (p + z2 / (2 * nn)) / denom;
+  const double half = z / denom * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+namespace {
+
+OutcomeRate rate(Outcome o, std::uint64_t k, std::uint64_t n) {
+  return {o, k, n ? static_cast<double>(k) / static_cast<double>(n) : 0.0, wilson(k, n)};
+}
+
+// Adjusted binned main-effect index of an indicator (tolerance.hpp).
+double main_effect(const std::array<std::uint64_t, kBins>& n_b,
+                   const std::array<std::uint64_t, kBins>& k_b) {
+  std::uint64_t n = 0, k = 0;
+  for (int b = 0; b < kBins; ++b) n += n_b[static_cast<std::size_t>(b)], k += k_b[static_cast<std::size_t>(b)];
+  if (n < 2 || k == 0 || k == n) return 0;
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn;
+  double between = 0;
+  for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b) {
+    if (n_b[b] == 0) continue;
+    const double pb = static_cast<double>(k_b[b]) / static_cast<double>(n_b[b]);
+    between += static_cast<double>(n_b[b]) * (pb - p) * (pb - p);
+  }
+  const double eta2 = between / (nn * p * (1 - p));
+  const double null = (kBins - 1) / (nn - 1);
+  return null < 1 ? (eta2 - null) / (1 - null) : 0.0;
+}
+
+}  // namespace
+
+Summary summarise(const Study& st, const Tally& t) {
+  Summary s;
+  s.samples = t.samples;
+  for (Outcome o : kAllOutcomes)
+    s.outcomes[static_cast<std::size_t>(index(o))] =
+        rate(o, t.outcomes[static_cast<std::size_t>(index(o))], t.samples);
+  s.no_entry = t.no_entry;
+  const auto count = [&](Outcome o) { return t.outcomes[static_cast<std::size_t>(index(o))]; };
+  s.failure = rate(Outcome::Wedges, count(Outcome::DoesNotEnter) + count(Outcome::Jams) +
+                                        count(Outcome::Wedges),
+                   t.samples);
+
+  // Wedging-free depth: the wedging samples' two-point depth and the others'
+  // target depth, one histogram.
+  const std::size_t bins = t.depth_wedges.size();
+  const double range = st.depth_range();
+  s.resolution = bins ? range / static_cast<double>(bins) : 0;
+  // With a fixed target depth the non-wedging samples are a point mass there,
+  // which is kept exact rather than spread over its bin.
+  const Distribution& target = st.input(Input::Depth);
+  std::vector<std::uint64_t> h(bins);
+  std::uint64_t entering = 0, at_target = 0;
+  for (std::size_t b = 0; b < bins; ++b) {
+    h[b] = t.depth_wedges[b] + (target.spread() ? t.depth_target[b] : 0);
+    at_target += target.spread() ? 0 : t.depth_target[b];
+    entering += t.depth_wedges[b] + t.depth_target[b];
+  }
+  if (entering > 0)
+    for (double p : {0.001, 0.01, 0.05, 0.1, 0.5}) {
+      const double want = p * static_cast<double>(entering);
+      double before = 0, depth = target.spread() ? range : target.value;
+      for (std::size_t b = 0; b < bins; ++b) {
+        const double here = static_cast<double>(h[b]);
+        if (before + here >= want && here > 0) {
+          depth = (static_cast<double>(b) + (want - before) / here) * s.resolution;
+          break;
+        }
+        before += here;
+      }
+      // Not reached in the histogram: the fixed target depth's point mass (all
+      // wedging depths are below it).
+      s.wedging_free_quantiles.emplace_back(p, depth);
+    }
+
+  for (int k = 0; k < kInputs; ++k) {
+    const auto i = static_cast<Input>(k);
+    const Distribution& d = st.input(i);
+    if (!d.spread()) continue;
+    InputSensitivity sens;
+    sens.input = i;
+    std::array<std::uint64_t, kBins> n_b{}, fail_b{};
+    for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b) {
+      auto& bin = sens.bins[b];
+      bin.lo = b == 0 ? d.low() : d.quantile(static_cast<double>(b) / kBins);
+      bin.hi = b + 1 == kBins ? d.high() : d.quantile(static_cast<double>(b + 1) / kBins);
+      bin.outcomes = t.by_bin[static_cast<std::size_t>(k)][b];
+      for (auto c : bin.outcomes) bin.samples += c;
+      n_b[b] = bin.samples;
+      fail_b[b] = bin.outcomes[static_cast<std::size_t>(index(Outcome::DoesNotEnter))] +
+                  bin.outcomes[static_cast<std::size_t>(index(Outcome::Jams))] +
+                  bin.outcomes[static_cast<std::size_t>(index(Outcome::Wedges))];
+    }
+    sens.failure = main_effect(n_b, fail_b);
+    for (Outcome o : kAllOutcomes) {
+      std::array<std::uint64_t, kBins> k_b{};
+      for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b)
+        k_b[b] = sens.bins[b].outcomes[static_cast<std::size_t>(index(o))];
+      sens.by_outcome[static_cast<std::size_t>(index(o))] = main_effect(n_b, k_b);
+    }
+    s.sensitivity.push_back(sens);
+  }
+  std::stable_sort(s.sensitivity.begin(), s.sensitivity.end(),
+                   [](const auto& a, const auto& b) { return a.failure > b.failure; });
+  return s;
+}
+
+}  // namespace dualpeg
