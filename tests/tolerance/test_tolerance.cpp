@@ -1,0 +1,372 @@
+// Tolerance studies (tolerance.hpp): the random stream against published
+// known answers, the laws against closed forms, the deterministic limit against
+// states.hpp, a rate against the normal tail beyond a wedging threshold found
+// independently, and the exactness of shards and threads.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "dualpeg/errors.hpp"
+#include "dualpeg/states.hpp"
+#include "dualpeg/tolerance.hpp"
+#include "dualpeg/wedging.hpp"
+
+using namespace dualpeg;
+
+namespace {
+
+// The default outer geometry of README "Default geometry": 10 mm pins on a
+// 30 mm pitch, holes 29.98 apart, 10.04 mm holes (radial clearance 0.02, the states example).
+Study outer_study() {
+  Study st;
+  st.input(Input::Sp) = Distribution::fixed(30.0);
+  st.input(Input::Sh) = Distribution::fixed(29.98);
+  st.input(Input::R1Peg) = Distribution::fixed(5.0);
+  st.input(Input::R2Peg) = Distribution::fixed(5.0);
+  st.input(Input::R1Hole) = Distribution::fixed(5.02);
+  st.input(Input::R2Hole) = Distribution::fixed(5.02);
+  st.input(Input::Mu) = Distribution::fixed(0.2);
+  st.input(Input::Eps0) = Distribution::fixed(0.0);
+  st.input(Input::Theta0) = Distribution::fixed(0.0);
+  st.input(Input::Depth) = Distribution::fixed(40.0);
+  st.input(Input::WrenchX) = Distribution::fixed(0.0);
+  st.input(Input::WrenchY) = Distribution::fixed(0.0);
+  st.capture = 1.0;
+  return st;
+}
+
+Geometry geometry_of(const Study& st) {
+  Geometry g;
+  g.sp = st.input(Input::Sp).value;
+  g.sh = st.input(Input::Sh).value;
+  g.r1 = st.input(Input::R1Peg).value;
+  g.r2 = st.input(Input::R2Peg).value;
+  g.mu = st.input(Input::Mu).value;
+  g.l = st.input(Input::Depth).value;
+  return g;
+}
+Holes holes_of(const Study& st) {
+  return {st.input(Input::R1Hole).value, st.input(Input::R2Hole).value};
+}
+
+// The test's own wedging decision at tilt θ: states' forming depth, the exact
+// contacts there, and wedging.hpp's LP (not the two-contact closed form that
+// the sampler uses).
+bool wedges_by_lp(const Geometry& g, const Holes& h, double theta) {
+  const FormingDepth fd = forming_depth(g, h, theta);
+  REQUIRE(fd.exists);
+  std::vector<FrictionContact> cs;
+  for (Site s : kAllSites)
+    if (fd.active.contains(s)) {
+      const SiteState at = site_state(g, h, Pose{fd.x0, fd.l, theta}, s);
+      cs.push_back({std::string(site_name(s)), at.p_OC, at.n, g.mu});
+    }
+  return wedging_test(cs).possible;
+}
+
+// Bisection for the tilt where the decision switches, between a tilt that
+// does not wedge and one that does.
+double threshold_tilt(const Geometry& g, const Holes& h, double free, double stuck) {
+  REQUIRE_FALSE(wedges_by_lp(g, h, free));
+  REQUIRE(wedges_by_lp(g, h, stuck));
+  for (int it = 0; it < 200 && std::abs(stuck - free) > 1e-15; ++it) {
+    const double mid = 0.5 * (free + stuck);
+    (wedges_by_lp(g, h, mid) ? stuck : free) = mid;
+  }
+  return 0.5 * (free + stuck);
+}
+
+// Exact coverage of the 95 % Wilson interval for n trials at p (binomial sum).
+double wilson_coverage(std::uint64_t n, double p) {
+  double c = 0;
+  for (std::uint64_t k = 0; k <= n; ++k) {
+    const Interval w = wilson(k, n);
+    if (w.lo <= p && p <= w.hi) {
+      const double nn = static_cast<double>(n), kk = static_cast<double>(k);
+      c += std::exp(std::lgamma(nn + 1) - std::lgamma(kk + 1) - std::lgamma(nn - kk + 1) +
+                    kk * std::log(p) + (nn - kk) * std::log1p(-p));
+    }
+  }
+  return c;
+}
+
+std::uint64_t count(const Tally& t, Outcome o) { return t.outcomes[static_cast<std::size_t>(index(o))]; }
+
+}  // namespace
+
+TEST_CASE("Philox4x32-10 reproduces Random123's known-answer vectors") {
+  // Random123 1.09, kat_vectors: "philox4x32 10 <ctr> <key> <result>".
+  using W = std::array<std::uint32_t, 4>;
+  CHECK(philox4x32_10({0, 0, 0, 0}, {0, 0}) == W{0x6627e8d5, 0xe169c58d, 0xbc57ac4c, 0x9b00dbd8});
+  CHECK(philox4x32_10({0xffffffff, 0xffffffff, 0xffffffff, 0xffffffff}, {0xffffffff, 0xffffffff}) ==
+        W{0x408f276d, 0x41c83b0e, 0xa20bc7c6, 0x6d5451fd});
+  CHECK(philox4x32_10({0x243f6a88, 0x85a308d3, 0x13198a2e, 0x03707344}, {0xa4093822, 0x299f31d0}) ==
+        W{0xd16cfe09, 0x94fdcceb, 0x5001e420, 0x24126ea1});
+}
+
+TEST_CASE("The stream's uniforms are in (0, 1), depend on seed, index and input only") {
+  double lo = 1, hi = 0, sum = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double u = sample_uniform(7, static_cast<std::uint64_t>(i), Input::Theta0);
+    lo = std::min(lo, u), hi = std::max(hi, u), sum += u;
+  }
+  CHECK(lo > 0);
+  CHECK(hi < 1);
+  CHECK(std::abs(sum / n - 0.5) < 4 * std::sqrt(1.0 / 12 / n));  // mean of U(0,1), 4 sd
+  CHECK(sample_uniform(7, 5, Input::Sp) == sample_uniform(7, 5, Input::Sp));
+  CHECK(sample_uniform(7, 5, Input::Sp) != sample_uniform(8, 5, Input::Sp));
+  CHECK(sample_uniform(7, 5, Input::Sp) != sample_uniform(7, 5, Input::Sh));
+  CHECK(sample_uniform(7, 5, Input::Sp) != sample_uniform(7, 6, Input::Sp));
+}
+
+TEST_CASE("The normal quantile inverts Phi and matches tabulated values") {
+  // Abramowitz & Stegun table 26.5 / standard tables.
+  CHECK(normal_quantile(0.975) == Approx(1.959963984540054).epsilon(1e-14));
+  CHECK(normal_quantile(0.5) == Approx(0.0).margin(1e-16));
+  CHECK(normal_quantile(1e-10) == Approx(-6.361340902404056).epsilon(1e-13));
+  CHECK(normal_quantile(0.84134474606854293) == Approx(1.0).epsilon(1e-13));
+  for (double p : {1e-15, 1e-6, 0.01, 0.02425, 0.3, 0.7, 0.97575, 0.999, 1 - 1e-12})
+    CHECK(normal_cdf(normal_quantile(p)) == Approx(p).epsilon(1e-12));
+}
+
+TEST_CASE("Laws: bands, truncation, scaling and refusals") {
+  const Distribution t3 = Distribution::band_normal(10.0, -0.009, 0.0, false);
+  CHECK(t3.mean == Approx(9.9955));
+  CHECK(t3.sd == Approx(0.0015));  // half-width 0.0045 = 3 sd
+  const Distribution u = Distribution::band_uniform(10.0, 0.0, 0.015);
+  CHECK(u.quantile(0.5) == Approx(10.0075));
+  CHECK(u.scaled(0.5).quantile(1.0) == Approx(5.0075));
+  const Distribution tn = Distribution::truncated_normal(0.0, 1.0, -1.0, 2.0);
+  // Median of the truncated law: Φ⁻¹((Φ(−1) + Φ(2))/2).
+  CHECK(tn.quantile(0.5) == Approx(normal_quantile((normal_cdf(-1) + normal_cdf(2)) / 2)));
+  for (double v : {1e-9, 0.3, 0.999999}) {
+    CHECK(tn.quantile(v) >= -1.0);
+    CHECK(tn.quantile(v) <= 2.0);
+  }
+  // Far upper tail: still inside, and the median of [8, 9] is near 8 + 1/8.
+  const Distribution tail = Distribution::truncated_normal(0.0, 1.0, 8.0, 9.0);
+  CHECK(tail.quantile(0.5) > 8.0);
+  CHECK(tail.quantile(0.5) < 8.2);
+  CHECK_THROWS_AS(Distribution::normal(0, -1).validate(), InputError);
+  CHECK_THROWS_AS(Distribution::uniform(1, 0).validate(), InputError);
+  CHECK_THROWS_AS(Distribution::truncated_normal(0, 1, 40, 41).validate(), InputError);
+  CHECK_NOTHROW(Distribution::truncated_normal(0, 1, -1, 1).validate());
+}
+
+TEST_CASE("A study without spread gives the answer of states.hpp with probability 1") {
+  Study st = outer_study();
+  const Geometry g = geometry_of(st);
+  const Holes h = holes_of(st);
+  for (double theta : {0.0005, 0.002, -0.002, 0.01}) {
+    st.input(Input::Theta0) = Distribution::fixed(theta);
+    const FormingDepth fd = forming_depth(g, h, theta);
+    REQUIRE(fd.exists);
+    REQUIRE(fd.l < g.l);
+    const Outcome expected = wedges_by_lp(g, h, theta) ? Outcome::Wedges : Outcome::TwoPoint;
+    const Tally t = run(st, 3, 0, 500);
+    CHECK(count(t, expected) == 500);
+    CHECK(t.two_points == 500);
+    CHECK(t.two_point_min == fd.l);
+    CHECK(t.two_point_max == fd.l);
+    const Summary s = summarise(st, t);
+    const auto& rate = s.outcomes[static_cast<std::size_t>(index(expected))];
+    CHECK(rate.probability == 1.0);
+    CHECK(s.sensitivity.empty());
+    // One sample in detail: the sites are forming_depth's.
+    const SampleResult r = evaluate(st, draw(st, 3, 0));
+    CHECK(r.active == fd.active);
+    CHECK(r.depth == fd.l);
+  }
+  // Both kinds occur among these tilts (the test is not vacuous).
+  CHECK(wedges_by_lp(g, h, 0.01));
+  CHECK_FALSE(wedges_by_lp(g, h, 0.0005));
+  // Untilted: inserted; beyond the capture window: does not enter.
+  st.input(Input::Theta0) = Distribution::fixed(0.0);
+  CHECK(count(run(st, 3, 0, 100), Outcome::Inserted) == 100);
+  st.capture = 0;
+  st.input(Input::Eps0) = Distribution::fixed(0.05);
+  const Tally t = run(st, 3, 0, 100);
+  CHECK(count(t, Outcome::DoesNotEnter) == 100);
+  CHECK(t.no_entry[static_cast<std::size_t>(NoEntry::Offset) - 1] == 100);
+}
+
+TEST_CASE("A fixed geometry that cannot be inserted is refused naming the field") {
+  Study st = outer_study();
+  st.input(Input::Sh) = Distribution::fixed(29.9);  // misfit 0.1 > c1 + c2 = 0.02
+  try {
+    validate(st);
+    FAIL("accepted parts that do not fit");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("cannot be inserted") && Catch::Contains("sh"));
+  }
+  // With spread, such parts are an outcome instead.
+  st.input(Input::Sh) = Distribution::uniform(29.9, 29.98);
+  const Tally t = run(st, 1, 0, 2000);
+  CHECK(t.no_entry[static_cast<std::size_t>(NoEntry::Parts) - 1] > 0);
+  CHECK(t.samples == 2000);
+}
+
+TEST_CASE("Wedge probability under normal theta0 equals the normal tail beyond the wedging threshold") {
+  Study st = outer_study();
+  const Geometry g = geometry_of(st);
+  const Holes h = holes_of(st);
+  // Thresholds of each tilt sign by bisection on the LP decision.
+  const double plus = threshold_tilt(g, h, 0.0005, 0.02);
+  const double minus = threshold_tilt(g, h, -0.0005, -0.02);
+  INFO("theta* = " << plus << ", " << minus);
+  REQUIRE(plus > 0);
+  REQUIRE(minus < 0);
+  // σ so that the wedge probability is about 5 %.
+  const double sigma = plus / 1.96;
+  st.input(Input::Theta0) = Distribution::normal(0.0, sigma);
+  const double p = normal_cdf(-plus / sigma) + normal_cdf(minus / sigma);
+  INFO("p = " << p);
+  // Every sample enters and reaches a two-point contact or the target (no
+  // third outcome would hide wedges).
+  const std::uint64_t n = 200;
+  const int repetitions = 200;
+  int covered = 0;
+  std::uint64_t wedges = 0;
+  for (int rep = 0; rep < repetitions; ++rep) {
+    const Tally t = run(st, 1000 + static_cast<std::uint64_t>(rep), 0, n);
+    REQUIRE(count(t, Outcome::DoesNotEnter) == 0);
+    const Summary s = summarise(st, t);
+    const Interval w = s.outcomes[static_cast<std::size_t>(index(Outcome::Wedges))].wilson95;
+    covered += (w.lo <= p && p <= w.hi) ? 1 : 0;
+    wedges += count(t, Outcome::Wedges);
+  }
+  const double coverage = wilson_coverage(n, p);
+  INFO("covered " << covered << " of " << repetitions << "; exact Wilson coverage at n = " << n
+                  << ": " << coverage << "; pooled rate " << static_cast<double>(wedges) / static_cast<double>(n * repetitions));
+  WARN("Wilson coverage: " << covered << " of " << repetitions << " intervals contain p = " << p
+                            << " (exact coverage at n = " << n << ": " << coverage << ")");
+  CHECK(covered >= 190);  // ≥ 95 % of 200 (issue 14)
+  // And the count is what the interval's exact coverage predicts (3 sd).
+  CHECK(std::abs(covered - repetitions * coverage) <=
+        3 * std::sqrt(repetitions * coverage * (1 - coverage)));
+  // The pooled 40000 samples estimate p itself.
+  const Interval pooled = wilson(wedges, n * repetitions, 3.29);  // 99.9 %
+  CHECK(pooled.lo <= p);
+  CHECK(p <= pooled.hi);
+}
+
+TEST_CASE("Shards and threads give the tally of one run bit for bit") {
+  Study st = outer_study();
+  st.input(Input::Sp) = Distribution::band_normal(30.0, -0.01, 0.01, false);
+  st.input(Input::Sh) = Distribution::fixed(30.0);
+  st.input(Input::R1Hole) = Distribution::band_uniform(5.0, 0.0, 0.0075);
+  st.input(Input::R2Hole) = Distribution::band_uniform(5.0, 0.0, 0.0075);
+  st.input(Input::Theta0) = Distribution::normal(0.0, 0.003);
+  st.input(Input::Eps0) = Distribution::uniform(-0.02, 0.02);
+  st.input(Input::Mu) = Distribution::truncated_normal(0.2, 0.05, 0.05, 0.4);
+  st.input(Input::Depth) = Distribution::uniform(5.0, 40.0);
+  st.capture = 0.01;
+  st.has_wrench = true;
+  st.input(Input::WrenchY) = Distribution::uniform(-2.0, 2.0);
+  const std::uint64_t N = 30000;
+  const Tally one = run(st, 11, 0, N, 1);
+  // Several outcomes occur, so equality says something.
+  int kinds = 0;
+  for (auto c : one.outcomes) kinds += c > 0;
+  CHECK(kinds >= 4);
+  CHECK(run(st, 11, 0, N, 2) == one);
+  CHECK(run(st, 11, 0, N, 3) == one);
+  for (std::uint64_t parts : {2u, 7u}) {
+    Tally merged(st.depth_bins);
+    for (std::uint64_t i = parts; i-- > 0;) {  // in reverse order: order does not matter
+      const IndexRange r = shard_range(N, i, parts);
+      merged.merge(run(st, 11, r.first, r.end, 2));
+    }
+    CHECK(merged == one);
+  }
+  CHECK_FALSE(run(st, 12, 0, N, 1) == one);
+}
+
+TEST_CASE("Shard ranges cover the samples without overlap") {
+  for (std::uint64_t n : {1u, 3u, 10u}) {
+    std::uint64_t next = 0;
+    for (std::uint64_t i = 0; i < n; ++i) {
+      const IndexRange r = shard_range(1001, i, n);
+      CHECK(r.first == next);
+      next = r.end;
+    }
+    CHECK(next == 1001);
+  }
+  CHECK_THROWS_AS(shard_range(10, 3, 3), InputError);
+}
+
+TEST_CASE("Wilson interval against a hand computation") {
+  // k = 10, n = 100, z = 1.96: centre (0.1 + 0.0192)/1.038416, half-width
+  // 1.96/1.038416·sqrt(0.0009 + 0.00009604) (Wilson 1927).
+  const Interval w = wilson(10, 100, 1.96);
+  const double d = 1 + 1.96 * 1.96 / 100;
+  const double c = (0.1 + 1.96 * 1.96 / 200) / d;
+  const double hw = 1.96 / d * std::sqrt(0.1 * 0.9 / 100 + 1.96 * 1.96 / 40000);
+  CHECK(w.lo == Approx(c - hw));
+  CHECK(w.hi == Approx(c + hw));
+  CHECK(w.lo == Approx(0.0552).margin(5e-5));  // the textbook value 0.0552 .. 0.1744
+  CHECK(w.hi == Approx(0.1744).margin(5e-5));
+  const Interval zero = wilson(0, 50);
+  CHECK(zero.lo == 0.0);
+  CHECK(zero.hi > 0.0);
+}
+
+TEST_CASE("The sensitivity ranks the input that decides the outcome first") {
+  Study st = outer_study();
+  st.input(Input::Theta0) = Distribution::normal(0.0, 0.004);  // decides wedging
+  st.input(Input::Mu) = Distribution::uniform(0.19, 0.21);     // barely matters
+  st.input(Input::Eps0) = Distribution::uniform(-0.001, 0.001);  // inside the capture: no effect
+  const Summary s = summarise(st, run(st, 5, 0, 20000, 2));
+  REQUIRE(s.sensitivity.size() == 3);
+  CHECK(s.sensitivity[0].input == Input::Theta0);
+  CHECK(s.sensitivity[0].failure > 0.3);
+  // θ0's effect is U-shaped (both tails wedge): a linear/logistic slope would
+  // miss it; the decile rates do not.
+  const auto& bins = s.sensitivity[0].bins;
+  const auto rate = [](const InputSensitivity::Bin& b) {
+    return double(b.outcomes[static_cast<std::size_t>(index(Outcome::Wedges))]) / double(b.samples);
+  };
+  CHECK(rate(bins[0]) > 0.5);
+  CHECK(rate(bins[9]) > 0.5);
+  CHECK(rate(bins[5]) < 0.1);
+  for (std::size_t k = 1; k < s.sensitivity.size(); ++k)
+    CHECK(std::abs(s.sensitivity[k].failure) < 0.01);
+}
+
+TEST_CASE("The two-contact closed form on the hot path agrees with the LP on sampled states") {
+  Study st = outer_study();
+  st.input(Input::Sp) = Distribution::uniform(29.97, 30.03);
+  st.input(Input::Sh) = Distribution::uniform(29.97, 30.03);
+  st.input(Input::R1Hole) = Distribution::uniform(5.005, 5.03);
+  st.input(Input::R2Hole) = Distribution::uniform(5.005, 5.03);
+  st.input(Input::R1Peg) = Distribution::uniform(4.9, 5.0);
+  st.input(Input::Theta0) = Distribution::uniform(-0.02, 0.02);
+  st.input(Input::Mu) = Distribution::uniform(0.05, 0.8);
+  int compared = 0, wedging = 0;
+  for (std::uint64_t i = 0; i < 5000; ++i) {
+    const SampleInputs in = draw(st, 21, i);
+    const SampleResult r = evaluate(st, in);
+    if (!r.two_point) continue;
+    Geometry g;
+    g.sp = in[Input::Sp], g.sh = in[Input::Sh], g.r1 = in[Input::R1Peg], g.r2 = in[Input::R2Peg];
+    g.mu = in[Input::Mu], g.l = r.depth;
+    const Holes h{in[Input::R1Hole], in[Input::R2Hole]};
+    std::vector<FrictionContact> cs;
+    const double theta = in[Input::Theta0];
+    const FormingDepth fd = forming_depth(g, h, theta);
+    for (Site s : kAllSites)
+      if (r.active.contains(s)) {
+        const SiteState at = site_state(g, h, Pose{fd.x0, fd.l, theta}, s);
+        cs.push_back({std::string(site_name(s)), at.p_OC, at.n, g.mu});
+      }
+    REQUIRE(cs.size() == 2);
+    CHECK(r.can_wedge == wedging_test(cs).possible);
+    ++compared;
+    wedging += r.can_wedge;
+  }
+  INFO(compared << " states, " << wedging << " wedging");
+  CHECK(compared > 1000);
+  CHECK(wedging > 100);
+  CHECK(compared - wedging > 100);
+}
