@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/state_wedging.hpp"
 #include "dualpeg/states.hpp"
 #include "dualpeg/tolerance.hpp"
 #include "dualpeg/wedging.hpp"
@@ -217,6 +218,15 @@ TEST_CASE("Wedge probability under normal theta0 equals the normal tail beyond t
   INFO("theta* = " << plus << ", " << minus);
   REQUIRE(plus > 0);
   REQUIRE(minus < 0);
+  // The states helper's onset search (state_wedging.hpp, its own bisection on
+  // the closed form) finds the same tilt for the pair that forms first.
+  int onsets = 0;
+  for (const TwoPointOnset& o : wedging_onsets(g, h, Tilt::Plus))
+    if (o.found && o.forms_first) {
+      CHECK(o.theta_exact == Approx(plus).epsilon(1e-9));
+      ++onsets;
+    }
+  CHECK(onsets == 1);
   // σ so that the wedge probability is about 5 %.
   const double sigma = plus / 1.96;
   st.input(Input::Theta0) = Distribution::normal(0.0, sigma);
@@ -362,6 +372,7 @@ TEST_CASE("The two-contact closed form on the hot path agrees with the LP on sam
       }
     REQUIRE(cs.size() == 2);
     CHECK(r.can_wedge == wedging_test(cs).possible);
+    CHECK(r.can_wedge == state_wedging(g, h, Pose{fd.x0, fd.l, theta}, r.active, false).result.possible);
     ++compared;
     wedging += r.can_wedge;
   }

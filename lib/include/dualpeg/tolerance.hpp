@@ -200,6 +200,8 @@ SampleResult evaluate(const Study& st, const SampleInputs& in);
 // (site_state: points and normals of the tilted parts): wedging.hpp's
 // two-contact closed form for two sites (the hot path, no LP), its exact LP
 // (wedging_possible) for three or more. Friction μ = g.mu at every contact.
+// The same decision as state_wedging(g, h, pose, active, false).result.possible
+// (state_wedging.hpp; tested equal) without its named contacts' allocations.
 bool sites_can_wedge(const Geometry& g, const Holes& h, const Pose& pose, SiteSet active);
 
 // ---------------------------------------------------------------- counts
