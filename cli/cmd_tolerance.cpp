@@ -153,8 +153,8 @@ void run_study(const ToleranceOptions& o) {
   std::optional<std::pair<std::uint64_t, std::uint64_t>> shard;
   if (!o.shard.empty()) {
     shard = parse_shard(o.shard);
-    if (o.json.empty() || o.json == "-")
-      throw InputError("--shard writes a partial result: give --json PART.json");
+    if (o.json.empty())
+      throw InputError("--shard writes a partial result: give --json PART.json (or - for stdout)");
     if (!o.svg.empty() || !o.png.empty())
       throw InputError("--shard writes a partial result; draw figures after 'tolerance merge'");
     range = shard_range(samples, shard->first, shard->second);
@@ -180,8 +180,9 @@ void run_study(const ToleranceOptions& o) {
                                  {"shards", {shard->first}},
                                  {"tally", tally_json(t)}};
     write_output(o.json, part.dump() + "\n");
-    std::cerr << fmt::format("dualpeg: shard {}/{}: samples [{}, {}) written to {}\n",
-                             shard->first, shard->second, range.first, range.end, o.json);
+    if (o.json != "-")
+      std::cerr << fmt::format("dualpeg: shard {}/{}: samples [{}, {}) written to {}\n",
+                               shard->first, shard->second, range.first, range.end, o.json);
     return;
   }
   write_report(st, samples, seed, t, o);

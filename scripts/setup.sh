@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libginac-dev coinor-libipopt-dev libnlopt-cxx-dev libnlopt-dev
   catch2 libbenchmark-dev libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
   gnuplot-nox
+  python3-distributed python3-pytest  # tolerance: dualpeg.tolerance(study, client) on Dask, its LocalCluster test
 )
 if [[ "${1:-}" == "--bench" ]]; then packages+=(python3-sympy); fi
 

@@ -33,3 +33,17 @@ if(TARGET dualpeg_verify)
   dualpeg_test_program(test_states states dualpeg dualpeg_verify fmt::fmt nlohmann_json::nlohmann_json)
 endif()
 dualpeg_test_program(test_tolerance tolerance dualpeg dualpeg_cli_support fmt::fmt nlohmann_json::nlohmann_json)
+# dualpeg.tolerance on a Dask LocalCluster (python/dualpeg/tolerance.py drives the command).
+# Debian's interpreter, where scripts/setup.sh installs python3-distributed.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "tolerance: dask LocalCluster of 2 workers equals one run"
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tolerance/test_dask.py)
+  set_tests_properties("tolerance: dask LocalCluster of 2 workers equals one run" PROPERTIES
+    ENVIRONMENT "DUALPEG_CLI=$<TARGET_FILE:dualpeg_cli>;PYTHONPATH=${PROJECT_SOURCE_DIR}/python;DUALPEG_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    TIMEOUT 300)
+endif()

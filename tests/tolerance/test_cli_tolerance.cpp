@@ -89,7 +89,7 @@ TEST_CASE("tolerance: bad study files exit 2 naming the field and line") {
   // Options.
   const auto ok = write("ok.toml", kStudy);
   CHECK(run("tolerance " + ok.string() + " --shard 3/3 --json x.json").status == 2);
-  CHECK(run("tolerance " + ok.string() + " --shard 0/2").status == 2);
+  CHECK(run("tolerance " + ok.string() + " --shard 0/2").status == 2);  // no --json
   CHECK(run("tolerance merge").status == 2);
 }
 
