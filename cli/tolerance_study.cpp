@@ -340,7 +340,9 @@ nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t
                           {"wilson95", {r.wilson95.lo, r.wilson95.hi}}};
   };
   nlohmann::json outcomes = nlohmann::json::object();
-  for (const auto& r : s.outcomes) outcomes[std::string(outcome_name(r.outcome))] = rate_json(r);
+  for (const auto& r : s.outcomes)  // jams only when a wrench says what is applied
+    if (r.outcome != Outcome::Jams || st.has_wrench)
+      outcomes[std::string(outcome_name(r.outcome))] = rate_json(r);
   nlohmann::json no_entry = nlohmann::json::object();
   for (NoEntry r : {NoEntry::Parts, NoEntry::Offset, NoEntry::Tilt})
     no_entry[std::string(no_entry_name(r))] = s.no_entry[static_cast<std::size_t>(r) - 1];
