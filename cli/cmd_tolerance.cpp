@@ -202,10 +202,11 @@ void merge_parts(const ToleranceOptions& o) {
     } catch (const nlohmann::json::parse_error& e) {
       throw InputError(fmt::format("{}: not JSON: {}", path, e.what()));
     }
-    if (!j.is_object() || j.value("format", "") != kPartialFormat || j.value("version", 0) != 1)
-      throw InputError(fmt::format("{}: not a dualpeg tolerance partial (format {} version 1)",
-                                   path, kPartialFormat));
     try {
+      if (!j.is_object() || !j.contains("format") || j.at("format") != kPartialFormat ||
+          !j.contains("version") || j.at("version") != 1)
+        throw InputError(fmt::format("{}: not a dualpeg tolerance partial (format {} version 1)",
+                                     path, kPartialFormat));
       const auto this_text = j.at("study_toml").get<std::string>();
       const auto this_samples = j.at("samples").get<std::uint64_t>();
       const auto this_seed = j.at("seed").get<std::uint64_t>();

@@ -173,8 +173,8 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
       st.depth_bins = static_cast<int>(b);
     } else if (key == "compliance") {
       throw at.error(
-          "the [compliance] table needs the insertion model (issue 13: dualpeg insert), which "
-          "has not landed; remove it for a geometry-only study");
+          "the [compliance] table needs the insertion model (issue 13: dualpeg insert), which is "
+          "not wired into tolerance studies yet; remove it for a geometry-only study");
     } else if (key == "wrench") {
       const toml::table* w = node.as_table();
       if (!w) throw at.error("must be a table [wrench] with X and Y");

@@ -25,7 +25,7 @@
 // the normal reading). The pegs are d (both, drawn independently), d1 and d2,
 // or r1 and r2; the holes D, D1 and D2, or R1 and R2. A diameter's law is
 // halved to the radius's. eps0 and theta0 default to 0, the wrench to none.
-// [compliance] is refused: it needs the insertion model (issue 13).
+// [compliance] is refused: it needs the insertion model (issue 13), not wired yet.
 // Errors: InputError "FILE:LINE: key: what is wrong".
 #pragma once
 

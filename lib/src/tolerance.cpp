@@ -421,7 +421,10 @@ SampleResult evaluate(const Study& st, const SampleInputs& in) {
       std::sin(std::abs(theta)) * (g.sp / 2 + (theta >= 0 ? g.r2 : g.r1)) + 1e-9 * scale;
   const auto bounds = offset_bounds(g, h, l_entry, theta);
   double lo = -std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& b : bounds) (b.lower ? lo = std::max(lo, b.x0_bound) : hi = std::min(hi, b.x0_bound));
+  for (const auto& b : bounds) {
+    if (b.lower) lo = std::max(lo, b.x0_bound);
+    else hi = std::min(hi, b.x0_bound);
+  }
   if (!(lo <= hi)) {
     out.no_entry = NoEntry::Tilt;
     return out;

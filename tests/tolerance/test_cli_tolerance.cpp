@@ -126,4 +126,12 @@ TEST_CASE("tolerance: merged shards give the report of one run byte for byte") {
   CHECK(run("tolerance merge " + (dir / "part0.json").string() + " " + (dir / "part1.json").string())
             .status == 2);
   CHECK(run("tolerance merge" + parts + " " + (dir / "part2.json").string()).status == 2);
+  // Files that are not partials.
+  for (const char* text : {"{}", "{\"format\": 3}", "[1, 2]", "not json"}) {
+    const auto bad = write("notpart.json", text);
+    const auto r = run("tolerance merge " + bad.string());
+    INFO(text << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("notpart.json"));
+  }
 }
