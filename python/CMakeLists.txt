@@ -20,7 +20,7 @@ target_link_libraries(dualpeg_python PRIVATE dualpeg_model dualpeg_solvers dualp
 
 # The pure-Python files, and _paths.py: the data directory relative to the
 # package (relocatable), one for the build tree and one for the install.
-set(python_sources __init__.py)
+set(python_sources __init__.py tolerance.py)
 foreach(f ${python_sources})
   configure_file(dualpeg/${f} ${package_dir}/${f} COPYONLY)
 endforeach()
@@ -37,5 +37,5 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py
      "${paths_header}\nDATA_FROM_PACKAGE = \"${data_from_install}\"\n")
 
 install(TARGETS dualpeg_python LIBRARY DESTINATION ${DUALPEG_PYTHON_INSTALL_DIR}/dualpeg)
-install(FILES ${package_dir}/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py
+install(FILES ${package_dir}/__init__.py ${package_dir}/tolerance.py ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py
         DESTINATION ${DUALPEG_PYTHON_INSTALL_DIR}/dualpeg)

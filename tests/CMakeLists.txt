@@ -36,7 +36,9 @@ dualpeg_test_program(test_insertion insertion dualpeg fmt::fmt nlohmann_json::nl
 dualpeg_test_program(test_sensor sensor dualpeg_model fmt::fmt)
 dualpeg_test_program(test_classifier classifier dualpeg fmt::fmt)
 
+dualpeg_test_program(test_tolerance tolerance dualpeg dualpeg_cli_support fmt::fmt nlohmann_json::nlohmann_json)
+
 add_subdirectory(package)  # install + find_package consumer (not a Catch2 program)
 if(DUALPEG_PYTHON)
-  add_subdirectory(python)  # pytest over the Python module
+  add_subdirectory(python)  # pytest over the Python module (and dualpeg.tolerance on Dask)
 endif()

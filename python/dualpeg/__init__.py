@@ -31,10 +31,11 @@ from ._dualpeg import (LINE_COLUMNS, MODES, STATUS_NAMES, Diagram, Geometry, Reg
                        diagram, torque_scale)
 from . import _dualpeg
 from ._paths import DATA_FROM_PACKAGE as _DATA_FROM_PACKAGE
+from .tolerance import tolerance  # noqa: F401  (Dask or local; drives the dualpeg command)
 
 __all__ = ["MODES", "LINE_COLUMNS", "STATUS_NAMES", "Geometry", "Region", "Diagram", "diagram",
            "classify", "envelope", "verify", "data_dir", "sensor_to_wrench", "classify_sensor",
-           "torque_scale"]
+           "torque_scale", "tolerance"]
 
 INF = _math.inf
 
