@@ -174,7 +174,7 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
   plot.curve(fz, "F_z (insertion force)", "lw 2.6 lc rgb '#1f4e9c'");
   plot.curve(fx, "F_x", "lw 2.2 lc rgb '#c0392b'");
   plot.curve(m, "M / r", "lw 2.2 lc rgb '#2c7a2c'");
-  if (r.outcome != Outcome::Inserted) {
+  if (r.outcome != InsertionOutcome::Inserted) {
     plot.vertical(r.depth, fmt::format("{} at l = {:.4g}", outcome_name(r.outcome), r.depth),
                   "dt 2 lw 2 lc rgb '#000000'");
     plot.point(r.depth, r.steps.back().wrench[1], std::string(outcome_name(r.outcome)), true);
@@ -227,7 +227,7 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
   plot.vertical(xl, "", "dt 2 lw 1.6 lc rgb '#555555'");
   for (const auto& name : order) plot.curve(paths[name], "path: " + name);
   const auto& end = r.steps.back();
-  if (r.outcome != Outcome::Inserted && end.diagram_point)
+  if (r.outcome != InsertionOutcome::Inserted && end.diagram_point)
     plot.point(end.diagram_point->x(), end.diagram_point->y(),
                fmt::format("{} (l = {:.3g})", outcome_name(r.outcome), end.pose.l));
   plot.render(path);

@@ -641,11 +641,11 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
 
 }  // namespace
 
-std::string_view outcome_name(Outcome o) {
+std::string_view outcome_name(InsertionOutcome o) {
   switch (o) {
-    case Outcome::Inserted: return "inserted";
-    case Outcome::Jammed: return "jammed";
-    case Outcome::Wedged: return "wedged";
+    case InsertionOutcome::Inserted: return "inserted";
+    case InsertionOutcome::Jammed: return "jammed";
+    case InsertionOutcome::Wedged: return "wedged";
   }
   return "?";
 }
@@ -772,7 +772,7 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
                             f.p_H - Eigen::Vector2d(st.pose.x0, st.pose.l), f.n_H, p.g.mu});
       const WedgingResult wr = wedging_test(contacts);
       const bool wedge = wr.possible;
-      out.outcome = wedge ? Outcome::Wedged : Outcome::Jammed;
+      out.outcome = wedge ? InsertionOutcome::Wedged : InsertionOutcome::Jammed;
       out.reason = fmt::format(
           "{} at depth {:.6g}: no sliding equilibrium with a push on {} ({})",
           wedge ? "wedged" : "jammed", st.pose.l, site_names(st.active),

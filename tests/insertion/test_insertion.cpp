@@ -182,7 +182,7 @@ TEST_CASE("dual pegs with a chamfer: checked at every step, centre far above giv
   InsertionProblem far = dual_problem();
   const InsertionResult a = insert(far);
   check_every_step(far, a);
-  REQUIRE(a.outcome == Outcome::Inserted);
+  REQUIRE(a.outcome == InsertionOutcome::Inserted);
   bool crossing = false, two_point = false;
   for (const auto& s : a.steps) {
     crossing = crossing || s.on_chamfer;
@@ -195,7 +195,7 @@ TEST_CASE("dual pegs with a chamfer: checked at every step, centre far above giv
   rcc.compliance = {10, 1e3, 0.0};
   const InsertionResult b = insert(rcc);
   check_every_step(rcc, b);
-  REQUIRE(b.outcome == Outcome::Inserted);
+  REQUIRE(b.outcome == InsertionOutcome::Inserted);
   for (const auto& s : b.steps) {
     INFO("depth " << s.pose.l);
     CHECK_FALSE(opposed_contacts(s));
@@ -260,7 +260,7 @@ TEST_CASE("single peg, two-point contact: the insertion force follows Whitney's 
   const InsertionProblem p = single_peg_problem();
   const InsertionResult r = insert(p);
   check_every_step(p, r);
-  REQUIRE(r.outcome == Outcome::Inserted);
+  REQUIRE(r.outcome == InsertionOutcome::Inserted);
   // Small angle, by hand (after Whitney 1982's two-point analysis), in the
   // frame O: the tip contact N1 at (x_t, 0) with normal −x, the mouth contact
   // N2 at (x_m, −l) with normal +x, friction μ·N up at both; the support at
@@ -349,7 +349,7 @@ TEST_CASE("a centre far above the tips with a tilt error: wedged shallow, jammed
   p.error = {-10, 0.01};  // the tips land centred: ε0 + Lc·sin θ0 ≈ 0
   const InsertionResult w = insert(p);
   check_every_step(p, w);
-  CHECK(w.outcome == Outcome::Wedged);
+  CHECK(w.outcome == InsertionOutcome::Wedged);
   CHECK(w.depth < 4.0);
   CHECK_FALSE(w.steps.back().sliding);
   CHECK(w.steps.back().state.mode == Mode::TwoPointInner);
@@ -361,7 +361,7 @@ TEST_CASE("a centre far above the tips with a tilt error: wedged shallow, jammed
   p.error = {-20, 0.005};
   const InsertionResult j = insert(p);
   check_every_step(p, j);
-  CHECK(j.outcome == Outcome::Jammed);
+  CHECK(j.outcome == InsertionOutcome::Jammed);
   CHECK(j.depth > 4.0);
   REQUIRE(j.steps.back().margin);
   CHECK(*j.steps.back().margin < 0);

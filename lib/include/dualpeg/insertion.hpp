@@ -68,7 +68,7 @@
 //   InsertionProblem p{g, Holes{5.025, 5.025}, Chamfer{0.5}, {kx, kθ, lc}, {ε0, θ0}, 10.0, 200};
 //   validate(p);                       // InputError naming the field
 //   InsertionResult r = insert(p);     // SolverError (with the depth) on failure
-//   r.outcome == Outcome::Inserted, r.peak_fz, r.steps[i].forces ...
+//   r.outcome == InsertionOutcome::Inserted, r.peak_fz, r.steps[i].forces ...
 #pragma once
 
 #include <Eigen/Core>
@@ -145,8 +145,8 @@ struct InsertionStep {
   bool ipopt = false;                                // stage 1 ran at this step
 };
 
-enum class Outcome { Inserted, Jammed, Wedged };
-std::string_view outcome_name(Outcome o);  // "inserted", "jammed", "wedged"
+enum class InsertionOutcome { Inserted, Jammed, Wedged };
+std::string_view outcome_name(InsertionOutcome o);  // "inserted", "jammed", "wedged"
 
 struct Phase {
   std::string state;  // the steps' label
@@ -163,7 +163,7 @@ struct InsertionStats {
 
 struct InsertionResult {
   std::vector<InsertionStep> steps;
-  Outcome outcome = Outcome::Inserted;
+  InsertionOutcome outcome = InsertionOutcome::Inserted;
   double depth = 0;     // where it ended (l of the last step)
   double peak_fz = 0;
   std::vector<Phase> phases;
