@@ -13,7 +13,7 @@ set(DUALPEG_PYTHON_INSTALL_DIR
     CACHE STRING "Where cmake --install puts the Python package (relative to the prefix, or absolute)")
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/dualpeg)
 
-pybind11_add_module(dualpeg_python MODULE src/module.cpp)
+pybind11_add_module(dualpeg_python MODULE NO_EXTRAS src/module.cpp)  # NO_EXTRAS: no LTO (serial LTRANS notes), no strip
 set_target_properties(dualpeg_python PROPERTIES OUTPUT_NAME _dualpeg
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(dualpeg_python PRIVATE dualpeg_model dualpeg_solvers dualpeg_verify fmt::fmt)

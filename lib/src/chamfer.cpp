@@ -7,19 +7,6 @@
 #include "dualpeg/errors.hpp"
 
 namespace dualpeg {
-namespace {
-
-// The same signs as parts.cpp (kept local: parts.cpp's are internal).
-double peg_sign(Peg p) { return p == Peg::Left ? -1.0 : 1.0; }
-double side_sign(Site s) { return s.side == Side::Outer ? peg_sign(s.peg) : -peg_sign(s.peg); }
-double side_x(const Geometry& g, Site s) {
-  return peg_sign(s.peg) * g.sp / 2 + side_sign(s) * (s.peg == Peg::Left ? g.r1 : g.r2);
-}
-double wall_x(const Geometry& g, const Holes& h, Site s) {
-  return peg_sign(s.peg) * g.sh / 2 + side_sign(s) * (s.peg == Peg::Left ? h.R1 : h.R2);
-}
-
-}  // namespace
 
 double Chamfer::height() const { return width == 0 ? 0.0 : width / std::tan(angle); }
 

@@ -1,5 +1,7 @@
 #include "dualpeg/contacts.hpp"
 
+#include "dualpeg/parts.hpp"
+
 #include <fmt/format.h>
 
 namespace dualpeg {
@@ -24,11 +26,8 @@ PositionForm z_form(const Contact& c) {
   return f;
 }
 
-std::string site_name(const Contact& c) {
-  return fmt::format("{}.{}.{}", c.peg == Peg::Left ? "left" : "right",
-                     c.side == Side::Outer ? "outer" : "inner",
-                     c.level == Level::Tip ? "tip" : "mouth");
-}
+// One table of site names: parts.cpp's, behind site_name(Site).
+std::string site_name(const Contact& c) { return std::string(site_name(site_of(c))); }
 
 std::string describe(const Contact& c) {
   return fmt::format("{} peg, {} side, {}", c.peg == Peg::Left ? "left" : "right",

@@ -21,6 +21,8 @@ void require_finite(double v, std::string_view field) {
     throw InputError(fmt::format("{} must be a finite number (got {})", field, v));
 }
 
+}  // namespace
+
 // −1 for the left peg, +1 for the right one.
 double peg_sign(Peg p) { return p == Peg::Left ? -1.0 : 1.0; }
 // Sign of the side's offset from its peg's axis: the outer side of the left peg
@@ -35,7 +37,6 @@ double wall_x(const Geometry& g, const Holes& h, Site s) {
   return peg_sign(s.peg) * g.sh / 2 + side_sign(s) * (s.peg == Peg::Left ? h.R1 : h.R2);
 }
 
-}  // namespace
 
 void validate(const Geometry& g, const Holes& h) {
   validate(g);

@@ -2,6 +2,7 @@
 // run (GiNaC's own order of terms follows hash values that change from run to
 // run), in forms a reader compares with the paper. Expected strings are written
 // by hand from the rules in verify/expr.hpp, never copied from the output.
+#include <unistd.h>
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -134,7 +135,8 @@ TEST_CASE("inputs the fuzzer found are refused with InputError or judged") {
 
 #ifdef DUALPEG_CLI
 TEST_CASE("two runs of dualpeg verify print the same bytes") {
-  const fs::path tmp = fs::temp_directory_path() / "dualpeg_determinism";
+  // One folder per process: concurrent runs of the suite must not share it.
+  const fs::path tmp = fs::temp_directory_path() / ("dualpeg_determinism-" + std::to_string(::getpid()));
   fs::remove_all(tmp);
   for (const char* run : {"a", "b"}) {
     const fs::path d = tmp / run;
@@ -162,5 +164,6 @@ TEST_CASE("two runs of dualpeg verify print the same bytes") {
   CHECK(cut(ra) == cut(rb));
   CHECK(ra.find("^(-1)") == std::string::npos);
   CHECK(ra.find("r^{-1}") == std::string::npos);
+  fs::remove_all(tmp);
 }
 #endif

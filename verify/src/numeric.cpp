@@ -262,7 +262,7 @@ std::vector<Quantity> quantities(const SectionFile& f, bool& needs_greek) {
     if (st.kind == Kind::Consequence && st.closed_form) {
       const LineForm L = line_of(st.printed[0], f.pegs, {});
       if (L.vertical) {
-        base.quantity = "x";
+        base.quantity = std::string("x");  // not = "x": GCC 12 -Wrestrict false positive (bug 105329)
         add(base, L.x, model.x, [](const Evaluated& e) { return e.plus.x; },
             [](const Evaluated& e) { return e.printed.x; });
       } else {

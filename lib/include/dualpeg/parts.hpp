@@ -147,6 +147,17 @@ struct OffsetBound {
 std::array<OffsetBound, 8> offset_bounds(const Geometry& g, const Holes& h, double l,
                                          double theta);
 
+// Signs and abscissae of the sites (shared by parts.cpp and chamfer.cpp).
+// −1 for the left peg, +1 for the right one.
+double peg_sign(Peg p);
+// Sign of the side's offset from its peg's axis: −1 for the left peg's outer
+// side and the right peg's inner side, +1 for the other two.
+double side_sign(Site s);
+// x of the peg's side in P (±Sp/2 ± r), and of its hole's wall on the same
+// side in H (±Sh/2 ± R).
+double side_x(const Geometry& g, Site s);
+double wall_x(const Geometry& g, const Holes& h, Site s);
+
 // Rigid-motion helpers of the pose (exact rotation).
 Eigen::Vector2d to_hole_frame(const Pose& pose, const Eigen::Vector2d& p_P);
 Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H);
