@@ -44,6 +44,9 @@ std::string line_text(const std::string& label, const verify::SymbolicLine& L) {
 }
 
 void run(const DeriveOptions& o) {
+  OutputPlan plan;  // the destination first: a bad --out is exit 2 before any work
+  plan.add("--out", o.out);
+  plan.check();
   const verify::ContactSet set = verify::parse_contact_set_toml(read_file(o.contacts), o.contacts);
   const std::string& name = set.name;
   const auto& cs = set.contacts;

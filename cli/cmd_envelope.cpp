@@ -53,14 +53,6 @@ std::vector<double> parse_list(const std::string& text, const std::string& what)
   return out;
 }
 
-// An integer in [lo, hi] by the one number grammar (no sign tricks, no hex).
-long parse_count(const std::string& text, const std::string& what, long lo, long hi) {
-  const double v = parse_number(text, what);
-  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
-    throw InputError(fmt::format("{} must be a whole number from {} to {} (got '{}')", what, lo, hi, echo(text)));
-  return static_cast<long>(v);
-}
-
 // Stage-by-stage progress on stderr, only when it is a terminal.
 class Progress {
  public:

@@ -17,6 +17,7 @@
 #include "dualpeg/verify/report.hpp"
 #include "support/command.hpp"
 #include "support/data_dir.hpp"
+#include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
 
@@ -109,10 +110,15 @@ void add_verify(CLI::App& app) {
                   "The paper's text ($$...$$ display math): report which equations the steps "
                   "check");
   cmd->add_option("--json", o->json, "Write the verdicts as JSON to FILE (- = stdout)");
-  cmd->add_option("--samples", o->samples, "Random geometries of the numeric cross-check")
-      ->check(CLI::Range(1L, 10000000L));
-  cmd->add_option("--threads", o->threads, "Threads of the numeric cross-check (same result)")
-      ->check(CLI::Range(1, 256));
+  cmd->add_option_function<std::string>(
+         "--samples", [o](const std::string& s) { o->samples = parse_count(s, "--samples", 1, 10000000); },
+         "Random geometries of the numeric cross-check, 1 to 10000000 (default 10000)")
+      ->type_name("N");
+  cmd->add_option_function<std::string>(
+         "--threads",
+         [o](const std::string& s) { o->threads = static_cast<int>(parse_count(s, "--threads", 1, 256)); },
+         "Threads of the numeric cross-check, 1 to 256 (same result for any)")
+      ->type_name("N");
   cmd->callback([o] { run(*o); });
 }
 

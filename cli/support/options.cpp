@@ -21,6 +21,13 @@ double parse_number(const std::string& text, const std::string& what) {
   return n.value;
 }
 
+long parse_count(const std::string& text, const std::string& what, long lo, long hi) {
+  const double v = parse_number(text, what);
+  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    throw InputError(fmt::format("{} must be a whole number from {} to {} (got '{}')", what, lo, hi, echo(text)));
+  return static_cast<long>(v);
+}
+
 double parse_ratio(const std::string& text, const std::string& what) {
   const Number n = read_number(text);
   if (n.status == NumberStatus::Malformed)

@@ -68,5 +68,8 @@ double parse_ratio(const std::string& text, const std::string& what);
 // Parses a finite number by the one grammar (dualpeg/parse.hpp); throws
 // InputError naming `what`.
 double parse_number(const std::string& text, const std::string& what);
+// A whole number in [lo, hi] by the same grammar (so no hex, no blanks, no sign
+// tricks: `1e6` is a million); throws InputError naming `what`.
+long parse_count(const std::string& text, const std::string& what, long lo, long hi);
 
 }  // namespace dualpeg::cli

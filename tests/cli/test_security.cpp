@@ -413,3 +413,29 @@ TEST_CASE("item 15: one number grammar, checked against strtod") {
   }
   REQUIRE(cli_test::run("classify --mode two-point-inner --wrench ' 0 , 10 , 0 '").status == 0);  // CSV-style blanks
 }
+
+TEST_CASE("items 5, 11, 15: the checker's readers are capped, its counts use the one grammar, derive checks --out first") {
+  // A derivation folder with one step file over the 4 MiB cap.
+  const fs::path d = fresh_dir("capped");
+  fs::copy(fs::path(DUALPEG_SOURCE_DIR) / "derivations", d / "derivations", fs::copy_options::recursive);
+  write_text(d / "derivations/2.1-one-point.toml", std::string(5u << 20, '#'));
+  auto r = run_argv({"verify", "--derivations", (d / "derivations").string()});
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("larger than 4 MiB"));
+  r = run_argv({"wedge", "--contacts", "/dev/zero"});
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("larger than 4 MiB"));
+  // Counts: the number grammar (no hex, no blanks), a whole number in range.
+  for (const char* bad : {"0x10", " 10", "2.5", "0"}) {
+    r = run_argv({"verify", "--samples", bad});
+    REQUIRE(r.status == 2);
+    REQUIRE_THAT(r.err, Contains("--samples"));
+  }
+  r = run_argv({"states", "--D", "10.05", "--depth-range", "1:5", "--samples", "0x10"});
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("--samples must be a number"));
+  // derive refuses an unwritable --out before reading the contacts (which here do not exist).
+  r = run_argv({"derive", "--contacts", "no-such.toml", "--out", "nodir/x.txt"});
+  REQUIRE(r.status == 2);
+  REQUIRE_THAT(r.err, Contains("cannot write nodir/x.txt"));
+}

@@ -1,4 +1,5 @@
 #include "dualpeg/verify/contact_set.hpp"
+#include "text_file.hpp"
 
 #include <fmt/format.h>
 
@@ -189,11 +190,7 @@ ContactSet parse_contact_set_toml(const std::string& text, const std::string& pa
 }
 
 ContactSet read_contact_set(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the contacts file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_contact_set_toml(ss.str(), path);
+  return parse_contact_set_toml(read_text_file(path, "contacts file"), path);
 }
 
 }  // namespace dualpeg::verify

@@ -1,4 +1,5 @@
 #include "dualpeg/verify/derivation.hpp"
+#include "text_file.hpp"
 
 #include <fmt/format.h>
 
@@ -302,11 +303,7 @@ SectionFile parse_section_toml(const std::string& text, const std::string& path)
 }
 
 SectionFile read_section_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the derivation file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_section_toml(ss.str(), path);
+  return parse_section_toml(read_text_file(path, "derivation file"), path);
 }
 
 std::vector<SectionFile> link_derivations(std::vector<SectionFile> files) {

@@ -1,4 +1,5 @@
 #include "dualpeg/verify/paper.hpp"
+#include "text_file.hpp"
 
 #include <fmt/format.h>
 
@@ -23,15 +24,7 @@ std::string at(const std::string& path, const toml::node& n) {
   return fmt::format("{}:{}", path, n.source().begin.line);
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (ss.str().size() > (4u << 20))
-    throw InputError(fmt::format("{}: larger than 4 MiB; not a derivation file", path));
-  return ss.str();
-}
+std::string slurp(const std::string& path) { return read_text_file(path, "derivation file"); }
 
 void only_keys(const toml::table& t, const std::string& path, const std::set<std::string>& keys,
                const std::string& what) {
