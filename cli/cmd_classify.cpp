@@ -38,12 +38,8 @@ struct ClassifyOptions {
 };
 
 Eigen::Vector3d parse_wrench(const std::string& text, double r) {
-  const auto parts = split_fields(text);
-  if (!parts || parts->size() != 3)
-    throw InputError(fmt::format("--wrench must be FX,FZ,M (three numbers), got '{}'", echo(text)));
-  const Eigen::Vector3d w{parse_number(std::string((*parts)[0]), "--wrench FX"),
-                          parse_number(std::string((*parts)[1]), "--wrench FZ"),
-                          parse_number(std::string((*parts)[2]), "--wrench M")};
+  const auto n = parse_numbers(text, "--wrench", {"FX", "FZ", "M"}, 3);
+  const Eigen::Vector3d w{n[0], n[1], n[2]};
   if (const std::string why = wrench_problem(w, r); !why.empty()) throw InputError("--wrench: " + why);
   return w;
 }

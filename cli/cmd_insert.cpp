@@ -25,41 +25,27 @@ struct InsertOptions {
   std::string json, csv, svg, png;
 };
 
-// "A,B,C" into numbers, each named for the message.
-std::vector<double> parse_list(const std::string& text, const std::string& flag,
-                               const std::vector<std::string>& names, std::size_t required) {
-  std::vector<std::string> parts;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
-  if (parts.size() < required || parts.size() > names.size())
-    throw InputError(fmt::format("{} expects {} (got '{}')", flag, fmt::join(names, ","), text));
-  std::vector<double> out;
-  for (std::size_t i = 0; i < parts.size(); ++i)
-    out.push_back(parse_number(parts[i], fmt::format("{} {}", flag, names[i])));
-  return out;
-}
-
 InsertionProblem problem_from(const InsertOptions& o) {
   InsertionProblem p;
-  // The depth is the run's: --l is not asked for (the geometry needs a value).
-  GeometryOptions geometry = o.geometry;
-  if (!geometry.l && (geometry.mu || geometry.d || geometry.r1 || geometry.sp || geometry.sh))
-    geometry.l = 1.0;
-  const PartsSpec parts = resolve_parts(geometry, Mode::TwoPointInner);
+  // The depth is the run's (the steps): the geometry's l is not used, the
+  // nominal end depth stands in for it.
+  const double depth_max = parse_number(o.depth_max, "--depth-max");
+  if (!(depth_max > 0)) throw InputError(fmt::format("--depth-max must be > 0 (got {})", depth_max));
+  const PartsSpec parts = resolve_parts(o.geometry, Mode::TwoPointInner, depth_max);
   if (!parts.holes)
     throw InputError("insert needs the holes: give --D (or --R1 and --R2) or D, R1, R2 in --geometry");
   p.g = parts.g;
   p.holes = *parts.holes;
-  const auto ch = parse_list(o.chamfer, "--chamfer", {"W", "ANGLE"}, 1);
+  const auto ch = parse_numbers(o.chamfer, "--chamfer", {"W", "ANGLE"}, 1);
   p.chamfer.width = ch[0];
   if (ch.size() > 1) {
     if (!(ch[1] > 0 && ch[1] < 90))
       throw InputError(fmt::format("--chamfer ANGLE must be between 0 and 90 degrees (got {})", ch[1]));
     p.chamfer.angle = ch[1] * std::numbers::pi / 180;
   }
-  const auto k = parse_list(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
+  const auto k = parse_numbers(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
   p.compliance = {k[0], k[1], k[2]};
-  const auto e = parse_list(o.error, "--error", {"EPS0", "THETA0"}, 2);
+  const auto e = parse_numbers(o.error, "--error", {"EPS0", "THETA0"}, 2);
   p.error = {e[0], e[1]};
   p.depth_max = parse_number(o.depth_max, "--depth-max");
   const double steps = parse_number(o.steps, "--steps");

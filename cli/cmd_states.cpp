@@ -108,11 +108,8 @@ StatesResult compute(StatesOptions o) {
       throw InputError(fmt::format("--tilt must satisfy |THETA| < pi/2 (got {})", *o.tilt));
     res.tilt = *o.tilt;
   }
-  // The depth stands in for the geometry's l (which the pegs' flags require).
-  const auto& go = o.geometry;
-  if (go.mu || go.d || go.r1 || go.r2 || go.sp || go.sh) o.geometry.l = first_depth;
-  PartsSpec parts = resolve_parts(o.geometry, Mode::TwoPointOuter);
-  parts.g.l = first_depth;
+  // The depth stands in for the geometry's l.
+  const PartsSpec parts = resolve_parts(o.geometry, Mode::TwoPointOuter, first_depth);
   if (!parts.holes)
     throw InputError(
         "states needs the holes: give --D (or --R1 and --R2), or D (or R1, R2) in the geometry "
@@ -295,7 +292,7 @@ std::string summary(const StatesResult& r) {
 
 // The mode map: |theta_max| (mrad) against depth, one colour per state, the
 // depths where the state can wedge shaded, tilt "-" drawn below the axis.
-void plot_map(const StatesResult& r, const std::string& path) {
+void plot_map(const StatesResult& r, const std::string& path, PlotFormat format) {
   Plot p(fmt::format("Largest tilt and contact state: r_1 = {}, r_2 = {}, S_p = {}, R_1 = {}, "
                      "R_2 = {}, S_h = {}, μ = {}",
                      r.g.r1, r.g.r2, r.g.sp, r.h.R1, r.h.R2, r.g.sh, r.g.mu));
@@ -308,6 +305,7 @@ void plot_map(const StatesResult& r, const std::string& path) {
     for (const auto& t : d.tilts) ymax = std::max(ymax, 1e3 * std::abs(t.largest.theta));
   ymax = ymax > 0 ? 1.1 * ymax : 1;
   p.set_range(r.range_lo, r.range_hi, -ymax, ymax);
+  bool wedging_titled = false;  // the legend names the shaded zone once
   for (int ti = 0; ti < 2; ++ti) {
     const auto at = [&](std::size_t i) -> const TiltResult& {
       return r.depths[i].tilts[static_cast<std::size_t>(ti)];
@@ -322,8 +320,8 @@ void plot_map(const StatesResult& r, const std::string& path) {
           poly.emplace_back(r.depths[i].depth, 1e3 * at(i).largest.theta);
         poly.emplace_back(r.depths[end - 1].depth, 0.0);
         poly.emplace_back(r.depths[start].depth, 0.0);
-        p.polygon(poly, ti == 0 && start == 0 ? "wedging possible" : "",
-                  "fc rgb '#f4c7c3' fs solid 0.6 noborder");
+        p.polygon(poly, wedging_titled ? "" : "wedging possible", "fc rgb '#f4c7c3' fs solid 0.6 noborder");
+        wedging_titled = true;
       }
       start = end;
     }
@@ -347,7 +345,7 @@ void plot_map(const StatesResult& r, const std::string& path) {
       start = end;
     }
   }
-  p.render(path);
+  p.render(path, format);
 }
 
 void add_states(CLI::App& app) {
@@ -357,7 +355,7 @@ void add_states(CLI::App& app) {
   add_geometry_options(*cmd, o->geometry);
   cmd->add_option_function<std::string>(
          "--depth", [o](const std::string& s) { o->depth = parse_number(s, "--depth"); },
-         "insertion depth of the tips' midpoint below the mouths (> 0)")
+         "insertion depth of the tips' midpoint below the mouths (> 0; it stands in for a geometry file's l)")
       ->type_name("L");
   cmd->add_option_function<std::string>(
          "--tilt", [o](const std::string& s) { o->tilt = parse_number(s, "--tilt"); },
@@ -378,8 +376,8 @@ void add_states(CLI::App& app) {
     if ((!o->svg.empty() || !o->png.empty()) && o->depth_range.empty())
       throw InputError("--svg and --png draw the mode map: they need --depth-range A:B");
     const StatesResult r = compute(*o);
-    for (const auto& path : {o->svg, o->png})
-      if (!path.empty()) plot_map(r, path);
+    if (!o->svg.empty()) plot_map(r, o->svg, PlotFormat::Svg);
+    if (!o->png.empty()) plot_map(r, o->png, PlotFormat::Png);
     if (!o->csv.empty()) write_output(o->csv, to_csv(r));
     if (!o->json.empty()) write_output(o->json, to_json(r).dump(2) + "\n");
     if (o->json != "-" && o->csv != "-") std::cout << summary(r);

@@ -40,6 +40,10 @@ std::string unknown_subcommand(CLI::App& app, int argc, char** argv) {
                      dualpeg::echo(argv[1]), names);
 }
 
+// A message on one line: a library's own detail after a line break (GiNaC's
+// parser appends the C++ function it failed in) is dropped.
+std::string_view first_line(std::string_view what) { return what.substr(0, what.find('\n')); }
+
 int run(int argc, char** argv) {
   CLI::App app{
       "dualpeg: jamming analysis of dual peg-in-hole insertion (paper 'Jamming Diagram of Dual "
@@ -73,13 +77,13 @@ int main(int argc, char** argv) {
     status = run(argc, argv);
     dualpeg::cli::finish_standard_output();
   } catch (const dualpeg::InputError& e) {
-    std::cerr << "dualpeg: " << e.what() << "\n";
+    std::cerr << "dualpeg: " << first_line(e.what()) << "\n";
     status = 2;
   } catch (const dualpeg::SolverError& e) {
-    std::cerr << "dualpeg: solver failure: " << e.what() << "\n";
+    std::cerr << "dualpeg: solver failure: " << first_line(e.what()) << "\n";
     status = 3;
   } catch (const std::exception& e) {
-    std::cerr << "dualpeg: internal error: " << e.what() << "\n";
+    std::cerr << "dualpeg: internal error: " << first_line(e.what()) << "\n";
     status = 3;
   }
   if (status != 2) {

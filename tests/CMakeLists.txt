@@ -38,6 +38,16 @@ dualpeg_test_program(test_classifier classifier dualpeg fmt::fmt)
 
 dualpeg_test_program(test_tolerance tolerance dualpeg dualpeg_cli_support fmt::fmt nlohmann_json::nlohmann_json)
 
+# The hostile-input probe (tests/cli/probe.py): some 700 runs of the command with
+# bad numbers, paths, special files and files; every one must be a clean refusal
+# or a valid run (in the sanitizer build too, where it also finds memory errors).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "cli: hostile-input probe"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/probe.py $<TARGET_FILE:dualpeg_cli>)
+  set_tests_properties("cli: hostile-input probe" PROPERTIES TIMEOUT 1200)
+endif()
+
 add_subdirectory(package)  # install + find_package consumer (not a Catch2 program)
 if(DUALPEG_PYTHON)
   add_subdirectory(python)  # pytest over the Python module (and dualpeg.tolerance on Dask)

@@ -10,6 +10,7 @@
 #include "dualpeg/geometry.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/output.hpp"
+#include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
 
@@ -26,6 +27,22 @@ long parse_count(const std::string& text, const std::string& what, long lo, long
   if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
     throw InputError(fmt::format("{} must be a whole number from {} to {} (got '{}')", what, lo, hi, echo(text)));
   return static_cast<long>(v);
+}
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& what,
+                                  const std::vector<std::string>& names, std::size_t required) {
+  // Fields as in a CSV row (wrench_csv.hpp: blanks around a field and quotes allowed).
+  const auto fields = split_fields(text);
+  const std::vector<std::string> parts = fields ? std::vector<std::string>(fields->begin(), fields->end())
+                                                : std::vector<std::string>{};
+  if (!fields || parts.size() < required || parts.size() > names.size())
+    throw InputError(fmt::format("{} must be {} ({}{} numbers; got '{}')", what, fmt::join(names, ","),
+                                 required == names.size() ? "" : fmt::format("{} to ", required),
+                                 names.size(), echo(text)));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    out.push_back(parse_number(parts[i], fmt::format("{} {}", what, names[i])));
+  return out;
 }
 
 double parse_ratio(const std::string& text, const std::string& what) {
@@ -65,7 +82,7 @@ void add_geometry_options(CLI::App& cmd, GeometryOptions& o) {
 }
 
 Geometry parse_geometry_toml(std::string_view text, const std::string& source_name,
-                             std::optional<Holes>* holes) {
+                             std::optional<Holes>* holes, std::optional<double> depth) {
   toml::table table;
   try {
     table = toml::parse(text, source_name);
@@ -112,7 +129,7 @@ Geometry parse_geometry_toml(std::string_view text, const std::string& source_na
   };
   Geometry g;
   g.mu = need(mu, "mu");
-  g.l = need(l, "l");
+  g.l = depth ? *depth : need(l, "l");
   g.sp = need(sp, "sp");
   g.sh = need(sh, "sh");
   if (d) {
@@ -139,8 +156,9 @@ Geometry parse_geometry_toml(std::string_view text, const std::string& source_na
   return g;
 }
 
-Geometry read_geometry_file(const std::string& path, std::optional<Holes>* holes) {
-  return parse_geometry_toml(read_file(path), path, holes);
+Geometry read_geometry_file(const std::string& path, std::optional<Holes>* holes,
+                            std::optional<double> depth) {
+  return parse_geometry_toml(read_file(path), path, holes, depth);
 }
 
 Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
@@ -179,14 +197,15 @@ Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
   return g;
 }
 
-PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback) {
+PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback, std::optional<double> depth) {
+  if (depth && o.l) throw InputError("this command takes the depth from its own option, not --l");
   PartsSpec parts;
   GeometryOptions pegs = o;
   pegs.hole_d = pegs.hole_r1 = pegs.hole_r2 = std::nullopt;
   pegs.any_spacing = true;  // the condition is the mode's, not the parts'
   if (!o.file.empty()) {
     pegs.file.clear();
-    const Geometry from_file = read_geometry_file(o.file, &parts.holes);
+    const Geometry from_file = read_geometry_file(o.file, &parts.holes, depth);
     // Flags override the file (resolve_geometry's rule), so start from it.
     if (!pegs.mu) pegs.mu = from_file.mu;
     if (!pegs.l) pegs.l = from_file.l;
@@ -197,7 +216,9 @@ PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback) {
       if (!pegs.r2) pegs.r2 = from_file.r2;
     }
   }
+  if (depth && (pegs.mu || pegs.d || pegs.r1 || pegs.r2 || pegs.sp || pegs.sh)) pegs.l = depth;
   parts.g = resolve_geometry(pegs, fallback);
+  if (depth) parts.g.l = *depth;
   if (o.hole_d && (o.hole_r1 || o.hole_r2))
     throw InputError("give either --D or --R1 and --R2, not both");
   if ((o.hole_r1 || o.hole_r2) && !(o.hole_r1 && o.hole_r2))

@@ -35,22 +35,29 @@ void add_geometry_options(CLI::App& cmd, GeometryOptions& o);
 // The validated geometry for the mode (file, flags, defaults; condition check).
 Geometry resolve_geometry(const GeometryOptions& o, Mode m);
 // Reads a geometry file; throws InputError "FILE:LINE: ..." on bad content.
-Geometry read_geometry_file(const std::string& path, std::optional<Holes>* holes = nullptr);
+// With depth given (a command that takes the depth from its own option) the
+// file's l is not needed and depth stands in for it.
+Geometry read_geometry_file(const std::string& path, std::optional<Holes>* holes = nullptr,
+                            std::optional<double> depth = std::nullopt);
 // Parses geometry TOML text (used by read_geometry_file and the fuzzer). The
 // hole keys D (both holes' diameter) or R1 and R2 are read into *holes; when
 // holes is null they are refused (the command does not use holes).
 Geometry parse_geometry_toml(std::string_view text, const std::string& source_name,
-                             std::optional<Holes>* holes = nullptr);
+                             std::optional<Holes>* holes = nullptr,
+                             std::optional<double> depth = std::nullopt);
 
 // The pegs and, when given (--D | --R1 --R2, or the file's D | R1, R2), the
 // holes, validated together (parts.hpp: validate). Without pegs' options or a
 // file the pegs are default_geometry(fallback). The mode condition is not
-// checked: with holes the state follows from the parts (states.hpp).
+// checked: with holes the state follows from the parts (states.hpp). A command
+// that takes the depth from its own option (states --depth, insert) passes it
+// as depth: it stands in for l (the file's l is then not needed, --l refused).
 struct PartsSpec {
   Geometry g;
   std::optional<Holes> holes;
 };
-PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback);
+PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback,
+                        std::optional<double> depth = std::nullopt);
 
 // --mode MODE (required).
 void add_mode_option(CLI::App& cmd, std::string& mode);
@@ -71,5 +78,9 @@ double parse_number(const std::string& text, const std::string& what);
 // A whole number in [lo, hi] by the same grammar (so no hex, no blanks, no sign
 // tricks: `1e6` is a million); throws InputError naming `what`.
 long parse_count(const std::string& text, const std::string& what, long lo, long hi);
+// "A,B,C": required to names.size() numbers by the same grammar, each named
+// "what NAME" in a message (an empty field, as in "1,,2" or "1,", is refused).
+std::vector<double> parse_numbers(const std::string& text, const std::string& what,
+                                  const std::vector<std::string>& names, std::size_t required);
 
 }  // namespace dualpeg::cli

@@ -31,12 +31,12 @@ std::string lower(std::string s) {
 // "X,Y,Z" (n numbers) for an option; throws InputError naming it.
 template <int N>
 Eigen::Matrix<double, N, 1> parse_vector(const std::string& text, const std::string& what) {
-  const auto parts = split_fields(text);
-  if (!parts || static_cast<int>(parts->size()) != N)
-    throw InputError(fmt::format("{} must be {} comma-separated numbers (got '{}')", what, N, echo(text)));
-  Eigen::Matrix<double, N, 1> v;
-  for (int i = 0; i < N; ++i) v(i) = parse_number(std::string((*parts)[static_cast<std::size_t>(i)]), what);
-  return v;
+  static_assert(N == 3 || N == 6);
+  static const std::vector<std::string> names =
+      N == 3 ? std::vector<std::string>{"X", "Y", "Z"}
+             : std::vector<std::string>{"FX", "FY", "FZ", "TX", "TY", "TZ"};
+  const auto n = parse_numbers(text, what, names, N);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(n.data());
 }
 
 constexpr std::array<const char*, 6> kComponents = {"Fx", "Fy", "Fz", "Tx", "Ty", "Tz"};
@@ -54,6 +54,11 @@ Columns find_columns(const std::vector<std::string_view>& header, const SensorCs
     throw InputError(fmt::format("--sensor-columns must name six columns FX,FY,FZ,TX,TY,TZ (got '{}')",
                                  echo(o.columns)));
   std::vector<std::string> names(parsed->begin(), parsed->end());
+  for (std::size_t i = 0; i < 6; ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (lower(names[i]) == lower(names[j]))
+        throw InputError(fmt::format("--sensor-columns names '{}' twice (for {} and {})", echo(names[i]),
+                                     kComponents[j], kComponents[i]));
   const auto find = [&](const std::string& name) -> std::optional<std::size_t> {
     for (std::size_t i = 0; i < header.size(); ++i)
       if (lower(std::string(header[i])) == lower(name)) return i;
@@ -101,9 +106,11 @@ CLI::Option* add_sensor_options(CLI::App& cmd, SensorCsvOptions& o) {
   add("--torque-unit", o.torque_unit, "torque unit of the log (default N*m)", "N*m|N*mm");
   add("--length-unit", o.length_unit, "length unit of the geometry and the offsets (default mm)", "mm|m");
   add("--bias", o.bias, "subtract this sample first (sensor frame, the log's units)", "FX,FY,FZ,TX,TY,TZ");
-  auto* n = cmd.add_option("--bias-samples", o.bias_samples, "the bias is the mean of the first N rows")
+  auto* n = cmd.add_option_function<std::string>(
+                    "--bias-samples",
+                    [&o](const std::string& s) { o.bias_samples = parse_count(s, "--bias-samples", 0, 1'000'000'000); },
+                    "the bias is the mean of the first N rows (0 to 1000000000)")
                 ->type_name("N")
-                ->check(CLI::Range(0L, 1000000000L))
                 ->needs(sensor);
   if (auto* b = cmd.get_option_no_throw("--bias")) n->excludes(b);
   if (auto* off = cmd.get_option_no_throw("--sensor-offset"))

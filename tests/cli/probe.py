@@ -36,8 +36,9 @@ MODES = ["one-point", "two-point-inner", "two-point-outer", "three-point-outer",
 
 
 class Case:
-    def __init__(self, args, want, out=None, stdin=None, setup=None, label=None):
+    def __init__(self, args, want, out=None, stdin=None, setup=None, label=None, stdout=None):
         self.args, self.want, self.out, self.stdin, self.setup = args, want, out, stdin, setup
+        self.stdout = stdout  # a path to open as standard output (e.g. /dev/full)
         self.label = label or " ".join(a if len(a) < 40 else a[:37] + "..." for a in args)
 
 
@@ -138,6 +139,137 @@ def cases(d):
     for mode in MODES:
         c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
+    return c + model_cases(d)
+
+
+HOLES = ["--D", "10.05"]
+INSERT = ["insert", "--D", "10.05", "--chamfer", "0.5", "--compliance", "10,1e4,50", "--error", "0.3,0.002",
+          "--depth-max", "4", "--steps", "20"]
+
+
+def with_value(argv, flag, value):
+    """argv with the value after flag replaced (or flag and value appended)."""
+    a = list(argv)
+    if flag in a:
+        a[a.index(flag) + 1] = value
+    else:
+        a += [flag, value]
+    return a
+
+
+def model_cases(d):
+    """The subcommands of the part-geometry model: states, wedge, insert, tolerance (and merge),
+    classify --sensor and --mode auto, each with hostile numbers, paths and files."""
+    c = []
+    states = ["states"] + HOLES + ["--depth", "5"]
+    study = d + "/study.toml"
+    for flag, extra in [("--D", ["0", "-1", "10", "9"]), ("--depth", ["0", "-1", "1e308"]),
+                        ("--tilt", ["1.5708", "-2", "1e308"])]:
+        for bad in BAD_NUMBERS + extra:
+            c.append(Case(with_value(states, flag, bad), 2))
+    for flag in ["--R1", "--R2"]:
+        for bad in ["5", "4.9", "nan", "inf", "1e-320", "25"]:
+            c.append(Case(["states", "--R1", "5.02", "--R2", "5.02", "--depth", "5"][:0] +
+                          with_value(["states", "--R1", "5.02", "--R2", "5.02", "--depth", "5"], flag, bad), 2))
+    c.append(Case(["states", "--D", "10.05", "--R1", "5.02", "--depth", "5"], 2))
+    for bad in ["2:1", "0:1", "nan:5", "1:inf", "1:1e999", "", "1", "-1:5"]:
+        c.append(Case(["states"] + HOLES + ["--depth-range", bad, "--samples", "10"], 2))
+    for bad in ["1", "0", "-3", "1e8", "2.5", "", "nan", "0x10"]:
+        c.append(Case(["states"] + HOLES + ["--depth-range", "1:5", "--samples", bad], 2))
+    c.append(Case(["states"] + HOLES + ["--depth", "5", "--svg", d + "/m.svg"], 2, out=d + "/m.svg"))
+    c.append(Case(["states", "--depth", "5"], 2))
+    c.append(Case(["states"] + HOLES + ["--depth", "5", "--depth-range", "1:5"], 2))
+    for opt, ext in [("--json", ".json"), ("--csv", ".csv"), ("--svg", ".svg"), ("--png", ".png")]:
+        sweep = ["states"] + HOLES + ["--depth-range", "1:5", "--samples", "20"]
+        for bad in ["nodir/x" + ext, d, "", d + "/file.txt/x" + ext, "/dev/full"]:
+            c.append(Case(sweep + [opt, bad], 2, out=bad if bad and bad != d else None))
+        c.append(Case(sweep + [opt, d + "/x$(touch PWNED)`touch PWNED`'\"\n" + ext], 0,
+                      out=d + "/x$(touch PWNED)`touch PWNED`'\"\n" + ext))
+        c.append(Case(sweep + [opt, "/dev/null"], 0))
+    c.append(Case(["states"] + HOLES + ["--depth", "5", "--json", d + "/fifo"], 0, setup="fifo"))
+    c.append(Case(["states"] + HOLES + ["--depth", "5", "--json", "-"], 2, stdout="/dev/full"))
+    c.append(Case(["states"] + HOLES + ["--depth", "5"], 2, stdout="/dev/full"))
+    c.append(Case(["states", "--geometry", d + "/holes-nan.toml", "--depth", "5"], 2))
+    c.append(Case(["states", "--geometry", d + "/holes-overlap.toml", "--depth", "5"], 2))
+    c.append(Case(["states", "--geometry", d + "/holes.toml", "--depth", "5", "--json", d + "/s.json"], 0,
+                  out=d + "/s.json"))
+    # Modes from the geometry.
+    c.append(Case(["classify"] + HOLES + ["--mode", "auto", "--wrench", "1,10,3"], 0))
+    c.append(Case(["classify"] + HOLES + ["--mode", "four-point", "--wrench", "1,10,3"], 2))
+    c.append(Case(["classify", "--mode", "auto", "--wrench", "1,10,3"], 2))
+    c.append(Case(["diagram"] + HOLES + ["--mode", "auto", "--json", d + "/dg.json"], 0, out=d + "/dg.json"))
+    # Contact sets.
+    for bad in ["nope.toml", d, "/dev/zero", "", d + "/bin.toml", d + "/deep.toml", d + "/big.toml",
+                d + "/contacts-unknown.toml", d + "/contacts-nan.toml", d + "/contacts-none.toml",
+                d + "/contacts-inject.toml", d + "/contacts-deepexpr.toml", d + "/contacts-many.toml"]:
+        c.append(Case(["wedge", "--contacts", bad], 2))
+    c.append(Case(["wedge", "--contacts", d + "/contacts.toml", "--json", d + "/w.json"], 0, out=d + "/w.json"))
+    c.append(Case(["wedge", "--contacts", d + "/contacts.toml", "--json", "nodir/w.json"], 2))
+    c.append(Case(["wedge", "--contacts", d + "/contacts.toml", "--mu", "nan"], 2))
+    # Insertion.
+    for flag, bads in [("--compliance", ["0,1e4,50", "-10,1e4,50", "10,nan,50", "10,1e4", "10,1e4,50,1", "10,,50",
+                                         "10,inf,50", "10,1e4,-1", "", "1e-320,1e4,50"]),
+                       ("--error", ["nan,0", "0.3", "0.3,2", "1e999,0", "50,0", "0.3,0.002,1", ""]),
+                       ("--chamfer", ["-1", "nan", "0.5,0", "0.5,90", "0.5,-45", "0.5,", "100", ""]),
+                       ("--depth-max", ["0", "-1", "nan", "inf", "1e-320", ""]),
+                       ("--steps", ["0", "-5", "2.5", "1e12", "nan", "", "0x10"])]:
+        for bad in bads:
+            c.append(Case(with_value(INSERT, flag, bad), 2))
+    c.append(Case(["insert", "--chamfer", "0.5", "--compliance", "10,1e4,50", "--depth-max", "4"], 2))
+    for opt, ext in [("--json", ".json"), ("--csv", ".csv"), ("--svg", ".svg"), ("--png", ".png")]:
+        for bad in ["nodir/x" + ext, d, d + "/file.txt/x" + ext, "/dev/full"]:
+            c.append(Case(INSERT + [opt, bad], 2, out=bad if bad != d else None))
+        c.append(Case(INSERT + [opt, d + "/i$(touch PWNED)`touch PWNED`'\"" + ext], 0,
+                      out=d + "/i$(touch PWNED)`touch PWNED`'\"" + ext))
+    c.append(Case(INSERT + ["--json", "-"], 0))
+    c.append(Case(INSERT + ["--json", "-"], 2, stdout="/dev/full"))
+    # Tolerance studies.
+    tol = ["tolerance", study, "--samples", "2000"]
+    for bad in ["nope.toml", d, "/dev/zero", d + "/bin.toml", d + "/deep.toml", d + "/big.toml",
+                d + "/study-unknown-dist.toml", d + "/study-negative-sd.toml", d + "/study-no-mass.toml",
+                d + "/study-nan.toml", d + "/study-unknown-key.toml", d + "/study-cannot-enter.toml"]:
+        c.append(Case(["tolerance", bad, "--samples", "100"], 2))
+    for flag, bads in [("--samples", ["0", "-1", "2.5", "nan", "1e30", "", "0x10", "abc"]),
+                       ("--seed", ["-1", "nan", "1.5", "", "18446744073709551616", "abc"]),
+                       ("--threads", ["0", "-1", "1e9", "nan", "2.5", ""]),
+                       ("--shard", ["2/2", "-1/2", "0/0", "1", "a/b", "0/2/3", "", "nan/2"])]:
+        for bad in bads:
+            c.append(Case(with_value(tol, flag, bad), 2))
+    for opt, ext in [("--json", ".json"), ("--csv", ".csv"), ("--svg", ".svg"), ("--png", ".png")]:
+        for bad in ["nodir/x" + ext, d, d + "/file.txt/x" + ext, "/dev/full"]:
+            c.append(Case(tol + [opt, bad], 2, out=bad if bad != d else None))
+        c.append(Case(tol + [opt, d + "/t$(touch PWNED)`touch PWNED`'\"" + ext], 0,
+                      out=d + "/t$(touch PWNED)`touch PWNED`'\"" + ext))
+    c.append(Case(tol + ["--shard", "0/2", "--json", d + "/p0.json"], 0, out=d + "/p0.json"))
+    c.append(Case(tol + ["--json", "-"], 2, stdout="/dev/full"))
+    for bad in [[d + "/nope.json"], [d + "/bin.toml"], [d + "/deep.json"], [d + "/big.toml"], ["/dev/zero"],
+                [d + "/part-bad.json"], [d + "/part-wrongtype.json"], [d + "/part0.json", d + "/part0.json"],
+                [d + "/part0.json"], [d]]:
+        c.append(Case(["tolerance", "merge"] + bad + ["--json", d + "/m.json"], 2, out=d + "/m.json",
+                      setup="parts"))
+    c.append(Case(["tolerance", "merge", d + "/part0.json", d + "/part1.json", "--json", d + "/m.json"], 0,
+                  out=d + "/m.json", setup="parts"))
+    # Sensor logs.
+    sensor = ["classify", "--mode", "two-point-inner", "--sensor", d + "/ft.csv", "--sensor-offset", "120",
+              "--out", d + "/v.csv"]
+    for flag, bads in [("--sensor-offset", ["nan", "inf", "", "1e999"]),
+                       ("--sensor-x", ["+w", "xx", "", "+z", "\x1b[2J"]),
+                       ("--sensor-rotation", ["nan", "inf", ""]),
+                       ("--tool-mass", ["-1", "nan", "inf"]),
+                       ("--tool-com", ["1,2", "nan,0,0", ""]),
+                       ("--gravity", ["nan,0,1", "1,2", "1,2,"]),
+                       ("--torque-unit", ["Nm", ""]),
+                       ("--bias-samples", ["-1", "2.5", "nan", "1e12", ""]),
+                       ("--bias", ["1,2,3", "nan,0,0,0,0,0"]),
+                       ("--sensor-columns", ["Fx,Fy", "Fx,Fx,Fz,Tx,Ty,Tz", "a,b,c,d,e,f", ""])]:
+        for bad in bads:
+            c.append(Case(with_value(sensor, flag, bad), 2, out=d + "/v.csv"))
+    for bad in ["/dev/zero", d, "nope.csv", d + "/longline.csv", d + "/w.csv", d + "/bin.toml"]:
+        c.append(Case(with_value(sensor, "--sensor", bad), 2, out=d + "/v.csv"))
+    c.append(Case(sensor + ["--tool-mass", "0.5", "--gravity", "0,0,0"], 2, out=d + "/v.csv"))
+    c.append(Case(sensor, 0, out=d + "/v.csv"))
+    c.append(Case(with_value(sensor, "--out", "/dev/full"), 2))
+    c.append(Case(with_value(sensor, "--sensor", "-"), 0, out=d + "/v.csv", stdin=d + "/ft.csv"))
     return c
 
 
@@ -158,13 +290,69 @@ def prepare(d):
         "dup.csv": "fx,fz,fx,m\n1,2,3,4\n",
         "longline.csv": "1," + "9" * 70000 + ",3\n",
         "noheadercol.csv": "fx,fz,moment\n1,2,3\n",
+        "holes.toml": "mu = 0.2\nd = 10\nsp = 30\nsh = 29.98\nD = 10.05\n",
+        "holes-nan.toml": "mu = 0.2\nd = 10\nsp = 30\nsh = 29.98\nD = nan\n",
+        "holes-overlap.toml": "mu = 0.2\nd = 10\nsp = 11\nsh = 11\nD = 11.5\n",
+        "contacts.toml": CONTACT_SET,
+        "contacts-unknown.toml": CONTACT_SET + "colour = 'red'\n",
+        "contacts-nan.toml": CONTACT_SET.replace('z = "0"', 'z = "nan"'),
+        "contacts-none.toml": "name = 'empty'\n",
+        "contacts-inject.toml": CONTACT_SET.replace('z = "0"', 'z = "system(\'touch PWNED\')"'),
+        "contacts-deepexpr.toml": CONTACT_SET.replace('z = "0"', 'z = "' + "(" * 20000 + "1" + ")" * 20000 + '"'),
+        "contacts-many.toml": "name = 'many'\n" + "[[contact]]\nname = 'f'\nx = '1'\nz = '0'\nn = 1\n" * 5000,
+        "study.toml": STUDY,
+        "study-unknown-dist.toml": STUDY.replace('dist = "normal"', 'dist = "cauchy"'),
+        "study-negative-sd.toml": STUDY.replace("sd = 0.03", "sd = -0.03"),
+        "study-no-mass.toml": STUDY.replace("truncate = [0.05, 0.3]", "truncate = [0.5, 0.6]"),
+        "study-nan.toml": STUDY.replace("depth = 8.0", "depth = nan"),
+        "study-unknown-key.toml": STUDY + "speed = 3\n",
+        "study-cannot-enter.toml": STUDY.replace('D = 10.05', 'D = 10.0001').replace("sh = 30.0", "sh = 31.0"),
+        "deep.json": "[" * 20000 + "]" * 20000,
+        "part-bad.json": "{\"shard\": ",
+        "part-wrongtype.json": "{\"shard\": \"x\", \"counts\": [1, 2]}",
+        "ft.csv": "time,Fx,Fy,Fz,Tx,Ty,Tz\n" + "".join(f"{i / 1000:.3f},0.1,0,5,0,0.01,0\n" for i in range(50)),
     }
     for name, text in files.items():
         with open(os.path.join(d, name), "w", encoding="utf-8", errors="surrogateescape") as f:
             f.write(text)
 
 
+CONTACT_SET = """name = "two-point outer"
+[[contact]]
+name = "f1"
+x = "-Sp/2 - r"
+z = "-l"
+n = 1
+
+[[contact]]
+name = "f2"
+x = "Sp/2 + r"
+z = "0"
+n = -1
+"""
+
+STUDY = """name = "probe study"
+samples = 1000
+seed = 7
+sp = 30.0
+sh = 30.0
+d = 10.0
+D = 10.05
+mu = { dist = "normal", mean = 0.15, sd = 0.03, truncate = [0.05, 0.3] }
+eps0 = 0.0
+theta0 = { dist = "band", nominal = 0.0, tol = 0.001745, read = "normal" }
+capture = 0.3
+depth = 8.0
+"""
+
+
 def setup_special(d, kind):
+    if kind == "parts":
+        for i in range(2):
+            subprocess.run([DUALPEG, "tolerance", os.path.join(d, "study.toml"), "--samples", "1000",
+                            "--shard", f"{i}/2", "--json", os.path.join(d, f"part{i}.json")], check=True,
+                           capture_output=True, timeout=TIMEOUT)
+        return None
     if kind == "fifo":
         p = os.path.join(d, "fifo")
         os.mkfifo(p)
@@ -197,8 +385,11 @@ def main():
             counts["tried"] += 1
             stdin = open(case.stdin, "rb") if case.stdin else subprocess.DEVNULL
             try:
-                p = subprocess.run([DUALPEG] + case.args, cwd=d, stdin=stdin, capture_output=True,
+                out = open(case.stdout, "wb") if case.stdout else subprocess.PIPE
+                p = subprocess.run([DUALPEG] + case.args, cwd=d, stdin=stdin, stdout=out, stderr=subprocess.PIPE,
                                    timeout=TIMEOUT)
+                if case.stdout:
+                    out.close()
                 status, err = p.returncode, p.stderr.decode("utf-8", "replace")
             except subprocess.TimeoutExpired:
                 status, err = None, ""
@@ -247,6 +438,9 @@ def main():
     for kind, what in failures:
         print(f"{kind}: {what!r}")
     print(" | ".join(f"{k} {v}" for k, v in counts.items()))
+    if counts["clean refusal"] < 500 or counts["accepted"] < 50:
+        failures.append(("too few", "the probe ran fewer cases than it was written for"))
+        print("too few cases ran")
     return 1 if failures else 0
 
 
