@@ -2,7 +2,9 @@
 // form and against a second exact algorithm, witnesses checked independently,
 // the paper's modes against the hand-derived small-angle conditions (Whitney
 // 1982 for the single peg), the three-contact question, degenerate cases.
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <random>
 #include <fmt/format.h>
 
 #include "dualpeg/errors.hpp"
@@ -131,6 +133,91 @@ TEST_CASE("LP agrees with circuit enumeration on 10^4 random sets of 3 and 4 con
   // both happen (the circuit oracle decides the sub-sets, independently of the LP).
   CHECK(three_no_pair > 100);
   CHECK(four_no_triple > 0);
+}
+
+// With normals ±x and one μ, a wedging set always holds a wedging subset of at
+// most three contacts (the proof is in the README, "Can three or four contacts
+// wedge…"): write a contact's cone as the segment g = z − x·τ, |τ| ≤ μ, of the
+// (τ, g) plane; all segments span the same τ-interval, so the hull of a group is
+// the quadrilateral of its lowest and highest end points at τ = ±μ, and two hulls
+// meet when neither lies above the other at both ends. The test builds the
+// subset the proof names and checks it with the circuit oracle, on sets of 4 to 6.
+namespace {
+double seg_g(const FrictionContact& c, double tau) { return c.p.y() - c.p.x() * tau; }
+
+// The contacts the proof picks: for each of the two "not above at both ends"
+// conditions, the extreme contact of each group at the end where it holds.
+std::vector<FrictionContact> proof_subset(const std::vector<FrictionContact>& cs, double mu) {
+  std::vector<std::size_t> pos, neg;
+  for (std::size_t i = 0; i < cs.size(); ++i) (cs[i].n.x() > 0 ? pos : neg).push_back(i);
+  const auto arg = [&](const std::vector<std::size_t>& group, double tau, bool highest) {
+    std::size_t best = group.front();
+    for (std::size_t i : group)
+      if (highest ? seg_g(cs[i], tau) > seg_g(cs[best], tau) : seg_g(cs[i], tau) < seg_g(cs[best], tau)) best = i;
+    return best;
+  };
+  std::vector<std::size_t> pick;
+  // Condition 1: hi(+x group) >= lo(-x group) at some end; condition 2 the same with the groups swapped.
+  for (int swap = 0; swap < 2; ++swap) {
+    const auto& up = swap ? neg : pos;
+    const auto& down = swap ? pos : neg;
+    for (double tau : {-mu, mu}) {
+      const std::size_t a = arg(up, tau, true), b = arg(down, tau, false);
+      if (seg_g(cs[a], tau) >= seg_g(cs[b], tau)) {
+        pick.push_back(a);
+        pick.push_back(b);
+        break;
+      }
+    }
+  }
+  std::sort(pick.begin(), pick.end());
+  pick.erase(std::unique(pick.begin(), pick.end()), pick.end());
+  std::vector<FrictionContact> out;
+  for (std::size_t i : pick) out.push_back(cs[i]);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("normals +-x, one mu: every wedging set of 4 to 6 contacts holds a wedging subset of at most 3") {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(-10, 10), mu_law(0.05, 0.8);
+  int wedging = 0, four_picked = 0, needed_three = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    const int m = 4 + trial % 3;
+    const double mu = mu_law(rng);
+    std::vector<FrictionContact> cs;
+    for (int i = 0; i < m; ++i)
+      cs.push_back({fmt::format("c{}", i), {pos(rng), pos(rng)}, {i % 2 ? 1.0 : -1.0, 0.0}, mu});
+    INFO("trial " << trial);
+    const bool all = wedge_test::circuit_wedging(cs);
+    REQUIRE(wedging_test(cs).possible == all);
+    if (!all) continue;
+    ++wedging;
+    // The proof's picks: at most two per condition (four in all, possibly shared).
+    std::vector<FrictionContact> sub = proof_subset(cs, mu);
+    REQUIRE(sub.size() >= 2);
+    REQUIRE(wedge_test::circuit_wedging(sub));
+    if (sub.size() == 4) {
+      ++four_picked;
+      // Four picks: no single -x segment met the +x hull, so the -x picks lie one
+      // above and one below it and hold it between them: one +x contact with them wedges.
+      bool triple = false;
+      for (std::size_t drop = 0; drop < 4 && !triple; ++drop) {
+        std::vector<FrictionContact> t;
+        for (std::size_t i = 0; i < 4; ++i)
+          if (i != drop) t.push_back(sub[i]);
+        triple = wedge_test::circuit_wedging(t);
+      }
+      REQUIRE(triple);
+    }
+    bool pair = false;
+    for (std::size_t i = 0; i < cs.size(); ++i)
+      for (std::size_t j = i + 1; j < cs.size(); ++j) pair = pair || two_contact_wedging(cs[i], cs[j]);
+    if (!pair) ++needed_three;
+  }
+  CHECK(wedging > 1000);
+  CHECK(four_picked > 10);   // the case the triple argument is for does occur
+  CHECK(needed_three > 10);  // and sets that need a triple (no pair) occur too
 }
 
 TEST_CASE("three contacts wedge when no pair does: three-point bending, three-jaw chuck") {
