@@ -1,5 +1,5 @@
-// Runs the dualpeg binary (DUALPEG_CLI) and captures its exit status, stdout
-// and stderr.
+// Runs the dualpeg binary (DUALPEG_CLI) with posix_spawn (never a shell) and
+// captures its exit status, stdout and stderr.
 #pragma once
 
 #include <array>
@@ -12,8 +12,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <stdexcept>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <utility>
 
 namespace cli_test {
 
@@ -35,20 +37,12 @@ inline std::filesystem::path scratch_dir() {
   return dir;
 }
 
-inline Result run(const std::string& args) {
-  const auto err = scratch_dir() / "stderr.txt";
-  const std::string cmd = std::string(DUALPEG_CLI) + " " + args + " 2>" + err.string();
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int raw = ::pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out, slurp(err)};
-}
+// stdout_path for a standard output that is closed (a shell's >&-).
+inline const std::string kClosed = "<closed>";
 
 // Runs the command with an argument vector (no shell: the arguments may hold
-// any bytes). stdout goes to stdout_path when given (e.g. "/dev/full"),
-// otherwise it is captured; stdin comes from stdin_path (default /dev/null).
+// any bytes). stdout goes to stdout_path when given (e.g. "/dev/full", or
+// kClosed), otherwise it is captured; stdin comes from stdin_path (default /dev/null).
 inline Result run_argv(const std::vector<std::string>& args, const std::string& stdout_path = "",
                        const std::string& stdin_path = "/dev/null") {
   const auto out_file = scratch_dir() / "argv-stdout.txt";
@@ -62,7 +56,10 @@ inline Result run_argv(const std::vector<std::string>& args, const std::string& 
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, stdin_path.c_str(), O_RDONLY, 0);
   const std::string out = stdout_path.empty() ? out_file.string() : stdout_path;
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (stdout_path == kClosed)
+    posix_spawn_file_actions_addclose(&fa, 1);
+  else
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, DUALPEG_CLI, &fa, nullptr, argv.data(), ::environ);
@@ -74,5 +71,41 @@ inline Result run_argv(const std::vector<std::string>& args, const std::string& 
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw),
           stdout_path.empty() ? slurp(out_file) : "", slurp(err_file)};
 }
+
+// Splits a command line written in a test into words, as a POSIX shell would for
+// blanks and quotes ('...', "...", backslash) and nothing else: no expansion,
+// no redirection (a word that is a redirection operator is a test bug).
+inline std::vector<std::string> split_words(const std::string& line) {
+  std::vector<std::string> words;
+  std::string word;
+  bool in_word = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == ' ' || c == '\t' || c == '\n') {
+      if (in_word) words.push_back(std::exchange(word, {}));
+      in_word = false;
+      continue;
+    }
+    in_word = true;
+    if (c == '\'' || c == '"') {
+      const std::size_t end = line.find(c, i + 1);
+      if (end == std::string::npos) throw std::invalid_argument("unbalanced quote in: " + line);
+      word += line.substr(i + 1, end - i - 1);
+      i = end;
+    } else if (c == '\\' && i + 1 < line.size()) {
+      word += line[++i];
+    } else {
+      word += c;
+    }
+  }
+  if (in_word) words.push_back(word);
+  for (const auto& w : words)
+    if (w == "<" || w == ">" || w == "|" || w == "2>" || w == "2>&1")
+      throw std::invalid_argument("run() takes no shell redirection: " + line);
+  return words;
+}
+
+// Runs the command on a line of words (split_words), without a shell.
+inline Result run(const std::string& args) { return run_argv(split_words(args)); }
 
 }  // namespace cli_test

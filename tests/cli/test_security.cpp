@@ -254,8 +254,8 @@ TEST_CASE("item 8: a full or closed stdout is exit 2 with 'cannot write standard
     REQUIRE(r.status == 2);
     REQUIRE_THAT(r.err, Contains("cannot write standard output: No space left on device"));
   }
-  // Closed: the shell's >&-. sh is ours here, with a fixed command line.
-  const auto r = cli_test::run("diagram --mode one-point >&-");
+  // Closed: what a shell's >&- does.
+  const auto r = run_argv({"diagram", "--mode", "one-point"}, cli_test::kClosed);
   REQUIRE(r.status == 2);
   REQUIRE_THAT(r.err, Contains("cannot write standard output: it is closed"));
 }

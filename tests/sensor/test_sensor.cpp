@@ -287,7 +287,7 @@ TEST_CASE("classify --sensor: bad options and files name the problem") {
   check("--sensor-columns a,b,c", "six columns");
   check("--sensor-columns Fx,Fy,Fz,Tx,Ty,Mz", "header has no column 'Mz'");
   check("--bias-samples 100", "only 23 readable rows");
-  check("--bias 1,2,3", "--bias must be 6");
+  check("--bias 1,2,3", "--bias must be FX,FY,FZ,TX,TY,TZ (6 numbers");
   check("--tool-mass -2", "--tool-mass");
   check("--sensor-offset 10 --sensor-origin 0,0,-10", "excludes");
 }
