@@ -10,13 +10,16 @@
 //
 // A partial holds the study text, samples, seed, the shard numbers and the
 // integer counts; merge adds the counts (exact) and writes the same report as
-// one run, bit for bit.
+// one run, bit for bit. With a [compliance] each sample also runs the
+// insertion (lib: tolerance_insertion.hpp); its verdicts and peak-force
+// histogram (bins fixed by the study) are counts too.
 #include <fmt/format.h>
 #include <iostream>
 #include <set>
 #include <unistd.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/tolerance_insertion.hpp"
 #include "support/command.hpp"
 #include "support/json.hpp"
 #include "support/options.hpp"
@@ -68,10 +71,11 @@ Progress progress_bar() {
   };
 }
 
-std::string csv_header() {
+std::string csv_header(const Study& st) {
   std::string h = "index";
   for (int k = 0; k < kInputs; ++k) h += fmt::format(",{}", input_key(static_cast<Input>(k)));
-  return h + ",outcome,no_entry,two_point_depth,sites,can_wedge,wedging_free_depth\n";
+  h += ",outcome,no_entry,two_point_depth,sites,can_wedge,wedging_free_depth";
+  return h + (st.compliance ? ",insertion,peak_force,insertion_depth\n" : "\n");
 }
 
 std::string csv_row(std::uint64_t i, const SampleInputs& in, const SampleResult& r) {
@@ -83,6 +87,13 @@ std::string csv_row(std::uint64_t i, const SampleInputs& in, const SampleResult&
   row += fmt::format(",{},{},", r.two_point ? site_names(r.active, "+") : "",
                      r.two_point ? (r.can_wedge ? "yes" : "no") : "");
   if (r.outcome != Outcome::DoesNotEnter) row += fmt::format("{:.17g}", r.wedging_free_depth);
+  if (r.insertion) {
+    row += fmt::format(",{},", verdict_name(r.insertion->verdict));
+    if (r.insertion->has_force())
+      row += fmt::format("{:.17g},{:.17g}", r.insertion->peak_force, r.insertion->depth);
+    else
+      row += ",";
+  }
   return row + "\n";
 }
 
@@ -95,20 +106,35 @@ std::string with_suffix(const std::string& path, std::string_view suffix) {
   return path.substr(0, dot) + std::string(suffix) + path.substr(dot);
 }
 
+// A histogram of equal bins over [0, range] as the outline of its bars.
+std::vector<Eigen::Vector2d> histogram_steps(const std::vector<std::uint64_t>& h, double range) {
+  const double w = range / static_cast<double>(h.size());
+  std::vector<Eigen::Vector2d> pts{{0.0, 0.0}};
+  for (std::size_t b = 0; b < h.size(); ++b) {
+    const double y = static_cast<double>(h[b]);
+    pts.emplace_back(w * static_cast<double>(b), y);
+    pts.emplace_back(w * static_cast<double>(b + 1), y);
+  }
+  pts.emplace_back(range, 0.0);
+  return pts;
+}
+
 // Figures: the failure rate in each decile of every input with spread (one
-// curve per input, x = the decile's middle percentile), and the histogram of
-// the two-point depth (wedging / not wedging) to PATH-depth.EXT.
+// curve per input, x = the decile's middle percentile; with a compliance the
+// insertion's failure rate), the histogram of the two-point depth (wedging /
+// not wedging) to PATH-depth.EXT, and with a compliance the histogram of the
+// peak insertion force to PATH-force.EXT.
 void render_figures(const Study& st, const Tally& t, const Summary& s, const std::string& path) {
-  Plot rates("Failure rate (does not enter, jams, wedges) by input decile");
+  const bool insertion = st.compliance.has_value();
+  Plot rates(insertion ? "Insertion failure rate (does not enter, jammed, wedged) by input decile"
+                       : "Failure rate (does not enter, jams, wedges) by input decile");
   rates.set_axis_labels("percentile of the input's own distribution", "failure rate");
   for (const auto& in : s.sensitivity) {
     std::vector<Eigen::Vector2d> pts;
     for (std::size_t b = 0; b < in.bins.size(); ++b) {
       const auto& bin = in.bins[b];
       if (!bin.samples) continue;
-      const auto fail = bin.outcomes[static_cast<std::size_t>(index(Outcome::DoesNotEnter))] +
-                        bin.outcomes[static_cast<std::size_t>(index(Outcome::Jams))] +
-                        bin.outcomes[static_cast<std::size_t>(index(Outcome::Wedges))];
+      const auto fail = insertion ? insertion_failures(bin.verdicts) : outcome_failures(bin.outcomes);
       pts.emplace_back(10.0 * static_cast<double>(b) + 5.0,
                        static_cast<double>(fail) / static_cast<double>(bin.samples));
     }
@@ -118,20 +144,18 @@ void render_figures(const Study& st, const Tally& t, const Summary& s, const std
 
   Plot depth("Depth at which two-point contact forms");
   depth.set_axis_labels("depth", "samples per bin");
-  const double w = st.depth_range() / static_cast<double>(t.depth_wedges.size());
-  const auto steps = [&](const std::vector<std::uint64_t>& h) {
-    std::vector<Eigen::Vector2d> pts{{0.0, 0.0}};
-    for (std::size_t b = 0; b < h.size(); ++b) {
-      const double y = static_cast<double>(h[b]);
-      pts.emplace_back(w * static_cast<double>(b), y);
-      pts.emplace_back(w * static_cast<double>(b + 1), y);
-    }
-    pts.emplace_back(st.depth_range(), 0.0);
-    return pts;
-  };
-  depth.curve(steps(t.depth_wedges), "can wedge");
-  depth.curve(steps(t.depth_no_wedge), "cannot wedge");
+  depth.curve(histogram_steps(t.depth_wedges, st.depth_range()), "can wedge");
+  depth.curve(histogram_steps(t.depth_no_wedge, st.depth_range()), "cannot wedge");
   depth.render(with_suffix(path, "-depth"));
+
+  if (!st.compliance) return;
+  const double top = st.compliance->force_max;
+  Plot force(fmt::format("Peak insertion force ({} samples{})", t.forces,
+                         t.peak_force_over ? fmt::format("; {} above {:g} not drawn", t.peak_force_over, top)
+                                           : std::string()));
+  force.set_axis_labels("peak insertion force F_z", "samples per bin");
+  force.curve(histogram_steps(t.peak_force, top), "inserted, jammed or wedged");
+  force.render(with_suffix(path, "-force"));
 }
 
 void write_report(const Study& st, std::uint64_t samples, std::uint64_t seed, const Tally& t,
@@ -162,12 +186,13 @@ void run_study(const ToleranceOptions& o) {
   std::string csv;
   EachSample each;
   if (!o.csv.empty()) {
-    csv = csv_header();
+    csv = csv_header(st);
     each = [&csv](std::uint64_t i, const SampleInputs& in, const SampleResult& r) {
       csv += csv_row(i, in, r);
     };
   }
-  const Tally t = run(st, seed, range.first, range.end, o.threads, progress_bar(), each);
+  const Tally t = run(st, seed, range.first, range.end, o.threads, progress_bar(), each,
+                      st.compliance ? insertion_model() : InsertionModel{});
   if (!o.csv.empty()) write_output(o.csv, csv);
   if (shard) {
     const nlohmann::json part = {{"format", kPartialFormat},
@@ -227,7 +252,7 @@ void merge_parts(const ToleranceOptions& o) {
         if (!seen.insert(k).second)
           throw InputError(fmt::format("{}: shard {}/{} is given twice", path, k, count));
       }
-      Tally t = tally_from_json(j.at("tally"), st->depth_bins, path);
+      Tally t = tally_from_json(j.at("tally"), *st, path);
       if (!total) total = std::move(t);
       else total->merge(t);
     } catch (const nlohmann::json::exception& e) {
@@ -249,7 +274,9 @@ void merge_parts(const ToleranceOptions& o) {
 void add_output_options(CLI::App& cmd, ToleranceOptions& o) {
   cmd.add_option("--json", o.json, "the report as JSON (with --shard: the partial result)")
       ->type_name("FILE|-");
-  cmd.add_option("--svg", o.svg, "figures: failure rate by input decile; FILE-depth.svg: depth histogram")
+  cmd.add_option("--svg", o.svg,
+                 "figures: failure rate by input decile; FILE-depth.svg: depth histogram; "
+                 "FILE-force.svg: peak-force histogram (with a compliance)")
       ->type_name("FILE");
   cmd.add_option("--png", o.png, "the same figures as PNG")->type_name("FILE");
 }
@@ -260,13 +287,19 @@ void add_tolerance(CLI::App& app) {
       "tolerance", "probability that a batch of real parts does not enter, jams or wedges");
   cmd->add_option("study", o->study, "study file (TOML; README 'How often will it jam?')")
       ->type_name("STUDY.toml");
-  cmd->add_option("--samples", o->samples, "number of samples (default: the study's)")
+  cmd->add_option_function<std::string>(
+         "--samples", [o](const std::string& v) { o->samples = parse_uint64(v, "--samples"); },
+         "number of samples (default: the study's)")
       ->type_name("N");
-  cmd->add_option("--seed", o->seed, "seed of the random stream (default: the study's)")
+  cmd->add_option_function<std::string>(
+         "--seed", [o](const std::string& v) { o->seed = parse_uint64(v, "--seed"); },
+         "seed of the random stream, 0 to 2^64-1 (default: the study's)")
       ->type_name("S");
-  cmd->add_option("--threads", o->threads, "threads (default 1; the result does not depend on it)")
-      ->type_name("N")
-      ->check(CLI::Range(1, 1024));
+  cmd->add_option_function<std::string>(
+         "--threads",
+         [o](const std::string& v) { o->threads = static_cast<int>(parse_count(v, "--threads", 1, 1024)); },
+         "threads, 1 to 1024 (default 1; the result does not depend on it)")
+      ->type_name("N");
   cmd->add_option("--shard", o->shard, "run piece I of N (0 <= I < N) and write a partial result")
       ->type_name("I/N");
   cmd->add_option("--csv", o->csv, "one row per sample: inputs, outcome, state, depths")

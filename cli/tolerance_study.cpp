@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <toml++/toml.h>
 
@@ -133,6 +134,44 @@ std::uint64_t count_of(const toml::node& node, const At& at) {
   return static_cast<std::uint64_t>(*node.value<std::int64_t>());
 }
 
+// [compliance]: the insertion each sample runs (tolerance.hpp: StudyCompliance).
+// Each key is read here; the ranges are validate(Study)'s ("compliance.KEY: ...").
+StudyCompliance read_compliance(const toml::node& node, const At& at) {
+  const toml::table* t = node.as_table();
+  if (!t) throw at.error("must be a table [compliance] with kx, ktheta, lc, chamfer, force_max");
+  StudyCompliance c;
+  bool kx = false, ktheta = false, lc = false, force_max = false;
+  for (const auto& [k_, v] : *t) {
+    const std::string k(k_.str());
+    const At kat{at.source, v.source().begin.line, "compliance." + k};
+    const auto whole = [&](int lo, int hi) {
+      if (!v.is_integer() || *v.value<std::int64_t>() < lo || *v.value<std::int64_t>() > hi)
+        throw kat.error(fmt::format("must be a whole number from {} to {}", lo, hi));
+      return static_cast<int>(*v.value<std::int64_t>());
+    };
+    if (k == "kx") c.kx = number_of(v, kat, "kx"), kx = true;
+    else if (k == "ktheta") c.ktheta = number_of(v, kat, "ktheta"), ktheta = true;
+    else if (k == "lc") c.lc = number_of(v, kat, "lc"), lc = true;
+    else if (k == "chamfer") c.chamfer_width = number_of(v, kat, "chamfer");
+    else if (k == "chamfer_angle") c.chamfer_angle = number_of(v, kat, "chamfer_angle") * std::numbers::pi / 180;
+    else if (k == "steps") c.steps = whole(1, 100000);
+    else if (k == "force_max") c.force_max = number_of(v, kat, "force_max"), force_max = true;
+    else if (k == "force_bins") c.force_bins = whole(1, 10000);
+    else
+      throw kat.error("unknown key (expected kx, ktheta, lc, chamfer, chamfer_angle (deg), steps, "
+                      "force_max, force_bins)");
+  }
+  for (auto [given, key] : {std::pair{kx, "kx"}, {ktheta, "ktheta"}, {lc, "lc"}, {force_max, "force_max"}})
+    if (!given)
+      throw at.error(fmt::format(
+          "missing key '{}'{}", key,
+          std::string_view(key) == "force_max"
+              ? " (the upper end of the peak-force histogram: its bins are fixed before sampling so "
+                "that shards merge exactly; peaks above it are counted apart)"
+              : ""));
+  return c;
+}
+
 }  // namespace
 
 Study parse_study_toml(std::string_view text, const std::string& source_name) {
@@ -146,6 +185,7 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
   Study st;
   // Which key gave each input, for the messages of the checks that follow.
   std::array<std::optional<At>, kInputs> given;
+  std::optional<At> compliance_at;
   const auto set = [&](Input i, const Distribution& d, const At& at) {
     auto& slot = given[static_cast<std::size_t>(index(i))];
     if (slot)
@@ -172,9 +212,8 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
       if (b < 1 || b > 10000) throw at.error(fmt::format("must be in [1, 10000] (got {})", b));
       st.depth_bins = static_cast<int>(b);
     } else if (key == "compliance") {
-      throw at.error(
-          "the [compliance] table needs the insertion model (issue 13: dualpeg insert), which is "
-          "not wired into tolerance studies yet; remove it for a geometry-only study");
+      compliance_at = at;
+      st.compliance = read_compliance(node, at);
     } else if (key == "wrench") {
       const toml::table* w = node.as_table();
       if (!w) throw at.error("must be a table [wrench] with X and Y");
@@ -211,7 +250,7 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
       } else {
         throw at.error(
             "unknown key (expected name, samples, seed, capture, depth_bins, sp, sh, d | d1 d2 | "
-            "r1 r2, D | D1 D2 | R1 R2, mu, eps0, theta0, depth, [wrench])");
+            "r1 r2, D | D1 D2 | R1 R2, mu, eps0, theta0, depth, [wrench], [compliance])");
       }
     }
   }
@@ -235,6 +274,8 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
       if (at && what.rfind(prefix, 0) == 0)
         throw at->error(what.substr(prefix.size()));
     }
+    if (compliance_at && what.rfind("compliance.", 0) == 0)
+      throw InputError(fmt::format("{}:{}: {}", source_name, compliance_at->line, what));
     throw InputError(fmt::format("{}: {}", source_name, what));
   }
   return st;
@@ -275,39 +316,76 @@ nlohmann::json study_json(const Study& st) {
     if ((i == Input::WrenchX || i == Input::WrenchY) && !st.has_wrench) continue;
     inputs[std::string(input_key(i))] = law_json(st.input(i));
   }
-  return {{"name", st.name},
-          {"capture", st.capture},
-          {"depth_bins", st.depth_bins},
-          {"wrench", st.has_wrench},
-          {"inputs", inputs}};
+  nlohmann::json j = {{"name", st.name},
+                       {"capture", st.capture},
+                       {"depth_bins", st.depth_bins},
+                       {"wrench", st.has_wrench},
+                       {"inputs", inputs}};
+  if (st.compliance) {
+    const StudyCompliance& c = *st.compliance;
+    j["compliance"] = {{"kx", c.kx},
+                       {"ktheta", c.ktheta},
+                       {"lc", c.lc},
+                       {"chamfer", c.chamfer_width},
+                       {"chamfer_angle_deg", c.chamfer_angle * 180 / std::numbers::pi},
+                       {"steps", c.steps},
+                       {"force_max", c.force_max},
+                       {"force_bins", c.force_bins}};
+  }
+  return j;
+}
+
+// by_bin[input][decile] → counts, as nested arrays.
+template <class A>
+nlohmann::json decile_counts(const A& by_input) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& input : by_input) {
+    nlohmann::json bins = nlohmann::json::array();
+    for (const auto& b : input) bins.push_back(counts(b));
+    j.push_back(bins);
+  }
+  return j;
 }
 
 nlohmann::json tally_json(const Tally& t) {
-  nlohmann::json by_bin = nlohmann::json::array();
-  for (const auto& input : t.by_bin) {
-    nlohmann::json bins = nlohmann::json::array();
-    for (const auto& b : input) bins.push_back(counts(b));
-    by_bin.push_back(bins);
+  nlohmann::json j = {{"samples", t.samples},
+                      {"outcomes", counts(t.outcomes)},
+                      {"no_entry", counts(t.no_entry)},
+                      {"two_points", t.two_points},
+                      {"two_point_min", t.two_point_min},
+                      {"two_point_max", t.two_point_max},
+                      {"depth_wedges", counts(t.depth_wedges)},
+                      {"depth_no_wedge", counts(t.depth_no_wedge)},
+                      {"depth_target", counts(t.depth_target)},
+                      {"by_bin", decile_counts(t.by_bin)}};
+  if (!t.peak_force.empty()) {
+    j["verdicts"] = counts(t.verdicts);
+    j["peak_force"] = counts(t.peak_force);
+    j["peak_force_over"] = t.peak_force_over;
+    j["forces"] = t.forces;
+    j["peak_force_min"] = t.peak_force_min;
+    j["peak_force_max"] = t.peak_force_max;
+    j["verdict_by_bin"] = decile_counts(t.verdict_by_bin);
   }
-  return {{"samples", t.samples},
-          {"outcomes", counts(t.outcomes)},
-          {"no_entry", counts(t.no_entry)},
-          {"two_points", t.two_points},
-          {"two_point_min", t.two_point_min},
-          {"two_point_max", t.two_point_max},
-          {"depth_wedges", counts(t.depth_wedges)},
-          {"depth_no_wedge", counts(t.depth_no_wedge)},
-          {"depth_target", counts(t.depth_target)},
-          {"by_bin", by_bin}};
+  return j;
 }
 
-Tally tally_from_json(const nlohmann::json& j, int depth_bins, const std::string& source) {
-  Tally t(depth_bins);
+Tally tally_from_json(const nlohmann::json& j, const Study& st, const std::string& source) {
+  Tally t = Tally::of(st);
   try {
     const auto fill = [&](const nlohmann::json& a, auto& out, const char* what) {
       if (!a.is_array() || a.size() != out.size())
         throw InputError(fmt::format("{}: tally.{} must have {} counts", source, what, out.size()));
       for (std::size_t k = 0; k < out.size(); ++k) out[k] = a.at(k).get<std::uint64_t>();
+    };
+    const auto fill_deciles = [&](const nlohmann::json& a, auto& out, const char* what) {
+      if (!a.is_array() || a.size() != out.size())
+        throw InputError(fmt::format("{}: tally.{} must have {} inputs", source, what, out.size()));
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        if (!a[i].is_array() || a[i].size() != out[i].size())
+          throw InputError(fmt::format("{}: tally.{}[{}] must have {} bins", source, what, i, kBins));
+        for (std::size_t b = 0; b < out[i].size(); ++b) fill(a[i][b], out[i][b], what);
+      }
     };
     t.samples = j.at("samples").get<std::uint64_t>();
     fill(j.at("outcomes"), t.outcomes, "outcomes");
@@ -318,13 +396,15 @@ Tally tally_from_json(const nlohmann::json& j, int depth_bins, const std::string
     fill(j.at("depth_wedges"), t.depth_wedges, "depth_wedges");
     fill(j.at("depth_no_wedge"), t.depth_no_wedge, "depth_no_wedge");
     fill(j.at("depth_target"), t.depth_target, "depth_target");
-    const auto& by_bin = j.at("by_bin");
-    if (!by_bin.is_array() || by_bin.size() != t.by_bin.size())
-      throw InputError(fmt::format("{}: tally.by_bin must have {} inputs", source, t.by_bin.size()));
-    for (std::size_t i = 0; i < t.by_bin.size(); ++i) {
-      if (!by_bin[i].is_array() || by_bin[i].size() != t.by_bin[i].size())
-        throw InputError(fmt::format("{}: tally.by_bin[{}] must have {} bins", source, i, kBins));
-      for (std::size_t b = 0; b < t.by_bin[i].size(); ++b) fill(by_bin[i][b], t.by_bin[i][b], "by_bin");
+    fill_deciles(j.at("by_bin"), t.by_bin, "by_bin");
+    if (st.compliance) {
+      fill(j.at("verdicts"), t.verdicts, "verdicts");
+      fill(j.at("peak_force"), t.peak_force, "peak_force");
+      t.peak_force_over = j.at("peak_force_over").get<std::uint64_t>();
+      t.forces = j.at("forces").get<std::uint64_t>();
+      t.peak_force_min = j.at("peak_force_min").get<double>();
+      t.peak_force_max = j.at("peak_force_max").get<double>();
+      fill_deciles(j.at("verdict_by_bin"), t.verdict_by_bin, "verdict_by_bin");
     }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(fmt::format("{}: not a tolerance partial: {}", source, e.what()));
@@ -334,7 +414,7 @@ Tally tally_from_json(const nlohmann::json& j, int depth_bins, const std::string
 
 nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t seed,
                            const Tally& t, const Summary& s) {
-  const auto rate_json = [](const OutcomeRate& r) {
+  const auto rate_json = [](const auto& r) {
     return nlohmann::json{{"count", r.count},
                           {"probability", r.probability},
                           {"wilson95", {r.wilson95.lo, r.wilson95.hi}}};
@@ -348,25 +428,38 @@ nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t
     no_entry[std::string(no_entry_name(r))] = s.no_entry[static_cast<std::size_t>(r) - 1];
   nlohmann::json quantiles = nlohmann::json::object();
   for (const auto& [p, depth] : s.wedging_free_quantiles) quantiles[fmt::format("{}", p)] = depth;
+  // {name: value} over the outcomes (and the verdicts with a compliance).
+  const auto by_outcome = [](const auto& of) {
+    nlohmann::json j = nlohmann::json::object();
+    for (Outcome o : kAllOutcomes) j[std::string(outcome_name(o))] = of[static_cast<std::size_t>(index(o))];
+    return j;
+  };
+  const auto by_verdict = [](const auto& of) {
+    nlohmann::json j = nlohmann::json::object();
+    for (InsertionVerdict v : kAllInsertionVerdicts)
+      j[std::string(verdict_name(v))] = of[static_cast<std::size_t>(index(v))];
+    return j;
+  };
   nlohmann::json sensitivity = nlohmann::json::array();
   for (const auto& in : s.sensitivity) {
-    nlohmann::json by = nlohmann::json::object();
-    for (Outcome o : kAllOutcomes)
-      by[std::string(outcome_name(o))] = in.by_outcome[static_cast<std::size_t>(index(o))];
     nlohmann::json bins = nlohmann::json::array();
     for (const auto& b : in.bins) {
-      nlohmann::json oc = nlohmann::json::object();
-      for (Outcome o : kAllOutcomes)
-        oc[std::string(outcome_name(o))] = b.outcomes[static_cast<std::size_t>(index(o))];
-      bins.push_back({{"lo", number(b.lo)}, {"hi", number(b.hi)}, {"samples", b.samples},
-                      {"outcomes", oc}});
+      nlohmann::json bin = {{"lo", number(b.lo)}, {"hi", number(b.hi)}, {"samples", b.samples},
+                            {"outcomes", by_outcome(b.outcomes)}};
+      if (st.compliance) bin["insertion"] = by_verdict(b.verdicts);
+      bins.push_back(std::move(bin));
     }
-    sensitivity.push_back({{"input", input_key(in.input)},
-                           {"failure_index", in.failure},
-                           {"index", by},
-                           {"deciles", bins}});
+    nlohmann::json entry = {{"input", input_key(in.input)},
+                            {"failure_index", in.failure},
+                            {"index", by_outcome(in.by_outcome)},
+                            {"deciles", bins}};
+    if (st.compliance) {
+      entry["insertion_failure_index"] = in.insertion_failure;
+      entry["insertion_index"] = by_verdict(in.by_verdict);
+    }
+    sensitivity.push_back(std::move(entry));
   }
-  return {
+  nlohmann::json report = {
       {"study", study_json(st)},
       {"samples", samples},
       {"seed", seed},
@@ -386,7 +479,25 @@ nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t
          "first-order index Var(E[Y|decile of input])/Var(Y) from decile counts, adjusted for "
          "its null expectation (B-1)/(N-1)"},
         {"failure", "does-not-enter or jams or wedges"},
+        {"ranked_by", st.compliance ? "insertion_failure_index" : "failure_index"},
         {"ranking", sensitivity}}}};
+  if (st.compliance) {
+    nlohmann::json verdicts = nlohmann::json::object();
+    for (const auto& r : s.verdicts) verdicts[std::string(verdict_name(r.verdict))] = rate_json(r);
+    const StudyCompliance& c = *st.compliance;
+    report["insertion"] = {
+        {"outcomes", verdicts},
+        {"failure", rate_json(s.insertion_failure)},
+        {"failure_means", "does-not-enter or jammed or wedged (solver-failed counted apart)"},
+        {"peak_force",
+         {{"samples", t.forces},
+          {"min", t.forces ? number(t.peak_force_min) : nlohmann::json(nullptr)},
+          {"max", t.forces ? number(t.peak_force_max) : nlohmann::json(nullptr)},
+          {"range", {0.0, c.force_max}},
+          {"bins", counts(t.peak_force)},
+          {"above_range", t.peak_force_over}}}};
+  }
+  return report;
 }
 
 std::string report_text(const Study& st, std::uint64_t samples, std::uint64_t seed,
@@ -411,11 +522,32 @@ std::string report_text(const Study& st, std::uint64_t samples, std::uint64_t se
     for (const auto& [p, d] : s.wedging_free_quantiles) out += fmt::format(" q{}={:.4g}", p, d);
     out += fmt::format(" (resolution {:.3g})\n", s.resolution);
   }
+  if (st.compliance) {
+    out += fmt::format("insertion through the compliance (kx {}, ktheta {}, lc {}, chamfer {}):\n",
+                       st.compliance->kx, st.compliance->ktheta, st.compliance->lc,
+                       st.compliance->chamfer_width);
+    const auto vrow = [&](std::string_view name, const VerdictRate& r) {
+      out += fmt::format("  {:<14} {:>10}  {:>12.6g}   [{:.6g}, {:.6g}]\n", name, r.count,
+                         r.probability, r.wilson95.lo, r.wilson95.hi);
+    };
+    for (const auto& r : s.verdicts) vrow(verdict_name(r.verdict), r);
+    vrow("failure (dne+jammed+wedged)", s.insertion_failure);
+    if (t.forces)
+      out += fmt::format("  peak insertion force: {} samples, {:.6g} .. {:.6g} ({} above the "
+                         "histogram's {:g})\n",
+                         t.forces, t.peak_force_min, t.peak_force_max, t.peak_force_over,
+                         st.compliance->force_max);
+  }
   if (!s.sensitivity.empty()) {
-    out += "sensitivity of failure (first-order index on deciles, largest first):\n";
+    out += st.compliance
+               ? "sensitivity of insertion failure | of geometric failure (first-order index on "
+                 "deciles, largest first):\n"
+               : "sensitivity of failure (first-order index on deciles, largest first):\n";
     for (const auto& in : s.sensitivity)
-      out += fmt::format("  {:<8} {:>8.4f}   ({})\n", input_key(in.input), in.failure,
-                         input_title(in.input));
+      out += st.compliance ? fmt::format("  {:<8} {:>8.4f} | {:>8.4f}   ({})\n", input_key(in.input),
+                                         in.insertion_failure, in.failure, input_title(in.input))
+                           : fmt::format("  {:<8} {:>8.4f}   ({})\n", input_key(in.input),
+                                         in.failure, input_title(in.input));
   }
   return out;
 }

@@ -25,7 +25,15 @@
 // the normal reading). The pegs are d (both, drawn independently), d1 and d2,
 // or r1 and r2; the holes D, D1 and D2, or R1 and R2. A diameter's law is
 // halved to the radius's. eps0 and theta0 default to 0, the wrench to none.
-// [compliance] is refused: it needs the insertion model (issue 13), not wired yet.
+//   [compliance]              # optional: each sample also runs the insertion (insertion.hpp)
+//   kx = 10.0                 # lateral stiffness, > 0
+//   ktheta = 1e4              # angular stiffness, > 0
+//   lc = 50.0                 # compliance centre above the tips, >= 0
+//   chamfer = 0.3             # chamfer width at every mouth, >= 0 (chamfer_angle = 45, degrees)
+//   steps = 100               # depth steps of each insertion (1 .. 100000)
+//   force_max = 5.0           # peak-force histogram [0, force_max] in force_bins = 50 bins
+// The peak-force bins are fixed by the study before sampling (shards merge
+// exactly); peaks above force_max are counted apart, not clamped.
 // Errors: InputError "FILE:LINE: key: what is wrong".
 #pragma once
 
@@ -46,11 +54,12 @@ nlohmann::json study_json(const Study& st);
 // A tally as JSON and back (partials of --shard). from_json throws InputError
 // naming `source` when the shape is wrong.
 nlohmann::json tally_json(const Tally& t);
-Tally tally_from_json(const nlohmann::json& j, int depth_bins, const std::string& source);
+Tally tally_from_json(const nlohmann::json& j, const Study& st, const std::string& source);
 
 // The report of a whole run (the same for one run and for merged shards):
 // study, samples, seed, outcomes with Wilson intervals, no-entry reasons,
-// depth histograms and quantiles, sensitivity.
+// depth histograms and quantiles, sensitivity; with a compliance "insertion":
+// verdicts with Wilson intervals and the peak-force histogram.
 nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t seed,
                            const Tally& t, const Summary& s);
 // The same as readable text.

@@ -2,14 +2,15 @@
 # sources land in the right one without editing this file:
 #   dualpeg::model    every lib/src/*.cpp that is not a solver (geometry, contacts,
 #                     statics, diagram, sensor, states, wedging …) — Eigen only
-#   dualpeg::solvers  lib/src/{envelope,insertion,design}_*.cpp — Ipopt, NLopt
+#   dualpeg::solvers  lib/src/{envelope,insertion,design}_*.cpp and tolerance_insertion.cpp
+#                     (a study's samples through the insertion) — Ipopt, NLopt
 # Headers of both live in lib/include/dualpeg/ (envelope.hpp belongs to solvers).
 file(GLOB DUALPEG_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 set(DUALPEG_MODEL_SOURCES)
 set(DUALPEG_SOLVER_SOURCES)
 foreach(source ${DUALPEG_LIB_SOURCES})
   get_filename_component(name ${source} NAME)
-  if(name MATCHES "^(envelope|insertion|design)_")
+  if(name MATCHES "^(envelope|insertion|design)_" OR name STREQUAL "tolerance_insertion.cpp")
     list(APPEND DUALPEG_SOLVER_SOURCES ${source})
   else()
     list(APPEND DUALPEG_MODEL_SOURCES ${source})

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -71,5 +72,10 @@ double parse_number(const std::string& text, const std::string& what);
 // A whole number in [lo, hi] by the same grammar (so no hex, no blanks, no sign
 // tricks: `1e6` is a million); throws InputError naming `what`.
 long parse_count(const std::string& text, const std::string& what, long lo, long hi);
+// A whole number in [0, 2^64 - 1] (a seed): plain digits are read exactly
+// (std::from_chars, so every uint64 is reachable); any other text of the
+// grammar (1e6) must be a whole number at most 2^53, where a double is exact.
+// Throws InputError naming `what`.
+std::uint64_t parse_uint64(const std::string& text, const std::string& what);
 
 }  // namespace dualpeg::cli

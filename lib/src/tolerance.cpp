@@ -10,6 +10,7 @@
 #include <mutex>
 #include <numbers>
 #include <thread>
+#include <type_traits>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/wedging.hpp"
@@ -24,9 +25,54 @@ constexpr double kUMin = 0.5 / kTwoPow52;
 constexpr double kUMax = 1.0 - 0.5 / kTwoPow52;
 // Tilts beyond this are not a peg-in-hole problem (states.cpp stops there too).
 constexpr double kTiltLimit = 1.4;
+// The insertion model's (insertion.hpp: validate).
+constexpr double kInsertionTiltLimit = 0.2;
 
 void require(bool ok, std::string_view what) {
   if (!ok) throw InputError(std::string(what));
+}
+
+// The [compliance] table (tolerance.hpp: validate), each message naming its key.
+void validate_compliance(const Study& st) {
+  const StudyCompliance& c = *st.compliance;
+  const auto field = [](std::string_view key, const std::string& what) {
+    return InputError(fmt::format("compliance.{}: {}", key, what));
+  };
+  const auto positive = [&](std::string_view key, double v) {
+    if (!(std::isfinite(v) && v > 0))
+      throw field(key, fmt::format("must be a finite number > 0 (got {})", v));
+  };
+  positive("kx", c.kx);
+  positive("ktheta", c.ktheta);
+  if (!(std::isfinite(c.lc) && c.lc >= 0))
+    throw field("lc", fmt::format("must be a finite number >= 0 (got {})", c.lc));
+  if (!(std::isfinite(c.chamfer_width) && c.chamfer_width >= 0))
+    throw field("chamfer", fmt::format("the width must be a finite number >= 0 (got {})",
+                                       c.chamfer_width));
+  if (!(c.chamfer_angle > 0 && c.chamfer_angle < std::numbers::pi / 2))
+    throw field("chamfer_angle", fmt::format("must be between 0 and 90 degrees (got {} deg)",
+                                             c.chamfer_angle * 180 / std::numbers::pi));
+  // chamfer.hpp: room for the two inner chamfers on the wall between the
+  // holes, 2W < Sh − R1 − R2, for every part the laws can draw.
+  const double wall = st.input(Input::Sh).low() - st.input(Input::R1Hole).high() -
+                      st.input(Input::R2Hole).high();
+  if (!(2 * c.chamfer_width < wall))
+    throw field("chamfer", fmt::format("width {} leaves no wall between the holes: 2 x width must "
+                                       "be < sh - R1 - R2 = {} (at the laws' ends)",
+                                       c.chamfer_width, wall));
+  if (c.steps < 1 || c.steps > 100000)
+    throw field("steps", fmt::format("must be in [1, 100000] (got {})", c.steps));
+  positive("force_max", c.force_max);
+  if (c.force_bins < 1 || c.force_bins > 10000)
+    throw field("force_bins", fmt::format("must be in [1, 10000] (got {})", c.force_bins));
+  // insertion.hpp: validate refuses |θ0| ≥ 0.2 rad; a law that reaches it is
+  // a study the model cannot run, not an outcome.
+  const Distribution& theta = st.input(Input::Theta0);
+  const double theta_max = std::max(std::abs(theta.low()), std::abs(theta.high()));
+  if (!(theta_max < kInsertionTiltLimit))
+    throw InputError(fmt::format("{}: the tilt can reach {} rad; the insertion model needs "
+                                 "|theta0| < {} rad",
+                                 input_key(Input::Theta0), theta_max, kInsertionTiltLimit));
 }
 
 }  // namespace
@@ -253,6 +299,7 @@ void validate(const Study& st) {
     throw InputError(fmt::format("capture: must be a finite number >= 0 (got {})", st.capture));
   if (st.depth_bins < 1 || st.depth_bins > 10000)
     throw InputError(fmt::format("depth_bins: must be in [1, 10000] (got {})", st.depth_bins));
+  if (st.compliance) validate_compliance(st);
   const bool fixed_parts = std::none_of(
       st.inputs.begin(), st.inputs.begin() + index(Input::Mu),
       [](const Distribution& d) { return d.spread(); });
@@ -318,6 +365,16 @@ std::string_view outcome_name(Outcome o) {
     case Outcome::TwoPoint: return "two-point";
     case Outcome::Jams: return "jams";
     case Outcome::Wedges: return "wedges";
+  }
+  return "";
+}
+std::string_view verdict_name(InsertionVerdict v) {
+  switch (v) {
+    case InsertionVerdict::DoesNotEnter: return "does-not-enter";
+    case InsertionVerdict::Inserted: return "inserted";
+    case InsertionVerdict::Jammed: return "jammed";
+    case InsertionVerdict::Wedged: return "wedged";
+    case InsertionVerdict::SolverFailed: return "solver-failed";
   }
   return "";
 }
@@ -468,16 +525,33 @@ SampleResult evaluate(const Study& st, const SampleInputs& in) {
 
 // ---------------------------------------------------------------- counts
 
-Tally::Tally(int depth_bins)
+Tally::Tally(int depth_bins, int force_bins)
     : depth_wedges(static_cast<std::size_t>(depth_bins)),
       depth_no_wedge(static_cast<std::size_t>(depth_bins)),
-      depth_target(static_cast<std::size_t>(depth_bins)) {}
+      depth_target(static_cast<std::size_t>(depth_bins)),
+      peak_force(static_cast<std::size_t>(force_bins)) {}
+
+Tally Tally::of(const Study& st) {
+  return Tally(st.depth_bins, st.compliance ? st.compliance->force_bins : 0);
+}
 
 namespace {
-std::size_t depth_bin(double v, double range, std::size_t bins) {
+// The bin of v in `bins` equal bins over [0, range], the last one closed.
+std::size_t histogram_bin(double v, double range, std::size_t bins) {
   if (!(v > 0) || !(range > 0)) return 0;
   const double b = std::floor(v / range * static_cast<double>(bins));
   return std::min(bins - 1, static_cast<std::size_t>(b));
+}
+
+// The running exact extremes of a quantity over the `seen` samples so far.
+void extend(double& lo, double& hi, std::uint64_t seen, double v_lo, double v_hi) {
+  lo = seen ? std::min(lo, v_lo) : v_lo;
+  hi = seen ? std::max(hi, v_hi) : v_hi;
+}
+
+template <class A>
+void add_counts(A& into, const A& from) {
+  for (std::size_t k = 0; k < into.size(); ++k) into[k] += from[k];
 }
 }  // namespace
 
@@ -489,37 +563,56 @@ void Tally::add(const SampleResult& r, const SampleInputs& in, const Study& st) 
   const double range = st.depth_range();
   const std::size_t bins = depth_wedges.size();
   if (r.two_point) {
-    two_point_min = two_points ? std::min(two_point_min, r.depth) : r.depth;
-    two_point_max = two_points ? std::max(two_point_max, r.depth) : r.depth;
+    extend(two_point_min, two_point_max, two_points, r.depth, r.depth);
     ++two_points;
-    (r.can_wedge ? depth_wedges : depth_no_wedge)[depth_bin(r.depth, range, bins)]++;
+    (r.can_wedge ? depth_wedges : depth_no_wedge)[histogram_bin(r.depth, range, bins)]++;
   }
   if (r.outcome != Outcome::DoesNotEnter && !r.can_wedge)
-    ++depth_target[depth_bin(r.wedging_free_depth, range, bins)];
+    ++depth_target[histogram_bin(r.wedging_free_depth, range, bins)];
   for (std::size_t i = 0; i < static_cast<std::size_t>(kInputs); ++i)
     if (st.inputs[i].spread()) ++by_bin[i][in.bin[i]][o];
+  if (!r.insertion) return;
+  const SampleInsertion& ins = *r.insertion;
+  const auto v = static_cast<std::size_t>(index(ins.verdict));
+  ++verdicts[v];
+  if (ins.has_force()) {
+    extend(peak_force_min, peak_force_max, forces, ins.peak_force, ins.peak_force);
+    ++forces;
+    const double top = st.compliance->force_max;
+    if (ins.peak_force > top) ++peak_force_over;
+    else ++peak_force[histogram_bin(ins.peak_force, top, peak_force.size())];
+  }
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kInputs); ++i)
+    if (st.inputs[i].spread()) ++verdict_by_bin[i][in.bin[i]][v];
 }
 
 void Tally::merge(const Tally& other) {
   if (other.depth_wedges.size() != depth_wedges.size())
     throw InputError(fmt::format("cannot merge tallies with {} and {} depth bins",
                                  depth_wedges.size(), other.depth_wedges.size()));
-  if (other.two_points) {
-    two_point_min = two_points ? std::min(two_point_min, other.two_point_min) : other.two_point_min;
-    two_point_max = two_points ? std::max(two_point_max, other.two_point_max) : other.two_point_max;
-  }
+  if (other.peak_force.size() != peak_force.size())
+    throw InputError(fmt::format("cannot merge tallies with {} and {} peak-force bins",
+                                 peak_force.size(), other.peak_force.size()));
+  if (other.two_points)
+    extend(two_point_min, two_point_max, two_points, other.two_point_min, other.two_point_max);
+  if (other.forces)
+    extend(peak_force_min, peak_force_max, forces, other.peak_force_min, other.peak_force_max);
   two_points += other.two_points;
+  forces += other.forces;
   samples += other.samples;
-  for (std::size_t k = 0; k < outcomes.size(); ++k) outcomes[k] += other.outcomes[k];
-  for (std::size_t k = 0; k < no_entry.size(); ++k) no_entry[k] += other.no_entry[k];
-  for (std::size_t b = 0; b < depth_wedges.size(); ++b) {
-    depth_wedges[b] += other.depth_wedges[b];
-    depth_no_wedge[b] += other.depth_no_wedge[b];
-    depth_target[b] += other.depth_target[b];
-  }
+  peak_force_over += other.peak_force_over;
+  add_counts(outcomes, other.outcomes);
+  add_counts(no_entry, other.no_entry);
+  add_counts(verdicts, other.verdicts);
+  add_counts(depth_wedges, other.depth_wedges);
+  add_counts(depth_no_wedge, other.depth_no_wedge);
+  add_counts(depth_target, other.depth_target);
+  add_counts(peak_force, other.peak_force);
   for (std::size_t i = 0; i < by_bin.size(); ++i)
-    for (std::size_t b = 0; b < by_bin[i].size(); ++b)
-      for (std::size_t k = 0; k < by_bin[i][b].size(); ++k) by_bin[i][b][k] += other.by_bin[i][b][k];
+    for (std::size_t b = 0; b < by_bin[i].size(); ++b) {
+      add_counts(by_bin[i][b], other.by_bin[i][b]);
+      add_counts(verdict_by_bin[i][b], other.verdict_by_bin[i][b]);
+    }
 }
 
 IndexRange shard_range(std::uint64_t samples, std::uint64_t i, std::uint64_t n) {
@@ -533,12 +626,19 @@ IndexRange shard_range(std::uint64_t samples, std::uint64_t i, std::uint64_t n) 
 }
 
 Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_t end,
-          int threads, const Progress& progress, const EachSample& each) {
+          int threads, const Progress& progress, const EachSample& each,
+          const InsertionModel& insertion) {
   validate(st);
+  if (st.compliance && !insertion)
+    throw InputError("compliance: the study has a [compliance] but the run was given no insertion "
+                     "model (tolerance_insertion.hpp: insertion_model())");
   if (end < first) throw InputError("samples: the range is reversed");
   if (threads < 1) throw InputError(fmt::format("threads: must be >= 1 (got {})", threads));
   const std::uint64_t total = end - first;
-  constexpr std::uint64_t kChunk = 4096;
+  // Work is handed out in chunks of samples: large for the geometry-only
+  // evaluation (< 1 µs a sample), one sample at a time when each runs an
+  // insertion (tens of ms), so that every thread has work.
+  const std::uint64_t kChunk = st.compliance ? 1 : 4096;
   const std::uint64_t chunks = (total + kChunk - 1) / kChunk;
   struct Kept {
     SampleInputs in;
@@ -547,7 +647,7 @@ Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_
   std::vector<Kept> kept(each ? total : 0);
   std::atomic<std::uint64_t> next{0}, done{0};
   std::atomic<int> running{threads};
-  std::vector<Tally> tallies(static_cast<std::size_t>(threads), Tally(st.depth_bins));
+  std::vector<Tally> tallies(static_cast<std::size_t>(threads), Tally::of(st));
   std::exception_ptr failure;
   std::mutex failure_mutex;
   const auto work = [&](std::size_t t) {
@@ -556,7 +656,8 @@ Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_
         const std::uint64_t b = first + c * kChunk, e = std::min(end, b + kChunk);
         for (std::uint64_t i = b; i < e; ++i) {
           const SampleInputs in = draw(st, seed, i);
-          const SampleResult r = evaluate(st, in);
+          SampleResult r = evaluate(st, in);
+          if (st.compliance) r.insertion = insertion(st, in);
           tallies[t].add(r, in, st);
           if (each) kept[i - first] = {in, r};
         }
@@ -583,7 +684,7 @@ Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_
     if (progress && !failure) progress(total, total);
   }
   if (failure) std::rethrow_exception(failure);
-  Tally out(st.depth_bins);
+  Tally out = Tally::of(st);
   for (const auto& t : tallies) out.merge(t);
   if (each)
     for (std::uint64_t i = 0; i < total; ++i) each(first + i, kept[i].in, kept[i].r);
@@ -591,6 +692,17 @@ Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_
 }
 
 // ---------------------------------------------------------------- statistics
+
+std::uint64_t outcome_failures(const std::array<std::uint64_t, kOutcomes>& c) {
+  return c[static_cast<std::size_t>(index(Outcome::DoesNotEnter))] +
+         c[static_cast<std::size_t>(index(Outcome::Jams))] +
+         c[static_cast<std::size_t>(index(Outcome::Wedges))];
+}
+std::uint64_t insertion_failures(const std::array<std::uint64_t, kInsertionVerdicts>& c) {
+  return c[static_cast<std::size_t>(index(InsertionVerdict::DoesNotEnter))] +
+         c[static_cast<std::size_t>(index(InsertionVerdict::Jammed))] +
+         c[static_cast<std::size_t>(index(InsertionVerdict::Wedged))];
+}
 
 Interval wilson(std::uint64_t k, std::uint64_t n, double z) {
   if (n == 0) return {0, 1};
@@ -603,8 +715,10 @@ Interval wilson(std::uint64_t k, std::uint64_t n, double z) {
 
 namespace {
 
-OutcomeRate rate(Outcome o, std::uint64_t k, std::uint64_t n) {
-  return {o, k, n ? static_cast<double>(k) / static_cast<double>(n) : 0.0, wilson(k, n)};
+template <class What>
+auto rate(What o, std::uint64_t k, std::uint64_t n) {
+  using Rate = std::conditional_t<std::is_same_v<What, Outcome>, OutcomeRate, VerdictRate>;
+  return Rate{o, k, n ? static_cast<double>(k) / static_cast<double>(n) : 0.0, wilson(k, n)};
 }
 
 // Adjusted binned main-effect index of an indicator (tolerance.hpp).
@@ -634,10 +748,11 @@ Summary summarise(const Study& st, const Tally& t) {
     s.outcomes[static_cast<std::size_t>(index(o))] =
         rate(o, t.outcomes[static_cast<std::size_t>(index(o))], t.samples);
   s.no_entry = t.no_entry;
-  const auto count = [&](Outcome o) { return t.outcomes[static_cast<std::size_t>(index(o))]; };
-  s.failure = rate(Outcome::Wedges, count(Outcome::DoesNotEnter) + count(Outcome::Jams) +
-                                        count(Outcome::Wedges),
-                   t.samples);
+  s.failure = rate(Outcome::Wedges, outcome_failures(t.outcomes), t.samples);
+  for (InsertionVerdict v : kAllInsertionVerdicts)
+    s.verdicts[static_cast<std::size_t>(index(v))] =
+        rate(v, t.verdicts[static_cast<std::size_t>(index(v))], t.samples);
+  s.insertion_failure = rate(InsertionVerdict::Wedged, insertion_failures(t.verdicts), t.samples);
 
   // Wedging-free depth: the wedging samples' two-point depth and the others'
   // target depth, one histogram.
@@ -677,29 +792,38 @@ Summary summarise(const Study& st, const Tally& t) {
     if (!d.spread()) continue;
     InputSensitivity sens;
     sens.input = i;
-    std::array<std::uint64_t, kBins> n_b{}, fail_b{};
+    std::array<std::uint64_t, kBins> n_b{}, fail_b{}, insertion_fail_b{};
     for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b) {
       auto& bin = sens.bins[b];
       bin.lo = b == 0 ? d.low() : d.quantile(static_cast<double>(b) / kBins);
       bin.hi = b + 1 == kBins ? d.high() : d.quantile(static_cast<double>(b + 1) / kBins);
       bin.outcomes = t.by_bin[static_cast<std::size_t>(k)][b];
+      bin.verdicts = t.verdict_by_bin[static_cast<std::size_t>(k)][b];
       for (auto c : bin.outcomes) bin.samples += c;
       n_b[b] = bin.samples;
-      fail_b[b] = bin.outcomes[static_cast<std::size_t>(index(Outcome::DoesNotEnter))] +
-                  bin.outcomes[static_cast<std::size_t>(index(Outcome::Jams))] +
-                  bin.outcomes[static_cast<std::size_t>(index(Outcome::Wedges))];
+      fail_b[b] = outcome_failures(bin.outcomes);
+      insertion_fail_b[b] = insertion_failures(bin.verdicts);
     }
     sens.failure = main_effect(n_b, fail_b);
-    for (Outcome o : kAllOutcomes) {
+    sens.insertion_failure = main_effect(n_b, insertion_fail_b);
+    // The index of each outcome (or verdict) indicator from its decile counts.
+    const auto index_of = [&](auto count_in) {
       std::array<std::uint64_t, kBins> k_b{};
-      for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b)
-        k_b[b] = sens.bins[b].outcomes[static_cast<std::size_t>(index(o))];
-      sens.by_outcome[static_cast<std::size_t>(index(o))] = main_effect(n_b, k_b);
-    }
+      for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b) k_b[b] = count_in(sens.bins[b]);
+      return main_effect(n_b, k_b);
+    };
+    for (Outcome o : kAllOutcomes)
+      sens.by_outcome[static_cast<std::size_t>(index(o))] = index_of(
+          [o](const InputSensitivity::Bin& b) { return b.outcomes[static_cast<std::size_t>(index(o))]; });
+    for (InsertionVerdict v : kAllInsertionVerdicts)
+      sens.by_verdict[static_cast<std::size_t>(index(v))] = index_of(
+          [v](const InputSensitivity::Bin& b) { return b.verdicts[static_cast<std::size_t>(index(v))]; });
     s.sensitivity.push_back(sens);
   }
-  std::stable_sort(s.sensitivity.begin(), s.sensitivity.end(),
-                   [](const auto& a, const auto& b) { return a.failure > b.failure; });
+  const bool by_insertion = st.compliance.has_value();
+  std::stable_sort(s.sensitivity.begin(), s.sensitivity.end(), [by_insertion](const auto& a, const auto& b) {
+    return by_insertion ? a.insertion_failure > b.insertion_failure : a.failure > b.failure;
+  });
   return s;
 }
 

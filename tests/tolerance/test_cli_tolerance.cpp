@@ -81,7 +81,7 @@ TEST_CASE("tolerance: bad study files exit 2 naming the field and line") {
                  "bad.toml:5: sp: unknown field 'mean'");
   expect_refused(with_line("sh", "shh = 29.99"), "bad.toml:6: shh: unknown key");
   expect_refused(with_line("sh", "r1 = 5.0"), "bad.toml:6: r1: r1 is already given by 'd' (line 7)");
-  expect_refused(std::string(kStudy) + "[compliance]\nk = 1.0\n", "needs the insertion model");
+  expect_refused(std::string(kStudy) + "[compliance]\nk = 1.0\n", "bad.toml:18: compliance.k: unknown key");
   // A fixed geometry that cannot be inserted at all (|Sh - Sp| = 0.1 > c1 + c2 = 0.004).
   expect_refused("sp = 30.0\nsh = 29.9\nd = 10.0\nD = 10.004\nmu = 0.2\ndepth = 5.0\n",
                  "cannot be inserted at all");
@@ -108,7 +108,7 @@ TEST_CASE("tolerance: merged shards give the report of one run byte for byte") {
     const auto part = dir / ("part" + std::to_string(i) + ".json");
     const auto r = run(fmt_shard(study, i, part));
     REQUIRE(r.status == 0);
-    parts += " " + part.string();
+    parts.append(" ").append(part.string());
   }
   const auto merged = dir / "merged.json";
   const auto rm = run("tolerance merge" + parts + " --json " + merged.string());
@@ -133,5 +133,109 @@ TEST_CASE("tolerance: merged shards give the report of one run byte for byte") {
     INFO(text << ": " << r.err);
     CHECK(r.status == 2);
     CHECK_THAT(r.err, Catch::Contains("notpart.json"));
+  }
+}
+
+namespace {
+
+// kStudy with a [compliance] (few samples: each runs an insertion).
+std::string compliance_study(const std::string& table) {
+  std::string s = kStudy;
+  s.replace(s.find("samples = 6000"), 14, "samples = 12");
+  s.replace(s.find("capture = 0.01"), 14, "capture = 0.3");
+  return s + "[compliance]\n" + table;
+}
+const char* kCompliance =
+    "kx = 10.0\nktheta = 1e4\nlc = 50.0\nchamfer = 0.3\nsteps = 20\nforce_max = 0.05\nforce_bins = 10\n";
+
+// A [compliance] with one line replaced or removed (the key must be there).
+std::string compliance_with(const std::string& key, const std::string& line) {
+  std::string t = kCompliance;
+  const auto at = t.find(key + " = ");
+  REQUIRE(at != std::string::npos);
+  t.replace(at, t.find('\n', at) - at + 1, line.empty() ? "" : line + "\n");
+  return compliance_study(t);
+}
+
+}  // namespace
+
+TEST_CASE("tolerance: bad [compliance] fields exit 2 naming the field") {
+  expect_refused(compliance_with("kx", "kx = -10.0"), "compliance.kx: must be a finite number > 0");
+  expect_refused(compliance_with("ktheta", "ktheta = 0"), "compliance.ktheta: must be a finite number > 0");
+  expect_refused(compliance_with("lc", "lc = -1"), "compliance.lc: must be a finite number >= 0");
+  expect_refused(compliance_with("chamfer", "chamfer = 10.0"), "compliance.chamfer: width 10 leaves no wall");
+  expect_refused(compliance_with("steps", "steps = 0"), "compliance.steps: must be a whole number");
+  expect_refused(compliance_with("steps", "steps = 2.5"), "compliance.steps: must be a whole number");
+  expect_refused(compliance_with("force_max", "force_max = -1"), "compliance.force_max: must be a finite number > 0");
+  expect_refused(compliance_with("force_max", ""), "compliance: missing key 'force_max'");
+  expect_refused(compliance_with("kx", ""), "compliance: missing key 'kx'");
+  expect_refused(compliance_with("kx", "kx = \"stiff\""), "compliance.kx: kx must be a number");
+  expect_refused(compliance_with("kx", "kx = 10.0\nkz = 3"), "compliance.kz: unknown key");
+  std::string scalar = kStudy;
+  scalar.insert(0, "compliance = 3\n");
+  expect_refused(scalar, "bad.toml:1: compliance: must be a table");
+  // The tilt law must stay inside the insertion model's |theta0| < 0.2.
+  std::string wide = compliance_study(kCompliance);
+  wide.replace(wide.find("sd = 0.002 }"), 12, "sd = 0.05 }");
+  expect_refused(wide, "theta0: the tilt can reach");
+}
+
+TEST_CASE("tolerance: with a compliance, merged shards give the report of one run byte for byte") {
+  const auto dir = cli_test::scratch_dir();
+  const auto study = write("compliance.toml", compliance_study(kCompliance));
+  const auto one = dir / "c-one.json";
+  const auto csv = dir / "c-one.csv";
+  const auto r1 = run("tolerance " + study.string() + " --threads 2 --json " + one.string() + " --csv " + csv.string());
+  INFO(r1.err);
+  REQUIRE(r1.status == 0);
+  std::string parts;
+  for (int i = 0; i < 4; ++i) {
+    const auto part = dir / ("c-part" + std::to_string(i) + ".json");
+    REQUIRE(run(fmt_shard(study, i, part)).status == 0);
+    parts.append(" ").append(part.string());
+  }
+  const auto merged = dir / "c-merged.json";
+  const auto rm = run("tolerance merge" + parts + " --json " + merged.string());
+  INFO(rm.err);
+  REQUIRE(rm.status == 0);
+  CHECK(slurp(merged) == slurp(one));
+  // Every sample has a verdict, the histogram and its overflow hold every peak.
+  const auto j = nlohmann::json::parse(slurp(one));
+  const auto& ins = j.at("insertion");
+  std::uint64_t total = 0, kinds = 0;
+  for (const auto& [name, o] : ins.at("outcomes").items()) {
+    total += o.at("count").get<std::uint64_t>();
+    kinds += o.at("count").get<std::uint64_t>() > 0;
+  }
+  CHECK(total == 12);
+  CHECK(kinds >= 2);
+  CHECK(ins.at("outcomes").contains("solver-failed"));
+  const auto& pf = ins.at("peak_force");
+  std::uint64_t binned = pf.at("above_range").get<std::uint64_t>();
+  for (const auto& c : pf.at("bins")) binned += c.get<std::uint64_t>();
+  CHECK(binned == pf.at("samples").get<std::uint64_t>());
+  CHECK(pf.at("bins").size() == 10);
+  CHECK(j.at("sensitivity").at("ranked_by") == "insertion_failure_index");
+  // The CSV's insertion column holds one verdict a sample.
+  const std::string rows = slurp(csv);
+  CHECK(std::count(rows.begin(), rows.end(), '\n') == 13);
+  CHECK_THAT(rows, Catch::Contains(",insertion,peak_force,insertion_depth"));
+}
+
+TEST_CASE("tolerance: --samples, --seed and --threads use the number grammar; the seed spans uint64") {
+  const auto study = write("seed.toml", kStudy);
+  const auto r = run("tolerance " + study.string() + " --samples 1e2 --seed 18446744073709551615 --json -");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j.at("seed").get<std::uint64_t>() == 18446744073709551615ull);
+  CHECK(j.at("samples") == 100);
+  for (const char* bad : {"--seed 0x10", "--seed 18446744073709551616", "--seed -1", "--seed 1.5",
+                          "--samples 12abc", "--threads 0", "--threads 2.5", "--threads 1e9"}) {
+    const auto b = run("tolerance " + study.string() + " " + bad + " --json -");
+    INFO(bad << ": " << b.err);
+    CHECK(b.status == 2);
+    CHECK_THAT(b.err, Catch::Contains(std::string(bad).substr(0, std::string(bad).find(' '))));
+    CHECK(b.out.empty());
   }
 }

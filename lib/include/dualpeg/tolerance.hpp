@@ -52,6 +52,15 @@
 //   • Wedging-free depth of an entering sample: the two-point depth when it
 //     wedges, the target depth otherwise — how deep the parts go without a
 //     state that no applied wrench can cure.
+//   • With a compliance (Study::compliance, the study file's [compliance]):
+//     each sample also runs the quasi-static insertion of insertion.hpp — the
+//     study's chamfer and support, the sample's parts, μ, ε0 and θ0, to the
+//     sample's target depth — and gets an insertion outcome (InsertionVerdict:
+//     does-not-enter, inserted, jammed, wedged, or solver-failed, counted,
+//     never dropped) and its peak insertion force. The model (dualpeg::model)
+//     does not link the solvers: run() takes the insertion as an
+//     InsertionModel, which tolerance_insertion.hpp (dualpeg::solvers)
+//     supplies.
 #pragma once
 
 #include <array>
@@ -124,6 +133,22 @@ std::string_view input_key(Input i);
 std::string_view input_title(Input i);
 inline int index(Input i) { return static_cast<int>(i); }
 
+// The [compliance] of a study: the insertion each sample runs (insertion.hpp).
+// Fixed values, not laws: they are the design under study. The peak-force
+// histogram's bins are fixed here, before any sampling, so that tallies of
+// any split of the samples add up exactly: `force_bins` equal bins over
+// [0, force_max], and a count of the peaks above force_max (never clamped
+// into the last bin).
+struct StudyCompliance {
+  double kx = 0, ktheta = 0, lc = 0;  // insertion.hpp: Compliance (> 0, > 0, >= 0)
+  double chamfer_width = 0;           // chamfer.hpp: Chamfer::width (>= 0)
+  double chamfer_angle = 0.7853981633974483;  // rad from the hole axis (0 < α < π/2), default 45°
+  int steps = 100;                    // depth steps of each insertion, 1 .. 100000
+  double force_max = 0;               // upper end of the peak-force histogram, > 0
+  int force_bins = 50;                // 1 .. 10000
+  friend bool operator==(const StudyCompliance&, const StudyCompliance&) = default;
+};
+
 struct Study {
   std::string name;
   std::array<Distribution, kInputs> inputs;  // by index(Input)
@@ -132,6 +157,7 @@ struct Study {
   int depth_bins = 100;        // histogram of the two-point depth over [0, max target depth]
   std::uint64_t samples = 100000;  // defaults for the CLI
   std::uint64_t seed = 1;
+  std::optional<StudyCompliance> compliance;  // each sample also runs the insertion
 
   Distribution& input(Input i) { return inputs[static_cast<std::size_t>(index(i))]; }
   const Distribution& input(Input i) const { return inputs[static_cast<std::size_t>(index(i))]; }
@@ -142,7 +168,12 @@ struct Study {
 // Throws InputError naming the field (its study key) for an invalid law, a
 // depth that can be ≤ 0, μ that can be ≤ 0, radii that can be ≤ 0, capture < 0,
 // depth_bins outside [1, 10000], and — when every geometry input is fixed —
-// parts that cannot be inserted at all (parts.hpp: validate(g, h)).
+// parts that cannot be inserted at all (parts.hpp: validate(g, h)). With a
+// compliance, "compliance.<field>: ..." for kx, ktheta ≤ 0, lc < 0, a chamfer
+// width < 0 or one that leaves no wall between the holes for some drawable
+// parts (2W ≥ Sh − R1 − R2 at the laws' ends), an angle outside (0°, 90°),
+// steps, force_max ≤ 0, force_bins; and "theta0: ..." when the tilt can reach
+// the insertion model's limit |θ0| < 0.2 rad.
 void validate(const Study& st);
 
 // ---------------------------------------------------------------- random stream
@@ -182,6 +213,30 @@ struct SampleInputs {
 };
 SampleInputs draw(const Study& st, std::uint64_t seed, std::uint64_t sample);
 
+// The insertion outcome of a sample (with a compliance; see the file comment).
+enum class InsertionVerdict { DoesNotEnter, Inserted, Jammed, Wedged, SolverFailed };
+inline constexpr int kInsertionVerdicts = 5;
+inline constexpr std::array<InsertionVerdict, kInsertionVerdicts> kAllInsertionVerdicts = {
+    InsertionVerdict::DoesNotEnter, InsertionVerdict::Inserted, InsertionVerdict::Jammed,
+    InsertionVerdict::Wedged, InsertionVerdict::SolverFailed};
+// "does-not-enter", "inserted", "jammed", "wedged", "solver-failed".
+std::string_view verdict_name(InsertionVerdict v);
+inline int index(InsertionVerdict v) { return static_cast<int>(v); }
+
+struct SampleInsertion {
+  InsertionVerdict verdict = InsertionVerdict::DoesNotEnter;
+  double peak_force = 0;  // the largest insertion force F_z of the run (inserted, jammed, wedged)
+  double depth = 0;       // where the run ended (idem)
+  bool has_force() const {
+    return verdict == InsertionVerdict::Inserted || verdict == InsertionVerdict::Jammed ||
+           verdict == InsertionVerdict::Wedged;
+  }
+};
+// The insertion of one sample's inputs under the study's compliance
+// (tolerance_insertion.hpp: insertion_model()). Must not throw for a sample's
+// parts or a solver failure: those are verdicts.
+using InsertionModel = std::function<SampleInsertion(const Study&, const SampleInputs&)>;
+
 struct SampleResult {
   Outcome outcome = Outcome::DoesNotEnter;
   NoEntry no_entry = NoEntry::None;
@@ -190,6 +245,7 @@ struct SampleResult {
   SiteSet active;             // its touching sites (when two_point)
   bool can_wedge = false;     // (when two_point)
   double wedging_free_depth = 0;  // entering samples (see the file comment)
+  std::optional<SampleInsertion> insertion;  // with a compliance
 };
 // Evaluates one sample by the definitions of the file comment. Never throws
 // for a sample's parts (they are an outcome); throws SolverError only when the
@@ -223,8 +279,19 @@ struct Tally {
   double two_point_min = 0, two_point_max = 0;  // exact, over those samples (when any)
   // by_bin[input][decile][outcome]
   std::array<std::array<std::array<std::uint64_t, kOutcomes>, kBins>, kInputs> by_bin{};
+  // With a compliance (all zero / empty without): the insertion verdicts, the
+  // peak force in StudyCompliance::force_bins bins over [0, force_max] (the
+  // last bin closed) with the peaks above force_max counted apart, its exact
+  // extremes over the samples that have one, and the verdicts by input decile.
+  std::array<std::uint64_t, kInsertionVerdicts> verdicts{};
+  std::vector<std::uint64_t> peak_force;
+  std::uint64_t peak_force_over = 0, forces = 0;
+  double peak_force_min = 0, peak_force_max = 0;
+  std::array<std::array<std::array<std::uint64_t, kInsertionVerdicts>, kBins>, kInputs> verdict_by_bin{};
 
-  explicit Tally(int depth_bins = 0);
+  explicit Tally(int depth_bins = 0, int force_bins = 0);
+  // The empty tally of a study (its histogram sizes).
+  static Tally of(const Study& st);
   void add(const SampleResult& r, const SampleInputs& in, const Study& st);
   // Adds another tally of the same study (throws InputError for a different
   // histogram size).
@@ -236,12 +303,15 @@ struct Tally {
 // tally. progress(done, total) is called from the calling thread now and then
 // when given. each(index, inputs, result) is called for every sample in index
 // order when given (the CLI's per-sample CSV); it makes the run keep the
-// results in memory.
+// results in memory. A study with a compliance needs `insertion` (InputError
+// "compliance: ..." without it); it is called once per sample, from the
+// worker threads (it must be thread-safe).
 using Progress = std::function<void(std::uint64_t done, std::uint64_t total)>;
 using EachSample =
     std::function<void(std::uint64_t index, const SampleInputs&, const SampleResult&)>;
 Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_t end,
-          int threads = 1, const Progress& progress = {}, const EachSample& each = {});
+          int threads = 1, const Progress& progress = {}, const EachSample& each = {},
+          const InsertionModel& insertion = {});
 
 // The indices of shard i of n over `samples`: [⌊i·samples/n⌋, ⌊(i+1)·samples/n⌋).
 struct IndexRange {
@@ -259,8 +329,19 @@ struct Interval {
 };
 Interval wilson(std::uint64_t k, std::uint64_t n, double z = 1.959963984540054);
 
+// The failures among outcome counts (does-not-enter + jams + wedges) and
+// among insertion verdict counts (does-not-enter + jammed + wedged).
+std::uint64_t outcome_failures(const std::array<std::uint64_t, kOutcomes>& counts);
+std::uint64_t insertion_failures(const std::array<std::uint64_t, kInsertionVerdicts>& counts);
+
 struct OutcomeRate {
   Outcome outcome;
+  std::uint64_t count = 0;
+  double probability = 0;
+  Interval wilson95;
+};
+struct VerdictRate {
+  InsertionVerdict verdict;
   std::uint64_t count = 0;
   double probability = 0;
   Interval wilson95;
@@ -279,11 +360,16 @@ struct InputSensitivity {
   Input input;
   double failure = 0;   // Y = does-not-enter or jams or wedges
   std::array<double, kOutcomes> by_outcome{};  // Y = that outcome
+  // With a compliance: Y = the insertion does not reach the target depth
+  // (does-not-enter, jammed or wedged), and Y = each insertion verdict.
+  double insertion_failure = 0;
+  std::array<double, kInsertionVerdicts> by_verdict{};
   // Per decile: the input's range [lo, hi) and the samples/outcome counts there.
   struct Bin {
     double lo = 0, hi = 0;
     std::uint64_t samples = 0;
     std::array<std::uint64_t, kOutcomes> outcomes{};
+    std::array<std::uint64_t, kInsertionVerdicts> verdicts{};
   };
   std::array<Bin, kBins> bins;
 };
@@ -297,7 +383,13 @@ struct Summary {
   // histogram (linear inside a bin: good to one bin width, `resolution`).
   std::vector<std::pair<double, double>> wedging_free_quantiles;  // (p, depth)
   double resolution = 0;
-  // Sorted by `failure`, largest first; only inputs with spread.
+  // With a compliance: the insertion verdicts' rates, and the insertion
+  // failure (does-not-enter + jammed + wedged; solver-failed samples are
+  // counted in `samples` and reported, not called a failure of the parts).
+  std::array<VerdictRate, kInsertionVerdicts> verdicts;
+  VerdictRate insertion_failure;
+  // Sorted by `failure` (with a compliance: by `insertion_failure`), largest
+  // first; only inputs with spread.
   std::vector<InputSensitivity> sensitivity;
 };
 Summary summarise(const Study& st, const Tally& t);

@@ -1,0 +1,63 @@
+#include "dualpeg/tolerance_insertion.hpp"
+
+#include <exception>
+#include <mutex>
+
+#include "dualpeg/errors.hpp"
+
+namespace dualpeg {
+
+InsertionProblem sample_insertion_problem(const Study& st, const SampleInputs& in) {
+  const StudyCompliance& c = st.compliance.value();
+  InsertionProblem p;
+  p.g.sp = in[Input::Sp];
+  p.g.sh = in[Input::Sh];
+  p.g.r1 = in[Input::R1Peg];
+  p.g.r2 = in[Input::R2Peg];
+  p.g.mu = in[Input::Mu];
+  p.g.l = in[Input::Depth];  // not used by the insertion (its depth is the run's)
+  p.holes = {in[Input::R1Hole], in[Input::R2Hole]};
+  p.chamfer = {c.chamfer_width, c.chamfer_angle};
+  p.compliance = {c.kx, c.ktheta, c.lc};
+  p.error = {in[Input::Eps0], in[Input::Theta0]};
+  p.depth_max = in[Input::Depth];
+  p.steps = c.steps;
+  return p;
+}
+
+namespace {
+// Ipopt's linear solver here, Debian's sequential MUMPS 5.5, keeps module-level
+// state (dmumps_load): two insertions at once in one process crash in
+// dmumps_upper_predict. One insertion at a time per process; studies scale
+// over processes (--shard, Dask), not threads.
+std::mutex solver_mutex;
+}  // namespace
+
+SampleInsertion insert_sample(const Study& st, const SampleInputs& in) {
+  const InsertionProblem p = sample_insertion_problem(st, in);
+  SampleInsertion out;
+  try {
+    validate(p);
+  } catch (const InputError&) {
+    out.verdict = InsertionVerdict::DoesNotEnter;
+    return out;
+  }
+  try {
+    const InsertionResult r = [&] {
+      const std::lock_guard lock(solver_mutex);
+      return insert(p);
+    }();
+    out.verdict = r.outcome == InsertionOutcome::Inserted ? InsertionVerdict::Inserted
+                  : r.outcome == InsertionOutcome::Jammed ? InsertionVerdict::Jammed
+                                                          : InsertionVerdict::Wedged;
+    out.peak_force = r.peak_fz;
+    out.depth = r.depth;
+  } catch (const std::exception&) {
+    out.verdict = InsertionVerdict::SolverFailed;
+  }
+  return out;
+}
+
+InsertionModel insertion_model() { return &insert_sample; }
+
+}  // namespace dualpeg
