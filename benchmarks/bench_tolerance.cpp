@@ -2,10 +2,13 @@
 // study (draw, entry, forming depth, wedging; no insertion) on 1 and 2
 // threads — target ≥ 10^6 samples/s on 2 threads (issue 14) — and the parts of
 // one sample: the draw, the evaluation, the two-contact closed form against the
-// LP it replaces on the hot path.
+// LP it replaces on the hot path; and a study with a compliance (each sample
+// also runs insertion.hpp's quasi-static insertion): samples per second on one
+// thread (insertions run one at a time per process: tolerance_insertion.hpp).
 #include <benchmark/benchmark.h>
 
 #include "dualpeg/tolerance.hpp"
+#include "dualpeg/tolerance_insertion.hpp"
 #include "dualpeg/wedging.hpp"
 
 using namespace dualpeg;
@@ -44,6 +47,26 @@ void tolerance_run(benchmark::State& state) {
   state.SetLabel(threads == 1 ? "geometry-only study, 1 thread" : "geometry-only study, 2 threads");
 }
 
+// The dowel study through the wrist of examples/tolerance/dowel-pins-h7h6-wrist.toml
+// (Kx = 10 N/mm, Kθ = 10^4 N·mm/rad, Lc = 50 mm, 0.3 mm chamfers, 100 steps).
+void tolerance_insertion_run(benchmark::State& state) {
+  Study st = dowel_study();
+  StudyCompliance c;
+  c.kx = 10;
+  c.ktheta = 1e4;
+  c.lc = 50;
+  c.chamfer_width = 0.3;
+  c.steps = 100;
+  c.force_max = 2;
+  st.compliance = c;
+  const std::uint64_t n = 32;
+  std::uint64_t seed = 1;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(run(st, seed++, 0, n, 1, {}, {}, insertion_model()));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
+  state.SetLabel("study with insertion (100 steps), 1 thread");
+}
+
 void draw_one(benchmark::State& state) {
   const Study st = dowel_study();
   std::uint64_t i = 0;
@@ -77,6 +100,7 @@ void wedging_lp(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(tolerance_run)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(tolerance_insertion_run)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(draw_one);
 BENCHMARK(evaluate_one);
 BENCHMARK(wedging_closed_form);

@@ -23,21 +23,6 @@ void require_finite(double v, std::string_view field) {
 
 }  // namespace
 
-// −1 for the left peg, +1 for the right one.
-double peg_sign(Peg p) { return p == Peg::Left ? -1.0 : 1.0; }
-// Sign of the side's offset from its peg's axis: the outer side of the left peg
-// is at −x, its inner side at +x (and the other way round on the right peg).
-double side_sign(Site s) { return s.side == Side::Outer ? peg_sign(s.peg) : -peg_sign(s.peg); }
-
-// x of the peg's side in P, and of its hole's wall on the same side in H.
-double side_x(const Geometry& g, Site s) {
-  return peg_sign(s.peg) * g.sp / 2 + side_sign(s) * (s.peg == Peg::Left ? g.r1 : g.r2);
-}
-double wall_x(const Geometry& g, const Holes& h, Site s) {
-  return peg_sign(s.peg) * g.sh / 2 + side_sign(s) * (s.peg == Peg::Left ? h.R1 : h.R2);
-}
-
-
 void validate(const Geometry& g, const Holes& h) {
   validate(g);
   require_finite(h.R1, "R1 (left hole radius)");
@@ -72,11 +57,6 @@ void validate(const Pose& p) {
   if (!(p.l > 0)) throw InputError(fmt::format("pose: depth must be > 0 (got {})", p.l));
   if (!(std::abs(p.theta) < std::numbers::pi / 2))
     throw InputError(fmt::format("pose: |tilt theta| must be < pi/2 (got {})", p.theta));
-}
-
-int index(Site s) {
-  return (s.peg == Peg::Right ? 4 : 0) + (s.side == Side::Inner ? 2 : 0) +
-         (s.level == Level::Mouth ? 1 : 0);
 }
 
 std::string_view site_name(Site s) { return kSiteNames[static_cast<std::size_t>(index(s))]; }

@@ -101,8 +101,13 @@ inline constexpr std::array<Site, 8> kAllSites = {{
     {Peg::Right, Side::Outer, Level::Tip},  {Peg::Right, Side::Outer, Level::Mouth},
     {Peg::Right, Side::Inner, Level::Tip},  {Peg::Right, Side::Inner, Level::Mouth},
 }};
-// Position of s in kAllSites.
-int index(Site s);
+// Position of s in kAllSites. (Inline, as the signs and abscissae below: they
+// are on the tolerance study's hot path, where out-of-line calls cost a third
+// of a sample's time — perf, benchmarks/results/tolerance.md.)
+inline int index(Site s) {
+  return (s.peg == Peg::Right ? 4 : 0) + (s.side == Side::Inner ? 2 : 0) +
+         (s.level == Level::Mouth ? 1 : 0);
+}
 // "left.outer.mouth" etc.
 std::string_view site_name(Site s);
 // Inverse of site_name; throws InputError listing the valid names.
@@ -149,14 +154,18 @@ std::array<OffsetBound, 8> offset_bounds(const Geometry& g, const Holes& h, doub
 
 // Signs and abscissae of the sites (shared by parts.cpp and chamfer.cpp).
 // −1 for the left peg, +1 for the right one.
-double peg_sign(Peg p);
+inline double peg_sign(Peg p) { return p == Peg::Left ? -1.0 : 1.0; }
 // Sign of the side's offset from its peg's axis: −1 for the left peg's outer
 // side and the right peg's inner side, +1 for the other two.
-double side_sign(Site s);
+inline double side_sign(Site s) { return s.side == Side::Outer ? peg_sign(s.peg) : -peg_sign(s.peg); }
 // x of the peg's side in P (±Sp/2 ± r), and of its hole's wall on the same
 // side in H (±Sh/2 ± R).
-double side_x(const Geometry& g, Site s);
-double wall_x(const Geometry& g, const Holes& h, Site s);
+inline double side_x(const Geometry& g, Site s) {
+  return peg_sign(s.peg) * g.sp / 2 + side_sign(s) * (s.peg == Peg::Left ? g.r1 : g.r2);
+}
+inline double wall_x(const Geometry& g, const Holes& h, Site s) {
+  return peg_sign(s.peg) * g.sh / 2 + side_sign(s) * (s.peg == Peg::Left ? h.R1 : h.R2);
+}
 
 // Rigid-motion helpers of the pose (exact rotation).
 Eigen::Vector2d to_hole_frame(const Pose& pose, const Eigen::Vector2d& p_P);
