@@ -11,6 +11,7 @@
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
 #include "support/command.hpp"
+#include "support/insertion_json.hpp"
 #include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
@@ -68,58 +69,6 @@ InsertionProblem problem_from(const InsertOptions& o) {
   p.steps = static_cast<int>(steps);
   validate(p);
   return p;
-}
-
-nlohmann::json to_json(const InsertionProblem& p, const InsertionResult& r) {
-  nlohmann::json steps = nlohmann::json::array();
-  for (const InsertionStep& s : r.steps) {
-    nlohmann::json active = nlohmann::json::array(), forces = nlohmann::json::array(),
-                   chamfer = nlohmann::json::array();
-    for (const SiteForce& f : s.forces) {
-      active.push_back(site_name(f.site));
-      if (f.kind == ChamferKind::ChamferFace) chamfer.push_back(site_name(f.site));
-      forces.push_back({{"site", site_name(f.site)}, {"normal", f.normal},
-                        {"tangential", f.tangential}, {"kind", chamfer_kind_name(f.kind)},
-                        {"slip", f.slip}});
-    }
-    nlohmann::json j = {
-        {"depth", s.pose.l},
-        {"offset", s.pose.x0},
-        {"theta", s.pose.theta},
-        {"state", {{"active", active},
-                   {"mode", s.state.mode && !s.on_chamfer ? nlohmann::json(mode_name(*s.state.mode))
-                                                          : nlohmann::json(nullptr)},
-                   {"label", s.label},
-                   {"name", s.state.name},
-                   {"on_chamfer", chamfer}}},
-        {"forces", forces},
-        {"wrench", {{"fx", s.wrench[0]}, {"fz", s.wrench[1]}, {"m", s.wrench[2]}}},
-        {"diagram_point", s.diagram_point ? nlohmann::json{{"x", s.diagram_point->x()},
-                                                           {"y", s.diagram_point->y()}}
-                                          : nlohmann::json(nullptr)},
-        {"margin", s.margin ? nlohmann::json(*s.margin) : nlohmann::json(nullptr)},
-        {"support_depth", s.support_depth},
-        {"sliding", s.sliding},
-        {"balance_residual", s.balance_residual},
-        {"min_gap", number(s.min_gap)}};
-    steps.push_back(std::move(j));
-  }
-  nlohmann::json phases = nlohmann::json::array();
-  for (const Phase& ph : r.phases) phases.push_back({{"state", ph.state}, {"from", ph.from}, {"to", ph.to}});
-  nlohmann::json summary = {{"outcome", outcome_name(r.outcome)},
-                            {"depth", r.depth},
-                            {"peak_fz", r.peak_fz},
-                            {"phases", phases},
-                            {"reason", r.reason},
-                            {"ipopt_solves", r.stats.ipopt_solves},
-                            {"reversed_slips", r.stats.reversed_slips}};
-  nlohmann::json input = {
-      {"geometry", geometry_json(p.g)},
-      {"holes", {{"R1", p.holes.R1}, {"R2", p.holes.R2}}},
-      {"chamfer", {{"width", p.chamfer.width}, {"angle_deg", p.chamfer.angle * 180 / std::numbers::pi}}},
-      {"compliance", {{"kx", p.compliance.kx}, {"ktheta", p.compliance.ktheta}, {"lc", p.compliance.lc}}},
-      {"error", {{"eps0", p.error.eps0}, {"theta0", p.error.theta0}}}};
-  return {{"steps", steps}, {"summary", summary}, {"input", input}};
 }
 
 std::string to_csv(const InsertionResult& r) {
@@ -282,7 +231,7 @@ void add_insert(CLI::App& app) {
         plot_diagram(p, r, figure_path(path, 2));
       }
     if (!o->csv.empty()) write_output(o->csv, to_csv(r));
-    if (!o->json.empty()) write_output(o->json, to_json(p, r).dump(2) + "\n");
+    if (!o->json.empty()) write_output(o->json, insertion_json(p, r).dump(2) + "\n");
     if (o->json != "-" && o->csv != "-") std::cout << summary(r);
   });
 }

@@ -13,10 +13,16 @@ set(DUALPEG_PYTHON_INSTALL_DIR
     CACHE STRING "Where cmake --install puts the Python package (relative to the prefix, or absolute)")
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/dualpeg)
 
-pybind11_add_module(dualpeg_python MODULE NO_EXTRAS src/module.cpp)  # NO_EXTRAS: no LTO (serial LTRANS notes), no strip
+# The CLI's JSON builders that the module shares (insert() returns the object
+# `dualpeg insert --json` writes), compiled in rather than linking the CLI's
+# support library (which is not position-independent and carries CLI11).
+set(cli_json_sources ${PROJECT_SOURCE_DIR}/cli/support/json.cpp ${PROJECT_SOURCE_DIR}/cli/support/insertion_json.cpp)
+pybind11_add_module(dualpeg_python MODULE NO_EXTRAS src/module.cpp ${cli_json_sources})  # NO_EXTRAS: no LTO (serial LTRANS notes), no strip
 set_target_properties(dualpeg_python PROPERTIES OUTPUT_NAME _dualpeg
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})
-target_link_libraries(dualpeg_python PRIVATE dualpeg_model dualpeg_solvers dualpeg_verify fmt::fmt)
+target_include_directories(dualpeg_python PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+target_link_libraries(dualpeg_python PRIVATE dualpeg_model dualpeg_solvers dualpeg_verify fmt::fmt
+  nlohmann_json::nlohmann_json)
 
 # The pure-Python files, and _paths.py: the data directory relative to the
 # package (relocatable), one for the build tree and one for the install.

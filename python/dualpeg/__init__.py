@@ -35,7 +35,7 @@ from .tolerance import tolerance  # noqa: F401  (Dask or local; drives the dualp
 
 __all__ = ["MODES", "LINE_COLUMNS", "STATUS_NAMES", "Geometry", "Region", "Diagram", "diagram",
            "classify", "envelope", "verify", "data_dir", "sensor_to_wrench", "classify_sensor",
-           "torque_scale", "tolerance"]
+           "torque_scale", "tolerance", "insert"]
 
 INF = _math.inf
 
@@ -134,3 +134,31 @@ def classify_sensor(region, samples, tol=1e-9, **sensor_options):
     out = dict(classify(region, s["wrench"], tol))
     out["wrench"], out["dropped"] = s["wrench"], s["dropped"]
     return out
+
+
+def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, error=(0.0, 0.0),
+           chamfer=0.0, chamfer_angle=45.0, steps=200):
+    """Quasi-static insertion through a compliant support, as `dualpeg insert --json -`.
+
+    geometry: the pegs (a Geometry; its l is not used) or None for the bundled
+    two-point-inner parts; D (both holes' diameter) or R1 and R2: the holes;
+    compliance: (kx, ktheta, lc); error: (eps0, theta0 in rad); chamfer: width
+    at every mouth, chamfer_angle in degrees from the hole axis; depth_max: the
+    tips' nominal depth at the last of `steps` steps.
+    Returns the CLI's JSON object as a dict: "steps" (pose, state, forces,
+    wrench, diagram point of every step), "summary" ("outcome": inserted,
+    jammed or wedged; "depth", "peak_fz", "phases", "reason"), "input".
+    ValueError for bad input (the CLI's message, keywords for flags),
+    RuntimeError when the solver finds no checked equilibrium.
+    """
+    return _json.loads(_dualpeg._insert_json(
+        geometry, None if D is None else float(D), None if R1 is None else float(R1),
+        None if R2 is None else float(R2), tuple(map(float, compliance)), tuple(map(float, error)),
+        float(depth_max), float(chamfer), float(chamfer_angle), _count(steps, "steps")))
+
+
+def _count(value, what):
+    """A whole number (int or integral float), else ValueError naming it."""
+    if isinstance(value, bool) or not float(value).is_integer():
+        raise ValueError(f"{what} must be a whole number (got {value!r})")
+    return int(value)

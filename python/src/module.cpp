@@ -22,9 +22,11 @@
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/insertion.hpp"
 #include "dualpeg/sensor.hpp"
 #include "dualpeg/verify/numeric.hpp"
 #include "dualpeg/verify/report.hpp"
+#include "support/insertion_json.hpp"
 
 namespace py = pybind11;
 using namespace dualpeg;
@@ -266,6 +268,38 @@ std::string verify_json(const std::string& derivations, long samples, int thread
   return verify::to_json(rep).dump(2);
 }
 
+// The quasi-static insertion (insertion.hpp) as `dualpeg insert --json`
+// writes it (the same function, cli::insertion_json); __init__.py parses the
+// text. The pegs are the given geometry (its l unused) or the bundled
+// two-point-inner one, as the CLI's default; the holes are required.
+std::string insert_json(const std::optional<Geometry>& geometry, std::optional<double> D,
+                        std::optional<double> R1, std::optional<double> R2,
+                        const std::array<double, 3>& compliance, const std::array<double, 2>& error,
+                        double depth_max, double chamfer, double chamfer_angle_deg, long steps) {
+  InsertionProblem p;
+  p.g = geometry ? *geometry : default_geometry(Mode::TwoPointInner);
+  validate(p.g);
+  if (D && (R1 || R2)) throw InputError("give either D or R1 and R2, not both");
+  if ((R1 || R2) && !(R1 && R2)) throw InputError("give both R1 and R2 (or D)");
+  if (!D && !R1) throw InputError("insert needs the holes: give D (or R1 and R2)");
+  p.holes = D ? Holes{*D / 2, *D / 2} : Holes{*R1, *R2};
+  validate(p.g, p.holes);
+  p.chamfer.width = chamfer;
+  if (!(chamfer_angle_deg > 0 && chamfer_angle_deg < 90))
+    throw InputError(fmt::format("chamfer_angle must be between 0 and 90 degrees (got {})",
+                                 chamfer_angle_deg));
+  p.chamfer.angle = chamfer_angle_deg * std::numbers::pi / 180;
+  p.compliance = {compliance[0], compliance[1], compliance[2]};
+  p.error = {error[0], error[1]};
+  p.depth_max = depth_max;
+  if (steps < 1 || steps > 1000000)
+    throw InputError(fmt::format("steps must be a whole number between 1 and 1000000 (got {})", steps));
+  p.steps = static_cast<int>(steps);
+  validate(p);
+  py::gil_scoped_release release;
+  return cli::insertion_json(p, insert(p)).dump(2);
+}
+
 SensorModel sensor_model(const std::string& x_axis, const std::string& z_axis, double rotation_deg,
                          const std::array<double, 3>& origin, const std::string& reports,
                          double mass, const std::array<double, 3>& center_of_mass,
@@ -400,6 +434,8 @@ PYBIND11_MODULE(_dualpeg, mod) {
           py::arg("nlopt_global"), py::arg("max_iterations"), py::arg("any_spacing"));
   mod.def("_verify_json", &verify_json, py::arg("derivations"), py::arg("samples"),
           py::arg("threads"));
+
+  mod.def("_insert_json", &insert_json);
 
   py::class_<SensorModel>(mod, "SensorModel", "How a 6-axis sensor sits on the tool (sensor.hpp)");
   mod.def("_sensor_model", &sensor_model);

@@ -62,6 +62,29 @@ std::string fmt_shard(const std::filesystem::path& study, int i, const std::file
   return "tolerance " + study.string() + " --shard " + std::to_string(i) + "/4 --json " + part.string();
 }
 
+// Runs the 4 shards of a study into PREFIX0.json … PREFIX3.json; their paths,
+// each after a blank.
+std::string shard_parts(const std::filesystem::path& study, const std::string& prefix) {
+  std::string parts;
+  for (int i = 0; i < 4; ++i) {
+    const auto part = cli_test::scratch_dir() / (prefix + std::to_string(i) + ".json");
+    const auto r = run(fmt_shard(study, i, part));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    parts.append(" ").append(part.string());
+  }
+  return parts;
+}
+
+// `tolerance merge PARTS --json NAME`: the merged report's text.
+std::string merge_of(const std::string& parts, const std::string& name) {
+  const auto merged = cli_test::scratch_dir() / name;
+  const auto rm = run("tolerance merge" + parts + " --json " + merged.string());
+  INFO(rm.err);
+  REQUIRE(rm.status == 0);
+  return slurp(merged);
+}
+
 }  // namespace
 
 TEST_CASE("tolerance: bad study files exit 2 naming the field and line") {
@@ -103,18 +126,8 @@ TEST_CASE("tolerance: merged shards give the report of one run byte for byte") {
   const auto threads = dir / "threads.json";
   REQUIRE(run("tolerance " + study.string() + " --threads 2 --json " + threads.string()).status == 0);
   CHECK(slurp(threads) == slurp(one));
-  std::string parts;
-  for (int i = 0; i < 4; ++i) {
-    const auto part = dir / ("part" + std::to_string(i) + ".json");
-    const auto r = run(fmt_shard(study, i, part));
-    REQUIRE(r.status == 0);
-    parts.append(" ").append(part.string());
-  }
-  const auto merged = dir / "merged.json";
-  const auto rm = run("tolerance merge" + parts + " --json " + merged.string());
-  INFO(rm.err);
-  REQUIRE(rm.status == 0);
-  CHECK(slurp(merged) == slurp(one));
+  const std::string parts = shard_parts(study, "part");
+  CHECK(merge_of(parts, "merged.json") == slurp(one));
   const auto j = nlohmann::json::parse(slurp(one));
   CHECK(j.at("samples") == 6000);
   std::uint64_t total = 0;
@@ -188,17 +201,7 @@ TEST_CASE("tolerance: with a compliance, merged shards give the report of one ru
   const auto r1 = run("tolerance " + study.string() + " --threads 2 --json " + one.string() + " --csv " + csv.string());
   INFO(r1.err);
   REQUIRE(r1.status == 0);
-  std::string parts;
-  for (int i = 0; i < 4; ++i) {
-    const auto part = dir / ("c-part" + std::to_string(i) + ".json");
-    REQUIRE(run(fmt_shard(study, i, part)).status == 0);
-    parts.append(" ").append(part.string());
-  }
-  const auto merged = dir / "c-merged.json";
-  const auto rm = run("tolerance merge" + parts + " --json " + merged.string());
-  INFO(rm.err);
-  REQUIRE(rm.status == 0);
-  CHECK(slurp(merged) == slurp(one));
+  CHECK(merge_of(shard_parts(study, "c-part"), "c-merged.json") == slurp(one));
   // Every sample has a verdict, the histogram and its overflow hold every peak.
   const auto j = nlohmann::json::parse(slurp(one));
   const auto& ins = j.at("insertion");

@@ -1,0 +1,21 @@
+// dualpeg CLI — the JSON of an insertion run (`dualpeg insert --json`), shared
+// with the Python module's dualpeg.insert() so that both give the same object.
+//
+// {"steps": [{"depth", "offset", "theta", "state": {"active", "mode", "label",
+//   "name", "on_chamfer"}, "forces": [{"site", "normal", "tangential", "kind",
+//   "slip"}], "wrench": {"fx", "fz", "m"}, "diagram_point": {"x", "y"} | null,
+//   "margin", "support_depth", "sliding", "balance_residual", "min_gap"}],
+//  "summary": {"outcome", "depth", "peak_fz", "phases", "reason",
+//   "ipopt_solves", "reversed_slips"},
+//  "input": {"geometry", "holes", "chamfer", "compliance", "error"}}
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "dualpeg/insertion.hpp"
+
+namespace dualpeg::cli {
+
+nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& r);
+
+}  // namespace dualpeg::cli
