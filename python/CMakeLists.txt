@@ -13,10 +13,13 @@ set(DUALPEG_PYTHON_INSTALL_DIR
     CACHE STRING "Where cmake --install puts the Python package (relative to the prefix, or absolute)")
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/dualpeg)
 
-# The CLI's JSON builders that the module shares (insert() returns the object
-# `dualpeg insert --json` writes), compiled in rather than linking the CLI's
-# support library (which is not position-independent and carries CLI11).
-set(cli_json_sources ${PROJECT_SOURCE_DIR}/cli/support/json.cpp ${PROJECT_SOURCE_DIR}/cli/support/insertion_json.cpp)
+# The CLI's JSON builders that the module shares (states(), wedging() and
+# insert() return the objects `dualpeg states|wedge|insert --json` write),
+# compiled in rather than linking the CLI's support library (which is not
+# position-independent and carries CLI11).
+set(cli_json_sources ${PROJECT_SOURCE_DIR}/cli/support/json.cpp
+  ${PROJECT_SOURCE_DIR}/cli/support/insertion_json.cpp ${PROJECT_SOURCE_DIR}/cli/support/wedging_report.cpp
+  ${PROJECT_SOURCE_DIR}/cli/wedge_run.cpp ${PROJECT_SOURCE_DIR}/cli/states_run.cpp)
 pybind11_add_module(dualpeg_python MODULE NO_EXTRAS src/module.cpp ${cli_json_sources})  # NO_EXTRAS: no LTO (serial LTRANS notes), no strip
 set_target_properties(dualpeg_python PROPERTIES OUTPUT_NAME _dualpeg
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})

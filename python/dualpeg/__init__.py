@@ -35,7 +35,7 @@ from .tolerance import tolerance  # noqa: F401  (Dask or local; drives the dualp
 
 __all__ = ["MODES", "LINE_COLUMNS", "STATUS_NAMES", "Geometry", "Region", "Diagram", "diagram",
            "classify", "envelope", "verify", "data_dir", "sensor_to_wrench", "classify_sensor",
-           "torque_scale", "tolerance", "insert"]
+           "torque_scale", "tolerance", "insert", "wedging", "states"]
 
 INF = _math.inf
 
@@ -162,3 +162,36 @@ def _count(value, what):
     if isinstance(value, bool) or not float(value).is_integer():
         raise ValueError(f"{what} must be a whole number (got {value!r})")
     return int(value)
+
+
+def wedging(contacts, geometry=None):
+    """Can a contact set wedge at a geometry, as `dualpeg wedge --contacts FILE --json -`.
+
+    contacts: a contact-set file in the format of `dualpeg derive` (TOML;
+    examples/contacts/); geometry: a Geometry, or None for the bundled
+    one-point geometry (the CLI's default). Returns the CLI's JSON object as a
+    dict: "possible", "reason", "witness" (normal and tangential force of each
+    contact, normal forces summing to 1), "contacts" (evaluated positions and
+    normals), "geometry", "ties_ignored". ValueError for a bad file or an
+    expression without a value at the geometry (the CLI's message).
+    """
+    return _json.loads(_dualpeg._wedge_json(str(contacts), geometry))
+
+
+def states(geometry=None, *, D=None, R1=None, R2=None, depth=None, tilt=None, depth_range=None,
+           samples=200):
+    """Which contact state real parts reach, and can it wedge, as `dualpeg states --json -`.
+
+    geometry: the pegs (a Geometry; its l is replaced by the depth) or None for
+    the bundled two-point-outer parts; D or R1 and R2: the holes (required).
+    Either depth (with tilt: also the fit interval there and where pegs at
+    that tilt get stuck) or depth_range=(A, B) with `samples` depths.
+    Returns the CLI's JSON object as a dict: "geometry", and "depth", "tilts"
+    (per tilt sign: theta_max, offset, active sites, mode, name, line,
+    wedging), "wedging_onsets", "fit", "forming"; or "depth_range", "samples".
+    """
+    return _json.loads(_dualpeg._states_json(
+        geometry, None if D is None else float(D), None if R1 is None else float(R1),
+        None if R2 is None else float(R2), None if depth is None else float(depth),
+        None if tilt is None else float(tilt),
+        None if depth_range is None else tuple(map(float, depth_range)), _count(samples, "samples")))

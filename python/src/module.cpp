@@ -27,6 +27,8 @@
 #include "dualpeg/verify/numeric.hpp"
 #include "dualpeg/verify/report.hpp"
 #include "support/insertion_json.hpp"
+#include "states_run.hpp"
+#include "wedge_run.hpp"
 
 namespace py = pybind11;
 using namespace dualpeg;
@@ -268,6 +270,50 @@ std::string verify_json(const std::string& derivations, long samples, int thread
   return verify::to_json(rep).dump(2);
 }
 
+// The holes of a call (D for both, or R1 and R2), validated with the pegs
+// (parts.hpp), which are validated first; `command` names the call in the
+// message for missing holes.
+Holes holes_of(const Geometry& g, std::optional<double> D, std::optional<double> R1,
+               std::optional<double> R2, const char* command) {
+  validate(g);
+  if (D && (R1 || R2)) throw InputError("give either D or R1 and R2, not both");
+  if ((R1 || R2) && !(R1 && R2)) throw InputError("give both R1 and R2 (or D)");
+  if (!D && !R1) throw InputError(fmt::format("{} needs the holes: give D (or R1 and R2)", command));
+  const Holes h = D ? Holes{*D / 2, *D / 2} : Holes{*R1, *R2};
+  validate(g, h);
+  return h;
+}
+
+// `dualpeg states --json` (the same functions, cli/states_run): at one depth
+// (with a tilt: the fit interval and where the pegs get stuck) or over a
+// depth range; the pegs given or the bundled two-point-outer ones.
+std::string states_json(const std::optional<Geometry>& geometry, std::optional<double> D,
+                        std::optional<double> R1, std::optional<double> R2,
+                        std::optional<double> depth, std::optional<double> tilt,
+                        std::optional<std::pair<double, double>> depth_range, long samples) {
+  if (depth && depth_range) throw InputError("give either depth or depth_range, not both");
+  if (!depth && !depth_range) throw InputError("give depth or depth_range=(A, B)");
+  if (tilt && !depth) throw InputError("tilt needs depth (not depth_range)");
+  Geometry g = geometry ? *geometry : default_geometry(Mode::TwoPointOuter);
+  g.l = depth ? *depth : depth_range->first;  // the depth stands in for l, as in the CLI
+  if (depth && !(*depth > 0)) throw InputError(fmt::format("depth must be > 0 (got {})", *depth));
+  if (depth_range) {
+    const auto [lo, hi] = *depth_range;
+    if (!(lo > 0) || !(hi > 0)) throw InputError("depth_range: both ends must be > 0");
+    if (!(hi > lo)) throw InputError(fmt::format("depth_range needs A < B (got ({}, {}))", lo, hi));
+    if (samples < 2 || samples > 10'000'000)
+      throw InputError(fmt::format("samples must be 2 ... 10000000 (got {})", samples));
+  }
+  if (tilt && !(std::abs(*tilt) < std::numbers::pi / 2))
+    throw InputError(fmt::format("tilt must satisfy |THETA| < pi/2 (got {})", *tilt));
+  const Holes h = holes_of(g, D, R1, R2, "states");
+  py::gil_scoped_release release;
+  const cli::StatesResult r =
+      depth ? cli::states_at(g, h, *depth, tilt)
+            : cli::states_over(g, h, depth_range->first, depth_range->second, static_cast<int>(samples));
+  return cli::states_json(r).dump(2);
+}
+
 // The quasi-static insertion (insertion.hpp) as `dualpeg insert --json`
 // writes it (the same function, cli::insertion_json); __init__.py parses the
 // text. The pegs are the given geometry (its l unused) or the bundled
@@ -278,12 +324,7 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
                         double depth_max, double chamfer, double chamfer_angle_deg, long steps) {
   InsertionProblem p;
   p.g = geometry ? *geometry : default_geometry(Mode::TwoPointInner);
-  validate(p.g);
-  if (D && (R1 || R2)) throw InputError("give either D or R1 and R2, not both");
-  if ((R1 || R2) && !(R1 && R2)) throw InputError("give both R1 and R2 (or D)");
-  if (!D && !R1) throw InputError("insert needs the holes: give D (or R1 and R2)");
-  p.holes = D ? Holes{*D / 2, *D / 2} : Holes{*R1, *R2};
-  validate(p.g, p.holes);
+  p.holes = holes_of(p.g, D, R1, R2, "insert");
   p.chamfer.width = chamfer;
   if (!(chamfer_angle_deg > 0 && chamfer_angle_deg < 90))
     throw InputError(fmt::format("chamfer_angle must be between 0 and 90 degrees (got {})",
@@ -436,6 +477,14 @@ PYBIND11_MODULE(_dualpeg, mod) {
           py::arg("threads"));
 
   mod.def("_insert_json", &insert_json);
+  mod.def("_states_json", &states_json);
+  // `dualpeg wedge --contacts FILE --json` (the same functions, cli/wedge_run):
+  // the geometry given or the bundled one-point geometry, as the CLI's default.
+  mod.def("_wedge_json", [](const std::string& contacts, const std::optional<Geometry>& geometry) {
+    const Geometry g = geometry ? *geometry : default_geometry(Mode::OnePoint);
+    validate(g);
+    return cli::wedge_json(cli::wedge_run(contacts, g)).dump(2);
+  });
 
   py::class_<SensorModel>(mod, "SensorModel", "How a 6-axis sensor sits on the tool (sensor.hpp)");
   mod.def("_sensor_model", &sensor_model);
