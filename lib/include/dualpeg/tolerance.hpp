@@ -17,6 +17,10 @@
 //   Tally t = run(st, /*seed=*/1, /*first=*/0, /*end=*/100000, /*threads=*/2);
 //   Summary s = summarise(st, t);
 //   s.outcomes[index(Outcome::Wedges)].wilson95   // {lo, hi}
+//   // With a compliance (each sample also runs the insertion):
+//   st.compliance = StudyCompliance{...};         // kx, ktheta, lc, chamfer, force_max, ...
+//   t = run(st, 1, 0, 1000, 1, {}, {}, insertion_model());  // tolerance_insertion.hpp
+//   summarise(st, t).verdicts[index(InsertionVerdict::Jammed)].wilson95
 //
 // Reproducibility (the design, not an accident): sample i draws its inputs from
 // Philox4x32-10 (Salmon et al., "Parallel random numbers: as easy as 1, 2, 3",
