@@ -1,5 +1,6 @@
 #include "support/options.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
@@ -43,6 +44,19 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
   for (std::size_t i = 0; i < parts.size(); ++i)
     out.push_back(parse_number(parts[i], fmt::format("{} {}", what, names[i])));
   return out;
+}
+
+std::uint64_t parse_uint64(const std::string& text, const std::string& what) {
+  if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) {
+    std::uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || end != text.data() + text.size())
+      throw InputError(fmt::format("{} must be a whole number from 0 to 18446744073709551615 (got '{}')",
+                                   what, echo(text)));
+    return v;
+  }
+  constexpr long kExact = 1L << 53;  // doubles are exact integers up to here
+  return static_cast<std::uint64_t>(parse_count(text, what, 0, kExact));
 }
 
 double parse_ratio(const std::string& text, const std::string& what) {

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -82,5 +83,10 @@ long parse_count(const std::string& text, const std::string& what, long lo, long
 // "what NAME" in a message (an empty field, as in "1,,2" or "1,", is refused).
 std::vector<double> parse_numbers(const std::string& text, const std::string& what,
                                   const std::vector<std::string>& names, std::size_t required);
+// A whole number in [0, 2^64 - 1] (a seed): plain digits are read exactly
+// (std::from_chars, so every uint64 is reachable); any other text of the
+// grammar (1e6) must be a whole number at most 2^53, where a double is exact.
+// Throws InputError naming `what`.
+std::uint64_t parse_uint64(const std::string& text, const std::string& what);
 
 }  // namespace dualpeg::cli
