@@ -316,7 +316,7 @@ std::string states_json(const std::optional<Geometry>& geometry, std::optional<d
 
 // The quasi-static insertion (insertion.hpp) as `dualpeg insert --json`
 // writes it (the same function, cli::insertion_json); __init__.py parses the
-// text. The pegs are the given geometry (its l unused) or the bundled
+// text. The pegs are the given geometry (its l replaced by depth_max) or the bundled
 // two-point-inner one, as the CLI's default; the holes are required.
 std::string insert_json(const std::optional<Geometry>& geometry, std::optional<double> D,
                         std::optional<double> R1, std::optional<double> R2,
@@ -333,6 +333,7 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
   p.compliance = {compliance[0], compliance[1], compliance[2]};
   p.error = {error[0], error[1]};
   p.depth_max = depth_max;
+  if (depth_max > 0) p.g.l = depth_max;  // as the CLI: the end depth stands in for l
   if (steps < 1 || steps > 1000000)
     throw InputError(fmt::format("steps must be a whole number between 1 and 1000000 (got {})", steps));
   p.steps = static_cast<int>(steps);
