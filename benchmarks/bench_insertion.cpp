@@ -27,6 +27,8 @@ void report(benchmark::State& state, const dualpeg::InsertionResult& r) {
   state.counters["ipopt_setup_ms"] = 1e3 * r.stats.setup_seconds;
   state.counters["ipopt_solve_ms"] = 1e3 * r.stats.ipopt_seconds;
   state.counters["newton_solves"] = r.stats.newton_solves;
+  state.counters["searched_steps"] = r.stats.searched_steps;
+  state.counters["ipopt_iterations"] = static_cast<double>(r.stats.ipopt_iterations);
 }
 
 void BM_Insert1000Warm(benchmark::State& state) {

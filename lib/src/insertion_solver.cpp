@@ -1,6 +1,7 @@
 // The quasi-static insertion of insertion.hpp: Ipopt names the active set,
 // Newton solves the exact frictional equilibrium on it, every step is checked.
 #include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 
 #include <Eigen/Dense>
@@ -260,6 +261,40 @@ Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, 
   return Check::KindChanged;
 }
 
+// A primal active-set search: solve `set` from `guess`; on a penetration add
+// the most penetrating site (and restart from the penetrating pose), on a
+// negative normal force drop that site, until the set is consistent (Ok), its
+// contacts would have to pull (Pulling), a set repeats (`visited`) or 16
+// rounds pass. Every answer passes solve_active_set's checks.
+struct ActiveSetSearch {
+  Check last = Check::NotConverged;
+  Solution sol;  // of the last set solved
+  SiteSet set;   // the last set solved
+  SiteSet added; // the sites added for penetrating
+};
+ActiveSetSearch search_active_set(const Model& m, SiteSet set, Solution guess, double z_s,
+                                  std::vector<SiteSet>& visited, int& newton_solves) {
+  ActiveSetSearch out;
+  for (int it = 0; it < 16; ++it) {
+    if (std::find(visited.begin(), visited.end(), set) != visited.end()) break;
+    visited.push_back(set);
+    std::size_t who = kSites;
+    out.set = set;
+    out.last = solve_active_set(m, set, guess.kinds, z_s, guess, out.sol, newton_solves, &who);
+    if (out.last == Check::Penetration) {
+      set.insert(kAllSites[who]);
+      out.added.insert(kAllSites[who]);
+      guess.q = out.sol.q;
+      guess.deflection = out.sol.deflection;
+    } else if (out.last == Check::NegativeNormal) {
+      set.bits = static_cast<std::uint8_t>(set.bits & ~(1u << who));
+    } else {
+      break;
+    }
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------------------
 // Stage 1: Ipopt on the energy with the friction work frozen.
 struct FrozenFriction {
@@ -269,11 +304,20 @@ struct FrozenFriction {
 
 class StepNLP : public Ipopt::TNLP {
  public:
-  StepNLP(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
-          std::vector<FrozenFriction> friction)
-      : m_(m), kinds_(kinds), z_s_(z_s), start_(start), friction_(std::move(friction)) {
-    for (std::size_t i = 0; i < kSites; ++i)
-      if (kinds_[i] != ChamferKind::Open) rows_.push_back(i);
+  // One object for the whole run, so that Ipopt keeps its algorithm and MUMPS
+  // objects between steps (IpoptApplication::ReOptimizeTNLP needs the same
+  // TNLP with the same structure): every site has a gap row; an Open site's
+  // row is the constant 1 (no contact possible) with a zero Jacobian row.
+  explicit StepNLP(const Model& m) : m_(m) {}
+  // The step to solve: branches, the support depth, the start pose and the
+  // friction frozen at the previous step.
+  void set_step(const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
+                std::vector<FrozenFriction> friction) {
+    kinds_ = kinds;
+    z_s_ = z_s;
+    start_ = start;
+    friction_ = std::move(friction);
+    finished = false;
   }
   // Ipopt's variables u are the spring deflections scaled to unit energy,
   //   u0 = √Kx·(S_x − ε0),  u1 = √Kθ·(θ − θ0),  u2 = l,
@@ -300,7 +344,7 @@ class StepNLP : public Ipopt::TNLP {
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& mm, Ipopt::Index& nnz_jac,
                     Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
     n = 3;
-    mm = static_cast<Ipopt::Index>(rows_.size()) + 1;
+    mm = static_cast<Ipopt::Index>(kSites) + 1;
     nnz_jac = 3 * mm;
     nnz_h = 0;
     style = C_STYLE;
@@ -344,8 +388,8 @@ class StepNLP : public Ipopt::TNLP {
   }
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index mm, Ipopt::Number* g) override {
     const Eigen::Vector3d qq = q_of(x);
-    for (std::size_t r = 0; r < rows_.size(); ++r)
-      g[r] = m_.site(qq, rows_[r], kinds_[rows_[r]]).gap / m_.length_scale;
+    for (std::size_t i = 0; i < kSites; ++i)
+      g[i] = kinds_[i] == ChamferKind::Open ? 1.0 : m_.site(qq, i, kinds_[i]).gap / m_.length_scale;
     g[mm - 1] = (m_.support_point(qq).y() - z_s_) / m_.length_scale;
     return true;
   }
@@ -357,13 +401,13 @@ class StepNLP : public Ipopt::TNLP {
       return true;
     }
     const Eigen::Vector3d qq = q_of(x);
-    for (std::size_t r = 0; r < rows_.size(); ++r) {
-      const Eigen::Vector3d gr = to_u(qq, gap_gradient(qq, rows_[r]));
-      for (int c = 0; c < 3; ++c) v[3 * r + static_cast<std::size_t>(c)] = gr[c] / m_.length_scale;
+    for (std::size_t i = 0; i < kSites; ++i) {
+      const Eigen::Vector3d gr = to_u(qq, gap_gradient(qq, i));  // zero for Open
+      for (int c = 0; c < 3; ++c) v[3 * i + static_cast<std::size_t>(c)] = gr[c] / m_.length_scale;
     }
     // S_z = l − Lc·cos θ.
     const Eigen::Vector3d ga = to_u(qq, {0.0, m_.p.compliance.lc * std::sin(qq[1]), 1.0});
-    const std::size_t a = 3 * rows_.size();
+    const std::size_t a = 3 * kSites;
     for (std::size_t c = 0; c < 3; ++c) v[a + c] = ga[static_cast<Eigen::Index>(c)] / m_.length_scale;
     (void)mm;
     return true;
@@ -376,8 +420,8 @@ class StepNLP : public Ipopt::TNLP {
     normal.fill(0);
     // Ipopt's Lagrangian is f + λᵀg: an active lower bound has λ ≤ 0. Undo the
     // scaling: the gap row is gap/L, the objective U/E.
-    for (std::size_t r = 0; r < rows_.size(); ++r)
-      normal[rows_[r]] = -lambda[r] * energy_scale() / m_.length_scale;
+    for (std::size_t i = 0; i < kSites; ++i)
+      normal[i] = kinds_[i] == ChamferKind::Open ? 0.0 : -lambda[i] * energy_scale() / m_.length_scale;
     finished = true;
   }
 
@@ -409,16 +453,15 @@ class StepNLP : public Ipopt::TNLP {
   }
 
   const Model& m_;
-  Kinds kinds_;
-  double z_s_;
-  Eigen::Vector3d start_;
+  Kinds kinds_{};
+  double z_s_ = 0;
+  Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   std::vector<FrozenFriction> friction_;
-  std::vector<std::size_t> rows_;
 };
 
 class IpoptStage {
  public:
-  explicit IpoptStage(InsertionStats& stats) : stats_(stats) {
+  IpoptStage(const Model& m, InsertionStats& stats) : nlp_(new StepNLP(m)), stats_(stats) {
     const auto t0 = std::chrono::steady_clock::now();
     app_ = IpoptApplicationFactory();
     auto o = app_->Options();
@@ -434,18 +477,25 @@ class IpoptStage {
       throw SolverError("Ipopt could not be initialised");
     stats_.setup_seconds += seconds_since(t0);
   }
-  // False when Ipopt fails.
-  bool solve(Ipopt::SmartPtr<StepNLP> nlp) {
+  // Solves one step (StepNLP::set_step); the answer is in nlp(). False when
+  // Ipopt fails. The first solve builds Ipopt's algorithm objects, the later
+  // ones reuse them (ReOptimizeTNLP: same TNLP, same structure).
+  bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
+             std::vector<FrozenFriction> friction) {
+    nlp_->set_step(kinds, z_s, start, std::move(friction));
     const auto t0 = std::chrono::steady_clock::now();
-    const auto status = app_->OptimizeTNLP(nlp);
+    const auto status = stats_.ipopt_solves == 0 ? app_->OptimizeTNLP(nlp_) : app_->ReOptimizeTNLP(nlp_);
     stats_.ipopt_seconds += seconds_since(t0);
     ++stats_.ipopt_solves;
-    return nlp->finished && (status == Ipopt::Solve_Succeeded ||
-                             status == Ipopt::Solved_To_Acceptable_Level);
+    if (auto st = app_->Statistics(); IsValid(st)) stats_.ipopt_iterations += st->IterationCount();
+    return nlp_->finished && (status == Ipopt::Solve_Succeeded ||
+                              status == Ipopt::Solved_To_Acceptable_Level);
   }
+  const StepNLP& nlp() const { return *nlp_; }
 
  private:
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  Ipopt::SmartPtr<StepNLP> nlp_;
   InsertionStats& stats_;
 };
 
@@ -517,63 +567,55 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
         res.sol = free;
         return res;
       }
-    } else if (solve_active_set(m, prev.active, m.kinds_at(start.q), z_s, start, res.sol,
-                                stats.newton_solves) == Check::Ok) {
+    }
+    // The previous active set, then (when it no longer holds) the primal
+    // search from it; Ipopt only when that does not end on a checked
+    // equilibrium.
+    Solution guess = start;
+    guess.kinds = m.kinds_at(start.q);
+    std::vector<SiteSet> visited;
+    const ActiveSetSearch search =
+        search_active_set(m, prev.active, guess, z_s, visited, stats.newton_solves);
+    if (search.last == Check::Ok) {
+      if (visited.size() > 1) ++stats.searched_steps;
       res.sliding = true;
+      res.sol = search.sol;
       return res;
     }
   }
   // Stage 1.
   res.ipopt = true;
   const Kinds kinds = m.kinds_at(start.q);
-  Ipopt::SmartPtr<StepNLP> nlp = new StepNLP(m, kinds, z_s, start.q, frozen_friction(m, prev));
-  if (!ipopt.solve(nlp))
+  if (!ipopt.solve(kinds, z_s, start.q, frozen_friction(m, prev)))
     throw SolverError(fmt::format("Ipopt did not converge at depth {:.6g}", start.q[2]));
+  const StepNLP& nlp = ipopt.nlp();
   Solution guess = start;
-  guess.q = nlp->q;
-  guess.deflection = m.deflection_of(nlp->q);
-  guess.kinds = m.kinds_at(nlp->q);
+  guess.q = nlp.q;
+  guess.deflection = m.deflection_of(nlp.q);
+  guess.kinds = m.kinds_at(nlp.q);
   SiteSet named, near;
   for (std::size_t i = 0; i < kSites; ++i) {
-    const double gap = m.site(nlp->q, i, guess.kinds[i]).gap;
-    if (gap <= 1e-6 * m.length_scale && nlp->normal[i] > 1e-9 * m.force_scale)
+    const double gap = m.site(nlp.q, i, guess.kinds[i]).gap;
+    if (gap <= 1e-6 * m.length_scale && nlp.normal[i] > 1e-9 * m.force_scale)
       named.insert(kAllSites[i]);
     if (gap <= 1e-4 * m.length_scale) near.insert(kAllSites[i]);
-    guess.normal[i] = std::max(nlp->normal[i], prev.normal[i]);
+    guess.normal[i] = std::max(nlp.normal[i], prev.normal[i]);
   }
   guess.fz = std::max(prev.fz, 0.0);
-  // A primal active-set search from Ipopt's set: add the most penetrating
-  // site, drop the most negative normal force, until consistent.
-  bool stuck_pose_found = false;
+  // The primal active-set search from Ipopt's set.
   std::vector<SiteSet> visited;
-  SiteSet current = named;
-  for (int it = 0; it < 16; ++it) {
-    if (std::find(visited.begin(), visited.end(), current) != visited.end()) break;
-    visited.push_back(current);
-    Solution sol;
-    std::size_t who = kSites;
-    const Check c = solve_active_set(m, current, guess.kinds, z_s, guess, sol, stats.newton_solves, &who);
-    if (c == Check::Ok) {
-      res.sliding = true;
-      res.sol = sol;
-      return res;
-    }
-    if (c == Check::Pulling) {
-      res.sol = sol;  // the pose the touching contacts fix: where the pegs stick
-      stuck_pose_found = true;
-      named = current;
-      break;
-    }
-    if (c == Check::Penetration) {
-      current.insert(kAllSites[who]);
-      near.insert(kAllSites[who]);
-      guess.q = sol.q;
-      guess.deflection = sol.deflection;
-    } else if (c == Check::NegativeNormal) {
-      current.bits = static_cast<std::uint8_t>(current.bits & ~(1u << who));
-    } else {
-      break;
-    }
+  const ActiveSetSearch search = search_active_set(m, named, guess, z_s, visited, stats.newton_solves);
+  if (search.last == Check::Ok) {
+    res.sliding = true;
+    res.sol = search.sol;
+    return res;
+  }
+  near.bits = static_cast<std::uint8_t>(near.bits | search.added.bits);
+  bool stuck_pose_found = false;
+  if (search.last == Check::Pulling) {
+    res.sol = search.sol;  // the pose the touching contacts fix: where the pegs stick
+    stuck_pose_found = true;
+    named = search.set;
   }
   // Then every subset of the near sites, by how much it differs from Ipopt's.
   std::vector<std::uint8_t> subsets;
@@ -693,7 +735,7 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   validate(p);
   const Model m(p);
   InsertionResult out;
-  IpoptStage ipopt(out.stats);
+  IpoptStage ipopt(m, out.stats);
   // The nominal tip depth of the first record: the top surface with a chamfer,
   // just below the sharp edges without one (tilted tips all in their holes).
   const double start =

@@ -45,10 +45,12 @@
 //          branch their pose puts them on (chamfer.hpp). When Ipopt's set is
 //          not consistent, a primal active-set search follows (add the most
 //          penetrating site, drop the most negative normal force), then every
-//          subset of the sites Ipopt left within 1e-4 of touching. While a step's active set is the
-//          previous one's and passes the checks, stage 1 is skipped (Newton
-//          from the previous step); InsertionOptions::always_ipopt turns that
-//          off.
+//          subset of the sites Ipopt left within 1e-4 of touching. Stage 1 is
+//          skipped while the previous step's active set, or the primal search
+//          started from it, ends on an equilibrium that passes the checks
+//          (Newton from the previous step); InsertionOptions::always_ipopt
+//          turns that off. The one Ipopt application and problem object of a
+//          run is reused from step to step (ReOptimizeTNLP).
 //   • No sliding equilibrium at a step: every consistent active set needs
 //     F_z < 0 (pulling) or a negative normal force. Then the touching contacts
 //     are tested for wedging (a self-balanced force set inside their friction
@@ -155,9 +157,12 @@ struct Phase {
 
 struct InsertionStats {
   int ipopt_solves = 0;
-  double ipopt_seconds = 0;    // inside OptimizeTNLP
+  long ipopt_iterations = 0;   // Ipopt iterations, summed over the solves
+  double ipopt_seconds = 0;    // inside OptimizeTNLP (first solve) / ReOptimizeTNLP (later ones)
   double setup_seconds = 0;    // IpoptApplication creation and Initialize
   int newton_solves = 0;
+  int searched_steps = 0;      // steps settled by the primal active-set search from the
+                               // previous step's set, without Ipopt
   int reversed_slips = 0;      // contact-steps whose slip was against the assumed sense
 };
 
