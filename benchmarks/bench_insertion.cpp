@@ -28,6 +28,7 @@ void report(benchmark::State& state, const dualpeg::InsertionResult& r) {
   state.counters["ipopt_solve_ms"] = 1e3 * r.stats.ipopt_seconds;
   state.counters["newton_solves"] = r.stats.newton_solves;
   state.counters["searched_steps"] = r.stats.searched_steps;
+  state.counters["halved_steps"] = r.stats.halved_steps;
   state.counters["ipopt_iterations"] = static_cast<double>(r.stats.ipopt_iterations);
 }
 
@@ -52,6 +53,17 @@ void BM_Insert1000IpoptEveryStep(benchmark::State& state) {
   report(state, r);
 }
 BENCHMARK(BM_Insert1000IpoptEveryStep)->Unit(benchmark::kMillisecond);
+
+void BM_Insert100Warm(benchmark::State& state) {
+  const auto p = problem(100);
+  dualpeg::InsertionResult r;
+  for (auto _ : state) {
+    r = dualpeg::insert(p);
+    benchmark::DoNotOptimize(r.peak_fz);
+  }
+  report(state, r);
+}
+BENCHMARK(BM_Insert100Warm)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

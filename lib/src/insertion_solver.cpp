@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
@@ -548,47 +549,67 @@ std::vector<FrozenFriction> frozen_friction(const Model& m, const Solution& prev
   return out;
 }
 
+// The continuation without Ipopt: the free pose while nothing touches, else
+// the previous active set and (when it no longer holds) the primal search
+// from it. When that does not end on a checked equilibrium the step is
+// halved (at most `halvings` times, the intermediate poses not recorded);
+// nullopt sends the step to Ipopt.
+std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const Solution& prev,
+                                               InsertionStats& stats, int halvings) {
+  if (prev.active.empty()) {
+    Solution free;
+    free.q = m.rest(z_s);
+    free.kinds = m.kinds_at(free.q);
+    bool clear = true;
+    for (std::size_t i = 0; i < kSites; ++i)
+      clear = clear && m.site(free.q, i, free.kinds[i]).gap >= m.gap_floor;
+    if (clear) return free;
+  }
+  const double z_prev = m.support_point(prev.q).y();
+  Solution guess = prev;
+  guess.q[2] += z_s - z_prev;  // move down with the support
+  guess.kinds = m.kinds_at(guess.q);
+  std::vector<SiteSet> visited;
+  const ActiveSetSearch search = search_active_set(m, prev.active, guess, z_s, visited, stats.newton_solves);
+  if (search.last == Check::Ok) {
+    if (visited.size() > 1) ++stats.searched_steps;
+    return search.sol;
+  }
+  if (halvings == 0) return std::nullopt;
+  const auto mid = continue_without_ipopt(m, 0.5 * (z_prev + z_s), prev, stats, halvings - 1);
+  if (!mid) return std::nullopt;
+  ++stats.halved_steps;
+  return continue_without_ipopt(m, z_s, *mid, stats, halvings - 1);
+}
+
 StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptStage& ipopt,
                       const InsertionOptions& opt, InsertionStats& stats) {
   StepResult res;
   Solution start = prev;
   start.q[2] += z_s - m.support_point(prev.q).y();  // move down with the support
-  // Continuation: the previous active set (or none) from the previous pose.
   if (!opt.always_ipopt) {
-    if (prev.active.empty()) {
-      Solution free;
-      free.q = m.rest(z_s);
-      free.kinds = m.kinds_at(free.q);
-      bool clear = true;
-      for (std::size_t i = 0; i < kSites; ++i)
-        clear = clear && m.site(free.q, i, free.kinds[i]).gap >= m.gap_floor;
-      if (clear) {
-        res.sliding = true;
-        res.sol = free;
-        return res;
-      }
-    }
-    // The previous active set, then (when it no longer holds) the primal
-    // search from it; Ipopt only when that does not end on a checked
-    // equilibrium.
-    Solution guess = start;
-    guess.kinds = m.kinds_at(start.q);
-    std::vector<SiteSet> visited;
-    const ActiveSetSearch search =
-        search_active_set(m, prev.active, guess, z_s, visited, stats.newton_solves);
-    if (search.last == Check::Ok) {
-      if (visited.size() > 1) ++stats.searched_steps;
+    if (auto sol = continue_without_ipopt(m, z_s, prev, stats, 3)) {
       res.sliding = true;
-      res.sol = search.sol;
+      res.sol = *sol;
       return res;
     }
   }
   // Stage 1.
   res.ipopt = true;
-  const Kinds kinds = m.kinds_at(start.q);
-  if (!ipopt.solve(kinds, z_s, start.q, frozen_friction(m, prev)))
-    throw SolverError(fmt::format("Ipopt did not converge at depth {:.6g}", start.q[2]));
+  // Ipopt measures each gap on the branch of its start pose; when its answer
+  // lies on other branches (a corner passed a chamfer's lower edge within the
+  // step), it is solved again from that answer on the answer's branches.
+  Kinds kinds = m.kinds_at(start.q);
+  Eigen::Vector3d from = start.q;
   const StepNLP& nlp = ipopt.nlp();
+  for (int round = 0; round < 4; ++round) {
+    if (!ipopt.solve(kinds, z_s, from, frozen_friction(m, prev)))
+      throw SolverError(fmt::format("Ipopt did not converge at depth {:.6g}", start.q[2]));
+    const Kinds now = m.kinds_at(nlp.q);
+    if (now == kinds) break;
+    kinds = now;
+    from = nlp.q;
+  }
   Solution guess = start;
   guess.q = nlp.q;
   guess.deflection = m.deflection_of(nlp.q);
@@ -649,6 +670,10 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
   if (!stuck_pose_found) {
     res.sol = guess;
     res.sol.q = project_onto_contacts(m, res.touching, guess.kinds, z_s, guess.q);
+    if (!res.sol.q.allFinite())
+      throw SolverError(fmt::format(
+          "no checked equilibrium at depth {:.6g}: the stuck pose on {} could not be found",
+          guess.q[2], site_names(res.touching)));
     res.sol.deflection = m.deflection_of(res.sol.q);
   }
   res.sol.active = res.touching;

@@ -48,7 +48,9 @@
 //          subset of the sites Ipopt left within 1e-4 of touching. Stage 1 is
 //          skipped while the previous step's active set, or the primal search
 //          started from it, ends on an equilibrium that passes the checks
-//          (Newton from the previous step); InsertionOptions::always_ipopt
+//          (Newton from the previous step; when it does not, the step is
+//          halved up to three times, the intermediate poses not recorded);
+//          InsertionOptions::always_ipopt
 //          turns that off. The one Ipopt application and problem object of a
 //          run is reused from step to step (ReOptimizeTNLP).
 //   • No sliding equilibrium at a step: every consistent active set needs
@@ -163,6 +165,8 @@ struct InsertionStats {
   int newton_solves = 0;
   int searched_steps = 0;      // steps settled by the primal active-set search from the
                                // previous step's set, without Ipopt
+  int halved_steps = 0;        // step halvings of that continuation (intermediate poses
+                               // solved, not recorded) that avoided Ipopt
   int reversed_slips = 0;      // contact-steps whose slip was against the assumed sense
 };
 
