@@ -6,10 +6,10 @@
 #include <iostream>
 #include <map>
 #include <numbers>
-#include <sstream>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
+#include "insertion_options.hpp"
 #include "support/command.hpp"
 #include "support/json.hpp"
 #include "support/options.hpp"
@@ -23,49 +23,21 @@ struct InsertOptions {
   GeometryOptions geometry;
   std::string chamfer = "0", compliance, error = "0,0", depth_max, steps = "200";
   std::string json, csv, svg, png;
+  InsertionOptions solver;
 };
-
-// "A,B,C" into numbers, each named for the message.
-std::vector<double> parse_list(const std::string& text, const std::string& flag,
-                               const std::vector<std::string>& names, std::size_t required) {
-  std::vector<std::string> parts;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
-  if (parts.size() < required || parts.size() > names.size())
-    throw InputError(fmt::format("{} expects {} (got '{}')", flag, fmt::join(names, ","), text));
-  std::vector<double> out;
-  for (std::size_t i = 0; i < parts.size(); ++i)
-    out.push_back(parse_number(parts[i], fmt::format("{} {}", flag, names[i])));
-  return out;
-}
 
 InsertionProblem problem_from(const InsertOptions& o) {
   InsertionProblem p;
-  // The depth is the run's: --l is not asked for (the geometry needs a value).
-  GeometryOptions geometry = o.geometry;
-  if (!geometry.l && (geometry.mu || geometry.d || geometry.r1 || geometry.sp || geometry.sh))
-    geometry.l = 1.0;
-  const PartsSpec parts = resolve_parts(geometry, Mode::TwoPointInner);
-  if (!parts.holes)
-    throw InputError("insert needs the holes: give --D (or --R1 and --R2) or D, R1, R2 in --geometry");
+  const ChamferedParts parts = resolve_chamfered_parts(o.geometry, o.chamfer, "insert");
   p.g = parts.g;
-  p.holes = *parts.holes;
-  const auto ch = parse_list(o.chamfer, "--chamfer", {"W", "ANGLE"}, 1);
-  p.chamfer.width = ch[0];
-  if (ch.size() > 1) {
-    if (!(ch[1] > 0 && ch[1] < 90))
-      throw InputError(fmt::format("--chamfer ANGLE must be between 0 and 90 degrees (got {})", ch[1]));
-    p.chamfer.angle = ch[1] * std::numbers::pi / 180;
-  }
-  const auto k = parse_list(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
+  p.holes = parts.holes;
+  p.chamfer = parts.chamfer;
+  const auto k = parse_named_list(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
   p.compliance = {k[0], k[1], k[2]};
-  const auto e = parse_list(o.error, "--error", {"EPS0", "THETA0"}, 2);
+  const auto e = parse_named_list(o.error, "--error", {"EPS0", "THETA0"}, 2);
   p.error = {e[0], e[1]};
   p.depth_max = parse_number(o.depth_max, "--depth-max");
-  const double steps = parse_number(o.steps, "--steps");
-  if (steps != std::floor(steps) || steps < 1 || steps > 1e6)
-    throw InputError(fmt::format("--steps must be a whole number between 1 and 1000000 (got {})", o.steps));
-  p.steps = static_cast<int>(steps);
+  p.steps = static_cast<int>(parse_count(o.steps, "--steps", 1, 1000000));
   validate(p);
   return p;
 }
@@ -268,6 +240,15 @@ void add_insert(CLI::App& app) {
       ->type_name("L")
       ->required();
   cmd->add_option("--steps", o->steps, "number of depth steps (default 200)")->type_name("N");
+  cmd->add_flag("--ipopt-every-step", o->solver.always_ipopt,
+               "run Ipopt at every step (default: only when the continuation's checks fail)");
+  cmd->add_option_function<std::string>(
+         "--ipopt-max-iterations",
+         [o](const std::string& s) {
+           o->solver.ipopt_max_iterations = static_cast<int>(parse_count(s, "--ipopt-max-iterations", 0, 1000000));
+         },
+         "iteration limit of each Ipopt solve, 0 to 1000000 (default 500); hitting it is a solver failure (exit 3)")
+      ->type_name("N");
   cmd->add_option("--json", o->json, "write steps and summary as JSON (- for stdout)")->type_name("FILE|-");
   cmd->add_option("--csv", o->csv, "write one line per step")->type_name("FILE");
   cmd->add_option("--svg", o->svg, "draw force against depth (FILE) and the diagram path (FILE-diagram.svg)")
@@ -275,7 +256,7 @@ void add_insert(CLI::App& app) {
   cmd->add_option("--png", o->png, "the same figures as PNG")->type_name("FILE");
   cmd->callback([o] {
     const InsertionProblem p = problem_from(*o);
-    const InsertionResult r = insert(p);
+    const InsertionResult r = insert(p, o->solver);
     for (const auto& path : {o->svg, o->png})
       if (!path.empty()) {
         plot_forces(p, r, figure_path(path, 1));

@@ -462,7 +462,8 @@ class StepNLP : public Ipopt::TNLP {
 
 class IpoptStage {
  public:
-  IpoptStage(const Model& m, InsertionStats& stats) : nlp_(new StepNLP(m)), stats_(stats) {
+  IpoptStage(const Model& m, int max_iterations, InsertionStats& stats)
+      : nlp_(new StepNLP(m)), stats_(stats) {
     const auto t0 = std::chrono::steady_clock::now();
     app_ = IpoptApplicationFactory();
     auto o = app_->Options();
@@ -473,7 +474,7 @@ class IpoptStage {
     o->SetStringValue("mu_strategy", "adaptive");
     o->SetNumericValue("bound_relax_factor", 0.0);
     o->SetStringValue("honor_original_bounds", "yes");
-    o->SetIntegerValue("max_iter", 500);
+    o->SetIntegerValue("max_iter", max_iterations);
     if (app_->Initialize("") != Ipopt::Solve_Succeeded)
       throw SolverError("Ipopt could not be initialised");
     stats_.setup_seconds += seconds_since(t0);
@@ -760,7 +761,9 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   validate(p);
   const Model m(p);
   InsertionResult out;
-  IpoptStage ipopt(m, out.stats);
+  if (opt.ipopt_max_iterations < 0)
+    throw InputError(fmt::format("the Ipopt iteration limit must be >= 0 (got {})", opt.ipopt_max_iterations));
+  IpoptStage ipopt(m, opt.ipopt_max_iterations, out.stats);
   // The nominal tip depth of the first record: the top surface with a chamfer,
   // just below the sharp edges without one (tilted tips all in their holes).
   const double start =

@@ -118,6 +118,9 @@ void validate(const InsertionProblem& p);
 
 struct InsertionOptions {
   bool always_ipopt = false;  // stage 1 at every step (benchmarks, checks)
+  // Ipopt's iteration limit (max_iter) of each stage-1 solve, ≥ 0. A solve
+  // that stops on it is a failure: insert() throws SolverError naming the depth.
+  int ipopt_max_iterations = 500;
 };
 
 // One touching site's forces on the pegs.

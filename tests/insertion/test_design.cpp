@@ -1,0 +1,193 @@
+// Checks of the compliance design (design.hpp): the solvers' answers against a
+// grid over the compliance box written here (objective and margins computed
+// per grid point from insert() runs by this file's own code), an infeasible
+// box, and bad input of `dualpeg design`.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <nlohmann/json.hpp>
+
+#include "../cli/run.hpp"
+#include "dualpeg/design.hpp"
+#include "dualpeg/errors.hpp"
+
+using namespace dualpeg;
+
+namespace {
+
+// The default geometry with a chamfer; only Kx is free (log scale, 1..100),
+// the centre at the tips: cheap runs, a one-dimensional search.
+DesignProblem small_design() {
+  DesignProblem d;
+  d.g = default_geometry(Mode::TwoPointInner);
+  d.holes = {5.025, 5.025};
+  d.chamfer = {0.5, std::numbers::pi / 4};
+  d.errors = {{-0.3, 0.3}, {-0.002, 0.002}};
+  d.mu = {0.2, 0.2};
+  d.bounds = {{1, 100}, {1e3, 1e3}, {0, 0}};
+  d.depth_max = 6;
+  d.steps = 30;
+  d.box_points = 2;
+  d.mu_points = 1;
+  return d;
+}
+
+// The wedge reserve of a run, written here from the step forces: for each
+// pair of contacts pushed from opposite sides, the larger of the angles
+// between each normal and the chord to the other (atan2 of cross and dot),
+// less the friction angle; jams and wedges count minus the depth fraction not
+// reached (design.hpp's definition).
+double margin_here(const InsertionProblem& p, const InsertionResult& r) {
+  if (r.outcome != InsertionOutcome::Inserted) return -std::max(1 - r.depth / p.depth_max, 1.0 / p.steps);
+  const double cone = std::atan(p.g.mu);
+  double m = std::numbers::pi / 2 - cone;
+  for (const auto& s : r.steps) {
+    if (!s.sliding) continue;
+    for (const auto& a : s.forces)
+      for (const auto& b : s.forces) {
+        if (&a == &b || a.n_H.x() * b.n_H.x() >= 0) continue;
+        const auto angle = [](const Eigen::Vector2d& n, const Eigen::Vector2d& d) {
+          return std::atan2(std::abs(n.x() * d.y() - n.y() * d.x()), n.dot(d));
+        };
+        m = std::min(m, std::max(angle(a.n_H, b.p_H - a.p_H), angle(b.n_H, a.p_H - b.p_H)) - cone);
+      }
+  }
+  return m;
+}
+
+struct GridPoint {
+  double kx, peak, margin;
+};
+
+// F and G at Kx over the four corners of the error box, from insert() runs.
+GridPoint evaluate_here(const DesignProblem& d, double kx) {
+  GridPoint g{kx, 0, 1e9};
+  for (double e : {d.errors.eps0.lo, d.errors.eps0.hi})
+    for (double t : {d.errors.theta0.lo, d.errors.theta0.hi}) {
+      InsertionProblem p;
+      p.g = d.g;
+      p.g.mu = d.mu.lo;
+      p.holes = d.holes;
+      p.chamfer = d.chamfer;
+      p.compliance = {kx, d.bounds.ktheta.lo, d.bounds.lc.lo};
+      p.error = {e, t};
+      p.depth_max = d.depth_max;
+      p.steps = d.steps;
+      const InsertionResult r = insert(p);
+      g.peak = std::max(g.peak, r.peak_fz);
+      g.margin = std::min(g.margin, margin_here(p, r));
+    }
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("design: the margin of a run is the wedge reserve written here", "[design]") {
+  const DesignProblem d = small_design();
+  for (double kx : {1.0, 30.0}) {
+    const InsertionProblem p = insertion_problem(d, {kx, 1e3, 0}, {0.3, 0.002, 0.2});
+    const InsertionResult r = insert(p);
+    CHECK(scenario_margin(p, r) == Approx(margin_here(p, r)).margin(1e-12));
+  }
+  // A wedged run (tests/insertion/test_insertion.cpp: wedged shallow) counts
+  // minus the fraction of the depth it did not reach.
+  DesignProblem w = small_design();
+  w.depth_max = 15;
+  w.steps = 300;
+  const InsertionProblem p = insertion_problem(w, {10, 1e5, 1000}, {-10, 0.01, 0.2});
+  const InsertionResult r = insert(p);
+  REQUIRE(r.outcome == InsertionOutcome::Wedged);
+  CHECK(scenario_margin(p, r) == Approx(-(1 - r.depth / 15)).epsilon(1e-12));
+}
+
+TEST_CASE("design: NLopt and Ipopt answers against a grid over Kx computed here", "[design]") {
+  const DesignProblem d = small_design();
+  // The grid here: 9 log-spaced Kx values (the reference's points with 9 per axis).
+  std::vector<GridPoint> grid;
+  for (int i = 0; i < 9; ++i) grid.push_back(evaluate_here(d, std::pow(100.0, i / 8.0)));
+  const GridPoint* best = nullptr;
+  for (const auto& g : grid)
+    if (g.margin >= 0 && (!best || g.peak < best->peak)) best = &g;
+  REQUIRE(best);  // some Kx inserts at every corner
+
+  // The library's grid reference visits the same points: the same best.
+  const DesignResult ref = design_reference(d, 9);
+  REQUIRE(ref.feasible);
+  CHECK(ref.compliance.kx == Approx(best->kx).epsilon(1e-12));
+  CHECK(ref.corners.peak_fz == Approx(best->peak).epsilon(1e-12));
+  CHECK(ref.corners.margin == Approx(best->margin).epsilon(1e-12));
+
+  for (DesignSolver s : {DesignSolver::NLopt, DesignSolver::Ipopt}) {
+    INFO(design_solver_name(s));
+    const DesignResult r = design(d, s, {20, 15, 6});
+    INFO(r.status);
+    REQUIRE(r.feasible);
+    // Its own answer, recomputed here: feasible, and no worse than the grid's
+    // best (it may lie between grid points; 1% slack for the search's end).
+    const GridPoint here = evaluate_here(d, r.compliance.kx);
+    CHECK(here.margin >= 0);
+    CHECK(here.peak == Approx(r.corners.peak_fz).epsilon(1e-12));
+    CHECK(here.peak <= best->peak * 1.01);
+    CHECK(r.check.margin >= 0);
+    CHECK(r.check.failures == 0);
+  }
+}
+
+TEST_CASE("design: a box where nothing works is feasible = false with the best margin", "[design]") {
+  // Centre 1000 above the tips with a 10 mrad tilt: two-point inner contact
+  // forms shallow and wedges (test_insertion.cpp) for every Kx of the box.
+  DesignProblem d = small_design();
+  d.errors = {{-10, -10}, {0.01, 0.01}};
+  d.bounds = {{5, 20}, {1e5, 1e5}, {1000, 1000}};
+  const DesignResult r = design(d, DesignSolver::NLopt, {8, 4, 4});
+  CHECK_FALSE(r.feasible);
+  CHECK(r.check.margin < 0);
+  CHECK(r.best_margin < 0);
+  CHECK(r.check.worst.outcome == InsertionOutcome::Wedged);
+  // Independently: each Kx of a grid here wedges or jams.
+  for (double kx : {5.0, 10.0, 20.0}) CHECK(evaluate_here(d, kx).margin < 0);
+
+  const auto cli = cli_test::run(
+      "design --D 10.05 --chamfer 0.5 --error-box=-10:-10,0.01:0.01 --mu-range 0.2:0.2 "
+      "--bounds KX=5:20,KTHETA=1e5:1e5,LC=1000:1000 --depth-max 6 --steps 30 --box-points 2 "
+      "--global-evaluations 8 --local-evaluations 4 --reference-points 2 --json -");
+  REQUIRE(cli.status == 0);
+  const auto j = nlohmann::json::parse(cli.out);
+  CHECK(j["feasible"] == false);
+  CHECK(j["best_margin"].get<double>() < 0);
+  for (const char* key : {"compliance", "worst", "margin", "peak_fz", "solvers", "reference"})
+    CHECK(j.contains(key));
+  CHECK(j["worst"]["outcome"] == "wedged");
+}
+
+TEST_CASE("dualpeg design: bad input exits 2 naming the field, no output", "[design][cli]") {
+  struct Bad {
+    std::string flag, value, says;
+  };
+  for (const Bad& b : {Bad{"--error-box", "0.3:-0.3,0:0.001", "--error-box EPS: the range is inverted"},
+                       Bad{"--error-box", "nan:0.3,0:0.001", "--error-box EPS LO"},
+                       Bad{"--error-box", "-0.3:0.3", "EPS:EPS,THETA:THETA"},
+                       Bad{"--error-box", "-2:2,0:0.001", "does not enter"},
+                       Bad{"--mu-range", "0.3:0.1", "--mu-range"},
+                       Bad{"--bounds", "KX=0:10,KTHETA=1e3:1e4,LC=0:10", "--bounds KX"},
+                       Bad{"--bounds", "KX=1:10,KTHETA=1e4:1e3,LC=0:10", "--bounds KTHETA"},
+                       Bad{"--bounds", "KX=1:10,KTHETA=1e3:1e4", "KX=A:B,KTHETA=A:B,LC=A:B"},
+                       Bad{"--bounds", "KX=1:10,KX=1:10,LC=0:10", "KX=A:B,KTHETA=A:B,LC=A:B"},
+                       Bad{"--objective", "mean-fz", "--objective"},
+                       Bad{"--steps", "0", "--steps"}}) {
+    std::map<std::string, std::string> flags = {
+        {"--D", "10.05"},          {"--chamfer", "0.5"},
+        {"--error-box", "-0.3:0.3,-0.002:0.002"}, {"--mu-range", "0.15:0.25"},
+        {"--bounds", "KX=1:100,KTHETA=1e2:1e5,LC=0:60"}, {"--depth-max", "6"}};
+    flags[b.flag] = b.value;
+    std::string args = "design --json -";
+    for (const auto& [f, v] : flags) args += " " + f + "=" + v;
+    INFO(args);
+    const auto r = cli_test::run(args);
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    CHECK(r.err.find(b.says) != std::string::npos);
+  }
+}
