@@ -70,8 +70,10 @@ nlohmann::json to_json(const InsertionProblem& p, const InsertionResult& r) {
                                                            {"y", s.diagram_point->y()}}
                                           : nlohmann::json(nullptr)},
         {"margin", s.margin ? nlohmann::json(*s.margin) : nlohmann::json(nullptr)},
+        {"ratios", {{"k", number(s.ratios.k)}, {"q", number(s.ratios.q)}}},
         {"support_depth", s.support_depth},
         {"sliding", s.sliding},
+        {"ipopt", s.ipopt},
         {"balance_residual", s.balance_residual},
         {"min_gap", number(s.min_gap)}};
     steps.push_back(std::move(j));
@@ -175,7 +177,7 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
     Geometry g = p.g;
     g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
     if (s.state.mode && !s.on_chamfer) {
-      const Region region = jamming_region(*s.state.mode, g);
+      const Region region = jamming_region(*s.state.mode, g, s.ratios);
       if (region.bounded && !region.empty()) {
         plot.polygon(region.vertices, fmt::format("slide region: {} (l = {:.3g})", name, g.l));
         for (const auto& v : region.vertices) ymax = std::max(ymax, std::abs(v.y()));
@@ -190,7 +192,7 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
     if (!s.state.mode || s.on_chamfer) continue;
     Geometry g = p.g;
     g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
-    for (const auto& v : jamming_region(*s.state.mode, g).vertices) region_y = std::max(region_y, std::abs(v.y()));
+    for (const auto& v : jamming_region(*s.state.mode, g, s.ratios).vertices) region_y = std::max(region_y, std::abs(v.y()));
   }
   if (region_y > 0) ymax = std::min(ymax, 3 * region_y);
   ymax = std::min(ymax * 1.15, 1e6);

@@ -14,6 +14,7 @@
 #include <numbers>
 #include <optional>
 
+#include "dualpeg/contacts.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
 #include "dualpeg/wedging.hpp"
@@ -695,7 +696,7 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
   Geometry g = p.g;
   g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * p.g.sp);
   try {
-    if (s.state.mode) return jamming_region(*s.state.mode, g);
+    if (s.state.mode) return jamming_region(*s.state.mode, g, s.ratios);
     const auto line = state_line(s.state, g);
     if (line) {
       const SlidingLine lines[] = {*line};
@@ -708,6 +709,26 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
 }
 
 }  // namespace
+
+ForceRatios force_ratios(const InsertionStep& s) {
+  ForceRatios kq;
+  if (!s.state.mode) return kq;
+  const std::vector<Contact> contacts =
+      mode_contacts(*s.state.mode, s.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+  const auto normal_at = [&s](Site site) {
+    for (const SiteForce& f : s.forces)
+      if (f.site == site) return f.normal;
+    return 0.0;
+  };
+  for (const Contact& c : contacts) {
+    if (c.ratio == Ratio::None) continue;
+    const double tied = normal_at(site_of(c));
+    const double base = normal_at(site_of(contacts[static_cast<std::size_t>(c.tied_to)]));
+    const double ratio = base > 0 ? tied / base : tied > 0 ? std::numeric_limits<double>::infinity() : 1.0;
+    (c.ratio == Ratio::K ? kq.k : kq.q) = ratio;
+  }
+  return kq;
+}
 
 std::string_view outcome_name(InsertionOutcome o) {
   switch (o) {
@@ -827,6 +848,10 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
     for (std::size_t i = 0; i < kSites; ++i)
       st.min_gap = std::min(st.min_gap, m.site(sr.sol.q, i, kinds[i]).gap);
     st.label = step_label(st);
+    if (sr.sliding)
+      st.ratios = force_ratios(st);
+    else if (!out.steps.empty() && out.steps.back().state.mode == st.state.mode)
+      st.ratios = out.steps.back().ratios;
     if (st.wrench[1] > 0) {
       st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (r * st.wrench[1]));
       if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);

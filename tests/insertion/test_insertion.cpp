@@ -427,3 +427,75 @@ TEST_CASE("dualpeg insert: JSON contract on a clean stdout, bad input exit 2", "
   CHECK(no_holes.status == 2);
   CHECK(no_holes.err.find("holes") != std::string::npos);
 }
+
+TEST_CASE("dualpeg insert: an Ipopt iteration limit hit is exit 3 naming the depth where it failed",
+          "[insertion][cli]") {
+  const std::string base =
+      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 10 --steps 50";
+  // The run without a limit, and the first step at which it needed Ipopt.
+  const auto ok = cli_test::run(base + " --json -");
+  REQUIRE(ok.status == 0);
+  const auto j = nlohmann::json::parse(ok.out);
+  double ipopt_depth = -1;
+  for (const auto& s : j["steps"])
+    if (s["ipopt"].get<bool>()) {
+      ipopt_depth = s["depth"].get<double>();
+      break;
+    }
+  REQUIRE(ipopt_depth >= 0);
+  // Two iterations cannot meet Ipopt's tolerance from that step's start: a
+  // solver failure, nothing on stdout, the depth in the message.
+  const auto failed = cli_test::run(base + " --ipopt-max-iterations 2 --json -");
+  CHECK(failed.status == 3);
+  CHECK(failed.out.empty());
+  const std::string says = "did not converge at depth ";
+  const auto at = failed.err.find(says);
+  REQUIRE(at != std::string::npos);
+  const double depth = std::stod(failed.err.substr(at + says.size()));
+  // The message gives the depth of the pegs moved down with the support from
+  // the previous step (before the equilibrium at that step): within the
+  // step's tilt change of the recorded depth, and 6 significant digits.
+  CHECK(depth == Approx(ipopt_depth).margin(1e-3));
+}
+
+TEST_CASE("force ratios of a three-/four-point step from its normal forces, by hand", "[insertion]") {
+  // The paper's ties (§2.5, eq. 16–18: three-point inner, f3 = k·f1 with f1
+  // the left outer mouth and f3 the right inner mouth; §2.6, eq. 20–22:
+  // four-point, also f4 = q·f2 with f2 the left inner tip and f4 the right
+  // outer tip). Tilt "−" mirrors the sites (left ↔ right).
+  const auto site = [](Peg p, Side s, Level l) { return Site{p, s, l}; };
+  const auto force = [](Site s, double n) {
+    SiteForce f;
+    f.site = s;
+    f.normal = n;
+    return f;
+  };
+  InsertionStep s;
+  s.pose = {0.0, 5.0, 0.003};  // tilt "+"
+  s.state.mode = Mode::ThreePointInner;
+  s.forces = {force(site(Peg::Left, Side::Outer, Level::Mouth), 2.0),
+              force(site(Peg::Left, Side::Inner, Level::Tip), 5.0),
+              force(site(Peg::Right, Side::Inner, Level::Mouth), 3.0)};
+  ForceRatios kq = force_ratios(s);
+  CHECK(kq.k == Approx(3.0 / 2.0).epsilon(1e-15));
+  CHECK(kq.q == 1.0);
+
+  s.state.mode = Mode::FourPoint;
+  s.forces.push_back(force(site(Peg::Right, Side::Outer, Level::Tip), 0.5));
+  kq = force_ratios(s);
+  CHECK(kq.k == Approx(1.5).epsilon(1e-15));
+  CHECK(kq.q == Approx(0.5 / 5.0).epsilon(1e-15));
+
+  // Tilt "−": f1 is the right outer mouth, f3 the left inner mouth.
+  s.pose.theta = -0.003;
+  s.state.mode = Mode::ThreePointInner;
+  s.forces = {force(site(Peg::Right, Side::Outer, Level::Mouth), 4.0),
+              force(site(Peg::Right, Side::Inner, Level::Tip), 1.0),
+              force(site(Peg::Left, Side::Inner, Level::Mouth), 1.0)};
+  CHECK(force_ratios(s).k == Approx(0.25).epsilon(1e-15));
+  // Only the tied contact loaded: k = ∞; a two-point mode has no ratio.
+  s.forces[0].normal = 0;
+  CHECK(std::isinf(force_ratios(s).k));
+  s.state.mode = Mode::TwoPointInner;
+  CHECK(force_ratios(s).k == 1.0);
+}

@@ -129,9 +129,9 @@ struct SiteForce {
   ChamferKind kind = ChamferKind::Wall;
   double normal = 0;      // N ≥ 0
   double tangential = 0;  // friction magnitude along t (= μ·N, opposing insertion)
-  Eigen::Vector2d p_H;    // contact point in H
-  Eigen::Vector2d n_H;    // unit normal in H
-  Eigen::Vector2d t_H;    // unit friction direction in H
+  Eigen::Vector2d p_H = Eigen::Vector2d::Zero();  // contact point in H
+  Eigen::Vector2d n_H = Eigen::Vector2d::Zero();  // unit normal in H
+  Eigen::Vector2d t_H = Eigen::Vector2d::Zero();  // unit friction direction in H
   double slip = 0;        // slip since the previous step along −t (> 0: sliding in, as assumed)
 };
 
@@ -146,6 +146,7 @@ struct InsertionStep {
   Eigen::Vector3d wrench = Eigen::Vector3d::Zero();  // support wrench at O, H axes: (Fx, Fz, M)
   std::optional<Eigen::Vector2d> diagram_point;      // (Fx/Fz, M/(r·Fz)) when Fz > 0
   std::optional<double> margin;                      // signed distance to the state's region
+  ForceRatios ratios;  // the paper's k, q of a three-/four-point step (force_ratios); 1 otherwise
   double balance_residual = 0;                       // relative (see file comment)
   double min_gap = 0;                                // smallest gap of all sites
   bool sliding = true;                               // false on the final jam/wedge step
@@ -182,6 +183,16 @@ struct InsertionResult {
   std::string reason;   // for a jam/wedge: which contacts, why
   InsertionStats stats;
 };
+
+// The paper's force ratios of a step in a three- or four-point mode, from
+// the step's own normal forces by the mode table's ties (modes.hpp: three-point
+// outer f3 = k·f2, three-point inner f3 = k·f1, four-point f3 = k·f1 and
+// f4 = q·f2, the sites those of mode_contacts(mode, tilt of θ)): k = N_tied /
+// N_base (+∞ when only the base is unloaded, 1 when both are). A ratio the
+// mode does not have, or a step without a paper mode, gives 1. The diagram
+// point's region (margin) uses these ratios; a final jam/wedge step (no
+// forces) keeps the ratios of the last sliding step in the same mode.
+ForceRatios force_ratios(const InsertionStep& s);
 
 // Runs the insertion (validates p). Throws SolverError naming the depth when
 // no checked equilibrium and no jam/wedge verdict can be established.
