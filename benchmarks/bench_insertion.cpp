@@ -1,11 +1,14 @@
 // Quasi-static insertion (insertion.hpp): a 1000-step run warm-started
 // (continuation, Ipopt only when the active set changes) and with Ipopt at
 // every step, and how Ipopt's time splits between set-up and its solves.
-// Target (issue 13): 1000 steps <= 100 ms warm-started.
+// Target (issue 13): 1000 steps <= 100 ms warm-started. And `design` over a
+// 5 x 5 error box (the check grid; the solvers work on its corners) <= 10 s.
 #include <benchmark/benchmark.h>
 
+#include <fmt/format.h>
 #include <numbers>
 
+#include "dualpeg/design.hpp"
 #include "dualpeg/insertion.hpp"
 
 namespace {
@@ -32,38 +35,66 @@ void report(benchmark::State& state, const dualpeg::InsertionResult& r) {
   state.counters["ipopt_iterations"] = static_cast<double>(r.stats.ipopt_iterations);
 }
 
-void BM_Insert1000Warm(benchmark::State& state) {
-  const auto p = problem(1000);
+// range(0): depth steps; range(1): 1 = Ipopt at every step (always_ipopt).
+void BM_Insert(benchmark::State& state) {
+  const auto p = problem(static_cast<int>(state.range(0)));
+  const dualpeg::InsertionOptions o{state.range(1) == 1};
   dualpeg::InsertionResult r;
   for (auto _ : state) {
-    r = dualpeg::insert(p);
+    r = dualpeg::insert(p, o);
     benchmark::DoNotOptimize(r.peak_fz);
   }
   report(state, r);
 }
-BENCHMARK(BM_Insert1000Warm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Insert)->ArgNames({"steps", "ipopt_every_step"})->Args({1000, 0})->Args({100, 0})->Args({1000, 1})
+    ->Unit(benchmark::kMillisecond);
 
-void BM_Insert1000IpoptEveryStep(benchmark::State& state) {
-  const auto p = problem(1000);
-  dualpeg::InsertionResult r;
-  for (auto _ : state) {
-    r = dualpeg::insert(p, dualpeg::InsertionOptions{true});
-    benchmark::DoNotOptimize(r.peak_fz);
-  }
-  report(state, r);
+// The README's design run: Kx 1..100, Kθ 1e2..1e5, Lc 0..60, ε0 ±0.3,
+// θ0 ±2 mrad, μ 0.15..0.25, 60 steps to 12 mm; the answer checked on the
+// 5 x 5 error grid x 2 μ (50 runs).
+dualpeg::DesignProblem design_problem() {
+  dualpeg::DesignProblem d;
+  d.g = dualpeg::default_geometry(dualpeg::Mode::TwoPointInner);
+  d.holes = {5.025, 5.025};
+  d.chamfer = {0.5, std::numbers::pi / 4};
+  d.errors = {{-0.3, 0.3}, {-0.002, 0.002}};
+  d.mu = {0.15, 0.25};
+  d.bounds = {{1, 100}, {1e2, 1e5}, {0, 60}};
+  d.depth_max = 12;
+  d.steps = 60;
+  d.box_points = 5;
+  return d;
 }
-BENCHMARK(BM_Insert1000IpoptEveryStep)->Unit(benchmark::kMillisecond);
 
-void BM_Insert100Warm(benchmark::State& state) {
-  const auto p = problem(100);
-  dualpeg::InsertionResult r;
-  for (auto _ : state) {
-    r = dualpeg::insert(p);
-    benchmark::DoNotOptimize(r.peak_fz);
-  }
-  report(state, r);
+void label(benchmark::State& state, const std::string& method, const dualpeg::DesignResult& r) {
+  state.SetLabel(fmt::format("{}: Kx {:.4g}, Ktheta {:.4g}, Lc {:.4g}, peak {:.4g}, margin {:.4g}, {}", method,
+                             r.compliance.kx, r.compliance.ktheta, r.compliance.lc, r.check.peak_fz,
+                             r.check.margin, r.feasible ? "feasible" : "infeasible"));
+  state.counters["evaluations"] = r.evaluations;
 }
-BENCHMARK(BM_Insert100Warm)->Unit(benchmark::kMillisecond);
+
+void BM_Design5x5(benchmark::State& state) {
+  const auto d = design_problem();
+  const auto solver = state.range(0) == 0 ? dualpeg::DesignSolver::NLopt : dualpeg::DesignSolver::Ipopt;
+  dualpeg::DesignResult r;
+  for (auto _ : state) {
+    r = dualpeg::design(d, solver);
+    benchmark::ClobberMemory();
+  }
+  label(state, std::string(dualpeg::design_solver_name(solver)), r);
+}
+BENCHMARK(BM_Design5x5)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_DesignReference5x5(benchmark::State& state) {
+  const auto d = design_problem();
+  dualpeg::DesignResult r;
+  for (auto _ : state) {
+    r = dualpeg::design_reference(d, 3);
+    benchmark::ClobberMemory();
+  }
+  label(state, "grid 3x3x3", r);
+}
+BENCHMARK(BM_DesignReference5x5)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 

@@ -134,9 +134,7 @@ void add_design(CLI::App& app) {
   auto o = std::make_shared<DesignCliOptions>();
   auto* cmd = app.add_subcommand(
       "design", "the support compliance within bounds that inserts for every error and mu, least peak force");
-  add_geometry_options(*cmd, o->geometry);
-  cmd->add_option("--chamfer", o->chamfer, "chamfer width at each hole mouth and angle in degrees (default 45)")
-      ->type_name("W[,ANGLE]");
+  add_chamfered_parts_options(*cmd, o->geometry, o->chamfer);
   cmd->add_option("--error-box", o->error_box, "lateral error and tilt (rad) ranges of the support")
       ->type_name("EPS:EPS,THETA:THETA")
       ->required();

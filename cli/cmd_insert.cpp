@@ -230,9 +230,7 @@ void add_insert(CLI::App& app) {
   auto o = std::make_shared<InsertOptions>();
   auto* cmd = app.add_subcommand(
       "insert", "quasi-static insertion through a compliant support (Whitney 1982, dual pegs)");
-  add_geometry_options(*cmd, o->geometry);
-  cmd->add_option("--chamfer", o->chamfer, "chamfer width at each hole mouth and angle from the axis in degrees (default 45)")
-      ->type_name("W[,ANGLE]");
+  add_chamfered_parts_options(*cmd, o->geometry, o->chamfer);
   cmd->add_option("--compliance", o->compliance, "lateral and angular stiffness, height of the compliance centre above the tips")
       ->type_name("KX,KTHETA,LC")
       ->required();

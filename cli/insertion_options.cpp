@@ -22,6 +22,13 @@ std::vector<double> parse_named_list(const std::string& text, const std::string&
   return out;
 }
 
+void add_chamfered_parts_options(CLI::App& cmd, GeometryOptions& geometry, std::string& chamfer) {
+  add_geometry_options(cmd, geometry);
+  cmd.add_option("--chamfer", chamfer,
+                 "chamfer width at each hole mouth and angle from the axis in degrees (default 45)")
+      ->type_name("W[,ANGLE]");
+}
+
 ChamferedParts resolve_chamfered_parts(const GeometryOptions& o, const std::string& chamfer,
                                        const std::string& command) {
   // The depth is the run's: --l is not asked for (the geometry needs a value).

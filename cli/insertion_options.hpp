@@ -23,6 +23,8 @@ struct ChamferedParts {
   Holes holes;
   Chamfer chamfer;
 };
+// The geometry options and --chamfer W[,ANGLE] on a subcommand.
+void add_chamfered_parts_options(CLI::App& cmd, GeometryOptions& geometry, std::string& chamfer);
 ChamferedParts resolve_chamfered_parts(const GeometryOptions& o, const std::string& chamfer,
                                        const std::string& command);
 
