@@ -7,6 +7,7 @@
 #include <iostream>
 #include <numbers>
 #include <set>
+#include <unistd.h>
 
 #include "dualpeg/design.hpp"
 #include "dualpeg/errors.hpp"
@@ -177,10 +178,17 @@ void add_design(CLI::App& app) {
     plan.check();
     const DesignProblem d = problem_from(*o);
     const int reference_points = static_cast<int>(parse_count(o->reference_points, "--reference-points", 2, 20));
+    // Stage-by-stage progress on stderr, only when it is a terminal.
+    const bool terminal = ::isatty(STDERR_FILENO) == 1;
+    const auto stage = [terminal](const char* what) {
+      if (terminal) std::cerr << "\r\033[Kdualpeg design: " << what << " ..." << std::flush;
+    };
     std::vector<DesignResult> runs;
-    if (o->solver != "ipopt") runs.push_back(design(d, DesignSolver::NLopt, o->budget));
-    if (o->solver != "nlopt") runs.push_back(design(d, DesignSolver::Ipopt, o->budget));
+    if (o->solver != "ipopt") stage("NLopt"), runs.push_back(design(d, DesignSolver::NLopt, o->budget));
+    if (o->solver != "nlopt") stage("Ipopt"), runs.push_back(design(d, DesignSolver::Ipopt, o->budget));
+    stage("grid reference");
     const DesignResult reference = design_reference(d, reference_points);
+    if (terminal) std::cerr << "\r\033[K" << std::flush;
     runs.push_back(reference);
     const DesignResult& best = chosen(runs);
     nlohmann::json solvers = nlohmann::json::array();

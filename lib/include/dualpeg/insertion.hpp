@@ -167,7 +167,7 @@ struct InsertionStats {
   double ipopt_seconds = 0;    // inside OptimizeTNLP (first solve) / ReOptimizeTNLP (later ones)
   double setup_seconds = 0;    // IpoptApplication creation and Initialize
   int newton_solves = 0;
-  int searched_steps = 0;      // steps settled by the primal active-set search from the
+  int searched_steps = 0;      // steps (and half steps) settled by the primal active-set search from the
                                // previous step's set, without Ipopt
   int halved_steps = 0;        // step halvings of that continuation (intermediate poses
                                // solved, not recorded) that avoided Ipopt
