@@ -6,10 +6,10 @@
 #include <iostream>
 #include <map>
 #include <numbers>
-#include <sstream>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
+#include "insertion_options.hpp"
 #include "support/command.hpp"
 #include "support/insertion_json.hpp"
 #include "support/json.hpp"
@@ -24,35 +24,21 @@ struct InsertOptions {
   GeometryOptions geometry;
   std::string chamfer = "0", compliance, error = "0,0", depth_max, steps = "200";
   std::string json, csv, svg, png;
+  InsertionOptions solver;
 };
 
 InsertionProblem problem_from(const InsertOptions& o) {
   InsertionProblem p;
-  // The depth is the run's (the steps): the geometry's l is not used, the
-  // nominal end depth stands in for it.
-  const double depth_max = parse_number(o.depth_max, "--depth-max");
-  if (!(depth_max > 0)) throw InputError(fmt::format("--depth-max must be > 0 (got {})", depth_max));
-  const PartsSpec parts = resolve_parts(o.geometry, Mode::TwoPointInner, depth_max);
-  if (!parts.holes)
-    throw InputError("insert needs the holes: give --D (or --R1 and --R2) or D, R1, R2 in --geometry");
+  p.depth_max = parse_number(o.depth_max, "--depth-max");
+  const ChamferedParts parts = resolve_chamfered_parts(o.geometry, o.chamfer, "insert", p.depth_max);
   p.g = parts.g;
-  p.holes = *parts.holes;
-  const auto ch = parse_numbers(o.chamfer, "--chamfer", {"W", "ANGLE"}, 1);
-  p.chamfer.width = ch[0];
-  if (ch.size() > 1) {
-    if (!(ch[1] > 0 && ch[1] < 90))
-      throw InputError(fmt::format("--chamfer ANGLE must be between 0 and 90 degrees (got {})", ch[1]));
-    p.chamfer.angle = ch[1] * std::numbers::pi / 180;
-  }
+  p.holes = parts.holes;
+  p.chamfer = parts.chamfer;
   const auto k = parse_numbers(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
   p.compliance = {k[0], k[1], k[2]};
   const auto e = parse_numbers(o.error, "--error", {"EPS0", "THETA0"}, 2);
   p.error = {e[0], e[1]};
-  p.depth_max = parse_number(o.depth_max, "--depth-max");
-  const double steps = parse_number(o.steps, "--steps");
-  if (steps != std::floor(steps) || steps < 1 || steps > 1e6)
-    throw InputError(fmt::format("--steps must be a whole number between 1 and 1000000 (got {})", o.steps));
-  p.steps = static_cast<int>(steps);
+  p.steps = static_cast<int>(parse_count(o.steps, "--steps", 1, 1000000));
   validate(p);
   return p;
 }
@@ -138,7 +124,7 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
     Geometry g = p.g;
     g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
     if (s.state.mode && !s.on_chamfer) {
-      const Region region = jamming_region(*s.state.mode, g);
+      const Region region = jamming_region(*s.state.mode, g, s.ratios);
       if (region.bounded && !region.empty()) {
         plot.polygon(region.vertices, fmt::format("slide region: {} (l = {:.3g})", name, g.l));
         for (const auto& v : region.vertices) ymax = std::max(ymax, std::abs(v.y()));
@@ -153,7 +139,7 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
     if (!s.state.mode || s.on_chamfer) continue;
     Geometry g = p.g;
     g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
-    for (const auto& v : jamming_region(*s.state.mode, g).vertices) region_y = std::max(region_y, std::abs(v.y()));
+    for (const auto& v : jamming_region(*s.state.mode, g, s.ratios).vertices) region_y = std::max(region_y, std::abs(v.y()));
   }
   if (region_y > 0) ymax = std::min(ymax, 3 * region_y);
   ymax = std::min(ymax * 1.15, 1e6);
@@ -191,9 +177,7 @@ void add_insert(CLI::App& app) {
   auto o = std::make_shared<InsertOptions>();
   auto* cmd = app.add_subcommand(
       "insert", "quasi-static insertion through a compliant support (Whitney 1982, dual pegs)");
-  add_geometry_options(*cmd, o->geometry);
-  cmd->add_option("--chamfer", o->chamfer, "chamfer width at each hole mouth and angle from the axis in degrees (default 45)")
-      ->type_name("W[,ANGLE]");
+  add_chamfered_parts_options(*cmd, o->geometry, o->chamfer);
   cmd->add_option("--compliance", o->compliance, "lateral and angular stiffness, height of the compliance centre above the tips")
       ->type_name("KX,KTHETA,LC")
       ->required();
@@ -203,6 +187,15 @@ void add_insert(CLI::App& app) {
       ->type_name("L")
       ->required();
   cmd->add_option("--steps", o->steps, "number of depth steps (default 200)")->type_name("N");
+  cmd->add_flag("--ipopt-every-step", o->solver.always_ipopt,
+               "run Ipopt at every step (default: only when the continuation's checks fail)");
+  cmd->add_option_function<std::string>(
+         "--ipopt-max-iterations",
+         [o](const std::string& s) {
+           o->solver.ipopt_max_iterations = static_cast<int>(parse_count(s, "--ipopt-max-iterations", 0, 1000000));
+         },
+         "iteration limit of each Ipopt solve, 0 to 1000000 (default 500); hitting it is a solver failure (exit 3)")
+      ->type_name("N");
   cmd->add_option("--json", o->json, "write steps and summary as JSON (- for stdout)")->type_name("FILE|-");
   cmd->add_option("--csv", o->csv, "write one line per step")->type_name("FILE");
   cmd->add_option("--svg", o->svg, "draw force against depth (FILE) and the diagram path (FILE-diagram.svg)")
@@ -210,7 +203,7 @@ void add_insert(CLI::App& app) {
   cmd->add_option("--png", o->png, "the same figures as PNG")->type_name("FILE");
   cmd->callback([o] {
     const InsertionProblem p = problem_from(*o);
-    const InsertionResult r = insert(p);
+    const InsertionResult r = insert(p, o->solver);
     for (const auto& path : {o->svg, o->png})
       if (!path.empty()) {
         plot_forces(p, r, figure_path(path, 1));

@@ -34,8 +34,10 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                                                            {"y", s.diagram_point->y()}}
                                           : nlohmann::json(nullptr)},
         {"margin", s.margin ? nlohmann::json(*s.margin) : nlohmann::json(nullptr)},
+        {"ratios", {{"k", number(s.ratios.k)}, {"q", number(s.ratios.q)}}},
         {"support_depth", s.support_depth},
         {"sliding", s.sliding},
+        {"ipopt", s.ipopt},
         {"balance_residual", s.balance_residual},
         {"min_gap", number(s.min_gap)}};
     steps.push_back(std::move(j));

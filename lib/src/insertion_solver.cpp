@@ -1,6 +1,7 @@
 // The quasi-static insertion of insertion.hpp: Ipopt names the active set,
 // Newton solves the exact frictional equilibrium on it, every step is checked.
 #include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 
 #include <Eigen/Dense>
@@ -11,7 +12,9 @@
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
+#include <optional>
 
+#include "dualpeg/contacts.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
 #include "dualpeg/wedging.hpp"
@@ -260,6 +263,40 @@ Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, 
   return Check::KindChanged;
 }
 
+// A primal active-set search: solve `set` from `guess`; on a penetration add
+// the most penetrating site (and restart from the penetrating pose), on a
+// negative normal force drop that site, until the set is consistent (Ok), its
+// contacts would have to pull (Pulling), a set repeats (`visited`) or 16
+// rounds pass. Every answer passes solve_active_set's checks.
+struct ActiveSetSearch {
+  Check last = Check::NotConverged;
+  Solution sol;  // of the last set solved
+  SiteSet set;   // the last set solved
+  SiteSet added; // the sites added for penetrating
+};
+ActiveSetSearch search_active_set(const Model& m, SiteSet set, Solution guess, double z_s,
+                                  std::vector<SiteSet>& visited, int& newton_solves) {
+  ActiveSetSearch out;
+  for (int it = 0; it < 16; ++it) {
+    if (std::find(visited.begin(), visited.end(), set) != visited.end()) break;
+    visited.push_back(set);
+    std::size_t who = kSites;
+    out.set = set;
+    out.last = solve_active_set(m, set, guess.kinds, z_s, guess, out.sol, newton_solves, &who);
+    if (out.last == Check::Penetration) {
+      set.insert(kAllSites[who]);
+      out.added.insert(kAllSites[who]);
+      guess.q = out.sol.q;
+      guess.deflection = out.sol.deflection;
+    } else if (out.last == Check::NegativeNormal) {
+      set.bits = static_cast<std::uint8_t>(set.bits & ~(1u << who));
+    } else {
+      break;
+    }
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------------------
 // Stage 1: Ipopt on the energy with the friction work frozen.
 struct FrozenFriction {
@@ -269,11 +306,20 @@ struct FrozenFriction {
 
 class StepNLP : public Ipopt::TNLP {
  public:
-  StepNLP(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
-          std::vector<FrozenFriction> friction)
-      : m_(m), kinds_(kinds), z_s_(z_s), start_(start), friction_(std::move(friction)) {
-    for (std::size_t i = 0; i < kSites; ++i)
-      if (kinds_[i] != ChamferKind::Open) rows_.push_back(i);
+  // One object for the whole run, so that Ipopt keeps its algorithm and MUMPS
+  // objects between steps (IpoptApplication::ReOptimizeTNLP needs the same
+  // TNLP with the same structure): every site has a gap row; an Open site's
+  // row is the constant 1 (no contact possible) with a zero Jacobian row.
+  explicit StepNLP(const Model& m) : m_(m) {}
+  // The step to solve: branches, the support depth, the start pose and the
+  // friction frozen at the previous step.
+  void set_step(const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
+                std::vector<FrozenFriction> friction) {
+    kinds_ = kinds;
+    z_s_ = z_s;
+    start_ = start;
+    friction_ = std::move(friction);
+    finished = false;
   }
   // Ipopt's variables u are the spring deflections scaled to unit energy,
   //   u0 = √Kx·(S_x − ε0),  u1 = √Kθ·(θ − θ0),  u2 = l,
@@ -300,7 +346,7 @@ class StepNLP : public Ipopt::TNLP {
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& mm, Ipopt::Index& nnz_jac,
                     Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
     n = 3;
-    mm = static_cast<Ipopt::Index>(rows_.size()) + 1;
+    mm = static_cast<Ipopt::Index>(kSites) + 1;
     nnz_jac = 3 * mm;
     nnz_h = 0;
     style = C_STYLE;
@@ -344,8 +390,8 @@ class StepNLP : public Ipopt::TNLP {
   }
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index mm, Ipopt::Number* g) override {
     const Eigen::Vector3d qq = q_of(x);
-    for (std::size_t r = 0; r < rows_.size(); ++r)
-      g[r] = m_.site(qq, rows_[r], kinds_[rows_[r]]).gap / m_.length_scale;
+    for (std::size_t i = 0; i < kSites; ++i)
+      g[i] = kinds_[i] == ChamferKind::Open ? 1.0 : m_.site(qq, i, kinds_[i]).gap / m_.length_scale;
     g[mm - 1] = (m_.support_point(qq).y() - z_s_) / m_.length_scale;
     return true;
   }
@@ -357,13 +403,13 @@ class StepNLP : public Ipopt::TNLP {
       return true;
     }
     const Eigen::Vector3d qq = q_of(x);
-    for (std::size_t r = 0; r < rows_.size(); ++r) {
-      const Eigen::Vector3d gr = to_u(qq, gap_gradient(qq, rows_[r]));
-      for (int c = 0; c < 3; ++c) v[3 * r + static_cast<std::size_t>(c)] = gr[c] / m_.length_scale;
+    for (std::size_t i = 0; i < kSites; ++i) {
+      const Eigen::Vector3d gr = to_u(qq, gap_gradient(qq, i));  // zero for Open
+      for (int c = 0; c < 3; ++c) v[3 * i + static_cast<std::size_t>(c)] = gr[c] / m_.length_scale;
     }
     // S_z = l − Lc·cos θ.
     const Eigen::Vector3d ga = to_u(qq, {0.0, m_.p.compliance.lc * std::sin(qq[1]), 1.0});
-    const std::size_t a = 3 * rows_.size();
+    const std::size_t a = 3 * kSites;
     for (std::size_t c = 0; c < 3; ++c) v[a + c] = ga[static_cast<Eigen::Index>(c)] / m_.length_scale;
     (void)mm;
     return true;
@@ -376,8 +422,8 @@ class StepNLP : public Ipopt::TNLP {
     normal.fill(0);
     // Ipopt's Lagrangian is f + λᵀg: an active lower bound has λ ≤ 0. Undo the
     // scaling: the gap row is gap/L, the objective U/E.
-    for (std::size_t r = 0; r < rows_.size(); ++r)
-      normal[rows_[r]] = -lambda[r] * energy_scale() / m_.length_scale;
+    for (std::size_t i = 0; i < kSites; ++i)
+      normal[i] = kinds_[i] == ChamferKind::Open ? 0.0 : -lambda[i] * energy_scale() / m_.length_scale;
     finished = true;
   }
 
@@ -409,16 +455,16 @@ class StepNLP : public Ipopt::TNLP {
   }
 
   const Model& m_;
-  Kinds kinds_;
-  double z_s_;
-  Eigen::Vector3d start_;
+  Kinds kinds_{};
+  double z_s_ = 0;
+  Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   std::vector<FrozenFriction> friction_;
-  std::vector<std::size_t> rows_;
 };
 
 class IpoptStage {
  public:
-  explicit IpoptStage(InsertionStats& stats) : stats_(stats) {
+  IpoptStage(const Model& m, int max_iterations, InsertionStats& stats)
+      : nlp_(new StepNLP(m)), stats_(stats) {
     const auto t0 = std::chrono::steady_clock::now();
     app_ = IpoptApplicationFactory();
     auto o = app_->Options();
@@ -429,23 +475,30 @@ class IpoptStage {
     o->SetStringValue("mu_strategy", "adaptive");
     o->SetNumericValue("bound_relax_factor", 0.0);
     o->SetStringValue("honor_original_bounds", "yes");
-    o->SetIntegerValue("max_iter", 500);
+    o->SetIntegerValue("max_iter", max_iterations);
     if (app_->Initialize("") != Ipopt::Solve_Succeeded)
       throw SolverError("Ipopt could not be initialised");
     stats_.setup_seconds += seconds_since(t0);
   }
-  // False when Ipopt fails.
-  bool solve(Ipopt::SmartPtr<StepNLP> nlp) {
+  // Solves one step (StepNLP::set_step); the answer is in nlp(). False when
+  // Ipopt fails. The first solve builds Ipopt's algorithm objects, the later
+  // ones reuse them (ReOptimizeTNLP: same TNLP, same structure).
+  bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
+             std::vector<FrozenFriction> friction) {
+    nlp_->set_step(kinds, z_s, start, std::move(friction));
     const auto t0 = std::chrono::steady_clock::now();
-    const auto status = app_->OptimizeTNLP(nlp);
+    const auto status = stats_.ipopt_solves == 0 ? app_->OptimizeTNLP(nlp_) : app_->ReOptimizeTNLP(nlp_);
     stats_.ipopt_seconds += seconds_since(t0);
     ++stats_.ipopt_solves;
-    return nlp->finished && (status == Ipopt::Solve_Succeeded ||
-                             status == Ipopt::Solved_To_Acceptable_Level);
+    if (auto st = app_->Statistics(); IsValid(st)) stats_.ipopt_iterations += st->IterationCount();
+    return nlp_->finished && (status == Ipopt::Solve_Succeeded ||
+                              status == Ipopt::Solved_To_Acceptable_Level);
   }
+  const StepNLP& nlp() const { return *nlp_; }
 
  private:
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  Ipopt::SmartPtr<StepNLP> nlp_;
   InsertionStats& stats_;
 };
 
@@ -498,82 +551,94 @@ std::vector<FrozenFriction> frozen_friction(const Model& m, const Solution& prev
   return out;
 }
 
+// The continuation without Ipopt: the free pose while nothing touches, else
+// the previous active set and (when it no longer holds) the primal search
+// from it. When that does not end on a checked equilibrium the step is
+// halved (at most `halvings` times, the intermediate poses not recorded);
+// nullopt sends the step to Ipopt.
+std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const Solution& prev,
+                                               InsertionStats& stats, int halvings) {
+  if (prev.active.empty()) {
+    Solution free;
+    free.q = m.rest(z_s);
+    free.kinds = m.kinds_at(free.q);
+    bool clear = true;
+    for (std::size_t i = 0; i < kSites; ++i)
+      clear = clear && m.site(free.q, i, free.kinds[i]).gap >= m.gap_floor;
+    if (clear) return free;
+  }
+  const double z_prev = m.support_point(prev.q).y();
+  Solution guess = prev;
+  guess.q[2] += z_s - z_prev;  // move down with the support
+  guess.kinds = m.kinds_at(guess.q);
+  std::vector<SiteSet> visited;
+  const ActiveSetSearch search = search_active_set(m, prev.active, guess, z_s, visited, stats.newton_solves);
+  if (search.last == Check::Ok) {
+    if (visited.size() > 1) ++stats.searched_steps;
+    return search.sol;
+  }
+  if (halvings == 0) return std::nullopt;
+  const auto mid = continue_without_ipopt(m, 0.5 * (z_prev + z_s), prev, stats, halvings - 1);
+  if (!mid) return std::nullopt;
+  ++stats.halved_steps;
+  return continue_without_ipopt(m, z_s, *mid, stats, halvings - 1);
+}
+
 StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptStage& ipopt,
                       const InsertionOptions& opt, InsertionStats& stats) {
   StepResult res;
   Solution start = prev;
   start.q[2] += z_s - m.support_point(prev.q).y();  // move down with the support
-  // Continuation: the previous active set (or none) from the previous pose.
   if (!opt.always_ipopt) {
-    if (prev.active.empty()) {
-      Solution free;
-      free.q = m.rest(z_s);
-      free.kinds = m.kinds_at(free.q);
-      bool clear = true;
-      for (std::size_t i = 0; i < kSites; ++i)
-        clear = clear && m.site(free.q, i, free.kinds[i]).gap >= m.gap_floor;
-      if (clear) {
-        res.sliding = true;
-        res.sol = free;
-        return res;
-      }
-    } else if (solve_active_set(m, prev.active, m.kinds_at(start.q), z_s, start, res.sol,
-                                stats.newton_solves) == Check::Ok) {
+    if (auto sol = continue_without_ipopt(m, z_s, prev, stats, 3)) {
       res.sliding = true;
+      res.sol = *sol;
       return res;
     }
   }
   // Stage 1.
   res.ipopt = true;
-  const Kinds kinds = m.kinds_at(start.q);
-  Ipopt::SmartPtr<StepNLP> nlp = new StepNLP(m, kinds, z_s, start.q, frozen_friction(m, prev));
-  if (!ipopt.solve(nlp))
-    throw SolverError(fmt::format("Ipopt did not converge at depth {:.6g}", start.q[2]));
+  // Ipopt measures each gap on the branch of its start pose; when its answer
+  // lies on other branches (a corner passed a chamfer's lower edge within the
+  // step), it is solved again from that answer on the answer's branches.
+  Kinds kinds = m.kinds_at(start.q);
+  Eigen::Vector3d from = start.q;
+  const StepNLP& nlp = ipopt.nlp();
+  for (int round = 0; round < 4; ++round) {
+    if (!ipopt.solve(kinds, z_s, from, frozen_friction(m, prev)))
+      throw SolverError(fmt::format("Ipopt did not converge at depth {:.6g}", start.q[2]));
+    const Kinds now = m.kinds_at(nlp.q);
+    if (now == kinds) break;
+    kinds = now;
+    from = nlp.q;
+  }
   Solution guess = start;
-  guess.q = nlp->q;
-  guess.deflection = m.deflection_of(nlp->q);
-  guess.kinds = m.kinds_at(nlp->q);
+  guess.q = nlp.q;
+  guess.deflection = m.deflection_of(nlp.q);
+  guess.kinds = m.kinds_at(nlp.q);
   SiteSet named, near;
   for (std::size_t i = 0; i < kSites; ++i) {
-    const double gap = m.site(nlp->q, i, guess.kinds[i]).gap;
-    if (gap <= 1e-6 * m.length_scale && nlp->normal[i] > 1e-9 * m.force_scale)
+    const double gap = m.site(nlp.q, i, guess.kinds[i]).gap;
+    if (gap <= 1e-6 * m.length_scale && nlp.normal[i] > 1e-9 * m.force_scale)
       named.insert(kAllSites[i]);
     if (gap <= 1e-4 * m.length_scale) near.insert(kAllSites[i]);
-    guess.normal[i] = std::max(nlp->normal[i], prev.normal[i]);
+    guess.normal[i] = std::max(nlp.normal[i], prev.normal[i]);
   }
   guess.fz = std::max(prev.fz, 0.0);
-  // A primal active-set search from Ipopt's set: add the most penetrating
-  // site, drop the most negative normal force, until consistent.
-  bool stuck_pose_found = false;
+  // The primal active-set search from Ipopt's set.
   std::vector<SiteSet> visited;
-  SiteSet current = named;
-  for (int it = 0; it < 16; ++it) {
-    if (std::find(visited.begin(), visited.end(), current) != visited.end()) break;
-    visited.push_back(current);
-    Solution sol;
-    std::size_t who = kSites;
-    const Check c = solve_active_set(m, current, guess.kinds, z_s, guess, sol, stats.newton_solves, &who);
-    if (c == Check::Ok) {
-      res.sliding = true;
-      res.sol = sol;
-      return res;
-    }
-    if (c == Check::Pulling) {
-      res.sol = sol;  // the pose the touching contacts fix: where the pegs stick
-      stuck_pose_found = true;
-      named = current;
-      break;
-    }
-    if (c == Check::Penetration) {
-      current.insert(kAllSites[who]);
-      near.insert(kAllSites[who]);
-      guess.q = sol.q;
-      guess.deflection = sol.deflection;
-    } else if (c == Check::NegativeNormal) {
-      current.bits = static_cast<std::uint8_t>(current.bits & ~(1u << who));
-    } else {
-      break;
-    }
+  const ActiveSetSearch search = search_active_set(m, named, guess, z_s, visited, stats.newton_solves);
+  if (search.last == Check::Ok) {
+    res.sliding = true;
+    res.sol = search.sol;
+    return res;
+  }
+  near.bits = static_cast<std::uint8_t>(near.bits | search.added.bits);
+  bool stuck_pose_found = false;
+  if (search.last == Check::Pulling) {
+    res.sol = search.sol;  // the pose the touching contacts fix: where the pegs stick
+    stuck_pose_found = true;
+    named = search.set;
   }
   // Then every subset of the near sites, by how much it differs from Ipopt's.
   std::vector<std::uint8_t> subsets;
@@ -607,6 +672,10 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
   if (!stuck_pose_found) {
     res.sol = guess;
     res.sol.q = project_onto_contacts(m, res.touching, guess.kinds, z_s, guess.q);
+    if (!res.sol.q.allFinite())
+      throw SolverError(fmt::format(
+          "no checked equilibrium at depth {:.6g}: the stuck pose on {} could not be found",
+          guess.q[2], site_names(res.touching)));
     res.sol.deflection = m.deflection_of(res.sol.q);
   }
   res.sol.active = res.touching;
@@ -627,7 +696,7 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
   Geometry g = p.g;
   g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * p.g.sp);
   try {
-    if (s.state.mode) return jamming_region(*s.state.mode, g);
+    if (s.state.mode) return jamming_region(*s.state.mode, g, s.ratios);
     const auto line = state_line(s.state, g);
     if (line) {
       const SlidingLine lines[] = {*line};
@@ -640,6 +709,26 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
 }
 
 }  // namespace
+
+ForceRatios force_ratios(const InsertionStep& s) {
+  ForceRatios kq;
+  if (!s.state.mode) return kq;
+  const std::vector<Contact> contacts =
+      mode_contacts(*s.state.mode, s.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+  const auto normal_at = [&s](Site site) {
+    for (const SiteForce& f : s.forces)
+      if (f.site == site) return f.normal;
+    return 0.0;
+  };
+  for (const Contact& c : contacts) {
+    if (c.ratio == Ratio::None) continue;
+    const double tied = normal_at(site_of(c));
+    const double base = normal_at(site_of(contacts[static_cast<std::size_t>(c.tied_to)]));
+    const double ratio = base > 0 ? tied / base : tied > 0 ? std::numeric_limits<double>::infinity() : 1.0;
+    (c.ratio == Ratio::K ? kq.k : kq.q) = ratio;
+  }
+  return kq;
+}
 
 std::string_view outcome_name(InsertionOutcome o) {
   switch (o) {
@@ -693,7 +782,9 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   validate(p);
   const Model m(p);
   InsertionResult out;
-  IpoptStage ipopt(out.stats);
+  if (opt.ipopt_max_iterations < 0)
+    throw InputError(fmt::format("the Ipopt iteration limit must be >= 0 (got {})", opt.ipopt_max_iterations));
+  IpoptStage ipopt(m, opt.ipopt_max_iterations, out.stats);
   // The nominal tip depth of the first record: the top surface with a chamfer,
   // just below the sharp edges without one (tilted tips all in their holes).
   const double start =
@@ -757,6 +848,10 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
     for (std::size_t i = 0; i < kSites; ++i)
       st.min_gap = std::min(st.min_gap, m.site(sr.sol.q, i, kinds[i]).gap);
     st.label = step_label(st);
+    if (sr.sliding)
+      st.ratios = force_ratios(st);
+    else if (!out.steps.empty() && out.steps.back().state.mode == st.state.mode)
+      st.ratios = out.steps.back().ratios;
     if (st.wrench[1] > 0) {
       st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (r * st.wrench[1]));
       if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);

@@ -45,10 +45,14 @@
 //          branch their pose puts them on (chamfer.hpp). When Ipopt's set is
 //          not consistent, a primal active-set search follows (add the most
 //          penetrating site, drop the most negative normal force), then every
-//          subset of the sites Ipopt left within 1e-4 of touching. While a step's active set is the
-//          previous one's and passes the checks, stage 1 is skipped (Newton
-//          from the previous step); InsertionOptions::always_ipopt turns that
-//          off.
+//          subset of the sites Ipopt left within 1e-4 of touching. Stage 1 is
+//          skipped while the previous step's active set, or the primal search
+//          started from it, ends on an equilibrium that passes the checks
+//          (Newton from the previous step; when it does not, the step is
+//          halved up to three times, the intermediate poses not recorded);
+//          InsertionOptions::always_ipopt
+//          turns that off. The one Ipopt application and problem object of a
+//          run is reused from step to step (ReOptimizeTNLP).
 //   • No sliding equilibrium at a step: every consistent active set needs
 //     F_z < 0 (pulling) or a negative normal force. Then the touching contacts
 //     are tested for wedging (a self-balanced force set inside their friction
@@ -114,6 +118,9 @@ void validate(const InsertionProblem& p);
 
 struct InsertionOptions {
   bool always_ipopt = false;  // stage 1 at every step (benchmarks, checks)
+  // Ipopt's iteration limit (max_iter) of each stage-1 solve, ≥ 0. A solve
+  // that stops on it is a failure: insert() throws SolverError naming the depth.
+  int ipopt_max_iterations = 500;
 };
 
 // One touching site's forces on the pegs.
@@ -122,9 +129,9 @@ struct SiteForce {
   ChamferKind kind = ChamferKind::Wall;
   double normal = 0;      // N ≥ 0
   double tangential = 0;  // friction magnitude along t (= μ·N, opposing insertion)
-  Eigen::Vector2d p_H;    // contact point in H
-  Eigen::Vector2d n_H;    // unit normal in H
-  Eigen::Vector2d t_H;    // unit friction direction in H
+  Eigen::Vector2d p_H = Eigen::Vector2d::Zero();  // contact point in H
+  Eigen::Vector2d n_H = Eigen::Vector2d::Zero();  // unit normal in H
+  Eigen::Vector2d t_H = Eigen::Vector2d::Zero();  // unit friction direction in H
   double slip = 0;        // slip since the previous step along −t (> 0: sliding in, as assumed)
 };
 
@@ -139,6 +146,7 @@ struct InsertionStep {
   Eigen::Vector3d wrench = Eigen::Vector3d::Zero();  // support wrench at O, H axes: (Fx, Fz, M)
   std::optional<Eigen::Vector2d> diagram_point;      // (Fx/Fz, M/(r·Fz)) when Fz > 0
   std::optional<double> margin;                      // signed distance to the state's region
+  ForceRatios ratios;  // the paper's k, q of a three-/four-point step (force_ratios); 1 otherwise
   double balance_residual = 0;                       // relative (see file comment)
   double min_gap = 0;                                // smallest gap of all sites
   bool sliding = true;                               // false on the final jam/wedge step
@@ -155,9 +163,14 @@ struct Phase {
 
 struct InsertionStats {
   int ipopt_solves = 0;
-  double ipopt_seconds = 0;    // inside OptimizeTNLP
+  long ipopt_iterations = 0;   // Ipopt iterations, summed over the solves
+  double ipopt_seconds = 0;    // inside OptimizeTNLP (first solve) / ReOptimizeTNLP (later ones)
   double setup_seconds = 0;    // IpoptApplication creation and Initialize
   int newton_solves = 0;
+  int searched_steps = 0;      // steps (and half steps) settled by the primal active-set search from the
+                               // previous step's set, without Ipopt
+  int halved_steps = 0;        // step halvings of that continuation (intermediate poses
+                               // solved, not recorded) that avoided Ipopt
   int reversed_slips = 0;      // contact-steps whose slip was against the assumed sense
 };
 
@@ -170,6 +183,16 @@ struct InsertionResult {
   std::string reason;   // for a jam/wedge: which contacts, why
   InsertionStats stats;
 };
+
+// The paper's force ratios of a step in a three- or four-point mode, from
+// the step's own normal forces by the mode table's ties (modes.hpp: three-point
+// outer f3 = k·f2, three-point inner f3 = k·f1, four-point f3 = k·f1 and
+// f4 = q·f2, the sites those of mode_contacts(mode, tilt of θ)): k = N_tied /
+// N_base (+∞ when only the base is unloaded, 1 when both are). A ratio the
+// mode does not have, or a step without a paper mode, gives 1. The diagram
+// point's region (margin) uses these ratios; a final jam/wedge step (no
+// forces) keeps the ratios of the last sliding step in the same mode.
+ForceRatios force_ratios(const InsertionStep& s);
 
 // Runs the insertion (validates p). Throws SolverError naming the depth when
 // no checked equilibrium and no jam/wedge verdict can be established.
