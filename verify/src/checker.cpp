@@ -11,6 +11,8 @@
 #include <set>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parts.hpp"
+#include "dualpeg/wedging.hpp"
 
 namespace dualpeg::verify {
 
@@ -152,6 +154,7 @@ class Checker {
   CheckOptions options_;
   mutable long explain_budget_ = 4000;
   mutable std::map<std::string, exmap> point_maps_;  // value_at's maps, by section and point
+  mutable std::optional<std::array<exmap, 2>> points_;  // value_at's two rational points
 
   // The contact model of f's section; a step that needs one in a section the
   // manifest gives none is the folder's error.
@@ -281,6 +284,11 @@ class Checker {
         }
       }
     }
+    // The step's own hypotheses (a contact state: g1 = 0, g2 = 0) bind first.
+    for (const auto& eq : st.given) {
+      if (is_a<symbol>(eq.lhs)) p.map[eq.lhs] = eq.last();
+      else p.to_solve.push_back(eq.lhs - eq.last());
+    }
     return p;
   }
 
@@ -378,7 +386,7 @@ class Checker {
 
   // e at a fixed rational point, in the model's variables, without normal().
   std::optional<numeric> value_at(const ex& e, const SectionFile& f, int which) const {
-    static const std::array<exmap, 2> points = [] {
+    if (!points_) points_ = [] {
       std::array<exmap, 2> pts;
       const auto& s = S();
       std::vector<symbol> all = {s.mu, s.l, s.r, s.r1, s.r2, s.d, s.Sp, s.Sh, s.k, s.q,
@@ -386,12 +394,18 @@ class Checker {
                                  s.beta, s.gamma, s.zeta, s.m, s.c};
       for (const auto& x : s.f) all.push_back(x);
       for (const auto& x : s.arm) all.push_back(x);
+      // Then every name a manifest declared, in name order (deterministic).
+      std::set<std::string> builtin;
+      for (const auto& x : all) builtin.insert(x.get_name());
+      for (const auto& [name, sym] : symbol_table())
+        if (!builtin.contains(name)) all.push_back(ex_to<symbol>(sym));
       for (std::size_t i = 0; i < all.size(); ++i) {
         pts[0][all[i]] = numeric(static_cast<long>(3 + 7 * i), static_cast<long>(11 + 2 * i));
         pts[1][all[i]] = numeric(static_cast<long>(29 + 5 * i), static_cast<long>(13 + 3 * i));
       }
       return pts;
     }();
+    const std::array<exmap, 2>& points = *points_;
     try {
       // One substitution: every symbol straight to its value at the point
       // (arms through the section's correct arms, λ, d, r or r1 = r2 through
@@ -560,6 +574,7 @@ class Checker {
       case Kind::Consequence: consequence(f, st, res, state); break;
       case Kind::Definition: definition(f, st, res, state); break;
       case Kind::Claim: claim(st, res); break;
+      case Kind::Approximation: approximation(f, st, res, state); break;
     }
     state.holds = res.holds;
     if (res.holds) state.corrected = st.printed;
@@ -822,6 +837,18 @@ class Checker {
   void definition(const SectionFile& f, const Step& st, StepResult& res, State& state) {
     const Equation& eq = st.printed[0];
     const PaperTerms pt = terms_of(st, f);
+    if (st.meaning == "name") {
+      // A name for an expression: true by definition; what rests on it is judged.
+      res.holds = true;
+      res.follows = true;
+      set_derived(res, {eq});
+      res.note = "a name (true by definition)";
+      return;
+    }
+    if (st.meaning == "gap") {
+      gap_definition(st, res, state);
+      return;
+    }
     if (st.meaning == "abbreviation") {
       // Against lib's number (Geometry::lambda) on random geometries.
       std::mt19937_64 rng(7);
@@ -895,6 +922,56 @@ class Checker {
     }
   }
 
+  // The exact signed gap of a site (parts.hpp), written in x0, l, theta, R1,
+  // R2, r1, r2, Sh, Sp, against lib's site_state at random poses.
+  void gap_definition(const Step& st, StepResult& res, State& state) {
+    const Equation& eq = st.printed[0];
+    const Site site = parse_site(st.site);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> U(0, 1);
+    const auto sym = [](const char* name) -> ex {
+      const auto it = symbol_table().find(name);
+      return it == symbol_table().end() ? ex(0) : it->second;
+    };
+    double worst = 0;
+    bool numeric_value = true;
+    for (int i = 0; i < 24 && numeric_value; ++i) {
+      Geometry g;
+      g.mu = 0.2;
+      g.r1 = 0.5 + 4 * U(rng);
+      g.r2 = 0.5 + 4 * U(rng);
+      g.sp = g.r1 + g.r2 + 1 + 10 * U(rng);
+      g.sh = g.sp + 0.2 * (U(rng) - 0.5);
+      const Holes h{g.r1 + 0.01 + 0.5 * U(rng), g.r2 + 0.01 + 0.5 * U(rng)};
+      const Pose pose{0.4 * (U(rng) - 0.5), 0.5 + 10 * U(rng), 0.6 * (U(rng) - 0.5)};
+      exmap at;
+      const std::pair<const char*, double> values[] = {
+          {"x0", pose.x0}, {"l", pose.l},  {"theta", pose.theta}, {"R1", h.R1}, {"R2", h.R2},
+          {"r1", g.r1},    {"r2", g.r2},   {"Sh", g.sh},          {"Sp", g.sp}};
+      for (const auto& [name, v] : values)
+        if (const ex x = sym(name); !x.is_zero()) at[x] = v;
+      const ex v = evalf(eq.last().subs(at));
+      if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real()) {
+        numeric_value = false;
+        break;
+      }
+      const double lib = site_state(g, h, pose, site).gap;
+      worst = std::max(worst, std::abs(ex_to<numeric>(v).to_double() - lib) / (1 + g.sp));
+    }
+    res.holds = numeric_value && worst <= 1e-12;
+    res.follows = res.holds;
+    set_derived(res, {eq});
+    if (!numeric_value)
+      res.note = fmt::format("the gap of {} must be written in x0, l, theta, R1, R2, r1, r2, Sh, "
+                             "Sp only",
+                             st.site);
+    else
+      res.note = fmt::format("against lib's exact gap of {} (parts.hpp) at 24 random poses: "
+                             "largest difference {:.1e}·(1 + Sp){}",
+                             st.site, worst, res.holds ? "" : ": NOT this site's gap");
+    if (!res.holds) state.corrected = {};
+  }
+
   static std::string describe_meaning(const Step& st) {
     const std::string sg = st.sign < 0 ? "-" : "";
     if (st.meaning == "coefficient")
@@ -906,6 +983,50 @@ class Checker {
     if (st.meaning == "intercept") return sg + "intercept of " + line;
     if (st.meaning == "slope") return sg + "slope of " + line;
     return sg + "X-axis crossing -c/m of " + line;
+  }
+
+  // ---- approximations -----------------------------------------------------
+  // NAME = form, NAME defined exactly by its premise: exact − form must vanish
+  // to the step's order in its variable (GiNaC series at variable = 0).
+  static ex truncated(const ex& e, const symbol& v, int order) {
+    return normal(series_to_poly(e.series(v == 0, order + 1)));
+  }
+  void approximation(const SectionFile& f, const Step& st, StepResult& res, State& state) {
+    const Equation& eq = st.printed[0];
+    const auto exact_of = [&](bool corrected) {
+      const ex e = apply(eq.lhs, gather(st, corrected).map);
+      if (e.is_equal(eq.lhs))
+        throw InputError(fmt::format("{}: step '{}': its premise {} does not define {}", st.where,
+                                     st.id, st.rests_on[0], to_text(eq.lhs)));
+      return e;
+    };
+    const ex exact = exact_of(true);
+    const auto holds_for = [&](const ex& x) {
+      return zero(truncated(x - eq.last(), st.variable, st.order), f);
+    };
+    res.holds = holds_for(exact);
+    res.follows = holds_for(exact_of(false));
+    const ex correct = expand(truncated(exact, st.variable, st.order));
+    const Equation shown{eq.lhs, {collect(correct, lst{st.variable}, true)}};
+    set_derived(res, {shown});
+    const std::string order_words =
+        fmt::format("exact - form = O({}^{})", to_text(st.variable), st.order + 1);
+    if (res.holds) {
+      res.note = fmt::format("{} ({} of {} at {} = 0)", order_words,
+                             st.order == 1 ? "first-order series" : "series", st.rests_on[0],
+                             to_text(st.variable));
+      return;
+    }
+    state.corrected = {{eq.lhs, {correct}}};
+    // A form that is a polynomial of the order is right exactly when it
+    // equals the truncated series: the residual of the slip search.
+    const std::string what =
+        explain(f, st, eq.last(), [&](const ex& cand) { return expand(cand - correct); });
+    res.what = what;
+    res.note = append(what, fmt::format("to order {} in {}: printed - series = {}", st.order,
+                                        to_text(st.variable),
+                                        to_text(expand(truncated(eq.last() - exact, st.variable,
+                                                                 st.order)))));
   }
 
   // ---- claims -------------------------------------------------------------
@@ -955,12 +1076,180 @@ class Checker {
     return n * d;
   }
 
+  // ---- claims decided on samples (least, wedging) ---------------------------
+  // A condition (strict inequalities, all > 0) against a truth computed another
+  // way, on random points of the domain: a point where they differ is a
+  // counterexample; agreement on every point is evidence, not proof.
+  struct Sampled {
+    bool holds = false;
+    std::string derived, note;
+  };
+  static constexpr int kClaimSamples = 400;
+
+  static exmap given_map(const Step& st) {
+    exmap m;
+    for (const auto& eq : st.given) m[eq.lhs] = eq.last();
+    return m;
+  }
+  static void collect_symbols(const ex& e, std::set<ex, ex_is_less>& out) {
+    for (const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
+      if (is_a<symbol>(*it)) out.insert(*it);
+  }
+  static std::string point_text(const std::vector<symbol>& vars, const std::vector<double>& x) {
+    std::string out;
+    for (std::size_t i = 0; i < vars.size(); ++i)
+      out += fmt::format("{}{} = {:.4g}", i ? ", " : "", vars[i].get_name(), x[i]);
+    return out;
+  }
+  static std::string condition_text(const Step& st) {
+    std::string out;
+    for (const auto& c : st.condition) out += (out.empty() ? "" : " and ") + to_text(c) + " > 0";
+    return out;
+  }
+
+  // Draws points of the domain (each symbol uniform in (0, scale)) and
+  // compares the condition with `truth`; `truth` returns nullopt on a tie.
+  template <class Truth>
+  static Sampled sample_claim(const Step& st, std::vector<symbol> vars, double scale,
+                              const Truth& truth) {
+    const exmap g = given_map(st);
+    std::vector<Compiled> cond, dom;
+    for (const auto& c : st.condition) cond.emplace_back(expand(c.subs(g)), vars);
+    for (const auto& d : st.domain) dom.emplace_back(expand(d.subs(g)), vars);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> U(0, scale);
+    std::vector<double> x(vars.size());
+    int accepted = 0, both = 0, neither = 0;
+    for (int draw = 0; draw < 50 * kClaimSamples && accepted < kClaimSamples; ++draw) {
+      for (auto& v : x) v = U(rng);
+      bool inside = true;
+      for (const auto& d : dom) inside = inside && d(x.data()) > 0;
+      if (!inside) continue;
+      bool says = true, tie = false;
+      for (const auto& c : cond) {
+        const double v = c(x.data());
+        tie = tie || std::abs(v) < 1e-9 * scale;
+        says = says && v > 0;
+      }
+      const std::optional<bool> is = truth(x);
+      if (tie || !is) continue;
+      ++accepted;
+      if (says != *is)
+        return {false, "",
+                fmt::format("counterexample: at {} the condition says {} but it is {}",
+                            point_text(vars, x), says ? "yes" : "no", *is ? "so" : "not so")};
+      (says ? both : neither) += 1;
+    }
+    if (accepted < kClaimSamples / 4)
+      throw InputError(fmt::format("{}: step '{}': its domain gave {} usable samples of {} "
+                                   "(widen it)",
+                                   st.where, st.id, accepted, kClaimSamples));
+    return {true, "",
+            fmt::format("agrees on {} random points of the domain ({} where it holds, {} where "
+                        "not){}",
+                        accepted, both, neither,
+                        st.given.empty() ? "" : ", given " + st.given_text)};
+  }
+
+  // "least": the first state's room (θ·l at which it is reached) is the least.
+  Sampled least_room(const Step& st, bool corrected) const {
+    const exmap g = given_map(st);
+    std::vector<ex> rooms;
+    std::set<ex, ex_is_less> names;
+    for (const auto& id : st.states) {
+      const State& ps = states_.at(id);
+      const auto& eqs = corrected ? ps.corrected : ps.printed;
+      rooms.push_back(expand(eqs.at(0).last().subs(g)));
+      collect_symbols(rooms.back(), names);
+    }
+    for (const auto& c : st.condition) collect_symbols(c.subs(g), names);
+    for (const auto& d : st.domain) collect_symbols(d.subs(g), names);
+    std::vector<symbol> vars;
+    for (const auto& n : names) vars.push_back(ex_to<symbol>(n));
+    std::sort(vars.begin(), vars.end(),
+              [](const symbol& a, const symbol& b) { return a.get_name() < b.get_name(); });
+    std::vector<Compiled> room;
+    for (const auto& r : rooms) room.emplace_back(r, vars);
+    Sampled out = sample_claim(st, vars, 1.0, [&](const std::vector<double>& x) {
+      const double first = room[0](x.data());
+      bool least = true;
+      for (std::size_t j = 1; j < room.size(); ++j) {
+        const double other = room[j](x.data());
+        if (std::abs(other - first) < 1e-9) return std::optional<bool>{};
+        least = least && first < other;
+      }
+      return std::optional<bool>{least};
+    });
+    std::string rooms_text;
+    for (std::size_t j = 0; j < rooms.size(); ++j)
+      rooms_text += fmt::format("{}{}: {}", j ? ", " : "", st.states[j], to_text(rooms[j]));
+    out.derived = fmt::format("{} is reached first (least room theta*l) exactly when {}; rooms "
+                              "{}",
+                              st.states[0], condition_text(st), rooms_text);
+    return out;
+  }
+
+  // "wedging": lib's exact wedging test (wedging.hpp, an LP over the cone
+  // edges) on the section's contact set, against the condition.
+  Sampled wedging(const Step& st) const {
+    const Section& sec = section_of(st, st.sections[0]);
+    const Pegs pegs = sec.file->pegs;
+    const exmap g = given_map(st);
+    std::set<ex, ex_is_less> names{S().mu};
+    struct Placed {
+      ex x, z, n;
+    };
+    std::vector<Placed> placed;
+    for (const auto& c : sec.plus) {
+      placed.push_back({in_model_terms(c.x.subs(g), pegs), in_model_terms(c.z.subs(g), pegs),
+                        in_model_terms(c.n, pegs)});
+      for (const ex& e : {placed.back().x, placed.back().z, placed.back().n})
+        collect_symbols(e, names);
+    }
+    Step model_step = st;  // the condition and domain in model terms (d = 2r …)
+    for (auto& c : model_step.condition) c = in_model_terms(c.subs(g), pegs);
+    for (auto& d : model_step.domain) d = in_model_terms(d.subs(g), pegs);
+    for (const auto& c : model_step.condition) collect_symbols(c, names);
+    for (const auto& d : model_step.domain) collect_symbols(d, names);
+    std::vector<symbol> vars;
+    for (const auto& n : names) vars.push_back(ex_to<symbol>(n));
+    std::sort(vars.begin(), vars.end(),
+              [](const symbol& a, const symbol& b) { return a.get_name() < b.get_name(); });
+    std::size_t mu_index = 0;
+    for (std::size_t i = 0; i < vars.size(); ++i)
+      if (vars[i].is_equal(S().mu)) mu_index = i;
+    std::vector<std::array<Compiled, 3>> at;
+    for (const auto& p : placed)
+      at.push_back({Compiled(p.x, vars), Compiled(p.z, vars), Compiled(p.n, vars)});
+    Sampled out = sample_claim(model_step, vars, 5.0, [&](const std::vector<double>& x) {
+      std::vector<FrictionContact> cs;
+      for (std::size_t i = 0; i < at.size(); ++i)
+        cs.push_back({sec.plus[i].name,
+                      {at[i][0](x.data()), at[i][1](x.data())},
+                      Eigen::Vector2d(at[i][2](x.data()), 0).normalized(),
+                      x[mu_index]});
+      return std::optional<bool>{wedging_test(cs).possible};
+    });
+    out.derived = fmt::format("the contacts of {} wedge (lib's wedging LP) exactly when {}",
+                              st.sections[0], condition_text(model_step));
+    return out;
+  }
+
   void claim(const Step& st, StepResult& res) {
     res.printed_latex = st.text;
     res.printed_text = st.text;
     const auto& s = S();
     std::string derived, note;
     bool ok = true;
+    if (st.claim == "least" || st.claim == "wedging") {
+      const auto judged = st.claim == "least" ? least_room(st, false) : wedging(st);
+      res.holds = judged.holds;
+      res.corrected_holds = st.claim == "least" ? least_room(st, true).holds : judged.holds;
+      res.derived_text = judged.derived;
+      res.derived_latex = judged.derived;
+      res.note = judged.note;
+      return;
+    }
     if (st.claim == "slope-depends" || st.claim == "shrinks" || st.claim == "cone") {
       for (const auto& o : st.on) {
         const auto [name, p] = split_on(o);

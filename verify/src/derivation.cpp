@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parts.hpp"
 #include "dualpeg/verify/paper.hpp"
 
 namespace dualpeg::verify {
@@ -24,6 +25,7 @@ std::string_view kind_name(Kind k) {
     case Kind::Definition: return "definition";
     case Kind::Claim: return "claim";
     case Kind::Convention: return "convention";
+    case Kind::Approximation: return "approximation";
   }
   return "?";
 }
@@ -130,11 +132,12 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
   r.set_kind(s.kind_text);
   static const std::map<std::string, Kind> kinds = {
       {"row", Kind::Row},         {"arms", Kind::Arms},   {"consequence", Kind::Consequence},
-      {"definition", Kind::Definition}, {"claim", Kind::Claim}, {"convention", Kind::Convention}};
+      {"definition", Kind::Definition}, {"claim", Kind::Claim}, {"convention", Kind::Convention},
+      {"approximation", Kind::Approximation}};
   const auto k = kinds.find(s.kind_text);
   if (k == kinds.end())
     r.fail("kind", fmt::format("unknown kind '{}'; expected row, arms, consequence, definition, "
-                               "claim or convention",
+                               "claim, convention or approximation",
                                s.kind_text));
   s.kind = k->second;
   s.latex = r.str("latex", s.kind != Kind::Claim);
@@ -166,6 +169,17 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
     }
     return out;
   };
+  const auto given = [&] {
+    if (!r.has("given")) return;
+    s.given_text = r.str("given", true);
+    s.given = parse_equations(s.given_text, r.where("given"));
+  };
+  const auto inequalities = [&](std::string_view key, bool required) {
+    std::vector<GiNaC::ex> out;
+    for (const auto& text : r.strings(key, required))
+      out.push_back(parse_inequality(text, r.where(key)));
+    return out;
+  };
 
   switch (s.kind) {
     case Kind::Row:
@@ -190,14 +204,30 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
       if (s.rests_on.empty()) r.fail("rests_on", "a consequence needs rests_on = [ids]");
       s.solve_for = symbol_list("solve_for");
       s.closed_form = r.boolean("closed_form");
+      given();
       break;
+    case Kind::Approximation: {
+      if (s.rests_on.size() != 1)
+        r.fail("rests_on", "an approximation rests on one step: the exact definition of its name");
+      if (s.printed.size() != 1 || s.printed[0].rhs.size() != 1 ||
+          !GiNaC::is_a<GiNaC::symbol>(s.printed[0].lhs))
+        r.fail("printed", "an approximation is written 'NAME = form'");
+      const GiNaC::ex v = parse_expr(r.str("variable", true), r.where("variable"));
+      if (!GiNaC::is_a<GiNaC::symbol>(v)) r.fail("variable", "expected the name of one symbol");
+      s.variable = GiNaC::ex_to<GiNaC::symbol>(v);
+      s.order = r.integer("order", 1);
+      if (s.order < 0 || s.order > 4) r.fail("order", "order must be 0 to 4");
+      break;
+    }
     case Kind::Definition: {
       s.meaning = r.str("meaning", true);
-      static const std::set<std::string> meanings = {"coefficient", "value",        "intercept", "slope",
-                                                     "x-crossing",  "abbreviation", "tie"};
+      static const std::set<std::string> meanings = {"coefficient",  "value", "intercept",
+                                                     "slope",        "x-crossing",
+                                                     "abbreviation", "tie", "name", "gap"};
       if (!meanings.contains(s.meaning))
         r.fail("meaning", fmt::format("unknown meaning '{}'; expected coefficient, value, "
-                                      "intercept, slope, x-crossing, abbreviation or tie",
+                                      "intercept, slope, x-crossing, abbreviation, tie, name "
+                                      "or gap",
                                       s.meaning));
       if (s.printed.size() != 1 || s.printed[0].rhs.size() != 1 ||
           !GiNaC::is_a<GiNaC::symbol>(s.printed[0].lhs))
@@ -214,19 +244,43 @@ Step read_step(const std::string& path, const toml::table& t, const std::string&
         s.minus_tilt = tilt == "-";
       }
       if (s.meaning == "value") s.at = parse_expr(r.str("at", true), r.where("at"));
-      if (s.meaning != "abbreviation" && s.meaning != "tie" && s.rests_on.empty())
+      if (s.meaning == "gap") {
+        s.site = r.str("site", true);
+        try {
+          (void)parse_site(s.site);
+        } catch (const InputError& e) {
+          r.fail("site", e.what());
+        }
+      }
+      const bool stands_alone = s.meaning == "abbreviation" || s.meaning == "tie" ||
+                                s.meaning == "name" || s.meaning == "gap";
+      if (!stands_alone && s.rests_on.empty())
         r.fail("rests_on", "a definition of a line's quantity needs rests_on = [the line]");
       break;
     }
     case Kind::Claim: {
       s.claim = r.str("claim", true);
       static const std::set<std::string> claims = {"slope-depends", "constant-slope", "shrinks",
-                                                   "cone",          "apex",           "homogeneous"};
+                                                   "cone",          "apex",           "homogeneous",
+                                                   "least",         "wedging"};
       if (!claims.contains(s.claim))
         r.fail("claim", fmt::format("unknown claim '{}'; expected slope-depends, constant-slope, "
-                                    "shrinks, cone, apex or homogeneous",
+                                    "shrinks, cone, apex, homogeneous, least or wedging",
                                     s.claim));
-      if (s.claim == "apex") {
+      if (s.claim == "least" || s.claim == "wedging") {
+        if (s.claim == "least") {
+          s.states = r.strings("states", true);
+          if (s.states.size() < 2) r.fail("states", "expected at least two states to compare");
+        } else {
+          s.sections = {r.str("section", true)};
+        }
+        s.condition = inequalities("condition", true);
+        s.domain = inequalities("domain", false);
+        given();
+        for (const auto& eq : s.given)
+          if (!GiNaC::is_a<GiNaC::symbol>(eq.lhs) || eq.rhs.size() != 1)
+            r.fail("given", "a claim's special case is written 'NAME = value, ...'");
+      } else if (s.claim == "apex") {
         s.sections = {r.str("section", true)};
         s.fans = r.strings("fans", true);
         for (const auto& fan : s.fans)
@@ -327,6 +381,7 @@ std::vector<SectionFile> link_derivations(std::vector<SectionFile> files) {
   for (const auto& f : files)
     for (const auto& s : f.steps) {
       for (const auto& ref : s.rests_on) need(s, ref, "rests_on", std::nullopt);
+      for (const auto& ref : s.states) need(s, ref, "states", Kind::Consequence);
       if (s.kind == Kind::Row && s.row == "moment" && s.convention != "ccw")
         need(s, s.convention, "convention", Kind::Convention);
       if (s.kind == Kind::Arms) need(s, s.row_step, "row_step", Kind::Row);
@@ -343,6 +398,17 @@ std::vector<SectionFile> link_derivations(std::vector<SectionFile> files) {
                                        s.id, s.arms));
       }
   return files;
+}
+
+GiNaC::ex parse_inequality(const std::string& text, const std::string& where) {
+  const auto at = text.find_first_of("<>");
+  if (at == std::string::npos || text.find_first_of("<>=", at + 1) != std::string::npos ||
+      text.find('=') != std::string::npos)
+    throw InputError(fmt::format("{}: expected a strict inequality 'a > b' or 'a < b'; got '{}'",
+                                 where, text.substr(0, 60)));
+  const GiNaC::ex a = parse_expr(text.substr(0, at), where),
+                  b = parse_expr(text.substr(at + 1), where);
+  return text[at] == '>' ? a - b : b - a;
 }
 
 std::vector<SectionFile> load_derivations(const std::string& dir) {

@@ -116,9 +116,13 @@ ex parse_expr(const std::string& text, const std::string& where) {
   const auto check = [&](const ex& e, const auto& self) -> void {
     if (++nodes > 5000)
       throw InputError(fmt::format("{}: cannot read '{}': expression too large", where, text));
-    if (is_a<function>(e))
+    // sin and cos of the tilt (the exact kinematics of derivations/states);
+    // any other function is refused.
+    const bool trig = is_a<function>(e) && (ex_to<function>(e).get_name() == "sin" ||
+                                            ex_to<function>(e).get_name() == "cos");
+    if (is_a<function>(e) && !trig)
       throw InputError(fmt::format("{}: cannot read '{}': functions such as {}() are not part of "
-                                   "the derivation syntax",
+                                   "the derivation syntax (sin and cos are)",
                                    where, text, ex_to<function>(e).get_name()));
     if (is_a<power>(e)) {
       const ex& p_exp = e.op(1);
@@ -588,7 +592,9 @@ std::string form(const ex& e, const Style& st) {
     std::string s;
     for (std::size_t i = 0; i < e.nops(); ++i) s += (i ? ", " : "") + form(e.op(i), st);
     const std::string name = ex_to<function>(e).get_name();
-    return st.latex ? "\\operatorname{" + name + "}" + st.paren(s) : name + "(" + s + ")";
+    const bool known = name == "sin" || name == "cos";
+    return st.latex ? (known ? "\\" + name : "\\operatorname{" + name + "}") + st.paren(s)
+                    : name + "(" + s + ")";
   }
   if (is_a<numeric>(e) || is_a<mul>(e) || is_a<power>(e)) {
     const Term t = decompose(e);
@@ -832,6 +838,12 @@ Fn compile(const ex& e, const std::vector<symbol>& vars) {
     }
     Fn ef = compile(expo, vars);
     return [base, ef](const double* x) { return std::pow(base(x), ef(x)); };
+  }
+  if (is_a<function>(e) && e.nops() == 1) {
+    const std::string name = ex_to<function>(e).get_name();
+    Fn arg = compile(e.op(0), vars);
+    if (name == "sin") return [arg](const double* x) { return std::sin(arg(x)); };
+    if (name == "cos") return [arg](const double* x) { return std::cos(arg(x)); };
   }
   throw SolverError("cannot compile the expression " + to_text(e));
 }

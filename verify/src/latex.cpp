@@ -18,7 +18,7 @@ namespace {
 
 enum class Tok {
   Number, Name, Plus, Minus, Times, Divide, Equals, Open, Close, Frac, Caret, Sum, Arrow,
-  Separator, LineBreak
+  Separator, LineBreak, Func
 };
 
 struct Token {
@@ -145,6 +145,8 @@ class Lexer {
         {"rightarrow", 0}, {"leftarrow", 0}, {"downarrow", 0}, {"uparrow", 0},
         {"curvearrowleft", 1}, {"curvearrowright", -1}};
     if (name == "frac") out.push_back({Tok::Frac, "\\frac"});
+    else if (name == "sin" || name == "cos") out.push_back({Tok::Func, name});
+    else if (name == "approx") out.push_back({Tok::Equals, "="});  // a first-order form
     else if (name == "sum") out.push_back({Tok::Sum, "\\sum"});
     else if (const auto a = arrows.find(name); a != arrows.end())
       out.push_back({Tok::Arrow, "\\" + name, a->second});
@@ -206,7 +208,7 @@ class Parser {
  private:
   bool at(Tok k) const { return i_ < t_.size() && t_[i_].kind == k; }
   bool starts_factor() const {
-    return at(Tok::Number) || at(Tok::Name) || at(Tok::Frac) || at(Tok::Open);
+    return at(Tok::Number) || at(Tok::Name) || at(Tok::Frac) || at(Tok::Open) || at(Tok::Func);
   }
   struct Depth {
     explicit Depth(Parser& p) : p_(p) {
@@ -307,6 +309,12 @@ class Parser {
         return num / den;
       }
       case Tok::Open: return group(tk.text);
+      case Tok::Func: {
+        // \sin\theta, \cos(\theta), \sin{\theta}: the argument is one factor.
+        if (!starts_factor()) unreadable(where_, fmt::format("'\\{}' without an argument", tk.text));
+        const ex arg = power();
+        return tk.text == "sin" ? sin(arg) : cos(arg);
+      }
       default: unreadable(where_, fmt::format("unexpected '{}'", tk.text));
     }
   }

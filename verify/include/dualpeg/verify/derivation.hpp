@@ -10,7 +10,8 @@
 //
 //   [[step]]
 //   id       = "eq:4"                   # eq:N | def:S:NAME | claim:3.N | conv:S | S:name
-//   kind     = "row"                    # row | arms | consequence | definition | claim | convention
+//   kind     = "row"                    # row | arms | consequence | definition | claim |
+//                                       # convention | approximation
 //   latex    = '...'                    # the printed LaTeX
 //   printed  = "Fx - f1 + f2 = 0"       # the same in GiNaC syntax ("a = b = c, d = e" allowed)
 //   ...kind-specific keys (below)
@@ -23,12 +24,25 @@
 //              section's final line (numeric cross-check).
 // definition:  meaning = "coefficient" (of = "Fz + mu*Fx", other = "Fz - mu*Fx",
 //              sign = ±1) | "value" (at = "-1/mu", sign = ±1) | "intercept" | "slope" |
-//              "x-crossing" | "abbreviation" | "tie"; rests_on = [ids];
+//              "x-crossing" | "abbreviation" | "tie" | "name" (holds by definition:
+//              c1 = R1 - r1) | "gap" (site = "left.inner.tip": the exact signed gap of
+//              lib's parts.hpp at that site, in x0, l, theta, R1, R2, r1, r2, Sh, Sp);
+//              rests_on = [ids];
 //              tilt = "-" for the other tilt's line (default "+").
 // claim:       claim = "slope-depends" | "constant-slope" | "shrinks" | "cone" |
 //              "apex" | "homogeneous"; on = ["2.4:k", …] or sections = [...];
-//              apex: section, fans = ["k"], points = [["-1/mu", "alpha"], …].
+//              apex: section, fans = ["k"], points = [["-1/mu", "alpha"], …];
+//              | "least" (states = [consequence ids, each "theta*l = ROOM"]: the first
+//              state is the one reached, i.e. has the least room, exactly when the
+//              `condition` holds) | "wedging" (section = its contact set: the contacts
+//              can wedge exactly when `condition` holds). condition = ["a > b", …] (all
+//              hold), domain = ["a > b", …] (the samples drawn), given = "c2 = c1"
+//              (a special case). Judged on random samples of the domain; a sample
+//              where the two sides differ is a counterexample, reported.
 // convention:  moment = "ccw" (↶+) | "cw" (↷+).
+// approximation: printed = "NAME = form"; rests_on = [the step defining NAME exactly];
+//              variable = "theta"; order = 1: exact − form is O(variable^(order+1))
+//              (GiNaC series at variable = 0).
 // Any step: unparsed = true when the print cannot be read as it stands; then
 // `reading` is the reading that is checked and other_readings are also judged.
 // remark = transcription note; text = the printed words (claims).
@@ -45,7 +59,7 @@
 
 namespace dualpeg::verify {
 
-enum class Kind { Row, Arms, Consequence, Definition, Claim, Convention };
+enum class Kind { Row, Arms, Consequence, Definition, Claim, Convention, Approximation };
 std::string_view kind_name(Kind k);
 
 struct Step {
@@ -77,7 +91,22 @@ struct Step {
   std::vector<std::string> point_text;
   // convention
   int moment_sign = 0;               // +1 ccw, −1 cw
+  // consequence and claim: hypotheses of this step alone
+  std::vector<Equation> given;
+  std::string given_text;
+  // definition "gap": the site (parts.hpp's name)
+  std::string site;
+  // claim "least", "wedging": a conjunction of strict inequalities, each as
+  // an expression that is > 0, and the domain sampled
+  std::vector<GiNaC::ex> condition, domain;
+  std::vector<std::string> states;   // "least": the consequence steps of the states
+  // approximation
+  GiNaC::symbol variable;
+  int order = 1;
 };
+
+// "a > b" or "a < b" as the expression that is > 0 (a − b or b − a). Throws InputError.
+GiNaC::ex parse_inequality(const std::string& text, const std::string& where);
 
 struct SectionFile {
   std::string path, section, title;
