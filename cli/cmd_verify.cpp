@@ -24,8 +24,12 @@
 namespace dualpeg::cli {
 namespace {
 
+// Without --derivations: the paper, then our own derivations checked by the
+// same engine (derivations/states: issue 10's contact states and wedging).
+const std::vector<std::string> kOwnDerivations = {"states"};
+
 struct VerifyOptions {
-  std::string derivations = (data_dir() / "derivations").string();
+  std::string derivations;  // "" = the paper (data_dir()/derivations) and kOwnDerivations
   std::string report, json, paper;
   long samples = 10000;
   int threads = 1;
@@ -64,7 +68,16 @@ void run(const VerifyOptions& o) {
   OutputPlan plan;
   plan.add("--json", o.json);
   plan.check();
-  const verify::Derivation d = verify::load_derivation_folder(o.derivations);
+  const std::filesystem::path paper_dir = data_dir() / "derivations";
+  const verify::Derivation d = verify::load_derivation_folder(
+      o.derivations.empty() ? paper_dir.string() : o.derivations);
+  // Our own derivations, read (and so validated) before any work as well.
+  std::vector<std::pair<std::string, verify::Derivation>> own;
+  if (o.derivations.empty())
+    for (const auto& name : kOwnDerivations) {
+      const std::string dir = (paper_dir / name).string();
+      own.emplace_back("derivations/" + name, verify::load_derivation_folder(dir));
+    }
   const auto& files = d.files;
   // The paper's text is read before any work, so that a bad path costs nothing.
   std::vector<verify::DisplayEquation> equations, formulas;
@@ -96,15 +109,41 @@ void run(const VerifyOptions& o) {
     write_output((std::filesystem::path(o.report) / "REPORT.md").string(),
                  verify::report_markdown(rep, files, figs));
   }
-  if (!o.json.empty()) write_output(o.json, verify::to_json(rep).dump(2) + "\n");
-  if (o.json != "-") std::cout << verify::summary_text(rep);
+  // Each own derivation: its verdicts (it has no mode of lib's, so no
+  // numeric cross-check of closed lines, and no figures).
+  std::vector<std::pair<std::string, verify::CheckReport>> own_reports;
+  for (const auto& [name, od] : own) {
+    verify::CheckReport r = verify::check(od.files);
+    r.title = od.paper.title;
+    r.authors = od.paper.authors;
+    own_reports.emplace_back(name, std::move(r));
+  }
+  if (!o.json.empty()) {
+    nlohmann::json j = verify::to_json(rep);
+    if (!own_reports.empty()) {
+      j["derivations"] = nlohmann::json::array();
+      for (const auto& [name, r] : own_reports) {
+        nlohmann::json one = verify::to_json(r);
+        one["path"] = name;
+        j["derivations"].push_back(std::move(one));
+      }
+    }
+    write_output(o.json, j.dump(2) + "\n");
+  }
+  if (o.json != "-") {
+    std::cout << verify::summary_text(rep);
+    for (const auto& [name, r] : own_reports)
+      std::cout << fmt::format("\n{} ({}):\n", r.title, name) << verify::summary_text(r);
+  }
 }
 
 void add_verify(CLI::App& app) {
   auto o = std::make_shared<VerifyOptions>();
   auto* cmd = app.add_subcommand(
       "verify", "Check the paper's derivation step by step against the contact model");
-  cmd->add_option("--derivations", o->derivations, "Directory of derivation files (*.toml)");
+  cmd->add_option("--derivations", o->derivations,
+                  "Directory of derivation files (paper.toml + *.toml); default: the paper, then "
+                  "our own derivations/states");
   cmd->add_option("--report", o->report, "Write DIR/REPORT.md and its figures");
   cmd->add_option("--paper", o->paper,
                   "The paper's text ($$...$$ display math): report which equations the steps "
