@@ -41,7 +41,8 @@ fs::path copy_folder(const std::string& from, const std::string& name) {
   const fs::path to = fs::temp_directory_path() / name;
   fs::remove_all(to);
   fs::create_directories(to);
-  for (const auto& e : fs::directory_iterator(from)) fs::copy_file(e.path(), to / e.path().filename());
+  for (const auto& e : fs::directory_iterator(from))
+    if (e.is_regular_file()) fs::copy_file(e.path(), to / e.path().filename());  // not states/
   return to;
 }
 void replace_in(const fs::path& file, const std::string& from, const std::string& to) {
