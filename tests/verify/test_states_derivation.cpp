@@ -43,9 +43,11 @@ CheckReport check_with(const std::string& file, const std::string& extra) {
   fs::remove_all(dir);
   fs::copy(kStates, dir);
   std::ofstream(dir / file, std::ios::app) << extra;
-  const Derivation d = load_derivation_folder(dir.string());
-  fs::remove_all(dir);
-  return check(d.files);
+  struct Remove {
+    fs::path p;
+    ~Remove() { fs::remove_all(p); }
+  } remove{dir};
+  return check(load_derivation_folder(dir.string()).files);
 }
 }  // namespace
 
@@ -211,4 +213,24 @@ TEST_CASE("states: the small-angle forms are the limits of lib's exact gaps") {
       CHECK(scaled[2] == Approx(scaled[0]).epsilon(0.1));
     }
   CHECK(forms == 8);
+}
+
+TEST_CASE("states: a name the manifest does not declare is refused") {
+  // k is one of the paper's built-in names, but derivations/states declares
+  // its own list: a step using k is an error at its line, naming k.
+  try {
+    check_with("3-two-point.toml", R"toml(
+[[step]]
+id = "undeclared"
+kind = "definition"
+meaning = "name"
+latex = 'c_3 = k'
+printed = "c1 = k"
+)toml");
+    FAIL("no error");
+  } catch (const dualpeg::InputError& e) {
+    const std::string m = e.what();
+    CHECK(m.find("3-two-point.toml:") != std::string::npos);
+    CHECK(m.find("'k' is not declared") != std::string::npos);
+  }
 }

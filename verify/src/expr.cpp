@@ -67,6 +67,25 @@ GiNaC::symbol declare_symbol(const std::string& name, const std::string& latex,
   return s;
 }
 
+namespace {
+thread_local const std::set<std::string>* active_scope = nullptr;
+}  // namespace
+
+SymbolScope::SymbolScope(std::set<std::string> names) {
+  if (active_scope) throw SolverError("symbol scopes do not nest");
+  active_scope = new std::set<std::string>(std::move(names));
+}
+SymbolScope::~SymbolScope() {
+  delete active_scope;
+  active_scope = nullptr;
+}
+
+const std::vector<std::string>& model_names() {
+  static const std::vector<std::string> names = {"Fx", "Fz", "M", "X", "Y",
+                                                 "mu", "l",  "r", "lambda"};
+  return names;
+}
+
 void check_reader_limits(std::string_view text, const std::string& where,
                          std::size_t max_length) {
   const auto shown = [&] {
@@ -138,6 +157,10 @@ ex parse_expr(const std::string& text, const std::string& where) {
       throw InputError(fmt::format("{}: cannot read '{}': numbers must be rationals of at most "
                                    "12 digits",
                                    where, text));
+    if (active_scope && is_a<symbol>(e) && !active_scope->contains(ex_to<symbol>(e).get_name()))
+      throw InputError(fmt::format("{}: cannot read '{}': '{}' is not declared by this folder's "
+                                   "manifest (add it to its [[symbol]] list)",
+                                   where, text, ex_to<symbol>(e).get_name()));
     for (std::size_t i = 0; i < e.nops(); ++i) self(e.op(i), self);
   };
   check(out, check);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <optional>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -175,7 +176,19 @@ Derivation load_derivation_folder(const std::string& dir) {
     if (entry.path().extension() == ".toml" && entry.path().filename() != "paper.toml")
       paths.push_back(entry.path());
   std::sort(paths.begin(), paths.end());
-  for (const auto& p : paths) files.push_back(parse_section_toml(slurp(p.string()), p.string()));
+  {
+    // The steps may use the manifest's names, the model's and the contacts'
+    // forces; a manifest without [[symbol]] keeps every known name (expr.hpp).
+    std::optional<SymbolScope> scope;
+    if (!d.paper.symbols.empty()) {
+      std::set<std::string> names(model_names().begin(), model_names().end());
+      for (const auto& si : d.paper.symbols) names.insert(si.name);
+      for (const auto& [id, e] : d.paper.sections)
+        for (const auto& c : e.contacts) names.insert(c.force.get_name());
+      scope.emplace(std::move(names));
+    }
+    for (const auto& p : paths) files.push_back(parse_section_toml(slurp(p.string()), p.string()));
+  }
   if (files.empty())
     throw InputError(fmt::format("{}: no section files (*.toml) besides paper.toml", dir));
   for (const auto& [id, e] : d.paper.sections)

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <functional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,6 +43,22 @@ const GiNaC::symtab& symbol_table();
 // Throws InputError "where: …" for a name that is not an identifier.
 GiNaC::symbol declare_symbol(const std::string& name, const std::string& latex = "",
                              const std::string& where = "symbol");
+
+// The names a derivation folder's steps may use while its files are read
+// (paper.hpp's load_derivation_folder opens one): its manifest's [[symbol]]
+// list, the model's own names (model_names()) and the forces of its contact
+// sets. Outside a scope — and for a manifest that declares no symbols —
+// every known name is readable: the built-in list of symbols() is the default,
+// the paper's. Scopes do not nest; one per thread.
+class SymbolScope {
+ public:
+  explicit SymbolScope(std::set<std::string> names);
+  ~SymbolScope();
+  SymbolScope(const SymbolScope&) = delete;
+  SymbolScope& operator=(const SymbolScope&) = delete;
+};
+// Fx, Fz, M, X, Y, mu, l, r, lambda: what the contact model itself speaks of.
+const std::vector<std::string>& model_names();
 
 // Limits of every expression reader (GiNaC syntax and LaTeX): the readers
 // recurse, so a hostile file nested 10^4 deep would overflow the stack.
