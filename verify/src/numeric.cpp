@@ -92,87 +92,9 @@ void parallel_chunks(std::size_t n, int threads,
   body(0, bound(1), 0);
 }
 
-// A GiNaC expression as a flat program evaluated on a block of samples at a
-// time: each operation runs over the whole block, so the interpretation costs
-// little per sample (verify::Compiled, a tree of closures, costs ~100 ns per
-// sample and expression, most of the 10^6-geometry check). Same operations as
-// Compiled: sums, products, integer and real powers, numbers.
-class BatchExpr {
- public:
-  static constexpr std::size_t kWidth = 128;  // samples per block
-  using Columns = std::array<std::array<double, kWidth>, 8>;  // var_symbols() order
-
-  BatchExpr(const ex& e, const std::vector<symbol>& vars) : vars_(vars) { compile(e); }
-
-  // out[j] = the expression at sample j of `cols`, j < n.
-  void eval(const Columns& cols, std::size_t n, double* out) const {
-    thread_local std::vector<std::array<double, kWidth>> reg;
-    if (reg.size() < ops_.size()) reg.resize(ops_.size());
-    for (std::size_t i = 0; i < ops_.size(); ++i) {
-      const Op& o = ops_[i];
-      double* y = reg[i].data();
-      const double* a = o.a >= 0 ? reg[static_cast<std::size_t>(o.a)].data() : nullptr;
-      const double* b = o.b >= 0 ? reg[static_cast<std::size_t>(o.b)].data() : nullptr;
-      switch (o.kind) {
-        case Op::Const: std::fill(y, y + n, o.c); break;
-        case Op::Var: std::copy_n(cols[static_cast<std::size_t>(o.var)].data(), n, y); break;
-        case Op::Add: for (std::size_t j = 0; j < n; ++j) y[j] = a[j] + b[j]; break;
-        case Op::Mul: for (std::size_t j = 0; j < n; ++j) y[j] = a[j] * b[j]; break;
-        case Op::Inv: for (std::size_t j = 0; j < n; ++j) y[j] = 1.0 / a[j]; break;
-        case Op::Square: for (std::size_t j = 0; j < n; ++j) y[j] = a[j] * a[j]; break;
-        case Op::PowInt:
-          for (std::size_t j = 0; j < n; ++j) y[j] = std::pow(a[j], static_cast<int>(o.c));
-          break;
-        case Op::Pow: for (std::size_t j = 0; j < n; ++j) y[j] = std::pow(a[j], b[j]); break;
-      }
-    }
-    std::copy_n(reg[ops_.size() - 1].data(), n, out);
-  }
-
- private:
-  struct Op {
-    enum Kind { Const, Var, Add, Mul, Inv, Square, PowInt, Pow } kind;
-    int a = -1, b = -1, var = -1;
-    double c = 0;
-  };
-  std::vector<symbol> vars_;
-  std::vector<Op> ops_;
-
-  int push(Op o) {
-    ops_.push_back(o);
-    return static_cast<int>(ops_.size()) - 1;
-  }
-  int compile(const ex& e) {
-    if (is_a<numeric>(e)) {
-      const numeric& v = ex_to<numeric>(e);
-      if (!v.is_real()) throw SolverError("cannot evaluate a complex number: " + to_text(e));
-      return push({Op::Const, -1, -1, -1, v.to_double()});
-    }
-    if (is_a<symbol>(e)) {
-      for (std::size_t i = 0; i < vars_.size(); ++i)
-        if (e.is_equal(vars_[i])) return push({Op::Var, -1, -1, static_cast<int>(i)});
-      throw SolverError("no value for the symbol " + to_text(e));
-    }
-    if (is_a<add>(e) || is_a<mul>(e)) {
-      const auto kind = is_a<add>(e) ? Op::Add : Op::Mul;
-      int acc = compile(e.op(0));
-      for (std::size_t i = 1; i < e.nops(); ++i) acc = push({kind, acc, compile(e.op(i))});
-      return acc;
-    }
-    if (is_a<power>(e)) {
-      const int base = compile(e.op(0));
-      const ex& p = e.op(1);
-      if (is_a<numeric>(p) && ex_to<numeric>(p).is_integer()) {
-        const int n = ex_to<numeric>(p).to_int();
-        if (n == -1) return push({Op::Inv, base});
-        if (n == 2) return push({Op::Square, base});
-        return push({Op::PowInt, base, -1, -1, static_cast<double>(n)});
-      }
-      return push({Op::Pow, base, compile(p)});
-    }
-    throw SolverError("cannot compile the expression " + to_text(e));
-  }
-};
+// The closed forms run through the one expression compiler (evaluate.hpp) a
+// block of samples at a time: each operation runs over the whole block, so
+// the interpretation costs little per sample.
 
 // The line (m, c) or the vertical X of a printed equation, in model terms.
 struct LineForm {
@@ -210,7 +132,7 @@ using Transcribed = std::function<double(const Evaluated&)>;  // from paper.hpp
 // transcription of the print, each against the numeric model.
 struct Quantity {
   NumericResult result;
-  BatchExpr printed, derived;
+  Compiled printed, derived;
   Want want;
   Transcribed transcribed;
 };
@@ -250,8 +172,8 @@ std::vector<Quantity> quantities(const SectionFile& f, bool& needs_greek) {
   std::vector<Quantity> out;
   const auto add = [&](NumericResult r, const ex& printed, const ex& derived, Want want,
                        Transcribed transcribed) {
-    out.push_back({std::move(r), BatchExpr(in_model_terms(printed, f.pegs), vars),
-                   BatchExpr(in_model_terms(derived, f.pegs), vars), std::move(want),
+    out.push_back({std::move(r), Compiled(in_model_terms(printed, f.pegs), vars),
+                   Compiled(in_model_terms(derived, f.pegs), vars), std::move(want),
                    std::move(transcribed)});
   };
   needs_greek = false;
@@ -352,8 +274,8 @@ std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
     const auto T = static_cast<std::size_t>(threads);
     std::vector<std::array<Stat, 3>> stats(T * qs.size());
     parallel_chunks(pts.size(), threads, [&](std::size_t b, std::size_t e, int c) {
-      constexpr std::size_t W = BatchExpr::kWidth;
-      BatchExpr::Columns cols;
+      constexpr std::size_t W = Compiled::kBlock;
+      std::array<Compiled::Column, 8> cols;  // var_symbols() order
       std::vector<Evaluated> ev(W);
       std::array<double, W> p, d;
       for (std::size_t i0 = b; i0 < e; i0 += W) {
@@ -371,8 +293,8 @@ std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
         for (std::size_t qi = 0; qi < qs.size(); ++qi) {
           const Quantity& q = qs[qi];
           auto& st = stats[static_cast<std::size_t>(c) * qs.size() + qi];
-          q.printed.eval(cols, n, p.data());
-          q.derived.eval(cols, n, d.data());
+          q.printed.eval(cols.data(), n, p.data());
+          q.derived.eval(cols.data(), n, d.data());
           for (std::size_t j = 0; j < n; ++j) {
             const double w = q.want(ev[j]);
             st[0].add_print(p[j], w, d[j]);

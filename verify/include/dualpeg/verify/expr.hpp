@@ -15,6 +15,8 @@
 
 #include <ginac/ginac.h>
 
+#include "dualpeg/verify/evaluate.hpp"  // Compiled, the one expression compiler
+
 #include <array>
 #include <functional>
 #include <set>
@@ -57,6 +59,8 @@ class SymbolScope {
   SymbolScope(const SymbolScope&) = delete;
   SymbolScope& operator=(const SymbolScope&) = delete;
 };
+// Whether the readers accept `name` now: no scope is open, or it holds the name.
+bool in_scope(const std::string& name);
 // Fx, Fz, M, X, Y, mu, l, r, lambda: what the contact model itself speaks of.
 const std::vector<std::string>& model_names();
 
@@ -124,19 +128,5 @@ std::string to_latex(const GiNaC::ex& e);
 int canonical_sign(const GiNaC::ex& sum);
 std::string to_text(const Equation& eq);
 std::string to_latex(const Equation& eq);
-
-// A GiNaC expression turned into a closure over doubles: much faster than
-// subs()+evalf() for the 10^4-geometry cross-check. Handles sums, products,
-// powers and numbers; throws SolverError for anything else (functions).
-class Compiled {
- public:
-  Compiled() = default;
-  // `vars` fixes the order of the arguments of operator().
-  Compiled(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& vars);
-  double operator()(const double* values) const { return fn_(values); }
-
- private:
-  std::function<double(const double*)> fn_;
-};
 
 }  // namespace dualpeg::verify
