@@ -11,6 +11,7 @@
 #include <set>
 
 #include "dualpeg/errors.hpp"
+#include "slip_search.hpp"
 #include "dualpeg/parts.hpp"
 #include "dualpeg/wedging.hpp"
 
@@ -148,13 +149,11 @@ class Checker {
   const std::vector<SectionFile>& files_;
   std::map<std::string, Section> sections_;
   std::map<std::string, State> states_;
-  // Candidate edits explain() may still try in this run (all steps together):
-  // the paper's derivations need about 2200; a fuzzed file full of long wrong
-  // prints stops here and falls back to "printed - correct = …".
   CheckOptions options_;
-  mutable long explain_budget_ = 4000;
-  mutable std::map<std::string, exmap> point_maps_;  // value_at's maps, by section and point
-  mutable std::optional<std::array<exmap, 2>> points_;  // value_at's two rational points
+  mutable SlipSearch slips_{[this](const std::string& section) -> const exmap* {
+    const auto it = sections_.find(section);
+    return it == sections_.end() ? nullptr : &it->second.arms;
+  }};
 
   // The contact model of f's section; a step that needs one in a section the
   // manifest gives none is the folder's error.
@@ -327,135 +326,6 @@ class Checker {
     return m;
   }
 
-  // ---- saying what is wrong -------------------------------------------------
-  // A wrong print is usually one slip: a sign, a term too many, one symbol for
-  // another (μ r f2 for μ r_c f2), a missing factor (q) or a factor 2. Every
-  // single edit of the printed expression (and each with the sign flipped as
-  // well) is tried against `residual`, an expression that is zero exactly when
-  // the candidate is right; a quick exact evaluation at two rational points
-  // sorts the candidates out, the symbolic test confirms the survivor.
-
-  struct Edit {
-    ex whole;            // the edited print
-    ex before, after;    // the edited part (a term, or the whole)
-    int kind = 0;        // 0 sign, 1 drop a term, 2 swap a symbol, 3 a factor
-    bool flip = false;   // with the sign of the whole flipped too
-  };
-  struct Candidates {
-    std::vector<ex> symbols, factors;
-  };
-
-  static ex with_op(const ex& e, std::size_t i, const ex& x) {
-    if (is_a<power>(e)) return i == 0 ? pow(x, e.op(1)) : pow(e.op(0), x);
-    ex out = is_a<add>(e) ? ex(0) : ex(1);
-    for (std::size_t j = 0; j < e.nops(); ++j) {
-      const ex o = j == i ? x : e.op(j);
-      out = is_a<add>(e) ? out + o : out * o;
-    }
-    return out;
-  }
-
-  using Rebuild = std::function<ex(const ex&)>;
-  static void edits(const ex& e, const Rebuild& whole, const ex& term, const Rebuild& in_term,
-                    bool is_term, const Candidates& c, std::vector<Edit>& out) {
-    if (is_term) {
-      out.push_back({whole(0), e, 0, 1});
-      for (const auto& fct : c.factors) out.push_back({whole(e * fct), e, e * fct, 3});
-    }
-    if (is_a<symbol>(e))
-      for (const auto& b : c.symbols)
-        if (!b.is_equal(e)) out.push_back({whole(b), term, in_term(b), 2});
-    if (!is_a<add>(e) && !is_a<mul>(e) && !is_a<power>(e)) return;
-    for (std::size_t i = 0; i < e.nops(); ++i) {
-      ex child = e.op(i);
-      if (is_a<numeric>(child)) continue;
-      Rebuild w = [&whole, e, i](const ex& x) { return whole(with_op(e, i, x)); };
-      if (is_a<add>(child) && canonical_sign(child) < 0) {
-        // A sum factor with the signs of its terms as the printer shows them.
-        child = -child;
-        w = [&whole, e, i](const ex& x) { return whole(with_op(e, i, -x)); };
-      }
-      if (is_a<add>(e)) {
-        edits(child, w, child, [](const ex& x) { return x; }, true, c, out);
-      } else {
-        const Rebuild t = [&in_term, e, i](const ex& x) { return in_term(with_op(e, i, x)); };
-        edits(child, w, term, t, false, c, out);
-      }
-    }
-  }
-
-  // e at a fixed rational point, in the model's variables, without normal().
-  std::optional<numeric> value_at(const ex& e, const SectionFile& f, int which) const {
-    if (!points_) points_ = [] {
-      std::array<exmap, 2> pts;
-      const auto& s = S();
-      std::vector<symbol> all = {s.mu, s.l, s.r, s.r1, s.r2, s.d, s.Sp, s.Sh, s.k, s.q,
-                                 s.lambda, s.Fx, s.Fz, s.M, s.X, s.Y, s.A, s.B, s.alpha,
-                                 s.beta, s.gamma, s.zeta, s.m, s.c};
-      for (const auto& x : s.f) all.push_back(x);
-      for (const auto& x : s.arm) all.push_back(x);
-      // Then every name a manifest declared, in name order (deterministic).
-      std::set<std::string> builtin;
-      for (const auto& x : all) builtin.insert(x.get_name());
-      for (const auto& [name, sym] : symbol_table())
-        if (!builtin.contains(name)) all.push_back(ex_to<symbol>(sym));
-      for (std::size_t i = 0; i < all.size(); ++i) {
-        pts[0][all[i]] = numeric(static_cast<long>(3 + 7 * i), static_cast<long>(11 + 2 * i));
-        pts[1][all[i]] = numeric(static_cast<long>(29 + 5 * i), static_cast<long>(13 + 3 * i));
-      }
-      return pts;
-    }();
-    const std::array<exmap, 2>& points = *points_;
-    try {
-      // One substitution: every symbol straight to its value at the point
-      // (arms through the section's correct arms, λ, d, r or r1 = r2 through
-      // the section's rules), computed once per section.
-      const std::string key = f.section + (which ? "/1" : "/0");
-      auto it = point_maps_.find(key);
-      if (it == point_maps_.end()) {
-        const auto sec = sections_.find(f.section);
-        const exmap rules = section_rules(f.pegs);
-        const exmap& pt = points[static_cast<std::size_t>(which)];
-        exmap direct;
-        for (const auto& [sym, value] : pt) {
-          ex x = sec != sections_.end() ? subs_arms(sym, sec->second) : sym;
-          for (int i = 0; i < 4; ++i) x = x.subs(rules);
-          direct[sym] = x.subs(pt);
-        }
-        it = point_maps_.emplace(key, direct).first;
-      }
-      const ex x = e.subs(it->second);
-      if (!is_a<numeric>(x)) return std::nullopt;
-      return ex_to<numeric>(x);
-    } catch (const std::exception&) {
-      return std::nullopt;
-    }
-  }
-
-  Candidates candidates(const SectionFile& f) const {
-    Candidates c;
-    std::set<std::string> seen;
-    const auto collect = [&](const ex& e, const auto& self) -> void {
-      if (is_a<symbol>(e)) {
-        if (seen.insert(to_text(e)).second) c.symbols.push_back(e);
-        return;
-      }
-      for (std::size_t i = 0; i < e.nops(); ++i) self(e.op(i), self);
-    };
-    for (const auto& st : f.steps)
-      for (const auto& eq : st.printed) {
-        collect(eq.lhs, collect);
-        for (const auto& r : eq.rhs) collect(r, collect);
-      }
-    std::sort(c.symbols.begin(), c.symbols.end(),
-              [](const ex& a, const ex& b) { return to_text(a) < to_text(b); });
-    for (const ex& fct : {ex(S().q), ex(S().k), ex(S().mu)})
-      if (seen.contains(to_text(fct))) c.factors.push_back(fct);
-    for (const ex& n : {ex(2), ex(numeric(1, 2)), ex(-1), ex(-2), ex(numeric(-1, 2))})
-      c.factors.push_back(n);
-    return c;
-  }
-
   // The terms of the premises as printed (to prefer the swap the derivation
   // itself uses, r_c over r_b when both have the value Sp/2 + r).
   std::set<std::string> premise_terms(const Step& st) const {
@@ -473,83 +343,12 @@ class Checker {
     return out;
   }
 
+  // The slip that explains a wrong print, in words ("" when none is found
+  // or the options say not to look): slip_search.hpp.
   std::string explain(const SectionFile& f, const Step& st, const ex& printed,
                       const std::function<ex(const ex&)>& residual, ex* fixed = nullptr) const {
     if (!options_.explain_failures) return "";
-    const PaperTerms pt = terms_of(st, f);
-    const Candidates c = candidates(f);
-    std::vector<Edit> all{{-printed, printed, -printed, 0}};
-    edits(printed, [](const ex& x) { return x; }, printed, [](const ex& x) { return x; },
-          !is_a<add>(printed), c, all);
-    const std::size_t n = all.size();
-    for (std::size_t i = 1; i < n; ++i) {
-      Edit e = all[i];
-      e.whole = -e.whole;
-      e.flip = true;
-      all.push_back(e);
-    }
-    const auto quick = [&](const ex& cand) {
-      ex r;
-      try {
-        r = residual(cand);
-      } catch (const std::exception&) {
-        return false;
-      }
-      for (int w : {0, 1}) {
-        const auto v = value_at(r, f, w);
-        if (!v || !v->is_zero()) return false;
-      }
-      return true;
-    };
-    const std::set<std::string> premise = premise_terms(st);
-    // Simpler slips first; a swap whose result the premises print wins. The
-    // first candidate that passes both tests is the answer; at most kTries are
-    // tried (a long print of a fuzzed file made this search take seconds).
-    const auto score = [&](const Edit& e) {
-      int sc = (e.flip ? 10 : 0) + e.kind * 2;
-      if (e.kind == 2 && !premise.contains(to_text(expand(e.after)))) sc += 1;
-      return sc;
-    };
-    // Ties by the edit's printed parts: GiNaC's operand order (hash-dependent)
-    // must not decide which of two equal-score edits is reported.
-    struct Key {
-      int score;
-      std::string before, after;
-      std::size_t index;
-    };
-    std::vector<Key> order;
-    for (std::size_t i = 0; i < all.size(); ++i)
-      order.push_back({score(all[i]), to_text(all[i].before), to_text(all[i].after), i});
-    std::sort(order.begin(), order.end(), [](const Key& a, const Key& b) {
-      return std::tie(a.score, a.before, a.after, a.index) <
-             std::tie(b.score, b.before, b.after, b.index);
-    });
-    constexpr std::size_t kTries = 1500;
-    const Edit* best = nullptr;
-    for (std::size_t n_try = 0; n_try < order.size() && n_try < kTries && !best; ++n_try) {
-      const Edit& e = all[order[n_try].index];
-      if (explain_budget_ <= 0) break;
-      --explain_budget_;
-      if (!quick(e.whole)) continue;
-      try {
-        if (zero(residual(e.whole), f)) best = &e;
-      } catch (const std::exception&) {
-      }
-    }
-    if (!best) return "";
-    if (fixed) *fixed = best->whole;
-    const auto show_part = [&](const ex& x) { return to_text(readable(x, pt)); };
-    std::string words;
-    switch (best->kind) {
-      case 0: words = fmt::format("wrong sign: printed {} where {} is meant",
-                                  show_part(best->before), show_part(best->after));
-        break;
-      case 1: words = fmt::format("the term {} does not belong", show_part(best->before)); break;
-      default:
-        words = fmt::format("printed {} where {} is meant", show_part(best->before),
-                            show_part(best->after));
-    }
-    return best->flip ? "wrong sign of the whole, and " + words : words;
+    return slips_.explain(f, st, printed, residual, premise_terms(st), fixed);
   }
 
   // ---- one step -----------------------------------------------------------
