@@ -894,6 +894,15 @@ class Checker {
     for (const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
       if (is_a<symbol>(*it)) out.insert(*it);
   }
+  // The symbols in name order (a set of ex is in hash order, not the same
+  // from run to run): the samples' coordinates.
+  static std::vector<symbol> by_name(const std::set<ex, ex_is_less>& names) {
+    std::vector<symbol> vars;
+    for (const auto& n : names) vars.push_back(ex_to<symbol>(n));
+    std::sort(vars.begin(), vars.end(),
+              [](const symbol& a, const symbol& b) { return a.get_name() < b.get_name(); });
+    return vars;
+  }
   static std::string point_text(const std::vector<symbol>& vars, const std::vector<double>& x) {
     std::string out;
     for (std::size_t i = 0; i < vars.size(); ++i)
@@ -963,10 +972,7 @@ class Checker {
     }
     for (const auto& c : st.condition) collect_symbols(c.subs(g), names);
     for (const auto& d : st.domain) collect_symbols(d.subs(g), names);
-    std::vector<symbol> vars;
-    for (const auto& n : names) vars.push_back(ex_to<symbol>(n));
-    std::sort(vars.begin(), vars.end(),
-              [](const symbol& a, const symbol& b) { return a.get_name() < b.get_name(); });
+    const std::vector<symbol> vars = by_name(names);
     std::vector<Compiled> room;
     for (const auto& r : rooms) room.emplace_back(r, vars);
     Sampled out = sample_claim(st, vars, 1.0, [&](const std::vector<double>& x) {
@@ -1010,10 +1016,7 @@ class Checker {
     for (auto& d : model_step.domain) d = in_model_terms(d.subs(g), pegs);
     for (const auto& c : model_step.condition) collect_symbols(c, names);
     for (const auto& d : model_step.domain) collect_symbols(d, names);
-    std::vector<symbol> vars;
-    for (const auto& n : names) vars.push_back(ex_to<symbol>(n));
-    std::sort(vars.begin(), vars.end(),
-              [](const symbol& a, const symbol& b) { return a.get_name() < b.get_name(); });
+    const std::vector<symbol> vars = by_name(names);
     std::size_t mu_index = 0;
     for (std::size_t i = 0; i < vars.size(); ++i)
       if (vars[i].is_equal(S().mu)) mu_index = i;
