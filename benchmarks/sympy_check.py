@@ -29,7 +29,7 @@ import sympy
 from sympy import Rational, Symbol, cancel, diff, expand, fraction, linsolve
 from sympy.parsing.sympy_parser import convert_xor, parse_expr, standard_transformations
 
-# ---- symbols (verify/src/expr.cpp) -------------------------------------------------
+# ---- symbols (verify/src/symbols.cpp) -------------------------------------------------
 NAMES = ("mu l r r1 r2 d Sp Sh k q lambda Fx Fz M X Y A B alpha beta gamma zeta m c "
          "f1 f2 f3 f4 r_a r_b r_c r_d r_e r_f").split()
 S = {n: Symbol(n) for n in NAMES}
