@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cmath>
 #include <random>
 #include <sstream>
 
@@ -130,5 +131,37 @@ TEST_CASE("the LaTeX reader reads GiNaC's LaTeX of random expressions") {
     // and the checker's own LaTeX printer too
     const LatexReading ours = read_latex("Y = " + to_latex(e), "property");
     CHECK(is_identically_zero(ours.equations[0].last() - e));
+  }
+}
+
+TEST_CASE("the one compiler: a point, a block and GiNaC's evalf agree") {
+  // Compiled (evaluate.hpp) against GiNaC's own arbitrary-precision evaluation,
+  // on random expressions and on sin/cos of them, at random positive points.
+  RandomExpr gen(23);
+  const auto& s = symbols();
+  const std::vector<GiNaC::symbol> vars = {s.mu, s.l, s.r, s.Sp, s.k, s.q, s.f[0], s.Fx, s.arm[0], s.lambda};
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> U(0.5, 2.0);
+  for (int i = 0; i < kCases; ++i) {
+    const ex base = gen();
+    const ex e = i % 3 == 0 ? GiNaC::sin(base) + GiNaC::cos(base) * s.l : base;
+    INFO(to_text(e));
+    const Compiled f(e, vars);
+    std::vector<Compiled::Column> cols(vars.size());
+    std::vector<double> out(4);
+    std::vector<std::vector<double>> points(4, std::vector<double>(vars.size()));
+    for (std::size_t j = 0; j < 4; ++j)
+      for (std::size_t v = 0; v < vars.size(); ++v) cols[v][j] = points[j][v] = U(rng);
+    f.eval(cols.data(), 4, out.data());
+    for (std::size_t j = 0; j < 4; ++j) {
+      GiNaC::exmap at;
+      for (std::size_t v = 0; v < vars.size(); ++v) at[vars[v]] = points[j][v];
+      const ex want = GiNaC::evalf(e.subs(at));
+      if (!GiNaC::is_a<GiNaC::numeric>(want)) continue;
+      const double w = GiNaC::ex_to<GiNaC::numeric>(want).to_double();
+      if (!std::isfinite(w)) continue;
+      CHECK(f(points[j].data()) == Approx(w).epsilon(1e-9).margin(1e-9));
+      CHECK(out[j] == f(points[j].data()));  // block and point: the same operations
+    }
   }
 }
