@@ -15,8 +15,11 @@
 
 #include <ginac/ginac.h>
 
+#include "dualpeg/verify/evaluate.hpp"  // Compiled, the one expression compiler
+
 #include <array>
 #include <functional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,6 +45,24 @@ const GiNaC::symtab& symbol_table();
 // Throws InputError "where: …" for a name that is not an identifier.
 GiNaC::symbol declare_symbol(const std::string& name, const std::string& latex = "",
                              const std::string& where = "symbol");
+
+// The names a derivation folder's steps may use while its files are read
+// (paper.hpp's load_derivation_folder opens one): its manifest's [[symbol]]
+// list, the model's own names (model_names()) and the forces of its contact
+// sets. Outside a scope — and for a manifest that declares no symbols —
+// every known name is readable: the built-in list of symbols() is the default,
+// the paper's. Scopes do not nest; one per thread.
+class SymbolScope {
+ public:
+  explicit SymbolScope(std::set<std::string> names);
+  ~SymbolScope();
+  SymbolScope(const SymbolScope&) = delete;
+  SymbolScope& operator=(const SymbolScope&) = delete;
+};
+// Whether the readers accept `name` now: no scope is open, or it holds the name.
+bool in_scope(const std::string& name);
+// Fx, Fz, M, X, Y, mu, l, r, lambda: what the contact model itself speaks of.
+const std::vector<std::string>& model_names();
 
 // Limits of every expression reader (GiNaC syntax and LaTeX): the readers
 // recurse, so a hostile file nested 10^4 deep would overflow the stack.
@@ -107,19 +128,5 @@ std::string to_latex(const GiNaC::ex& e);
 int canonical_sign(const GiNaC::ex& sum);
 std::string to_text(const Equation& eq);
 std::string to_latex(const Equation& eq);
-
-// A GiNaC expression turned into a closure over doubles: much faster than
-// subs()+evalf() for the 10^4-geometry cross-check. Handles sums, products,
-// powers and numbers; throws SolverError for anything else (functions).
-class Compiled {
- public:
-  Compiled() = default;
-  // `vars` fixes the order of the arguments of operator().
-  Compiled(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& vars);
-  double operator()(const double* values) const { return fn_(values); }
-
- private:
-  std::function<double(const double*)> fn_;
-};
 
 }  // namespace dualpeg::verify

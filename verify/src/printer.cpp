@@ -1,5 +1,5 @@
-#include "dualpeg/verify/expr.hpp"
-
+// The one printer of the checker (text and LaTeX, canonical order) and the
+// readable forms in the paper's terms (expr.hpp).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,172 +10,11 @@
 #include <sstream>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/verify/expr.hpp"
 
 namespace dualpeg::verify {
 
 using namespace GiNaC;
-
-Symbols::Symbols()
-    : mu("mu", "\\mu"), l("l"), r("r"), r1("r1", "r_1"), r2("r2", "r_2"), d("d"),
-      Sp("Sp", "S_p"), Sh("Sh", "S_h"), k("k"), q("q"), lambda("lambda", "\\lambda"),
-      Fx("Fx", "F_x"), Fz("Fz", "F_z"), M("M"), X("X"), Y("Y"), A("A"), B("B"),
-      alpha("alpha", "\\alpha"), beta("beta", "\\beta"), gamma("gamma", "\\gamma"),
-      zeta("zeta", "\\zeta"), m("m"), c("c") {
-  for (int i = 0; i < 4; ++i)
-    f[i] = symbol(fmt::format("f{}", i + 1), fmt::format("f_{}", i + 1));
-  for (int i = 0; i < 6; ++i) {
-    const char letter = static_cast<char>('a' + i);
-    arm[i] = symbol(fmt::format("r_{}", letter), fmt::format("r_{}", letter));
-  }
-  for (const symbol* s : {&mu, &l, &r, &r1, &r2, &d, &Sp, &Sh, &k, &q, &lambda, &Fx, &Fz, &M,
-                          &X, &Y, &A, &B, &alpha, &beta, &gamma, &zeta, &m, &c})
-    table[s->get_name()] = *s;
-  for (const auto& s : f) table[s.get_name()] = s;
-  for (const auto& s : arm) table[s.get_name()] = s;
-}
-
-const Symbols& symbols() {
-  static const Symbols s;
-  return s;
-}
-
-namespace {
-GiNaC::symtab& mutable_table() {
-  static GiNaC::symtab t = symbols().table;
-  return t;
-}
-}  // namespace
-
-const GiNaC::symtab& symbol_table() { return mutable_table(); }
-
-GiNaC::symbol declare_symbol(const std::string& name, const std::string& latex,
-                             const std::string& where) {
-  const bool identifier =
-      !name.empty() && std::isalpha(static_cast<unsigned char>(name[0])) &&
-      std::all_of(name.begin(), name.end(), [](char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-      });
-  if (!identifier || name.size() > 32)
-    throw InputError(fmt::format("{}: symbol name '{}' is not a name (a letter, then letters, "
-                                 "digits or '_'; at most 32)",
-                                 where, name.substr(0, 40)));
-  auto& t = mutable_table();
-  if (const auto it = t.find(name); it != t.end()) return ex_to<symbol>(it->second);
-  if (t.size() >= 512) throw InputError(fmt::format("{}: more than 512 symbols", where));
-  const symbol s = latex.empty() ? symbol(name) : symbol(name, latex);
-  t[name] = s;
-  return s;
-}
-
-void check_reader_limits(std::string_view text, const std::string& where,
-                         std::size_t max_length) {
-  const auto shown = [&] {
-    return text.size() > 60 ? std::string(text.substr(0, 60)) + "…" : std::string(text);
-  };
-  if (text.size() > max_length)
-    throw InputError(fmt::format("{}: expression of {} characters is longer than the {} a "
-                                 "reader accepts: '{}'",
-                                 where, text.size(), max_length, shown()));
-  int depth = 0, deepest = 0, signs = 0, most_signs = 0, powers = 0;
-  for (char c : text) {
-    if (c == '(' || c == '[' || c == '{') deepest = std::max(deepest, ++depth);
-    if (c == ')' || c == ']' || c == '}') --depth;
-    if (c == '^') ++powers;
-    if (c == '+' || c == '-') most_signs = std::max(most_signs, ++signs);
-    else if (c != ' ' && c != '\t') signs = 0;
-  }
-  if (deepest > kMaxNesting)
-    throw InputError(fmt::format("{}: expression nested {} brackets deep (at most {}): '{}'",
-                                 where, deepest, kMaxNesting, shown()));
-  if (most_signs > kMaxSignRun)
-    throw InputError(fmt::format("{}: {} signs in a row (at most {}): '{}'", where, most_signs,
-                                 kMaxSignRun, shown()));
-  if (powers > kMaxPowers)
-    throw InputError(fmt::format("{}: {} powers '^' in one expression (at most {}): '{}'", where,
-                                 powers, kMaxPowers, shown()));
-}
-
-ex parse_expr(const std::string& text, const std::string& where) {
-  if (text.find_first_not_of(" \t") == std::string::npos)
-    throw InputError(fmt::format("{}: empty expression", where));
-  check_reader_limits(text, where, kMaxExpressionLength);
-  parser p(symbol_table(), true);
-  ex out;
-  try {
-    out = p(text);
-  } catch (const std::exception& e) {
-    std::string why = e.what();
-    if (why.find("not found") != std::string::npos)
-      why += " (declare it in the manifest's [[symbol]] list)";
-    throw InputError(fmt::format("{}: cannot read '{}': {}", where, text, why));
-  }
-  // The derivations are rational expressions of modest size; anything else
-  // (functions, symbolic or large exponents, huge trees) is refused here rather
-  // than left to blow up in expand() or normal().
-  std::size_t nodes = 0;
-  const auto check = [&](const ex& e, const auto& self) -> void {
-    if (++nodes > 5000)
-      throw InputError(fmt::format("{}: cannot read '{}': expression too large", where, text));
-    if (is_a<function>(e))
-      throw InputError(fmt::format("{}: cannot read '{}': functions such as {}() are not part of "
-                                   "the derivation syntax",
-                                   where, text, ex_to<function>(e).get_name()));
-    if (is_a<power>(e)) {
-      const ex& p_exp = e.op(1);
-      if (!is_a<numeric>(p_exp) || !ex_to<numeric>(p_exp).is_integer() ||
-          abs(ex_to<numeric>(p_exp)) > 8)
-        throw InputError(fmt::format("{}: cannot read '{}': only integer powers up to 8 are "
-                                     "allowed",
-                                     where, text));
-    }
-    if (is_a<numeric>(e) && (!ex_to<numeric>(e).is_rational() ||
-                             abs(ex_to<numeric>(e).numer()) > numeric("1000000000000") ||
-                             ex_to<numeric>(e).denom() > numeric("1000000000000")))
-      throw InputError(fmt::format("{}: cannot read '{}': numbers must be rationals of at most "
-                                   "12 digits",
-                                   where, text));
-    for (std::size_t i = 0; i < e.nops(); ++i) self(e.op(i), self);
-  };
-  check(out, check);
-  return out;
-}
-
-namespace {
-
-// Splits at `sep` where the bracket depth is 0.
-std::vector<std::string> split_top(const std::string& s, char sep) {
-  std::vector<std::string> out(1);
-  int depth = 0;
-  for (char c : s) {
-    if (c == '(' || c == '[' || c == '{') ++depth;
-    if (c == ')' || c == ']' || c == '}') --depth;
-    if (c == sep && depth == 0) out.emplace_back();
-    else out.back() += c;
-  }
-  return out;
-}
-
-}  // namespace
-
-std::vector<Equation> parse_equations(const std::string& text, const std::string& where) {
-  std::vector<Equation> eqs;
-  check_reader_limits(text, where, kMaxEquationLength);
-  if (text.find("==") != std::string::npos)
-    throw InputError(fmt::format("{}: cannot read '{}': '==' (write one '=' between the sides)",
-                                 where, text));
-  for (const auto& chain : split_top(text, ',')) {
-    const auto parts = split_top(chain, '=');
-    if (parts.size() == 1)
-      throw InputError(fmt::format("{}: cannot read '{}': expected an equation 'a = b' (a row "
-                                   "is written 'expr = 0')",
-                                   where, chain));
-    Equation eq;
-    eq.lhs = parse_expr(parts[0], where);
-    for (std::size_t i = 1; i < parts.size(); ++i) eq.rhs.push_back(parse_expr(parts[i], where));
-    eqs.push_back(std::move(eq));
-  }
-  return eqs;
-}
 
 bool is_identically_zero(const ex& e) { return normal(expand(e)).is_zero(); }
 
@@ -588,7 +427,9 @@ std::string form(const ex& e, const Style& st) {
     std::string s;
     for (std::size_t i = 0; i < e.nops(); ++i) s += (i ? ", " : "") + form(e.op(i), st);
     const std::string name = ex_to<function>(e).get_name();
-    return st.latex ? "\\operatorname{" + name + "}" + st.paren(s) : name + "(" + s + ")";
+    const bool known = name == "sin" || name == "cos";
+    return st.latex ? (known ? "\\" + name : "\\operatorname{" + name + "}") + st.paren(s)
+                    : name + "(" + s + ")";
   }
   if (is_a<numeric>(e) || is_a<mul>(e) || is_a<power>(e)) {
     const Term t = decompose(e);
@@ -784,60 +625,5 @@ std::string to_latex(const Equation& eq) {
   return s;
 }
 
-namespace {
-
-using Fn = std::function<double(const double*)>;
-
-Fn compile(const ex& e, const std::vector<symbol>& vars) {
-  if (is_a<numeric>(e)) {
-    const numeric& n = ex_to<numeric>(e);
-    if (!n.is_real()) throw SolverError("cannot evaluate a complex number: " + to_text(e));
-    const double v = n.to_double();
-    return [v](const double*) { return v; };
-  }
-  if (is_a<symbol>(e)) {
-    for (std::size_t i = 0; i < vars.size(); ++i)
-      if (e.is_equal(vars[i])) return [i](const double* x) { return x[i]; };
-    throw SolverError("no value for the symbol " + to_text(e));
-  }
-  if (is_a<add>(e) || is_a<mul>(e)) {
-    // Operands in the canonical order, not GiNaC's hash order: the rounding of
-    // a double sum or product must not change from run to run.
-    std::vector<std::pair<std::string, ex>> sorted;
-    for (std::size_t i = 0; i < e.nops(); ++i) sorted.emplace_back(to_text(e.op(i)), e.op(i));
-    std::stable_sort(sorted.begin(), sorted.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<Fn> ops;
-    for (const auto& [text, op] : sorted) ops.push_back(compile(op, vars));
-    if (is_a<add>(e))
-      return [ops](const double* x) {
-        double s = 0;
-        for (const auto& f : ops) s += f(x);
-        return s;
-      };
-    return [ops](const double* x) {
-      double s = 1;
-      for (const auto& f : ops) s *= f(x);
-      return s;
-    };
-  }
-  if (is_a<power>(e)) {
-    Fn base = compile(e.op(0), vars);
-    const ex& expo = e.op(1);
-    if (is_a<numeric>(expo) && ex_to<numeric>(expo).is_integer()) {
-      const int p = ex_to<numeric>(expo).to_int();
-      if (p == -1) return [base](const double* x) { return 1.0 / base(x); };
-      if (p == 2) return [base](const double* x) { const double b = base(x); return b * b; };
-      return [base, p](const double* x) { return std::pow(base(x), p); };
-    }
-    Fn ef = compile(expo, vars);
-    return [base, ef](const double* x) { return std::pow(base(x), ef(x)); };
-  }
-  throw SolverError("cannot compile the expression " + to_text(e));
-}
-
-}  // namespace
-
-Compiled::Compiled(const ex& e, const std::vector<symbol>& vars) : fn_(compile(e, vars)) {}
 
 }  // namespace dualpeg::verify
