@@ -35,19 +35,21 @@ def main():
         reps = max(1, 2_000_000 // n)  # calls per timing, so each timing covers 2*10^6 wrenches
         for mode in dualpeg.MODES:
             region = dualpeg.diagram(mode).region
-            dualpeg.classify(region, w)  # warm-up
-            cpu, wall = [], []
-            for _ in range(args.reps):
-                c0, t0 = time.process_time(), time.perf_counter()
-                for _ in range(reps):
-                    dualpeg.classify(region, w)
-                cpu.append((time.process_time() - c0) / reps)
-                wall.append((time.perf_counter() - t0) / reps)
-            c, t = statistics.median(cpu), statistics.median(wall)
-            rows.append({"mode": mode, "wrenches": n, "cpu_seconds": c, "wall_seconds": t,
-                         "wrenches_per_cpu_s": n / c, "wrenches_per_wall_s": n / t})
-            print(f"python classify N={n:<8d} {mode:18s} {n / c / 1e6:6.1f} M wrenches/s of CPU time "
-                  f"({c * 1e9 / n:.1f} ns each; wall {n / t / 1e6:.1f} M/s)", file=sys.stderr)
+            prev = dualpeg.classify(region, w)  # warm-up
+            # fresh output arrays every call, and the previous call's reused (out=)
+            for how, out in (("fresh", None), ("out=", prev)):
+                cpu, wall = [], []
+                for _ in range(args.reps):
+                    c0, t0 = time.process_time(), time.perf_counter()
+                    for _ in range(reps):
+                        dualpeg.classify(region, w, out=out)
+                    cpu.append((time.process_time() - c0) / reps)
+                    wall.append((time.perf_counter() - t0) / reps)
+                c, t = statistics.median(cpu), statistics.median(wall)
+                rows.append({"mode": mode, "wrenches": n, "outputs": how, "cpu_seconds": c, "wall_seconds": t,
+                             "wrenches_per_cpu_s": n / c, "wrenches_per_wall_s": n / t})
+                print(f"python classify N={n:<8d} {mode:18s} {how:5s} {n / c / 1e6:6.1f} M wrenches/s of CPU "
+                      f"time ({c * 1e9 / n:.1f} ns each; wall {n / t / 1e6:.1f} M/s)", file=sys.stderr)
     if args.json:
         json.dump({"python_classify": rows}, open(args.json, "w"), indent=1)
 

@@ -4,12 +4,35 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "dualpeg/errors.hpp"
 
 namespace dualpeg {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// max and min as the processor's instructions, with no branch (GCC otherwise
+// branches on random data, and mispredictions cost more than the arithmetic).
+// Both return b when a or b is NaN, as std::max/std::min(a, b) with b second.
+inline double branchless_max(double a, double b) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(a), _mm_set_sd(b)));
+#else
+  return std::max(a, b);
+#endif
+}
+inline double branchless_min(double a, double b) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_min_sd(_mm_set_sd(a), _mm_set_sd(b)));
+#else
+  return std::min(a, b);
+#endif
+}
+// The status codes the branch-free verdict of classify_all relies on.
+static_assert(static_cast<int>(Status::Slide) == 0 && static_cast<int>(Status::Jam) == 1 &&
+              static_cast<int>(Status::Boundary) == 2 && static_cast<int>(Status::NoInsertionForce) == 3);
 }
 
 Classifier::Classifier(const Region& region, double r, double tolerance)
@@ -67,27 +90,53 @@ Verdict Classifier::operator()(const Eigen::Vector3d& w) const {
 
 std::size_t Classifier::classify_all(std::size_t n, const double* w, std::int8_t* status, double* x,
                                      double* y, double* margin) const {
+  // Blocks of wrenches, each edge applied to a whole block: the inner loops run
+  // over wrenches with no branch, so the compiler vectorises them (margin() is
+  // the same arithmetic in the same order, one wrench at a time).
+  constexpr std::size_t kBlock = 256;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double fx = w[3 * i], fz = w[3 * i + 1], m = w[3 * i + 2];
-    if (!std::isfinite(fx) || !std::isfinite(fz) || !std::isfinite(m)) return i;
-    if (!(fz > 0)) {
-      status[i] = static_cast<std::int8_t>(Status::NoInsertionForce);
-      x[i] = y[i] = margin[i] = nan;
-      continue;
+  double inside[kBlock], outside2[kBlock];
+  for (std::size_t start = 0; start < n; start += kBlock) {
+    std::size_t m = std::min(kBlock, n - start);
+    const double* wb = w + 3 * start;
+    bool stop = false;  // a non-finite row ends the work at that row
+    for (std::size_t i = 0; i < m; ++i)
+      if (!std::isfinite(wb[3 * i]) || !std::isfinite(wb[3 * i + 1]) || !std::isfinite(wb[3 * i + 2])) {
+        m = i;
+        stop = true;
+        break;
+      }
+    double* xb = x + start;
+    double* yb = y + start;
+    for (std::size_t i = 0; i < m; ++i) {
+      xb[i] = wb[3 * i] / wb[3 * i + 1];
+      yb[i] = wb[3 * i + 2] / (r_ * wb[3 * i + 1]);
+      inside[i] = outside2[i] = kInf;
     }
-    x[i] = fx / fz;
-    y[i] = m / (r_ * fz);
-    if (empty_) {
-      status[i] = static_cast<std::int8_t>(Status::Jam);
-      margin[i] = nan;
-      continue;
+    for (const Edge& e : edges_)
+      for (std::size_t i = 0; i < m; ++i) {
+        const double d = e.nx * xb[i] + e.ny * yb[i] + e.c;
+        const double t = e.ex * xb[i] + e.ey * yb[i] + e.t0;
+        const double sq = branchless_max(branchless_max(-t, t - e.length), 0.0);
+        inside[i] = branchless_min(d, inside[i]);
+        outside2[i] = branchless_min(d * d + sq * sq, outside2[i]);
+      }
+    // The verdicts without a data-dependent branch (a trace crosses the
+    // boundary at random): both margins and every status computed, then chosen.
+    for (std::size_t i = 0; i < m; ++i) {
+      const std::size_t k = start + i;
+      const bool force = wb[3 * i + 1] > 0;
+      const double outside = -std::sqrt(outside2[i]);
+      const double d = inside[i] >= 0 || !bounded_ ? inside[i] : outside;
+      // 0 slide (d > tol), 1 jam (d < -tol), 2 boundary (|d| <= tol); 3 no insertion force
+      const int verdict = 2 * static_cast<int>(d <= tolerance_) - static_cast<int>(d < -tolerance_);
+      const int code = empty_ ? static_cast<int>(Status::Jam) : verdict;
+      status[k] = static_cast<std::int8_t>(force ? code : static_cast<int>(Status::NoInsertionForce));
+      margin[k] = force && !empty_ ? d : nan;
+      x[k] = force ? x[k] : nan;
+      y[k] = force ? y[k] : nan;
     }
-    const double d = this->margin(x[i], y[i]);
-    margin[i] = d;
-    status[i] = static_cast<std::int8_t>(std::abs(d) <= tolerance_ ? Status::Boundary
-                                         : d > 0                    ? Status::Slide
-                                                                    : Status::Jam);
+    if (stop) return start + m;
   }
   return n;
 }

@@ -49,7 +49,7 @@ def data_dir():
     return (_pathlib.Path(__file__).resolve().parent / _DATA_FROM_PACKAGE).resolve()
 
 
-def classify(region, wrenches, tol=1e-9):
+def classify(region, wrenches, tol=1e-9, out=None):
     """Classify wrenches (Fx, Fz, M) against a Region (from diagram() or envelope()).
 
     wrenches: an (N, 3) array (or one wrench of shape (3,)).
@@ -61,13 +61,17 @@ def classify(region, wrenches, tol=1e-9):
     For one wrench of shape (3,) the scalar classify() of the lib is called
     (the CLI's --wrench path): the values are Python scalars and "status" is
     its name.
+    out: the dict of a previous call on N wrenches; its arrays are written in
+    place and returned (a loop over blocks of a trace then allocates nothing).
     """
     w = _np.asarray(wrenches, dtype=_np.float64)
     if w.ndim == 1:
         if w.shape != (3,):
             raise ValueError("a single wrench must be (Fx, Fz, M)")
+        if out is not None:
+            raise ValueError("out is for an (N, 3) array of wrenches, not a single wrench")
         return _dualpeg._classify_one(region, tuple(w), tol)
-    return _dualpeg._classify_many(region, w, tol)
+    return _dualpeg._classify_many(region, w, tol, out)
 
 
 def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, samples=201,

@@ -10,6 +10,7 @@
 // own option parsing aside: Python arguments are named like the keywords).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <type_traits>
 #include <pybind11/stl.h>
 
 #include <cmath>
@@ -138,38 +139,63 @@ PyDiagram diagram(const std::string& mode, const std::optional<Geometry>& geomet
 // The vectorised classifier: one pass over an (N, 3) array of (Fx, Fz, M)
 // through lib's Classifier (classifier.hpp: classify() with the edges
 // precomputed), with the GIL released.
-py::dict classify_many(const PyRegion& region, const Array& wrenches, double tolerance) {
+py::dict classify_many(const PyRegion& region, const Array& wrenches, double tolerance,
+                       const py::object& out) {
   if (wrenches.ndim() != 2 || wrenches.shape(1) != 3)
     throw InputError("wrenches must be an (N, 3) array of (Fx, Fz, M)");
   if (!std::isfinite(tolerance) || tolerance < 0)
     throw InputError(fmt::format("tol must be a finite number >= 0 (got {})", tolerance));
   const Classifier judge(region.region, region.r, tolerance);
   const auto n = static_cast<std::size_t>(wrenches.shape(0));
-  // One allocation holds all four outputs (x, y, margin as doubles, then the
-  // status bytes), handed out as views: a fresh large allocation per output
-  // costs more in page faults than the classification itself.
   const auto pn = static_cast<py::ssize_t>(n);
-  py::array_t<std::uint8_t> block(std::max<py::ssize_t>(pn * 25, 1));
-  auto* doubles = reinterpret_cast<double*>(block.mutable_data());
-  auto* status_data = reinterpret_cast<std::int8_t*>(block.mutable_data() + 24 * n);
-  const auto view = [&](double* p) { return py::array_t<double>({pn}, {py::ssize_t{8}}, p, block); };
-  py::array x = view(doubles), y = view(doubles + n), margin = view(doubles + 2 * n);
-  py::array status = py::array_t<std::int8_t>({pn}, {py::ssize_t{1}}, status_data, block);
+  py::dict result;
+  double *x = nullptr, *y = nullptr, *margin = nullptr;
+  std::int8_t* status = nullptr;
+  if (out.is_none()) {
+    // One allocation holds all four outputs (x, y, margin as doubles, then the
+    // status bytes), handed out as views.
+    py::array_t<std::uint8_t> block(std::max<py::ssize_t>(pn * 25, 1));
+    auto* doubles = reinterpret_cast<double*>(block.mutable_data());
+    x = doubles, y = doubles + n, margin = doubles + 2 * n;
+    status = reinterpret_cast<std::int8_t*>(block.mutable_data() + 24 * n);
+    const auto view = [&](double* p) { return py::array_t<double>({pn}, {py::ssize_t{8}}, p, block); };
+    result["status"] = py::array_t<std::int8_t>({pn}, {py::ssize_t{1}}, status, block);
+    result["x"] = view(x);
+    result["y"] = view(y);
+    result["margin"] = view(margin);
+  } else {
+    // The caller's arrays (a previous result): written in place, so a loop over
+    // blocks of a trace touches no new memory (fresh pages cost more than the
+    // classification itself beyond about 10^4 wrenches).
+    if (!py::isinstance<py::dict>(out))
+      throw InputError("out must be the dict of a previous classify() (status, x, y, margin)");
+    const py::dict given = out.cast<py::dict>();
+    const auto take = [&](const char* key, auto* tag) {
+      using T = std::remove_pointer_t<decltype(tag)>;
+      if (!given.contains(key)) throw InputError(fmt::format("out has no '{}' array", key));
+      py::array a = given[key].cast<py::array>();
+      if (!py::isinstance<py::array_t<T>>(a) || a.ndim() != 1 || a.shape(0) != pn ||
+          !(a.flags() & py::array::c_style) || !a.writeable())
+        throw InputError(fmt::format("out['{}'] must be a writable contiguous {} array of length {}", key,
+                                     std::is_same_v<T, double> ? "float64" : "int8", n));
+      result[key] = a;
+      return static_cast<T*>(a.mutable_data());
+    };
+    status = take("status", static_cast<std::int8_t*>(nullptr));
+    x = take("x", static_cast<double*>(nullptr));
+    y = take("y", static_cast<double*>(nullptr));
+    margin = take("margin", static_cast<double*>(nullptr));
+  }
   const double* w = wrenches.data();
   std::size_t done = 0;
   {
     py::gil_scoped_release release;
-    done = judge.classify_all(n, w, status_data, doubles, doubles + n, doubles + 2 * n);
+    done = judge.classify_all(n, w, status, x, y, margin);
   }
   if (done < n)
     throw InputError(fmt::format("wrenches row {}: ({}, {}, {}) must be finite", done, w[3 * done],
                                  w[3 * done + 1], w[3 * done + 2]));
-  py::dict out;
-  out["status"] = status;
-  out["x"] = x;
-  out["y"] = y;
-  out["margin"] = margin;
-  return out;
+  return result;
 }
 
 // One wrench through lib's scalar classify() (diagram.hpp), as the CLI's --wrench.
@@ -469,7 +495,7 @@ PYBIND11_MODULE(_dualpeg, mod) {
           "The jamming diagram of a mode; k, q (>= 0, math.inf allowed; default 1) only for the "
           "modes that have them");
   mod.def("_classify_many", &classify_many, py::arg("region"), py::arg("wrenches"),
-          py::arg("tol") = 1e-9);
+          py::arg("tol") = 1e-9, py::arg("out") = py::none());
   mod.def("_classify_one", &classify_one, py::arg("region"), py::arg("wrench"), py::arg("tol") = 1e-9);
   mod.def("_envelope", &envelope, py::arg("mode"), py::arg("geometry"), py::arg("k_range"),
           py::arg("q_range"), py::arg("mu_range"), py::arg("samples"), py::arg("solver"),

@@ -103,3 +103,38 @@ def test_bad_wrenches():
         dualpeg.classify(d.region, np.zeros((1, 3)), tol=-1)
     with pytest.raises(ValueError, match=r"wrench \(1, inf, 0\) must be finite"):
         dualpeg.classify(d.region, np.array([1, np.inf, 0]))
+
+
+def test_out_reuses_the_arrays_and_equals_a_fresh_call():
+    rng = np.random.default_rng(5)
+    region = dualpeg.diagram("three-point-outer").region
+    first = dualpeg.classify(region, random_wrenches(rng, 5000))
+    ids = {k: id(v) for k, v in first.items()}
+    w = random_wrenches(rng, 5000)
+    fresh = dualpeg.classify(region, w)
+    reused = dualpeg.classify(region, w, out=first)
+    assert {k: id(v) for k, v in reused.items()} == ids  # the same arrays, written in place
+    for key in ("status", "x", "y", "margin"):
+        np.testing.assert_array_equal(reused[key], fresh[key])
+
+
+@pytest.mark.parametrize("bad, message", [
+    ("not a dict", "out must be the dict of a previous classify()"),
+    ({"status": np.zeros(10, np.int8)}, "out has no 'x' array"),
+])
+def test_out_refused_when_it_does_not_fit(bad, message):
+    region = dualpeg.diagram("two-point-inner").region
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        dualpeg.classify(region, np.ones((10, 3)), out=bad)
+
+
+def test_out_of_another_length_or_type_is_refused():
+    region = dualpeg.diagram("two-point-inner").region
+    prev = dualpeg.classify(region, np.ones((10, 3)))
+    with pytest.raises(ValueError, match="length 11"):
+        dualpeg.classify(region, np.ones((11, 3)), out=prev)
+    bad = dict(prev, margin=np.zeros(10, np.float32))
+    with pytest.raises(ValueError, match="out\\['margin'\\] must be a writable contiguous float64"):
+        dualpeg.classify(region, np.ones((10, 3)), out=bad)
+    with pytest.raises(ValueError, match="single wrench"):
+        dualpeg.classify(region, np.ones(3), out=prev)
