@@ -504,9 +504,9 @@ std::string report_text(const Study& st, std::uint64_t samples, std::uint64_t se
                         const Tally& t, const Summary& s) {
   std::string out = fmt::format("tolerance study{}: {} samples, seed {}\n",
                                 st.name.empty() ? "" : " '" + st.name + "'", samples, seed);
-  out += "outcome           count        probability  95% Wilson interval\n";
+  out += fmt::format("{:<23} {:>10}  {:>12}   {}\n", "outcome", "count", "probability", "95% Wilson interval");
   const auto row = [&](std::string_view name, const OutcomeRate& r) {
-    out += fmt::format("{:<16} {:>10}  {:>12.6g}   [{:.6g}, {:.6g}]\n", name, r.count,
+    out += fmt::format("{:<23} {:>10}  {:>12.6g}   [{:.6g}, {:.6g}]\n", name, r.count,
                        r.probability, r.wilson95.lo, r.wilson95.hi);
   };
   for (const auto& r : s.outcomes)
@@ -527,7 +527,7 @@ std::string report_text(const Study& st, std::uint64_t samples, std::uint64_t se
                        st.compliance->kx, st.compliance->ktheta, st.compliance->lc,
                        st.compliance->chamfer_width);
     const auto vrow = [&](std::string_view name, const VerdictRate& r) {
-      out += fmt::format("  {:<14} {:>10}  {:>12.6g}   [{:.6g}, {:.6g}]\n", name, r.count,
+      out += fmt::format("  {:<27} {:>10}  {:>12.6g}   [{:.6g}, {:.6g}]\n", name, r.count,
                          r.probability, r.wilson95.lo, r.wilson95.hi);
     };
     for (const auto& r : s.verdicts) vrow(verdict_name(r.verdict), r);
