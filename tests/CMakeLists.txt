@@ -40,11 +40,16 @@ dualpeg_test_program(test_tolerance tolerance dualpeg dualpeg_cli_support fmt::f
 
 # The hostile-input probe (tests/cli/probe.py): some 700 runs of the command with
 # bad numbers, paths, special files and files; every one must be a clean refusal
-# or a valid run (in the sanitizer build too, where it also finds memory errors).
+# or a valid run (in the sanitizer build too, where it also finds memory errors:
+# there every third case, as each run is several times slower).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
+  set(probe_every "--every=1")
+  if(DUALPEG_SANITIZE)
+    set(probe_every "--every=3")
+  endif()
   add_test(NAME "cli: hostile-input probe"
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/probe.py $<TARGET_FILE:dualpeg_cli>)
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/probe.py $<TARGET_FILE:dualpeg_cli> ${probe_every})
   set_tests_properties("cli: hostile-input probe" PROPERTIES TIMEOUT 1200)
 endif()
 

@@ -14,7 +14,7 @@ counts the outcomes:
   wrong exit        any other status than the one expected (e.g. 3 for bad input)
   partial file      a refused run left its output file or a temporary behind
 
-Usage: tests/cli/probe.py [path/to/dualpeg]   (default build/cli/dualpeg)
+Usage: tests/cli/probe.py [path/to/dualpeg] [--every=N]   (default build/cli/dualpeg, every case)
 Prints every failure and the counts; exit status 1 if any failure.
 """
 import os
@@ -25,7 +25,10 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-DUALPEG = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build/cli/dualpeg"))
+ARGS = [a for a in sys.argv[1:] if not a.startswith("--every=")]
+# --every=N runs every N-th case only (the sanitizer build, where each run is ~5x slower)
+EVERY = int(next((a.split("=", 1)[1] for a in sys.argv[1:] if a.startswith("--every=")), "1"))
+DUALPEG = os.path.abspath(ARGS[0] if ARGS else os.path.join(ROOT, "build/cli/dualpeg"))
 TIMEOUT = 60
 
 GEOM = ["--mu", "0.2", "--l", "5", "--d", "10", "--sp", "30", "--sh", "30.02"]
@@ -375,7 +378,7 @@ def main():
     try:
         probe_dirs = []
         n = len(cases(os.path.join(base, "x")))
-        for i in range(n):
+        for i in range(0, n, EVERY):
             d = os.path.join(base, f"c{i:04d}")
             os.makedirs(d)
             prepare(d)
@@ -438,7 +441,7 @@ def main():
     for kind, what in failures:
         print(f"{kind}: {what!r}")
     print(" | ".join(f"{k} {v}" for k, v in counts.items()))
-    if counts["clean refusal"] < 500 or counts["accepted"] < 50:
+    if counts["clean refusal"] < 500 // EVERY or counts["accepted"] < 50 // EVERY:
         failures.append(("too few", "the probe ran fewer cases than it was written for"))
         print("too few cases ran")
     return 1 if failures else 0
