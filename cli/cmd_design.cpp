@@ -76,7 +76,8 @@ ComplianceBounds parse_bounds(const std::string& text) {
 
 DesignProblem problem_from(const DesignCliOptions& o) {
   DesignProblem d;
-  const ChamferedParts parts = resolve_chamfered_parts(o.geometry, o.chamfer, "design", parse_number(o.depth_max, "--depth-max"));
+  d.depth_max = parse_number(o.depth_max, "--depth-max");
+  const ChamferedParts parts = resolve_chamfered_parts(o.geometry, o.chamfer, "design", d.depth_max);
   d.g = parts.g;
   d.holes = parts.holes;
   d.chamfer = parts.chamfer;
@@ -84,12 +85,9 @@ DesignProblem problem_from(const DesignCliOptions& o) {
   d.mu = parse_range(o.mu_range, "--mu-range", RangeKind::Friction);
   d.bounds = parse_bounds(o.bounds);
   d.objective = parse_objective(o.objective);
-  d.depth_max = parse_number(o.depth_max, "--depth-max");
   d.steps = static_cast<int>(parse_count(o.steps, "--steps", 1, 100000));
   d.box_points = static_cast<int>(parse_count(o.box_points, "--box-points", 2, 50));
   d.mu_points = static_cast<int>(parse_count(o.mu_points, "--mu-points", 1, 20));
-  if (!std::isfinite(d.depth_max) || !(d.depth_max > 0))
-    throw InputError(fmt::format("--depth-max must be a finite number > 0 (got {})", o.depth_max));
   validate(d);
   return d;
 }
