@@ -212,10 +212,42 @@ double relative_balance(const Model& m, const Solution& sol) {
 
 enum class Check { Ok, NotConverged, NegativeNormal, Pulling, Penetration, KindChanged };
 
+// The checks of a solved set: no inactive site penetrates, no normal force is
+// negative, the contacts push (F_z ≥ 0).
+Check judge(const Model& m, const Solution& sol, std::size_t* offender) {
+  double worst = 0;
+  std::size_t who = kSites;
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (sol.active.contains(kAllSites[i])) continue;
+    const double gap = m.site(sol.q, i, sol.kinds[i]).gap;
+    if (gap < m.gap_floor && gap < worst) worst = gap, who = i;
+  }
+  if (who < kSites) {
+    if (offender) *offender = who;
+    return Check::Penetration;
+  }
+  for (std::size_t i = 0; i < kSites; ++i)
+    if (sol.active.contains(kAllSites[i]) && sol.normal[i] < worst) worst = sol.normal[i], who = i;
+  if (who < kSites) {
+    if (offender) *offender = who;
+    return Check::NegativeNormal;
+  }
+  if (!sol.active.empty() && sol.fz < 0) return Check::Pulling;
+  return Check::Ok;
+}
+
 // Solves an active set from a start and checks the result (insertion.hpp).
 // `offender`: the most penetrating inactive site, or the most negative normal.
 Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, Solution start,
                        Solution& out, int& newton_solves, std::size_t* offender = nullptr) {
+  if (active.empty()) {
+    // No contact: the springs at rest, exactly (Newton would stop at
+    // round-off-sized forces, whose relative balance means nothing).
+    out = Solution{};
+    out.q = m.rest(z_s);
+    out.kinds = m.kinds_at(out.q);
+    return judge(m, out, offender);
+  }
   for (int round = 0; round < 4; ++round) {
     ActiveSetEquations eq(m, active, kinds, z_s);
     const int k = static_cast<int>(eq.sites().size());
@@ -235,30 +267,10 @@ Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, 
     for (int j = 0; j < k; ++j) out.normal[eq.sites()[static_cast<std::size_t>(j)]] = u[3 + j];
     if (relative_balance(m, out) > 1e-10) return Check::NotConverged;
     const Kinds now = m.kinds_at(out.q);
-    if (now != kinds) {  // a corner passed B, or B passed the tip plane: re-solve on the new branch
-      kinds = now;
-      start = out;
-      continue;
-    }
-    double worst = 0;
-    std::size_t who = kSites;
-    for (std::size_t i = 0; i < kSites; ++i) {
-      if (active.contains(kAllSites[i])) continue;
-      const double gap = m.site(out.q, i, kinds[i]).gap;
-      if (gap < m.gap_floor && gap < worst) worst = gap, who = i;
-    }
-    if (who < kSites) {
-      if (offender) *offender = who;
-      return Check::Penetration;
-    }
-    for (std::size_t i : eq.sites())
-      if (out.normal[i] < worst) worst = out.normal[i], who = i;
-    if (who < kSites) {
-      if (offender) *offender = who;
-      return Check::NegativeNormal;
-    }
-    if (k > 0 && out.fz < 0) return Check::Pulling;
-    return Check::Ok;
+    if (now == kinds) return judge(m, out, offender);
+    // A corner passed B, or B passed the tip plane: re-solve on the new branch.
+    kinds = now;
+    start = out;
   }
   return Check::KindChanged;
 }
@@ -289,10 +301,42 @@ ActiveSetSearch search_active_set(const Model& m, SiteSet set, Solution guess, d
       guess.q = out.sol.q;
       guess.deflection = out.sol.deflection;
     } else if (out.last == Check::NegativeNormal) {
-      set.bits = static_cast<std::uint8_t>(set.bits & ~(1u << who));
+      set.erase(kAllSites[who]);
     } else {
       break;
     }
+  }
+  return out;
+}
+
+// The subsets of `candidates` not yet `visited`, nearest to `reference` first
+// (fewest sites added or dropped), each solved from `guess` until one is
+// consistent (found). `pulling`: the first subset whose contacts would have to
+// pull, with its pose (where the pegs stick), when one was met.
+struct SubsetSearch {
+  std::optional<Solution> found;
+  std::optional<Solution> pulling;
+};
+SubsetSearch search_subsets(const Model& m, SiteSet candidates, SiteSet reference, const Solution& guess,
+                            double z_s, const std::vector<SiteSet>& visited, int& newton_solves) {
+  std::vector<std::uint8_t> subsets;
+  for (unsigned b = 0; b < 256; ++b)
+    if ((b & ~candidates.bits) == 0) subsets.push_back(static_cast<std::uint8_t>(b));
+  std::stable_sort(subsets.begin(), subsets.end(), [&](std::uint8_t a, std::uint8_t b) {
+    return std::popcount(static_cast<unsigned>(a ^ reference.bits)) <
+           std::popcount(static_cast<unsigned>(b ^ reference.bits));
+  });
+  SubsetSearch out;
+  for (auto b : subsets) {
+    const SiteSet cand{b};
+    if (std::find(visited.begin(), visited.end(), cand) != visited.end()) continue;
+    Solution sol;
+    const Check c = solve_active_set(m, cand, guess.kinds, z_s, guess, sol, newton_solves);
+    if (c == Check::Ok) {
+      out.found = sol;
+      return out;
+    }
+    if (!out.pulling && c == Check::Pulling) out.pulling = sol;  // sol.active = cand
   }
   return out;
 }
@@ -472,7 +516,14 @@ class IpoptStage {
     o->SetIntegerValue("print_level", 0);
     o->SetStringValue("hessian_approximation", "limited-memory");
     o->SetNumericValue("tol", 1e-8);  // Ipopt names the active set; Newton polishes
+    // Adaptive barrier with Mehrotra's probing oracle: one extra back-solve an
+    // iteration where the default quality-function oracle's golden-section
+    // search makes several. On this 3-variable problem half of Ipopt's time is
+    // fixed cost per MUMPS call (MUMPS 5.5's save/restore bookkeeping) and
+    // Ipopt 3.11's timers (getrusage), not arithmetic (perf), so fewer calls
+    // is what counts: 13 ms a solve against 20 (100 steps, Ipopt at each).
     o->SetStringValue("mu_strategy", "adaptive");
+    o->SetStringValue("mu_oracle", "probing");
     o->SetNumericValue("bound_relax_factor", 0.0);
     o->SetStringValue("honor_original_bounds", "yes");
     o->SetIntegerValue("max_iter", max_iterations);
@@ -641,28 +692,16 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
     named = search.set;
   }
   // Then every subset of the near sites, by how much it differs from Ipopt's.
-  std::vector<std::uint8_t> subsets;
-  for (unsigned b = 0; b < 256; ++b)
-    if ((b & ~near.bits) == 0) subsets.push_back(static_cast<std::uint8_t>(b));
-  std::stable_sort(subsets.begin(), subsets.end(), [&](std::uint8_t a, std::uint8_t b) {
-    return std::popcount(static_cast<unsigned>(a ^ named.bits)) <
-           std::popcount(static_cast<unsigned>(b ^ named.bits));
-  });
-  for (auto b : subsets) {
-    const SiteSet cand{b};
-    if (std::find(visited.begin(), visited.end(), cand) != visited.end()) continue;
-    Solution sol;
-    const Check c = solve_active_set(m, cand, guess.kinds, z_s, guess, sol, stats.newton_solves);
-    if (c == Check::Ok) {
-      res.sliding = true;
-      res.sol = sol;
-      return res;
-    }
-    if (!stuck_pose_found && c == Check::Pulling) {
-      res.sol = sol;
-      stuck_pose_found = true;
-      named = cand;
-    }
+  const SubsetSearch sub = search_subsets(m, near, named, guess, z_s, visited, stats.newton_solves);
+  if (sub.found) {
+    res.sliding = true;
+    res.sol = *sub.found;
+    return res;
+  }
+  if (!stuck_pose_found && sub.pulling) {
+    res.sol = *sub.pulling;
+    stuck_pose_found = true;
+    named = sub.pulling->active;
   }
   res.touching = named.empty() ? near : named;
   if (res.touching.empty())
@@ -678,6 +717,14 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
           guess.q[2], site_names(res.touching)));
     res.sol.deflection = m.deflection_of(res.sol.q);
   }
+  // A mouth site whose edge B is below the peg's tip at the stuck pose (Open:
+  // its gap is +∞) touches nothing there; it carries no force and has no normal.
+  const Kinds at_stuck = m.kinds_at(res.sol.q);
+  for (std::size_t i = 0; i < kSites; ++i)
+    if (at_stuck[i] == ChamferKind::Open) res.touching.erase(kAllSites[i]);
+  if (res.touching.empty())
+    throw SolverError(fmt::format("no checked equilibrium at depth {:.6g}: the stuck pose touches nothing",
+                                  res.sol.q[2]));
   res.sol.active = res.touching;
   return res;
 }

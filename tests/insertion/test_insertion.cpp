@@ -220,6 +220,53 @@ TEST_CASE("continuation and Ipopt at every step reach the same equilibria", "[in
   }
 }
 
+// Found by a random search of compliances (Kx 1..100, Kθ 1e2..1e5, Lc 0..60)
+// and errors in the design box: both failed before the fixes named.
+TEST_CASE("Ipopt at every step from a tilted start with the centre at the tips: the free steps are "
+          "the springs at rest", "[insertion]") {
+  // Newton on the empty set stopped at round-off-sized forces (1e-300) whose
+  // "relative" balance is O(1): the free first step was refused (exit 3).
+  InsertionProblem p = dual_problem();
+  p.g.mu = 0.15;
+  p.compliance = {100, 100, 0};
+  p.error = {-0.3, 0.002};
+  p.steps = 60;
+  const InsertionResult a = insert(p);
+  const InsertionResult b = insert(p, InsertionOptions{true});
+  check_every_step(p, b);
+  REQUIRE(b.steps.size() >= 2);
+  REQUIRE(b.steps[0].active.empty());
+  // The rest pose by hand: S = (ε0, z_S) with Lc = 0 is O itself, θ = θ0.
+  CHECK(b.steps[0].pose.x0 == p.error.eps0);
+  CHECK(b.steps[0].pose.theta == p.error.theta0);
+  CHECK(b.steps[0].wrench.norm() == 0);
+  REQUIRE(a.steps.size() == b.steps.size());
+  for (std::size_t i = 0; i < a.steps.size(); ++i) {
+    INFO("step " << i);
+    CHECK(a.steps[i].active == b.steps[i].active);
+    CHECK(a.steps[i].pose.x0 == Approx(b.steps[i].pose.x0).margin(1e-10));
+  }
+}
+
+TEST_CASE("a stuck step names only sites that touch: a mouth edge below the peg's tip is not a "
+          "contact", "[insertion]") {
+  // The stuck pose put right.inner.mouth's edge below the tip (Open, no
+  // normal), and the wedging test refused its zero normal: InputError out
+  // of insert(), "normal must be a unit vector (got 0, 0)".
+  InsertionProblem p = dual_problem();
+  p.g.mu = 0.16235801561683555;
+  p.compliance = {2.0011275668753452, 125.8617721719928, 5.4005827189038147};
+  p.error = {-0.19797154233170938, -0.00094604640824812809};
+  p.steps = 60;
+  InsertionResult r;
+  REQUIRE_NOTHROW(r = insert(p));
+  check_every_step(p, r);  // every force has a unit normal
+  for (const InsertionStep& s : r.steps)
+    for (Site site : kAllSites)
+      if (s.active.contains(site))
+        CHECK(natural_kind(p.g, p.holes, p.chamfer, s.pose, site) != ChamferKind::Open);
+}
+
 TEST_CASE("single peg, rigid tilt: two-point contact begins where the tilted peg spans the hole "
           "(Whitney: l = c·D/θ in small angle)", "[insertion][whitney]") {
   InsertionProblem p = single_peg_problem();

@@ -122,6 +122,7 @@ struct SiteSet {
   std::uint8_t bits = 0;
   bool contains(Site s) const { return (bits >> index(s)) & 1u; }
   void insert(Site s) { bits = static_cast<std::uint8_t>(bits | (1u << index(s))); }
+  void erase(Site s) { bits = static_cast<std::uint8_t>(bits & ~(1u << index(s))); }
   int size() const;
   bool empty() const { return bits == 0; }
   friend bool operator==(const SiteSet&, const SiteSet&) = default;
