@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fmt/format.h>
 #include <map>
 #include <nlopt.hpp>
@@ -142,6 +143,23 @@ std::string nlopt_status(nlopt::result r) {
   }
 }
 
+// NLopt's C++ vfunc form: plain functions with the evaluator as data. An
+// exception inside one would reach the caller as NLopt's bare "nlopt
+// failure": it is kept, NLopt is stopped, and it is rethrown as it was.
+struct NloptContext {
+  Evaluator* ev;
+  std::exception_ptr error;
+  template <class F>
+  double guarded(F f) {
+    try {
+      return f(*ev);
+    } catch (...) {
+      error = std::current_exception();
+      throw nlopt::forced_stop();
+    }
+  }
+};
+
 // NLopt: DIRECT-L on the penalised objective, then COBYLA with G ≥ 0.
 DesignResult design_nlopt(const DesignProblem& d, const DesignOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -152,27 +170,29 @@ DesignResult design_nlopt(const DesignProblem& d, const DesignOptions& o) {
     return ev.result("nlopt", "no free coordinate", seconds_since(t0));
   }
   ev.f_scale();
-  // NLopt's C++ vfunc form: plain functions with the evaluator as data.
-  struct Ctx {
-    Evaluator* ev;
-  } ctx{&ev};
+  NloptContext ctx{&ev, nullptr};
+  const auto run = [&ctx](nlopt::opt& opt, std::vector<double>& x, double& f) {
+    try {
+      return nlopt_status(opt.optimize(x, f));
+    } catch (const nlopt::roundoff_limited&) {
+      return std::string("roundoff limited");
+    } catch (const nlopt::forced_stop&) {
+      if (ctx.error) std::rethrow_exception(ctx.error);
+      throw;
+    }
+  };
   nlopt::opt global(nlopt::GN_DIRECT_L, n);
   global.set_lower_bounds(std::vector<double>(n, 0.0));
   global.set_upper_bounds(std::vector<double>(n, 1.0));
   global.set_maxeval(o.global_evaluations);
   global.set_min_objective(
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
-        return static_cast<Ctx*>(data)->ev->penalised(x);
+        return static_cast<NloptContext*>(data)->guarded([&](Evaluator& e) { return e.penalised(x); });
       },
       &ctx);
   std::vector<double> x(n, 0.5);
   double f = 0;
-  std::string status;
-  try {
-    status = "DIRECT-L: " + nlopt_status(global.optimize(x, f));
-  } catch (const nlopt::roundoff_limited&) {
-    status = "DIRECT-L: roundoff limited";
-  }
+  std::string status = "DIRECT-L: " + run(global, x, f);
   nlopt::opt local(nlopt::LN_COBYLA, n);
   local.set_lower_bounds(std::vector<double>(n, 0.0));
   local.set_upper_bounds(std::vector<double>(n, 1.0));
@@ -181,20 +201,15 @@ DesignResult design_nlopt(const DesignProblem& d, const DesignOptions& o) {
   local.set_xtol_abs(1e-4);
   local.set_min_objective(
       [](const std::vector<double>& t, std::vector<double>&, void* data) {
-        auto* e = static_cast<Ctx*>(data)->ev;
-        return (*e)(t).peak_fz / e->f_scale();
+        return static_cast<NloptContext*>(data)->guarded([&](Evaluator& e) { return e(t).peak_fz / e.f_scale(); });
       },
       &ctx);
   local.add_inequality_constraint(
       [](const std::vector<double>& t, std::vector<double>&, void* data) {
-        return -(*static_cast<Ctx*>(data)->ev)(t).margin;  // ≤ 0 ⇔ G ≥ 0
+        return static_cast<NloptContext*>(data)->guarded([&](Evaluator& e) { return -e(t).margin; });  // ≤ 0 ⇔ G ≥ 0
       },
       &ctx, 0.0);
-  try {
-    status += "; COBYLA: " + nlopt_status(local.optimize(x, f));
-  } catch (const nlopt::roundoff_limited&) {
-    status += "; COBYLA: roundoff limited";
-  }
+  status += "; COBYLA: " + run(local, x, f);
   return ev.result("nlopt", status, seconds_since(t0));
 }
 
@@ -219,16 +234,13 @@ class DesignNLP : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
-    f = objective(std::vector<double>(x, x + n));
-    return true;
+    return guarded([&] { f = objective(std::vector<double>(x, x + n)); });
   }
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
-    difference(x, n, g, [this](const std::vector<double>& t) { return objective(t); });
-    return true;
+    return guarded([&] { difference(x, n, g, [this](const std::vector<double>& t) { return objective(t); }); });
   }
   bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
-    g[0] = ev_(std::vector<double>(x, x + n)).margin;
-    return true;
+    return guarded([&] { g[0] = ev_(std::vector<double>(x, x + n)).margin; });
   }
   bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
                   Ipopt::Index* row, Ipopt::Index* col, Ipopt::Number* v) override {
@@ -236,14 +248,26 @@ class DesignNLP : public Ipopt::TNLP {
       for (Ipopt::Index i = 0; i < n; ++i) row[i] = 0, col[i] = i;
       return true;
     }
-    difference(x, n, v, [this](const std::vector<double>& t) { return ev_(t).margin; });
-    return true;
+    return guarded([&] { difference(x, n, v, [this](const std::vector<double>& t) { return ev_(t).margin; }); });
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
                          Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {}
+  // An exception inside an evaluation: kept (Ipopt would turn it into a
+  // status), the evaluation reported failed, rethrown after the solve.
+  std::exception_ptr error;
 
  private:
+  template <class F>
+  bool guarded(F f) {
+    try {
+      f();
+      return true;
+    } catch (...) {
+      error = std::current_exception();
+      return false;
+    }
+  }
   double objective(const std::vector<double>& t) { return ev_(t).peak_fz / ev_.f_scale(); }
   template <class F>
   void difference(const Ipopt::Number* x, Ipopt::Index n, Ipopt::Number* out, F f) {
@@ -292,6 +316,7 @@ DesignResult design_ipopt(const DesignProblem& d, const DesignOptions& o) {
   if (app->Initialize("") != Ipopt::Solve_Succeeded) throw SolverError("Ipopt could not be initialised");
   Ipopt::SmartPtr<DesignNLP> nlp = new DesignNLP(ev);
   const auto status = app->OptimizeTNLP(nlp);
+  if (nlp->error) std::rethrow_exception(nlp->error);
   return ev.result("ipopt", ipopt_status(status), seconds_since(t0));
 }
 
