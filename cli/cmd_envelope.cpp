@@ -19,6 +19,7 @@
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
+#include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
 namespace {
@@ -40,16 +41,16 @@ struct SolverRun {
   double deviation = 0, deviation_grid = 0;
 };
 
+// "a,b,c" by the list rules of --wrench (wrench_csv.hpp's split_fields: blanks
+// around a field and quotes allowed; an empty field, as in "a,,b" or "a,", is
+// refused by parse_ratio), each a ratio ("inf" allowed).
 std::vector<double> parse_list(const std::string& text, const std::string& what) {
+  const auto fields = split_fields(text);
+  if (!fields) throw InputError(fmt::format("{} must be a list of ratios like 0.5,1,inf (got '{}')", what, echo(text)));
+  if (fields->size() > 64)
+    throw InputError(fmt::format("{} lists {} values; at most 64 are drawn", what, fields->size()));
   std::vector<double> out;
-  std::size_t start = 0;
-  while (true) {  // "a,b,,c" and a trailing comma are errors, not skipped
-    const auto comma = text.find(',', start);
-    out.push_back(parse_ratio(text.substr(start, comma == std::string::npos ? comma : comma - start), what));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (out.size() > 64) throw InputError(fmt::format("{} lists {} values; at most 64 are drawn", what, out.size()));
+  for (std::string_view f : *fields) out.push_back(parse_ratio(std::string(f), what));
   return out;
 }
 
