@@ -58,7 +58,7 @@ std::string to_csv(const InsertionResult& r) {
 const char* kStateColours[] = {"#e8f1fa", "#fdebd0", "#e8f6e8", "#f5e6f5", "#fff8dc", "#eaeaea", "#fde2e2"};
 
 // Figure 1: Fz, Fx and M/r against depth over bands coloured by state.
-void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std::string& path) {
+void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std::string& path, PlotFormat format) {
   Plot plot(fmt::format("Insertion: Kx = {}, Ktheta = {}, Lc = {}, eps0 = {}, theta0 = {} -> {} at l = {:.4g}",
                         p.compliance.kx, p.compliance.ktheta, p.compliance.lc, p.error.eps0,
                         p.error.theta0, outcome_name(r.outcome), r.depth));
@@ -100,11 +100,11 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
                   "dt 2 lw 2 lc rgb '#000000'");
     plot.point(r.depth, r.steps.back().wrench[1], std::string(outcome_name(r.outcome)), true);
   }
-  plot.render(path);
+  plot.render(path, format);
 }
 
 // Figure 2: the wrench point (X, Y) over the jamming diagram of each state.
-void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std::string& path) {
+void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std::string& path, PlotFormat format) {
   Plot plot("Wrench point path over the states' jamming diagrams");
   const double xl = 1 / p.g.mu;
   std::map<std::string, std::vector<Eigen::Vector2d>> paths;
@@ -151,7 +151,7 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
   if (r.outcome != InsertionOutcome::Inserted && end.diagram_point)
     plot.point(end.diagram_point->x(), end.diagram_point->y(),
                fmt::format("{} (l = {:.3g})", outcome_name(r.outcome), end.pose.l));
-  plot.render(path);
+  plot.render(path, format);
 }
 
 std::string summary(const InsertionResult& r) {
@@ -165,13 +165,8 @@ std::string summary(const InsertionResult& r) {
   return s;
 }
 
-std::string figure_path(const std::string& path, int n) {
-  // The first figure at the path, the second beside it: a.svg -> a-diagram.svg.
-  if (n == 1) return path;
-  const auto dot = path.rfind('.');
-  if (dot == std::string::npos) return path + "-diagram";
-  return path.substr(0, dot) + "-diagram" + path.substr(dot);
-}
+// Figure 2 goes beside figure 1: a.svg -> a-diagram.svg.
+constexpr const char* kDiagramSuffix = "-diagram";
 
 void add_insert(CLI::App& app) {
   auto o = std::make_shared<InsertOptions>();
@@ -202,12 +197,18 @@ void add_insert(CLI::App& app) {
       ->type_name("FILE");
   cmd->add_option("--png", o->png, "the same figures as PNG")->type_name("FILE");
   cmd->callback([o] {
+    OutputPlan plan;  // every destination checked before the run: no partial output
+    plan.add("--json", o->json);
+    plan.add("--csv", o->csv);
+    plan.add_plot_set("--svg", o->svg, PlotFormat::Svg, {kDiagramSuffix});
+    plan.add_plot_set("--png", o->png, PlotFormat::Png, {kDiagramSuffix});
+    plan.check();
     const InsertionProblem p = problem_from(*o);
     const InsertionResult r = insert(p, o->solver);
-    for (const auto& path : {o->svg, o->png})
+    for (const auto& [path, format] : {std::pair{o->svg, PlotFormat::Svg}, std::pair{o->png, PlotFormat::Png}})
       if (!path.empty()) {
-        plot_forces(p, r, figure_path(path, 1));
-        plot_diagram(p, r, figure_path(path, 2));
+        plot_forces(p, r, path, format);
+        plot_diagram(p, r, sibling_path(path, kDiagramSuffix), format);
       }
     if (!o->csv.empty()) write_output(o->csv, to_csv(r));
     if (!o->json.empty()) write_output(o->json, insertion_json(p, r).dump(2) + "\n");

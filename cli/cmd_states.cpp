@@ -244,6 +244,12 @@ void add_states(CLI::App& app) {
   cmd->callback([o] {
     if ((!o->svg.empty() || !o->png.empty()) && o->depth_range.empty())
       throw InputError("--svg and --png draw the mode map: they need --depth-range A:B");
+    OutputPlan plan;  // every destination checked before the work: no partial output
+    plan.add("--json", o->json);
+    plan.add("--csv", o->csv);
+    plan.add_plot("--svg", o->svg, PlotFormat::Svg);
+    plan.add_plot("--png", o->png, PlotFormat::Png);
+    plan.check();
     const StatesResult r = compute(*o);
     if (!o->svg.empty()) plot_map(r, o->svg, PlotFormat::Svg);
     if (!o->png.empty()) plot_map(r, o->png, PlotFormat::Png);

@@ -97,13 +97,21 @@ std::string csv_row(std::uint64_t i, const SampleInputs& in, const SampleResult&
   return row + "\n";
 }
 
-// "a/b.svg" + "-depth" → "a/b-depth.svg".
-std::string with_suffix(const std::string& path, std::string_view suffix) {
-  const auto dot = path.rfind('.');
-  const auto slash = path.rfind('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
-    return path + std::string(suffix);
-  return path.substr(0, dot) + std::string(suffix) + path.substr(dot);
+// The figures beside the first (sibling_path): the depth histogram, and with
+// a compliance the peak-force histogram.
+std::vector<std::string> figure_suffixes(const Study& st) {
+  if (st.compliance) return {"-depth", "-force"};
+  return {"-depth"};
+}
+
+// Every destination of a run, checked before the work: no partial output.
+void check_outputs(const ToleranceOptions& o, const Study& st) {
+  OutputPlan plan;
+  plan.add("--json", o.json);
+  plan.add("--csv", o.csv);
+  plan.add_plot_set("--svg", o.svg, PlotFormat::Svg, figure_suffixes(st));
+  plan.add_plot_set("--png", o.png, PlotFormat::Png, figure_suffixes(st));
+  plan.check();
 }
 
 // A histogram of equal bins over [0, range] as the outline of its bars.
@@ -124,7 +132,8 @@ std::vector<Eigen::Vector2d> histogram_steps(const std::vector<std::uint64_t>& h
 // insertion's failure rate), the histogram of the two-point depth (wedging /
 // not wedging) to PATH-depth.EXT, and with a compliance the histogram of the
 // peak insertion force to PATH-force.EXT.
-void render_figures(const Study& st, const Tally& t, const Summary& s, const std::string& path) {
+void render_figures(const Study& st, const Tally& t, const Summary& s, const std::string& path,
+                    PlotFormat format) {
   const bool insertion = st.compliance.has_value();
   Plot rates(insertion ? "Insertion failure rate (does not enter, jammed, wedged) by input decile"
                        : "Failure rate (does not enter, jams, wedges) by input decile");
@@ -140,13 +149,13 @@ void render_figures(const Study& st, const Tally& t, const Summary& s, const std
     }
     rates.curve(pts, std::string(input_key(in.input)));
   }
-  rates.render(path);
+  rates.render(path, format);
 
   Plot depth("Depth at which two-point contact forms");
   depth.set_axis_labels("depth", "samples per bin");
   depth.curve(histogram_steps(t.depth_wedges, st.depth_range()), "can wedge");
   depth.curve(histogram_steps(t.depth_no_wedge, st.depth_range()), "cannot wedge");
-  depth.render(with_suffix(path, "-depth"));
+  depth.render(sibling_path(path, figure_suffixes(st)[0]), format);
 
   if (!st.compliance) return;
   const double top = st.compliance->force_max;
@@ -155,14 +164,14 @@ void render_figures(const Study& st, const Tally& t, const Summary& s, const std
                                            : std::string()));
   force.set_axis_labels("peak insertion force F_z", "samples per bin");
   force.curve(histogram_steps(t.peak_force, top), "inserted, jammed or wedged");
-  force.render(with_suffix(path, "-force"));
+  force.render(sibling_path(path, figure_suffixes(st)[1]), format);
 }
 
 void write_report(const Study& st, std::uint64_t samples, std::uint64_t seed, const Tally& t,
                   const ToleranceOptions& o) {
   const Summary s = summarise(st, t);
-  if (!o.svg.empty()) render_figures(st, t, s, o.svg);
-  if (!o.png.empty()) render_figures(st, t, s, o.png);
+  if (!o.svg.empty()) render_figures(st, t, s, o.svg, PlotFormat::Svg);
+  if (!o.png.empty()) render_figures(st, t, s, o.png, PlotFormat::Png);
   if (!o.json.empty()) write_output(o.json, report_json(st, samples, seed, t, s).dump(2) + "\n");
   if (o.json != "-") std::cout << report_text(st, samples, seed, t, s);
 }
@@ -183,6 +192,7 @@ void run_study(const ToleranceOptions& o) {
       throw InputError("--shard writes a partial result; draw figures after 'tolerance merge'");
     range = shard_range(samples, shard->first, shard->second);
   }
+  check_outputs(o, st);
   std::string csv;
   EachSample each;
   if (!o.csv.empty()) {
@@ -268,6 +278,7 @@ void merge_parts(const ToleranceOptions& o) {
   if (total->samples != samples)
     throw InputError(fmt::format("tolerance merge: the shards hold {} samples, the run has {}",
                                  total->samples, samples));
+  check_outputs(o, *st);
   write_report(*st, samples, seed, *total, o);
 }
 

@@ -183,6 +183,29 @@ void OutputPlan::add_plot(std::string option, std::string path, PlotFormat forma
   add(std::move(option), std::move(path));
 }
 
+std::string sibling_path(const std::string& path, std::string_view suffix) {
+  const auto dot = path.rfind('.');
+  const auto slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return path + std::string(suffix);
+  return path.substr(0, dot) + std::string(suffix) + path.substr(dot);
+}
+
+void OutputPlan::add_plot_set(const std::string& option, const std::string& path, PlotFormat format,
+                              const std::vector<std::string>& suffixes) {
+  if (path.empty()) return;
+  struct stat st {};
+  const bool special = path == "-" || (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode));
+  if (special) {
+    std::string names = "FILE";
+    for (const auto& s : suffixes) names += ", FILE" + s;
+    throw InputError(fmt::format("{} draws {} figures ({}): give a file name, not {}", option,
+                                 suffixes.size() + 1, names, path == "-" ? "standard output" : quote(path)));
+  }
+  add_plot(option, path, format);
+  for (const auto& s : suffixes) add_plot(option, sibling_path(path, s), format);
+}
+
 void OutputPlan::check() const {
   struct Seen {
     std::string option, key;

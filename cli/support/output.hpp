@@ -58,6 +58,11 @@ class OutputPlan {
   void add(std::string option, std::string path);
   // Adds a plot destination whose extension must match the format.
   void add_plot(std::string option, std::string path, PlotFormat format);
+  // Adds the figures of an option that draws several: the first at `path`, one
+  // more at sibling_path(path, s) for each suffix s. "-", a device or a FIFO
+  // cannot take several images: InputError naming the option.
+  void add_plot_set(const std::string& option, const std::string& path, PlotFormat format,
+                    const std::vector<std::string>& suffixes);
   // Throws InputError when a destination cannot be written (missing or
   // unwritable directory, a directory, a block device or socket), when a plot
   // file name does not match its format, or when two options write to the
@@ -70,6 +75,10 @@ class OutputPlan {
   };
   std::vector<Entry> entries_;
 };
+
+// The path of a further figure beside `path`: "a/b.svg" + "-depth" gives
+// "a/b-depth.svg" (a dot in a directory name is not an extension).
+std::string sibling_path(const std::string& path, std::string_view suffix);
 
 // Checks one destination as OutputPlan::check does (throws InputError).
 void check_output_path(const std::string& path, const std::string& option);

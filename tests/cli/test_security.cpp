@@ -439,3 +439,41 @@ TEST_CASE("items 5, 11, 15: the checker's readers are capped, its counts use the
   REQUIRE(r.status == 2);
   REQUIRE_THAT(r.err, Contains("cannot write nodir/x.txt"));
 }
+
+TEST_CASE("item 4: insert, states and tolerance check every destination before the work: no partial output") {
+  const fs::path d = fresh_dir("partial");
+  const std::string svg = (d / "f.svg").string(), bad = (d / "nodir" / "x.json").string();
+  const std::string study = std::string(DUALPEG_SOURCE_DIR) + "/examples/tolerance/dowel-pins-h7h6.toml";
+  const std::vector<std::vector<std::string>> runs = {
+      {"insert", "--D", "10.05", "--chamfer", "0.5", "--compliance", "10,1e4,50", "--error", "0.3,0.002",
+       "--depth-max", "2", "--steps", "10", "--svg", svg, "--json", bad},
+      {"states", "--D", "10.05", "--depth-range", "1:5", "--samples", "50", "--svg", svg, "--json", bad},
+      {"tolerance", study, "--samples", "200", "--svg", svg, "--json", bad},
+  };
+  for (const auto& argv : runs) {
+    INFO(argv[0]);
+    const auto r = run_argv(argv);
+    REQUIRE(r.status == 2);
+    REQUIRE_THAT(r.err, Contains("No such file or directory"));
+    REQUIRE(r.out.empty());
+    REQUIRE(listing(d).empty());  // the figure was not drawn before the JSON failed
+  }
+  // Several figures from one flag need a file name: a device, a FIFO or stdout
+  // cannot hold them (states draws one, so /dev/null is fine there).
+  for (const auto& argv : std::vector<std::vector<std::string>>{
+           {"insert", "--D", "10.05", "--chamfer", "0.5", "--compliance", "10,1e4,50", "--depth-max", "2",
+            "--svg", "/dev/null"},
+           {"tolerance", study, "--samples", "200", "--png", "-"}}) {
+    INFO(argv[0]);
+    const auto r = run_argv(argv);
+    REQUIRE(r.status == 2);
+    REQUIRE_THAT(r.err, Contains("figures (FILE, FILE-"));
+  }
+  REQUIRE(run_argv({"states", "--D", "10.05", "--depth-range", "1:5", "--samples", "50", "--svg", "/dev/null"}).status == 0);
+  // The further figures go beside the first; a dot in a directory is not an extension.
+  fs::create_directories(d / "run.v2");
+  const auto r = run_argv({"insert", "--D", "10.05", "--chamfer", "0.5", "--compliance", "10,1e4,50",
+                           "--depth-max", "2", "--steps", "10", "--svg", (d / "run.v2" / "f.svg").string()});
+  REQUIRE(r.status == 0);
+  REQUIRE(listing(d / "run.v2") == std::vector<std::string>{"f-diagram.svg", "f.svg"});
+}
