@@ -42,7 +42,7 @@ void BM_Insert(benchmark::State& state) {
   dualpeg::InsertionResult r;
   for (auto _ : state) {
     r = dualpeg::insert(p, o);
-    benchmark::DoNotOptimize(r.peak_fz);
+    benchmark::DoNotOptimize(r.steps.data());
   }
   report(state, r);
 }

@@ -4,6 +4,8 @@
 // 50 ms (benchmarks/results/states.md).
 #include <benchmark/benchmark.h>
 
+#include "opaque.hpp"
+
 #include "dualpeg/state_wedging.hpp"
 
 namespace {
@@ -31,8 +33,7 @@ void BM_LargestTilt(benchmark::State& state) {
   const Geometry g = pegs();
   double l = 5.0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(l);
-    benchmark::DoNotOptimize(largest_tilt(g, kHoles, l, Tilt::Plus));
+    benchmark::DoNotOptimize(largest_tilt(g, kHoles, bench::opaque(l), Tilt::Plus));
   }
 }
 BENCHMARK(BM_LargestTilt);
@@ -42,8 +43,7 @@ void BM_LargestTiltShallow(benchmark::State& state) {
   const Geometry g = pegs();
   double l = 0.5;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(l);
-    benchmark::DoNotOptimize(largest_tilt(g, kHoles, l, Tilt::Plus));
+    benchmark::DoNotOptimize(largest_tilt(g, kHoles, bench::opaque(l), Tilt::Plus));
   }
 }
 BENCHMARK(BM_LargestTiltShallow);
@@ -52,8 +52,7 @@ void BM_FormingDepth(benchmark::State& state) {
   const Geometry g = pegs();
   double theta = 0.004;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(theta);
-    benchmark::DoNotOptimize(forming_depth(g, kHoles, theta));
+    benchmark::DoNotOptimize(forming_depth(g, kHoles, bench::opaque(theta)));
   }
 }
 BENCHMARK(BM_FormingDepth);
