@@ -1,0 +1,193 @@
+// Judge of a claim about the model lines: a slope that depends on a load
+// ratio, a constant slope, a slide region that shrinks, a fan of lines through
+// one point (cone, apex), lines homogeneous in the wrench. Claims decided on
+// samples (least, wedging): sampled_claim.cpp.
+#include <fmt/format.h>
+
+#include "judge.hpp"
+
+namespace dualpeg::verify {
+
+using namespace GiNaC;
+
+namespace {
+
+// "2.4:k": the section and the parameter (any declared name).
+std::pair<std::string, symbol> split_on(const std::string& o) {
+  const auto c = o.rfind(':');
+  return {o.substr(0, c), ex_to<symbol>(symbol_table().at(o.substr(c + 1)))};
+}
+
+// Sign of e on the valid geometries (μ, l, r… > 0, Sp ≥ r1 + r2, k, q ≥ 0):
+// −1/+1 when every coefficient of numerator and denominator (in positive
+// variables) has one sign, 0 when this test cannot decide.
+int proved_sign(const ex& e, Pegs pegs) {
+  const auto& s = symbols();
+  const symbol gap("s");
+  ex x = in_model_terms(e, pegs);
+  x = normal(x.subs(s.Sp == (pegs == Pegs::Equal ? 2 * s.r : s.r1 + s.r2) + gap));
+  const auto poly_sign = [&](const ex& p) {
+    const ex ex_p = expand(p);
+    int sg = 0;
+    const auto term_sign = [&](const ex& t) {
+      ex c = t;
+      for (const auto& v : lst{s.mu, s.l, s.r, s.r1, s.r2, gap, s.k, s.q})
+        c = c.subs(v == 1);  // a monomial's numeric coefficient
+      c = evalf(c);
+      if (!is_a<numeric>(c)) return 0;
+      return ex_to<numeric>(c).is_positive() ? 1 : ex_to<numeric>(c).is_negative() ? -1 : 0;
+    };
+    if (is_a<add>(ex_p)) {
+      for (std::size_t i = 0; i < ex_p.nops(); ++i) {
+        const int t = term_sign(ex_p.op(i));
+        if (t == 0 || (sg != 0 && t != sg)) return 0;
+        sg = t;
+      }
+      return sg;
+    }
+    return term_sign(ex_p);
+  };
+  const int n = poly_sign(numer(x)), d = poly_sign(denom(x));
+  return n * d;
+}
+
+}  // namespace
+
+void judge_claim(const Context& cx, const Step& st, StepResult& res) {
+  res.printed_latex = st.text;
+  res.printed_text = st.text;
+  const auto& s = symbols();
+  std::string derived, note;
+  bool ok = true;
+  if (st.claim == "least" || st.claim == "wedging") {
+    judge_sampled_claim(cx, st, res);
+    return;
+  }
+  if (st.claim == "slope-depends" || st.claim == "shrinks" || st.claim == "cone") {
+    for (const auto& o : st.on) {
+      const auto [name, p] = split_on(o);
+      const Section& sec = cx.section_of(st, name);
+      const Pegs pegs = sec.file->pegs;
+      const SymbolicLine& L = sec.line_plus;
+      if (st.claim == "slope-depends") {
+        const ex dm = in_model_terms(diff(L.m, p), pegs);
+        const bool dep = !is_identically_zero(dm);
+        ok = ok && dep;
+        derived = append(derived, fmt::format("{}: dm/d{} = {}", name, to_text(p),
+                                              to_text(readable(dm, {}))));
+      } else if (st.claim == "shrinks") {
+        // Both tilt lines over |X| <= 1/mu: area = (2/mu)(c+ - c-) while c+ > c-.
+        const ex area = 2 / s.mu * (sec.line_plus.c - sec.line_minus.c);
+        const ex da = in_model_terms(diff(area, p), pegs);
+        const int sg = proved_sign(da, pegs);
+        ok = ok && sg < 0;
+        derived = append(derived, fmt::format("{}: d(area)/d{} = {} ({})", name, to_text(p),
+                                              to_text(readable(da, {})),
+                                              sg < 0   ? "< 0 on all valid geometries"
+                                              : sg > 0 ? "> 0"
+                                                       : "sign not decided"));
+      } else {
+        const ex x0 = normal(-diff(L.c, p) / diff(L.m, p));
+        const bool apex = is_identically_zero(in_model_terms(diff(x0, p), pegs));
+        ok = ok && apex;
+        const ex y0 = in_model_terms(L.m * x0 + L.c, pegs);
+        derived = append(derived, apex ? fmt::format("{}: fan in {} through ({}, {})", name,
+                                                     to_text(p), to_text(normal(x0)),
+                                                     to_text(readable(y0, with_lambda(pegs))))
+                                       : fmt::format("{}: the lines in {} share no point", name,
+                                                     to_text(p)));
+      }
+    }
+    note = st.claim == "shrinks" ? "area of the slide region between the two tilt lines, "
+                                   "(2/mu)(c+ - c-), while it is not empty"
+                                 : "";
+  } else if (st.claim == "constant-slope") {
+    for (const auto& name : st.sections) {
+      const Section& sec = cx.section_of(st, name);
+      const Pegs pegs = sec.file->pegs;
+      const SymbolicLine& L = sec.line_plus;
+      // The slope is constant when no parameter of the contacts' ties
+      // (the load split k, q … of the section) occurs in it.
+      bool constant = true;
+      for (const auto& c : sec.plus)
+        for (const_preorder_iterator it = c.ratio.preorder_begin(); it != c.ratio.preorder_end(); ++it)
+          if (is_a<symbol>(*it) && L.m.has(*it)) constant = false;
+      const bool parallel =
+          is_identically_zero(in_model_terms(L.m - sec.line_minus.m, pegs));
+      ok = ok && constant && parallel;
+      derived = append(derived, fmt::format("{}: m = {} for both tilts{}", name,
+                                            to_text(readable(L.m, with_lambda(pegs))),
+                                            constant && parallel ? "" : " (NOT)"));
+    }
+  } else if (st.claim == "homogeneous") {
+    const symbol t("t");
+    for (const auto& name : st.sections) {
+      const Section& sec = cx.section_of(st, name);
+      for (const SymbolicLine* L : {&sec.line_plus, &sec.line_minus}) {
+        const ex R = L->vertical ? ex(s.Fx - L->x * s.Fz) : ex(s.M - L->moment(s.r));
+        const ex Rt = R.subs(lst{s.Fx == t * s.Fx, s.Fz == t * s.Fz, s.M == t * s.M});
+        ok = ok && is_identically_zero(Rt - t * R);
+      }
+    }
+    derived = ok ? "each line's relation in (Fx, Fz, M) is homogeneous of degree 1: the point "
+                   "(Fx/Fz, M/(r Fz)) alone decides"
+                 : "a line is not homogeneous in the wrench";
+  } else if (st.claim == "apex") {
+    const Section& sec = cx.section_of(st, st.sections[0]);
+    const Pegs pegs = sec.file->pegs;
+    const auto apexes = [&]() {
+      std::vector<std::pair<ex, ex>> out;
+      for (const SymbolicLine* L : {&sec.line_plus, &sec.line_minus})
+        for (const auto& fan : st.fans) {
+          const symbol p = ex_to<symbol>(symbol_table().at(fan));
+          const ex x0 = normal(-diff(L->c, p) / diff(L->m, p));
+          out.emplace_back(in_model_terms(x0, pegs), in_model_terms(L->m * x0 + L->c, pegs));
+        }
+      return out;
+    }();
+    const auto judge = [&](bool corrected) {
+      exmap names;
+      for (const auto& id : st.rests_on)
+        for (const auto& eq : corrected ? cx.state(id).corrected : cx.state(id).printed)
+          if (is_a<symbol>(eq.lhs)) names[eq.lhs] = eq.last();
+      bool all = true;
+      std::string which;
+      for (std::size_t i = 0; i < st.points.size(); ++i) {
+        const ex px = in_model_terms(st.points[i].first.subs(names), pegs);
+        const ex py = in_model_terms(st.points[i].second.subs(names), pegs);
+        bool hit = false;
+        for (const auto& [ax, ay] : apexes)
+          if (is_identically_zero(px - ax) && is_identically_zero(py - ay)) hit = true;
+        all = all && hit;
+        if (!hit) which = append(which, st.point_text[i]);
+      }
+      return std::pair{all, which};
+    };
+    const auto [printed_ok, missed] = judge(false);
+    const auto [corrected_ok, missed_c] = judge(true);
+    ok = printed_ok;
+    res.corrected_holds = corrected_ok;
+    for (std::size_t i = 0; i < apexes.size(); ++i)
+      derived = append(derived, fmt::format("{} tilt, fan in {}: apex ({}, {})",
+                                            i < st.fans.size() ? "+" : "-",
+                                            st.fans[i % st.fans.size()],
+                                            to_text(readable(apexes[i].first, with_lambda(pegs))),
+                                            to_text(readable(apexes[i].second, with_lambda(pegs)))));
+    if (!printed_ok)
+      note = fmt::format("not an apex of the model fans: {}", missed);
+    if (!printed_ok && !corrected_ok)
+      note = append(note, fmt::format("with the corrected premises still not: {}", missed_c));
+    // Inheritance for claims: judged with the corrected premises.
+    res.holds = ok;
+    res.derived_text = derived;
+    res.derived_latex = derived;
+    res.note = note;
+    return;
+  }
+  res.holds = ok;
+  res.derived_text = derived;
+  res.derived_latex = derived;
+  res.note = note;
+}
+
+}  // namespace dualpeg::verify
