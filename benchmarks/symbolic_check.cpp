@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       v[s.id] = {{"holds", s.holds},
                  {"follows", opt(s.follows)},
                  {"corrected_holds", opt(s.corrected_holds)},
-                 {"inheritance", s.inheritance}};
+                 {"inheritance", verify::inheritance_name(s.inheritance)}};
     write(args[2], v);
   }
   const auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };

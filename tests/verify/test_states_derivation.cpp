@@ -190,7 +190,7 @@ TEST_CASE("states: the small-angle forms are the limits of lib's exact gaps") {
   int forms = 0;
   for (const auto& f : derivation().files)
     for (const auto& st : f.steps) {
-      if (st.kind != Kind::Approximation) continue;
+      if (st.kind() != Kind::Approximation) continue;
       ++forms;
       const std::string name = st.rests_on[0].substr(4);  // "gap:lot" → "lot"
       const std::map<std::string, std::string> sites = {

@@ -5,6 +5,9 @@
 
 #include <fmt/format.h>
 
+#include <ostream>
+#include <variant>
+
 #include "dualpeg/errors.hpp"
 #include "judge/judge.hpp"
 
@@ -12,41 +15,28 @@ namespace dualpeg::verify {
 
 namespace {
 
-// The judge of st's kind, on the shared context.
-void judge(const Context& cx, const SectionFile& f, const Step& st, StepResult& res,
-           State& state) {
-  switch (st.kind) {
-    case Kind::Row: judge_row(cx, f, st, res, state); break;
-    case Kind::Convention: judge_convention(cx, f, st, res); break;
-    case Kind::Arms: judge_arms(cx, f, st, res, state); break;
-    case Kind::Consequence: judge_consequence(cx, f, st, res, state); break;
-    case Kind::Definition: judge_definition(cx, f, st, res, state); break;
-    case Kind::Claim: judge_claim(cx, st, res); break;
-    case Kind::Approximation: judge_approximation(cx, f, st, res, state); break;
-  }
-}
-
 // What the failing direct premises of st do to it: it inherits their error
 // (follows from them as printed), recovers (holds all the same), or makes a
 // new one. A row, convention or arms step rests on nothing.
 void mark_inheritance(const Context& cx, const Step& st, StepResult& res) {
   for (const auto& id : st.rests_on)
     if (!cx.state(id).holds) res.failed_premises.push_back(id);
+  const Kind kind = st.kind();
   if (res.failed_premises.empty() &&
-      (res.holds || st.kind == Kind::Row || st.kind == Kind::Convention || st.kind == Kind::Arms))
+      (res.holds || kind == Kind::Row || kind == Kind::Convention || kind == Kind::Arms))
     return;
   const std::string from = fmt::format("{}", fmt::join(res.failed_premises, ", "));
   if (res.failed_premises.empty()) {
-    res.inheritance = "new error";
+    res.inheritance = Inheritance::NewError;
   } else if (res.holds) {
-    res.inheritance = "recovers";
+    res.inheritance = Inheritance::Recovers;
     res.note = append(res.note, "recovers from the error of " + from);
-  } else if (st.kind == Kind::Claim ? res.corrected_holds.value_or(false)
-                                    : res.follows.value_or(false)) {
-    res.inheritance = "inherits";
+  } else if (kind == Kind::Claim ? res.corrected_holds.value_or(false)
+                                 : res.follows.value_or(false)) {
+    res.inheritance = Inheritance::Inherits;
     res.note = append(res.note, "inherits the error of " + from);
   } else {
-    res.inheritance = "new error";
+    res.inheritance = Inheritance::NewError;
     res.note = append(res.note, "a new error besides that of " + from);
   }
 }
@@ -55,13 +45,14 @@ StepResult check_step(Context& cx, const SectionFile& f, const Step& st) {
   StepResult res;
   res.id = st.id;
   res.section = st.section;
-  res.kind = st.kind_text;
+  res.kind = st.kind();
   res.where = st.where;
   res.printed_latex = st.latex;
   res.printed_text = st.printed_text;
   res.unparsed = st.unparsed;
   State state = State::of(f, st);
-  judge(cx, f, st, res, state);
+  // The judge of st's kind (judge.hpp), on the shared context.
+  std::visit([&](const auto& kind) { judge(cx, f, st, kind, res, state); }, st.body);
   state.holds = res.holds;
   if (res.holds) state.corrected = st.printed;
   mark_inheritance(cx, st, res);
@@ -70,6 +61,20 @@ StepResult check_step(Context& cx, const SectionFile& f, const Step& st) {
 }
 
 }  // namespace
+
+std::string_view inheritance_name(Inheritance i) {
+  switch (i) {
+    case Inheritance::None: return "";
+    case Inheritance::Inherits: return "inherits";
+    case Inheritance::Recovers: return "recovers";
+    case Inheritance::NewError: return "new error";
+  }
+  return "?";
+}
+bool operator==(Inheritance i, std::string_view name) { return inheritance_name(i) == name; }
+std::ostream& operator<<(std::ostream& os, Inheritance i) {
+  return os << '"' << inheritance_name(i) << '"';
+}
 
 SymbolicLine model_line(const SectionFile& f, bool minus) {
   if (f.contacts.empty())
@@ -122,7 +127,7 @@ LatexSummary CheckReport::latex() const {
         ++out.disagree;
         out.disagreeing.push_back(&r);
       }
-    } else if (r.kind == "claim") {
+    } else if (r.kind == Kind::Claim) {
       ++out.no_latex;
     } else {
       ++out.unreadable;

@@ -181,7 +181,7 @@ std::vector<Quantity> quantities(const SectionFile& f, bool& needs_greek) {
     NumericResult base;
     base.id = st.id;
     base.section = f.section;
-    if (st.kind == Kind::Consequence && st.closed_form) {
+    if (const auto* c = std::get_if<Step::Consequence>(&st.body); c && c->closed_form) {
       const LineForm L = line_of(st.printed[0], f.pegs, {});
       if (L.vertical) {
         base.quantity = std::string("x");  // not = "x": GCC 12 -Wrestrict false positive (bug 105329)
@@ -196,32 +196,36 @@ std::vector<Quantity> quantities(const SectionFile& f, bool& needs_greek) {
             [](const Evaluated& e) { return e.printed.intercept; });
       }
     }
-    if (st.kind != Kind::Definition) continue;
+    const auto* def = std::get_if<Step::Definition>(&st.body);
+    if (!def) continue;
+    const Step::Definition& d = *def;
     const std::string name = to_text(st.printed[0].lhs);
     const bool greek = name == "alpha" || name == "beta" || name == "gamma" || name == "zeta";
     // α … ζ of the "+" line; and the other tilt's line quantities (§2.2: c = −λ)
     // against the numeric "−" line and paper.hpp's rule printed_other_tilt.
-    if (!greek && !st.minus_tilt) continue;
-    if (st.meaning != "value" && st.meaning != "intercept" && st.meaning != "x-crossing") continue;
-    base.quantity = st.meaning;
-    if (st.minus_tilt && !model_minus) model_minus = model_line(f, true);
-    const SymbolicLine& L = st.minus_tilt ? *model_minus : model;
-    const bool minus = st.minus_tilt;
+    if (!greek && !d.minus_tilt) continue;
+    if (d.meaning != Meaning::Value && d.meaning != Meaning::Intercept &&
+        d.meaning != Meaning::XCrossing)
+      continue;
+    base.quantity = std::string(meaning_name(d.meaning));
+    if (d.minus_tilt && !model_minus) model_minus = model_line(f, true);
+    const SymbolicLine& L = d.minus_tilt ? *model_minus : model;
+    const bool minus = d.minus_tilt;
     // The quantity of a line (m, c) in the step's meaning.
     std::function<double(double, double, const std::array<double, 8>&)> of;
     ex derived;
-    const double sg = st.sign;
-    if (st.meaning == "value") {
-      const Compiled at(in_model_terms(st.at, f.pegs), vars);
-      derived = st.sign * (L.m * st.at + L.c);
+    const double sg = d.sign;
+    if (d.meaning == Meaning::Value) {
+      const Compiled at(in_model_terms(d.at, f.pegs), vars);
+      derived = d.sign * (L.m * d.at + L.c);
       of = [at, sg](double m, double c, const std::array<double, 8>& v) {
         return sg * (m * at(v.data()) + c);
       };
-    } else if (st.meaning == "intercept") {
-      derived = st.sign * L.c;
+    } else if (d.meaning == Meaning::Intercept) {
+      derived = d.sign * L.c;
       of = [sg](double, double c, const std::array<double, 8>&) { return sg * c; };
     } else {
-      derived = st.sign * (-L.c / L.m);
+      derived = d.sign * (-L.c / L.m);
       of = [sg](double m, double c, const std::array<double, 8>&) { return -sg * c / m; };
     }
     const Want want = [of, minus](const Evaluated& e) {
@@ -265,7 +269,8 @@ std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
     bool needs_greek = false;
     const std::vector<Quantity> qs = quantities(f, needs_greek);
     bool needs_minus = false;
-    for (const auto& st : f.steps) needs_minus = needs_minus || st.minus_tilt;
+    for (const auto& st : f.steps)
+      if (const auto* d = std::get_if<Step::Definition>(&st.body)) needs_minus = needs_minus || d->minus_tilt;
     const auto plus_contacts = mode_contacts(mode, Tilt::Plus);
     const auto minus_contacts = mode_contacts(mode, Tilt::Minus);
     // One pass over the samples, a block at a time, every quantity per block

@@ -20,18 +20,18 @@ std::string clip(const std::string& s, std::size_t width) {
 // What is wrong, words first, with where the error comes from.
 std::string verdict_line(const StepResult& r) {
   if (r.what.empty()) return r.note;
-  if (r.inheritance == "inherits" || r.inheritance == "new error") {
+  if (r.inheritance == Inheritance::Inherits || r.inheritance == Inheritance::NewError) {
     const std::string from = fmt::format("{}", fmt::join(r.failed_premises, ", "));
     if (!from.empty())
-      return r.what + (r.inheritance == "inherits" ? " (inherits the error of " + from + ")"
+      return r.what + (r.inheritance == Inheritance::Inherits ? " (inherits the error of " + from + ")"
                                                    : " (besides the error of " + from + ")");
   }
   return r.what;
 }
 
 std::string correct_line(const StepResult& r) {
-  if (r.kind == "claim" || r.derived_text.empty()) return "";
-  if (r.kind == "convention") return r.derived_text == "ccw" ? "ccw (↶+)" : r.derived_text;
+  if (r.kind == Kind::Claim || r.derived_text.empty()) return "";
+  if (r.kind == Kind::Convention) return r.derived_text == "ccw" ? "ccw (↶+)" : r.derived_text;
   return r.derived_text;
 }
 }  // namespace
@@ -99,7 +99,7 @@ nlohmann::json to_json(const CheckReport& rep) {
     nlohmann::json j = {{"id", r.id},
                         {"section", r.section},
                         {"holds", r.holds},
-                        {"kind", r.kind},
+                        {"kind", kind_name(r.kind)},
                         {"printed", r.printed_latex},
                         {"read_as", r.printed_text},
                         {"derived", r.derived_text},
@@ -108,7 +108,7 @@ nlohmann::json to_json(const CheckReport& rep) {
                         {"what", r.what},
                         {"where", r.where},
                         {"unparsed", r.unparsed},
-                        {"inheritance", r.inheritance},
+                        {"inheritance", inheritance_name(r.inheritance)},
                         {"failed_premises", r.failed_premises}};
     j["latex_agrees"] = r.latex_agrees ? nlohmann::json(*r.latex_agrees) : nlohmann::json(nullptr);
     j["latex_note"] = r.latex_note;
@@ -205,8 +205,8 @@ std::string report_markdown(const CheckReport& rep, const std::vector<SectionFil
   for (const auto& r : rep.steps)
     if (!r.holds)
       md += fmt::format("| `{}` | {} | {} | {} | {} |\n", r.id, r.section,
-                        r.kind == "claim" ? cell(r.printed_latex) : math(r.printed_latex),
-                        r.kind == "claim" ? cell(r.derived_text) : math(r.derived_latex),
+                        r.kind == Kind::Claim ? cell(r.printed_latex) : math(r.printed_latex),
+                        r.kind == Kind::Claim ? cell(r.derived_text) : math(r.derived_latex),
                         cell(verdict_line(r)));
   md += "\n```\n" + summary_text(rep) + "```\n";
   for (const auto& s : rep.summary()) {
@@ -215,7 +215,7 @@ std::string report_markdown(const CheckReport& rep, const std::vector<SectionFil
     md += "| id | as printed | verdict | correct form | note |\n|---|---|---|---|---|\n";
     for (const auto& r : rep.steps) {
       if (r.section != s.section) continue;
-      const bool claim = r.kind == "claim";
+      const bool claim = r.kind == Kind::Claim;
       md += fmt::format("| `{}` | {} | {} | {} | {} |\n", r.id,
                         claim ? cell(r.printed_latex) : math(r.printed_latex),
                         r.holds ? "holds" : "**fails**",

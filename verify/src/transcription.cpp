@@ -27,7 +27,7 @@ std::string reason(const std::string& what) {
 }
 
 void judge(const Step& st, StepResult& res) {
-  if (st.kind == Kind::Claim) {
+  if (st.kind() == Kind::Claim) {
     res.latex_note = "a claim in words: no equation to read";
     return;
   }
@@ -40,16 +40,16 @@ void judge(const Step& st, StepResult& res) {
     return;
   }
   res.latex_read = text_of(reading.equations);
-  if (st.kind == Kind::Convention) {
+  if (const auto* conv = std::get_if<Step::Convention>(&st.body)) {
     if (reading.moment_arrow == 0) {
       res.latex_note = "no moment arrow printed";
       return;
     }
-    res.latex_agrees = reading.moment_arrow == st.moment_sign;
+    res.latex_agrees = reading.moment_arrow == conv->moment_sign;
     res.latex_read = reading.moment_arrow > 0 ? "ccw" : "cw";
     if (!*res.latex_agrees)
       res.latex_note = fmt::format("the LaTeX prints {} but the step says {}", res.latex_read,
-                                   st.moment_sign > 0 ? "ccw" : "cw");
+                                   conv->moment_sign > 0 ? "ccw" : "cw");
     return;
   }
   res.latex_agrees = same_equations(reading.equations, st.printed);

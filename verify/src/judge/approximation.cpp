@@ -16,8 +16,8 @@ ex truncated(const ex& e, const symbol& v, int order) {
 }
 }  // namespace
 
-void judge_approximation(const Context& cx, const SectionFile& f, const Step& st,
-                         StepResult& res, State& state) {
+void judge(const Context& cx, const SectionFile& f, const Step& st,
+           const Step::Approximation& a, StepResult& res, State& state) {
   const Equation& eq = st.printed[0];
   const auto exact_of = [&](bool corrected) {
     const ex e = substituted(eq.lhs, cx.gather(st, corrected).map);
@@ -28,19 +28,19 @@ void judge_approximation(const Context& cx, const SectionFile& f, const Step& st
   };
   const ex exact = exact_of(true);
   const auto holds_for = [&](const ex& x) {
-    return cx.zero(truncated(x - eq.last(), st.variable, st.order), f);
+    return cx.zero(truncated(x - eq.last(), a.variable, a.order), f);
   };
   res.holds = holds_for(exact);
   res.follows = holds_for(exact_of(false));
-  const ex correct = expand(truncated(exact, st.variable, st.order));
-  const Equation shown{eq.lhs, {collect(correct, lst{st.variable}, true)}};
+  const ex correct = expand(truncated(exact, a.variable, a.order));
+  const Equation shown{eq.lhs, {collect(correct, lst{a.variable}, true)}};
   set_derived(res, {shown});
   const std::string order_words =
-      fmt::format("exact - form = O({}^{})", to_text(st.variable), st.order + 1);
+      fmt::format("exact - form = O({}^{})", to_text(a.variable), a.order + 1);
   if (res.holds) {
     res.note = fmt::format("{} ({} of {} at {} = 0)", order_words,
-                           st.order == 1 ? "first-order series" : "series", st.rests_on[0],
-                           to_text(st.variable));
+                           a.order == 1 ? "first-order series" : "series", st.rests_on[0],
+                           to_text(a.variable));
     return;
   }
   state.corrected = {{eq.lhs, {correct}}};
@@ -49,10 +49,10 @@ void judge_approximation(const Context& cx, const SectionFile& f, const Step& st
   const std::string what =
       cx.explain(f, st, eq.last(), [&](const ex& cand) { return expand(cand - correct); });
   res.what = what;
-  res.note = append(what, fmt::format("to order {} in {}: printed - series = {}", st.order,
-                                      to_text(st.variable),
-                                      to_text(expand(truncated(eq.last() - exact, st.variable,
-                                                               st.order)))));
+  res.note = append(what, fmt::format("to order {} in {}: printed - series = {}", a.order,
+                                      to_text(a.variable),
+                                      to_text(expand(truncated(eq.last() - exact, a.variable,
+                                                               a.order)))));
 }
 
 }  // namespace dualpeg::verify

@@ -8,8 +8,8 @@ namespace dualpeg::verify {
 
 using namespace GiNaC;
 
-void judge_arms(const Context& cx, const SectionFile& f, const Step& st, StepResult& res,
-                State& state) {
+void judge(const Context& cx, const SectionFile& f, const Step& st, const Step::Arms&,
+           StepResult& res, State& state) {
   const Section& sec = cx.section_of(f);
   res.holds = true;
   std::vector<Equation> correct;

@@ -53,29 +53,30 @@ int proved_sign(const ex& e, Pegs pegs) {
 
 }  // namespace
 
-void judge_claim(const Context& cx, const Step& st, StepResult& res) {
+void judge(const Context& cx, const SectionFile&, const Step& st, const Step::Claim& c,
+           StepResult& res, State&) {
   res.printed_latex = st.text;
   res.printed_text = st.text;
   const auto& s = symbols();
   std::string derived, note;
   bool ok = true;
-  if (st.claim == "least" || st.claim == "wedging") {
-    judge_sampled_claim(cx, st, res);
+  if (c.claim == ClaimKind::Least || c.claim == ClaimKind::Wedging) {
+    judge_sampled_claim(cx, st, c, res);
     return;
   }
-  if (st.claim == "slope-depends" || st.claim == "shrinks" || st.claim == "cone") {
-    for (const auto& o : st.on) {
+  if (c.claim == ClaimKind::SlopeDepends || c.claim == ClaimKind::Shrinks || c.claim == ClaimKind::Cone) {
+    for (const auto& o : c.on) {
       const auto [name, p] = split_on(o);
       const Section& sec = cx.section_of(st, name);
       const Pegs pegs = sec.file->pegs;
       const SymbolicLine& L = sec.line_plus;
-      if (st.claim == "slope-depends") {
+      if (c.claim == ClaimKind::SlopeDepends) {
         const ex dm = in_model_terms(diff(L.m, p), pegs);
         const bool dep = !is_identically_zero(dm);
         ok = ok && dep;
         derived = append(derived, fmt::format("{}: dm/d{} = {}", name, to_text(p),
                                               to_text(readable(dm, {}))));
-      } else if (st.claim == "shrinks") {
+      } else if (c.claim == ClaimKind::Shrinks) {
         // Both tilt lines over |X| <= 1/mu: area = (2/mu)(c+ - c-) while c+ > c-.
         const ex area = 2 / s.mu * (sec.line_plus.c - sec.line_minus.c);
         const ex da = in_model_terms(diff(area, p), pegs);
@@ -98,20 +99,20 @@ void judge_claim(const Context& cx, const Step& st, StepResult& res) {
                                                      to_text(p)));
       }
     }
-    note = st.claim == "shrinks" ? "area of the slide region between the two tilt lines, "
+    note = c.claim == ClaimKind::Shrinks ? "area of the slide region between the two tilt lines, "
                                    "(2/mu)(c+ - c-), while it is not empty"
                                  : "";
-  } else if (st.claim == "constant-slope") {
-    for (const auto& name : st.sections) {
+  } else if (c.claim == ClaimKind::ConstantSlope) {
+    for (const auto& name : c.sections) {
       const Section& sec = cx.section_of(st, name);
       const Pegs pegs = sec.file->pegs;
       const SymbolicLine& L = sec.line_plus;
       // The slope is constant when no parameter of the contacts' ties
       // (the load split k, q … of the section) occurs in it.
+      std::set<ex, ex_is_less> ties;
+      for (const auto& ct : sec.plus) collect_symbols(ct.ratio, ties);
       bool constant = true;
-      for (const auto& c : sec.plus)
-        for (const_preorder_iterator it = c.ratio.preorder_begin(); it != c.ratio.preorder_end(); ++it)
-          if (is_a<symbol>(*it) && L.m.has(*it)) constant = false;
+      for (const auto& p : ties) constant = constant && !L.m.has(p);
       const bool parallel =
           is_identically_zero(in_model_terms(L.m - sec.line_minus.m, pegs));
       ok = ok && constant && parallel;
@@ -119,9 +120,9 @@ void judge_claim(const Context& cx, const Step& st, StepResult& res) {
                                             to_text(readable(L.m, with_lambda(pegs))),
                                             constant && parallel ? "" : " (NOT)"));
     }
-  } else if (st.claim == "homogeneous") {
+  } else if (c.claim == ClaimKind::Homogeneous) {
     const symbol t("t");
-    for (const auto& name : st.sections) {
+    for (const auto& name : c.sections) {
       const Section& sec = cx.section_of(st, name);
       for (const SymbolicLine* L : {&sec.line_plus, &sec.line_minus}) {
         const ex R = L->vertical ? ex(s.Fx - L->x * s.Fz) : ex(s.M - L->moment(s.r));
@@ -132,13 +133,13 @@ void judge_claim(const Context& cx, const Step& st, StepResult& res) {
     derived = ok ? "each line's relation in (Fx, Fz, M) is homogeneous of degree 1: the point "
                    "(Fx/Fz, M/(r Fz)) alone decides"
                  : "a line is not homogeneous in the wrench";
-  } else if (st.claim == "apex") {
-    const Section& sec = cx.section_of(st, st.sections[0]);
+  } else if (c.claim == ClaimKind::Apex) {
+    const Section& sec = cx.section_of(st, c.sections[0]);
     const Pegs pegs = sec.file->pegs;
     const auto apexes = [&]() {
       std::vector<std::pair<ex, ex>> out;
       for (const SymbolicLine* L : {&sec.line_plus, &sec.line_minus})
-        for (const auto& fan : st.fans) {
+        for (const auto& fan : c.fans) {
           const symbol p = ex_to<symbol>(symbol_table().at(fan));
           const ex x0 = normal(-diff(L->c, p) / diff(L->m, p));
           out.emplace_back(in_model_terms(x0, pegs), in_model_terms(L->m * x0 + L->c, pegs));
@@ -152,14 +153,14 @@ void judge_claim(const Context& cx, const Step& st, StepResult& res) {
           if (is_a<symbol>(eq.lhs)) names[eq.lhs] = eq.last();
       bool all = true;
       std::string which;
-      for (std::size_t i = 0; i < st.points.size(); ++i) {
-        const ex px = in_model_terms(st.points[i].first.subs(names), pegs);
-        const ex py = in_model_terms(st.points[i].second.subs(names), pegs);
+      for (std::size_t i = 0; i < c.points.size(); ++i) {
+        const ex px = in_model_terms(c.points[i].first.subs(names), pegs);
+        const ex py = in_model_terms(c.points[i].second.subs(names), pegs);
         bool hit = false;
         for (const auto& [ax, ay] : apexes)
           if (is_identically_zero(px - ax) && is_identically_zero(py - ay)) hit = true;
         all = all && hit;
-        if (!hit) which = append(which, st.point_text[i]);
+        if (!hit) which = append(which, c.point_text[i]);
       }
       return std::pair{all, which};
     };
@@ -169,8 +170,8 @@ void judge_claim(const Context& cx, const Step& st, StepResult& res) {
     res.corrected_holds = corrected_ok;
     for (std::size_t i = 0; i < apexes.size(); ++i)
       derived = append(derived, fmt::format("{} tilt, fan in {}: apex ({}, {})",
-                                            i < st.fans.size() ? "+" : "-",
-                                            st.fans[i % st.fans.size()],
+                                            i < c.fans.size() ? "+" : "-",
+                                            c.fans[i % c.fans.size()],
                                             to_text(readable(apexes[i].first, with_lambda(pegs))),
                                             to_text(readable(apexes[i].second, with_lambda(pegs)))));
     if (!printed_ok)

@@ -15,15 +15,14 @@ using namespace GiNaC;
 namespace {
 
 // The other readings of a step printed without a readable operator.
-void judge_readings(const Context& cx, const SectionFile& f, const Step& st, StepResult& res) {
+void judge_readings(const Context& cx, const SectionFile& f, const Step& st,
+                    const Step::Consequence& c, StepResult& res) {
   std::string s = fmt::format("printed without a readable operator; checked reading: {}",
                               st.printed_text);
   for (std::size_t i = 0; i < st.others.size(); ++i) {
-    Step alt = st;
-    alt.printed = st.others[i];
-    const exmap m = cx.solved_map(alt, cx.gather(alt, true));
+    const exmap m = cx.solved_map(st, cx.gather(st, true, c.solve_for));
     bool ok = true;
-    for (const auto& eq : alt.printed)
+    for (const auto& eq : st.others[i])
       for (const auto& r : eq.rhs)
         if (!cx.zero(substituted(eq.lhs - r, m), f)) ok = false;
     s += fmt::format("; the reading {} {}", st.other_readings[i], ok ? "holds too" : "is wrong");
@@ -33,11 +32,11 @@ void judge_readings(const Context& cx, const SectionFile& f, const Step& st, Ste
 
 }  // namespace
 
-void judge_consequence(const Context& cx, const SectionFile& f, const Step& st, StepResult& res,
-                       State& state) {
+void judge(const Context& cx, const SectionFile& f, const Step& st,
+           const Step::Consequence& c, StepResult& res, State& state) {
   const PaperTerms pt = terms_of(st, f);
   const auto residuals = [&](bool corrected) {
-    const exmap m = cx.solved_map(st, cx.gather(st, corrected));
+    const exmap m = cx.solved_map(st, cx.gather(st, corrected, c.solve_for));
     bool ok = true;
     ex first_bad = 0;
     for (const auto& eq : st.printed)
@@ -69,13 +68,13 @@ void judge_consequence(const Context& cx, const SectionFile& f, const Step& st, 
     if (st.printed_text.find(to_text(name)) != std::string::npos &&
         !(name.is_equal(s.d) && st.printed_text.find("d") == std::string::npos))
       keep.insert(name);
-  const exmap shown = cx.solved_map(st, cx.gather(st, true, keep));
+  const exmap shown = cx.solved_map(st, cx.gather(st, true, c.solve_for, keep));
   std::vector<Equation> correct;
   std::string dt, dl;
   for (const auto& eq : st.printed) {
     ex v = substituted(eq.lhs, shown);
     if (v.is_equal(eq.lhs)) v = eq.last();  // not given by the premises: the print's own value
-    if (!holds && v.is_equal(eq.last())) v = substituted(eq.lhs, cx.solved_map(st, cx.gather(st, true)));
+    if (!holds && v.is_equal(eq.last())) v = substituted(eq.lhs, cx.solved_map(st, cx.gather(st, true, c.solve_for)));
     v = normal(v);
     const Display d = show(eq.lhs, v, pt);
     dt += (dt.empty() ? "" : ", ") + d.text;
@@ -88,7 +87,7 @@ void judge_consequence(const Context& cx, const SectionFile& f, const Step& st, 
     state.corrected = correct;
     // The first wrong member of the chain, and what one edit makes it right.
     std::string what;
-    const exmap m = cx.solved_map(st, cx.gather(st, true));
+    const exmap m = cx.solved_map(st, cx.gather(st, true, c.solve_for));
     for (const auto& eq : st.printed) {
       for (const auto& r : eq.rhs)
         if (!cx.zero(substituted(eq.lhs - r, m), f)) {
@@ -112,7 +111,7 @@ void judge_consequence(const Context& cx, const SectionFile& f, const Step& st, 
                                         to_text(readable(-bad, pt, main_vars()))));
     res.note = append(res.note, "(judged from the corrected premises)");
   }
-  if (st.unparsed) judge_readings(cx, f, st, res);
+  if (st.unparsed) judge_readings(cx, f, st, c, res);
 }
 
 }  // namespace dualpeg::verify

@@ -59,14 +59,15 @@ bool Context::zero(const ex& e, const SectionFile& f) const {
 
 // ---- premises ---------------------------------------------------------------
 
-Premises Context::gather(const Step& st, bool corrected,
+Premises Context::gather(const Step& st, bool corrected, const std::vector<symbol>& unknowns,
                          const std::set<ex, ex_is_less>& keep) const {
   Premises p;
+  p.unknowns = unknowns;
   for (const auto& id : st.rests_on) {
     const State& ps = states_.at(id);
     for (const auto& eq : corrected ? ps.corrected : ps.printed) {
       bool has_unknown = false;
-      for (const auto& u : st.solve_for)
+      for (const auto& u : unknowns)
         if (eq.lhs.has(u) || eq.last().has(u)) has_unknown = true;
       if (is_a<symbol>(eq.lhs) && !has_unknown) {
         // Every name of a chain gets its value: r_c = Sp/2 - r = r_d binds
@@ -83,10 +84,11 @@ Premises Context::gather(const Step& st, bool corrected,
     }
   }
   // The step's own hypotheses (a contact state: g1 = 0, g2 = 0) bind first.
-  for (const auto& eq : st.given) {
-    if (is_a<symbol>(eq.lhs)) p.map[eq.lhs] = eq.last();
-    else p.to_solve.push_back(eq.lhs - eq.last());
-  }
+  if (const auto* c = std::get_if<Step::Consequence>(&st.body))
+    for (const auto& eq : c->given.equations) {
+      if (is_a<symbol>(eq.lhs)) p.map[eq.lhs] = eq.last();
+      else p.to_solve.push_back(eq.lhs - eq.last());
+    }
   return p;
 }
 
@@ -103,7 +105,7 @@ ex substituted(const ex& e, const exmap& m) {
 exmap Context::solved_map(const Step& st, const Premises& p) const {
   exmap m = p.map;
   if (p.to_solve.empty()) return m;
-  std::vector<symbol> unknowns = st.solve_for;
+  std::vector<symbol> unknowns = p.unknowns;
   if (unknowns.empty()) unknowns = {symbols().M};
   lst eqs, syms;
   for (const auto& e : p.to_solve) eqs.append(substituted(e, m) == 0);
@@ -124,10 +126,8 @@ exmap Context::solved_map(const Step& st, const Premises& p) const {
 }
 
 ex Context::premise_moment(const Step& st, bool corrected) const {
-  Step s = st;
-  s.solve_for = {symbols().M};
-  const exmap m = solved_map(s, gather(s, corrected));
-  return substituted(symbols().M, m);
+  const symbol& M = symbols().M;
+  return substituted(M, solved_map(st, gather(st, corrected, {M})));
 }
 
 std::set<std::string> Context::premise_terms(const Step& st) const {

@@ -13,9 +13,9 @@ namespace dualpeg::verify {
 
 using namespace GiNaC;
 
-void judge_gap(const Step& st, StepResult& res, State& state) {
+void judge_gap(const Step& st, const Step::Definition& d, StepResult& res, State& state) {
   const Equation& eq = st.printed[0];
-  const Site site = parse_site(st.site);
+  const Site site = parse_site(d.site);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> U(0, 1);
   const auto sym = [](const char* name) -> ex {
@@ -53,11 +53,11 @@ void judge_gap(const Step& st, StepResult& res, State& state) {
   if (!numeric_value)
     res.note = fmt::format("the gap of {} must be written in x0, l, theta, R1, R2, r1, r2, Sh, "
                            "Sp only",
-                           st.site);
+                           d.site);
   else
     res.note = fmt::format("against lib's exact gap of {} (parts.hpp) at 24 random poses: "
                            "largest difference {:.1e}·(1 + Sp){}",
-                           st.site, worst, res.holds ? "" : ": NOT this site's gap");
+                           d.site, worst, res.holds ? "" : ": NOT this site's gap");
   if (!res.holds) state.corrected = {};
 }
 

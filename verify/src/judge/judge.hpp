@@ -11,7 +11,7 @@
 // Typical use (checker.cpp):
 //   Context cx(files, options);
 //   State state = State::of(f, st);
-//   judge_row(cx, f, st, res, state);
+//   std::visit([&](const auto& kind) { judge(cx, f, st, kind, res, state); }, st.body);
 //   cx.record(st.id, std::move(state));
 #pragma once
 
@@ -60,7 +60,7 @@ ArmChain arm_chain(const Equation& eq, const GiNaC::ex& row);
 const Step* find_step(const SectionFile& f, const std::string& id);
 // The moment sign a moment row of f states: +1 (↶+) for convention "ccw",
 // else its convention step's.
-int stated_sign(const SectionFile& f, const Step& row);
+int stated_sign(const SectionFile& f, const Step::Row& row);
 
 // ---- the chain of verdicts ------------------------------------------------
 
@@ -76,10 +76,12 @@ struct State {
   }
 };
 
-// A step's premises: NAME = value bindings and equations (expr = 0) to solve.
+// A step's premises: NAME = value bindings, and equations (expr = 0) to
+// solve for the unknowns (M when none are named).
 struct Premises {
   GiNaC::exmap map;
   std::vector<GiNaC::ex> to_solve;
+  std::vector<GiNaC::symbol> unknowns;
 };
 
 // ---- the shared context (context.cpp) -------------------------------------
@@ -104,12 +106,13 @@ class Context {
   GiNaC::ex model_terms(const GiNaC::ex& e, const SectionFile& f) const;
   bool zero(const GiNaC::ex& e, const SectionFile& f) const;
 
-  // The premises of st (its rests_on as printed, or corrected) and its own
-  // `given`; the names in `keep` stay unbound.
-  Premises gather(const Step& st, bool corrected,
+  // The premises of st (its rests_on as printed, or corrected) and a
+  // consequence's own `given`, to be solved for `unknowns`; an equation with
+  // an unknown in it is solved, not bound. The names in `keep` stay unbound.
+  Premises gather(const Step& st, bool corrected, const std::vector<GiNaC::symbol>& unknowns = {},
                   const std::set<GiNaC::ex, GiNaC::ex_is_less>& keep = {}) const;
-  // The premise map plus what lsolve gives for st's unknowns (solve_for, or
-  // M) from the equations that are not NAME = …. Throws InputError.
+  // The premise map plus what lsolve gives for the unknowns from the
+  // equations that are not NAME = …. Throws InputError naming st.
   GiNaC::exmap solved_map(const Step& st, const Premises& p) const;
   // M(Fx, Fz) on the line that st's premises give.
   GiNaC::ex premise_moment(const Step& st, bool corrected) const;
@@ -165,24 +168,30 @@ void collect_symbols(const GiNaC::ex& e, std::set<GiNaC::ex, GiNaC::ex_is_less>&
 std::vector<GiNaC::symbol> by_name(const std::set<GiNaC::ex, GiNaC::ex_is_less>& names);
 
 // ---- the judges, one per kind ----------------------------------------------
-// Each fills res (holds, follows, derived form, note, what) and, when the
-// step fails, state.corrected.
+// judge(…, step, its kind's fields, …) fills res (holds, follows, derived form,
+// note, what) and, when the step fails, state.corrected. checker.cpp calls
+// the one of the step's kind (std::visit on Step::body).
 
-void judge_row(const Context& cx, const SectionFile& f, const Step& st, StepResult& res,
-               State& state);
-void judge_convention(const Context& cx, const SectionFile& f, const Step& st, StepResult& res);
-void judge_arms(const Context& cx, const SectionFile& f, const Step& st, StepResult& res,
-                State& state);
-void judge_consequence(const Context& cx, const SectionFile& f, const Step& st, StepResult& res,
-                       State& state);
-void judge_definition(const Context& cx, const SectionFile& f, const Step& st, StepResult& res,
-                      State& state);
-// A definition of meaning "gap" (judge_definition hands it over).
-void judge_gap(const Step& st, StepResult& res, State& state);
-void judge_approximation(const Context& cx, const SectionFile& f, const Step& st,
-                         StepResult& res, State& state);
-void judge_claim(const Context& cx, const Step& st, StepResult& res);
-// Claims "least" and "wedging", decided on random samples (judge_claim hands them over).
-void judge_sampled_claim(const Context& cx, const Step& st, StepResult& res);
+void judge(const Context& cx, const SectionFile& f, const Step& st, const Step::Row& row,
+           StepResult& res, State& state);                       // row.cpp
+void judge(const Context& cx, const SectionFile& f, const Step& st,
+           const Step::Convention& conv, StepResult& res, State& state);  // convention.cpp
+void judge(const Context& cx, const SectionFile& f, const Step& st, const Step::Arms& arms,
+           StepResult& res, State& state);                       // arms.cpp
+void judge(const Context& cx, const SectionFile& f, const Step& st,
+           const Step::Consequence& c, StepResult& res, State& state);  // consequence.cpp
+void judge(const Context& cx, const SectionFile& f, const Step& st,
+           const Step::Definition& d, StepResult& res, State& state);   // definition.cpp
+void judge(const Context& cx, const SectionFile& f, const Step& st,
+           const Step::Approximation& a, StepResult& res, State& state);  // approximation.cpp
+void judge(const Context& cx, const SectionFile& f, const Step& st, const Step::Claim& c,
+           StepResult& res, State& state);                       // claim.cpp
+
+// A definition of meaning "gap" (the definition judge hands it over): gap.cpp.
+void judge_gap(const Step& st, const Step::Definition& d, StepResult& res, State& state);
+// Claims "least" and "wedging", decided on random samples (the claim judge
+// hands them over): sampled_claim.cpp.
+void judge_sampled_claim(const Context& cx, const Step& st, const Step::Claim& c,
+                         StepResult& res);
 
 }  // namespace dualpeg::verify

@@ -25,9 +25,9 @@ struct Sampled {
 constexpr int kClaimSamples = 400;
 
 // The step's special case (given = "c2 = c1") as a substitution.
-exmap given_map(const Step& st) {
+exmap given_map(const Step::Claim& c) {
   exmap m;
-  for (const auto& eq : st.given) m[eq.lhs] = eq.last();
+  for (const auto& eq : c.given.equations) m[eq.lhs] = eq.last();
   return m;
 }
 // A sample point in words: "Sh = 0.9554, Sp = 0.9093, …".
@@ -38,20 +38,21 @@ std::string point_text(const std::vector<symbol>& vars, const std::vector<double
   return out;
 }
 // The condition in words: "a > 0 and b > 0".
-std::string condition_text(const Step& st) {
+std::string condition_text(const Step::Claim& c) {
   std::string out;
-  for (const auto& c : st.condition) out += (out.empty() ? "" : " and ") + to_text(c) + " > 0";
+  for (const auto& e : c.condition) out += (out.empty() ? "" : " and ") + to_text(e) + " > 0";
   return out;
 }
 
 // Draws points of the domain (each symbol uniform in (0, scale)) and
 // compares the condition with `truth`; `truth` returns nullopt on a tie.
 template <class Truth>
-Sampled sample_claim(const Step& st, std::vector<symbol> vars, double scale, const Truth& truth) {
-  const exmap g = given_map(st);
+Sampled sample_claim(const Step& st, const Step::Claim& c, std::vector<symbol> vars, double scale,
+                     const Truth& truth) {
+  const exmap g = given_map(c);
   std::vector<Compiled> cond, dom;
-  for (const auto& c : st.condition) cond.emplace_back(expand(c.subs(g)), vars);
-  for (const auto& d : st.domain) dom.emplace_back(expand(d.subs(g)), vars);
+  for (const auto& e : c.condition) cond.emplace_back(expand(e.subs(g)), vars);
+  for (const auto& d : c.domain) dom.emplace_back(expand(d.subs(g)), vars);
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> U(0, scale);
   std::vector<double> x(vars.size());
@@ -62,8 +63,8 @@ Sampled sample_claim(const Step& st, std::vector<symbol> vars, double scale, con
     for (const auto& d : dom) inside = inside && d(x.data()) > 0;
     if (!inside) continue;
     bool says = true, tie = false;
-    for (const auto& c : cond) {
-      const double v = c(x.data());
+    for (const auto& e : cond) {
+      const double v = e(x.data());
       tie = tie || std::abs(v) < 1e-9 * scale;
       says = says && v > 0;
     }
@@ -84,26 +85,26 @@ Sampled sample_claim(const Step& st, std::vector<symbol> vars, double scale, con
           fmt::format("agrees on {} random points of the domain ({} where it holds, {} where "
                       "not){}",
                       accepted, both, neither,
-                      st.given.empty() ? "" : ", given " + st.given_text)};
+                      c.given.equations.empty() ? "" : ", given " + c.given.text)};
 }
 
 // "least": the first state's room (θ·l at which it is reached) is the least.
-Sampled least_room(const Context& cx, const Step& st, bool corrected) {
-  const exmap g = given_map(st);
+Sampled least_room(const Context& cx, const Step& st, const Step::Claim& c, bool corrected) {
+  const exmap g = given_map(c);
   std::vector<ex> rooms;
   std::set<ex, ex_is_less> names;
-  for (const auto& id : st.states) {
+  for (const auto& id : c.states) {
     const State& ps = cx.state(id);
     const auto& eqs = corrected ? ps.corrected : ps.printed;
     rooms.push_back(expand(eqs.at(0).last().subs(g)));
     collect_symbols(rooms.back(), names);
   }
-  for (const auto& c : st.condition) collect_symbols(c.subs(g), names);
-  for (const auto& d : st.domain) collect_symbols(d.subs(g), names);
+  for (const auto& e : c.condition) collect_symbols(e.subs(g), names);
+  for (const auto& d : c.domain) collect_symbols(d.subs(g), names);
   const std::vector<symbol> vars = by_name(names);
   std::vector<Compiled> room;
   for (const auto& r : rooms) room.emplace_back(r, vars);
-  Sampled out = sample_claim(st, vars, 1.0, [&](const std::vector<double>& x) {
+  Sampled out = sample_claim(st, c, vars, 1.0, [&](const std::vector<double>& x) {
     const double first = room[0](x.data());
     bool least = true;
     for (std::size_t j = 1; j < room.size(); ++j) {
@@ -115,35 +116,35 @@ Sampled least_room(const Context& cx, const Step& st, bool corrected) {
   });
   std::string rooms_text;
   for (std::size_t j = 0; j < rooms.size(); ++j)
-    rooms_text += fmt::format("{}{}: {}", j ? ", " : "", st.states[j], to_text(rooms[j]));
+    rooms_text += fmt::format("{}{}: {}", j ? ", " : "", c.states[j], to_text(rooms[j]));
   out.derived = fmt::format("{} is reached first (least room theta*l) exactly when {}; rooms "
                             "{}",
-                            st.states[0], condition_text(st), rooms_text);
+                            c.states[0], condition_text(c), rooms_text);
   return out;
 }
 
 // "wedging": lib's exact wedging test (wedging.hpp, an LP over the cone
 // edges) on the section's contact set, against the condition.
-Sampled wedging(const Context& cx, const Step& st) {
-  const Section& sec = cx.section_of(st, st.sections[0]);
+Sampled wedging(const Context& cx, const Step& st, const Step::Claim& c) {
+  const Section& sec = cx.section_of(st, c.sections[0]);
   const Pegs pegs = sec.file->pegs;
-  const exmap g = given_map(st);
+  const exmap g = given_map(c);
   std::set<ex, ex_is_less> names{symbols().mu};
   struct Placed {
     ex x, z, n;
   };
   std::vector<Placed> placed;
-  for (const auto& c : sec.plus) {
-    placed.push_back({in_model_terms(c.x.subs(g), pegs), in_model_terms(c.z.subs(g), pegs),
-                      in_model_terms(c.n, pegs)});
+  for (const auto& ct : sec.plus) {
+    placed.push_back({in_model_terms(ct.x.subs(g), pegs), in_model_terms(ct.z.subs(g), pegs),
+                      in_model_terms(ct.n, pegs)});
     for (const ex& e : {placed.back().x, placed.back().z, placed.back().n})
       collect_symbols(e, names);
   }
-  Step model_step = st;  // the condition and domain in model terms (d = 2r …)
-  for (auto& c : model_step.condition) c = in_model_terms(c.subs(g), pegs);
-  for (auto& d : model_step.domain) d = in_model_terms(d.subs(g), pegs);
-  for (const auto& c : model_step.condition) collect_symbols(c, names);
-  for (const auto& d : model_step.domain) collect_symbols(d, names);
+  Step::Claim model = c;  // the condition and domain in model terms (d = 2r …)
+  for (auto& e : model.condition) e = in_model_terms(e.subs(g), pegs);
+  for (auto& d : model.domain) d = in_model_terms(d.subs(g), pegs);
+  for (const auto& e : model.condition) collect_symbols(e, names);
+  for (const auto& d : model.domain) collect_symbols(d, names);
   const std::vector<symbol> vars = by_name(names);
   std::size_t mu_index = 0;
   for (std::size_t i = 0; i < vars.size(); ++i)
@@ -151,7 +152,7 @@ Sampled wedging(const Context& cx, const Step& st) {
   std::vector<std::array<Compiled, 3>> at;
   for (const auto& p : placed)
     at.push_back({Compiled(p.x, vars), Compiled(p.z, vars), Compiled(p.n, vars)});
-  Sampled out = sample_claim(model_step, vars, 5.0, [&](const std::vector<double>& x) {
+  Sampled out = sample_claim(st, model, vars, 5.0, [&](const std::vector<double>& x) {
     std::vector<FrictionContact> cs;
     for (std::size_t i = 0; i < at.size(); ++i)
       cs.push_back({sec.plus[i].name,
@@ -161,16 +162,18 @@ Sampled wedging(const Context& cx, const Step& st) {
     return std::optional<bool>{wedging_test(cs).possible};
   });
   out.derived = fmt::format("the contacts of {} wedge (lib's wedging LP) exactly when {}",
-                            st.sections[0], condition_text(model_step));
+                            c.sections[0], condition_text(model));
   return out;
 }
 
 }  // namespace
 
-void judge_sampled_claim(const Context& cx, const Step& st, StepResult& res) {
-  const Sampled judged = st.claim == "least" ? least_room(cx, st, false) : wedging(cx, st);
+void judge_sampled_claim(const Context& cx, const Step& st, const Step::Claim& c,
+                         StepResult& res) {
+  const bool least = c.claim == ClaimKind::Least;
+  const Sampled judged = least ? least_room(cx, st, c, false) : wedging(cx, st, c);
   res.holds = judged.holds;
-  res.corrected_holds = st.claim == "least" ? least_room(cx, st, true).holds : judged.holds;
+  res.corrected_holds = least ? least_room(cx, st, c, true).holds : judged.holds;
   res.derived_text = judged.derived;
   res.derived_latex = judged.derived;
   res.note = judged.note;

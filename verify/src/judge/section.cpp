@@ -28,10 +28,10 @@ const Step* find_step(const SectionFile& f, const std::string& id) {
   return nullptr;
 }
 
-int stated_sign(const SectionFile& f, const Step& row) {
+int stated_sign(const SectionFile& f, const Step::Row& row) {
   if (row.convention == "ccw") return 1;
   const Step* conv = find_step(f, row.convention);
-  return conv ? conv->moment_sign : 1;
+  return conv ? conv->as<Step::Convention>().moment_sign : 1;
 }
 
 Section prepare_section(const SectionFile& f) {
@@ -42,12 +42,13 @@ Section prepare_section(const SectionFile& f) {
   sec.line_plus = sliding_line(sec.plus, symbols().r);
   sec.line_minus = sliding_line(sec.minus, symbols().r);
   for (const auto& s : f.steps)
-    if (s.kind == Kind::Row && s.row == "moment") sec.moment_row = &s;
+    if (const auto* row = std::get_if<Step::Row>(&s.body); row && row->balance == Balance::Moment)
+      sec.moment_row = &s;
   if (!sec.moment_row) return sec;
   const ex P = expand(sec.moment_row->printed[0].lhs - sec.moment_row->printed[0].rhs[0]);
   // Arms: the contact and the component each arm multiplies in the row.
-  if (!sec.moment_row->arms.empty()) {
-    const Step* arms = find_step(f, sec.moment_row->arms);
+  const Step::Row& row = sec.moment_row->as<Step::Row>();
+  if (const Step* arms = row.arms.empty() ? nullptr : find_step(f, row.arms)) {
     for (const auto& eq : arms->printed) {
       for (const auto& a : arm_chain(eq, P).names) {
         const ex c = P.coeff(a, 1);
@@ -94,7 +95,7 @@ Section prepare_section(const SectionFile& f) {
     }
   }
   // What the row says in the convention the section states.
-  const int stated = stated_sign(f, *sec.moment_row);
+  const int stated = stated_sign(f, row);
   std::string implied;
   for (std::size_t i = 0; i < sec.plus.size(); ++i)
     implied += fmt::format("{}{} at z = {}", implied.empty() ? "" : ", ", sec.plus[i].name,

@@ -22,6 +22,7 @@
 //   rep.numeric = cross_check(files, rep);   // numeric.hpp
 #pragma once
 
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,8 +32,21 @@
 
 namespace dualpeg::verify {
 
+// What a failing premise does to a step resting on it: nothing (no failing
+// premise, or the step is right), it inherits the error (wrong, as the printed
+// premise gives), it recovers (right all the same), or it makes a new error
+// (wrong, and not as the printed premises give). Printed "", "inherits",
+// "recovers", "new error".
+enum class Inheritance { None, Inherits, Recovers, NewError };
+std::string_view inheritance_name(Inheritance i);
+// The name comparisons and printing the verdict tests use (`== "inherits"`).
+bool operator==(Inheritance i, std::string_view name);
+std::ostream& operator<<(std::ostream& os, Inheritance i);
+
 struct StepResult {
-  std::string id, section, kind, where;
+  std::string id, section;
+  Kind kind = Kind::Consequence;
+  std::string where;
   std::string printed_latex, printed_text;  // as printed (LaTeX) and as read (GiNaC syntax)
   bool unparsed = false;
   bool holds = false;
@@ -43,7 +57,7 @@ struct StepResult {
   std::string what;              // a failing step: what is wrong, in words, when the
                                  // checker can tell ("printed mu*r*f2 where
                                  // mu*r_c*f2 is meant"); "" otherwise
-  std::string inheritance;       // "", "inherits", "recovers", "new error"
+  Inheritance inheritance = Inheritance::None;
   std::vector<std::string> failed_premises;
   // The print against its transcription (transcription.cpp): true when the
   // LaTeX, read as printed (latex.hpp), says what `printed` says; false: a

@@ -52,6 +52,7 @@
 
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "dualpeg/verify/expr.hpp"
@@ -59,12 +60,85 @@
 
 namespace dualpeg::verify {
 
+// The kind of a step, in the order of Step::Body's alternatives.
 enum class Kind { Row, Arms, Consequence, Definition, Claim, Convention, Approximation };
+// "row", "arms", … as in the files (kind = "…").
 std::string_view kind_name(Kind k);
 
+// The balance a row writes: ΣFx, ΣFz or ΣM (row = "x" | "z" | "moment").
+enum class Balance { X, Z, Moment };
+std::string_view balance_name(Balance b);
+
+// What a definition's name stands for (meaning = "…"): a quantity of a line
+// (coefficient … x-crossing), or a name that stands alone (abbreviation, tie,
+// name, gap).
+enum class Meaning {
+  Coefficient, Value, Intercept, Slope, XCrossing, Abbreviation, Tie, Name, Gap
+};
+std::string_view meaning_name(Meaning m);
+
+// What a claim asserts (claim = "…").
+enum class ClaimKind {
+  SlopeDepends, ConstantSlope, Shrinks, Cone, Apex, Homogeneous, Least, Wedging
+};
+std::string_view claim_name(ClaimKind c);
+
+// Hypotheses of one step alone (given = "g1 = 0, g2 = 0"): a contact state,
+// or a claim's special case.
+struct Given {
+  std::vector<Equation> equations;
+  std::string text;
+};
+
+// The fields of each kind of step (Step::Row … Step::Approximation).
+namespace step_fields {
+struct Row {            // row = "x" | "z" | "moment"
+  Balance balance = Balance::X;
+  std::string convention;  // moment rows: "ccw" or the convention step's id
+  std::string arms;        // moment rows: the arms step's id ("" when none)
+};
+struct Arms {
+  std::string row_step;  // the moment row the arms belong to
+};
+struct Consequence {
+  std::vector<GiNaC::symbol> solve_for;
+  bool closed_form = false;  // a section's final line (numeric cross-check)
+  Given given;
+};
+struct Definition {
+  Meaning meaning = Meaning::Name;
+  GiNaC::ex of, other;       // coefficient: M = A·(of) + B·(other)
+  GiNaC::ex at;              // value: the line's value at X = at
+  int sign = 1;
+  bool minus_tilt = false;   // tilt = "-": the mirror tilt's line
+  std::string site;          // gap: the site (parts.hpp's name)
+};
+struct Claim {
+  ClaimKind claim = ClaimKind::SlopeDepends;
+  std::vector<std::string> on;        // slope-depends, shrinks, cone: "SECTION:NAME"
+  std::vector<std::string> sections;  // constant-slope, homogeneous; apex, wedging: one
+  std::vector<std::string> fans;      // apex: the parameters of the fans
+  std::vector<std::pair<GiNaC::ex, GiNaC::ex>> points;  // apex: the printed apexes
+  std::vector<std::string> point_text;
+  Given given;                        // least, wedging: a special case
+  // least, wedging: a conjunction of strict inequalities, each as an
+  // expression that is > 0, and the domain sampled
+  std::vector<GiNaC::ex> condition, domain;
+  std::vector<std::string> states;  // least: the consequence steps of the states
+};
+struct Convention {
+  int moment_sign = 0;  // +1 ccw, −1 cw
+};
+struct Approximation {
+  GiNaC::symbol variable;
+  int order = 1;
+};
+}  // namespace step_fields
+
+// One step: what every kind has (where it is, what is printed, what it rests
+// on) and, in `body`, the fields of its kind only.
 struct Step {
-  std::string id, section, kind_text;
-  Kind kind = Kind::Consequence;
+  std::string id, section;
   std::string where;                 // "FILE:LINE" of the [[step]]
   std::string latex, printed_text, remark, text;
   bool unparsed = false;
@@ -72,37 +146,23 @@ struct Step {
   std::vector<Equation> printed;     // parsed `printed` (or `reading`)
   std::vector<std::vector<Equation>> others;  // parsed other_readings
   std::vector<std::string> rests_on;
-  // row
-  std::string row, convention, arms;
-  // arms
-  std::string row_step;
-  // consequence
-  std::vector<GiNaC::symbol> solve_for;
-  bool closed_form = false;
-  // definition
-  std::string meaning;
-  GiNaC::ex of, other, at;
-  int sign = 1;
-  bool minus_tilt = false;           // tilt = "-": the mirror tilt's line
-  // claim
-  std::string claim;
-  std::vector<std::string> on, sections, fans;
-  std::vector<std::pair<GiNaC::ex, GiNaC::ex>> points;
-  std::vector<std::string> point_text;
-  // convention
-  int moment_sign = 0;               // +1 ccw, −1 cw
-  // consequence and claim: hypotheses of this step alone
-  std::vector<Equation> given;
-  std::string given_text;
-  // definition "gap": the site (parts.hpp's name)
-  std::string site;
-  // claim "least", "wedging": a conjunction of strict inequalities, each as
-  // an expression that is > 0, and the domain sampled
-  std::vector<GiNaC::ex> condition, domain;
-  std::vector<std::string> states;   // "least": the consequence steps of the states
-  // approximation
-  GiNaC::symbol variable;
-  int order = 1;
+
+  using Row = step_fields::Row;
+  using Arms = step_fields::Arms;
+  using Consequence = step_fields::Consequence;
+  using Definition = step_fields::Definition;
+  using Claim = step_fields::Claim;
+  using Convention = step_fields::Convention;
+  using Approximation = step_fields::Approximation;
+  using Body = std::variant<Row, Arms, Consequence, Definition, Claim, Convention, Approximation>;
+  Body body;
+
+  Kind kind() const { return static_cast<Kind>(body.index()); }
+  // The kind's fields; the step must be of that kind (std::get).
+  template <class K>
+  const K& as() const {
+    return std::get<K>(body);
+  }
 };
 
 // "a > b" or "a < b" as the expression that is > 0 (a − b or b − a). Throws InputError.
