@@ -106,7 +106,8 @@ CheckReport check(const std::vector<SectionFile>& files, const CheckOptions& opt
 std::vector<SectionSummary> CheckReport::summary() const {
   std::vector<SectionSummary> out;
   for (const auto& r : steps) {
-    if (out.empty() || out.back().section != r.section) out.push_back(SectionSummary{r.section, "", 0, 0, 0, {}});
+    if (out.empty() || out.back().section != r.section)
+      out.push_back(SectionSummary{r.section, "", 0, 0, 0, {}});
     auto& s = out.back();
     ++s.steps;
     if (r.holds) ++s.hold;

@@ -79,6 +79,7 @@ std::string_view kind_name(Kind k) { return name_in(kKinds, k); }
 std::string_view balance_name(Balance b) { return name_in(kBalances, b); }
 std::string_view meaning_name(Meaning m) { return name_in(kMeanings, m); }
 std::string_view claim_name(ClaimKind c) { return name_in(kClaims, c); }
+std::string convention_name(int moment_sign) { return moment_sign > 0 ? "ccw" : "cw"; }
 
 namespace {
 

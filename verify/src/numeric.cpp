@@ -270,7 +270,8 @@ std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
     const std::vector<Quantity> qs = quantities(f, needs_greek);
     bool needs_minus = false;
     for (const auto& st : f.steps)
-      if (const auto* d = std::get_if<Step::Definition>(&st.body)) needs_minus = needs_minus || d->minus_tilt;
+      if (const auto* d = std::get_if<Step::Definition>(&st.body))
+        needs_minus = needs_minus || d->minus_tilt;
     const auto plus_contacts = mode_contacts(mode, Tilt::Plus);
     const auto minus_contacts = mode_contacts(mode, Tilt::Minus);
     // One pass over the samples, a block at a time, every quantity per block

@@ -625,5 +625,17 @@ std::string to_latex(const Equation& eq) {
   return s;
 }
 
+std::string to_text(const std::vector<Equation>& eqs) {
+  std::string s;
+  for (const auto& e : eqs) s += (s.empty() ? "" : ", ") + to_text(e);
+  return s;
+}
+
+std::string to_latex(const std::vector<Equation>& eqs) {
+  std::string s;
+  for (const auto& e : eqs) s += (s.empty() ? "" : ",\\; ") + to_latex(e);
+  return s;
+}
+
 
 }  // namespace dualpeg::verify

@@ -13,12 +13,6 @@ namespace dualpeg::verify {
 
 namespace {
 
-std::string text_of(const std::vector<Equation>& eqs) {
-  std::string out;
-  for (const auto& e : eqs) out += (out.empty() ? "" : ", ") + to_text(e);
-  return out;
-}
-
 // Strips "FILE:LINE: LaTeX not readable as printed: " from a reader message.
 std::string reason(const std::string& what) {
   const std::string mark = "LaTeX not readable as printed: ";
@@ -39,23 +33,23 @@ void judge(const Step& st, StepResult& res) {
                      (st.unparsed ? "; the reading given is judged" : "");
     return;
   }
-  res.latex_read = text_of(reading.equations);
+  res.latex_read = to_text(reading.equations);
   if (const auto* conv = std::get_if<Step::Convention>(&st.body)) {
     if (reading.moment_arrow == 0) {
       res.latex_note = "no moment arrow printed";
       return;
     }
     res.latex_agrees = reading.moment_arrow == conv->moment_sign;
-    res.latex_read = reading.moment_arrow > 0 ? "ccw" : "cw";
+    res.latex_read = convention_name(reading.moment_arrow);
     if (!*res.latex_agrees)
       res.latex_note = fmt::format("the LaTeX prints {} but the step says {}", res.latex_read,
-                                   conv->moment_sign > 0 ? "ccw" : "cw");
+                                   convention_name(conv->moment_sign));
     return;
   }
   res.latex_agrees = same_equations(reading.equations, st.printed);
   if (!*res.latex_agrees)
     res.latex_note = fmt::format("the LaTeX reads {} but the transcription is {}", res.latex_read,
-                                 text_of(st.printed));
+                                 to_text(st.printed));
   else if (st.unparsed)
     res.latex_note = "marked unparsed, yet the LaTeX reads as the given reading";
 }

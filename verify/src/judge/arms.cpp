@@ -15,7 +15,8 @@ void judge(const Context& cx, const SectionFile& f, const Step& st, const Step::
   std::vector<Equation> correct;
   std::string notes;
   for (const auto& eq : st.printed) {
-    const auto [names, value] = arm_chain(eq, sec.moment_row ? sec.moment_row->printed[0].lhs : ex(0));
+    const auto [names, value] =
+        arm_chain(eq, sec.moment_row ? sec.moment_row->printed[0].lhs : ex(0));
     for (const auto& a : names) {
       const auto it = sec.arms.find(a);
       if (it == sec.arms.end()) {

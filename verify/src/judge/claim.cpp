@@ -64,7 +64,8 @@ void judge(const Context& cx, const SectionFile&, const Step& st, const Step::Cl
     judge_sampled_claim(cx, st, c, res);
     return;
   }
-  if (c.claim == ClaimKind::SlopeDepends || c.claim == ClaimKind::Shrinks || c.claim == ClaimKind::Cone) {
+  if (c.claim == ClaimKind::SlopeDepends || c.claim == ClaimKind::Shrinks ||
+      c.claim == ClaimKind::Cone) {
     for (const auto& o : c.on) {
       const auto [name, p] = split_on(o);
       const Section& sec = cx.section_of(st, name);
@@ -169,11 +170,11 @@ void judge(const Context& cx, const SectionFile&, const Step& st, const Step::Cl
     ok = printed_ok;
     res.corrected_holds = corrected_ok;
     for (std::size_t i = 0; i < apexes.size(); ++i)
-      derived = append(derived, fmt::format("{} tilt, fan in {}: apex ({}, {})",
-                                            i < c.fans.size() ? "+" : "-",
-                                            c.fans[i % c.fans.size()],
-                                            to_text(readable(apexes[i].first, with_lambda(pegs))),
-                                            to_text(readable(apexes[i].second, with_lambda(pegs)))));
+      derived =
+          append(derived, fmt::format("{} tilt, fan in {}: apex ({}, {})",
+                                      i < c.fans.size() ? "+" : "-", c.fans[i % c.fans.size()],
+                                      to_text(readable(apexes[i].first, with_lambda(pegs))),
+                                      to_text(readable(apexes[i].second, with_lambda(pegs)))));
     if (!printed_ok)
       note = fmt::format("not an apex of the model fans: {}", missed);
     if (!printed_ok && !corrected_ok)

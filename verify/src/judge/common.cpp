@@ -43,23 +43,9 @@ Display show(const ex& lhs, const ex& value, const PaperTerms& t) {
   return {to_text(lhs) + " = " + to_text(v), to_latex(lhs) + " = " + to_latex(v), v};
 }
 
-std::string eqs_text(const std::vector<Equation>& eqs) {
-  std::string s;
-  for (const auto& e : eqs) s += (s.empty() ? "" : ", ") + to_text(e);
-  return s;
-}
-
-namespace {
-std::string eqs_latex(const std::vector<Equation>& eqs) {
-  std::string s;
-  for (const auto& e : eqs) s += (s.empty() ? "" : ",\\; ") + to_latex(e);
-  return s;
-}
-}  // namespace
-
 void set_derived(StepResult& res, const std::vector<Equation>& eqs) {
-  res.derived_text = eqs_text(eqs);
-  res.derived_latex = eqs_latex(eqs);
+  res.derived_text = to_text(eqs);
+  res.derived_latex = to_latex(eqs);
 }
 
 void collect_symbols(const ex& e, std::set<ex, ex_is_less>& out) {

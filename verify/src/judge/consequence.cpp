@@ -74,7 +74,8 @@ void judge(const Context& cx, const SectionFile& f, const Step& st,
   for (const auto& eq : st.printed) {
     ex v = substituted(eq.lhs, shown);
     if (v.is_equal(eq.lhs)) v = eq.last();  // not given by the premises: the print's own value
-    if (!holds && v.is_equal(eq.last())) v = substituted(eq.lhs, cx.solved_map(st, cx.gather(st, true, c.solve_for)));
+    if (!holds && v.is_equal(eq.last()))
+      v = substituted(eq.lhs, cx.solved_map(st, cx.gather(st, true, c.solve_for)));
     v = normal(v);
     const Display d = show(eq.lhs, v, pt);
     dt += (dt.empty() ? "" : ", ") + d.text;

@@ -12,7 +12,7 @@ using namespace GiNaC;
 void judge(const Context& cx, const SectionFile& f, const Step& st,
            const Step::Convention& conv, StepResult& res, State&) {
   const Section& sec = cx.section_of(f);
-  res.printed_text = conv.moment_sign > 0 ? "ccw" : "cw";
+  res.printed_text = convention_name(conv.moment_sign);
   if (!sec.moment_row || sec.moment_row->as<Step::Row>().convention != st.id) {
     res.holds = false;
     res.note = "no moment row of the section uses this convention";

@@ -160,7 +160,6 @@ struct Display {
 Display show(const GiNaC::ex& lhs, const GiNaC::ex& value, const PaperTerms& t);
 // res's derived form: the equations, as text and LaTeX.
 void set_derived(StepResult& res, const std::vector<Equation>& eqs);
-std::string eqs_text(const std::vector<Equation>& eqs);
 
 // Every symbol of e, into out; and a set of them in name order (a set of ex
 // is in hash order, not the same from run to run).

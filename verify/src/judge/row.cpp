@@ -25,8 +25,8 @@ void judge(const Context& cx, const SectionFile& f, const Step& st, const Step::
   };
   ex model = model_row(stated);
   res.holds = proportional(model);
-  if (!res.holds && row.balance == Balance::Moment && sec.physical_sign != 0 && sec.physical_sign != stated &&
-      proportional(model_row(sec.physical_sign))) {
+  if (!res.holds && row.balance == Balance::Moment && sec.physical_sign != 0 &&
+      sec.physical_sign != stated && proportional(model_row(sec.physical_sign))) {
     res.holds = true;
     model = model_row(sec.physical_sign);
     res.note = fmt::format("the {} row of the model (not a {} row: see {})",

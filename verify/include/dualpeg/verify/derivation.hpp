@@ -83,6 +83,10 @@ enum class ClaimKind {
 };
 std::string_view claim_name(ClaimKind c);
 
+// A moment convention's name as in the files (moment = "…"): "ccw" (↶+) for
+// a sign > 0, else "cw" (↷+).
+std::string convention_name(int moment_sign);
+
 // Hypotheses of one step alone (given = "g1 = 0, g2 = 0"): a contact state,
 // or a claim's special case.
 struct Given {

@@ -128,5 +128,8 @@ std::string to_latex(const GiNaC::ex& e);
 int canonical_sign(const GiNaC::ex& sum);
 std::string to_text(const Equation& eq);
 std::string to_latex(const Equation& eq);
+// Equations joined as printed in a list: "a = b, c = d" (LaTeX: ",\; ").
+std::string to_text(const std::vector<Equation>& eqs);
+std::string to_latex(const std::vector<Equation>& eqs);
 
 }  // namespace dualpeg::verify
