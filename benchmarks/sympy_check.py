@@ -226,7 +226,7 @@ def in_model_terms(e, pegs):
 def arm_chain(eq, row):
     """An arms chain in any order (r_b = r_d = Sp/2 - r, r_c = Sp/2 - r = r_d): the
     arms are the chain's symbols in the moment row, the value the last other element
-    (checker.cpp's arm_chain)."""
+    (verify/src/judge/section.cpp's arm_chain)."""
     is_arm = lambda e: e.is_Symbol and row.has(e)
     value = eq.last()
     for e in reversed(eq.rhs):
