@@ -91,6 +91,8 @@ class Context {
   // Prepares every section with a contact set. Throws InputError naming the
   // file when one cannot be judged.
   Context(const std::vector<SectionFile>& files, const CheckOptions& options);
+  Context(const Context&) = delete;  // the slip search holds `this`
+  Context& operator=(const Context&) = delete;
 
   // The contact model of f's section; InputError when the manifest gives none.
   const Section& section_of(const SectionFile& f) const;
