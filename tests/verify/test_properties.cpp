@@ -165,3 +165,35 @@ TEST_CASE("the one compiler: a point, a block and GiNaC's evalf agree") {
     }
   }
 }
+
+// A product kept as written (hold: GiNaC does not re-sort or re-sign it), as
+// another run's hash order may have left it.
+ex held_mul(const GiNaC::exvector& factors) { return GiNaC::mul(factors).hold(); }
+
+TEST_CASE("the one compiler: the value does not depend on where GiNaC keeps a sum's sign") {
+  // GiNaC keeps (a − d)·b·c or −(d − a)·b·c, a − b + c or −(b − a − c), as its
+  // hash order falls, and that order moves with the library's load address:
+  // `verify`'s round-off figures changed from run to run. Both forms must give
+  // the same double bit for bit (IEEE rounding is symmetric in sign, so only
+  // the order of the operations can tell them apart).
+  const auto& s = symbols();
+  const GiNaC::symbol &a = s.mu, &b = s.l, &c = s.r, &d = s.Sp, &x = s.k;
+  const std::vector<GiNaC::symbol> vars = {a, b, c, d, x};
+  const std::vector<std::pair<ex, ex>> forms = {
+      {held_mul({a - d, b, c}), held_mul({ex(-1), d - a, b, c})},
+      {held_mul({a - b + c * d, x, b}), held_mul({ex(-1), b - a - c * d, x, b})},
+  };
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> U(0.1, 10.0);
+  for (const auto& [one, other] : forms) {
+    INFO(to_text(one));
+    REQUIRE(GiNaC::normal(one - other).is_zero());
+    REQUIRE_FALSE(one.is_equal(other));  // GiNaC keeps the two forms apart: the case is real
+    const Compiled f(one, vars), g(other, vars);
+    for (int i = 0; i < 2000; ++i) {
+      std::array<double, 5> p{};
+      for (double& v : p) v = U(rng);
+      REQUIRE(f(p.data()) == g(p.data()));
+    }
+  }
+}

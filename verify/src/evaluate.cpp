@@ -31,17 +31,9 @@ int Compiled::compile(const ex& e, const std::vector<symbol>& vars) {
     throw SolverError("no value for the symbol " + to_text(e));
   }
   if (is_a<add>(e) || is_a<mul>(e)) {
-    // Operands in the printer's order, not GiNaC's hash order: the rounding of
-    // a double sum or product must not change from run to run.
-    std::vector<std::pair<std::string, ex>> sorted;
-    for (std::size_t i = 0; i < e.nops(); ++i) sorted.emplace_back(to_text(e.op(i)), e.op(i));
-    std::stable_sort(sorted.begin(), sorted.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
-    const auto kind = is_a<add>(e) ? Op::Add : Op::Mul;
-    int acc = compile(sorted[0].second, vars);
-    for (std::size_t i = 1; i < sorted.size(); ++i)
-      acc = push({kind, acc, compile(sorted[i].second, vars)});
-    return acc;
+    std::vector<ex> operands;
+    for (std::size_t i = 0; i < e.nops(); ++i) operands.push_back(e.op(i));
+    return compile_in_order(operands, is_a<add>(e) ? Op::Add : Op::Mul, vars);
   }
   if (is_a<power>(e)) {
     const int base = compile(e.op(0), vars);
@@ -60,6 +52,43 @@ int Compiled::compile(const ex& e, const std::vector<symbol>& vars) {
     if (name == "cos") return push({Op::Cos, compile(e.op(0), vars)});
   }
   throw SolverError("cannot compile the expression " + to_text(e));
+}
+
+namespace {
+
+// The sum with every term's sign flipped, built term by term (−sum may stay a
+// product −1·sum).
+ex negated_terms(const ex& sum) {
+  ex out = 0;
+  for (std::size_t i = 0; i < sum.nops(); ++i) out += -sum.op(i);
+  return out;
+}
+
+// An operand's sort key, the same for x and −x: GiNaC stores (a − b)·x or
+// −(b − a)·x, a − b + c or −(b − a − c), as its hash order falls (and that
+// order changes from run to run with the library's load address). With
+// sign-free keys both forms are evaluated in one order, and since IEEE
+// rounding is symmetric in sign their values agree bit for bit.
+std::string sign_free_key(const ex& x) {
+  ex flipped;
+  if (is_a<add>(x)) flipped = negated_terms(x);
+  else if (is_a<power>(x) && is_a<add>(x.op(0))) flipped = power(negated_terms(x.op(0)), x.op(1));
+  else flipped = -x;
+  return std::min(to_text(x), to_text(flipped));
+}
+
+}  // namespace
+
+// Operands summed or multiplied in the order of their printed forms, not
+// GiNaC's hash order: the rounding of a double sum or product must not change
+// from run to run.
+int Compiled::compile_in_order(const std::vector<ex>& operands, Op::Kind kind, const std::vector<symbol>& vars) {
+  std::vector<std::pair<std::string, ex>> sorted;
+  for (const ex& o : operands) sorted.emplace_back(sign_free_key(o), o);
+  std::stable_sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  int acc = compile(sorted[0].second, vars);
+  for (std::size_t i = 1; i < sorted.size(); ++i) acc = push({kind, acc, compile(sorted[i].second, vars)});
+  return acc;
 }
 
 void Compiled::eval(const Column* columns, std::size_t n, double* out) const {

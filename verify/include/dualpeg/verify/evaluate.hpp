@@ -9,7 +9,9 @@
 // Handles sums, products, integer and real powers, numbers, sin and cos;
 // throws SolverError for anything else and for a symbol not in `vars`. Sums
 // and products are evaluated in the printer's order of their operands (not
-// GiNaC's hash order), so the rounding is the same in every run.
+// GiNaC's hash order), by keys that ignore an operand's sign, so the rounding
+// is the same in every run: GiNaC's hash order, and with it where a sign sits
+// ((a − b)·x or −(b − a)·x), changes with the library's load address.
 //
 // Typical use:
 //   Compiled f(parse_expr("mu*(Sp - d)", "cond"), {s.mu, s.Sp, s.d});
@@ -47,6 +49,8 @@ class Compiled {
   };
   std::vector<Op> ops_;
   int compile(const GiNaC::ex& e, const std::vector<GiNaC::symbol>& vars);
+  int compile_in_order(const std::vector<GiNaC::ex>& operands, Op::Kind kind,
+                       const std::vector<GiNaC::symbol>& vars);
   int push(Op o);
 };
 
