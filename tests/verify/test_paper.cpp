@@ -183,7 +183,7 @@ TEST_CASE("a second paper: Whitney's single peg, by the same engine") {
     INFO(r.id << ": " << r.note);
     CHECK(r.holds);
   }
-  CHECK(rep.steps.size() == 21);
+  CHECK(rep.steps.size() == 22);
   CHECK(rep.latex().agree == 19);
   const std::string text = slurp(dir + "/paper.md");
   const Coverage c = coverage(display_equations(text, "paper.md"), d.files, d.paper.not_checked,
@@ -207,4 +207,46 @@ TEST_CASE("a second paper: Whitney's single peg, by the same engine") {
   CHECK_FALSE(bad.find("2:m")->holds);
   CHECK_FALSE(bad.find("2:gamma")->holds);
   CHECK(bad.find("2:alpha")->holds);
+}
+
+TEST_CASE("a claim's sign is proved on the domain the manifest declares, and only there") {
+  // Whitney: area between the tilts' lines over |X| <= 1/mu is (2/mu)(2 lambda)
+  // = 2 l/(r mu^2), so by hand d(area)/dmu = -4 l/(r mu^3): < 0 when mu, l, r > 0.
+  const std::string dir = kSrc + "/examples/whitney-single-peg";
+  const CheckReport rep = check(load_derivation_folder(dir).files);
+  REQUIRE(rep.find("3:shrinks"));
+  CHECK(rep.find("3:shrinks")->holds);
+  CHECK_THAT(rep.find("3:shrinks")->derived_text, Contains("-4*l/(mu^3*r)"));
+  // Without mu > 0 the sign of -4 l/(r mu^3) is not known.
+  const fs::path w = copy_folder(dir, "dualpeg_whitney_domain");
+  replace_in(w / "paper.toml", "meaning = \"friction coefficient\"\ndomain = \"positive\"",
+             "meaning = \"friction coefficient\"");
+  const CheckReport open = check(load_derivation_folder(w.string()).files);
+  CHECK_FALSE(open.find("3:shrinks")->holds);
+  CHECK_THAT(open.find("3:shrinks")->derived_text, Contains("sign not decided"));
+
+  // The paper (claim:3.3): d(area)/dk = -2 Sp/(mu r (1 + k)^2) needs Sp > 0;
+  // the bound Sp >= r1 + r2 alone gives it (Sp = 2r + s, s > 0, equal pegs).
+  const std::string sp = "domain = \"positive\"\nat_least = \"r1 + r2\"";
+  const fs::path b = copy_folder(kSrc + "/derivations", "dualpeg_domain_bound");
+  replace_in(b / "paper.toml", sp, "at_least = \"r1 + r2\"");
+  CHECK(check(load_derivation_folder(b.string()).files).find("claim:3.3")->holds);
+  const fs::path n = copy_folder(kSrc + "/derivations", "dualpeg_domain_none");
+  replace_in(n / "paper.toml", sp, "");
+  CHECK_FALSE(check(load_derivation_folder(n.string()).files).find("claim:3.3")->holds);
+
+  // Malformed domains are refused with their line.
+  const fs::path bad = copy_folder(dir, "dualpeg_domain_bad");
+  replace_in(bad / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
+             "meaning = \"peg radius\"\ndomain = \"negative\"");
+  CHECK_THROWS_WITH(load_derivation_folder(bad.string()),
+                    Contains("paper.toml:") && Contains("domain of 'r'"));
+  const fs::path undeclared = copy_folder(dir, "dualpeg_domain_bad2");
+  replace_in(undeclared / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
+             "meaning = \"peg radius\"\nat_least = \"Sp/2\"");
+  CHECK_THROWS_WITH(load_derivation_folder(undeclared.string()), Contains("does not declare"));
+  const fs::path self = copy_folder(dir, "dualpeg_domain_bad3");
+  replace_in(self / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
+             "meaning = \"peg radius\"\nat_least = \"r/2 + l\"");
+  CHECK_THROWS_WITH(load_derivation_folder(self.string()), Contains("must not contain it"));
 }

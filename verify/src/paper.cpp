@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
+#include <tuple>
 
 #include "contact_toml.hpp"
 #include "dualpeg/errors.hpp"
@@ -79,11 +80,13 @@ Paper read_manifest(const std::string& path) {
       throw InputError(fmt::format("{}: expected [[{}]] tables", at(path, *n), key));
     return n->as_array();
   };
+  // Bounds are read once every symbol is declared: a bound may name a later one.
+  std::vector<std::tuple<symbol, std::string, std::string>> bounds;  // symbol, text, FILE:LINE
   if (const auto* syms = tables("symbol"))
     for (const auto& n : *syms) {
       const toml::table& t = *n.as_table();
       const std::string where = at(path, n);
-      only_keys(t, path, {"name", "latex", "meaning"}, "a [[symbol]]");
+      only_keys(t, path, {"name", "latex", "meaning", "domain", "at_least"}, "a [[symbol]]");
       SymbolInfo si{string_at(t, "name", path, where, true), string_at(t, "latex", path, where, false),
                     string_at(t, "meaning", path, where, false)};
       const symbol s = declare_symbol(si.name, si.latex, where);
@@ -93,8 +96,35 @@ Paper read_manifest(const std::string& path) {
       if (!si.latex.empty() && os.str() != si.latex)
         throw InputError(fmt::format("{}: symbol '{}' is printed '{}' by the checker, not '{}'",
                                      where, si.name, os.str(), si.latex));
+      if (const std::string dom = string_at(t, "domain", path, where, false); !dom.empty()) {
+        if (dom != "positive")
+          throw InputError(fmt::format("{}: domain of '{}' must be \"positive\" (got '{}'); leave "
+                                       "it out for a symbol of any sign",
+                                       at(path, *t.get("domain")), si.name, dom.substr(0, 40)));
+        d.paper.domain.positive.push_back(s);
+      }
+      if (const std::string b = string_at(t, "at_least", path, where, false); !b.empty())
+        bounds.emplace_back(s, b, at(path, *t.get("at_least")));
       d.paper.symbols.push_back(std::move(si));
     }
+  for (const auto& [s, text, where] : bounds) {
+    const ex b = parse_expr(text, where);
+    for (const_preorder_iterator it = b.preorder_begin(); it != b.preorder_end(); ++it)
+      if (is_a<symbol>(*it) &&
+          std::none_of(d.paper.symbols.begin(), d.paper.symbols.end(),
+                       [&](const SymbolInfo& si) { return si.name == ex_to<symbol>(*it).get_name(); }))
+        throw InputError(fmt::format("{}: the bound of '{}' uses '{}', which the manifest does not "
+                                     "declare",
+                                     where, s.get_name(), ex_to<symbol>(*it).get_name()));
+    if (b.has(s))
+      throw InputError(fmt::format("{}: the bound of '{}' must not contain it", where, s.get_name()));
+    for (const auto& [other, ob] : d.paper.domain.at_least)
+      if (b.has(other) || ob.has(s))
+        throw InputError(fmt::format("{}: the bounds of '{}' and '{}' refer to each other; give "
+                                     "bounds in symbols that have none",
+                                     where, s.get_name(), other.get_name()));
+    d.paper.domain.at_least.emplace_back(s, b);
+  }
   if (const auto* nc = tables("not_checked"))
     for (const auto& n : *nc) {
       const toml::table& t = *n.as_table();
@@ -149,6 +179,7 @@ Paper read_manifest(const std::string& path) {
 
 std::vector<SectionFile> link_with_paper(std::vector<SectionFile> files, const Paper& paper) {
   for (auto& f : files) {
+    f.domain = paper.domain;
     const auto it = paper.sections.find(f.section);
     if (it == paper.sections.end()) continue;
     f.contacts = it->second.contacts;

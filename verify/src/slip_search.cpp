@@ -80,7 +80,13 @@ Candidates candidates(const SectionFile& f) {
     }
   std::sort(c.symbols.begin(), c.symbols.end(),
             [](const ex& a, const ex& b) { return to_text(a) < to_text(b); });
-  for (const ex& fct : {ex(symbols().q), ex(symbols().k), ex(symbols().mu)})
+  // Factors: the parameters of the section's ties (the load split k, q …) and
+  // the friction coefficient, where the section's prints use them.
+  std::set<ex, ex_is_less> factors{symbols().mu};
+  for (const auto& ct : f.contacts)
+    for (const_preorder_iterator it = ct.ratio.preorder_begin(); it != ct.ratio.preorder_end(); ++it)
+      if (is_a<symbol>(*it)) factors.insert(*it);
+  for (const ex& fct : factors)
     if (seen.contains(to_text(fct))) c.factors.push_back(fct);
   for (const ex& n : {ex(2), ex(numeric(1, 2)), ex(-1), ex(-2), ex(numeric(-1, 2))})
     c.factors.push_back(n);
@@ -98,17 +104,10 @@ bool SlipSearch::zero(const ex& e, const SectionFile& f) const {
 std::optional<numeric> SlipSearch::value_at(const ex& e, const SectionFile& f, int which) {
   if (!points_) points_ = [] {
     std::array<exmap, 2> pts;
-    const auto& s = symbols();
-    std::vector<symbol> all = {s.mu, s.l, s.r, s.r1, s.r2, s.d, s.Sp, s.Sh, s.k, s.q,
-                               s.lambda, s.Fx, s.Fz, s.M, s.X, s.Y, s.A, s.B, s.alpha,
-                               s.beta, s.gamma, s.zeta, s.m, s.c};
-    for (const auto& x : s.f) all.push_back(x);
-    for (const auto& x : s.arm) all.push_back(x);
-    // Then every name a manifest declared, in name order (deterministic).
-    std::set<std::string> builtin;
-    for (const auto& x : all) builtin.insert(x.get_name());
-    for (const auto& [name, sym] : symbol_table())
-      if (!builtin.contains(name)) all.push_back(ex_to<symbol>(sym));
+    // Every known name, in name order (deterministic): the model's and every
+    // name a manifest declared.
+    std::vector<symbol> all;
+    for (const auto& [name, sym] : symbol_table()) all.push_back(ex_to<symbol>(sym));
     for (std::size_t i = 0; i < all.size(); ++i) {
       pts[0][all[i]] = numeric(static_cast<long>(3 + 7 * i), static_cast<long>(11 + 2 * i));
       pts[1][all[i]] = numeric(static_cast<long>(29 + 5 * i), static_cast<long>(13 + 3 * i));

@@ -18,21 +18,29 @@ std::pair<std::string, symbol> split_on(const std::string& o) {
   return {o.substr(0, c), ex_to<symbol>(symbol_table().at(o.substr(c + 1)))};
 }
 
-// Sign of e on the valid geometries (μ, l, r… > 0, Sp ≥ r1 + r2, k, q ≥ 0):
-// −1/+1 when every coefficient of numerator and denominator (in positive
-// variables) has one sign, 0 when this test cannot decide.
-int proved_sign(const ex& e, Pegs pegs) {
-  const auto& s = symbols();
-  const symbol gap("s");
-  ex x = in_model_terms(e, pegs);
-  x = normal(x.subs(s.Sp == (pegs == Pegs::Equal ? 2 * s.r : s.r1 + s.r2) + gap));
+// Sign of e on the manifest's domain (Domain: its positive symbols, and each
+// bounded symbol S >= b written S = b + s with s > 0): -1/+1 when every
+// coefficient of numerator and denominator, as polynomials in those positive
+// variables, has one sign; 0 when this test cannot decide (a symbol of unknown
+// sign left, or mixed signs).
+int proved_sign(const ex& e, const SectionFile& f) {
+  ex x = in_model_terms(e, f.pegs);
+  lst positive;
+  for (const auto& p : f.domain.positive) positive.append(p);
+  exmap bounded;
+  for (std::size_t i = 0; i < f.domain.at_least.size(); ++i) {
+    const auto& [sym, bound] = f.domain.at_least[i];
+    const symbol gap(fmt::format("s{}", i));
+    bounded[sym] = in_model_terms(bound, f.pegs) + gap;
+    positive.append(gap);
+  }
+  x = normal(x.subs(bounded));
   const auto poly_sign = [&](const ex& p) {
     const ex ex_p = expand(p);
     int sg = 0;
     const auto term_sign = [&](const ex& t) {
       ex c = t;
-      for (const auto& v : lst{s.mu, s.l, s.r, s.r1, s.r2, gap, s.k, s.q})
-        c = c.subs(v == 1);  // a monomial's numeric coefficient
+      for (const auto& v : positive) c = c.subs(v == 1);  // a monomial's numeric coefficient
       c = evalf(c);
       if (!is_a<numeric>(c)) return 0;
       return ex_to<numeric>(c).is_positive() ? 1 : ex_to<numeric>(c).is_negative() ? -1 : 0;
@@ -81,11 +89,11 @@ void judge(const Context& cx, const SectionFile&, const Step& st, const Step::Cl
         // Both tilt lines over |X| <= 1/mu: area = (2/mu)(c+ - c-) while c+ > c-.
         const ex area = 2 / s.mu * (sec.line_plus.c - sec.line_minus.c);
         const ex da = in_model_terms(diff(area, p), pegs);
-        const int sg = proved_sign(da, pegs);
+        const int sg = proved_sign(da, *sec.file);
         ok = ok && sg < 0;
         derived = append(derived, fmt::format("{}: d(area)/d{} = {} ({})", name, to_text(p),
                                               to_text(readable(da, {})),
-                                              sg < 0   ? "< 0 on all valid geometries"
+                                              sg < 0   ? "< 0 on the manifest's domain"
                                               : sg > 0 ? "> 0"
                                                        : "sign not decided"));
       } else {

@@ -172,6 +172,14 @@ struct Step {
 // "a > b" or "a < b" as the expression that is > 0 (a − b or b − a). Throws InputError.
 GiNaC::ex parse_inequality(const std::string& text, const std::string& where);
 
+// What the manifest says about the values of its symbols (paper.hpp:
+// `domain = "positive"`, `at_least = "r1 + r2"`): the domain on which a claim's
+// sign is proved (judge/claim.cpp). Empty: nothing is assumed, no sign is proved.
+struct Domain {
+  std::vector<GiNaC::symbol> positive;                       // each > 0
+  std::vector<std::pair<GiNaC::symbol, GiNaC::ex>> at_least; // symbol >= bound
+};
+
 struct SectionFile {
   std::string path, section, title;
   Pegs pegs = Pegs::Equal;
@@ -179,6 +187,7 @@ struct SectionFile {
   // its mirror (tilt "−"); empty for a section without one (findings).
   std::vector<SymbolicContact> contacts, mirrored;
   std::optional<Mode> mode;          // lib's mode for the numeric cross-check, if named
+  Domain domain;                     // the manifest's, the same for every file of a folder
   std::vector<Step> steps;
 };
 

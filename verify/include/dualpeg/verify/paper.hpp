@@ -11,6 +11,8 @@
 //   name = "Sp"                     # model's own (Fx Fz M X Y mu l r lambda f1…)
 //   latex = 'S_p'                   # how the paper prints it (the LaTeX reader)
 //   meaning = "peg centre distance"
+//   domain = "positive"             # optional: the symbol is > 0
+//   at_least = "r1 + r2"            # optional: a lower bound (Sp >= r1 + r2)
 //
 //   [[section]]                     # a section whose steps rest on a contact set
 //   id = "2.2"                      # the `section` of its step file
@@ -63,6 +65,7 @@ struct Paper {
   std::vector<SymbolInfo> symbols;
   std::vector<NotChecked> not_checked;
   std::map<std::string, SectionContacts> sections;  // by section id
+  Domain domain;                                    // from the symbols' domain and at_least
 };
 
 // Reads a manifest (declaring its symbols). Throws InputError naming FILE:LINE.
