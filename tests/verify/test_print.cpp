@@ -38,6 +38,12 @@ TEST_CASE("canonical printing of sums, products and fractions") {
   CHECK(text("-Fx + Fz") == "Fz - Fx");
   // Rows: the applied load first, then the forces in order.
   CHECK(text("-f1 + f2 + Fx") == "Fx - f1 + f2");
+  // A contact set's fifth and sixth forces are forces too: after the load,
+  // in order, and after the parameters in a product.
+  declare_symbol("f5", "f_5");
+  declare_symbol("f6", "f_6");
+  CHECK(text("f6 - f5 + Fx") == "Fx - f5 + f6");
+  CHECK(text("f5*mu*r + l") == "mu*r*f5 + l");
   CHECK(text("-mu*f1 + Fz") == "Fz - mu*f1");
   // Parameters before forces in a product: μ r_c f2, whatever order was typed.
   CHECK(text("f2*r_c*mu") == "mu*r_c*f2");

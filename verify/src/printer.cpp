@@ -35,9 +35,10 @@ const symbol& fx_over_fz() {
 //     factor is made primitive (its integer content goes into the coefficient)
 //     and given the sign with more positive terms (a tie: the sign that makes
 //     its first term positive); equal bases are merged;
-//   * factors in a product: the paper's parameters in a fixed order (μ k q λ l
-//     Sp Sh d r r1 r2 r_a…r_f …), then sums of parameters, then the variables
-//     (M Y Fz Fx X f1…f4); negative powers form the denominator;
+//   * factors in a product: the parameters in the order of the symbol table
+//     (symbols.cpp: μ k q λ l Sp Sh d r r1 r2 r_a…r_f …), then sums of
+//     parameters, then the variables (M Y Fz Fx X f1 f2 …); negative powers
+//     form the denominator;
 //   * terms of a sum: those with variables first (by variable), then the rest,
 //     fewer factors first (numbers first), ties by the factors' ranks and
 //     texts; a sum that would open with a minus opens with its first positive
@@ -62,23 +63,13 @@ ex unit_value(const ex& u) {
   return u.is_equal(unit_sp_d()) ? s.Sp / s.d : s.Sp / (4 * s.r);
 }
 
-constexpr int kVariableRank = 1000;
+// The printer's own blocks sit beside the symbols of their meaning: Sp/d and
+// Sp/(4r) after the last parameter, Fx/Fz between Y and Fz.
 int symbol_rank(const symbol& sym) {
-  static const std::map<std::string, int> ranks = [] {
-    const char* params[] = {"mu",  "k",   "q",   "lambda", "l",     "Sp",   "Sh",
-                            "d",   "r",   "r1",  "r2",     "r_a",   "r_b",  "r_c",
-                            "r_d", "r_e", "r_f", "A",      "B",     "alpha", "beta",
-                            "gamma", "zeta", "m", "c",     "Sp/d",  "Sp/(4*r)"};
-    const char* vars[] = {"M", "Y", "Fx/Fz", "Fz", "Fx", "X", "f1", "f2", "f3", "f4"};
-    std::map<std::string, int> m;
-    int i = 0;
-    for (const char* n : params) m[n] = i++;
-    i = kVariableRank;
-    for (const char* n : vars) m[n] = i++;
-    return m;
-  }();
-  const auto it = ranks.find(sym.get_name());
-  return it == ranks.end() ? 500 : it->second;  // other symbols: after the paper's, by name
+  if (sym.is_equal(unit_sp_d())) return display_rank("c") + 1;
+  if (sym.is_equal(unit_sp_4r())) return display_rank("c") + 2;
+  if (sym.is_equal(fx_over_fz())) return display_rank("Y") + 1;
+  return display_rank(sym.get_name());
 }
 
 bool has_variable(const ex& e) {

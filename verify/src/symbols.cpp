@@ -16,23 +16,66 @@ namespace dualpeg::verify {
 
 using namespace GiNaC;
 
-Symbols::Symbols()
-    : mu("mu", "\\mu"), l("l"), r("r"), r1("r1", "r_1"), r2("r2", "r_2"), d("d"),
-      Sp("Sp", "S_p"), Sh("Sh", "S_h"), k("k"), q("q"), lambda("lambda", "\\lambda"),
-      Fx("Fx", "F_x"), Fz("Fz", "F_z"), M("M"), X("X"), Y("Y"), A("A"), B("B"),
-      alpha("alpha", "\\alpha"), beta("beta", "\\beta"), gamma("gamma", "\\gamma"),
-      zeta("zeta", "\\zeta"), m("m"), c("c") {
-  for (int i = 0; i < 4; ++i)
-    f[i] = symbol(fmt::format("f{}", i + 1), fmt::format("f_{}", i + 1));
-  for (int i = 0; i < 6; ++i) {
-    const char letter = static_cast<char>('a' + i);
-    arm[i] = symbol(fmt::format("r_{}", letter), fmt::format("r_{}", letter));
-  }
-  for (const symbol* s : {&mu, &l, &r, &r1, &r2, &d, &Sp, &Sh, &k, &q, &lambda, &Fx, &Fz, &M,
-                          &X, &Y, &A, &B, &alpha, &beta, &gamma, &zeta, &m, &c})
-    table[s->get_name()] = *s;
-  for (const auto& s : f) table[s.get_name()] = s;
-  for (const auto& s : arm) table[s.get_name()] = s;
+namespace {
+
+// The built-in vocabulary, one row a name, in the printer's order: the
+// parameters first (a product prints as mu*k*l*Sp*…), then the variables
+// (M, Y, Fz … after them). `model`: the contact model itself speaks of the
+// name, so every derivation folder may use it undeclared (model_names()).
+// Names a manifest declares beyond these print after the parameters, by name.
+enum class Role { Parameter, Variable };
+struct Builtin {
+  const char* name;
+  const char* latex;  // "" when it is the name
+  Role role;
+  bool model;
+};
+constexpr Role P = Role::Parameter, V = Role::Variable;
+constexpr Builtin kBuiltins[] = {
+    {"mu", "\\mu", P, true},      {"k", "", P, false},         {"q", "", P, false},
+    {"lambda", "\\lambda", P, true}, {"l", "", P, true},       {"Sp", "S_p", P, false},
+    {"Sh", "S_h", P, false},       {"d", "", P, false},         {"r", "", P, true},
+    {"r1", "r_1", P, false},       {"r2", "r_2", P, false},     {"r_a", "r_a", P, false},
+    {"r_b", "r_b", P, false},      {"r_c", "r_c", P, false},    {"r_d", "r_d", P, false},
+    {"r_e", "r_e", P, false},      {"r_f", "r_f", P, false},    {"A", "", P, false},
+    {"B", "", P, false},           {"alpha", "\\alpha", P, false}, {"beta", "\\beta", P, false},
+    {"gamma", "\\gamma", P, false}, {"zeta", "\\zeta", P, false}, {"m", "", P, false},
+    {"c", "", P, false},           {"M", "", V, true},          {"Y", "", V, true},
+    {"Fz", "F_z", V, true},        {"Fx", "F_x", V, true},      {"X", "", V, true},
+    {"f1", "f_1", V, false},       {"f2", "f_2", V, false},     {"f3", "f_3", V, false},
+    {"f4", "f_4", V, false},
+};
+constexpr int kRankStep = 10;  // room between two rows for the printer's blocks
+
+}  // namespace
+
+Symbols::Symbols() {
+  for (const Builtin& b : kBuiltins)
+    table[b.name] = *b.latex ? symbol(b.name, b.latex) : symbol(b.name);
+  const auto get = [&](const std::string& n) { return ex_to<symbol>(table.at(n)); };
+  mu = get("mu"), l = get("l"), r = get("r"), r1 = get("r1"), r2 = get("r2"), d = get("d");
+  Sp = get("Sp"), Sh = get("Sh"), k = get("k"), q = get("q"), lambda = get("lambda");
+  Fx = get("Fx"), Fz = get("Fz"), M = get("M"), X = get("X"), Y = get("Y");
+  A = get("A"), B = get("B"), alpha = get("alpha"), beta = get("beta"), gamma = get("gamma");
+  zeta = get("zeta"), m = get("m"), c = get("c");
+  for (int i = 0; i < 4; ++i) f[i] = get(fmt::format("f{}", i + 1));
+  for (int i = 0; i < 6; ++i) arm[i] = get(fmt::format("r_{}", static_cast<char>('a' + i)));
+}
+
+int display_rank(const std::string& name) {
+  static const std::map<std::string, int> ranks = [] {
+    std::map<std::string, int> out;
+    int parameter = 0, variable = kVariableRank;
+    for (const Builtin& b : kBuiltins)
+      out[b.name] = (b.role == Role::Parameter ? parameter : variable) += kRankStep;
+    return out;
+  }();
+  if (const auto it = ranks.find(name); it != ranks.end()) return it->second;
+  // A contact set's fifth force and beyond (f5 …) are variables too.
+  if (name.size() > 1 && name[0] == 'f' &&
+      std::all_of(name.begin() + 1, name.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); }))
+    return kVariableRank + kRankStep * 100;
+  return kOtherRank;
 }
 
 const Symbols& symbols() {
@@ -84,8 +127,12 @@ SymbolScope::~SymbolScope() {
 bool in_scope(const std::string& name) { return !active_scope || active_scope->contains(name); }
 
 const std::vector<std::string>& model_names() {
-  static const std::vector<std::string> names = {"Fx", "Fz", "M", "X", "Y",
-                                                 "mu", "l",  "r", "lambda"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const Builtin& b : kBuiltins)
+      if (b.model) out.push_back(b.name);
+    return out;
+  }();
   return names;
 }
 

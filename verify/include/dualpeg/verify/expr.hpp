@@ -61,8 +61,14 @@ class SymbolScope {
 };
 // Whether the readers accept `name` now: no scope is open, or it holds the name.
 bool in_scope(const std::string& name);
-// Fx, Fz, M, X, Y, mu, l, r, lambda: what the contact model itself speaks of.
+// mu, lambda, l, r, M, Y, Fz, Fx, X: what the contact model itself speaks of.
 const std::vector<std::string>& model_names();
+// Where the printer puts a symbol called `name` in a product or sum: the
+// built-in parameters in their order (symbols.cpp's table), then every other
+// name (kOtherRank, by name), then the variables (>= kVariableRank: the wrench,
+// the diagram's axes and the contact forces f1, f2 …).
+inline constexpr int kOtherRank = 500, kVariableRank = 1000;
+int display_rank(const std::string& name);
 
 // Limits of every expression reader (GiNaC syntax and LaTeX): the readers
 // recurse, so a hostile file nested 10^4 deep would overflow the stack.
