@@ -4,6 +4,7 @@
 // without a readable operator also has its other readings judged.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <set>
 
 #include "judge.hpp"
@@ -59,15 +60,24 @@ void judge(const Context& cx, const SectionFile& f, const Step& st,
   }
   res.holds = holds;
   res.follows = follows;
-  // The correct form: each lhs from the corrected premises, keeping the arms
-  // and the names the print uses.
-  const auto& s = symbols();
-  std::set<ex, ex_is_less> keep;
-  for (const auto& a : s.arm) keep.insert(a);
-  for (const auto& name : {s.A, s.B, s.lambda, s.d})
-    if (st.printed_text.find(to_text(name)) != std::string::npos &&
-        !(name.is_equal(s.d) && st.printed_text.find("d") == std::string::npos))
+  // The correct form: each lhs from the corrected premises, keeping the
+  // parameters the print uses (A, B, lambda …), and all the section's arm
+  // names when the print is written in arms (r_a …).
+  std::set<ex, ex_is_less> keep, used;
+  for (const auto& eq : st.printed) {
+    collect_symbols(eq.lhs, used);
+    for (const auto& r : eq.rhs) collect_symbols(r, used);
+  }
+  for (const ex& name : used)
+    if (display_rank(ex_to<symbol>(name).get_name()) < kVariableRank &&
+        std::none_of(c.solve_for.begin(), c.solve_for.end(),
+                     [&](const symbol& u) { return name.is_equal(u); }))
       keep.insert(name);
+  if (!f.contacts.empty()) {
+    const exmap& arms = cx.section_of(f).arms;
+    if (std::any_of(arms.begin(), arms.end(), [&](const auto& a) { return used.contains(a.first); }))
+      for (const auto& [arm, value] : arms) keep.insert(arm);
+  }
   const exmap shown = cx.solved_map(st, cx.gather(st, true, c.solve_for, keep));
   std::vector<Equation> correct;
   std::string dt, dl;
