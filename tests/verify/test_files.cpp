@@ -25,10 +25,13 @@ std::string slurp(const std::string& p) {
 }
 const std::string kDir = std::string(DUALPEG_SOURCE_DIR) + "/derivations";
 
+// The bundled manifest, read first: it declares the paper's names (r_a …)
+// that the section files below use.
+const Paper kPaper = read_manifest(kDir + "/paper.toml");
+
 // A section file read on its own gets the contact sets of the bundled manifest.
 std::vector<SectionFile> with_paper(std::vector<SectionFile> files) {
-  static const Paper paper = read_manifest(kDir + "/paper.toml");
-  return link_with_paper(std::move(files), paper);
+  return link_with_paper(std::move(files), kPaper);
 }
 
 std::string error_of(const std::string& text) {

@@ -91,6 +91,8 @@ TEST_CASE("a malformed manifest is refused with its line") {
 
 TEST_CASE("the LaTeX reader reads the paper's notation") {
   const auto& s = symbols();
+  // The paper's arm names are its manifest's, not built in.
+  const GiNaC::symbol r_a = declare_symbol("r_a", "r_a"), r_d = declare_symbol("r_d", "r_d");
   const auto one = [](const std::string& tex) {
     const auto r = read_latex(tex, "t");
     REQUIRE(r.equations.size() == 1);
@@ -109,7 +111,7 @@ TEST_CASE("the LaTeX reader reads the paper's notation") {
                                 "M &= f_1 r_a \\end{aligned} \\quad (22)",
                                 "t");
   REQUIRE(block.equations.size() == 2);
-  CHECK(is_identically_zero(block.equations[0].lhs - (s.M - s.f[0] * s.arm[0] + s.mu * s.f[2] * s.arm[3])));
+  CHECK(is_identically_zero(block.equations[0].lhs - (s.M - s.f[0] * r_a + s.mu * s.f[2] * r_d)));
   CHECK(block.tags == std::vector<std::string>{"22"});
   const auto two = read_latex("f_1 = \\frac{1}{2\\mu} \\quad \\text{และ} \\quad f_2 = 1", "t");
   CHECK(two.equations.size() == 2);

@@ -31,6 +31,8 @@ std::string slurp(const fs::path& p) {
 }  // namespace
 
 TEST_CASE("canonical printing of sums, products and fractions") {
+  // The paper's arm names come from its manifest.
+  for (const char* arm : {"r_a", "r_b", "r_c", "r_d"}) declare_symbol(arm, arm);
   // a - b, never -b + a; numbers first among the parameters' terms.
   CHECK(text("Sp/d - 1") == "Sp/d - 1");
   CHECK(text("-1 + Sp/d") == "Sp/d - 1");

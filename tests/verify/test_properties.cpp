@@ -54,7 +54,7 @@ class RandomExpr {
   }
   ex tree(int depth) {
     const auto& s = symbols();
-    const std::vector<GiNaC::symbol> leaves = {s.mu, s.l, s.r, s.Sp, s.k, s.q, s.f[0], s.Fx, s.arm[0], s.lambda};
+    const std::vector<GiNaC::symbol> leaves = {s.mu, s.l, s.r, s.Sp, s.k, s.q, s.f[0], s.Fx, declare_symbol("r_a", "r_a"), s.lambda};
     if (depth == 0 || pick(4) == 0) {
       if (pick(3) == 0) return GiNaC::numeric(pick(9) + 1, pick(3) + 1) * (pick(2) ? 1 : -1);
       return leaves[pick(leaves.size())];
@@ -139,7 +139,7 @@ TEST_CASE("the one compiler: a point, a block and GiNaC's evalf agree") {
   // on random expressions and on sin/cos of them, at random positive points.
   RandomExpr gen(23);
   const auto& s = symbols();
-  const std::vector<GiNaC::symbol> vars = {s.mu, s.l, s.r, s.Sp, s.k, s.q, s.f[0], s.Fx, s.arm[0], s.lambda};
+  const std::vector<GiNaC::symbol> vars = {s.mu, s.l, s.r, s.Sp, s.k, s.q, s.f[0], s.Fx, declare_symbol("r_a", "r_a"), s.lambda};
   std::mt19937 rng(29);
   std::uniform_real_distribution<double> U(0.5, 2.0);
   for (int i = 0; i < kCases; ++i) {

@@ -1,4 +1,4 @@
-// The one symbol table of the checker: the built-in names of the paper, the
+// The one symbol table of the checker: the built-in names of lib's model, the
 // names manifests declare, and the scope of a derivation folder (expr.hpp).
 #include <fmt/format.h>
 
@@ -35,15 +35,10 @@ constexpr Builtin kBuiltins[] = {
     {"mu", "\\mu", P, true},      {"k", "", P, false},         {"q", "", P, false},
     {"lambda", "\\lambda", P, true}, {"l", "", P, true},       {"Sp", "S_p", P, false},
     {"Sh", "S_h", P, false},       {"d", "", P, false},         {"r", "", P, true},
-    {"r1", "r_1", P, false},       {"r2", "r_2", P, false},     {"r_a", "r_a", P, false},
-    {"r_b", "r_b", P, false},      {"r_c", "r_c", P, false},    {"r_d", "r_d", P, false},
-    {"r_e", "r_e", P, false},      {"r_f", "r_f", P, false},    {"A", "", P, false},
-    {"B", "", P, false},           {"alpha", "\\alpha", P, false}, {"beta", "\\beta", P, false},
-    {"gamma", "\\gamma", P, false}, {"zeta", "\\zeta", P, false}, {"m", "", P, false},
-    {"c", "", P, false},           {"M", "", V, true},          {"Y", "", V, true},
-    {"Fz", "F_z", V, true},        {"Fx", "F_x", V, true},      {"X", "", V, true},
-    {"f1", "f_1", V, false},       {"f2", "f_2", V, false},     {"f3", "f_3", V, false},
-    {"f4", "f_4", V, false},
+    {"r1", "r_1", P, false},       {"r2", "r_2", P, false},     {"M", "", V, true},
+    {"Y", "", V, true},            {"Fz", "F_z", V, true},      {"Fx", "F_x", V, true},
+    {"X", "", V, true},            {"f1", "f_1", V, false},     {"f2", "f_2", V, false},
+    {"f3", "f_3", V, false},       {"f4", "f_4", V, false},
 };
 constexpr int kRankStep = 10;  // room between two rows for the printer's blocks
 
@@ -56,10 +51,7 @@ Symbols::Symbols() {
   mu = get("mu"), l = get("l"), r = get("r"), r1 = get("r1"), r2 = get("r2"), d = get("d");
   Sp = get("Sp"), Sh = get("Sh"), k = get("k"), q = get("q"), lambda = get("lambda");
   Fx = get("Fx"), Fz = get("Fz"), M = get("M"), X = get("X"), Y = get("Y");
-  A = get("A"), B = get("B"), alpha = get("alpha"), beta = get("beta"), gamma = get("gamma");
-  zeta = get("zeta"), m = get("m"), c = get("c");
   for (int i = 0; i < 4; ++i) f[i] = get(fmt::format("f{}", i + 1));
-  for (int i = 0; i < 6; ++i) arm[i] = get(fmt::format("r_{}", static_cast<char>('a' + i)));
 }
 
 int display_rank(const std::string& name) {

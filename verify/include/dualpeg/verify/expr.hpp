@@ -26,11 +26,12 @@
 
 namespace dualpeg::verify {
 
+// The built-in names: lib's model (geometry mu l r r1 r2 d Sp Sh lambda, the
+// ties k q, the wrench Fx Fz M, the diagram's X Y, the forces f1 … f4).
+// A paper's own names (its arms, coefficients A, B, alpha …) are its manifest's.
 struct Symbols {
-  GiNaC::symbol mu, l, r, r1, r2, d, Sp, Sh, k, q, lambda, Fx, Fz, M, X, Y, A, B, alpha, beta,
-      gamma, zeta, m, c;  // m, c: slope and intercept of a line Y = m X + c
+  GiNaC::symbol mu, l, r, r1, r2, d, Sp, Sh, k, q, lambda, Fx, Fz, M, X, Y;
   std::array<GiNaC::symbol, 4> f;    // f1 … f4
-  std::array<GiNaC::symbol, 6> arm;  // r_a … r_f
   GiNaC::symtab table;               // name → symbol, for the parser
   Symbols();
 };
@@ -50,8 +51,10 @@ GiNaC::symbol declare_symbol(const std::string& name, const std::string& latex =
 // (paper.hpp's load_derivation_folder opens one): its manifest's [[symbol]]
 // list, the model's own names (model_names()) and the forces of its contact
 // sets. Outside a scope — and for a manifest that declares no symbols —
-// every known name is readable: the built-in list of symbols() is the default,
-// the paper's. Scopes do not nest; one per thread.
+// every known name is readable: the built-in names of symbols() (lib's model:
+// its geometry, ties, wrench and forces) and every name declared so far (a
+// section file of the paper read alone needs the paper's manifest read
+// first, for r_a, A, alpha …). Scopes do not nest; one per thread.
 class SymbolScope {
  public:
   explicit SymbolScope(std::set<std::string> names);
