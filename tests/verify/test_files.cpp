@@ -90,6 +90,15 @@ TEST_CASE("malformed files are rejected with their line") {
                               "ref.toml");
   CHECK_THROWS_WITH(link_derivations({f}), Catch::Contains("ref.toml:4") &&
                                                Catch::Contains("not an earlier step"));
+  // A key of another kind, and a reference to a step of the wrong kind: the kind named.
+  CHECK(error_of(head + "[[step]]\nid = \"a\"\nkind = \"arms\"\nlatex = 'x'\nprinted = \"r_a = l\"\n"
+                        "row_step = \"b\"\nsolve_for = [\"f1\"]\n")
+            .find("unknown key 'solve_for' for a step of kind 'arms'") != std::string::npos);
+  auto g = parse_section_toml(head + "[[step]]\nid = \"a\"\nkind = \"convention\"\nlatex = 'x'\n"
+                                     "moment = \"ccw\"\n[[step]]\nid = \"b\"\nkind = \"arms\"\n"
+                                     "latex = 'x'\nprinted = \"r_a = l\"\nrow_step = \"a\"\n",
+                              "kind.toml");
+  CHECK_THROWS_WITH(link_derivations({g}), Catch::Contains("row_step 'a' must be a step of kind 'row'"));
 }
 
 TEST_CASE("the single peg: Whitney's line (hand: paper-reading.md)") {

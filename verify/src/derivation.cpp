@@ -160,7 +160,7 @@ class StepReader {
   void reject_unknown() const {
     for (const auto& [k, v] : t_)
       if (!used_.contains(std::string(k.str())))
-        throw InputError(fmt::format("{}: step '{}': unknown key '{}' for a {} step", at(path_, v),
+        throw InputError(fmt::format("{}: step '{}': unknown key '{}' for a step of kind '{}'", at(path_, v),
                                      id_, k.str(), kind_));
   }
   void set_kind(std::string k) { kind_ = std::move(k); }
@@ -452,7 +452,7 @@ std::vector<SectionFile> link_derivations(std::vector<SectionFile> files) {
       throw InputError(fmt::format("{}: step '{}': {} '{}' is not an earlier step", s.where, s.id,
                                    key, ref));
     if (kind && it->second->kind() != *kind)
-      throw InputError(fmt::format("{}: step '{}': {} '{}' must be a {} step", s.where, s.id, key,
+      throw InputError(fmt::format("{}: step '{}': {} '{}' must be a step of kind '{}'", s.where, s.id, key,
                                    ref, kind_name(*kind)));
   };
   for (const auto& f : files)
