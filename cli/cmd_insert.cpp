@@ -3,6 +3,8 @@
 // forces at every depth step, where it jams or wedges, and two figures.
 #include <cmath>
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -148,9 +150,23 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
   plot.vertical(xl, "", "dt 2 lw 1.6 lc rgb '#555555'");
   for (const auto& name : order) plot.curve(paths[name], "path: " + name);
   const auto& end = r.steps.back();
-  if (r.outcome != InsertionOutcome::Inserted && end.diagram_point)
-    plot.point(end.diagram_point->x(), end.diagram_point->y(),
-               fmt::format("{} (l = {:.3g})", outcome_name(r.outcome), end.pose.l));
+  if (r.outcome != InsertionOutcome::Inserted && end.diagram_point) {
+    // A push that has almost no Fz left puts the point far outside the frame:
+    // mark it on the frame's edge, towards it, with its coordinates.
+    const double x = end.diagram_point->x(), y = end.diagram_point->y();
+    const double xmax = 1.3 * xl;
+    const bool inside = std::abs(x) <= xmax && std::abs(y) <= ymax;
+    const double shown_x = std::clamp(x, -0.97 * xmax, 0.97 * xmax);
+    const double shown_y = std::clamp(y, -0.97 * ymax, 0.97 * ymax);
+    const std::string what = fmt::format("{} (l = {:.3g})", outcome_name(r.outcome), end.pose.l);
+    if (inside) {
+      plot.point(x, y, what, x > 0);
+    } else {
+      plot.point(shown_x, shown_y, "");
+      plot.label(-0.93 * xmax, shown_y - std::copysign(0.12 * ymax, shown_y),
+                 fmt::format("{}: beyond the frame at X = {:.3g}, Y = {:.3g}", what, x, y));
+    }
+  }
   plot.render(path, format);
 }
 

@@ -276,7 +276,9 @@ void Plot::render(const std::string& path, PlotFormat format) const {
       const std::string style = !layer.style.empty()
                                     ? layer.style
                                     : fmt::format("lw 2.2 lc rgb '{}'", palette[color++ % 10]);
-      plots.push_back(fmt::format("$d{} with lines {} {}", i, style, title));
+      // A polyline of one point draws nothing: show it as a dot.
+      const char* with = layer.kind == "line" && layer.points.size() == 1 ? "points pt 7 ps 1.2" : "lines";
+      plots.push_back(fmt::format("$d{} with {} {} {}", i, with, style, title));
     }
   }
   if (plots.empty()) plots.push_back("NaN notitle");

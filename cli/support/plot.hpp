@@ -31,7 +31,7 @@ class Plot {
             const std::string& style = "");
   // A vertical line X = x over the plot's Y range.
   void vertical(double x, const std::string& title, const std::string& style = "");
-  // A polyline through points.
+  // A polyline through points (one point: a dot).
   void curve(const std::vector<Eigen::Vector2d>& points, const std::string& title,
              const std::string& style = "");
   // A marked point with a text label (to its left when label_left, e.g. for a
