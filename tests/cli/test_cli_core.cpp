@@ -160,3 +160,30 @@ TEST_CASE("the boundary tolerance must be a finite number >= 0") {
   REQUIRE(r.status == 0);
   REQUIRE_THAT(r.out, Contains("boundary"));
 }
+
+TEST_CASE("insert's diagram marks a jam point beyond the frame, and a one-step state as a dot") {
+  const fs::path dir = cli_test::scratch_dir();
+  // The README's jam example: at the jam Fz is almost zero, X = Fx/Fz ~ -8e5.
+  const std::string jam = "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,4000 --error -20,0.005 "
+                          "--depth-max 12 ";
+  const auto r = run(jam + "--svg " + (dir / "jam.svg").string() + " --json -");
+  REQUIRE(r.status == 0);
+  const auto last = nlohmann::json::parse(r.out)["steps"].back();
+  REQUIRE(last["diagram_point"].is_object());
+  const double x = last["diagram_point"]["x"], y = last["diagram_point"]["y"];
+  REQUIRE(std::abs(x) > 100);  // far outside the strip |X| <= 1/mu = 5
+  char want[128];
+  std::snprintf(want, sizeof want, "beyond the frame at X = %.3g, Y = %.3g", x, y);
+  REQUIRE_THAT(cli_test::slurp(dir / "jam-diagram.svg"), Contains(want));
+  // The README's first example passes one-point contact in a single step:
+  // gnuplot's point glyph (pt 7) appears only for that dot.
+  const auto f = run("insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 "
+                     "--depth-max 12 --steps 240 --json - --svg " + (dir / "far.svg").string());
+  REQUIRE(f.status == 0);
+  int one_point_steps = 0;
+  const auto far = nlohmann::json::parse(f.out);  // kept: the loop must not range over a temporary's part
+  for (const auto& st : far["steps"])
+    if (st["state"]["label"] == "one-point" && st["diagram_point"].is_object()) ++one_point_steps;
+  REQUIRE(one_point_steps == 1);
+  REQUIRE_THAT(cli_test::slurp(dir / "far-diagram.svg"), Contains("#gpPt6"));
+}
