@@ -246,9 +246,18 @@ TEST_CASE("a claim's sign is proved on the domain the manifest declares, and onl
   const fs::path undeclared = copy_folder(dir, "dualpeg_domain_bad2");
   replace_in(undeclared / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
              "meaning = \"peg radius\"\nat_least = \"Sp/2\"");
-  CHECK_THROWS_WITH(load_derivation_folder(undeclared.string()), Contains("does not declare"));
+  CHECK_THROWS_WITH(load_derivation_folder(undeclared.string()), Contains("uses 'Sp', which the manifest does not declare"));
+  // An empty domain or bound is refused, not taken for "none".
+  const fs::path empty = copy_folder(dir, "dualpeg_domain_bad4");
+  replace_in(empty / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
+             "meaning = \"peg radius\"\nat_least = \"\"");
+  CHECK_THROWS_WITH(load_derivation_folder(empty.string()), Contains("at_least of 'r'") && Contains("empty"));
+  const fs::path empty2 = copy_folder(dir, "dualpeg_domain_bad5");
+  replace_in(empty2 / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
+             "meaning = \"peg radius\"\ndomain = \"\"");
+  CHECK_THROWS_WITH(load_derivation_folder(empty2.string()), Contains("domain of 'r'"));
   const fs::path self = copy_folder(dir, "dualpeg_domain_bad3");
   replace_in(self / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
              "meaning = \"peg radius\"\nat_least = \"r/2 + l\"");
-  CHECK_THROWS_WITH(load_derivation_folder(self.string()), Contains("must not contain it"));
+  CHECK_THROWS_WITH(load_derivation_folder(self.string()), Contains("at_least of 'r'") && Contains("must not contain the symbol itself"));
 }

@@ -81,7 +81,7 @@ Paper read_manifest(const std::string& path) {
     return n->as_array();
   };
   // Bounds are read once every symbol is declared: a bound may name a later one.
-  std::vector<std::tuple<symbol, std::string, std::string>> bounds;  // symbol, text, FILE:LINE
+  std::vector<std::tuple<symbol, std::string, std::string>> bounds;  // symbol, text, where
   if (const auto* syms = tables("symbol"))
     for (const auto& n : *syms) {
       const toml::table& t = *n.as_table();
@@ -96,15 +96,17 @@ Paper read_manifest(const std::string& path) {
       if (!si.latex.empty() && os.str() != si.latex)
         throw InputError(fmt::format("{}: symbol '{}' is printed '{}' by the checker, not '{}'",
                                      where, si.name, os.str(), si.latex));
-      if (const std::string dom = string_at(t, "domain", path, where, false); !dom.empty()) {
+      if (t.get("domain")) {
+        const std::string dom = string_at(t, "domain", path, where, false);
         if (dom != "positive")
           throw InputError(fmt::format("{}: domain of '{}' must be \"positive\" (got '{}'); leave "
                                        "it out for a symbol of any sign",
                                        at(path, *t.get("domain")), si.name, dom.substr(0, 40)));
         d.paper.domain.positive.push_back(s);
       }
-      if (const std::string b = string_at(t, "at_least", path, where, false); !b.empty())
-        bounds.emplace_back(s, b, at(path, *t.get("at_least")));
+      if (t.get("at_least"))
+        bounds.emplace_back(s, string_at(t, "at_least", path, where, false),
+                            fmt::format("{}: at_least of '{}'", at(path, *t.get("at_least")), si.name));
       d.paper.symbols.push_back(std::move(si));
     }
   for (const auto& [s, text, where] : bounds) {
@@ -113,11 +115,10 @@ Paper read_manifest(const std::string& path) {
       if (is_a<symbol>(*it) &&
           std::none_of(d.paper.symbols.begin(), d.paper.symbols.end(),
                        [&](const SymbolInfo& si) { return si.name == ex_to<symbol>(*it).get_name(); }))
-        throw InputError(fmt::format("{}: the bound of '{}' uses '{}', which the manifest does not "
-                                     "declare",
-                                     where, s.get_name(), ex_to<symbol>(*it).get_name()));
+        throw InputError(fmt::format("{}: uses '{}', which the manifest does not declare", where,
+                                     ex_to<symbol>(*it).get_name()));
     if (b.has(s))
-      throw InputError(fmt::format("{}: the bound of '{}' must not contain it", where, s.get_name()));
+      throw InputError(fmt::format("{}: a bound must not contain the symbol itself", where));
     for (const auto& [other, ob] : d.paper.domain.at_least)
       if (b.has(other) || ob.has(s))
         throw InputError(fmt::format("{}: the bounds of '{}' and '{}' refer to each other; give "
