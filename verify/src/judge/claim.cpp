@@ -19,7 +19,8 @@ std::pair<std::string, symbol> split_on(const std::string& o) {
 }
 
 // Sign of e on the manifest's domain (Domain: its positive symbols, and each
-// bounded symbol S >= b written S = b + s with s > 0): -1/+1 when every
+// bounded symbol S >= b written S = b + s, s > 0: the sign holds for S > b,
+// at S = b it may be zero): -1/+1 when every
 // coefficient of numerator and denominator, as polynomials in those positive
 // variables, has one sign; 0 when this test cannot decide (a symbol of unknown
 // sign left, or mixed signs).
