@@ -111,12 +111,13 @@ Paper read_manifest(const std::string& path) {
     }
   for (const auto& [s, text, where] : bounds) {
     const ex b = parse_expr(text, where);
-    for (const_preorder_iterator it = b.preorder_begin(); it != b.preorder_end(); ++it)
-      if (is_a<symbol>(*it) &&
-          std::none_of(d.paper.symbols.begin(), d.paper.symbols.end(),
-                       [&](const SymbolInfo& si) { return si.name == ex_to<symbol>(*it).get_name(); }))
+    std::set<ex, ex_is_less> names;
+    collect_symbols(b, names);
+    for (const symbol& x : by_name(names))
+      if (std::none_of(d.paper.symbols.begin(), d.paper.symbols.end(),
+                       [&](const SymbolInfo& si) { return si.name == x.get_name(); }))
         throw InputError(fmt::format("{}: uses '{}', which the manifest does not declare", where,
-                                     ex_to<symbol>(*it).get_name()));
+                                     x.get_name()));
     if (b.has(s))
       throw InputError(fmt::format("{}: a bound must not contain the symbol itself", where));
     for (const auto& [other, ob] : d.paper.domain.at_least)

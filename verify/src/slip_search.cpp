@@ -83,10 +83,8 @@ Candidates candidates(const SectionFile& f) {
   // Factors: the parameters of the section's ties (the load split k, q …) and
   // the friction coefficient, where the section's prints use them.
   std::set<ex, ex_is_less> factors{symbols().mu};
-  for (const auto& ct : f.contacts)
-    for (const_preorder_iterator it = ct.ratio.preorder_begin(); it != ct.ratio.preorder_end(); ++it)
-      if (is_a<symbol>(*it)) factors.insert(*it);
-  for (const ex& fct : factors)
+  for (const auto& ct : f.contacts) collect_symbols(ct.ratio, factors);
+  for (const symbol& fct : by_name(factors))
     if (seen.contains(to_text(fct))) c.factors.push_back(fct);
   for (const ex& n : {ex(2), ex(numeric(1, 2)), ex(-1), ex(-2), ex(numeric(-1, 2))})
     c.factors.push_back(n);

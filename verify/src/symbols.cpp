@@ -118,6 +118,19 @@ SymbolScope::~SymbolScope() {
 
 bool in_scope(const std::string& name) { return !active_scope || active_scope->contains(name); }
 
+void collect_symbols(const ex& e, std::set<ex, ex_is_less>& out) {
+  for (const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
+    if (is_a<symbol>(*it)) out.insert(*it);
+}
+
+std::vector<symbol> by_name(const std::set<ex, ex_is_less>& names) {
+  std::vector<symbol> vars;
+  for (const auto& n : names) vars.push_back(ex_to<symbol>(n));
+  std::sort(vars.begin(), vars.end(),
+            [](const symbol& a, const symbol& b) { return a.get_name() < b.get_name(); });
+  return vars;
+}
+
 const std::vector<std::string>& model_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;

@@ -48,17 +48,4 @@ void set_derived(StepResult& res, const std::vector<Equation>& eqs) {
   res.derived_latex = to_latex(eqs);
 }
 
-void collect_symbols(const ex& e, std::set<ex, ex_is_less>& out) {
-  for (const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it)
-    if (is_a<symbol>(*it)) out.insert(*it);
-}
-
-std::vector<symbol> by_name(const std::set<ex, ex_is_less>& names) {
-  std::vector<symbol> vars;
-  for (const auto& n : names) vars.push_back(ex_to<symbol>(n));
-  std::sort(vars.begin(), vars.end(),
-            [](const symbol& a, const symbol& b) { return a.get_name() < b.get_name(); });
-  return vars;
-}
-
 }  // namespace dualpeg::verify

@@ -163,11 +163,6 @@ Display show(const GiNaC::ex& lhs, const GiNaC::ex& value, const PaperTerms& t);
 // res's derived form: the equations, as text and LaTeX.
 void set_derived(StepResult& res, const std::vector<Equation>& eqs);
 
-// Every symbol of e, into out; and a set of them in name order (a set of ex
-// is in hash order, not the same from run to run).
-void collect_symbols(const GiNaC::ex& e, std::set<GiNaC::ex, GiNaC::ex_is_less>& out);
-std::vector<GiNaC::symbol> by_name(const std::set<GiNaC::ex, GiNaC::ex_is_less>& names);
-
 // ---- the judges, one per kind ----------------------------------------------
 // judge(…, step, its kind's fields, …) fills res (holds, follows, derived form,
 // note, what) and, when the step fails, state.corrected. checker.cpp calls

@@ -64,6 +64,10 @@ class SymbolScope {
 };
 // Whether the readers accept `name` now: no scope is open, or it holds the name.
 bool in_scope(const std::string& name);
+// Every symbol of e, into out; and a set of them in name order (a set of ex
+// is in hash order, not the same from run to run).
+void collect_symbols(const GiNaC::ex& e, std::set<GiNaC::ex, GiNaC::ex_is_less>& out);
+std::vector<GiNaC::symbol> by_name(const std::set<GiNaC::ex, GiNaC::ex_is_less>& names);
 // mu, lambda, l, r, M, Y, Fz, Fx, X: what the contact model itself speaks of.
 const std::vector<std::string>& model_names();
 // Where the printer puts a symbol called `name` in a product or sum: the
