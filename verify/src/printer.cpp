@@ -35,10 +35,11 @@ const symbol& fx_over_fz() {
 //     factor is made primitive (its integer content goes into the coefficient)
 //     and given the sign with more positive terms (a tie: the sign that makes
 //     its first term positive); equal bases are merged;
-//   * factors in a product: the parameters in the order of the symbol table
-//     (symbols.cpp: μ k q λ l Sp Sh d r r1 r2 r_a…r_f …), then sums of
-//     parameters, then the variables (M Y Fz Fx X f1 f2 …); negative powers
-//     form the denominator;
+//   * factors in a product: the built-in parameters in the order of the
+//     symbol table (symbols.cpp: μ k q λ l Sp Sh d r r1 r2), then every other
+//     name (a manifest's: r_a, A, α …) by name, then sums of parameters, then
+//     the variables (M Y Fz Fx X f1 f2 …); negative powers form the
+//     denominator;
 //   * terms of a sum: those with variables first (by variable), then the rest,
 //     fewer factors first (numbers first), ties by the factors' ranks and
 //     texts; a sum that would open with a minus opens with its first positive
@@ -64,10 +65,10 @@ ex unit_value(const ex& u) {
 }
 
 // The printer's own blocks sit beside the symbols of their meaning: Sp/d and
-// Sp/(4r) after the last parameter, Fx/Fz between Y and Fz.
+// Sp/(4r) after every parameter (a manifest's too), Fx/Fz between Y and Fz.
 int symbol_rank(const symbol& sym) {
-  if (sym.is_equal(unit_sp_d())) return display_rank("c") + 1;
-  if (sym.is_equal(unit_sp_4r())) return display_rank("c") + 2;
+  if (sym.is_equal(unit_sp_d())) return kOtherRank + 1;
+  if (sym.is_equal(unit_sp_4r())) return kOtherRank + 2;
   if (sym.is_equal(fx_over_fz())) return display_rank("Y") + 1;
   return display_rank(sym.get_name());
 }
