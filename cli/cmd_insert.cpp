@@ -118,34 +118,28 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
     paths[s.label].push_back(*s.diagram_point);
     ymax = std::max(ymax, std::abs(s.diagram_point->y()));
   }
-  // Each state's region at the depth where the state was last seen.
+  // Each state's region at the depth where the state was last seen. Small
+  // pushes put Y = M/(r·Fz) far out: keep the regions in view (at most three
+  // times their extent, region_y; points beyond are clipped).
   std::map<std::string, const InsertionStep*> last;
   for (const auto& s : r.steps) last[s.label] = &s;
-  for (const auto& name : order) {
-    const InsertionStep& s = *last[name];
-    Geometry g = p.g;
-    g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
-    if (s.state.mode && !s.on_chamfer) {
-      const Region region = jamming_region(*s.state.mode, g, s.ratios);
-      if (region.bounded && !region.empty()) {
-        plot.polygon(region.vertices, fmt::format("slide region: {} (l = {:.3g})", name, g.l));
-        for (const auto& v : region.vertices) ymax = std::max(ymax, std::abs(v.y()));
-      }
-    }
-  }
-  // Small pushes put Y = M/(r·Fz) far out: keep the regions in view (at most
-  // three times their extent; points beyond are clipped).
   double region_y = 0;
   for (const auto& name : order) {
     const InsertionStep& s = *last[name];
     if (!s.state.mode || s.on_chamfer) continue;
     Geometry g = p.g;
     g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
-    for (const auto& v : jamming_region(*s.state.mode, g, s.ratios).vertices) region_y = std::max(region_y, std::abs(v.y()));
+    const Region region = jamming_region(*s.state.mode, g, s.ratios);
+    for (const auto& v : region.vertices) region_y = std::max(region_y, std::abs(v.y()));
+    if (region.bounded && !region.empty()) {
+      plot.polygon(region.vertices, fmt::format("slide region: {} (l = {:.3g})", name, g.l));
+      for (const auto& v : region.vertices) ymax = std::max(ymax, std::abs(v.y()));
+    }
   }
   if (region_y > 0) ymax = std::min(ymax, 3 * region_y);
   ymax = std::min(ymax * 1.15, 1e6);
-  plot.set_range(-1.3 * xl, 1.3 * xl, -ymax, ymax);
+  const double xmax = 1.3 * xl;
+  plot.set_range(-xmax, xmax, -ymax, ymax);
   plot.vertical(-xl, "X = ±1/μ (one-point boundaries)", "dt 2 lw 1.6 lc rgb '#555555'");
   plot.vertical(xl, "", "dt 2 lw 1.6 lc rgb '#555555'");
   for (const auto& name : order) plot.curve(paths[name], "path: " + name);
@@ -154,14 +148,12 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
     // A push that has almost no Fz left puts the point far outside the frame:
     // mark it on the frame's edge, towards it, with its coordinates.
     const double x = end.diagram_point->x(), y = end.diagram_point->y();
-    const double xmax = 1.3 * xl;
-    const bool inside = std::abs(x) <= xmax && std::abs(y) <= ymax;
-    const double shown_x = std::clamp(x, -0.97 * xmax, 0.97 * xmax);
-    const double shown_y = std::clamp(y, -0.97 * ymax, 0.97 * ymax);
     const std::string what = fmt::format("{} (l = {:.3g})", outcome_name(r.outcome), end.pose.l);
-    if (inside) {
+    if (std::abs(x) <= xmax && std::abs(y) <= ymax) {
       plot.point(x, y, what, x > 0);
     } else {
+      const double shown_x = std::clamp(x, -0.97 * xmax, 0.97 * xmax);
+      const double shown_y = std::clamp(y, -0.97 * ymax, 0.97 * ymax);
       plot.point(shown_x, shown_y, "");
       plot.label(-0.93 * xmax, shown_y - std::copysign(0.12 * ymax, shown_y),
                  fmt::format("{}: beyond the frame at X = {:.3g}, Y = {:.3g}", what, x, y));
