@@ -237,27 +237,31 @@ TEST_CASE("a claim's sign is proved on the domain the manifest declares, and onl
   replace_in(n / "paper.toml", sp, "");
   CHECK_FALSE(check(load_derivation_folder(n.string()).files).find("claim:3.3")->holds);
 
-  // Malformed domains are refused with their line.
-  const fs::path bad = copy_folder(dir, "dualpeg_domain_bad");
-  replace_in(bad / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
-             "meaning = \"peg radius\"\ndomain = \"negative\"");
-  CHECK_THROWS_WITH(load_derivation_folder(bad.string()),
-                    Contains("paper.toml:") && Contains("domain of 'r'"));
-  const fs::path undeclared = copy_folder(dir, "dualpeg_domain_bad2");
-  replace_in(undeclared / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
-             "meaning = \"peg radius\"\nat_least = \"Sp/2\"");
-  CHECK_THROWS_WITH(load_derivation_folder(undeclared.string()), Contains("uses 'Sp', which the manifest does not declare"));
-  // An empty domain or bound is refused, not taken for "none".
-  const fs::path empty = copy_folder(dir, "dualpeg_domain_bad4");
-  replace_in(empty / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
-             "meaning = \"peg radius\"\nat_least = \"\"");
-  CHECK_THROWS_WITH(load_derivation_folder(empty.string()), Contains("at_least of 'r'") && Contains("empty"));
-  const fs::path empty2 = copy_folder(dir, "dualpeg_domain_bad5");
-  replace_in(empty2 / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
-             "meaning = \"peg radius\"\ndomain = \"\"");
-  CHECK_THROWS_WITH(load_derivation_folder(empty2.string()), Contains("domain of 'r'"));
-  const fs::path self = copy_folder(dir, "dualpeg_domain_bad3");
-  replace_in(self / "paper.toml", "meaning = \"peg radius\"\ndomain = \"positive\"",
-             "meaning = \"peg radius\"\nat_least = \"r/2 + l\"");
-  CHECK_THROWS_WITH(load_derivation_folder(self.string()), Contains("at_least of 'r'") && Contains("must not contain the symbol itself"));
+  // Malformed domains and bounds are refused with their line and field; an
+  // empty domain or bound is refused, not taken for "none".
+  const std::string radius = "meaning = \"peg radius\"\n";
+  const struct {
+    std::string change;
+    std::vector<std::string> message;
+  } refused[] = {
+      {"domain = \"negative\"", {"paper.toml:", "domain of 'r'"}},
+      {"at_least = \"Sp/2\"", {"uses 'Sp', which the manifest does not declare"}},
+      {"at_least = \"\"", {"at_least of 'r'", "empty"}},
+      {"domain = \"\"", {"domain of 'r'"}},
+      {"at_least = \"r/2 + l\"", {"at_least of 'r'", "must not contain the symbol itself"}},
+  };
+  int n_case = 0;
+  for (const auto& c : refused) {
+    INFO(c.change);
+    const fs::path f = copy_folder(dir, "dualpeg_domain_bad" + std::to_string(++n_case));
+    replace_in(f / "paper.toml", radius + "domain = \"positive\"", radius + c.change);
+    std::string error;
+    try {
+      load_derivation_folder(f.string());
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+    REQUIRE_FALSE(error.empty());
+    for (const auto& m : c.message) CHECK_THAT(error, Contains(m));
+  }
 }
