@@ -15,13 +15,13 @@ using namespace GiNaC;
 
 namespace {
 
-// The other readings of a step printed without a readable operator.
-void judge_readings(const Context& cx, const SectionFile& f, const Step& st,
-                    const Step::Consequence& c, StepResult& res) {
+// The other readings of a step printed without a readable operator, against
+// the corrected premises' map m.
+void judge_readings(const Context& cx, const SectionFile& f, const Step& st, const exmap& m,
+                    StepResult& res) {
   std::string s = fmt::format("printed without a readable operator; checked reading: {}",
                               st.printed_text);
   for (std::size_t i = 0; i < st.others.size(); ++i) {
-    const exmap m = cx.solved_map(st, cx.gather(st, true, c.solve_for));
     bool ok = true;
     for (const auto& eq : st.others[i])
       for (const auto& r : eq.rhs)
@@ -36,8 +36,9 @@ void judge_readings(const Context& cx, const SectionFile& f, const Step& st,
 void judge(const Context& cx, const SectionFile& f, const Step& st,
            const Step::Consequence& c, StepResult& res, State& state) {
   const PaperTerms pt = terms_of(st, f);
-  const auto residuals = [&](bool corrected) {
-    const exmap m = cx.solved_map(st, cx.gather(st, corrected, c.solve_for));
+  // The unknowns from the corrected premises: what the step is judged against.
+  const exmap corrected = cx.solved_map(st, cx.gather(st, true, c.solve_for));
+  const auto residuals = [&](const exmap& m) {
     bool ok = true;
     ex first_bad = 0;
     for (const auto& eq : st.printed)
@@ -50,11 +51,11 @@ void judge(const Context& cx, const SectionFile& f, const Step& st,
       }
     return std::pair{ok, first_bad};
   };
-  const auto [holds, bad] = residuals(true);
+  const auto [holds, bad] = residuals(corrected);
   // Printed premises that cannot be solved (an inconsistent row) do not give the step.
   bool follows = false;
   try {
-    follows = residuals(false).first;
+    follows = residuals(cx.solved_map(st, cx.gather(st, false, c.solve_for))).first;
   } catch (const dualpeg::InputError&) {
     follows = false;
   }
@@ -84,8 +85,7 @@ void judge(const Context& cx, const SectionFile& f, const Step& st,
   for (const auto& eq : st.printed) {
     ex v = substituted(eq.lhs, shown);
     if (v.is_equal(eq.lhs)) v = eq.last();  // not given by the premises: the print's own value
-    if (!holds && v.is_equal(eq.last()))
-      v = substituted(eq.lhs, cx.solved_map(st, cx.gather(st, true, c.solve_for)));
+    if (!holds && v.is_equal(eq.last())) v = substituted(eq.lhs, corrected);
     v = normal(v);
     const Display d = show(eq.lhs, v, pt);
     dt += (dt.empty() ? "" : ", ") + d.text;
@@ -98,13 +98,13 @@ void judge(const Context& cx, const SectionFile& f, const Step& st,
     state.corrected = correct;
     // The first wrong member of the chain, and what one edit makes it right.
     std::string what;
-    const exmap m = cx.solved_map(st, cx.gather(st, true, c.solve_for));
     for (const auto& eq : st.printed) {
       for (const auto& r : eq.rhs)
-        if (!cx.zero(substituted(eq.lhs - r, m), f)) {
+        if (!cx.zero(substituted(eq.lhs - r, corrected), f)) {
           ex fixed;
           what = cx.explain(
-              f, st, r, [&, lhs = eq.lhs](const ex& cand) { return substituted(lhs - cand, m); },
+              f, st, r,
+              [&, lhs = eq.lhs](const ex& cand) { return substituted(lhs - cand, corrected); },
               &fixed);
           res.what = what;
           // The print with its one slip mended is the correct form a reader
@@ -122,7 +122,7 @@ void judge(const Context& cx, const SectionFile& f, const Step& st,
                                         to_text(readable(-bad, pt, main_vars()))));
     res.note = append(res.note, "(judged from the corrected premises)");
   }
-  if (st.unparsed) judge_readings(cx, f, st, c, res);
+  if (st.unparsed) judge_readings(cx, f, st, corrected, res);
 }
 
 }  // namespace dualpeg::verify
