@@ -2,6 +2,7 @@
 // equations, the LaTeX reader against the transcriptions, and a second paper
 // (Whitney's single peg) checked by the same engine.
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -87,6 +88,16 @@ TEST_CASE("a malformed manifest is refused with its line") {
   const fs::path f = copy_folder(kSrc + "/derivations", "dualpeg_manifest_bad3");
   fs::remove(f / "paper.toml");
   CHECK_THROWS_WITH(load_derivation_folder(f.string()), Contains("no manifest paper.toml"));
+  // A FIFO among the files, or as the manifest, is refused before it is read
+  // (reading one with no writer would block for ever).
+  const fs::path g = copy_folder(kSrc + "/derivations", "dualpeg_manifest_fifo");
+  REQUIRE(::mkfifo((g / "9-extra.toml").c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(load_derivation_folder(g.string()),
+                    Contains("9-extra.toml: not a regular file"));
+  const fs::path h = copy_folder(kSrc + "/derivations", "dualpeg_manifest_fifo2");
+  fs::remove(h / "paper.toml");
+  REQUIRE(::mkfifo((h / "paper.toml").c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(load_derivation_folder(h.string()), Contains("paper.toml: not a regular file"));
 }
 
 TEST_CASE("the LaTeX reader reads the paper's notation") {

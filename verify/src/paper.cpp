@@ -201,13 +201,24 @@ Derivation load_derivation_folder(const std::string& dir) {
     throw InputError(fmt::format("{}: no manifest paper.toml (title, symbols, contact sets: see "
                                  "README, \"Checking your own derivation\")",
                                  dir));
+  // A FIFO or device among the files would block the read or never end: a
+  // folder's files must be regular files (links to them are followed).
+  const auto require_regular = [&](const fs::path& p) {
+    if (!fs::is_regular_file(p, ec))
+      throw InputError(fmt::format("{}: not a regular file (a derivation folder holds only "
+                                   "regular *.toml files)",
+                                   p.string()));
+  };
+  require_regular(path);
   Derivation d;
   d.paper = read_manifest(path);
   std::vector<SectionFile> files;
   std::vector<fs::path> paths;
   for (const auto& entry : fs::directory_iterator(dir))
-    if (entry.path().extension() == ".toml" && entry.path().filename() != "paper.toml")
+    if (entry.path().extension() == ".toml" && entry.path().filename() != "paper.toml") {
+      require_regular(entry.path());
       paths.push_back(entry.path());
+    }
   std::sort(paths.begin(), paths.end());
   {
     // The steps may use the manifest's names, the model's and the contacts'
