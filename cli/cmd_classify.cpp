@@ -1,6 +1,6 @@
 // dualpeg classify — does a measured wrench (Fx, Fz, M) slide or jam?
 // The wrench is normalised to (X, Y) = (Fx/Fz, M/(r·Fz)) and placed in the
-// mode's jamming diagram (Whitney's reading, DESIGN.md): inside the slide
+// mode's jamming diagram (Whitney's reading, docs/design.md): inside the slide
 // region it slides, outside it jams, within --tol of an edge it is on the
 // boundary. The margin is the signed distance to the nearest edge, > 0 inside.
 #include <cerrno>

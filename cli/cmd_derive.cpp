@@ -4,7 +4,7 @@
 //   name = "single peg (Whitney)"
 //   [[contact]]
 //   name = "f1"        # any name, unique
-//   x = "-r"           # position p_OC in the frame of DESIGN.md (z down)
+//   x = "-r"           # position p_OC in the frame of docs/design.md (z down)
 //   z = "-l"
 //   n = 1              # normal direction along x: 1 or -1
 //   tied_to = "f1"     # optional: this force = ratio · that force

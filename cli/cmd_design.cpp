@@ -69,7 +69,8 @@ ComplianceBounds parse_bounds(const std::string& text) {
     Range* target = name == "KX" ? &b.kx : name == "KTHETA" ? &b.ktheta : name == "LC" ? &b.lc : nullptr;
     if (eq == std::string::npos || !target || !seen.insert(name).second)
       throw InputError(fmt::format("--bounds expects {} (got '{}')", shape, echo(text)));
-    *target = parse_range(item.substr(eq + 1), "--bounds " + name, RangeKind::ForceRatio);
+    *target = parse_range(item.substr(eq + 1), "--bounds " + name,
+                          name == "LC" ? RangeKind::Height : RangeKind::Stiffness);
   }
   return b;
 }

@@ -1,4 +1,4 @@
-# The libraries by layer (DESIGN.md "Layout"), split by file name so that new
+# The libraries by layer (docs/design.md "Layers"), split by file name so that new
 # sources land in the right one without editing this file:
 #   dualpeg::model    every lib/src/*.cpp that is not a solver (geometry, contacts,
 #                     statics, diagram, sensor, states, wedging …) — Eigen only

@@ -53,6 +53,17 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties("cli: hostile-input probe" PROPERTIES TIMEOUT 1200)
 endif()
 
+# The README's examples, run as written (tests/docs/examples.py states the rules):
+# each command a page shows exits 0 and prints what the page shows. Not in the
+# sanitizer build: the examples are about what is printed (the probe above
+# covers memory errors there), and they need the Python module.
+if(Python3_Interpreter_FOUND AND DUALPEG_PYTHON AND NOT DUALPEG_SANITIZE)
+  add_test(NAME "docs: README examples run as written"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/examples.py ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR}/README.md)
+  set_tests_properties("docs: README examples run as written" PROPERTIES TIMEOUT 1800)
+endif()
+
 add_subdirectory(package)  # install + find_package consumer (not a Catch2 program)
 if(DUALPEG_PYTHON)
   add_subdirectory(python)  # pytest over the Python module (and dualpeg.tolerance on Dask)

@@ -43,8 +43,9 @@ ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions
   const Tilt chosen = m.tilt_sign == "+" ? Tilt::Plus : Tilt::Minus;
   const DepthStates at = states_at_depth(out.g, *out.holes, out.g.l);
   const TiltState& st = at.tilts[chosen == Tilt::Plus ? 0 : 1];
-  out.state_text = fmt::format("at depth {}, tilt {}, the parts reach {}", out.g.l,
-                               tilt_sign(chosen), st.state.name);
+  // "at depth 5, tilt +: two-point outer contact (paper §2.3)"; the state's
+  // name may be a sentence ("the right peg leaves its hole …").
+  out.state_text = fmt::format("at depth {}, tilt {}: {}", out.g.l, tilt_sign(chosen), st.state.name);
   if (!st.state.mode)
     throw InputError(fmt::format(
         "{}, not one of the paper's modes (see `dualpeg states`, which gives its line)",

@@ -59,10 +59,18 @@ Columns find_columns(const std::vector<std::string_view>& header, const SensorCs
       if (lower(names[i]) == lower(names[j]))
         throw InputError(fmt::format("--sensor-columns names '{}' twice (for {} and {})", echo(names[i]),
                                      kComponents[j], kComponents[i]));
+  // A column read by name must be named once: with two, which one holds the
+  // data is a guess.
   const auto find = [&](const std::string& name) -> std::optional<std::size_t> {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (lower(std::string(header[i])) == lower(name)) return i;
-    return std::nullopt;
+    std::optional<std::size_t> at;
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (lower(std::string(header[i])) != lower(name)) continue;
+      if (at)
+        throw InputError(fmt::format("{}:{}: header names column '{}' twice (fields {} and {})", source, line,
+                                     echo(name), *at + 1, i + 1));
+      at = i;
+    }
+    return at;
   };
   Columns c;
   for (std::size_t i = 0; i < 6; ++i) {
@@ -74,7 +82,12 @@ Columns find_columns(const std::vector<std::string_view>& header, const SensorCs
     c.sample[i] = *at;
     c.needed = std::max(c.needed, *at + 1);
   }
-  if (!o.time_column.empty()) c.time = find(o.time_column);
+  if (o.time_column.empty()) {
+    c.time = find("time");
+  } else if (!(c.time = find(o.time_column))) {
+    throw InputError(fmt::format("{}:{}: header has no column '{}' (--sensor-time-column names it)", source,
+                                 line, echo(o.time_column)));
+  }
   if (c.time) c.needed = std::max(c.needed, *c.time + 1);
   return c;
 }
@@ -92,7 +105,8 @@ CLI::Option* add_sensor_options(CLI::App& cmd, SensorCsvOptions& o) {
     cmd.add_option(name, target, help)->type_name(type)->needs(sensor);
   };
   add("--sensor-columns", o.columns, "the six column names (default Fx,Fy,Fz,Tx,Ty,Tz)", "FX,FY,FZ,TX,TY,TZ");
-  add("--sensor-time-column", o.time_column, "the time column, copied to the output (default time)", "NAME");
+  add("--sensor-time-column", o.time_column, "the time column, copied to the output (default: time, when the header has it)",
+      "NAME");
   add("--sensor-x", o.x_axis, "the sensor axis along the diagram's +x (default +x)", "+x|-x|+y|-y|+z|-z");
   add("--sensor-z", o.z_axis, "the sensor axis along the pegs' axis +z, down/insertion (default +z)",
       "+x|-x|+y|-y|+z|-z");
@@ -132,6 +146,8 @@ SensorModel resolve_sensor_model(const SensorCsvOptions& o) {
   if (m.gravity.mass < 0) throw InputError(fmt::format("--tool-mass must be >= 0 (got '{}')", o.mass));
   m.gravity.center_of_mass = parse_vector<3>(o.center_of_mass, "--tool-com");
   m.gravity.direction = parse_vector<3>(o.gravity, "--gravity");
+  if (const std::string why = tool_weight_problem(m.gravity); !why.empty())
+    throw InputError(fmt::format("--tool-mass {} (with --tool-com): {}", echo(o.mass), why));
   if (m.gravity.mass > 0 && m.gravity.direction.norm() == 0)
     throw InputError("--gravity must not be 0,0,0 with a --tool-mass");
   if (o.torque_unit != "N*m" && o.torque_unit != "N*mm")

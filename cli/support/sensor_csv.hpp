@@ -30,7 +30,8 @@ namespace dualpeg::cli {
 
 struct SensorCsvOptions {
   std::string file;  // --sensor
-  std::string columns = "Fx,Fy,Fz,Tx,Ty,Tz", time_column = "time";
+  std::string columns = "Fx,Fy,Fz,Tx,Ty,Tz";
+  std::string time_column;  // --sensor-time-column: must be in the header; unset: "time" if there
   std::string x_axis = "+x", z_axis = "+z";
   std::string rotation_deg = "0";
   std::string offset, origin;  // --sensor-offset D | --sensor-origin X,Y,Z

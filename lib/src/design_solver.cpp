@@ -364,15 +364,11 @@ void validate(const DesignProblem& d) {
   range(d.errors.eps0, "--error-box EPS");
   range(d.errors.theta0, "--error-box THETA");
   range(d.mu, "--mu-range");
-  range(d.bounds.kx, "--bounds KX");
-  range(d.bounds.ktheta, "--bounds KTHETA");
-  range(d.bounds.lc, "--bounds LC");
   if (!(d.mu.lo > 0)) throw InputError(fmt::format("--mu-range: mu must be > 0 (got {})", d.mu.lo));
-  if (!(d.bounds.kx.lo > 0)) throw InputError(fmt::format("--bounds KX: the stiffness must be > 0 (got {})", d.bounds.kx.lo));
-  if (!(d.bounds.ktheta.lo > 0))
-    throw InputError(fmt::format("--bounds KTHETA: the stiffness must be > 0 (got {})", d.bounds.ktheta.lo));
-  if (d.bounds.lc.lo < 0)
-    throw InputError(fmt::format("--bounds LC: the height of the compliance centre must be >= 0 (got {})", d.bounds.lc.lo));
+  // The compliance box by the rule parse_range applies (envelope.hpp's RangeKind).
+  validate(d.bounds.kx, "--bounds KX", RangeKind::Stiffness);
+  validate(d.bounds.ktheta, "--bounds KTHETA", RangeKind::Stiffness);
+  validate(d.bounds.lc, "--bounds LC", RangeKind::Height);
   if (d.box_points < 2 || d.box_points > 50)
     throw InputError(fmt::format("--box-points must be between 2 and 50 (got {})", d.box_points));
   if (d.mu_points < 1 || d.mu_points > 20)

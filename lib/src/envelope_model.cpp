@@ -17,6 +17,27 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// One row per kind of range: what its values are, for messages, and its domain.
+struct RangeDomain {
+  const char* quantity;  // "a force ratio must be ..."
+  const char* form;      // the LO:HI shape, for a malformed text
+  bool lo_may_be_zero, hi_may_be_inf;
+};
+
+const RangeDomain& domain_of(RangeKind kind) {
+  static constexpr RangeDomain kForceRatio{"a force ratio", "LO:HI (numbers >= 0, HI may be 'inf')", true, true};
+  static constexpr RangeDomain kFriction{"the friction coefficient", "LO:HI (numbers > 0)", false, false};
+  static constexpr RangeDomain kStiffness{"a stiffness", "LO:HI (numbers > 0)", false, false};
+  static constexpr RangeDomain kHeight{"the height of the compliance centre", "LO:HI (numbers >= 0)", true, false};
+  switch (kind) {
+    case RangeKind::ForceRatio: return kForceRatio;
+    case RangeKind::Friction: return kFriction;
+    case RangeKind::Stiffness: return kStiffness;
+    case RangeKind::Height: return kHeight;
+  }
+  return kForceRatio;
+}
+
 }  // namespace
 
 void validate(const Range& r, std::string_view what, RangeKind kind) {
@@ -26,23 +47,20 @@ void validate(const Range& r, std::string_view what, RangeKind kind) {
     throw InputError(
         fmt::format("{}: the lower end {} is greater than the upper end {} (give LO:HI with LO <= HI)",
                     what, r.lo, r.hi));
-  if (kind == RangeKind::ForceRatio) {
-    if (r.lo < 0)
-      throw InputError(fmt::format("{}: a force ratio must be >= 0 (inf allowed), got {}:{}", what,
-                                   r.lo, r.hi));
-  } else {
-    if (!(r.lo > 0) || !std::isfinite(r.hi))
-      throw InputError(fmt::format("{}: the friction coefficient must be finite and > 0, got {}:{}",
-                                   what, r.lo, r.hi));
-  }
+  const RangeDomain& d = domain_of(kind);
+  const bool lo_ok = d.lo_may_be_zero ? r.lo >= 0 : r.lo > 0;
+  const bool hi_ok = d.hi_may_be_inf || std::isfinite(r.hi);
+  if (!lo_ok || !hi_ok)
+    throw InputError(fmt::format("{}: {} must be {}{}, got {}:{}", what, d.quantity,
+                                 d.hi_may_be_inf ? "" : "finite and ", d.lo_may_be_zero ? ">= 0" : "> 0",
+                                 d.hi_may_be_inf ? " (inf allowed)" : "", r.lo, r.hi));
 }
 
 Range parse_range(std::string_view text, std::string_view what, RangeKind kind) {
   const auto colon = text.find(':');
-  const char* form = kind == RangeKind::ForceRatio ? "LO:HI (numbers >= 0, HI may be 'inf')"
-                                                   : "LO:HI (numbers > 0)";
+  const char* form = domain_of(kind).form;
   if (colon == std::string_view::npos || text.find(':', colon + 1) != std::string_view::npos)
-    throw InputError(fmt::format("{} must be {}, got '{}'", what, form, text));
+    throw InputError(fmt::format("{} must be {}, got '{}'", what, form, echo(text)));
   const Number lo = read_number(text.substr(0, colon)), hi = read_number(text.substr(colon + 1));
   for (const Number& end : {lo, hi}) {
     if (end.status == NumberStatus::Malformed)

@@ -88,6 +88,16 @@ void validate(const SensorModel& m) {
   require_finite(g.direction, "gravity direction");
   if (g.mass > 0 && g.direction.norm() == 0)
     throw InputError("gravity direction must not be zero when a tool mass is given");
+  if (const std::string why = tool_weight_problem(g); !why.empty())
+    throw InputError(fmt::format("tool mass {}: {}", g.mass, why));
+}
+
+std::string tool_weight_problem(const ToolGravity& g) {
+  const double weight = g.mass * g.g, moment = weight * g.center_of_mass.norm();
+  if (std::isfinite(weight) && std::isfinite(moment)) return "";
+  return fmt::format("its weight m*g = {:.6g} N and the weight's moment |centre of mass|*m*g = {:.6g} about O "
+                     "must be finite (below 1.8e308)",
+                     weight, moment);
 }
 
 Eigen::Matrix3d sensor_rotation(const SensorPose& pose) {

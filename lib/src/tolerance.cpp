@@ -436,7 +436,7 @@ namespace {
 
 // Whether the wrench (X, Y) jams the two-point state: outside the slide region
 // of its sliding line (jam side) or beyond the one-point limits |X| = 1/μ
-// (DESIGN.md, Whitney's reading). The paper's small-angle model at depth l.
+// (docs/design.md, Whitney's reading). The paper's small-angle model at depth l.
 bool wrench_jams(const Geometry& g, SiteSet active, Tilt tilt, double X, double Y) {
   if (std::abs(X) > 1 / g.mu) return true;
   State st;

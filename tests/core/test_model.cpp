@@ -105,7 +105,7 @@ TEST_CASE("the two tilts are mirror images") {
       REQUIRE(close(minus.slope, plus_swapped.slope, 1e-11));
       REQUIRE(close(minus.intercept, -plus_swapped.intercept, 1e-11));
       REQUIRE(minus.jam_side == -plus_swapped.jam_side);
-      // Equal pegs: the point reflection of the "+" line through O (DESIGN.md).
+      // Equal pegs: the point reflection of the "+" line through O (docs/design.md).
       g.r2 = g.r1;
       g.sp = std::max(g.sp, 2 * g.r1);
       const SlidingLine p = mode_line(m, Tilt::Plus, g, kq), n = mode_line(m, Tilt::Minus, g, kq);

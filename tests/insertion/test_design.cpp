@@ -174,6 +174,13 @@ TEST_CASE("dualpeg design: bad input exits 2 naming the field, no output", "[des
                        Bad{"--bounds", "KX=0:10,KTHETA=1e3:1e4,LC=0:10", "--bounds KX"},
                        Bad{"--bounds", "KX=1:10,KTHETA=1e4:1e3,LC=0:10", "--bounds KTHETA"},
                        Bad{"--bounds", "KX=1:10,KTHETA=1e3:1e4", "KX=A:B,KTHETA=A:B,LC=A:B"},
+                       // Each end of the box is named with its own quantity, not a force ratio's.
+                       Bad{"--bounds", "KX=1:100,KTHETA=1e2:1e5,LC=-1:60",
+                           "--bounds LC: the height of the compliance centre must be finite and >= 0"},
+                       Bad{"--bounds", "KX=1:100,KTHETA=1e2:1e5,LC=0:inf",
+                           "--bounds LC: the height of the compliance centre must be finite and >= 0"},
+                       Bad{"--bounds", "KX=1:inf,KTHETA=1e2:1e5,LC=0:60", "--bounds KX: a stiffness must be finite and > 0"},
+                       Bad{"--bounds", "KX=1:100,KTHETA=0:1e5,LC=0:60", "--bounds KTHETA: a stiffness must be finite and > 0"},
                        Bad{"--bounds", "KX=1:10,KX=1:10,LC=0:10", "KX=A:B,KTHETA=A:B,LC=A:B"},
                        Bad{"--objective", "mean-fz", "--objective"},
                        Bad{"--steps", "0", "--steps"}}) {

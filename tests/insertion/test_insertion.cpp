@@ -388,7 +388,7 @@ TEST_CASE("a centre far above the tips with a tilt error: wedged shallow, jammed
           "[insertion]") {
   // Wedging (wedging.hpp) of two-point inner contact: the contacts are about
   // Sp − d = 20 apart, so they can wedge while the mouth contact is less than
-  // μ·20 = 4 above the tip contact (DESIGN.md: l < μ(Sp − d)).
+  // μ·20 = 4 above the tip contact (docs/design.md: l < μ(Sp − d)).
   InsertionProblem p = dual_problem();
   p.depth_max = 15;
   p.steps = 300;

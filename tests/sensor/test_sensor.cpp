@@ -290,4 +290,46 @@ TEST_CASE("classify --sensor: bad options and files name the problem") {
   check("--bias 1,2,3", "--bias must be FX,FY,FZ,TX,TY,TZ (6 numbers");
   check("--tool-mass -2", "--tool-mass");
   check("--sensor-offset 10 --sensor-origin 0,0,-10", "excludes");
+  // A named time column must be there (a misspelling used to be ignored), and
+  // may not be empty.
+  check("--sensor-time-column tiem", "header has no column 'tiem' (--sensor-time-column names it)");
+  check("--sensor-time-column ''", "--sensor-time-column: the value is empty");
+  // The weight's scale rule, named by the flag: 1e308 kg * 9.8 m/s^2 overflows a
+  // double (it used to end as "wrench (-nan, inf, -nan) must be finite").
+  check("--tool-mass 1e308", "--tool-mass 1e308 (with --tool-com): its weight m*g = inf N");
+  // A finite weight whose moment overflows: 1e300 kg at 1e10 mm from O.
+  check("--tool-mass 1e300 --tool-com 1e10,0,0", "the weight's moment |centre of mass|*m*g = inf");
+}
+
+TEST_CASE("classify --sensor: a header that names a column twice is refused, naming it") {
+  // Case is ignored in the header, so "fz" and "Fz" are the same column; so are
+  // two "time" columns (the copied one would be a guess).
+  const auto log = cli_test::scratch_dir() / "twice.csv";
+  for (const std::string header : {"time,Fx,Fy,Fz,Tx,Ty,Tz,fz", "time,Fx,Fy,Fz,Tx,Ty,Tz,TIME"}) {
+    {
+      std::ofstream out(log);
+      out << header << "\n0,0,0,10,0,0,0,1\n";
+    }
+    const auto target = cli_test::scratch_dir() / "twice-out.csv";
+    std::filesystem::remove(target);
+    const auto r =
+        cli_test::run("classify --mode two-point-inner --sensor " + log.string() + " --out " + target.string());
+    INFO(header << " -> " << r.err);
+    REQUIRE(r.status == 2);
+    const std::string twice = header.ends_with("fz") ? "header names column 'Fz' twice (fields 4 and 8)"
+                                                     : "header names column 'time' twice (fields 1 and 8)";
+    REQUIRE_THAT(r.err, Catch::Contains(twice));
+    REQUIRE(!std::filesystem::exists(target));
+  }
+}
+
+TEST_CASE("sensor model: the tool's weight must stay within a double (the library's own rule)") {
+  ToolGravity g;
+  g.mass = 2;
+  CHECK(tool_weight_problem(g).empty());
+  g.mass = 1e308;  // 1e308 * 9.80665 > DBL_MAX = 1.797e308
+  CHECK_THAT(tool_weight_problem(g), Catch::Contains("m*g = inf"));
+  SensorModel m;
+  m.gravity = g;
+  CHECK_THROWS_WITH(validate(m), Catch::Contains("tool mass 1e+308: its weight"));
 }

@@ -180,6 +180,7 @@ TEST_CASE("diagram and classify with holes: --mode auto from the parts", "[cli][
            "--D", "10.05"});
   CHECK(r.status == 2);
   CHECK(r.err.find("left peg's own two-point contact") != std::string::npos);
+  CHECK(r.err.find("at depth 0.8, tilt +: ") != std::string::npos);  // the state named, not "the parts reach the …"
   // Without holes nothing changes: --mode is required, auto needs holes.
   r = run({"diagram"});
   CHECK(r.status == 2);

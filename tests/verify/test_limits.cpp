@@ -8,6 +8,7 @@
 #include "dualpeg/errors.hpp"
 #include "dualpeg/verify/contact_set.hpp"
 #include "dualpeg/verify/derivation.hpp"
+#include "dualpeg/verify/expr.hpp"
 #include "dualpeg/verify/latex.hpp"
 
 using namespace dualpeg::verify;
@@ -82,4 +83,31 @@ TEST_CASE("contact sets that mean nothing are refused with their line") {
   // A line that is not linear in X is the user's error (exit 2), not a solver failure.
   const auto set = parse_contact_set_toml(contacts("-r*k"), "c.toml");
   CHECK_NOTHROW(sliding_line(set.contacts, symbols().r));
+}
+
+TEST_CASE("decimals in an expression are read as the exact fractions they denote") {
+  using GiNaC::ex;
+  using GiNaC::numeric;
+  const auto& s = symbols();
+  // Hand values: 0.5 = 1/2, .25 = 1/4, 1e-3 = 1/1000, 2.5E+2 = 250, 0.1 = 1/10 exactly
+  // (the double 0.1 is 3602879701896397/2^55, so a float reading would not cancel).
+  const std::pair<const char*, ex> cases[] = {
+      {"0.5", numeric(1, 2)},         {".25", numeric(1, 4)},     {"1e-3", numeric(1, 1000)},
+      {"2.5E+2", numeric(250)},       {"1.e1", numeric(10)},      {"0.1*3 - 3/10", numeric(0)},
+      {"0.5*Sp + r1", s.Sp / 2 + s.r1}, {"r1 - 1.25*r2", s.r1 - numeric(5, 4) * s.r2},
+      {"007", numeric(7)}};
+  for (const auto& [text, want] : cases) {
+    INFO(text);
+    CHECK((parse_expr(text, "t") - want).expand().is_zero());
+  }
+  // Digits inside a name stay a name: r1e3 is not r·1e3 (and is not declared).
+  CHECK_THROWS_WITH(parse_expr("r1e3", "t"), Contains("r1e3"));
+  // The limits: 12 digits above and below the line, exponents bounded before any
+  // number is built.
+  for (const char* bad : {"0.1234567890123", "1e13", "1e999999", "1e-13", "1234567890123.5"}) {
+    INFO(bad);
+    CHECK_THROWS_WITH(parse_expr(bad, "t.toml:3"), Contains("t.toml:3") && Contains("at most 12 digits"));
+  }
+  // A contact file (the format of derive and wedge) takes them too.
+  CHECK_NOTHROW(parse_contact_set_toml(contacts("-Sp/2 - 0.5*d"), "c.toml"));
 }

@@ -92,7 +92,8 @@ std::vector<SymbolicContact> parse_contacts(const toml::node* node, const std::s
   const toml::array* arr = node ? node->as_array() : nullptr;
   if (!arr || arr->empty() || !arr->is_array_of_tables())
     throw InputError(where_owner + ": expected [[contact]] tables");
-  if (arr->size() > 16) throw InputError(at(path, *node) + ": at most 16 contacts");
+  if (arr->size() > kMaxContacts)
+    throw InputError(fmt::format("{}: at most {} contacts", at(path, *node), kMaxContacts));
   std::vector<SymbolicContact> cs;
   std::vector<std::pair<std::string, std::string>> ties;  // base name, where
   std::set<std::string> names, forces;

@@ -44,6 +44,63 @@ void check_reader_limits(std::string_view text, const std::string& where,
                                  powers, kMaxPowers, shown()));
 }
 
+namespace {
+
+constexpr const char* kNumberRule =
+    "numbers must be integers, fractions or decimals of at most 12 digits above and below the line "
+    "(0.5, 1e-3, 7/8)";
+
+bool is_name_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// The text with every decimal literal (digits with a point or an exponent:
+// 0.5, .25, 1e-3, 2.5E+2) written as the exact fraction it denotes, "(5/10)",
+// so that GiNaC reads a rational and never a float. Digits inside a name
+// (r1, f12) are not numbers. Mantissas and exponents are bounded first, so a
+// hostile "1e999999" is refused before any number is built.
+std::string decimals_as_fractions(const std::string& text, const std::string& where) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    const bool starts = (std::isdigit(static_cast<unsigned char>(text[i])) ||
+                         (text[i] == '.' && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1])))) &&
+                        (i == 0 || !is_name_char(text[i - 1]));
+    if (!starts) {
+      out += text[i++];
+      continue;
+    }
+    std::string digits;
+    long scale = 0;  // the value is digits · 10^-scale
+    bool decimal = false;
+    for (; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i) digits += text[i];
+    if (i < text.size() && text[i] == '.') {
+      decimal = true;
+      for (++i; i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])); ++i, ++scale) digits += text[i];
+    }
+    if (i + 1 < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+      std::size_t j = i + 1;
+      const bool negative = text[j] == '-';
+      if (text[j] == '+' || text[j] == '-') ++j;
+      std::string exponent;
+      for (; j < text.size() && std::isdigit(static_cast<unsigned char>(text[j])); ++j) exponent += text[j];
+      if (!exponent.empty()) {
+        decimal = true;
+        if (exponent.size() > 3) throw InputError(fmt::format("{}: cannot read '{}': {}", where, text, kNumberRule));
+        scale += negative ? std::stol(exponent) : -std::stol(exponent);
+        i = j;
+      }
+    }
+    const auto first = digits.find_first_not_of('0');
+    digits = first == std::string::npos ? "0" : digits.substr(first);
+    if (digits.size() > 24 || scale > 24 || scale < -24)
+      throw InputError(fmt::format("{}: cannot read '{}': {}", where, text, kNumberRule));
+    if (!decimal) out += digits;
+    else if (scale >= 0) out += fmt::format("({}/1{})", digits, std::string(static_cast<std::size_t>(scale), '0'));
+    else out += fmt::format("({}{})", digits, std::string(static_cast<std::size_t>(-scale), '0'));
+  }
+  return out;
+}
+
+}  // namespace
+
 ex parse_expr(const std::string& text, const std::string& where) {
   if (text.find_first_not_of(" \t") == std::string::npos)
     throw InputError(fmt::format("{}: empty expression", where));
@@ -51,7 +108,7 @@ ex parse_expr(const std::string& text, const std::string& where) {
   parser p(symbol_table(), true);
   ex out;
   try {
-    out = p(text);
+    out = p(decimals_as_fractions(text, where));
   } catch (const std::exception& e) {
     std::string why = e.what();
     if (why.find("not found") != std::string::npos)
@@ -84,9 +141,7 @@ ex parse_expr(const std::string& text, const std::string& where) {
     if (is_a<numeric>(e) && (!ex_to<numeric>(e).is_rational() ||
                              abs(ex_to<numeric>(e).numer()) > numeric("1000000000000") ||
                              ex_to<numeric>(e).denom() > numeric("1000000000000")))
-      throw InputError(fmt::format("{}: cannot read '{}': numbers must be rationals of at most "
-                                   "12 digits",
-                                   where, text));
+      throw InputError(fmt::format("{}: cannot read '{}': {}", where, text, kNumberRule));
     if (is_a<symbol>(e) && !in_scope(ex_to<symbol>(e).get_name()))
       throw InputError(fmt::format("{}: cannot read '{}': '{}' is not declared by this folder's "
                                    "manifest (add it to its [[symbol]] list)",

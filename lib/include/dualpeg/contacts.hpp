@@ -13,7 +13,7 @@
 // paper's moment arms). Tilt "−" is its mirror image: every contact moves to
 // the mirrored site (left ↔ right peg, same side, same level). For equal pegs
 // this is the reflection x → −x and the "−" line is the point reflection of the
-// "+" line through the origin (DESIGN.md); for r1 ≠ r2 the mirrored sites use
+// "+" line through the origin (docs/design.md); for r1 ≠ r2 the mirrored sites use
 // the other peg's radius, so the reflection holds with r1 and r2 exchanged.
 //
 // Typical use:

@@ -21,7 +21,7 @@
 //     wedge only when that line lies inside both friction cones (α_i, α_j ≤
 //     atan μ; wedging.hpp), so a positive reserve says the pair cannot wedge;
 //     for two-point contact of dual pegs it is atan(l/(Sp ± d)) − atan μ, > 0
-//     exactly beyond DESIGN.md's l > μ(Sp ± d). A run without such a step gets
+//     exactly beyond docs/design.md's l > μ(Sp ± d). A run without such a step gets
 //     π/2 − atan μ (contacts level with each other).
 //   • jammed or wedged: −(1 − l_end/l_max), minus the part of the depth not
 //     reached (in (−1, 0)).

@@ -9,7 +9,7 @@
 //     sliding line Y⁺(X; k, q, μ) over the ranges, with the arguments attaining
 //     them, found by optimisation (Ipopt with exact derivatives, or NLopt);
 //   * the guaranteed region: the wrenches that slide for EVERY admissible
-//     (k, q, μ) — the intersection of the slide regions (DESIGN.md) — and the
+//     (k, q, μ) — the intersection of the slide regions (docs/design.md) — and the
 //     most restrictive single configuration (the least region area);
 //   * the fan: the lines for a list of (k, q) and the cone apex (paper §3, 4.1–4.3);
 //   * two references that use no optimiser, to check the solvers against.
@@ -54,12 +54,14 @@ struct Range {
   bool degenerate() const { return lo == hi; }
 };
 
-// What a range holds: force ratios are ≥ 0 and may reach +∞; friction is
-// finite and > 0.
-enum class RangeKind { ForceRatio, Friction };
+// What a range holds: force ratios are ≥ 0 and may reach +∞; friction and a
+// stiffness are finite and > 0; a height (the compliance centre's) is finite
+// and ≥ 0.
+enum class RangeKind { ForceRatio, Friction, Stiffness, Height };
 
 // Throws InputError naming `what` unless lo ≤ hi, neither is NaN, and the kind's
-// domain holds (ratio: 0 ≤ lo, hi ≤ +∞; friction: 0 < lo, hi < ∞).
+// domain holds (ratio: 0 ≤ lo, hi ≤ +∞; friction, stiffness: 0 < lo, hi < ∞;
+// height: 0 ≤ lo, hi < ∞). The message names the kind's quantity.
 void validate(const Range& r, std::string_view what, RangeKind kind);
 // Parses "LO:HI" (numbers; "inf" allowed for ratios), validates it, and throws
 // InputError naming `what` and quoting the text when it is malformed.

@@ -1,7 +1,7 @@
 // dualpeg — the geometry of a dual peg-in-hole insertion and the six contact
 // modes of the paper "Jamming Diagram of Dual Pegs".
 //
-// One frame for the whole project (DESIGN.md): origin O at the midpoint between
+// One frame for the whole project (docs/design.md): origin O at the midpoint between
 // the two peg tips, x to the right, z DOWN (the insertion direction, the paper's
 // ↓+), moments about y counter-clockwise positive as drawn with x right and z
 // down (the paper's ↶+ of sections 2.2–2.3). With these axes the moment of a

@@ -8,7 +8,7 @@
 // limits. states.hpp builds the fit interval, the largest tilt and the state on
 // top of it.
 //
-// Frames (DESIGN.md "Parts, pose and contact states"):
+// Frames (docs/design.md "Parts, pose and contact states"):
 //   Hole frame H: origin midway between the hole axes on the mouth plane, x to
 //     the right, z DOWN into the holes. The left hole's axis is x = −Sh/2
 //     (radius R1), the right one's x = +Sh/2 (R2). The walls are vertical; the

@@ -5,7 +5,7 @@
 // the pegs. It reports six numbers in its own right-handed frame S:
 // (Fx, Fy, Fz, Tx, Ty, Tz), the torques about S's origin. The jamming diagram
 // wants the planar wrench applied to the pegs at O, the midpoint between the
-// peg tips, in the pegs' frame P (DESIGN.md): x right, z down (insertion), and
+// peg tips, in the pegs' frame P (docs/design.md): x right, z down (insertion), and
 // y = z × x, which points OUT of the drawing. A moment about +y by the right-
 // hand rule therefore turns counter-clockwise as drawn with x right and z down:
 // the project's M is exactly the y component of the torque about O,
@@ -99,9 +99,16 @@ struct SensorModel {
 // "m"): torque_scale("N*m", "mm") = 1000. Throws InputError naming the unit.
 double torque_scale(std::string_view torque_unit, std::string_view length_unit);
 
+// The scale rule for the tool's weight: m·g and its moment about O,
+// |centre of mass|·m·g, must be finite doubles (a weight of 1e308 kg · 9.8 m/s²
+// overflows to inf and every wrench would be NaN). Empty when the rule holds,
+// else the rule broken, as a phrase with the values ("its weight m*g = inf N
+// ..."), for a message that names the field in the caller's spelling.
+std::string tool_weight_problem(const ToolGravity& g);
+
 // Throws InputError naming the field: non-finite values, x_axis and z_axis on
 // the same sensor axis, mass < 0, torque_scale ≤ 0, a zero gravity direction
-// with a mass, g ≤ 0.
+// with a mass, g ≤ 0, a weight beyond the scale rule above.
 void validate(const SensorModel& m);
 
 // R_PS: columns are the sensor's axes x_S, y_S, z_S written in P.

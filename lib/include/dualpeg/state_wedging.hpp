@@ -1,7 +1,7 @@
 // dualpeg — can the contact state of real parts wedge, and from which tilt on.
 //
 // What it is for: a state found by states.hpp is a set of touching sites at an
-// exact pose. Wedging (DESIGN.md) asks whether those contacts can hold a
+// exact pose. Wedging (docs/design.md) asks whether those contacts can hold a
 // self-balanced set of forces inside their friction cones — then no applied
 // wrench frees the pegs, whatever the jamming diagram says. This header turns
 // the sites into exact friction contacts (positions and normals in the pegs'

@@ -1,7 +1,7 @@
 // dualpeg verify — a contact set as data: the `derive` TOML format, also used
 // by a derivation folder's manifest for each section (verify/paper.hpp).
 //
-// A contact set is a list of point contacts in the frame of DESIGN.md (x
+// A contact set is a list of point contacts in the frame of docs/design.md (x
 // right, z down, mouths at z = −l): each has a name, a position p_OC = (x, z)
 // given as expressions, a normal direction along x (n = 1 or −1, or an
 // expression), and optionally a tie f_this = ratio · f_base to another contact.
@@ -31,6 +31,9 @@
 #include "dualpeg/verify/model.hpp"
 
 namespace dualpeg::verify {
+
+// The most contacts one set may list (a file's [[contact]] tables).
+inline constexpr std::size_t kMaxContacts = 16;
 
 struct ContactSet {
   std::string name;                       // the file's `name` ("contact set" if none)
