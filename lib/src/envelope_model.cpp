@@ -51,7 +51,7 @@ void validate(const Range& r, std::string_view what, RangeKind kind) {
   const bool lo_ok = d.lo_may_be_zero ? r.lo >= 0 : r.lo > 0;
   const bool hi_ok = d.hi_may_be_inf || std::isfinite(r.hi);
   if (!lo_ok || !hi_ok)
-    throw InputError(fmt::format("{}: {} must be {}{}, got {}:{}", what, d.quantity,
+    throw InputError(fmt::format("{}: {} must be {}{}{}, got {}:{}", what, d.quantity,
                                  d.hi_may_be_inf ? "" : "finite and ", d.lo_may_be_zero ? ">= 0" : "> 0",
                                  d.hi_may_be_inf ? " (inf allowed)" : "", r.lo, r.hi));
 }

@@ -93,11 +93,14 @@ void validate(const SensorModel& m) {
 }
 
 std::string tool_weight_problem(const ToolGravity& g) {
-  const double weight = g.mass * g.g, moment = weight * g.center_of_mass.norm();
-  if (std::isfinite(weight) && std::isfinite(moment)) return "";
-  return fmt::format("its weight m*g = {:.6g} N and the weight's moment |centre of mass|*m*g = {:.6g} about O "
-                     "must be finite (below 1.8e308)",
-                     weight, moment);
+  const double weight = g.mass * g.g;
+  if (!std::isfinite(weight))
+    return fmt::format("its weight m*g = {:.6g} N must be finite (below 1.8e308 N)", weight);
+  const double moment = weight * g.center_of_mass.norm();
+  if (!std::isfinite(moment))
+    return fmt::format("the weight's moment about O, |centre of mass|*m*g = {:.6g}, must be finite (below 1.8e308)",
+                       moment);
+  return "";
 }
 
 Eigen::Matrix3d sensor_rotation(const SensorPose& pose) {

@@ -142,7 +142,7 @@ def cases(d):
     for mode in MODES:
         c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
-    return c + model_cases(d)
+    return c + model_cases(d) + cases_misc(d)
 
 
 HOLES = ["--D", "10.05"]
@@ -276,6 +276,44 @@ def model_cases(d):
     return c
 
 
+# Issue 20, items 10, 15, 16, 17: sensor columns, the tool's weight, decimals in contact sets,
+# the compliance box's quantities.
+def misc_files():
+    return {
+    "ft-dup.csv": "time,Fx,Fy,Fz,Tx,Ty,Tz,FZ\n0,0.1,0,5,0,0.01,0,5\n",
+    "ft-duptime.csv": "time,Fx,Fy,Fz,Tx,Ty,Tz,Time\n0,0.1,0,5,0,0.01,0,1\n",
+    "contacts-decimal.toml": CONTACT_SET.replace('x = "-Sp/2 - r"', 'x = "-0.5*Sp - 1.0*r"'),
+    "contacts-13digits.toml": CONTACT_SET.replace('z = "0"', 'z = "0.1234567890123"'),
+    "contacts-exponent.toml": CONTACT_SET.replace('z = "0"', 'z = "1e99999999"'),
+    "contacts-float-name.toml": CONTACT_SET.replace('z = "0"', 'z = "r1e3"'),
+    }
+
+
+def cases_misc(d):
+    c = []
+    sensor = ["classify", "--mode", "two-point-inner", "--sensor", d + "/ft.csv", "--sensor-offset", "120",
+              "--out", d + "/v.csv"]
+    for bad in ["tiem", "Fx,", "\x1b[2J"]:
+        c.append(Case(with_value(sensor, "--sensor-time-column", bad), 2, out=d + "/v.csv"))
+    c.append(Case(with_value(sensor, "--sensor-time-column", "time"), 0, out=d + "/v.csv"))
+    for log in ["ft-dup.csv", "ft-duptime.csv"]:
+        c.append(Case(with_value(sensor, "--sensor", d + "/" + log), 2, out=d + "/v.csv"))
+    for mass, com in [("1e308", "0,0,0"), ("1e300", "1e10,0,0"), ("1e307", "1e300,0,0")]:
+        c.append(Case(sensor + ["--tool-mass", mass, "--tool-com", com], 2, out=d + "/v.csv"))
+    c.append(Case(sensor + ["--tool-mass", "1e6", "--tool-com", "0,0,-50"], 0, out=d + "/v.csv"))
+    for bad in ["13digits", "exponent", "float-name"]:
+        c.append(Case(["wedge", "--contacts", d + "/contacts-" + bad + ".toml"], 2))
+    c.append(Case(["wedge", "--contacts", d + "/contacts-decimal.toml", "--json", d + "/w.json"], 0,
+                  out=d + "/w.json"))
+    design = ["design", "--D", "10.05", "--chamfer", "0.5", "--error-box", "-0.3:0.3,-0.002:0.002",
+              "--mu-range", "0.15:0.25", "--depth-max", "6"]
+    for bad in ["KX=1:100,KTHETA=1e2:1e5,LC=-1:60", "KX=1:100,KTHETA=1e2:1e5,LC=0:inf",
+                "KX=0:100,KTHETA=1e2:1e5,LC=0:60", "KX=1:inf,KTHETA=1e2:1e5,LC=0:60",
+                "KX=1:100,KTHETA=-1:1e5,LC=0:60", "KX=1:100,KTHETA=1e2:nan,LC=0:60"]:
+        c.append(Case(design + ["--bounds", bad], 2))
+    return c
+
+
 def prepare(d):
     os.makedirs(os.path.join(d, "ro"))
     os.chmod(os.path.join(d, "ro"), 0o500)
@@ -315,6 +353,7 @@ def prepare(d):
         "part-wrongtype.json": "{\"shard\": \"x\", \"counts\": [1, 2]}",
         "ft.csv": "time,Fx,Fy,Fz,Tx,Ty,Tz\n" + "".join(f"{i / 1000:.3f},0.1,0,5,0,0.01,0\n" for i in range(50)),
     }
+    files.update(misc_files())
     for name, text in files.items():
         with open(os.path.join(d, name), "w", encoding="utf-8", errors="surrogateescape") as f:
             f.write(text)

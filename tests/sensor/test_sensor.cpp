@@ -298,7 +298,7 @@ TEST_CASE("classify --sensor: bad options and files name the problem") {
   // double (it used to end as "wrench (-nan, inf, -nan) must be finite").
   check("--tool-mass 1e308", "--tool-mass 1e308 (with --tool-com): its weight m*g = inf N");
   // A finite weight whose moment overflows: 1e300 kg at 1e10 mm from O.
-  check("--tool-mass 1e300 --tool-com 1e10,0,0", "the weight's moment |centre of mass|*m*g = inf");
+  check("--tool-mass 1e300 --tool-com 1e10,0,0", "the weight's moment about O, |centre of mass|*m*g = inf");
 }
 
 TEST_CASE("classify --sensor: a header that names a column twice is refused, naming it") {

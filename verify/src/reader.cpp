@@ -105,10 +105,11 @@ ex parse_expr(const std::string& text, const std::string& where) {
   if (text.find_first_not_of(" \t") == std::string::npos)
     throw InputError(fmt::format("{}: empty expression", where));
   check_reader_limits(text, where, kMaxExpressionLength);
+  const std::string exact = decimals_as_fractions(text, where);
   parser p(symbol_table(), true);
   ex out;
   try {
-    out = p(decimals_as_fractions(text, where));
+    out = p(exact);
   } catch (const std::exception& e) {
     std::string why = e.what();
     if (why.find("not found") != std::string::npos)
