@@ -19,7 +19,8 @@ set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/dualpeg)
 # position-independent and carries CLI11).
 set(cli_json_sources ${PROJECT_SOURCE_DIR}/cli/support/json.cpp
   ${PROJECT_SOURCE_DIR}/cli/support/insertion_json.cpp ${PROJECT_SOURCE_DIR}/cli/support/wedging_report.cpp
-  ${PROJECT_SOURCE_DIR}/cli/wedge_run.cpp ${PROJECT_SOURCE_DIR}/cli/states_run.cpp)
+  ${PROJECT_SOURCE_DIR}/cli/wedge_run.cpp ${PROJECT_SOURCE_DIR}/cli/states_run.cpp
+  ${PROJECT_SOURCE_DIR}/cli/support/output.cpp)  # read_file: the capped reader of input files
 pybind11_add_module(dualpeg_python MODULE NO_EXTRAS src/module.cpp ${cli_json_sources})  # NO_EXTRAS: no LTO (serial LTRANS notes), no strip
 set_target_properties(dualpeg_python PROPERTIES OUTPUT_NAME _dualpeg
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})
@@ -29,7 +30,7 @@ target_link_libraries(dualpeg_python PRIVATE dualpeg_model dualpeg_solvers dualp
 
 # The pure-Python files, and _paths.py: the data directory relative to the
 # package (relocatable), one for the build tree and one for the install.
-set(python_sources __init__.py tolerance.py)
+set(python_sources __init__.py _arguments.py tolerance.py)
 foreach(f ${python_sources})
   configure_file(dualpeg/${f} ${package_dir}/${f} COPYONLY)
 endforeach()
@@ -46,5 +47,5 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py
      "${paths_header}\nDATA_FROM_PACKAGE = \"${data_from_install}\"\n")
 
 install(TARGETS dualpeg_python LIBRARY DESTINATION ${DUALPEG_PYTHON_INSTALL_DIR}/dualpeg)
-install(FILES ${package_dir}/__init__.py ${package_dir}/tolerance.py ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py
+install(FILES ${package_dir}/__init__.py ${package_dir}/_arguments.py ${package_dir}/tolerance.py ${CMAKE_CURRENT_BINARY_DIR}/install/_paths.py
         DESTINATION ${DUALPEG_PYTHON_INSTALL_DIR}/dualpeg)

@@ -12,6 +12,7 @@
 #include <memory>
 #include <nlopt.hpp>
 
+#include "dualpeg/cancel.hpp"
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
 
@@ -417,6 +418,7 @@ SweepResult nlopt_sweep(Objective& o, const std::vector<double>& xs, const Envel
   NloptLocal local(&o, opt);
   std::optional<Point> warm;
   for (double X : xs) {
+    poll_cancel();
     o.X = X;
     const Point vertex = best_vertex(o);
     std::vector<Point> candidates;
@@ -458,6 +460,7 @@ SweepResult ipopt_sweep(Objective& o, const std::vector<double>& xs, const Envel
     std::vector<double> chunk(xs.begin() + begin, xs.begin() + end);
     std::vector<Point> chunk_starts;
     for (double X : chunk) {
+      poll_cancel();
       o.X = X;
       const Point vertex = best_vertex(o);
       Point w = warm;

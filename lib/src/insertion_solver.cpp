@@ -14,6 +14,7 @@
 #include <numbers>
 #include <optional>
 
+#include "dualpeg/cancel.hpp"
 #include "dualpeg/contacts.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
@@ -845,6 +846,7 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   prev.kinds = m.kinds_at(prev.q);
   double last_fz = 0;
   for (int k = 0; k <= p.steps; ++k) {
+    poll_cancel();
     const double nominal = start + (p.depth_max - start) * k / p.steps;
     const double z_s = nominal - lc * std::cos(th0);
     const StepResult sr = solve_step(m, z_s, prev, ipopt, opt, out.stats);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "dualpeg/cancel.hpp"
 #include "dualpeg/errors.hpp"
 
 namespace dualpeg {
@@ -173,8 +174,10 @@ std::vector<DepthStates> sweep_depths(const Geometry& g, const Holes& h, double 
   if (!(samples >= 2)) throw InputError(fmt::format("samples must be >= 2 (got {})", samples));
   std::vector<DepthStates> out;
   out.reserve(static_cast<std::size_t>(samples));
-  for (int i = 0; i < samples; ++i)
+  for (int i = 0; i < samples; ++i) {
+    poll_cancel();
     out.push_back(states_at_depth(g, h, lo + (hi - lo) * i / (samples - 1), false));
+  }
   return out;
 }
 

@@ -30,6 +30,7 @@ import numpy as _np
 from ._dualpeg import (LINE_COLUMNS, MODES, STATUS_NAMES, Diagram, Geometry, Region,  # noqa: F401
                        diagram, torque_scale)
 from . import _dualpeg
+from ._arguments import optional_real as _optional_real, real as _real, reals as _reals, whole as _whole
 from ._paths import DATA_FROM_PACKAGE as _DATA_FROM_PACKAGE
 from .tolerance import tolerance  # noqa: F401  (Dask or local; drives the dualpeg command)
 
@@ -64,14 +65,14 @@ def classify(region, wrenches, tol=1e-9, out=None):
     out: the dict of a previous call on N wrenches; its arrays are written in
     place and returned (a loop over blocks of a trace then allocates nothing).
     """
-    w = _np.asarray(wrenches, dtype=_np.float64)
+    w = _dualpeg._real_array(wrenches, "wrenches")
     if w.ndim == 1:
         if w.shape != (3,):
             raise ValueError("a single wrench must be (Fx, Fz, M)")
         if out is not None:
             raise ValueError("out is for an (N, 3) array of wrenches, not a single wrench")
-        return _dualpeg._classify_one(region, tuple(w), tol)
-    return _dualpeg._classify_many(region, w, tol, out)
+        return _dualpeg._classify_one(region, tuple(w), _real(tol, "tol"))
+    return _dualpeg._classify_many(region, w, _real(tol, "tol"), out)
 
 
 def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, samples=201,
@@ -83,10 +84,11 @@ def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, sampl
     the samples) with "<name>_at" dicts of "k", "q", "mu" arrays;
     "guaranteed_region" (a Region), "outer_area", "worst_case", "x_range".
     """
-    return _dualpeg._envelope(mode, geometry, tuple(k_range),
-                              None if q_range is None else tuple(q_range),
-                              None if mu_range is None else tuple(mu_range), samples, solver,
-                              nlopt_global, max_iterations, any_spacing)
+    return _dualpeg._envelope(mode, geometry, _reals(k_range, 2, "k_range"),
+                              None if q_range is None else _reals(q_range, 2, "q_range"),
+                              None if mu_range is None else _reals(mu_range, 2, "mu_range"),
+                              _whole(samples, "samples"), solver, nlopt_global,
+                              _whole(max_iterations, "max_iterations"), any_spacing)
 
 
 def verify(derivations=None, *, samples=10000, threads=1, full=False):
@@ -97,12 +99,13 @@ def verify(derivations=None, *, samples=10000, threads=1, full=False):
     derivation files (default: the bundled ones, data_dir()/derivations).
     """
     path = _pathlib.Path(derivations) if derivations is not None else data_dir() / "derivations"
-    report = _json.loads(_dualpeg._verify_json(str(path), samples, threads))
+    report = _json.loads(_dualpeg._verify_json(str(path), _whole(samples, "samples"),
+                                               _whole(threads, "threads")))
     return report if full else report["steps"]
 
 
 def sensor_to_wrench(samples, *, x_axis="+x", z_axis="+z", rotation_deg=0.0, offset=None,
-                     origin=(0.0, 0.0, 0.0), reports="on-tool", mass=0.0,
+                     origin=None, reports="on-tool", mass=0.0,
                      center_of_mass=(0.0, 0.0, 0.0), gravity=(0.0, 0.0, 1.0),
                      torque_unit="N*m", length_unit="mm", bias=None, bias_samples=0):
     """6-axis sensor samples -> the diagram's wrenches (Fx, Fz, M) at O (sensor.hpp).
@@ -112,22 +115,24 @@ def sensor_to_wrench(samples, *, x_axis="+x", z_axis="+z", rotation_deg=0.0, off
     the diagram's +x and the pegs' axis +z (down), e.g. "+x", "-z";
     rotation_deg: the sensor's turn about the pegs' axis; offset: the sensor's
     origin is this far ABOVE the tips' midpoint on the pegs' axis (same as
-    origin=(0, 0, -offset)); origin: p_OS in the pegs' frame, length_unit;
+    origin=(0, 0, -offset)); origin: p_OS in the pegs' frame, length_unit
+    (default the tips' midpoint; give offset or origin, not both);
     reports: "on-tool" or "by-tool"; mass (kg), center_of_mass (pegs' frame),
     gravity (direction in the pegs' frame): the tool's weight; bias: six values
     subtracted first, or bias_samples=N: the mean of the first N samples.
     Returns {"wrench": (N, 3), "dropped": (N, 3) of (Fy, Mx, Mz) at O, "bias"}.
     Lengths and the resulting M are in length_unit (N*length_unit).
     """
-    if offset is not None:
-        origin = (0.0, 0.0, -float(offset))
-    model = _dualpeg._sensor_model(x_axis, z_axis, float(rotation_deg), tuple(map(float, origin)),
-                                   reports, float(mass), tuple(map(float, center_of_mass)),
-                                   tuple(map(float, gravity)),
+    model = _dualpeg._sensor_model(x_axis, z_axis, _real(rotation_deg, "rotation_deg"),
+                                   _optional_real(offset, "offset"),
+                                   None if origin is None else _reals(origin, 3, "origin"),
+                                   reports, _real(mass, "mass"),
+                                   _reals(center_of_mass, 3, "center_of_mass"),
+                                   _reals(gravity, 3, "gravity"),
                                    torque_scale(torque_unit, length_unit),
-                                   None if bias is None else tuple(map(float, bias)))
-    return _dualpeg._sensor_to_wrench(_np.asarray(samples, dtype=_np.float64), model,
-                                      int(bias_samples))
+                                   None if bias is None else _reals(bias, 6, "bias"))
+    return _dualpeg._sensor_to_wrench(_dualpeg._real_array(samples, "samples"), model,
+                                      _whole(bias_samples, "bias_samples"))
 
 
 def classify_sensor(region, samples, tol=1e-9, **sensor_options):
@@ -156,16 +161,10 @@ def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, er
     RuntimeError when the solver finds no checked equilibrium.
     """
     return _json.loads(_dualpeg._insert_json(
-        geometry, None if D is None else float(D), None if R1 is None else float(R1),
-        None if R2 is None else float(R2), tuple(map(float, compliance)), tuple(map(float, error)),
-        float(depth_max), float(chamfer), float(chamfer_angle), _count(steps, "steps")))
-
-
-def _count(value, what):
-    """A whole number (int or integral float), else ValueError naming it."""
-    if isinstance(value, bool) or not float(value).is_integer():
-        raise ValueError(f"{what} must be a whole number (got {value!r})")
-    return int(value)
+        geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
+        _reals(compliance, 3, "compliance"), _reals(error, 2, "error"),
+        _real(depth_max, "depth_max"), _real(chamfer, "chamfer"),
+        _real(chamfer_angle, "chamfer_angle"), _whole(steps, "steps")))
 
 
 def wedging(contacts, geometry=None):
@@ -195,7 +194,7 @@ def states(geometry=None, *, D=None, R1=None, R2=None, depth=None, tilt=None, de
     wedging), "wedging_onsets", "fit", "forming"; or "depth_range", "samples".
     """
     return _json.loads(_dualpeg._states_json(
-        geometry, None if D is None else float(D), None if R1 is None else float(R1),
-        None if R2 is None else float(R2), None if depth is None else float(depth),
-        None if tilt is None else float(tilt),
-        None if depth_range is None else tuple(map(float, depth_range)), _count(samples, "samples")))
+        geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
+        _optional_real(depth, "depth"), _optional_real(tilt, "tilt"),
+        None if depth_range is None else _reals(depth_range, 2, "depth_range"),
+        _whole(samples, "samples")))

@@ -21,8 +21,10 @@ Typical use::
         report = tolerance("examples/tolerance/dowel-pins-h7h6.toml", client=client)
     report["outcomes"]["wedges"]["probability"], report["outcomes"]["wedges"]["wilson95"]
 
-Errors: the command's one-line message as ValueError (bad input, exit 2) or
-RuntimeError (anything else).
+Errors: the command's one-line message as ValueError (bad input, exit 2; the
+flags this module passes named by their keywords) or RuntimeError (anything
+else). The study file is read only by the command's own capped reader (4 MiB):
+by the command for a local run, through the module for a cluster run.
 """
 import json as _json
 import os as _os
@@ -30,6 +32,9 @@ import pathlib as _pathlib
 import shutil as _shutil
 import subprocess as _subprocess
 import tempfile as _tempfile
+
+from . import _dualpeg
+from ._arguments import whole as _whole
 
 __all__ = ["tolerance", "tolerance_json", "run_shard"]
 
@@ -41,22 +46,32 @@ def _program(program=None):
     return str(found)
 
 
+# The command's flags that stand for this module's keywords: its messages
+# name the keyword instead.
+_KEYWORDS = {"--samples": "samples", "--seed": "seed", "--threads": "threads"}
+
+
 def _run(argv):
     done = _subprocess.run(argv, stdout=_subprocess.PIPE, stderr=_subprocess.PIPE, text=True,
                            check=False)
     if done.returncode == 2:
-        raise ValueError(done.stderr.strip().removeprefix("dualpeg: "))
+        message = done.stderr.strip().removeprefix("dualpeg: ")
+        for flag, keyword in _KEYWORDS.items():
+            message = message.replace(flag, keyword)
+        raise ValueError(message)
     if done.returncode != 0:
         raise RuntimeError(done.stderr.strip() or f"dualpeg exited with {done.returncode}")
     return done.stdout
 
 
 def _options(samples, seed):
+    """--samples/--seed for the command, which checks their range (one range for
+    the command and Python); here only that they are whole numbers."""
     argv = []
     if samples is not None:
-        argv += ["--samples", str(int(samples))]
+        argv += ["--samples", str(_whole(samples, "samples"))]
     if seed is not None:
-        argv += ["--seed", str(int(seed))]
+        argv += ["--seed", str(_whole(seed, "seed"))]
     return argv
 
 
@@ -66,8 +81,8 @@ def run_shard(study_text, index, count, samples=None, seed=None, program=None):
     with _tempfile.TemporaryDirectory(prefix="dualpeg-shard-") as tmp:
         study = _pathlib.Path(tmp) / "study.toml"
         study.write_text(study_text)
-        return _run([_program(program), "tolerance", str(study), "--shard", f"{index}/{count}",
-                     "--json", "-"] + _options(samples, seed))
+        return _run([_program(program), "tolerance", "--shard", f"{index}/{count}", "--json", "-"]
+                    + _options(samples, seed) + ["--", str(study)])
 
 
 def tolerance_json(study, client=None, samples=None, seed=None, shards=None, threads=1,
@@ -78,12 +93,21 @@ def tolerance_json(study, client=None, samples=None, seed=None, shards=None, thr
     None to run locally with ``threads`` threads. shards: the number of pieces
     on the cluster (default: 4 per worker); the result does not depend on it.
     """
-    path = _pathlib.Path(study)
-    text = path.read_text()
+    path = _os.fspath(study)
+    options = _options(samples, seed)
     if client is None:
-        return _run([_program(program), "tolerance", str(path), "--json", "-",
-                     "--threads", str(int(threads))] + _options(samples, seed))
-    count = int(shards) if shards else 4 * max(1, len(client.scheduler_info()["workers"]))
+        if shards is not None:
+            raise ValueError("shards needs a client (a dask.distributed Client): a local run is "
+                             "one process")
+        return _run([_program(program), "tolerance", "--json", "-", "--threads",
+                     str(_whole(threads, "threads"))] + options + ["--", path])
+    text = _dualpeg._read_input_file(path)  # the command's capped reader
+    if shards is None:
+        count = 4 * max(1, len(client.scheduler_info()["workers"]))
+    else:
+        count = _whole(shards, "shards")
+        if count < 1:
+            raise ValueError(f"shards must be >= 1 (got {count})")
     futures = [client.submit(run_shard, text, i, count, samples, seed, program, pure=False)
                for i in range(count)]
     parts = client.gather(futures)

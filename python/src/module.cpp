@@ -15,10 +15,12 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <string>
 
+#include "dualpeg/cancel.hpp"
 #include "dualpeg/classifier.hpp"
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/envelope.hpp"
@@ -28,6 +30,7 @@
 #include "dualpeg/verify/numeric.hpp"
 #include "dualpeg/verify/report.hpp"
 #include "support/insertion_json.hpp"
+#include "support/output.hpp"
 #include "states_run.hpp"
 #include "wedge_run.hpp"
 
@@ -37,6 +40,49 @@ using namespace dualpeg;
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// An array argument of real numbers as float64: an integer or float array (or
+// what numpy makes one of); a complex, bool, string or object array is
+// refused naming `what` (numpy's cast would drop the imaginary part with a
+// mere warning, or read strings as numbers).
+Array real_array(const py::object& given, const std::string& what) {
+  const py::array a = py::array::ensure(given);
+  if (!a) throw InputError(fmt::format("{} must be an array of real numbers", what));
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u' && kind != 'f')
+    throw InputError(fmt::format("{} must be an array of real numbers (got dtype {})", what,
+                                 py::str(a.dtype()).cast<std::string>()));
+  return Array::ensure(a);
+}
+
+// A Python int as T for lib's own range check; one beyond T's range is beyond
+// every count's range too, refused here naming the keyword.
+template <class T>
+T count_of(const py::int_& given, const char* what) {
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(given.ptr(), &overflow);
+  if (overflow != 0 || v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max())
+    throw InputError(fmt::format("{} = {} is out of range", what, py::repr(given).cast<std::string>()));
+  return static_cast<T>(v);
+}
+
+// Runs a long computation with the GIL released and Ctrl-C live: lib's loops
+// poll the check (cancel.hpp), which takes the GIL and runs Python's signal
+// handlers; when one raises (KeyboardInterrupt) the loop stops with Cancelled
+// and that Python exception is raised here.
+template <class F>
+auto interruptible(F&& compute) {
+  const CancelScope scope([] {
+    const py::gil_scoped_acquire gil;
+    return PyErr_CheckSignals() != 0;
+  });
+  try {
+    const py::gil_scoped_release release;
+    return compute();
+  } catch (const Cancelled&) {
+    throw py::error_already_set();
+  }
+}
 
 // A slide region together with the moment normaliser r of its geometry, so
 // that classify(region, wrenches) needs nothing else.
@@ -221,9 +267,10 @@ Range to_range(const std::pair<double, double>& r, const char* what, RangeKind k
 
 py::dict envelope(const std::string& mode, const std::optional<Geometry>& geometry,
                   std::pair<double, double> k_range, std::optional<std::pair<double, double>> q_range,
-                  std::optional<std::pair<double, double>> mu_range, int samples,
-                  const std::string& solver, const std::string& nlopt_global, int max_iterations,
-                  bool any_spacing) {
+                  std::optional<std::pair<double, double>> mu_range, const py::int_& samples_arg,
+                  const std::string& solver, const std::string& nlopt_global,
+                  const py::int_& max_iterations, bool any_spacing) {
+  const int samples = count_of<int>(samples_arg, "samples");
   const Mode m = parse_mode(mode);
   const Geometry g = resolve(m, geometry, any_spacing);
   ParameterBox box;
@@ -235,17 +282,17 @@ py::dict envelope(const std::string& mode, const std::optional<Geometry>& geomet
   EnvelopeOptions o;
   o.solver = parse_solver(solver);
   o.nlopt_global = nlopt_global == "mlsl" ? NloptGlobal::MlslLds : NloptGlobal::DirectL;
-  o.max_iterations = max_iterations;
+  o.max_iterations = count_of<int>(max_iterations, "max_iterations");
   const EnvelopeProblem problem(m, g, box);
   Envelope env;
   GuaranteedRegion gr;
   WorstCase worst;
-  {
-    py::gil_scoped_release release;
+  interruptible([&] {
     env = compute_envelope(problem, samples, o);
     gr = guaranteed_region(problem, env);
     worst = worst_case(problem);
-  }
+    return 0;
+  });
   const auto n = static_cast<py::ssize_t>(env.samples.size());
   const auto column = [&](auto get) {
     Array a(n);
@@ -286,14 +333,18 @@ py::dict envelope(const std::string& mode, const std::optional<Geometry>& geomet
 
 // The check of the paper as the CLI's `verify --json` writes it (the same
 // function, verify::to_json); __init__.py turns the text into Python objects.
-std::string verify_json(const std::string& derivations, long samples, int threads) {
+std::string verify_json(const std::string& derivations, const py::int_& samples_arg,
+                        const py::int_& threads_arg) {
+  const long samples = count_of<long>(samples_arg, "samples");
+  const int threads = count_of<int>(threads_arg, "threads");
   if (samples < 1) throw InputError(fmt::format("samples must be >= 1 (got {})", samples));
   if (threads < 1) throw InputError(fmt::format("threads must be >= 1 (got {})", threads));
-  py::gil_scoped_release release;
-  const auto files = verify::load_derivations(derivations);
-  verify::CheckReport rep = verify::check(files);
-  rep.numeric = verify::cross_check(files, rep, samples, verify::kCrossCheckSeed, threads);
-  return verify::to_json(rep).dump(2);
+  return interruptible([&] {
+    const auto files = verify::load_derivations(derivations);
+    verify::CheckReport rep = verify::check(files);
+    rep.numeric = verify::cross_check(files, rep, samples, verify::kCrossCheckSeed, threads);
+    return verify::to_json(rep).dump(2);
+  });
 }
 
 // The holes of a call (D for both, or R1 and R2), validated with the pegs
@@ -316,7 +367,9 @@ Holes holes_of(const Geometry& g, std::optional<double> D, std::optional<double>
 std::string states_json(const std::optional<Geometry>& geometry, std::optional<double> D,
                         std::optional<double> R1, std::optional<double> R2,
                         std::optional<double> depth, std::optional<double> tilt,
-                        std::optional<std::pair<double, double>> depth_range, long samples) {
+                        std::optional<std::pair<double, double>> depth_range,
+                        const py::int_& samples_arg) {
+  const long samples = count_of<long>(samples_arg, "samples");
   if (depth && depth_range) throw InputError("give either depth or depth_range, not both");
   if (!depth && !depth_range) throw InputError("give depth or depth_range=(A, B)");
   if (tilt && !depth) throw InputError("tilt needs depth (not depth_range)");
@@ -333,11 +386,12 @@ std::string states_json(const std::optional<Geometry>& geometry, std::optional<d
   if (tilt && !(std::abs(*tilt) < std::numbers::pi / 2))
     throw InputError(fmt::format("tilt must satisfy |THETA| < pi/2 (got {})", *tilt));
   const Holes h = holes_of(g, D, R1, R2, "states");
-  py::gil_scoped_release release;
-  const cli::StatesResult r =
-      depth ? cli::states_at(g, h, *depth, tilt)
-            : cli::states_over(g, h, depth_range->first, depth_range->second, static_cast<int>(samples));
-  return cli::states_json(r).dump(2);
+  return interruptible([&] {
+    const cli::StatesResult r =
+        depth ? cli::states_at(g, h, *depth, tilt)
+              : cli::states_over(g, h, depth_range->first, depth_range->second, static_cast<int>(samples));
+    return cli::states_json(r).dump(2);
+  });
 }
 
 // The quasi-static insertion (insertion.hpp) as `dualpeg insert --json`
@@ -347,7 +401,9 @@ std::string states_json(const std::optional<Geometry>& geometry, std::optional<d
 std::string insert_json(const std::optional<Geometry>& geometry, std::optional<double> D,
                         std::optional<double> R1, std::optional<double> R2,
                         const std::array<double, 3>& compliance, const std::array<double, 2>& error,
-                        double depth_max, double chamfer, double chamfer_angle_deg, long steps) {
+                        double depth_max, double chamfer, double chamfer_angle_deg,
+                        const py::int_& steps_arg) {
+  const long steps = count_of<long>(steps_arg, "steps");
   InsertionProblem p;
   p.g = geometry ? *geometry : default_geometry(Mode::TwoPointInner);
   p.holes = holes_of(p.g, D, R1, R2, "insert");
@@ -364,12 +420,13 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
     throw InputError(fmt::format("steps must be a whole number between 1 and 1000000 (got {})", steps));
   p.steps = static_cast<int>(steps);
   validate(p);
-  py::gil_scoped_release release;
-  return cli::insertion_json(p, insert(p)).dump(2);
+  return interruptible([&] { return cli::insertion_json(p, insert(p)).dump(2); });
 }
 
+// The pose as the CLI's --sensor-offset D | --sensor-origin X,Y,Z (not both).
 SensorModel sensor_model(const std::string& x_axis, const std::string& z_axis, double rotation_deg,
-                         const std::array<double, 3>& origin, const std::string& reports,
+                         std::optional<double> offset,
+                         const std::optional<std::array<double, 3>>& origin, const std::string& reports,
                          double mass, const std::array<double, 3>& center_of_mass,
                          const std::array<double, 3>& gravity, double torque_scale,
                          const std::optional<std::array<double, 6>>& bias) {
@@ -377,7 +434,9 @@ SensorModel sensor_model(const std::string& x_axis, const std::string& z_axis, d
   m.pose.x_axis = parse_sensor_axis(x_axis, "x_axis");
   m.pose.z_axis = parse_sensor_axis(z_axis, "z_axis");
   m.pose.rotation = rotation_deg * std::numbers::pi / 180;
-  m.pose.origin = Eigen::Vector3d(origin[0], origin[1], origin[2]);
+  if (offset && origin) throw InputError("give either offset or origin, not both");
+  if (offset) m.pose.origin = Eigen::Vector3d(0, 0, -*offset);
+  if (origin) m.pose.origin = Eigen::Vector3d((*origin)[0], (*origin)[1], (*origin)[2]);
   m.convention = parse_force_convention(reports);
   m.gravity.mass = mass;
   m.gravity.center_of_mass = Eigen::Vector3d(center_of_mass[0], center_of_mass[1], center_of_mass[2]);
@@ -389,7 +448,8 @@ SensorModel sensor_model(const std::string& x_axis, const std::string& z_axis, d
 }
 
 // (N, 6) samples → (N, 3) wrenches at O and (N, 3) dropped parts.
-py::dict sensor_to_wrench(const Array& samples, SensorModel m, long bias_samples) {
+py::dict sensor_to_wrench(const Array& samples, SensorModel m, const py::int_& bias_samples_arg) {
+  const long bias_samples = count_of<long>(bias_samples_arg, "bias_samples");
   if (samples.ndim() != 2 || samples.shape(1) != 6)
     throw InputError("samples must be an (N, 6) array of (Fx, Fy, Fz, Tx, Ty, Tz)");
   const py::ssize_t n = samples.shape(0);
@@ -519,4 +579,7 @@ PYBIND11_MODULE(_dualpeg, mod) {
           py::arg("torque_unit") = "N*m", py::arg("length_unit") = "mm",
           "Factor from a torque unit (N*m, N*mm) to N*(length unit: mm, m)");
   mod.def("_sensor_to_wrench", &sensor_to_wrench);
+  mod.def("_real_array", &real_array, py::arg("array"), py::arg("what"));
+  // A study file's text by the command's own capped reader (support/output.hpp).
+  mod.def("_read_input_file", [](const std::string& path) { return cli::read_file(path); });
 }

@@ -10,6 +10,7 @@
 #include <random>
 #include <thread>
 
+#include "dualpeg/cancel.hpp"
 #include "dualpeg/equilibrium.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/paper.hpp"
@@ -82,13 +83,23 @@ struct Stat {
 };
 
 // Calls body(begin, end, chunk) on `threads` contiguous chunks of [0, n), one
-// thread per chunk (the calling thread takes the first).
+// thread per chunk (the calling thread takes the first). The workers join the
+// caller's cancellation (cancel.hpp): a Cancelled in a worker ends its chunk
+// (an exception must not leave a thread); the caller's own poll throws it on.
 void parallel_chunks(std::size_t n, int threads,
                      const std::function<void(std::size_t, std::size_t, int)>& body) {
   const int t = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(n, 1))));
   const auto bound = [&](int c) { return n * static_cast<std::size_t>(c) / static_cast<std::size_t>(t); };
+  CancelState* const cancel = CancelScope::current();
   std::vector<std::jthread> pool;
-  for (int c = 1; c < t; ++c) pool.emplace_back([&, c] { body(bound(c), bound(c + 1), c); });
+  for (int c = 1; c < t; ++c)
+    pool.emplace_back([&, c] {
+      const CancelJoin join(cancel);
+      try {
+        body(bound(c), bound(c + 1), c);
+      } catch (const Cancelled&) {
+      }
+    });
   body(0, bound(1), 0);
 }
 
@@ -285,6 +296,7 @@ std::vector<NumericResult> cross_check(const std::vector<SectionFile>& files,
       std::vector<Evaluated> ev(W);
       std::array<double, W> p, d;
       for (std::size_t i0 = b; i0 < e; i0 += W) {
+        poll_cancel();
         const std::size_t n = std::min(W, e - i0);
         for (std::size_t j = 0; j < n; ++j) {
           const Sample& s = pts[i0 + j];
