@@ -24,14 +24,24 @@ import json as _json
 import math as _math
 import os as _os
 import pathlib as _pathlib
+import sys as _sys
 
-import numpy as _np
+from ._paths import BUILT_FOR as _BUILT_FOR, DATA_FROM_PACKAGE as _DATA_FROM_PACKAGE
 
+try:
+    import numpy as _np  # noqa: F401  (the extension needs it)
+    from . import _dualpeg
+except ImportError as _e:
+    # Another interpreter first on PATH (pyenv, a venv) has no numpy or cannot
+    # load an extension built for another version: say which one to use.
+    if _os.path.realpath(_sys.executable) == _os.path.realpath(_BUILT_FOR[0]):
+        raise
+    raise ImportError(f"{_e}: dualpeg was built for {_BUILT_FOR[0]} (Python {_BUILT_FOR[1]}, "
+                      f"with numpy); this is {_sys.executable} (Python "
+                      f"{_sys.version.split()[0]}): run {_BUILT_FOR[0]}") from _e
 from ._dualpeg import (LINE_COLUMNS, MODES, STATUS_NAMES, Diagram, Geometry, Region,  # noqa: F401
                        diagram, torque_scale)
-from . import _dualpeg
 from ._arguments import optional_real as _optional_real, real as _real, reals as _reals, whole as _whole
-from ._paths import DATA_FROM_PACKAGE as _DATA_FROM_PACKAGE
 from .tolerance import tolerance  # noqa: F401  (Dask or local; drives the dualpeg command)
 
 __all__ = ["MODES", "LINE_COLUMNS", "STATUS_NAMES", "Geometry", "Region", "Diagram", "diagram",

@@ -85,13 +85,15 @@ def run_shard(study_text, index, count, samples=None, seed=None, program=None):
                     + _options(samples, seed) + ["--", str(study)])
 
 
-def tolerance_json(study, client=None, samples=None, seed=None, shards=None, threads=1,
+def tolerance_json(study, client=None, samples=None, seed=None, shards=None, threads=None,
                    program=None):
     """The report of ``dualpeg tolerance STUDY --json -`` as text.
 
     study: path of a study file (TOML). client: a dask.distributed Client, or
-    None to run locally with ``threads`` threads. shards: the number of pieces
-    on the cluster (default: 4 per worker); the result does not depend on it.
+    None to run locally with ``threads`` threads (default 1). shards: the
+    number of pieces on the cluster (default: 4 per worker); the result does
+    not depend on it. shards without a client, or threads with one (each shard
+    is one task), is refused rather than ignored.
     """
     path = _os.fspath(study)
     options = _options(samples, seed)
@@ -100,7 +102,11 @@ def tolerance_json(study, client=None, samples=None, seed=None, shards=None, thr
             raise ValueError("shards needs a client (a dask.distributed Client): a local run is "
                              "one process")
         return _run([_program(program), "tolerance", "--json", "-", "--threads",
-                     str(_whole(threads, "threads"))] + options + ["--", path])
+                     str(1 if threads is None else _whole(threads, "threads"))]
+                    + options + ["--", path])
+    if threads is not None:
+        raise ValueError("threads is for a local run (client=None): on a client each shard is "
+                         "one task")
     text = _dualpeg._read_input_file(path)  # the command's capped reader
     if shards is None:
         count = 4 * max(1, len(client.scheduler_info()["workers"]))
@@ -120,7 +126,7 @@ def tolerance_json(study, client=None, samples=None, seed=None, shards=None, thr
         return _run([_program(program), "tolerance", "merge"] + files + ["--json", "-"])
 
 
-def tolerance(study, client=None, samples=None, seed=None, shards=None, threads=1, program=None):
+def tolerance(study, client=None, samples=None, seed=None, shards=None, threads=None, program=None):
     """The report of a tolerance study as a dict (see tolerance_json): outcomes
     with counts, probabilities and Wilson 95 % intervals, the two-point depth
     histograms, the wedging-free depth quantiles and the sensitivity ranking."""
