@@ -96,7 +96,7 @@ def test_shards_or_threads_never_ignored():
         tolerance(STUDY, samples=10, threads=2, client=Unreached())
 
 
-@pytest.mark.parametrize("path", ["/nonexistent/study.toml", "/tmp", "/dev/zero"])
+@pytest.mark.parametrize("path", ["/nonexistent/study.toml", "/tmp"])
 def test_bad_study_paths_are_value_errors_as_cli(path):
     msg, status = cli_error("tolerance", path)
     assert status == 2
@@ -106,15 +106,17 @@ def test_bad_study_paths_are_value_errors_as_cli(path):
 
 
 def test_dev_zero_in_bounded_memory():
-    # A cluster run reads the study in Python (to ship its text): in a child
-    # limited to 1 GiB of address space, with a client that must not be reached.
-    # The wrapper used to read the whole "file" itself (killed for memory).
+    # In a child limited to 1 GiB of address space, locally (the command reads
+    # the study) and for a cluster run (the module reads it, to ship its text;
+    # the client must not be reached). The wrapper used to read the whole
+    # "file" itself first (killed for memory).
     code = ("from dualpeg.tolerance import tolerance\n"
             "class Unreached:\n"
             "    def __getattr__(self, name):\n"
             "        raise AssertionError('the client was used: ' + name)\n"
-            "try:\n    tolerance('/dev/zero', client=Unreached())\n"
-            "except ValueError as e:\n    print(e)\n")
+            "for client in (None, Unreached()):\n"
+            "    try:\n        tolerance('/dev/zero', client=client)\n"
+            "    except ValueError as e:\n        print(e)\n")
 
     def limit():
         resource.setrlimit(resource.RLIMIT_AS, (1 << 30, 1 << 30))
@@ -122,7 +124,9 @@ def test_dev_zero_in_bounded_memory():
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        preexec_fn=limit, env=os.environ.copy(), timeout=60)
     assert p.returncode == 0, p.stderr
-    assert p.stdout.strip() == "cannot read /dev/zero: larger than 4194304 bytes (the limit for this file)"
+    msg, _ = cli_error("tolerance", "/dev/zero")
+    assert msg == "cannot read /dev/zero: larger than 4194304 bytes (the limit for this file)"
+    assert p.stdout.splitlines() == [msg, msg]
 
 
 def test_study_path_starting_with_dash(tmp_path, monkeypatch):

@@ -2,7 +2,7 @@
 item 18): lib's loops poll a cancellation check that runs Python's signal handlers.
 
 Each call below runs for far longer than the wait (insert: about a minute,
-the envelope and the check of the paper tens of seconds); before the fix the
+the envelope and the check of the paper 30 s or more); before the fix the
 interrupt took effect only when the call returned."""
 import os
 import signal
@@ -26,7 +26,7 @@ LONG_CALLS = {
               "depth_max=12, steps=1000000)",
     "envelope": "dualpeg.envelope('three-point-outer', k_range=(0.5, 3), mu_range=(0.1, 0.3), "
                 "samples=1000000)",
-    "verify": "dualpeg.verify(samples=1000000, threads=2)",
+    "verify": "dualpeg.verify(samples=2500000, threads=2)",  # its workers stop too
 }
 
 
@@ -45,7 +45,7 @@ def test_sigint_stops_a_long_call(name):
         else:
             raise AssertionError(f"{name} ended before the interrupt")
         child.send_signal(signal.SIGINT)
-        out, _ = child.communicate(timeout=15)  # a hang guard, far below the call's length
+        out, _ = child.communicate(timeout=10)  # a hang guard, far below the call's length
     finally:
         if child.poll() is None:
             child.kill()
