@@ -9,8 +9,8 @@ their counts into the report of one run, bit for bit.
 
 Without a client the study runs in one local process. With a
 ``dask.distributed.Client`` every shard is one task on the cluster; the task
-runs the ``dualpeg`` command (found as $DUALPEG_CLI, else ``dualpeg`` on PATH;
-on each worker) with an argument vector, never through a shell, and returns
+runs the ``dualpeg`` command (found as $DUALPEG_CLI, else the one of the same
+build tree or install, else ``dualpeg`` on PATH; on each worker) with an argument vector, never through a shell, and returns
 the partial result's text, so the workers need no shared file system.
 
 Typical use::
@@ -35,12 +35,15 @@ import tempfile as _tempfile
 
 from . import _dualpeg
 from ._arguments import whole as _whole
+from ._paths import CLI_FROM_PACKAGE as _CLI_FROM_PACKAGE
 
 __all__ = ["tolerance", "tolerance_json", "run_shard"]
 
 
 def _program(program=None):
-    found = program or _os.environ.get("DUALPEG_CLI") or _shutil.which("dualpeg")
+    beside = (_pathlib.Path(__file__).resolve().parent / _CLI_FROM_PACKAGE).resolve()
+    found = (program or _os.environ.get("DUALPEG_CLI")
+             or (str(beside) if _os.access(beside, _os.X_OK) else None) or _shutil.which("dualpeg"))
     if not found:
         raise RuntimeError("the dualpeg command was not found: set $DUALPEG_CLI or put it on PATH")
     return str(found)

@@ -142,6 +142,7 @@ def cases(d):
     for mode in MODES:
         c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
+    c += cases_python(d)
     return c + model_cases(d)
 
 
@@ -273,6 +274,26 @@ def model_cases(d):
     c.append(Case(sensor, 0, out=d + "/v.csv"))
     c.append(Case(with_value(sensor, "--out", "/dev/full"), 2))
     c.append(Case(with_value(sensor, "--sensor", "-"), 0, out=d + "/v.csv", stdin=d + "/ft.csv"))
+    return c
+
+
+def cases_python(d):
+    """The argument vectors dualpeg.tolerance() now gives the command (flags, then `--`
+    and the study path, so a path starting with `-` is a path), the capped read of the
+    study through them, and the sensor pose the module refuses as the command does
+    (offset with origin). The Python-only classes (complex arrays, bool or fractional
+    counts, Ctrl-C in a long call) are in tests/python/test_arguments.py and
+    test_interrupt.py: they are not argument vectors of the command."""
+    c = []
+    local = ["tolerance", "--json", "-", "--threads", "1", "--samples", "50"]
+    c.append(Case(local + ["--", d + "/study.toml"], 0))
+    for bad in ["-nope.toml", "--samples", "-", "/dev/zero", d, d + "/big.toml", "nope.toml"]:
+        c.append(Case(local + ["--", bad], 2))
+    shard = ["tolerance", "--shard", "0/3", "--json", d + "/p.json", "--samples", "50"]
+    c.append(Case(shard + ["--", d + "/study.toml"], 0, out=d + "/p.json"))
+    c.append(Case(shard + ["--", "-study.toml"], 2, out=d + "/p.json"))
+    c.append(Case(["classify", "--mode", "two-point-inner", "--sensor", d + "/ft.csv", "--sensor-offset", "1",
+                   "--sensor-origin", "0,0,1", "--out", d + "/v.csv"], 2, out=d + "/v.csv"))
     return c
 
 

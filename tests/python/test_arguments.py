@@ -2,6 +2,7 @@
 that are not whole numbers, complex arrays, offset with origin, shards without a
 client; tolerance() reads the study only through the command's capped reader and
 raises ValueError for every bad path."""
+import ast
 import os
 import pathlib
 import resource
@@ -134,3 +135,30 @@ def test_study_path_starting_with_dash(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     report = tolerance("-s.toml", samples=5, seed=1)
     assert report["samples"] == 5
+
+
+def test_command_found_beside_the_module(tmp_path):
+    # Neither $DUALPEG_CLI nor dualpeg on PATH: the command of the same build tree.
+    env = {k: v for k, v in os.environ.items() if k != "DUALPEG_CLI"}
+    env["PATH"] = "/usr/bin:/bin"
+    code = f"from dualpeg.tolerance import tolerance; print(tolerance({str(STUDY)!r}, samples=7)['samples'])"
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout == "7\n"
+
+
+def test_readme_dask_example_runs_as_a_script(tmp_path):
+    # The README's block, as written, run as a script from the source directory
+    # without $DUALPEG_CLI (it used to hang: no __main__ guard under spawn).
+    readme = (pathlib.Path(SOURCE_DIR) / "README.md").read_text()
+    blocks = [b.split("```", 1)[0] for b in readme.split("```python\n")[1:]]
+    (block,) = [b for b in blocks if "LocalCluster(" in b]
+    script = tmp_path / "study.py"
+    script.write_text(block)
+    env = {k: v for k, v in os.environ.items() if k != "DUALPEG_CLI"}
+    p = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env,
+                       cwd=SOURCE_DIR, timeout=120)
+    assert p.returncode == 0, p.stderr[-2000:]
+    wedges = ast.literal_eval(p.stdout.strip())  # the printed dict
+    assert set(wedges) >= {"count", "probability", "wilson95"}
+    assert 0 < wedges["count"] < 1000000

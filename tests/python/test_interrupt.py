@@ -1,15 +1,18 @@
 """Ctrl-C (SIGINT) stops a long call with KeyboardInterrupt while it runs (issue 20,
-item 18): lib's loops poll a cancellation check that runs Python's signal handlers.
+item 18): lib's loops poll a cancellation check that runs Python's signal handlers;
+tolerance() ends its wait for the command and kills it.
 
-Each call below runs for far longer than the wait (insert: about a minute,
-the envelope and the check of the paper 30 s or more); before the fix the
-interrupt took effect only when the call returned."""
+Each call below runs far longer than the wait and the guard (insert about a
+minute, the envelope and the check of the paper 30 s or more, the study hours);
+before the fix the interrupt took effect only when the call returned."""
 import os
 import signal
 import subprocess
 import sys
 
 import pytest
+
+STUDY = os.path.join(os.environ["DUALPEG_SOURCE_DIR"], "examples/tolerance/dowel-pins-h7h6.toml")
 
 CHILD = """
 import dualpeg
@@ -27,6 +30,7 @@ LONG_CALLS = {
     "envelope": "dualpeg.envelope('three-point-outer', k_range=(0.5, 3), mu_range=(0.1, 0.3), "
                 "samples=1000000)",
     "verify": "dualpeg.verify(samples=2500000, threads=2)",  # its workers stop too
+    "tolerance": f"dualpeg.tolerance({STUDY!r}, samples=10**9)",
 }
 
 
@@ -36,9 +40,7 @@ def test_sigint_stops_a_long_call(name):
                              stdout=subprocess.PIPE, text=True, env=os.environ.copy())
     try:
         assert child.stdout.readline() == "ready\n"
-        # The call is under way once the module is imported and it started; the
-        # signal may come at any point of it.
-        try:
+        try:  # let the call get under way; the signal may come at any point of it
             child.communicate(timeout=1.5)
         except subprocess.TimeoutExpired:
             pass
