@@ -2,8 +2,9 @@
 //
 // A thin layer over the libraries: every number comes from lib's model
 // (dualpeg::model), the envelope from dualpeg::solvers, the check of the paper
-// from dualpeg::verify. Arrays cross the boundary as numpy float64 arrays;
-// vectorised calls run their loop in C++ with the GIL released.
+// from dualpeg::verify. Arrays cross the boundary as numpy float64 arrays
+// (real ones only: real_array); vectorised calls run their loop in C++ with
+// the GIL released, and long calls stay open to Ctrl-C (interruptible).
 //
 // Errors: InputError → ValueError, SolverError → RuntimeError, with the
 // library's message — the same text the CLI prints after "dualpeg: " (the CLI's
@@ -291,7 +292,6 @@ py::dict envelope(const std::string& mode, const std::optional<Geometry>& geomet
     env = compute_envelope(problem, samples, o);
     gr = guaranteed_region(problem, env);
     worst = worst_case(problem);
-    return 0;
   });
   const auto n = static_cast<py::ssize_t>(env.samples.size());
   const auto column = [&](auto get) {
