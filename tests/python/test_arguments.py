@@ -162,3 +162,22 @@ def test_readme_dask_example_runs_as_a_script(tmp_path):
     wedges = ast.literal_eval(p.stdout.strip())  # the printed dict
     assert set(wedges) >= {"count", "probability", "wilson95"}
     assert 0 < wedges["count"] < 1000000
+
+
+def test_import_from_another_interpreter_names_the_right_one(tmp_path):
+    # Another interpreter (a copy of this one at another path) whose numpy is
+    # missing, as pyenv's python3 first on PATH: the error names the interpreter
+    # the module was built for.
+    other = tmp_path / "python3"
+    other.write_bytes(pathlib.Path(sys.executable).resolve().read_bytes())
+    other.chmod(0o755)
+    (tmp_path / "numpy").mkdir()
+    (tmp_path / "numpy" / "__init__.py").write_text("raise ImportError('No module named numpy')\n")
+    env = dict(os.environ, PYTHONPATH=f"{tmp_path}{os.pathsep}{os.environ['PYTHONPATH']}")
+    p = subprocess.run([str(other), "-c", "import dualpeg"], capture_output=True, text=True, env=env,
+                       timeout=60)
+    assert p.returncode != 0
+    from dualpeg._paths import BUILT_FOR
+    assert f"dualpeg was built for {BUILT_FOR[0]} (Python {BUILT_FOR[1]}, with numpy)" in p.stderr, \
+        p.stderr[-500:]
+    assert f"this is {other}" in p.stderr
