@@ -19,13 +19,17 @@ What is an example (the rules a page is written to):
     must be exactly those lines.
   * A plain ``` block right after a ```sh block (at most two lines of prose
     between them, such as "prints") is the output of that block's last command.
+  * A plain ``` block whose first line starts with '$ ' is a transcript: each
+    '$ ' line (with its '\\' continuation lines) is a command, and the lines
+    below it, up to the next '$ ' line, are its output as the page shows it.
   * A ```python block runs as a script with python3, from the same scratch
     directory, with PYTHONPATH=build/python; it must exit 0.
   * A block opened right below the line `<!-- example: not run (REASON) -->` is
     not run (a set-up line, a cluster job script): the reason is the page's.
 What may differ between the page and the run (nothing else):
   * blanks at the ends of lines, and blank lines at the end;
-  * a line '...' (or '…') in the page's output stands for any number of lines;
+  * a line '...' (or '…') in the page's output stands for any number of lines,
+    and '...' inside a line for any text;
   * a duration: a number followed by ' s', ' ms', ' us' or ' µs' (a run's
     timing is not part of the answer).
 
@@ -91,16 +95,40 @@ def split_commands(body, first_line):
     return out
 
 
+def split_transcript(body, first_line):
+    """[(line, command text, expected output lines)] of a '$ ' transcript block."""
+    out = []
+    i = 0
+    while i < len(body):
+        if not body[i].startswith("$ "):
+            raise SystemExit(f"line {first_line + i}: a transcript line that is neither '$ ' nor output")
+        start, text = i, body[i][2:]
+        while text.endswith("\\") and i + 1 < len(body):
+            i += 1
+            text = text + "\n" + body[i]
+        i += 1
+        shown = []
+        while i < len(body) and not body[i].startswith("$ "):
+            shown.append(body[i])
+            i += 1
+        out.append((first_line + start, text, shown))
+    return out
+
+
 def examples(page):
     with open(page, encoding="utf-8") as f:
         lines = f.read().split("\n")
     blocks = list(fences(lines))
     found = []
     for n, (start, info, body, end) in enumerate(blocks):
-        if info not in ("sh", "python"):
+        transcript = info == "" and body and body[0].startswith("$ ")
+        if info not in ("sh", "python") and not transcript:
             continue
         before = lines[start - 1].strip() if start > 0 else ""
         if SKIP.match(before):
+            continue
+        if transcript:
+            found.append(Example(page, start + 1, "sh", split_transcript(body, start + 2)))
             continue
         if info == "python":
             found.append(Example(page, start + 1, "python", [(start + 2, "\n".join(body), None)]))
@@ -128,13 +156,21 @@ def normalise(lines):
     return out
 
 
+def line_matches(shown, got):
+    """A shown line against a printed one: '...' inside the line is any text."""
+    if "..." not in shown:
+        return shown == got
+    pattern = ".*".join(re.escape(part) for part in shown.split("..."))
+    return re.fullmatch(pattern, got) is not None
+
+
 def matches(shown, got):
     """Whether got matches shown, where a shown '...' line matches any lines."""
     if not shown:
         return not got
     if shown[0].strip() in ("...", "…"):
         return any(matches(shown[1:], got[k:]) for k in range(len(got) + 1))
-    return bool(got) and shown[0] == got[0] and matches(shown[1:], got[1:])
+    return bool(got) and line_matches(shown[0], got[0]) and matches(shown[1:], got[1:])
 
 
 def scratch(build):
