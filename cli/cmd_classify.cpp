@@ -177,6 +177,9 @@ void add_classify(CLI::App& app) {
     if (!rows && out->count() > 0)
       throw InputError("--out is for --csv; with --wrench use --json FILE (or read stdout)");
     OutputPlan plan;
+    plan.add_input("--geometry", o->geometry.file);
+    plan.add_input("--csv", o->csv);
+    plan.add_input("--sensor", sensor->file);
     plan.add(rows ? "--out" : "--json", rows ? o->out : o->json);
     plan.check();
     const ResolvedParts parts = resolve_mode_and_parts(o->mode, o->geometry);
@@ -220,7 +223,7 @@ void add_classify(CLI::App& app) {
       if (parts.exact_wedging && wedge_g.mu == g.mu) j["wedging"]["contacts"] = "exact";
       write_output(o->json, j.dump(2) + "\n");
     }
-    if (o->json != "-")
+    if (!is_standard_output(o->json))
       std::cout << describe(v) << "; " << wedging_words(wedging, v.status == Status::Slide) << "\n";
   });
 }

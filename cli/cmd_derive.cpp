@@ -15,6 +15,7 @@
 #include <iostream>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "dualpeg/verify/contact_set.hpp"
 #include "support/command.hpp"
 #include "support/output.hpp"
@@ -45,6 +46,7 @@ std::string line_text(const std::string& label, const verify::SymbolicLine& L) {
 
 void run(const DeriveOptions& o) {
   OutputPlan plan;  // the destination first: a bad --out is exit 2 before any work
+  plan.add_input("--contacts", o.contacts);
   plan.add("--out", o.out);
   plan.check();
   const verify::ContactSet set = verify::parse_contact_set_toml(read_file(o.contacts), o.contacts);
@@ -64,7 +66,7 @@ void run(const DeriveOptions& o) {
   const verify::SymbolicLine minus = line_of(verify::mirror_x(cs));
   std::string out = fmt::format("{}: X = Fx/Fz, Y = M/(r Fz), lambda = l/(2 r mu), moments ccw "
                                 "(x right, z down)\n",
-                                name);
+                                echo(name, name.size()));
   out += line_text("as given", plus);
   out += line_text("mirrored (x -> -x)", minus);
   write_output(o.out, out);

@@ -172,6 +172,7 @@ void add_design(CLI::App& app) {
   cmd->add_option("--json", o->json, "write the result as JSON")->type_name("FILE|-");
   cmd->callback([o] {
     OutputPlan plan;
+    plan.add_input("--geometry", o->geometry.file);
     plan.add("--json", o->json);
     plan.check();
     const DesignProblem d = problem_from(*o);
@@ -220,7 +221,7 @@ void add_design(CLI::App& app) {
                       {"lc", {d.bounds.lc.lo, d.bounds.lc.hi}}}},
           {"depth_max", d.depth_max}, {"steps", d.steps}, {"box_points", d.box_points}, {"mu_points", d.mu_points}}}};
     if (!o->json.empty()) write_output(o->json, out.dump(2) + "\n");
-    if (o->json != "-") {
+    if (!is_standard_output(o->json)) {
       const ScenarioResult& w = best.check.worst;
       std::string s = best.feasible
                           ? fmt::format("feasible: Kx = {:.6g}, Ktheta = {:.6g}, Lc = {:.6g} (by {}); peak insertion force {:.6g}\n",

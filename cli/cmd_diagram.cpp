@@ -185,6 +185,7 @@ void add_diagram(CLI::App& app) {
   cmd->add_option("--pdf", o->pdf, "draw the diagram as PDF")->type_name("FILE");
   cmd->callback([o] {
     OutputPlan plan;
+    plan.add_input("--geometry", o->geometry.file);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     const std::pair<const std::string*, PlotFormat> plots[] = {
@@ -193,9 +194,9 @@ void add_diagram(CLI::App& app) {
     plan.check();  // every destination writable, none twice, before the work
     const Diagram d = compute(*o);
     // Everything is computed; render plots first (they can fail), then text.
-    bool stdout_taken = o->json == "-" || o->csv == "-";
+    bool stdout_taken = is_standard_output(o->json) || is_standard_output(o->csv);
     for (const auto& [path, format] : plots)
-      if (!path->empty()) plot(d, *path, format), stdout_taken |= *path == "-";
+      if (!path->empty()) plot(d, *path, format), stdout_taken |= is_standard_output(*path);
     if (!o->csv.empty()) write_output(o->csv, to_csv(d));
     if (!o->json.empty()) write_output(o->json, to_json(d).dump(2) + "\n");
     if (!stdout_taken) std::cout << summary(d);

@@ -121,6 +121,7 @@ void add_envelope(CLI::App& app) {
     if (nlopt_global->count() > 0 && o->solver == "ipopt")
       throw InputError("--nlopt-global sets NLopt's global stage: it needs --solver nlopt or both");
     OutputPlan plan;
+    plan.add_input("--geometry", o->geometry.file);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     plan.add_plot("--svg", o->svg, PlotFormat::Svg);
@@ -299,8 +300,9 @@ void add_envelope(CLI::App& app) {
       if (!o->ratio_svg.empty()) p.render(o->ratio_svg, PlotFormat::Svg);
       if (!o->ratio_png.empty()) p.render(o->ratio_png, PlotFormat::Png);
     }
-    const bool stdout_taken = o->json == "-" || o->csv == "-" || o->svg == "-" || o->png == "-" ||
-                              o->ratio_svg == "-" || o->ratio_png == "-";
+    bool stdout_taken = false;
+    for (const auto* path : {&o->json, &o->csv, &o->svg, &o->png, &o->ratio_svg, &o->ratio_png})
+      stdout_taken |= is_standard_output(*path);
     if (!stdout_taken) {
       for (const auto& r : runs)
         std::cout << fmt::format("{}: max deviation {:.3g} from the structure reference ({:.3g} "

@@ -106,6 +106,7 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
 }
 
 // Figure 2: the wrench point (X, Y) over the jamming diagram of each state.
+// path: the sibling of the user's --svg/--png (Naming::Derived: never followed).
 void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std::string& path, PlotFormat format) {
   Plot plot("Wrench point path over the states' jamming diagrams");
   const double xl = 1 / p.g.mu;
@@ -159,7 +160,7 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
                  fmt::format("{}: beyond the frame at X = {:.3g}, Y = {:.3g}", what, x, y));
     }
   }
-  plot.render(path, format);
+  plot.render(path, format, Naming::Derived);
 }
 
 std::string summary(const InsertionResult& r) {
@@ -206,6 +207,7 @@ void add_insert(CLI::App& app) {
   cmd->add_option("--png", o->png, "the same figures as PNG")->type_name("FILE");
   cmd->callback([o] {
     OutputPlan plan;  // every destination checked before the run: no partial output
+    plan.add_input("--geometry", o->geometry.file);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     plan.add_plot_set("--svg", o->svg, PlotFormat::Svg, {kDiagramSuffix});
@@ -220,7 +222,7 @@ void add_insert(CLI::App& app) {
       }
     if (!o->csv.empty()) write_output(o->csv, to_csv(r));
     if (!o->json.empty()) write_output(o->json, insertion_json(p, r).dump(2) + "\n");
-    if (o->json != "-" && o->csv != "-") std::cout << summary(r);
+    if (!is_standard_output(o->json) && !is_standard_output(o->csv)) std::cout << summary(r);
   });
 }
 DUALPEG_COMMAND(add_insert);

@@ -245,6 +245,7 @@ void add_states(CLI::App& app) {
     if ((!o->svg.empty() || !o->png.empty()) && o->depth_range.empty())
       throw InputError("--svg and --png draw the mode map: they need --depth-range A:B");
     OutputPlan plan;  // every destination checked before the work: no partial output
+    plan.add_input("--geometry", o->geometry.file);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     plan.add_plot("--svg", o->svg, PlotFormat::Svg);
@@ -255,7 +256,7 @@ void add_states(CLI::App& app) {
     if (!o->png.empty()) plot_map(r, o->png, PlotFormat::Png);
     if (!o->csv.empty()) write_output(o->csv, to_csv(r));
     if (!o->json.empty()) write_output(o->json, states_json(r).dump(2) + "\n");
-    if (o->json != "-" && o->csv != "-") std::cout << summary(r);
+    if (!is_standard_output(o->json) && !is_standard_output(o->csv)) std::cout << summary(r);
   });
 }
 DUALPEG_COMMAND(add_states);

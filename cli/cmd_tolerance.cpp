@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "dualpeg/tolerance_insertion.hpp"
 #include "support/command.hpp"
 #include "support/json.hpp"
@@ -104,9 +105,12 @@ std::vector<std::string> figure_suffixes(const Study& st) {
   return {"-depth"};
 }
 
-// Every destination of a run, checked before the work: no partial output.
+// Every destination of a run, checked before the work: no partial output,
+// and none over the study or a part being merged.
 void check_outputs(const ToleranceOptions& o, const Study& st) {
   OutputPlan plan;
+  plan.add_input("the study", o.study);
+  for (const auto& part : o.parts) plan.add_input("the part", part);
   plan.add("--json", o.json);
   plan.add("--csv", o.csv);
   plan.add_plot_set("--svg", o.svg, PlotFormat::Svg, figure_suffixes(st));
@@ -155,7 +159,7 @@ void render_figures(const Study& st, const Tally& t, const Summary& s, const std
   depth.set_axis_labels("depth", "samples per bin");
   depth.curve(histogram_steps(t.depth_wedges, st.depth_range()), "can wedge");
   depth.curve(histogram_steps(t.depth_no_wedge, st.depth_range()), "cannot wedge");
-  depth.render(sibling_path(path, figure_suffixes(st)[0]), format);
+  depth.render(sibling_path(path, figure_suffixes(st)[0]), format, Naming::Derived);
 
   if (!st.compliance) return;
   const double top = st.compliance->force_max;
@@ -164,7 +168,7 @@ void render_figures(const Study& st, const Tally& t, const Summary& s, const std
                                            : std::string()));
   force.set_axis_labels("peak insertion force F_z", "samples per bin");
   force.curve(histogram_steps(t.peak_force, top), "inserted, jammed or wedged");
-  force.render(sibling_path(path, figure_suffixes(st)[1]), format);
+  force.render(sibling_path(path, figure_suffixes(st)[1]), format, Naming::Derived);
 }
 
 void write_report(const Study& st, std::uint64_t samples, std::uint64_t seed, const Tally& t,
@@ -173,7 +177,7 @@ void write_report(const Study& st, std::uint64_t samples, std::uint64_t seed, co
   if (!o.svg.empty()) render_figures(st, t, s, o.svg, PlotFormat::Svg);
   if (!o.png.empty()) render_figures(st, t, s, o.png, PlotFormat::Png);
   if (!o.json.empty()) write_output(o.json, report_json(st, samples, seed, t, s).dump(2) + "\n");
-  if (o.json != "-") std::cout << report_text(st, samples, seed, t, s);
+  if (!is_standard_output(o.json)) std::cout << report_text(st, samples, seed, t, s);
 }
 
 void run_study(const ToleranceOptions& o) {
@@ -215,9 +219,9 @@ void run_study(const ToleranceOptions& o) {
                                  {"shards", {shard->first}},
                                  {"tally", tally_json(t)}};
     write_output(o.json, part.dump() + "\n");
-    if (o.json != "-")
+    if (!is_standard_output(o.json))
       std::cerr << fmt::format("dualpeg: shard {}/{}: samples [{}, {}) written to {}\n",
-                               shard->first, shard->second, range.first, range.end, o.json);
+                               shard->first, shard->second, range.first, range.end, echo(o.json, 200));
     return;
   }
   write_report(st, samples, seed, t, o);

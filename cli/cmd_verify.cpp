@@ -56,19 +56,29 @@ verify::Figure section_figure(Mode m, const std::string& dir) {
   p.vertical(-xl, "X = -1/mu", "lc rgb 'gray'");
   p.vertical(xl, "X = 1/mu", "lc rgb 'gray'");
   const std::string file = fmt::format("fig-{}.svg", mode_section(m));
-  p.render((std::filesystem::path(dir) / file).string());
+  // A name of ours in the user's folder: never followed (output.hpp).
+  p.render((std::filesystem::path(dir) / file).string(), PlotFormat::Svg, Naming::Derived);
   return {file, fmt::format("§{} {} at the default geometry (mu = {:g}, l = {:g}, Sp = {:g}): the "
                             "model's two tilt lines and the printed line with its mirror",
                             mode_section(m), mode_name(m), g.mu, g.l, g.sp)};
 }
 
+// The report's own file in the --report folder.
+std::string report_file(const VerifyOptions& o) { return (std::filesystem::path(o.report) / "REPORT.md").string(); }
+
 void run(const VerifyOptions& o) {
-  // Destinations first (output.hpp): a bad --report or --json is exit 2, early.
+  // Destinations first (output.hpp): a bad --report or --json is exit 2, early,
+  // and none may be a file the run reads.
   if (!o.report.empty()) prepare_output_directory(o.report, "--report");
-  OutputPlan plan;
-  plan.add("--json", o.json);
-  plan.check();
   const std::filesystem::path paper_dir = data_dir() / "derivations";
+  OutputPlan plan;
+  plan.add_input("--paper", o.paper);
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(o.derivations.empty() ? paper_dir : std::filesystem::path(o.derivations), ec))
+    if (entry.path().extension() == ".toml") plan.add_input("--derivations", entry.path().string());
+  plan.add("--json", o.json);
+  if (!o.report.empty()) plan.add("--report", report_file(o), Naming::Derived);
+  plan.check();
   const verify::Derivation d = verify::load_derivation_folder(
       o.derivations.empty() ? paper_dir.string() : o.derivations);
   // Our own derivations, read (and so validated) before any work as well.
@@ -106,8 +116,7 @@ void run(const VerifyOptions& o) {
                                  e.what());
       }
     }
-    write_output((std::filesystem::path(o.report) / "REPORT.md").string(),
-                 verify::report_markdown(rep, files, figs));
+    write_output(report_file(o), printable_text(verify::report_markdown(rep, files, figs)), Naming::Derived);
   }
   // Each own derivation: its verdicts (it has no mode of lib's, so no
   // numeric cross-check of closed lines, and no figures).
@@ -130,10 +139,11 @@ void run(const VerifyOptions& o) {
     }
     write_output(o.json, j.dump(2) + "\n");
   }
-  if (o.json != "-") {
-    std::cout << verify::summary_text(rep);
+  if (!is_standard_output(o.json)) {
+    // The texts of the derivation files reach the terminal escaped.
+    std::cout << printable_text(verify::summary_text(rep));
     for (const auto& [name, r] : own_reports)
-      std::cout << fmt::format("\n{} ({}):\n", r.title, name) << verify::summary_text(r);
+      std::cout << printable_text(fmt::format("\n{} ({}):\n", r.title, name) + verify::summary_text(r));
   }
 }
 

@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/command.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
@@ -27,7 +28,7 @@ struct WedgeOptions {
 
 std::string summary(const WedgeRun& run) {
   const Geometry& g = run.g;
-  std::string s = fmt::format("{}: wedging {}\n", run.name,
+  std::string s = fmt::format("{}: wedging {}\n", echo(run.name, run.name.size()),
                               run.result.possible ? "possible" : "not possible");
   s += fmt::format("  {}\n", run.result.reason);
   s += fmt::format("  geometry: mu={} l={} r1={} r2={} sp={} sh={}\n", g.mu, g.l, g.r1, g.r2, g.sp,
@@ -38,7 +39,7 @@ std::string summary(const WedgeRun& run) {
       const auto& c = run.contacts[i];
       const auto& f = run.result.witness[i];
       s += fmt::format("    {:<6} at ({:.6g}, {:.6g})  n = {}x  normal {:.6g}  tangential {:+.6g}\n",
-                       c.name, c.p.x(), c.p.y(), c.n.x() > 0 ? '+' : '-', f.normal, f.tangential);
+                       echo(c.name, c.name.size()), c.p.x(), c.p.y(), c.n.x() > 0 ? '+' : '-', f.normal, f.tangential);
     }
   }
   if (run.has_ties) s += fmt::format("  note: {}\n", kTiesNote);
@@ -55,11 +56,16 @@ void add_wedge(CLI::App& app) {
   add_geometry_options(*cmd, o->geometry);
   cmd->add_option("--json", o->json, "write the result as JSON (- for stdout)")->type_name("FILE|-");
   cmd->callback([o] {
+    OutputPlan plan;  // the destination first: exit 2 before any work, never over an input
+    plan.add_input("--contacts", o->contacts);
+    plan.add_input("--geometry", o->geometry.file);
+    plan.add("--json", o->json);
+    plan.check();
     // A contact set has no paper mode: the bundled geometry without a spacing
     // condition (one-point's) is the default.
     const WedgeRun run = wedge_run(o->contacts, resolve_geometry(o->geometry, Mode::OnePoint));
     if (!o->json.empty()) write_output(o->json, wedge_json(run).dump(2) + "\n");
-    if (o->json != "-") std::cout << summary(run);
+    if (!is_standard_output(o->json)) std::cout << summary(run);
   });
 }
 DUALPEG_COMMAND(add_wedge);

@@ -41,8 +41,12 @@ std::string unknown_subcommand(CLI::App& app, int argc, char** argv) {
 }
 
 // A message on one line: a library's own detail after a line break (GiNaC's
-// parser appends the C++ function it failed in) is dropped.
-std::string_view first_line(std::string_view what) { return what.substr(0, what.find('\n')); }
+// parser appends the C++ function it failed in) is dropped, and a control
+// character that a file's text or a path brought into it is shown escaped.
+std::string first_line(std::string_view what) {
+  const std::string_view line = what.substr(0, what.find('\n'));
+  return dualpeg::echo(line, line.size());
+}
 
 int run(int argc, char** argv) {
   CLI::App app{

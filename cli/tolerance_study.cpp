@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/json.hpp"
 #include "support/output.hpp"
 
@@ -503,7 +504,7 @@ nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t
 std::string report_text(const Study& st, std::uint64_t samples, std::uint64_t seed,
                         const Tally& t, const Summary& s) {
   std::string out = fmt::format("tolerance study{}: {} samples, seed {}\n",
-                                st.name.empty() ? "" : " '" + st.name + "'", samples, seed);
+                                st.name.empty() ? "" : " '" + echo(st.name, st.name.size()) + "'", samples, seed);
   out += fmt::format("{:<23} {:>10}  {:>12}   {}\n", "outcome", "count", "probability", "95% Wilson interval");
   const auto row = [&](std::string_view name, const OutcomeRate& r) {
     out += fmt::format("{:<23} {:>10}  {:>12.6g}   [{:.6g}, {:.6g}]\n", name, r.count,

@@ -10,7 +10,6 @@
 #include <limits>
 #include <poll.h>
 #include <spawn.h>
-#include <stdexcept>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,15 +24,12 @@ namespace {
 
 // A gnuplot string literal. Single quotes: gnuplot substitutes backquoted
 // commands and macros inside double quotes, never inside single quotes, where
-// the only special character is the quote itself (written twice). Control
-// characters could end the command line: our texts never hold them, and a
-// text that does is refused rather than spliced.
+// the only special character is the quote itself (written twice). A control
+// character (a line break would end the command; ESC is a user's file's
+// business, not the figure's) is drawn escaped, as echo shows it.
 std::string quoted(const std::string& s) {
   std::string out = "'";
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f)
-      throw std::invalid_argument(fmt::format("plot text with a control character: {}", echo(s)));
+  for (char c : echo(s, s.size())) {
     out += c;
     if (c == '\'') out += '\'';
   }
@@ -221,7 +217,7 @@ void Plot::render(const std::string& path) const {
   throw InputError(fmt::format("cannot plot to {}: the extension must be .svg, .png or .pdf", echo(path, 200)));
 }
 
-void Plot::render(const std::string& path, PlotFormat format) const {
+void Plot::render(const std::string& path, PlotFormat format, Naming naming) const {
   const std::string terminal = terminal_for(format);
   // The plot's range: given, or the data's bounding box with a margin.
   double x0 = x0_, x1 = x1_, y0 = y0_, y1 = y1_;
@@ -294,7 +290,7 @@ void Plot::render(const std::string& path, PlotFormat format) const {
     throw SolverError(fmt::format("gnuplot drew nothing for {}: {}", echo(path, 200), e.what()));
   }
   if (bytes.empty()) throw SolverError(fmt::format("gnuplot drew an empty file for {}", echo(path, 200)));
-  write_output(path, bytes);
+  write_output(path, bytes, naming);
 }
 
 }  // namespace dualpeg::cli

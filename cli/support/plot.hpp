@@ -45,8 +45,10 @@ class Plot {
   // gnuplot is started with an argument vector (no shell), reads the script
   // on a pipe and draws into a private temporary directory under a fixed
   // name; no path reaches it. Throws SolverError when gnuplot fails,
-  // InputError when path cannot be written.
-  void render(const std::string& path, PlotFormat format) const;
+  // InputError when path cannot be written. A text holding control characters
+  // is drawn with them escaped (\x1b, as echo shows them). `naming`: who chose
+  // the path (output.hpp; a sibling figure is Naming::Derived).
+  void render(const std::string& path, PlotFormat format, Naming naming = Naming::User) const;
   // The same, the format taken from path's extension (.svg, .png or .pdf;
   // InputError for another).
   void render(const std::string& path) const;
