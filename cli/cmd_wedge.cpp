@@ -30,7 +30,7 @@ std::string summary(const WedgeRun& run) {
   const Geometry& g = run.g;
   std::string s = fmt::format("{}: wedging {}\n", echo(run.name, run.name.size()),
                               run.result.possible ? "possible" : "not possible");
-  s += fmt::format("  {}\n", run.result.reason);
+  s += fmt::format("  {}\n", echo(run.result.reason, run.result.reason.size()));  // names the contacts
   s += fmt::format("  geometry: mu={} l={} r1={} r2={} sp={} sh={}\n", g.mu, g.l, g.r1, g.r2, g.sp,
                    g.sh);
   if (run.result.possible) {
