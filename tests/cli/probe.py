@@ -13,6 +13,7 @@ counts the outcomes:
   hang              did not finish within the timeout
   wrong exit        any other status than the one expected (e.g. 3 for bad input)
   partial file      a refused run left its output file or a temporary behind
+  wrong output      the exit was right but the case's own check of the output failed
 
 Usage: tests/cli/probe.py [path/to/dualpeg] [--every=N]   (default build/cli/dualpeg, every case)
 Prints every failure and the counts; exit status 1 if any failure.
@@ -39,9 +40,10 @@ MODES = ["one-point", "two-point-inner", "two-point-outer", "three-point-outer",
 
 
 class Case:
-    def __init__(self, args, want, out=None, stdin=None, setup=None, label=None, stdout=None):
+    def __init__(self, args, want, out=None, stdin=None, setup=None, label=None, stdout=None, check=None):
         self.args, self.want, self.out, self.stdin, self.setup = args, want, out, stdin, setup
         self.stdout = stdout  # a path to open as standard output (e.g. /dev/full)
+        self.check = check  # check(d, stdout bytes, stderr text) -> what is wrong, or None
         self.label = label or " ".join(a if len(a) < 40 else a[:37] + "..." for a in args)
 
 
@@ -142,6 +144,7 @@ def cases(d):
     for mode in MODES:
         c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
+    c += cases_output(d)
     return c + model_cases(d)
 
 
@@ -276,6 +279,112 @@ def model_cases(d):
     return c
 
 
+def cases_output(d):
+    """Issue 20, items 1-4: where outputs go. A figure name the command derives (FILE-diagram.svg,
+    FILE-depth.svg, a --report folder's REPORT.md) never follows a link planted there; no output may
+    be one of the run's inputs (after links, standard input included); /dev/stdout, /dev/stderr and
+    /dev/fd/N are the streams they name (a pipe works); a user's text reaches the terminal with its
+    control characters escaped. The files these cases need are planted here, in the case's own
+    directory (cases(d) is called with it before the run)."""
+    c = []
+    p = lambda name: os.path.join(d, name)
+    geometry = "mu = 0.2\nl = 5\nd = 10\nsp = 30\nsh = 30.02\n"
+    wrenches = "fx,fz,m\n0,10,0\n1,10,300\n"
+    if os.path.isdir(d) and not os.path.exists(p("victim")):
+        for name, text in [("victim", "precious\n"), ("g.toml", geometry), ("in.csv", wrenches),
+                           ("in-ft.csv", "time,Fx,Fy,Fz,Tx,Ty,Tz\n0,0.1,0,5,0,0.01,0\n"),
+                           ("in-study.toml", STUDY), ("in-contacts.toml", CONTACT_SET),
+                           ("esc-study.toml", STUDY.replace('name = "probe study"', 'name = "a\\u001b[2Jb\\u0007"')),
+                           ("esc-contacts.toml", CONTACT_SET.replace('name = "f1"', 'name = "f\\u001b]0;x\\u0007"'))]:
+            with open(p(name), "w") as f:
+                f.write(text)
+        os.symlink("g.toml", p("g-link.toml"))
+        os.makedirs(p("rep"))
+        for planted in ["l-diagram.svg", "t-depth.svg", "rep/REPORT.md"]:
+            os.symlink(p("victim"), p(planted))
+        os.mkfifo(p("f-diagram.svg"))
+        shutil.copytree(os.path.join(ROOT, "derivations"), p("dv"), ignore=shutil.ignore_patterns("states"))
+        one = p("dv/2.1-one-point.toml")
+        with open(one) as f:
+            text = f.read().replace('title = "one-point contact"', 'title = "one\\u001b[2Jpoint"')
+        with open(one, "w") as f:
+            f.write(text)
+
+    def unchanged(name, text):
+        def check(d_, out, err):
+            with open(os.path.join(d_, name)) as f:
+                return None if f.read() == text else f"{name} was changed"
+        return check
+
+    def no_escape(d_, out, err):
+        return "a control character reached the terminal" if b"\x1b" in out or "\x1b" in err else None
+
+    def is_json(d_, out, err):
+        try:
+            import json
+            json.loads(out)
+            return None
+        except ValueError:
+            return "standard output is not the JSON"
+
+    # 1. Derived names: a planted link (or FIFO) is refused, the victim untouched.
+    victim = unchanged("victim", "precious\n")
+    c.append(Case(INSERT + ["--svg", p("l.svg")], 2, out=p("l.svg"), check=victim))
+    c.append(Case(INSERT + ["--png", p("f.png")], 0, out=p("f.png")))  # another format's sibling: free
+    c.append(Case(INSERT + ["--svg", p("f.svg")], 2, out=p("f.svg")))
+    c.append(Case(["tolerance", p("in-study.toml"), "--samples", "50", "--svg", p("t.svg")], 2, out=p("t.svg"),
+                  check=victim))
+    c.append(Case(["verify", "--samples", "10", "--report", p("rep")], 2, check=victim))
+    # 2. Control characters from a study, a contact set, a derivation folder, a path.
+    c.append(Case(["tolerance", p("esc-study.toml"), "--samples", "50"], 0, check=no_escape))
+    c.append(Case(["wedge", "--contacts", p("esc-contacts.toml")], 0, check=no_escape))
+    c.append(Case(["derive", "--contacts", p("esc-contacts.toml")], 0, check=no_escape))
+    c.append(Case(["diagram", "--mode", "one-point", "--geometry", p("no\x1b[2J.toml")], 2, check=no_escape))
+    c.append(Case(["verify", "--samples", "10", "--derivations", p("dv"), "--report", p("rep2")], 0,
+                  out=p("rep2/REPORT.md"),
+                  check=lambda d_, out, err: "REPORT.md holds ESC" if "\x1b" in open(os.path.join(d_, "rep2/REPORT.md")).read()
+                  else no_escape(d_, out, err)))
+    # 3. An output that is one of the inputs.
+    for argv, name, text in [
+            (["tolerance", p("in-study.toml"), "--samples", "50", "--json", p("in-study.toml")], "in-study.toml", STUDY),
+            (["tolerance", p("in-study.toml"), "--samples", "50", "--csv", p("in-study.toml")], "in-study.toml", STUDY),
+            (["classify", "--mode", "two-point-inner", "--csv", p("in.csv"), "--out", p("in.csv")], "in.csv", wrenches),
+            (["classify", "--mode", "two-point-inner", "--sensor", p("in-ft.csv"), "--sensor-offset", "120", "--out",
+              p("in-ft.csv")], "in-ft.csv", None),
+            (["diagram", "--mode", "two-point-inner", "--geometry", p("g.toml"), "--json", p("g.toml")], "g.toml", geometry),
+            (["diagram", "--mode", "two-point-inner", "--geometry", p("g.toml"), "--csv", p("g-link.toml")], "g.toml",
+             geometry),
+            (["states", "--geometry", p("g.toml"), "--D", "10.05", "--depth", "5", "--csv", p("g.toml")], "g.toml",
+             geometry),
+            (["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--geometry", p("g.toml"), "--json",
+              p("g-link.toml")], "g.toml", geometry),
+            (INSERT + ["--geometry", p("g.toml"), "--json", p("g.toml")], "g.toml", geometry),
+            (["wedge", "--contacts", p("in-contacts.toml"), "--json", p("in-contacts.toml")], "in-contacts.toml",
+             CONTACT_SET),
+            (["derive", "--contacts", p("in-contacts.toml"), "--out", p("in-contacts.toml")], "in-contacts.toml",
+             CONTACT_SET),
+            (["verify", "--samples", "10", "--paper", p("in-contacts.toml"), "--json", p("in-contacts.toml")],
+             "in-contacts.toml", CONTACT_SET)]:
+        c.append(Case(argv, 2, check=unchanged(name, text) if text else None))
+    c.append(Case(["classify", "--mode", "two-point-inner", "--csv", "-", "--out", p("in.csv")], 2, stdin=p("in.csv"),
+                  check=unchanged("in.csv", wrenches)))
+    c.append(Case(["tolerance", "merge", p("part0.json"), p("part1.json"), "--json", p("part1.json")], 2,
+                  setup="parts",
+                  check=lambda d_, out, err: None if "dualpeg-tolerance-partial" in open(os.path.join(d_, "part1.json")).read()
+                  else "the part was overwritten"))
+    # 4. Streams by name: standard output is a pipe here.
+    for name in ["/dev/stdout", "/proc/self/fd/1", "/dev/fd/1"]:
+        c.append(Case(["diagram", "--mode", "one-point", "--json", name], 0, check=is_json))
+    c.append(Case(["states"] + HOLES + ["--depth", "5", "--json", "/dev/stdout"], 0, check=is_json))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/dev/stderr"], 0,
+                  check=lambda d_, out, err: None if '"mode": "one-point"' in err else "the JSON is not on stderr"))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/dev/stdout", "--csv", "-"], 2))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/proc/self/fd/1", "--svg", "/dev/stdout"], 2))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/dev/fd/9"], 2))
+    c.append(Case(INSERT + ["--svg", "/dev/stdout"], 2))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/dev/stdout"], 2, stdout="/dev/full"))
+    return c
+
 def prepare(d):
     os.makedirs(os.path.join(d, "ro"))
     os.chmod(os.path.join(d, "ro"), 0o500)
@@ -372,7 +481,7 @@ def setup_special(d, kind):
 
 def main():
     counts = dict.fromkeys(["tried", "clean refusal", "accepted", "silently accepted", "crash", "hang",
-                            "wrong exit", "partial file"], 0)
+                            "wrong exit", "partial file", "wrong output"], 0)
     failures = []
     base = tempfile.mkdtemp(prefix="dualpeg-probe-")
     try:
@@ -430,8 +539,13 @@ def main():
                          and os.path.basename(case.out) not in before):
                 counts["partial file"] += 1
                 failures.append(("partial file", case.label + f" left {temps or case.out}"))
+            if case.check and kind in ("clean refusal", "accepted"):
+                wrong = case.check(d, p.stdout or b"", err)
+                if wrong:
+                    kind = "wrong output"
+                    failures.append((kind, f"{case.label}: {wrong}"))
             counts[kind] += 1
-            if kind not in ("clean refusal", "accepted"):
+            if kind not in ("clean refusal", "accepted", "wrong output"):
                 failures.append((kind, f"{case.label} -> {status}: {err.strip()[:200]}"))
             os.chmod(os.path.join(d, "ro"), 0o700)
             probe_dirs.append(d)
