@@ -150,8 +150,8 @@ Destination classify_destination(const std::string& path, Naming naming) {
     // Standard output is checked when it is written (a closed one is
     // reported then, as "-" always was); another descriptor must be open for
     // writing now.
-    const int flags = ::fcntl(d.fd, F_GETFL);
     if (d.fd != STDOUT_FILENO) {
+      const int flags = ::fcntl(d.fd, F_GETFL);
       if (flags < 0) cannot_write(path, fmt::format("descriptor {} is not open", d.fd));
       if ((flags & O_ACCMODE) == O_RDONLY) cannot_write(path, fmt::format("descriptor {} is open for reading only", d.fd));
     }
