@@ -88,6 +88,19 @@ void validate(const SensorModel& m) {
   require_finite(g.direction, "gravity direction");
   if (g.mass > 0 && g.direction.norm() == 0)
     throw InputError("gravity direction must not be zero when a tool mass is given");
+  if (const std::string why = tool_weight_problem(g); !why.empty())
+    throw InputError(fmt::format("tool mass {}: {}", g.mass, why));
+}
+
+std::string tool_weight_problem(const ToolGravity& g) {
+  const double weight = g.mass * g.g;
+  if (!std::isfinite(weight))
+    return fmt::format("its weight m*g = {:.6g} N must be finite (below 1.8e308 N)", weight);
+  const double moment = weight * g.center_of_mass.norm();
+  if (!std::isfinite(moment))
+    return fmt::format("the weight's moment about O, |centre of mass|*m*g = {:.6g}, must be finite (below 1.8e308)",
+                       moment);
+  return "";
 }
 
 Eigen::Matrix3d sensor_rotation(const SensorPose& pose) {
