@@ -64,6 +64,15 @@ if(Python3_Interpreter_FOUND AND DUALPEG_PYTHON AND NOT DUALPEG_SANITIZE)
   set_tests_properties("docs: README examples run as written" PROPERTIES TIMEOUT 1800)
 endif()
 
+# The regression net (tests/golden/golden.py): every command's output on a fixed
+# set of inputs, byte for byte as recorded in tests/golden/expected/ (timings
+# taken out). A change of output is recorded with --update, on purpose.
+if(Python3_Interpreter_FOUND AND NOT DUALPEG_SANITIZE)
+  add_test(NAME "golden: every command's output as recorded"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py ${PROJECT_BINARY_DIR})
+  set_tests_properties("golden: every command's output as recorded" PROPERTIES TIMEOUT 1800)
+endif()
+
 add_subdirectory(package)  # install + find_package consumer (not a Catch2 program)
 if(DUALPEG_PYTHON)
   add_subdirectory(python)  # pytest over the Python module (and dualpeg.tolerance on Dask)

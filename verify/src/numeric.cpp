@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -91,6 +93,7 @@ void parallel_chunks(std::size_t n, int threads,
   const int t = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(n, 1))));
   const auto bound = [&](int c) { return n * static_cast<std::size_t>(c) / static_cast<std::size_t>(t); };
   CancelState* const cancel = CancelScope::current();
+  std::atomic<int> running{t - 1};
   std::vector<std::jthread> pool;
   for (int c = 1; c < t; ++c)
     pool.emplace_back([&, c] {
@@ -99,8 +102,15 @@ void parallel_chunks(std::size_t n, int threads,
         body(bound(c), bound(c + 1), c);
       } catch (const Cancelled&) {
       }
+      running.fetch_sub(1);
     });
   body(0, bound(1), 0);
+  // The caller's chunk may end first: it keeps polling while the workers run,
+  // so a stop asked for meanwhile reaches them (and the caller) at once.
+  while (cancel && running.load() > 0) {
+    poll_cancel();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 // The closed forms run through the one expression compiler (evaluate.hpp) a
@@ -154,6 +164,7 @@ std::vector<Sample> make_samples(Pegs pegs, long n, std::uint64_t seed, int thre
   const std::size_t blocks = (out.size() + kBlock - 1) / kBlock;
   parallel_chunks(blocks, threads, [&](std::size_t b0, std::size_t b1, int) {
     for (std::size_t b = b0; b < b1; ++b) {
+      poll_cancel();
       std::seed_seq seq{seed, static_cast<std::uint64_t>(b)};
       std::mt19937_64 rng(seq);
       for (std::size_t i = b * kBlock; i < std::min(out.size(), (b + 1) * kBlock); ++i)
