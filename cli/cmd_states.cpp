@@ -21,6 +21,7 @@
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
+#include "support/progress.hpp"
 #include "states_run.hpp"
 
 namespace dualpeg::cli {
@@ -46,175 +47,250 @@ double parse_positive(const std::string& text, const char* what) {
   return v;
 }
 
-StatesResult compute(StatesOptions o) {
-  if (o.geometry.l)
-    throw InputError("states takes the depth from --depth or --depth-range, not --l");
-  if (o.depth && !o.depth_range.empty())
-    throw InputError("give either --depth or --depth-range, not both");
-  if (!o.depth && o.depth_range.empty()) throw InputError("give --depth L or --depth-range A:B");
-  if (o.tilt && !o.depth) throw InputError("--tilt needs --depth (not --depth-range)");
-  StatesResult res;
-  double first_depth = 0;
-  if (o.depth) {
-    if (!(*o.depth > 0)) throw InputError(fmt::format("--depth must be > 0 (got {})", *o.depth));
-    first_depth = *o.depth;
-  } else {
-    const auto colon = o.depth_range.find(':');
-    if (colon == std::string::npos)
-      throw InputError(fmt::format("--depth-range must be A:B (got '{}')", o.depth_range));
-    res.range = true;
-    res.range_lo = parse_positive(o.depth_range.substr(0, colon), "--depth-range A");
-    res.range_hi = parse_positive(o.depth_range.substr(colon + 1), "--depth-range B");
-    if (!(res.range_hi > res.range_lo))
-      throw InputError(fmt::format("--depth-range needs A < B (got '{}')", o.depth_range));
-    if (o.samples < 2 || o.samples > 10'000'000)
-      throw InputError(fmt::format("--samples must be 2 ... 10000000 (got {})", o.samples));
-    first_depth = res.range_lo;
-  }
-  if (o.tilt) {
-    if (!(std::abs(*o.tilt) < std::numbers::pi / 2))
-      throw InputError(fmt::format("--tilt must satisfy |THETA| < pi/2 (got {})", *o.tilt));
-    res.tilt = *o.tilt;
-  }
-  // The depth stands in for the geometry's l.
-  const PartsSpec parts = resolve_parts(o.geometry, Mode::TwoPointOuter, first_depth);
+// The sweep's depth range from --depth-range A:B.
+std::pair<double, double> parse_depth_range(const std::string& text) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos)
+    throw InputError(fmt::format("--depth-range must be A:B (got '{}')", text));
+  const double lo = parse_positive(text.substr(0, colon), "--depth-range A");
+  const double hi = parse_positive(text.substr(colon + 1), "--depth-range B");
+  if (!(hi > lo)) throw InputError(fmt::format("--depth-range needs A < B (got '{}')", text));
+  return {lo, hi};
+}
+
+// The parts with their holes; the depth stands in for the geometry's l.
+PartsSpec parts_of(const StatesOptions& o, double depth) {
+  PartsSpec parts = resolve_parts(o.geometry, Mode::TwoPointOuter, depth);
   if (!parts.holes)
     throw InputError(
         "states needs the holes: give --D (or --R1 and --R2), or D (or R1, R2) in the geometry "
         "file");
-  return res.range ? states_over(parts.g, *parts.holes, res.range_lo, res.range_hi, o.samples)
-                   : states_at(parts.g, *parts.holes, first_depth, o.tilt);
+  return parts;
 }
 
-std::string to_csv(const StatesResult& r) {
-  std::string s = "depth,tilt,theta_max,offset,active,mode,name,limit,wedging_possible\n";
-  for (const auto& d : r.depths)
-    for (const auto& t : d.tilts)
-      s += fmt::format("{:.12g},{},{:.12g},{:.12g},{},{},\"{}\",{},{}\n", d.depth,
-                       tilt_sign(t.largest.tilt), t.largest.theta, t.largest.x0,
-                       site_names(t.largest.active, ";"),
-                       t.state.mode ? mode_name(*t.state.mode) : "", t.state.name,
-                       tilt_limit_name(t.largest.limit), t.wedging.result.possible ? "true" : "false");
+std::string csv_header() {
+  return "depth,tilt,theta_max,offset,active,mode,name,limit,wedging_possible\n";
+}
+
+std::string csv_rows(const DepthResult& d) {
+  std::string s;
+  for (const auto& t : d.tilts)
+    s += fmt::format("{:.12g},{},{:.12g},{:.12g},{},{},\"{}\",{},{}\n", d.depth,
+                     tilt_sign(t.largest.tilt), t.largest.theta, t.largest.x0,
+                     site_names(t.largest.active, ";"), t.state.mode ? mode_name(*t.state.mode) : "",
+                     t.state.name, tilt_limit_name(t.largest.limit),
+                     t.wedging.result.possible ? "true" : "false");
   return s;
 }
 
+std::string parts_line(const Geometry& g, const Holes& h) {
+  return fmt::format(
+      "parts: mu={} r1={} r2={} sp={} | holes R1={} R2={} sh={}  (c1={:.6g}, c2={:.6g})\n", g.mu,
+      g.r1, g.r2, g.sp, h.R1, h.R2, g.sh, clearance_left(g, h), clearance_right(g, h));
+}
+
 std::string summary(const StatesResult& r) {
-  std::string s = fmt::format(
-      "parts: mu={} r1={} r2={} sp={} | holes R1={} R2={} sh={}  (c1={:.6g}, c2={:.6g})\n", r.g.mu,
-      r.g.r1, r.g.r2, r.g.sp, r.h.R1, r.h.R2, r.g.sh, clearance_left(r.g, r.h),
-      clearance_right(r.g, r.h));
+  std::string s = parts_line(r.g, r.h);
   const auto tilt_line = [](const TiltResult& t) {
     return fmt::format("  tilt {}: theta_max = {:.6g} rad at x0 = {:.6g}: {}\n"
                        "          wedging {}\n",
                        tilt_sign(t.largest.tilt), t.largest.theta, t.largest.x0, t.state.name,
                        wedging_text(t.wedging));
   };
-  if (!r.range) {
-    s += fmt::format("depth {}:\n", r.depths[0].depth);
-    for (const auto& t : r.depths[0].tilts) s += tilt_line(t);
-    if (r.fit) {
-      const FitInterval& f = *r.fit;
-      if (f.empty)
-        s += fmt::format("  at tilt {}: no fit: {}\n", r.tilt, f.reason);
-      else
-        s += fmt::format("  at tilt {}: fits for {:.10g} <= x0 <= {:.10g} (touching {} | {}){}\n",
-                         r.tilt, f.lo, f.hi, site_names(f.at_lo), site_names(f.at_hi),
-                         f.in_hole ? "" : "; " + f.reason);
-    }
-    if (r.forming) {
-      const FormingState& f = *r.forming;
-      if (f.depth.exists)
-        s += fmt::format("  pegs at tilt {} get stuck at depth {:.6g} (x0 = {:.6g}): {}; wedging {}\n",
-                         r.tilt, f.depth.l, f.depth.x0, f.state.name, wedging_text(f.wedging));
-      else
-        s += fmt::format("  pegs at tilt {}: {}\n", r.tilt, f.depth.reason);
-    }
-    for (const auto& per_tilt : r.onsets)
-      for (const auto& on : per_tilt)
-        s += on.found ? fmt::format("  tilt {}: {} can wedge for |theta| > {:.6g} rad (small angle "
-                                    "{:.6g}), where it forms at depth {:.6g}{}\n",
-                                    on.theta_small_angle >= 0 ? '+' : '-', on.name,
-                                    std::abs(on.theta_exact),
-                                    std::abs(on.theta_small_angle), on.depth_at_onset,
-                                    on.forms_first ? "" : " (another state forms first there)")
-                      : fmt::format("  tilt {}: {} cannot wedge with both pegs in their holes\n",
-                                    on.theta_small_angle >= 0 ? '+' : '-', on.name);
-  } else {
-    // One line per run of equal states.
-    for (int ti = 0; ti < 2; ++ti) {
-      std::size_t start = 0;
-      for (std::size_t i = 1; i <= r.depths.size(); ++i) {
-        const auto& a = r.depths[start].tilts[static_cast<std::size_t>(ti)];
-        if (i < r.depths.size()) {
-          const auto& b = r.depths[i].tilts[static_cast<std::size_t>(ti)];
-          if (b.state.name == a.state.name && b.wedging.result.possible == a.wedging.result.possible) continue;
-        }
-        s += fmt::format("  tilt {}: depth {:.6g} ... {:.6g}: {}{}\n", ti == 0 ? '+' : '-',
-                         r.depths[start].depth, r.depths[i - 1].depth, a.state.name,
-                         a.wedging.result.possible ? "; can wedge" : "");
-        start = i;
-      }
-    }
+  s += fmt::format("depth {}:\n", r.at.depth);
+  for (const auto& t : r.at.tilts) s += tilt_line(t);
+  if (r.fit) {
+    const FitInterval& f = *r.fit;
+    if (f.empty)
+      s += fmt::format("  at tilt {}: no fit: {}\n", r.tilt, f.reason);
+    else
+      s += fmt::format("  at tilt {}: fits for {:.10g} <= x0 <= {:.10g} (touching {} | {}){}\n",
+                       r.tilt, f.lo, f.hi, site_names(f.at_lo), site_names(f.at_hi),
+                       f.in_hole ? "" : "; " + f.reason);
   }
+  if (r.forming) {
+    const FormingState& f = *r.forming;
+    if (f.depth.exists)
+      s += fmt::format("  pegs at tilt {} get stuck at depth {:.6g} (x0 = {:.6g}): {}; wedging {}\n",
+                       r.tilt, f.depth.l, f.depth.x0, f.state.name, wedging_text(f.wedging));
+    else
+      s += fmt::format("  pegs at tilt {}: {}\n", r.tilt, f.depth.reason);
+  }
+  for (const auto& per_tilt : r.onsets)
+    for (const auto& on : per_tilt)
+      s += on.found ? fmt::format("  tilt {}: {} can wedge for |theta| > {:.6g} rad (small angle "
+                                  "{:.6g}), where it forms at depth {:.6g}{}\n",
+                                  on.theta_small_angle >= 0 ? '+' : '-', on.name,
+                                  std::abs(on.theta_exact), std::abs(on.theta_small_angle),
+                                  on.depth_at_onset,
+                                  on.forms_first ? "" : " (another state forms first there)")
+                    : fmt::format("  tilt {}: {} cannot wedge with both pegs in their holes\n",
+                                  on.theta_small_angle >= 0 ? '+' : '-', on.name);
   return s;
 }
 
+// The sweep's summary, one line per run of equal states (name and wedging),
+// built as the depths come; tilt "+" lines first.
+class RunSummary {
+ public:
+  void add(const DepthResult& d) {
+    for (std::size_t ti = 0; ti < 2; ++ti) {
+      Run& run = runs_[ti];
+      const TiltResult& t = d.tilts[ti];
+      const bool wedges = t.wedging.result.possible;
+      if (run.open && (t.state.name != run.name || wedges != run.wedges)) close(ti);
+      if (!run.open) run = {true, d.depth, d.depth, t.state.name, wedges};
+      run.last = d.depth;
+    }
+  }
+  std::string text() {
+    for (std::size_t ti = 0; ti < 2; ++ti)
+      if (runs_[ti].open) close(ti);
+    return lines_[0] + lines_[1];
+  }
+
+ private:
+  struct Run {
+    bool open = false;
+    double first = 0, last = 0;
+    std::string name;
+    bool wedges = false;
+  };
+  void close(std::size_t ti) {
+    const Run& run = runs_[ti];
+    lines_[ti] += fmt::format("  tilt {}: depth {:.6g} ... {:.6g}: {}{}\n", ti == 0 ? '+' : '-',
+                              run.first, run.last, run.name, run.wedges ? "; can wedge" : "");
+    runs_[ti].open = false;
+  }
+  std::array<Run, 2> runs_;
+  std::array<std::string, 2> lines_;
+};
+
+// What the mode map draws of each depth and tilt (kept only when a map is asked
+// for: a few bytes a depth instead of the whole states).
+struct MapPoint {
+  double depth = 0, theta = 0;
+  std::size_t state = 0;  // index into ModeMap::names
+  std::optional<Mode> mode;
+  bool wedges = false;
+};
+struct ModeMap {
+  std::vector<std::string> names;
+  std::map<std::string, std::size_t> index;
+  std::array<std::vector<MapPoint>, 2> points;  // per tilt
+  void add(const DepthResult& d) {
+    for (std::size_t ti = 0; ti < 2; ++ti) {
+      const TiltResult& t = d.tilts[ti];
+      const auto [it, fresh] = index.try_emplace(t.state.name, names.size());
+      if (fresh) names.push_back(t.state.name);
+      points[ti].push_back({d.depth, t.largest.theta, it->second, t.state.mode,
+                            t.wedging.result.possible});
+    }
+  }
+};
+
 // The mode map: |theta_max| (mrad) against depth, one colour per state, the
 // depths where the state can wedge shaded, tilt "-" drawn below the axis.
-void plot_map(const StatesResult& r, const std::string& path, PlotFormat format) {
+void plot_map(const ModeMap& m, const Geometry& g, const Holes& h, double lo, double hi,
+              const std::string& path, PlotFormat format) {
   Plot p(fmt::format("Largest tilt and contact state: r_1 = {}, r_2 = {}, S_p = {}, R_1 = {}, "
                      "R_2 = {}, S_h = {}, μ = {}",
-                     r.g.r1, r.g.r2, r.g.sp, r.h.R1, r.h.R2, r.g.sh, r.g.mu));
+                     g.r1, g.r2, g.sp, h.R1, h.R2, g.sh, g.mu));
   p.set_axis_labels("depth l", "largest tilt θ (mrad; tilt − below the axis)");
   static const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                                   "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
   std::map<std::string, int> colour_of;
   double ymax = 0;
-  for (const auto& d : r.depths)
-    for (const auto& t : d.tilts) ymax = std::max(ymax, 1e3 * std::abs(t.largest.theta));
+  for (const auto& per_tilt : m.points)
+    for (const auto& pt : per_tilt) ymax = std::max(ymax, 1e3 * std::abs(pt.theta));
   ymax = ymax > 0 ? 1.1 * ymax : 1;
-  p.set_range(r.range_lo, r.range_hi, -ymax, ymax);
+  p.set_range(lo, hi, -ymax, ymax);
   bool wedging_titled = false;  // the legend names the shaded zone once
   for (int ti = 0; ti < 2; ++ti) {
-    const auto at = [&](std::size_t i) -> const TiltResult& {
-      return r.depths[i].tilts[static_cast<std::size_t>(ti)];
-    };
+    const auto& pts_of = m.points[static_cast<std::size_t>(ti)];
+    const std::size_t n = pts_of.size();
     // Wedging zone: the area under the curve where the state can wedge.
-    for (std::size_t start = 0; start < r.depths.size();) {
+    for (std::size_t start = 0; start < n;) {
       std::size_t end = start;
-      while (end < r.depths.size() && at(end).wedging.result.possible == at(start).wedging.result.possible) ++end;
-      if (at(start).wedging.result.possible) {
+      while (end < n && pts_of[end].wedges == pts_of[start].wedges) ++end;
+      if (pts_of[start].wedges) {
         std::vector<Eigen::Vector2d> poly;
         for (std::size_t i = start; i < end; ++i)
-          poly.emplace_back(r.depths[i].depth, 1e3 * at(i).largest.theta);
-        poly.emplace_back(r.depths[end - 1].depth, 0.0);
-        poly.emplace_back(r.depths[start].depth, 0.0);
+          poly.emplace_back(pts_of[i].depth, 1e3 * pts_of[i].theta);
+        poly.emplace_back(pts_of[end - 1].depth, 0.0);
+        poly.emplace_back(pts_of[start].depth, 0.0);
         p.polygon(poly, wedging_titled ? "" : "wedging possible", "fc rgb '#f4c7c3' fs solid 0.6 noborder");
         wedging_titled = true;
       }
       start = end;
     }
     // The curve in runs of one state.
-    for (std::size_t start = 0; start < r.depths.size();) {
+    for (std::size_t start = 0; start < n;) {
       std::size_t end = start;
-      while (end < r.depths.size() && at(end).state.name == at(start).state.name) ++end;
-      const std::string& name = at(start).state.name;
+      while (end < n && pts_of[end].state == pts_of[start].state) ++end;
+      const std::string& name = m.names[pts_of[start].state];
       const bool first = !colour_of.contains(name);
       if (first) colour_of[name] = static_cast<int>(colour_of.size());
       std::vector<Eigen::Vector2d> pts;
-      for (std::size_t i = start; i < std::min(end + 1, r.depths.size()); ++i)
-        pts.emplace_back(r.depths[i].depth, 1e3 * at(i).largest.theta);
+      for (std::size_t i = start; i < std::min(end + 1, n); ++i)
+        pts.emplace_back(pts_of[i].depth, 1e3 * pts_of[i].theta);
       p.curve(pts, first ? name : "",
               fmt::format("lw 2.6 lc rgb '{}'", palette[colour_of[name] % 10]));
-      if (at(start).state.mode) {
+      if (pts_of[start].mode) {
         const std::size_t mid = (start + end) / 2;
-        p.label(r.depths[mid].depth, 1e3 * at(mid).largest.theta * (ti == 0 ? 1.04 : 0.96),
-                std::string(mode_name(*at(start).state.mode)));
+        p.label(pts_of[mid].depth, 1e3 * pts_of[mid].theta * (ti == 0 ? 1.04 : 0.96),
+                std::string(mode_name(*pts_of[start].mode)));
       }
       start = end;
     }
   }
   p.render(path, format);
+}
+
+// `dualpeg states --depth`: computed, then written.
+void run_at_depth(const StatesOptions& o) {
+  if (!(*o.depth > 0)) throw InputError(fmt::format("--depth must be > 0 (got {})", *o.depth));
+  if (o.tilt && !(std::abs(*o.tilt) < std::numbers::pi / 2))
+    throw InputError(fmt::format("--tilt must satisfy |THETA| < pi/2 (got {})", *o.tilt));
+  const PartsSpec parts = parts_of(o, *o.depth);
+  const StatesResult r = states_at(parts.g, *parts.holes, *o.depth, o.tilt);
+  if (!o.csv.empty()) write_output(o.csv, csv_header() + csv_rows(r.at));
+  if (!o.json.empty()) write_output(o.json, states_json(r).dump(2) + "\n");
+  if (o.json != "-" && o.csv != "-") std::cout << summary(r);
+}
+
+// `dualpeg states --depth-range`: streamed. Each depth goes to the JSON and
+// CSV as it is computed and is then dropped (the map keeps a few numbers of
+// it), so memory does not grow with --samples; the files appear only once all
+// is written (output.hpp), and Ctrl-C leaves none behind (the signal guard).
+void run_sweep(const StatesOptions& o) {
+  const auto [lo, hi] = parse_depth_range(o.depth_range);
+  const PartsSpec parts = parts_of(o, lo);
+  const Geometry& g = parts.g;
+  const Holes& h = *parts.holes;
+  std::optional<OutputFile> json, csv;
+  if (!o.json.empty()) json.emplace(o.json), json->write(sweep_json_head(g, h, lo, hi));
+  if (!o.csv.empty()) csv.emplace(o.csv), csv->write(csv_header());
+  const bool draw = !o.svg.empty() || !o.png.empty();
+  RunSummary runs;
+  ModeMap map;
+  const auto progress = progress_bar();
+  const auto total = static_cast<std::uint64_t>(o.samples);
+  const std::uint64_t every = std::max<std::uint64_t>(1, total / 200);
+  std::uint64_t done = 0;
+  sweep_depths(g, h, lo, hi, o.samples, [&](const DepthResult& d) {
+    if (json) json->write(sweep_json_sample(d, done == 0));
+    if (csv) csv->write(csv_rows(d));
+    runs.add(d);
+    if (draw) map.add(d);
+    ++done;
+    if (progress && (done % every == 0 || done == total)) progress(done, total);
+  });
+  if (!o.svg.empty()) plot_map(map, g, h, lo, hi, o.svg, PlotFormat::Svg);
+  if (!o.png.empty()) plot_map(map, g, h, lo, hi, o.png, PlotFormat::Png);
+  if (csv) csv->commit();
+  if (json) json->write(std::string(kSweepJsonTail) + "\n"), json->commit();
+  if (o.json != "-" && o.csv != "-") std::cout << parts_line(g, h) << runs.text();
 }
 
 void add_states(CLI::App& app) {
@@ -234,8 +310,11 @@ void add_states(CLI::App& app) {
       ->type_name("A:B");
   cmd->add_option_function<std::string>(
          "--samples",
-         [o](const std::string& s) { o->samples = static_cast<int>(parse_count(s, "--samples", 2, 10'000'000)); },
-         "number of depths of the sweep, 2 to 10000000 (default 200)")
+         [o](const std::string& s) {
+           o->samples = static_cast<int>(parse_count(s, "--samples", kMinSweepSamples, kMaxSweepSamples));
+         },
+         fmt::format("number of depths of the sweep, {} to {} (default 200)", kMinSweepSamples,
+                     kMaxSweepSamples))
       ->type_name("N");
   cmd->add_option("--json", o->json, "write the result as JSON (- for stdout)")->type_name("FILE|-");
   cmd->add_option("--csv", o->csv, "one row per depth and tilt")->type_name("FILE|-");
@@ -250,12 +329,14 @@ void add_states(CLI::App& app) {
     plan.add_plot("--svg", o->svg, PlotFormat::Svg);
     plan.add_plot("--png", o->png, PlotFormat::Png);
     plan.check();
-    const StatesResult r = compute(*o);
-    if (!o->svg.empty()) plot_map(r, o->svg, PlotFormat::Svg);
-    if (!o->png.empty()) plot_map(r, o->png, PlotFormat::Png);
-    if (!o->csv.empty()) write_output(o->csv, to_csv(r));
-    if (!o->json.empty()) write_output(o->json, states_json(r).dump(2) + "\n");
-    if (o->json != "-" && o->csv != "-") std::cout << summary(r);
+    if (o->geometry.l)
+      throw InputError("states takes the depth from --depth or --depth-range, not --l");
+    if (o->depth && !o->depth_range.empty())
+      throw InputError("give either --depth or --depth-range, not both");
+    if (!o->depth && o->depth_range.empty()) throw InputError("give --depth L or --depth-range A:B");
+    if (o->tilt && !o->depth) throw InputError("--tilt needs --depth (not --depth-range)");
+    if (o->depth) run_at_depth(*o);
+    else run_sweep(*o);
   });
 }
 DUALPEG_COMMAND(add_states);

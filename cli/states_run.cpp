@@ -1,6 +1,9 @@
 #include "states_run.hpp"
 
 #include <algorithm>
+#include <fmt/format.h>
+
+#include "dualpeg/errors.hpp"
 
 #include "support/json.hpp"
 
@@ -11,7 +14,7 @@ StatesResult states_at(const Geometry& g, const Holes& h, double depth, std::opt
   res.g = g;
   res.g.l = depth;
   res.h = h;
-  res.depths.push_back(states_at_depth(res.g, res.h, depth));
+  res.at = states_at_depth(res.g, res.h, depth);
   for (Tilt t : {Tilt::Plus, Tilt::Minus})
     res.onsets[t == Tilt::Plus ? 0 : 1] = wedging_onsets(res.g, res.h, t);
   if (tilt) {
@@ -22,16 +25,10 @@ StatesResult states_at(const Geometry& g, const Holes& h, double depth, std::opt
   return res;
 }
 
-StatesResult states_over(const Geometry& g, const Holes& h, double lo, double hi, int samples) {
-  StatesResult res;
-  res.g = g;
-  res.g.l = lo;
-  res.h = h;
-  res.range = true;
-  res.range_lo = lo;
-  res.range_hi = hi;
-  res.depths = sweep_depths(res.g, res.h, lo, hi, samples);
-  return res;
+void require_sweep_samples(long samples, std::string_view what) {
+  if (samples < kMinSweepSamples || samples > kMaxSweepSamples)
+    throw InputError(fmt::format("{} must be a whole number from {} to {} (got {})", what,
+                                 kMinSweepSamples, kMaxSweepSamples, samples));
 }
 
 nlohmann::json wedging_json(const StateWedging& w) {
@@ -82,64 +79,97 @@ nlohmann::json depth_json(const DepthResult& d) {
   return tilts;
 }
 
+// The parts as every states JSON gives them.
+nlohmann::json parts_json(const Geometry& g, const Holes& h) {
+  nlohmann::json geometry = geometry_json(g);
+  geometry.erase("l");  // the depth is reported on its own
+  geometry.erase("lambda");
+  geometry["R1"] = h.R1;
+  geometry["R2"] = h.R2;
+  geometry["c1"] = clearance_left(g, h);
+  geometry["c2"] = clearance_right(g, h);
+  return geometry;
+}
+
+// `text` (a dump(2)) as it stands `levels` deep in an enclosing dump(2).
+std::string indented(std::string text, int levels) {
+  const std::string pad(static_cast<std::size_t>(2 * levels), ' ');
+  for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1))
+    text.insert(at + 1, pad);
+  return text;
+}
+
 }  // namespace
 
 nlohmann::json states_json(const StatesResult& r) {
-  nlohmann::json geometry = geometry_json(r.g);
-  geometry.erase("l");  // the depth is reported on its own
-  geometry.erase("lambda");
-  geometry["R1"] = r.h.R1;
-  geometry["R2"] = r.h.R2;
-  geometry["c1"] = clearance_left(r.g, r.h);
-  geometry["c2"] = clearance_right(r.g, r.h);
   nlohmann::json j;
-  j["geometry"] = geometry;
-  if (!r.range) {
-    j["depth"] = r.depths[0].depth;
-    j["tilts"] = depth_json(r.depths[0]);
-    if (r.fit) {
-      const FitInterval& f = *r.fit;
-      j["fit"] = {{"tilt", r.tilt},
-                  {"empty", f.empty},
-                  {"in_hole", f.in_hole},
-                  {"lo", f.lo},
-                  {"hi", f.hi},
-                  {"at_lo", f.empty ? nlohmann::json::array() : sites_json(f.at_lo)},
-                  {"at_hi", f.empty ? nlohmann::json::array() : sites_json(f.at_hi)},
-                  {"reason", f.reason}};
-    }
-    if (r.forming) {
-      const FormingState& f = *r.forming;
-      j["forming"] = {{"tilt", r.tilt},
-                      {"exists", f.depth.exists},
-                      {"depth", f.depth.exists ? nlohmann::json(f.depth.l) : nlohmann::json()},
-                      {"offset", f.depth.exists ? nlohmann::json(f.depth.x0) : nlohmann::json()},
-                      {"active", sites_json(f.depth.active)},
-                      {"mode", f.state.mode ? nlohmann::json(std::string(mode_name(*f.state.mode)))
-                                            : nlohmann::json()},
-                      {"name", f.depth.exists ? f.state.name : f.depth.reason},
-                      {"wedging", wedging_json(f.wedging)}};
-    }
-    nlohmann::json onsets = nlohmann::json::array();
-    for (const auto& per_tilt : r.onsets)
-      for (const auto& on : per_tilt)
-        onsets.push_back({{"tilt", std::string(1, on.theta_small_angle >= 0 ? '+' : '-')},
-                          {"name", on.name},
-                          {"sites", sites_json(on.pair)},
-                          {"room", on.room},
-                          {"spread", on.spread},
-                          {"theta_small_angle", on.theta_small_angle},
-                          {"theta_exact", on.found ? nlohmann::json(on.theta_exact) : nlohmann::json()},
-                          {"depth_at_onset", on.found ? nlohmann::json(on.depth_at_onset) : nlohmann::json()},
-                          {"forms_first", on.forms_first}});
-    j["wedging_onsets"] = std::move(onsets);
-  } else {
-    j["depth_range"] = {r.range_lo, r.range_hi};
-    nlohmann::json samples = nlohmann::json::array();
-    for (const auto& d : r.depths) samples.push_back({{"depth", d.depth}, {"tilts", depth_json(d)}});
-    j["samples"] = std::move(samples);
+  j["geometry"] = parts_json(r.g, r.h);
+  j["depth"] = r.at.depth;
+  j["tilts"] = depth_json(r.at);
+  if (r.fit) {
+    const FitInterval& f = *r.fit;
+    j["fit"] = {{"tilt", r.tilt},
+                {"empty", f.empty},
+                {"in_hole", f.in_hole},
+                {"lo", f.lo},
+                {"hi", f.hi},
+                {"at_lo", f.empty ? nlohmann::json::array() : sites_json(f.at_lo)},
+                {"at_hi", f.empty ? nlohmann::json::array() : sites_json(f.at_hi)},
+                {"reason", f.reason}};
   }
+  if (r.forming) {
+    const FormingState& f = *r.forming;
+    j["forming"] = {{"tilt", r.tilt},
+                    {"exists", f.depth.exists},
+                    {"depth", f.depth.exists ? nlohmann::json(f.depth.l) : nlohmann::json()},
+                    {"offset", f.depth.exists ? nlohmann::json(f.depth.x0) : nlohmann::json()},
+                    {"active", sites_json(f.depth.active)},
+                    {"mode", f.state.mode ? nlohmann::json(std::string(mode_name(*f.state.mode)))
+                                          : nlohmann::json()},
+                    {"name", f.depth.exists ? f.state.name : f.depth.reason},
+                    {"wedging", wedging_json(f.wedging)}};
+  }
+  nlohmann::json onsets = nlohmann::json::array();
+  for (const auto& per_tilt : r.onsets)
+    for (const auto& on : per_tilt)
+      onsets.push_back({{"tilt", std::string(1, on.theta_small_angle >= 0 ? '+' : '-')},
+                        {"name", on.name},
+                        {"sites", sites_json(on.pair)},
+                        {"room", on.room},
+                        {"spread", on.spread},
+                        {"theta_small_angle", on.theta_small_angle},
+                        {"theta_exact", on.found ? nlohmann::json(on.theta_exact) : nlohmann::json()},
+                        {"depth_at_onset", on.found ? nlohmann::json(on.depth_at_onset) : nlohmann::json()},
+                        {"forms_first", on.forms_first}});
+  j["wedging_onsets"] = std::move(onsets);
   return j;
+}
+
+// The keys of the sweep's object sort as "depth_range" < "geometry" <
+// "samples" (nlohmann::json's order), so the samples come last and can be
+// appended to the head's text.
+std::string sweep_json_head(const Geometry& g, const Holes& h, double lo, double hi) {
+  nlohmann::json j;
+  j["geometry"] = parts_json(g, h);
+  j["depth_range"] = {lo, hi};
+  std::string text = j.dump(2);
+  text.resize(text.size() - 2);  // "\n}"
+  return text + ",\n  \"samples\": [";
+}
+
+std::string sweep_json_sample(const DepthResult& d, bool first) {
+  const nlohmann::json j = {{"depth", d.depth}, {"tilts", depth_json(d)}};
+  return (first ? "\n    " : ",\n    ") + indented(j.dump(2), 2);
+}
+
+std::string sweep_json(const Geometry& g, const Holes& h, double lo, double hi, int samples) {
+  std::string text = sweep_json_head(g, h, lo, hi);
+  bool first = true;
+  sweep_depths(g, h, lo, hi, samples, [&](const DepthResult& d) {
+    text += sweep_json_sample(d, first);
+    first = false;
+  });
+  return text += kSweepJsonTail;
 }
 
 }  // namespace dualpeg::cli

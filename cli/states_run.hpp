@@ -4,8 +4,11 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "dualpeg/state_wedging.hpp"
@@ -19,28 +22,44 @@ using DepthResult = DepthStates;
 struct StatesResult {
   Geometry g;
   Holes h;
-  std::vector<DepthResult> depths;  // one for --depth, N for --depth-range
+  DepthResult at;                   // the states at the depth
   std::optional<FitInterval> fit;   // --tilt
   std::optional<FormingState> forming;  // --tilt: where pegs at that tilt get stuck
-  std::array<std::vector<TwoPointOnset>, 2> onsets;  // per tilt sign (--depth only)
+  std::array<std::vector<TwoPointOnset>, 2> onsets;  // per tilt sign
   double tilt = 0;
-  bool range = false;
-  double range_lo = 0, range_hi = 0;
 };
 
 // At one depth (states.hpp: states_at_depth, wedging_onsets per tilt sign),
 // with a tilt also the fit interval there and where pegs at that tilt get
 // stuck (forming_state). The caller has validated the parts and the numbers.
 StatesResult states_at(const Geometry& g, const Holes& h, double depth, std::optional<double> tilt);
-// Over [lo, hi] in `samples` depths (sweep_depths).
-StatesResult states_over(const Geometry& g, const Holes& h, double lo, double hi, int samples);
+
+// The depths a sweep may take, in every front end. The command line streams
+// the sweep (its memory does not grow with the count), but Python returns it
+// as one object of about 4 KB a depth, and 10^5 depths are finer than any map
+// needs (a finer look: a narrower range).
+inline constexpr long kMinSweepSamples = 2, kMaxSweepSamples = 100'000;
+// Throws InputError "<what> must be a whole number from 2 to 100000 (got N)"
+// outside that range (the words of the command line's parse_count).
+void require_sweep_samples(long samples, std::string_view what);
+
+// The JSON of `dualpeg states --json` at one depth: {"geometry", "depth",
+// "tilts", "fit", "forming", "wedging_onsets"}.
+nlohmann::json states_json(const StatesResult& r);
+
+// The JSON of a sweep, {"geometry", "depth_range", "samples": [{"depth",
+// "tilts"}]}, in pieces so that it can be written as the depths come:
+// sweep_json_head, then sweep_json_sample for each depth (first = the first
+// one), then kSweepJsonTail give the text nlohmann's dump(2) of the whole
+// object would (the same bytes, tested).
+std::string sweep_json_head(const Geometry& g, const Holes& h, double lo, double hi);
+std::string sweep_json_sample(const DepthResult& d, bool first);
+inline constexpr std::string_view kSweepJsonTail = "\n  ]\n}";
+// The whole text at once (Python): the depths are dropped as they are written.
+std::string sweep_json(const Geometry& g, const Holes& h, double lo, double hi, int samples);
 
 // {"possible", "reason", "contacts": [{"name", "p", "n", "mu"}], "witness"} of
 // the exact contacts of a state.
 nlohmann::json wedging_json(const StateWedging& w);
-
-// The JSON of `dualpeg states --json`: {"geometry", "depth", "tilts", "fit",
-// "forming", "wedging_onsets"} or {"geometry", "depth_range", "samples"}.
-nlohmann::json states_json(const StatesResult& r);
 
 }  // namespace dualpeg::cli

@@ -168,13 +168,18 @@ DepthStates states_at_depth(const Geometry& g_in, const Holes& h, double l, bool
   return d;
 }
 
+void sweep_depths(const Geometry& g, const Holes& h, double lo, double hi, int samples,
+                  const std::function<void(const DepthStates&)>& each) {
+  if (!(samples >= 2)) throw InputError(fmt::format("samples must be >= 2 (got {})", samples));
+  for (int i = 0; i < samples; ++i)
+    each(states_at_depth(g, h, lo + (hi - lo) * i / (samples - 1), false));
+}
+
 std::vector<DepthStates> sweep_depths(const Geometry& g, const Holes& h, double lo, double hi,
                                       int samples) {
-  if (!(samples >= 2)) throw InputError(fmt::format("samples must be >= 2 (got {})", samples));
   std::vector<DepthStates> out;
-  out.reserve(static_cast<std::size_t>(samples));
-  for (int i = 0; i < samples; ++i)
-    out.push_back(states_at_depth(g, h, lo + (hi - lo) * i / (samples - 1), false));
+  if (samples >= 2) out.reserve(static_cast<std::size_t>(samples));
+  sweep_depths(g, h, lo, hi, samples, [&](const DepthStates& d) { out.push_back(d); });
   return out;
 }
 

@@ -327,17 +327,14 @@ std::string states_json(const std::optional<Geometry>& geometry, std::optional<d
     const auto [lo, hi] = *depth_range;
     if (!(lo > 0) || !(hi > 0)) throw InputError("depth_range: both ends must be > 0");
     if (!(hi > lo)) throw InputError(fmt::format("depth_range needs A < B (got ({}, {}))", lo, hi));
-    if (samples < 2 || samples > 10'000'000)
-      throw InputError(fmt::format("samples must be 2 ... 10000000 (got {})", samples));
+    cli::require_sweep_samples(samples, "samples");
   }
   if (tilt && !(std::abs(*tilt) < std::numbers::pi / 2))
     throw InputError(fmt::format("tilt must satisfy |THETA| < pi/2 (got {})", *tilt));
   const Holes h = holes_of(g, D, R1, R2, "states");
   py::gil_scoped_release release;
-  const cli::StatesResult r =
-      depth ? cli::states_at(g, h, *depth, tilt)
-            : cli::states_over(g, h, depth_range->first, depth_range->second, static_cast<int>(samples));
-  return cli::states_json(r).dump(2);
+  if (depth) return cli::states_json(cli::states_at(g, h, *depth, tilt)).dump(2);
+  return cli::sweep_json(g, h, depth_range->first, depth_range->second, static_cast<int>(samples));
 }
 
 // The quasi-static insertion (insertion.hpp) as `dualpeg insert --json`

@@ -32,7 +32,10 @@ def test_states_given_pegs_equal_cli_and_differ():
     (dict(depth=None), "give depth or depth_range"),
     (dict(depth_range=(1, 5)), "give either depth or depth_range, not both"),
     (dict(depth=None, depth_range=(5, 1)), "depth_range needs A < B"),
-    (dict(depth=None, depth_range=(1, 5), samples=1), "samples must be 2 ... 10000000"),
+    (dict(depth=None, depth_range=(1, 5), samples=1), "samples must be a whole number from 2 to 100000"),
+    # issue 20, item 6: the CLI's range and words (3e6 depths used to be killed for memory)
+    (dict(depth=None, depth_range=(1, 5), samples=100_001), "samples must be a whole number from 2 to 100000"),
+    (dict(depth=None, depth_range=(1, 5), samples=3_000_000), "samples must be a whole number from 2 to 100000"),
     (dict(depth=None, depth_range=(1, 5), tilt=0.1), "tilt needs depth"),
     (dict(tilt=2.0), "tilt must satisfy |THETA| < pi/2"),
     (dict(D=None), "states needs the holes"),

@@ -5,8 +5,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <fcntl.h>
+#include <pty.h>
 #include <spawn.h>
 #include <sstream>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -51,6 +53,56 @@ Result run(std::vector<std::string> args) {
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+// Runs DUALPEG_CLI with its data segment (heap) limited to `data_bytes`
+// (RLIMIT_DATA), stdout and stderr to /dev/null; the exit status, or -1 when
+// it died (std::bad_alloc aborts).
+int run_with_memory_limit(std::vector<std::string> args, rlim_t data_bytes) {
+  args.insert(args.begin(), DUALPEG_CLI);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const rlimit lim{data_bytes, data_bytes};
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (::setrlimit(RLIMIT_DATA, &lim) != 0 || null < 0) ::_exit(100);
+    ::dup2(null, 1), ::dup2(null, 2);
+    ::execve(DUALPEG_CLI, argv.data(), environ);
+    ::_exit(101);
+  }
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+// Runs DUALPEG_CLI with stderr on a pseudo-terminal (stdout to /dev/null) and
+// returns what it wrote there.
+std::string stderr_on_terminal(std::vector<std::string> args) {
+  int master = -1, slave = -1;
+  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) return "openpty failed";
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&fa, slave, 2);
+  posix_spawn_file_actions_addclose(&fa, master);
+  args.insert(args.begin(), DUALPEG_CLI);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const bool spawned = posix_spawn(&pid, DUALPEG_CLI, &fa, nullptr, argv.data(), environ) == 0;
+  posix_spawn_file_actions_destroy(&fa);
+  ::close(slave);
+  std::string text;
+  char buf[4096];
+  // Read until the child's end of the terminal closes (EIO), so it never blocks on a full one.
+  for (ssize_t n; spawned && (n = ::read(master, buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<std::size_t>(n));
+  ::close(master);
+  if (spawned) ::waitpid(pid, nullptr, 0);
+  return text;
 }
 
 }  // namespace
@@ -111,6 +163,56 @@ TEST_CASE("states --depth-range: samples and CSV", "[cli][states]") {
   CHECK(line.rfind("depth,tilt,theta_max,offset,active,mode,name", 0) == 0);
   while (std::getline(f, line)) ++rows;
   CHECK(rows == 40);
+}
+
+// Issue 20, item 6: the sweep kept every depth's states and their JSON tree
+// (846 MB at 10^5 depths). It is streamed now: 10^4 depths run in a 48 MiB
+// heap, which the kept sweep (about 90 MB there) does not survive.
+TEST_CASE("states --depth-range streams: memory does not grow with --samples", "[cli][states]") {
+  const auto dir = std::filesystem::temp_directory_path() / "dualpeg_states_cli";
+  std::filesystem::create_directories(dir);
+  const auto json = (dir / "stream.json").string(), csv = (dir / "stream.csv").string();
+  const rlim_t heap = rlim_t{48} << 20;
+  REQUIRE(run_with_memory_limit({"states", "--D", "10.05", "--depth-range", "0.5:12", "--samples",
+                                 "10000", "--json", json, "--csv", csv},
+                                heap) == 0);
+  std::ifstream f(json);
+  std::stringstream text;
+  text << f.rdbuf();
+  // The streamed text is what nlohmann's dump(2) of the whole object gives.
+  const auto j = nlohmann::json::parse(text.str());
+  CHECK(text.str() == j.dump(2) + "\n");
+  REQUIRE(j["samples"].size() == 10000);
+  CHECK(j["samples"][0]["depth"] == 0.5);
+  CHECK(j["samples"][9999]["depth"] == 12.0);
+  CHECK(j["depth_range"] == nlohmann::json::array({0.5, 12.0}));
+  std::ifstream c(csv);
+  CHECK(std::count(std::istreambuf_iterator<char>(c), {}, '\n') == 1 + 2 * 10000);
+}
+
+// Issue 20, item 6: one range of sample counts, stated in the message (the
+// same words as Python's states(samples=...), tests/python/test_states.py).
+TEST_CASE("states --samples beyond 100000 is refused with the range", "[cli][states]") {
+  for (const char* n : {"100001", "3000000", "10000000", "1e7"}) {
+    const auto r = run({"states", "--D", "10.05", "--depth-range", "1:5", "--samples", n});
+    INFO(n << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("--samples must be a whole number from 2 to 100000") != std::string::npos);
+    CHECK(r.out.empty());
+  }
+  CHECK(run({"states", "--D", "10.05", "--depth-range", "1:5", "--samples", "2"}).status == 0);
+}
+
+// Issue 20, item 6: progress on stderr when it is a terminal, and only then.
+TEST_CASE("states --depth-range: progress only on a terminal", "[cli][states]") {
+  const std::vector<std::string> sweep = {"states", "--D", "10.05", "--depth-range", "1:5",
+                                          "--samples", "400"};
+  const std::string shown = stderr_on_terminal(sweep);
+  INFO(shown);
+  CHECK(shown.find("100.0% 400/400") != std::string::npos);
+  const auto r = run(sweep);  // stderr is a file
+  CHECK(r.status == 0);
+  CHECK(r.err.empty());
 }
 
 TEST_CASE("states: bad input exits 2 naming the field, no output written", "[cli][states]") {

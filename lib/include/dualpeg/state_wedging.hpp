@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -83,5 +84,9 @@ struct DepthStates {
 DepthStates states_at_depth(const Geometry& g, const Holes& h, double l, bool witness = true);
 std::vector<DepthStates> sweep_depths(const Geometry& g, const Holes& h, double lo, double hi,
                                       int samples);
+// The same sweep streamed: each depth's states handed to `each` in order as
+// soon as they are known (memory independent of `samples`).
+void sweep_depths(const Geometry& g, const Holes& h, double lo, double hi, int samples,
+                  const std::function<void(const DepthStates&)>& each);
 
 }  // namespace dualpeg
