@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "dualpeg/errors.hpp"
 
@@ -53,19 +54,49 @@ SiteSet touching_at(const std::array<OffsetBound, 8>& b, double x0, double tol) 
   return set;
 }
 
-double width(const Geometry& g, const Holes& h, double l, double theta) {
-  const Ends e = ends(offset_bounds(g, h, l, theta));
-  return e.hi - e.lo;
+// The eight bounds x0_k(θ) at θ = sign·α (offset_bounds' formulas) as
+// functions of α = |θ| on a step [α, α_end]: the value, slope and curvature
+// at α and a bound on the third derivative over the step. With s = sin α,
+// c = cos α (s ≤ s_end, c_end ≤ c ≤ 1 on the step):
+//   tip    x0 = x_wall − c·x_side:  ′ = s·x_side,  ″ = c·x_side,  |‴| = s·|x_side| ≤ s_end·|x_side|;
+//   mouth  x0 = x_wall + (sign·s·l − x_side)/c:  ′ = (sign·l − s·x_side)/c²,
+//          ″ = N/c³ with N = 2·sign·l·s − x_side(1 + s²),
+//          ‴ = (N′c + 3Ns)/c⁴ with N′ = 2c(sign·l − s·x_side), so
+//          |‴| ≤ (2(l + s_end|x_side|) + 3 s_end (2l·s_end + |x_side|(1 + s_end²)))/c_end⁴.
+struct Jet {
+  double value = 0, slope = 0, curvature = 0, third = 0;
+};
+std::array<Jet, 8> bound_jets(const Geometry& g, const Holes& h, double l, double sign, double a,
+                              double a_end) {
+  const double c = std::cos(a), s = std::sin(a);
+  const double ce = std::cos(a_end), se = std::sin(a_end);
+  const double st = sign * s;  // sin θ
+  std::array<Jet, 8> out{};
+  for (Site site : kAllSites) {
+    const double xs = side_x(g, site), xw = wall_x(g, h, site), ax = std::abs(xs);
+    Jet& j = out[static_cast<std::size_t>(index(site))];
+    if (site.level == Level::Tip) {
+      j = {xw - c * xs, s * xs, c * xs, se * ax};
+    } else {
+      const double n_end = 2 * l * se + ax * (1 + se * se);  // ≥ |N| on the step
+      j = {xw + (st * l - xs) / c, (sign * l - s * xs) / (c * c),
+           (2 * sign * l * s - xs * (1 + s * s)) / (c * c * c),
+           (2 * (l + se * ax) + 3 * se * n_end) / (ce * ce * ce * ce)};
+    }
+  }
+  return out;
 }
 
-// A bound on |dw/dθ| for |θ| ≤ theta_hi: a tip bound is x_wall − cos θ·x_side
-// (derivative ≤ X·sin θ), a mouth bound x_wall + l·tan θ − x_side/cos θ
-// (derivative ≤ (l + X·sin θ)/cos²θ), X = the largest |x_side|; w = min − max
-// of such bounds, so |w′| ≤ twice the largest of them.
-double width_slope_bound(const Geometry& g, double l, double theta_hi) {
-  const double X = g.sp / 2 + std::max(g.r1, g.r2);
-  const double s = std::sin(theta_hi), c = std::cos(theta_hi);
-  return 2 * std::max(X * s, (l + X * s) / (c * c));
+// The largest h ≤ span with f + f′·t − m·t²/2 ≥ 0 for 0 ≤ t ≤ h (f ≥ 0): the
+// step over which a width f with slope f′ and |f″| ≤ m cannot reach zero.
+double safe_step(double f, double slope, double m, double span) {
+  // The parabola is concave: ≥ 0 at both ends of the span, it is ≥ 0 across.
+  if (f + span * (slope - m * span / 2) >= 0) return span;
+  if (m <= 0) return std::min(span, f / -slope);
+  const double root = std::sqrt(slope * slope + 2 * m * f);
+  // The positive root of the quadratic, written without cancellation.
+  const double h = slope >= 0 ? (slope + root) / m : 2 * f / (root - slope);
+  return std::min(span, h);
 }
 
 std::string_view peg_word(Peg p) { return p == Peg::Left ? "left" : "right"; }
@@ -121,73 +152,59 @@ LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt)
   require_depth(l);
   const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
   const double cap = std::min(tilt_limit_in_hole(g, l, tilt), kSearchLimit);
-  const double scale = g.sh + h.R1 + h.R2;
-  const double converged = 1e-7 * scale;  // then a bracketed polish to round-off
-  const auto w = [&](double a) { return width(g, h, l, sign * a); };
 
-  LargestTilt out;
-  out.tilt = tilt;
-  out.limit = TiltLimit::Contact;
-  // Certified steps (file comment of states.hpp): on [θ, θ + Δ] with
-  // Δ ≤ w(θ)/L, w cannot reach 0 because |w′| ≤ L there.
-  double a = 0, wa = std::max(w(0.0), 0.0);
-  for (int step = 0; step < 10000 && wa > converged; ++step) {
-    const double reach = std::min(cap, a + 2 * wa / width_slope_bound(g, l, a));
-    const double delta = std::min(wa / width_slope_bound(g, l, reach), reach - a);
-    if (a + delta >= cap) {
-      a = cap;
-      wa = w(cap);
-      break;
-    }
-    a += delta;
-    wa = w(a);
-  }
-  if (a >= cap && wa > converged) {
-    out.limit = cap < kSearchLimit ? TiltLimit::LeavesHole : TiltLimit::SearchLimit;
-  } else if (wa > 0) {
-    // Polish: w(a) > 0 is tiny; bracket the zero just ahead and close it by
-    // regula falsi to round-off.
-    // |w′| ≈ L/2 at a simple zero, so 4·w/L is just past it; double until it is.
-    double b = std::min(cap, a + 4 * wa / width_slope_bound(g, l, std::min(cap, 2 * a)));
-    double wb = w(b);
-    for (int expand = 0; expand < 60 && wb > 0 && b < cap; ++expand) {
-      const double step = 2 * (b - a);
-      a = b, wa = wb;
-      b = std::min(cap, a + step);
-      wb = w(b);
-    }
-    if (wb > 0) {
-      a = b, wa = wb;
-      out.limit = cap < kSearchLimit ? TiltLimit::LeavesHole : TiltLimit::SearchLimit;
-    } else {
-      // Illinois (regula falsi halving the weight of a stale end), a bisection
-      // whenever the bracket fails to halve; w = 0 counts as fitting. Stops at
-      // round-off of θ or of w.
-      const double w_floor = 1e-15 * scale;
-      int stale = 0;
-      double last_width = b - a;
-      for (int it = 0; it < 200 && b - a > 4 * std::numeric_limits<double>::epsilon() * b; ++it) {
-        double m = (a * wb - b * wa) / (wb - wa);
-        if (!(m > a && m < b) || stale >= 3) m = 0.5 * (a + b), stale = 0;
-        const double wm = w(m);
-        if (wm >= 0) {
-          a = m, wa = wm;
-          wb /= 2;  // Illinois: the end that stayed weighs less
-          if (wm <= w_floor) break;
-        } else {
-          b = m, wb = wm;
-          wa /= 2;
-        }
-        if (b - a > 0.5 * last_width) ++stale;
-        else stale = 0, last_width = b - a;
+  // Certified second-order steps (file comment of states.hpp). The width is
+  // the least of the 16 pair widths f = upper bound − lower bound; on a step
+  // [α, α + t] each is at least f + f′·t − m·t²/2 (m bounds |f″| there), so a
+  // step to the first root of that parabola cannot pass a zero of any pair,
+  // however briefly it dips (issue 20: a dip 4e-7 deep and 2e-4 rad wide was
+  // stepped over). The steps converge quadratically onto a simple zero and
+  // by a constant factor onto a tangent one; they stop when no step is left
+  // (w = 0 to round-off) or at the cap.
+  // Widths within round-off of the kinematics (1e-15 of the parts' extent,
+  // parts.hpp) count as 0: there the zero is reached (a step from a width
+  // that is only noise would crawl by the noise).
+  const double noise = 1e-15 * (g.sh + h.R1 + h.R2);
+  double a = 0;
+  double span = cap;  // the interval the curvature bounds are taken over
+  for (int step = 0; a < cap; ++step) {
+    // Far more than the steps take: 2 on average, at most 13 in 4·10^5 random
+    // cases and 49 in 3·10^5 near a tangency (just deeper or shallower than l*).
+    if (step == 10000)
+      throw std::logic_error(fmt::format("largest_tilt: no convergence at depth {}", l));
+    span = std::min(span, cap - a);
+    const auto jets = bound_jets(g, h, l, sign, a, a + span);
+    double t = span;
+    for (int i = 0; i < 8; ++i) {
+      if (side_sign(kAllSites[static_cast<std::size_t>(i)]) < 0) continue;  // a lower bound
+      const Jet& up = jets[static_cast<std::size_t>(i)];
+      for (int j = 0; j < 8; ++j) {
+        if (side_sign(kAllSites[static_cast<std::size_t>(j)]) > 0) continue;  // an upper bound
+        const Jet& lo = jets[static_cast<std::size_t>(j)];
+        const double f = up.value - lo.value;
+        // |f″| on the step ≤ |f″(α)| + span·(bound of |f‴|): tight where the
+        // steps are short (near a tangency), so they shrink by a fixed factor.
+        const double m = std::abs(up.curvature - lo.curvature) + span * (up.third + lo.third);
+        t = std::min(t, safe_step(f > noise ? f : 0.0, up.slope - lo.slope, m, t));
       }
     }
+    if (!(a + t > a)) break;  // at a zero of the width
+    a = a + t >= cap ? cap : a + t;
+    // The next curvature bounds over twice this step: wide enough not to cap
+    // the step, narrow enough to stay tight.
+    span = 2 * t;
   }
+  LargestTilt out;
+  out.tilt = tilt;
   out.theta = sign * a;
   const auto bounds = offset_bounds(g, h, l, out.theta);
   const Ends e = ends(bounds);
+  const double tol = touch_tolerance(g, h);
+  out.limit = a < cap || e.hi - e.lo <= tol ? TiltLimit::Contact
+              : cap < kSearchLimit          ? TiltLimit::LeavesHole
+                                            : TiltLimit::SearchLimit;
   out.x0 = 0.5 * (e.lo + e.hi);
-  out.active = touching_at(bounds, out.x0, touch_tolerance(g, h));
+  out.active = touching_at(bounds, out.x0, tol);
   return out;
 }
 

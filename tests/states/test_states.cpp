@@ -2,7 +2,9 @@
 // the forming depth, mirror symmetry of states.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <iomanip>
 #include <random>
+#include <vector>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/states.hpp"
@@ -81,6 +83,101 @@ struct Sampler {
   }
 };
 
+// An exact first-zero search, independent of states.cpp's stepping: every
+// pair width f = upper − lower of the hand fit's bounds has the form
+// A + B·c + (C + D·s)/c (tip bounds α0 + α1·c, mouth bounds α0 + (α2 + l·s)/c),
+// and with t = tan(θ/2) the polynomial P(t) = (1 + t²)²·c·f
+//   = A(1 − t⁴) + B(1 − t²)² + C(1 + t²)² + 2D·t(1 + t²)
+// has the sign of f for |θ| < π/2. Its sign changes are isolated exactly by
+// recursion on the derivatives (P is monotone between the sign changes of P′)
+// and bisected in long double; the fit closes at the first place where some
+// pair's P turns negative, however briefly.
+using Poly = std::vector<long double>;  // coefficients, constant first
+
+long double eval(const Poly& p, long double x) {
+  long double v = 0;
+  for (auto it = p.rbegin(); it != p.rend(); ++it) v = v * x + *it;
+  return v;
+}
+
+// The points in (lo, hi) where p changes sign (from < 0 to ≥ 0 or back), sorted.
+std::vector<long double> sign_changes(const Poly& p, long double lo, long double hi) {
+  if (p.size() <= 1) return {};
+  Poly dp;
+  for (std::size_t k = 1; k < p.size(); ++k) dp.push_back(static_cast<long double>(k) * p[k]);
+  std::vector<long double> cuts = {lo};
+  for (long double x : sign_changes(dp, lo, hi)) cuts.push_back(x);
+  cuts.push_back(hi);
+  std::vector<long double> out;
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+    long double a = cuts[k], b = cuts[k + 1];
+    const bool neg_a = eval(p, a) < 0;
+    if (neg_a == (eval(p, b) < 0)) continue;
+    for (int it = 0; it < 200; ++it) {
+      const long double m = (a + b) / 2;
+      if (m <= a || m >= b) break;
+      ((eval(p, m) < 0) == neg_a ? a : b) = m;
+    }
+    out.push_back(b);  // the first point of the other sign
+  }
+  return out;
+}
+
+struct ExactTilt {
+  double theta = 0;  // |θ| where the fit closes, or the cap
+  double cap = 0;    // where a tip corner reaches the mouth plane (or 1.4 rad)
+  bool contact = false;
+  SiteSet pair;  // the pair that closes first
+};
+
+// The first |θ| of the sign at which some pair width falls below `below`
+// (0: where the fit closes), or the cap. Bounds as {α0, α1, α2, α3}:
+// α0 + α1·c + (α2 + α3·s)/c (HandFit's comment); f − below has the polynomial
+// P − below·(1 − t⁴).
+ExactTilt exact_largest(const HandFit& p, double l, double sign, double below = 0) {
+  const Geometry& g = p.g;
+  const Holes& h = p.h;
+  const long double hp = g.sp / 2.0L, hs = g.sh / 2.0L, L = l;
+  struct Bound {
+    const char* site;
+    std::array<long double, 4> a;
+  };
+  const Bound lower[] = {{"left.outer.tip", {-hs - h.R1, hp + g.r1, 0, 0}},
+                         {"right.inner.tip", {hs - h.R2, -(hp - g.r2), 0, 0}},
+                         {"left.outer.mouth", {-hs - h.R1, 0, hp + g.r1, L}},
+                         {"right.inner.mouth", {hs - h.R2, 0, -hp + g.r2, L}}};
+  const Bound upper[] = {{"left.inner.tip", {h.R1 - hs, hp - g.r1, 0, 0}},
+                         {"right.outer.tip", {hs + h.R2, -(hp + g.r2), 0, 0}},
+                         {"left.inner.mouth", {h.R1 - hs, 0, hp - g.r1, L}},
+                         {"right.outer.mouth", {hs + h.R2, 0, -hp - g.r2, L}}};
+  // Both pegs in their holes: the rising outer tip corner stays below the mouths.
+  const double reach = g.sp / 2 + (sign > 0 ? g.r2 : g.r1);
+  const double cap = std::min(l < reach ? std::asin(l / reach) : 2.0, 1.4);
+  const long double u_cap = std::tan(cap / 2.0L);
+  ExactTilt out{cap, cap, false, {}};
+  long double best = u_cap;
+  for (const Bound& up : upper)
+    for (const Bound& lo : lower) {
+      const long double A = up.a[0] - lo.a[0], B = up.a[1] - lo.a[1], C = up.a[2] - lo.a[2],
+                        D = up.a[3] - lo.a[3];
+      // P(σu) for θ = σ·α, u = tan(α/2) ≥ 0.
+      Poly q = {A + B + C - below, 2 * D * sign, 2 * C - 2 * B, 2 * D * sign, B + C - A + below};
+      long double first = -1;
+      if (eval(q, 0) < 0) first = 0;
+      for (long double x : sign_changes(q, 0, best))
+        if (first < 0 && eval(q, x) < 0) first = x;
+      if (first >= 0 && first < best) {
+        best = first;
+        out.contact = true;
+        out.pair = {};
+        out.pair.insert(parse_site(up.site));
+        out.pair.insert(parse_site(lo.site));
+      }
+    }
+  if (out.contact) out.theta = static_cast<double>(2 * std::atan(best));
+  return out;
+}
+
 SiteSet sites(std::initializer_list<const char*> names) {
   SiteSet s;
   for (const char* n : names) s.insert(parse_site(n));
@@ -107,6 +204,95 @@ TEST_CASE("largest tilt agrees with an independent scan-and-bisect on the hand f
   // Both limits were exercised.
   CHECK(contact > 100);
   CHECK(leaves > 10);
+}
+
+// Issue 20, item 11a: just deeper than the depth l* where a rising peg's own
+// pair first closes, that pair's width dips below zero over a narrow window of
+// tilts (by 1e-7 mm over 2e-4 rad at the issue's parts) and the search stepped
+// over it. Here the exact search above locates l* and the first zero at depths
+// l*·(1 ± δ), δ from 1e-9 to 1e-4, at the issue's parts and at random ones.
+TEST_CASE("largest tilt does not step over a narrow closed window (issue 20 item 11a)", "[states]") {
+  HandFit issue;
+  issue.g.mu = 0.4143;
+  issue.g.r1 = 4.227;
+  issue.g.r2 = 4.1099;
+  issue.g.sp = 37.9449;
+  issue.g.sh = 37.940604;
+  issue.g.l = 1;
+  issue.h = {4.232783, 4.141432};
+  // The issue's command: tilt − at depth 0.9367254 closes at 0.024613, in the
+  // left peg's own pair (it was reported at −0.035303, two-point outer).
+  {
+    const LargestTilt lt = largest_tilt(issue.g, issue.h, 0.9367254, Tilt::Minus);
+    const ExactTilt ex = exact_largest(issue, 0.9367254, -1);
+    REQUIRE(ex.contact);
+    CHECK(ex.pair == sites({"left.inner.mouth", "left.outer.tip"}));
+    CHECK(std::abs(ex.theta - 0.024613) < 5e-7);
+    CHECK(lt.theta == Approx(-ex.theta).epsilon(1e-9));
+    CHECK(lt.limit == TiltLimit::Contact);
+    CHECK(lt.active == ex.pair);
+  }
+  const auto check_band = [](const HandFit& p, int& windows) {
+    for (double sign : {1.0, -1.0})
+      for (const char* up : {"left.inner.mouth", "left.inner.tip", "right.outer.mouth", "right.outer.tip"})
+        for (const char* lo : {"left.outer.tip", "left.outer.mouth", "right.inner.tip", "right.inner.mouth"}) {
+          const SiteSet pair = sites({up, lo});
+          if (site_names(pair).find("left") != std::string::npos &&
+              site_names(pair).find("right") != std::string::npos)
+            continue;  // a peg's own pairs only
+          // l* by bisection on "this pair closes below the cap" (its width
+          // falls with depth at the rising peg, so this is monotone in l).
+          const auto closes = [&](double l) {
+            HandFit only = p;
+            const ExactTilt ex = exact_largest(only, l, sign);
+            return ex.contact && ex.pair == pair;
+          };
+          double a = 0.01, b = 0.01;
+          while (!closes(b) && b < 200) b *= 1.5;
+          if (!closes(b) || closes(a)) continue;
+          for (int it = 0; it < 200 && b - a > 1e-15 * b; ++it) {
+            const double m = 0.5 * (a + b);
+            (closes(m) ? b : a) = m;
+          }
+          for (double delta : {1e-9, 1e-8, 1e-7, 1e-6, 3e-6, 1e-5, 2e-5, 3e-5, 1e-4})
+            for (double side : {1.0, -1.0}) {
+              const double l = b * (1 + side * delta);
+              const Tilt t = sign > 0 ? Tilt::Plus : Tilt::Minus;
+              const LargestTilt lt = largest_tilt(p.g, p.h, l, t);
+              const ExactTilt ex = exact_largest(p, l, sign);
+              INFO(std::setprecision(17) << "pair " << site_names(pair) << " tilt " << tilt_sign(t) << " l* = " << b
+                           << " l = " << l << " exact " << ex.theta << " got " << lt.theta);
+              // Between the first tilt where the width falls below +ε and the
+              // first where it falls below −ε (ε = 1e-13 of the extent, a few
+              // hundred times the round-off of the widths): not stopped early,
+              // and no closed window deeper than round-off stepped over. (Near
+              // a tangency the width is flat, so round-off moves its zero.)
+              const double extent = p.g.sh + p.h.R1 + p.h.R2, eps = 1e-13 * extent;
+              const double first = exact_largest(p, l, sign, eps).theta;
+              const double last = exact_largest(p, l, sign, -eps).theta;
+              CHECK(std::abs(lt.theta) >= first * (1 - 1e-12));
+              CHECK(std::abs(lt.theta) <= last * (1 + 1e-12));
+              if (lt.limit == TiltLimit::Contact) {
+                CHECK(lt.active.size() >= 2);
+                // A clear crossing: the pair found by the exact search touches.
+                if (ex.contact && last - first < 1e-9 * ex.theta)
+                  CHECK((lt.active.bits & ex.pair.bits) == ex.pair.bits);
+              } else {
+                // The cap, with the fit still open by more than the touch
+                // tolerance (1e-9 of the extent, parts.hpp).
+                CHECK(std::abs(lt.theta) == Approx(ex.cap).epsilon(1e-15));
+                CHECK(p.width(l, lt.theta) > 1e-9 * extent);
+              }
+              windows += ex.contact && ex.pair == pair;
+            }
+        }
+  };
+  int windows = 0;
+  check_band(issue, windows);
+  CHECK(windows >= 9);
+  Sampler rnd;
+  for (int i = 0; i < 40; ++i) check_band(rnd.parts(i % 4 == 0), windows);
+  CHECK(windows > 300);
 }
 
 TEST_CASE("the default outer geometry with holes reaches two-point outer contact", "[states]") {

@@ -13,14 +13,20 @@
 //         max over lower bounds ≤ x0 ≤ min over upper bounds          (fit)
 //     — exact, no iteration.
 //   • Its width w(θ) = min_upper − max_lower is ≥ 0 at θ = 0 (validate) and
-//     the largest tilt is the first zero of w on the way from θ = 0. It is found
-//     by certified steps θ ← θ + w(θ)/L, where L bounds |w′| on [0, θ + Δ]
-//     (each bound's derivative is bounded in closed form), so no zero can be
-//     stepped over; the steps contract geometrically onto the zero (w about
-//     halves per step). Once w ≤ 1e-7 of the parts' extent, the zero just
-//     ahead is bracketed and closed to round-off by regula falsi (Illinois,
-//     with bisection fallback). The search stops at the tilt where a tip corner
-//     reaches the mouth plane (parts.hpp: tilt_limit_in_hole) or at 1.4 rad.
+//     the largest tilt is the first zero of w on the way from θ = 0: the
+//     first tilt where some pair width f = upper − lower turns negative, even
+//     for a moment (just deeper than where a rising peg's own pair first
+//     closes, f dips below 0 over a window of 1e-4 rad). It is found by
+//     certified second-order steps: on a step [θ, θ + Δ] each f is at least
+//     f(θ) + f′(θ)·t − m·t²/2, with m bounding |f″| there (each bound's
+//     derivatives are closed forms, bound over the step by its third
+//     derivative), and the step goes to the first root of that parabola, so
+//     no zero is stepped over, however narrow. The steps converge
+//     quadratically onto a simple zero and by a fixed factor onto a tangency
+//     (2 steps on average, under 50 near one); widths below round-off (1e-15
+//     of the parts' extent) count as 0. The search stops at the tilt where a
+//     tip corner reaches the mouth plane (parts.hpp: tilt_limit_in_hole) or at
+//     1.4 rad.
 //   • At fixed θ every bound is affine in l too (a mouth bound moves by tan θ
 //     per unit depth, a tip bound not at all), so the depth at which the fit
 //     becomes empty is a minimum of ratios — exact (forming_depth).
@@ -70,7 +76,9 @@ struct LargestTilt {
   TiltLimit limit = TiltLimit::Contact;
 };
 // The largest |θ| of the sign of `tilt` at which the pair fits at depth l, by
-// the certified stepping of the file comment. Validates g, h and l > 0.
+// the certified stepping of the file comment. Validates g, h and l > 0. At
+// the search's end (a tip leaving its hole, 1.4 rad) the limit is Contact
+// when the fit is closed there to within the touch tolerance.
 LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt);
 
 // The depth at which pegs tilted by θ (≠ 0) stop: the largest l with a fit.
