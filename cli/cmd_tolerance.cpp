@@ -25,6 +25,7 @@
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
+#include "support/progress.hpp"
 #include "tolerance_study.hpp"
 
 namespace dualpeg::cli {
@@ -55,20 +56,6 @@ std::pair<std::uint64_t, std::uint64_t> parse_shard(const std::string& text) {
   if (!i || !n || *n == 0 || *i >= *n || *n > (std::uint64_t{1} << 32))
     throw InputError(fmt::format("--shard must be I/N with 0 <= I < N <= 2^32 (got '{}')", text));
   return {*i, *n};
-}
-
-// A progress bar on stderr, only when it is a terminal.
-Progress progress_bar() {
-  if (!::isatty(STDERR_FILENO)) return {};
-  return [](std::uint64_t done, std::uint64_t total) {
-    const int width = 40;
-    const double f = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-    const int filled = static_cast<int>(f * width);
-    std::cerr << fmt::format("\r[{}{}] {:5.1f}% {}/{}", std::string(static_cast<std::size_t>(filled), '#'),
-                             std::string(static_cast<std::size_t>(width - filled), '.'), 100 * f, done,
-                             total)
-              << (done >= total ? "\n" : "") << std::flush;
-  };
 }
 
 std::string csv_header(const Study& st) {
