@@ -142,6 +142,7 @@ def cases(d):
     for mode in MODES:
         c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
+    c += cases_states(d)
     return c + model_cases(d)
 
 
@@ -273,6 +274,18 @@ def model_cases(d):
     c.append(Case(sensor, 0, out=d + "/v.csv"))
     c.append(Case(with_value(sensor, "--out", "/dev/full"), 2))
     c.append(Case(with_value(sensor, "--sensor", "-"), 0, out=d + "/v.csv", stdin=d + "/ft.csv"))
+    return c
+
+
+def cases_states(d):
+    """Issue 20, item 6: sweep sizes. Counts beyond the one range (2 ... 100000, CLI and Python)
+    are refused before any work and leave no file; a large sweep streams to its files."""
+    c = []
+    sweep = ["states"] + HOLES + ["--depth-range", "1:5"]
+    for bad in ["100001", "3000000", "10000000", "1e7", "1e18", "18446744073709551615", "2^20"]:
+        c.append(Case(sweep + ["--samples", bad, "--json", d + "/big.json"], 2, out=d + "/big.json"))
+    c.append(Case(sweep + ["--samples", "20000", "--json", d + "/big.json", "--csv", d + "/big.csv"], 0,
+                  out=d + "/big.json"))
     return c
 
 
