@@ -146,6 +146,7 @@ def cases(d):
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
     c += cases_python(d)
     c += cases_output(d)
+    c += cases_states(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -442,6 +443,18 @@ def cases_python(d):
     c.append(Case(shard + ["--", "-study.toml"], 2, out=d + "/p.json"))
     c.append(Case(["classify", "--mode", "two-point-inner", "--sensor", d + "/ft.csv", "--sensor-offset", "1",
                    "--sensor-origin", "0,0,1", "--out", d + "/v.csv"], 2, out=d + "/v.csv"))
+    return c
+
+
+def cases_states(d):
+    """Issue 20, item 6: sweep sizes. Counts beyond the one range (2 ... 100000, CLI and Python)
+    are refused before any work and leave no file; a large sweep streams to its files."""
+    c = []
+    sweep = ["states"] + HOLES + ["--depth-range", "1:5"]
+    for bad in ["100001", "3000000", "10000000", "1e7", "1e18", "18446744073709551615", "2^20"]:
+        c.append(Case(sweep + ["--samples", bad, "--json", d + "/big.json"], 2, out=d + "/big.json"))
+    c.append(Case(sweep + ["--samples", "20000", "--json", d + "/big.json", "--csv", d + "/big.csv"], 0,
+                  out=d + "/big.json"))
     return c
 
 
