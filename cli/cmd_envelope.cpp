@@ -95,7 +95,7 @@ void add_envelope(CLI::App& app) {
   cmd->add_option("--mu-range", o->mu_range, "admissible friction: LO:HI (default: the geometry's mu)")
       ->type_name("LO:HI");
   cmd->add_option_function<std::string>(
-         "--samples", [o](const std::string& s) { o->samples = parse_count(s, "--samples", 2, 1000000); },
+         "--samples", [o](const std::string& s) { o->samples = static_cast<long>(parse_samples(s, "--samples", 2, 1000000)); },
          "X samples over [-1/mu_hi, 1/mu_hi], 2 to 1000000 (default 201)")
       ->type_name("N");
   cmd->add_option("--solver", o->solver, "ipopt, nlopt or both (default nlopt)")

@@ -234,7 +234,7 @@ void add_states(CLI::App& app) {
       ->type_name("A:B");
   cmd->add_option_function<std::string>(
          "--samples",
-         [o](const std::string& s) { o->samples = static_cast<int>(parse_count(s, "--samples", 2, 10'000'000)); },
+         [o](const std::string& s) { o->samples = static_cast<int>(parse_samples(s, "--samples", 2, 10'000'000)); },
          "number of depths of the sweep, 2 to 10000000 (default 200)")
       ->type_name("N");
   cmd->add_option("--json", o->json, "write the result as JSON (- for stdout)")->type_name("FILE|-");

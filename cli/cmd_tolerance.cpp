@@ -13,6 +13,7 @@
 // one run, bit for bit. With a [compliance] each sample also runs the
 // insertion (lib: tolerance_insertion.hpp); its verdicts and peak-force
 // histogram (bins fixed by the study) are counts too.
+#include <algorithm>
 #include <fmt/format.h>
 #include <iostream>
 #include <set>
@@ -30,8 +31,6 @@
 namespace dualpeg::cli {
 namespace {
 
-constexpr std::string_view kPartialFormat = "dualpeg-tolerance-partial";
-
 struct ToleranceOptions {
   std::string study;
   std::optional<std::uint64_t> samples, seed;
@@ -40,21 +39,13 @@ struct ToleranceOptions {
   std::vector<std::string> parts;  // merge
 };
 
-// "I/N" → (I, N).
+// "I/N" → (I, N), each read by the number grammar (parse.hpp: parse_whole).
 std::pair<std::uint64_t, std::uint64_t> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
-  const auto whole = [&](std::string_view s) -> std::optional<std::uint64_t> {
-    if (s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string_view::npos)
-      return std::nullopt;
-    return std::stoull(std::string(s));
-  };
   if (slash == std::string::npos)
-    throw InputError(fmt::format("--shard must be I/N with 0 <= I < N (got '{}')", text));
-  const auto i = whole(std::string_view(text).substr(0, slash));
-  const auto n = whole(std::string_view(text).substr(slash + 1));
-  if (!i || !n || *n == 0 || *i >= *n || *n > (std::uint64_t{1} << 32))
-    throw InputError(fmt::format("--shard must be I/N with 0 <= I < N <= 2^32 (got '{}')", text));
-  return {*i, *n};
+    throw InputError(fmt::format("--shard must be I/N with 0 <= I < N <= 2^32 (got '{}')", echo(text)));
+  const std::uint64_t n = parse_whole(text.substr(slash + 1), "--shard N", 1, std::uint64_t{1} << 32);
+  return {parse_whole(text.substr(0, slash), "--shard I", 0, n - 1), n};
 }
 
 // A progress bar on stderr, only when it is a terminal.
@@ -106,6 +97,15 @@ std::vector<std::string> figure_suffixes(const Study& st) {
 
 // Every destination of a run, checked before the work: no partial output.
 void check_outputs(const ToleranceOptions& o, const Study& st) {
+  // The first figure draws a curve per input with spread: with none there is
+  // nothing to draw (every sample is the same parts: the outcome is certain).
+  const bool spread = std::any_of(st.inputs.begin(), st.inputs.end(), [](const auto& d) { return d.spread(); });
+  for (const auto& [flag, path] : {std::pair{"--svg", &o.svg}, {"--png", &o.png}})
+    if (!path->empty() && !spread)
+      throw InputError(fmt::format("{}: every input of the study is fixed, so there is no failure rate by "
+                                   "input decile to draw (every sample is the same; give an input a "
+                                   "spread, or leave out {})",
+                                   flag, flag));
   OutputPlan plan;
   plan.add("--json", o.json);
   plan.add("--csv", o.csv);
@@ -180,8 +180,8 @@ void run_study(const ToleranceOptions& o) {
   if (o.study.empty()) throw InputError("tolerance: give a study file (or: tolerance merge PARTS...)");
   const std::string text = read_file(o.study);
   const Study st = parse_study_toml(text, o.study);
+  // Both in range already: --samples by parse_samples, the file's by its reader.
   const std::uint64_t samples = o.samples.value_or(st.samples), seed = o.seed.value_or(st.seed);
-  if (samples == 0) throw InputError("--samples must be >= 1");
   IndexRange range{0, samples};
   std::optional<std::pair<std::uint64_t, std::uint64_t>> shard;
   if (!o.shard.empty()) {
@@ -205,16 +205,8 @@ void run_study(const ToleranceOptions& o) {
                       st.compliance ? insertion_model() : InsertionModel{});
   if (!o.csv.empty()) write_output(o.csv, csv);
   if (shard) {
-    const nlohmann::json part = {{"format", kPartialFormat},
-                                 {"version", 1},
-                                 {"study_source", o.study},
-                                 {"study_toml", text},
-                                 {"samples", samples},
-                                 {"seed", seed},
-                                 {"shard_count", shard->second},
-                                 {"shards", {shard->first}},
-                                 {"tally", tally_json(t)}};
-    write_output(o.json, part.dump() + "\n");
+    const Partial part{o.study, text, st, samples, seed, shard->second, {shard->first}, t};
+    write_output(o.json, partial_json(part).dump() + "\n");
     if (o.json != "-")
       std::cerr << fmt::format("dualpeg: shard {}/{}: samples [{}, {}) written to {}\n",
                                shard->first, shard->second, range.first, range.end, o.json);
@@ -225,61 +217,47 @@ void run_study(const ToleranceOptions& o) {
 
 void merge_parts(const ToleranceOptions& o) {
   if (o.parts.empty()) throw InputError("tolerance merge: give the partial results to merge");
-  std::optional<Study> st;
-  std::string text, source;
-  std::uint64_t samples = 0, seed = 0, count = 0;
+  std::optional<Partial> run;  // the first part's run (study, samples, seed, shard count)
   std::set<std::uint64_t> seen;
   std::optional<Tally> total;
   for (const auto& path : o.parts) {
+    const std::string name = echo(path, 200);
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(read_file(path));
     } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(fmt::format("{}: not JSON: {}", path, e.what()));
+      throw InputError(fmt::format("{}: not JSON: {}", name, e.what()));
     }
+    Partial p;
     try {
-      if (!j.is_object() || !j.contains("format") || j.at("format") != kPartialFormat ||
-          !j.contains("version") || j.at("version") != 1)
-        throw InputError(fmt::format("{}: not a dualpeg tolerance partial (format {} version 1)",
-                                     path, kPartialFormat));
-      const auto this_text = j.at("study_toml").get<std::string>();
-      const auto this_samples = j.at("samples").get<std::uint64_t>();
-      const auto this_seed = j.at("seed").get<std::uint64_t>();
-      const auto this_count = j.at("shard_count").get<std::uint64_t>();
-      if (!st) {
-        text = this_text, samples = this_samples, seed = this_seed, count = this_count;
-        source = j.at("study_source").get<std::string>();
-        st = parse_study_toml(text, source);
-      } else if (this_text != text || this_samples != samples || this_seed != seed ||
-                 this_count != count) {
-        throw InputError(fmt::format(
-            "{}: belongs to another run (study, samples, seed or shard count differ from {})", path,
-            o.parts.front()));
-      }
-      for (const auto& i : j.at("shards")) {
-        const auto k = i.get<std::uint64_t>();
-        if (k >= count) throw InputError(fmt::format("{}: shard {} out of 0..{}", path, k, count - 1));
-        if (!seen.insert(k).second)
-          throw InputError(fmt::format("{}: shard {}/{} is given twice", path, k, count));
-      }
-      Tally t = tally_from_json(j.at("tally"), *st, path);
-      if (!total) total = std::move(t);
-      else total->merge(t);
+      p = partial_from_json(j, path);
     } catch (const nlohmann::json::exception& e) {
-      throw InputError(fmt::format("{}: not a tolerance partial: {}", path, e.what()));
+      throw InputError(fmt::format("{}: not a tolerance partial: {}", name, e.what()));
     }
+    if (!run) {
+      run = p;
+    } else if (p.study_toml != run->study_toml || p.samples != run->samples || p.seed != run->seed ||
+               p.shard_count != run->shard_count) {
+      throw InputError(fmt::format(
+          "{}: belongs to another run (study, samples, seed or shard count differ from {})", name,
+          echo(o.parts.front(), 200)));
+    }
+    for (const std::uint64_t k : p.shards)
+      if (!seen.insert(k).second)
+        throw InputError(fmt::format("{}: shard {}/{} is given twice", name, k, run->shard_count));
+    if (!total) total = std::move(p.tally);
+    else total->merge(p.tally);
   }
+  const std::uint64_t count = run->shard_count;
   if (seen.size() != count) {
     std::string missing;
     for (std::uint64_t k = 0; k < count && missing.size() < 200; ++k)
       if (!seen.count(k)) missing += fmt::format("{}{}", missing.empty() ? "" : ", ", k);
     throw InputError(fmt::format("tolerance merge: missing shards of {}: {}", count, missing));
   }
-  if (total->samples != samples)
-    throw InputError(fmt::format("tolerance merge: the shards hold {} samples, the run has {}",
-                                 total->samples, samples));
-  check_outputs(o, *st);
-  write_report(*st, samples, seed, *total, o);
+  // Each part's tally holds its shards' samples, and the shards are all there once.
+  check_outputs(o, run->study);
+  write_report(run->study, run->samples, run->seed, *total, o);
 }
 
 void add_output_options(CLI::App& cmd, ToleranceOptions& o) {
@@ -299,8 +277,8 @@ void add_tolerance(CLI::App& app) {
   cmd->add_option("study", o->study, "study file (TOML; README 'How often will it jam?')")
       ->type_name("STUDY.toml");
   cmd->add_option_function<std::string>(
-         "--samples", [o](const std::string& v) { o->samples = parse_uint64(v, "--samples"); },
-         "number of samples (default: the study's)")
+         "--samples", [o](const std::string& v) { o->samples = parse_samples(v, "--samples"); },
+         "number of samples, 1 to 2^53 (default: the study's)")
       ->type_name("N");
   cmd->add_option_function<std::string>(
          "--seed", [o](const std::string& v) { o->seed = parse_uint64(v, "--seed"); },

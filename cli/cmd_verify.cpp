@@ -150,7 +150,7 @@ void add_verify(CLI::App& app) {
                   "check");
   cmd->add_option("--json", o->json, "Write the verdicts as JSON to FILE (- = stdout)");
   cmd->add_option_function<std::string>(
-         "--samples", [o](const std::string& s) { o->samples = parse_count(s, "--samples", 1, 10000000); },
+         "--samples", [o](const std::string& s) { o->samples = static_cast<long>(parse_samples(s, "--samples", 1, 10000000)); },
          "Random geometries of the numeric cross-check, 1 to 10000000 (default 10000)")
       ->type_name("N");
   cmd->add_option_function<std::string>(

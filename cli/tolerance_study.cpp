@@ -1,12 +1,17 @@
 #include "tolerance_study.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
+#include <set>
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "support/json.hpp"
 #include "support/output.hpp"
 
@@ -128,10 +133,65 @@ Distribution read_law(const toml::node& node, const At& at) {
   return d;
 }
 
-std::uint64_t count_of(const toml::node& node, const At& at) {
-  if (!node.is_integer() || *node.value<std::int64_t>() < 0)
-    throw at.error("must be an integer >= 0");
-  return static_cast<std::uint64_t>(*node.value<std::int64_t>());
+// A whole number in [lo, hi] (README "How often will it jam?"): a TOML integer,
+// a float that is whole (1e6) up to 2^53 (beyond, a float is not the number
+// written), or a string read by the number grammar, exactly
+// ("18446744073709551615", "1e6"; parse.hpp: parse_whole). One message with
+// the flags' (whole_range_error), naming FILE:LINE: key.
+std::uint64_t whole_of(const toml::node& node, const At& at, std::uint64_t lo, std::uint64_t hi) {
+  const std::string what = fmt::format("{}:{}: {}:", *at.source, at.line, at.key);
+  if (node.is_string()) return parse_whole(*node.value<std::string>(), what, lo, hi);
+  if (node.is_integer()) {
+    const std::int64_t v = *node.value<std::int64_t>();
+    if (v < 0 || static_cast<std::uint64_t>(v) < lo || static_cast<std::uint64_t>(v) > hi)
+      throw whole_range_error(what, lo, hi, fmt::format("{}", v));
+    return static_cast<std::uint64_t>(v);
+  }
+  if (node.is_floating_point()) {
+    const double v = *node.value<double>();
+    constexpr double kExact = 9007199254740992.0;  // 2^53: every whole number up to here is a double
+    if (v == std::floor(v) && v > kExact && static_cast<double>(hi) > kExact)
+      throw at.error(fmt::format("the float {} is above 2^53, where a float is not the number "
+                                 "written: give it as an integer or a string (\"1e19\")", v));
+    if (!(v == std::floor(v) && v >= static_cast<double>(lo) && v <= static_cast<double>(hi) &&
+          v <= kExact))
+      throw whole_range_error(what, lo, hi, fmt::format("{}", v));
+    return static_cast<std::uint64_t>(v);
+  }
+  throw at.error("must be a whole number (an integer, or a string of the number grammar: \"1e6\")");
+}
+
+// TOML's integers are 64-bit signed, a seed is any uint64: a bare top-level
+// `seed = DIGITS` (or samples) that toml++ refuses at `line` is read again as
+// the string of its digits, which whole_of reads exactly. The text with that
+// line's value quoted, or nullopt when the line is not of that form.
+std::optional<std::string> quote_wide_count(std::string_view text, std::uint32_t line) {
+  std::size_t begin = 0;  // of the line
+  for (std::uint32_t l = 1; l < line; ++l) {
+    const std::size_t newline = text.find('\n', begin);
+    if (newline == std::string_view::npos) return std::nullopt;
+    begin = newline + 1;
+  }
+  const std::string_view row = text.substr(begin, text.find('\n', begin) - begin);
+  const auto blanks = [&](std::size_t i) {
+    while (i < row.size() && (row[i] == ' ' || row[i] == '\t')) ++i;
+    return i;
+  };
+  const auto digits = [&](std::size_t i) {
+    while (i < row.size() && row[i] >= '0' && row[i] <= '9') ++i;
+    return i;
+  };
+  std::size_t i = blanks(0);
+  const std::string_view key = row.substr(i).starts_with("seed") ? "seed" : "samples";
+  if (!row.substr(i).starts_with(key)) return std::nullopt;
+  i = blanks(i + key.size());
+  if (i == row.size() || row[i] != '=') return std::nullopt;
+  const std::size_t first = blanks(i + 1), last = digits(first), after = blanks(last);
+  // 19 digits or more: a shorter integer cannot be beyond 2^63 - 1.
+  if (last - first < 19 || (after < row.size() && row[after] != '#' && row.substr(after) != "\r"))
+    return std::nullopt;
+  const std::size_t at = begin + first, to = begin + last;
+  return fmt::format("{}\"{}\"{}", text.substr(0, at), text.substr(at, to - at), text.substr(to));
 }
 
 // [compliance]: the insertion each sample runs (tolerance.hpp: StudyCompliance).
@@ -145,9 +205,7 @@ StudyCompliance read_compliance(const toml::node& node, const At& at) {
     const std::string k(k_.str());
     const At kat{at.source, v.source().begin.line, "compliance." + k};
     const auto whole = [&](int lo, int hi) {
-      if (!v.is_integer() || *v.value<std::int64_t>() < lo || *v.value<std::int64_t>() > hi)
-        throw kat.error(fmt::format("must be a whole number from {} to {}", lo, hi));
-      return static_cast<int>(*v.value<std::int64_t>());
+      return static_cast<int>(whole_of(v, kat, static_cast<std::uint64_t>(lo), static_cast<std::uint64_t>(hi)));
     };
     if (k == "kx") c.kx = number_of(v, kat, "kx"), kx = true;
     else if (k == "ktheta") c.ktheta = number_of(v, kat, "ktheta"), ktheta = true;
@@ -179,8 +237,11 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
   try {
     table = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}: malformed TOML: {}", source_name, e.source().begin.line,
-                                 e.description()));
+    const auto quoted = quote_wide_count(text, e.source().begin.line);
+    if (!quoted)
+      throw InputError(fmt::format("{}:{}: malformed TOML: {}", source_name, e.source().begin.line,
+                                   e.description()));
+    return parse_study_toml(*quoted, source_name);
   }
   Study st;
   // Which key gave each input, for the messages of the checks that follow.
@@ -201,16 +262,14 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
       if (!node.is_string()) throw at.error("must be a string");
       st.name = *node.value<std::string>();
     } else if (key == "samples") {
-      st.samples = count_of(node, at);
+      st.samples = whole_of(node, at, 1, kMaxSamples);
     } else if (key == "seed") {
-      st.seed = count_of(node, at);
+      st.seed = whole_of(node, at, 0, std::numeric_limits<std::uint64_t>::max());
     } else if (key == "capture") {
       st.capture = number_of(node, at, "capture");
       if (!(st.capture >= 0)) throw at.error(fmt::format("must be >= 0 (got {})", st.capture));
     } else if (key == "depth_bins") {
-      const auto b = count_of(node, at);
-      if (b < 1 || b > 10000) throw at.error(fmt::format("must be in [1, 10000] (got {})", b));
-      st.depth_bins = static_cast<int>(b);
+      st.depth_bins = static_cast<int>(whole_of(node, at, 1, 10000));
     } else if (key == "compliance") {
       compliance_at = at;
       st.compliance = read_compliance(node, at);
@@ -370,46 +429,144 @@ nlohmann::json tally_json(const Tally& t) {
   return j;
 }
 
-Tally tally_from_json(const nlohmann::json& j, const Study& st, const std::string& source) {
-  Tally t = Tally::of(st);
-  try {
-    const auto fill = [&](const nlohmann::json& a, auto& out, const char* what) {
-      if (!a.is_array() || a.size() != out.size())
-        throw InputError(fmt::format("{}: tally.{} must have {} counts", source, what, out.size()));
-      for (std::size_t k = 0; k < out.size(); ++k) out[k] = a.at(k).get<std::uint64_t>();
-    };
-    const auto fill_deciles = [&](const nlohmann::json& a, auto& out, const char* what) {
-      if (!a.is_array() || a.size() != out.size())
-        throw InputError(fmt::format("{}: tally.{} must have {} inputs", source, what, out.size()));
-      for (std::size_t i = 0; i < out.size(); ++i) {
-        if (!a[i].is_array() || a[i].size() != out[i].size())
-          throw InputError(fmt::format("{}: tally.{}[{}] must have {} bins", source, what, i, kBins));
-        for (std::size_t b = 0; b < out[i].size(); ++b) fill(a[i][b], out[i][b], what);
-      }
-    };
-    t.samples = j.at("samples").get<std::uint64_t>();
-    fill(j.at("outcomes"), t.outcomes, "outcomes");
-    fill(j.at("no_entry"), t.no_entry, "no_entry");
-    t.two_points = j.at("two_points").get<std::uint64_t>();
-    t.two_point_min = j.at("two_point_min").get<double>();
-    t.two_point_max = j.at("two_point_max").get<double>();
-    fill(j.at("depth_wedges"), t.depth_wedges, "depth_wedges");
-    fill(j.at("depth_no_wedge"), t.depth_no_wedge, "depth_no_wedge");
-    fill(j.at("depth_target"), t.depth_target, "depth_target");
-    fill_deciles(j.at("by_bin"), t.by_bin, "by_bin");
-    if (st.compliance) {
-      fill(j.at("verdicts"), t.verdicts, "verdicts");
-      fill(j.at("peak_force"), t.peak_force, "peak_force");
-      t.peak_force_over = j.at("peak_force_over").get<std::uint64_t>();
-      t.forces = j.at("forces").get<std::uint64_t>();
-      t.peak_force_min = j.at("peak_force_min").get<double>();
-      t.peak_force_max = j.at("peak_force_max").get<double>();
-      fill_deciles(j.at("verdict_by_bin"), t.verdict_by_bin, "verdict_by_bin");
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not a tolerance partial: {}", source, e.what()));
+namespace {
+
+constexpr std::string_view kPartialFormat = "dualpeg-tolerance-partial";
+
+// Reading a partial: every value checked where it is, "SOURCE: KEY: ...".
+struct PartialReader {
+  std::string source;  // the part file, echoed
+
+  InputError error(std::string_view key, std::string_view what) const {
+    return InputError(fmt::format("{}: {}: {}", source, key, what));
   }
-  return t;
+  // obj[key] of an object that must hold exactly `keys`.
+  void exactly(const nlohmann::json& obj, std::string_view key, const std::vector<std::string>& keys) const {
+    if (!obj.is_object()) throw error(key, "must be an object");
+    for (const auto& [k, v] : obj.items())
+      if (std::find(keys.begin(), keys.end(), k) == keys.end())
+        throw error(key, fmt::format("unknown key '{}'", echo(k)));
+    for (const auto& k : keys)
+      if (!obj.contains(k)) throw error(key, fmt::format("missing key '{}'", k));
+  }
+  std::uint64_t count(const nlohmann::json& v, std::string_view key, std::uint64_t lo, std::uint64_t hi) const {
+    // nlohmann reads a non-negative integer as unsigned, -1 as signed, 1e300 as a float.
+    if (!v.is_number_unsigned() || v.get<std::uint64_t>() < lo || v.get<std::uint64_t>() > hi)
+      throw whole_range_error(fmt::format("{}: {}", source, key), lo, hi, echo(v.dump()));
+    return v.get<std::uint64_t>();
+  }
+  double number(const nlohmann::json& v, std::string_view key) const {
+    if (!v.is_number()) throw error(key, fmt::format("must be a number (got {})", echo(v.dump())));
+    return v.get<double>();
+  }
+  std::string text(const nlohmann::json& v, std::string_view key) const {
+    if (!v.is_string()) throw error(key, "must be a string");
+    return v.get<std::string>();
+  }
+  // Counts into a fixed-size array or vector; each at most `hi` (Tally::check
+  // then checks their sums).
+  template <class A>
+  void counts(const nlohmann::json& v, std::string_view key, A& out, std::uint64_t hi) const {
+    if (!v.is_array() || v.size() != out.size())
+      throw error(key, fmt::format("must be an array of {} counts", out.size()));
+    for (std::size_t k = 0; k < out.size(); ++k) out[k] = count(v[k], fmt::format("{}[{}]", key, k), 0, hi);
+  }
+  template <class A>
+  void deciles(const nlohmann::json& v, std::string_view key, A& out, std::uint64_t hi) const {
+    if (!v.is_array() || v.size() != out.size())
+      throw error(key, fmt::format("must be an array of {} inputs", out.size()));
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const std::string at = fmt::format("{}[{}]", key, i);
+      if (!v[i].is_array() || v[i].size() != out[i].size())
+        throw error(at, fmt::format("must be an array of {} deciles", out[i].size()));
+      for (std::size_t b = 0; b < out[i].size(); ++b) counts(v[i][b], fmt::format("{}[{}]", at, b), out[i][b], hi);
+    }
+  }
+
+  Tally tally(const nlohmann::json& j, const Study& st) const {
+    std::vector<std::string> keys = {"samples", "outcomes", "no_entry", "two_points", "two_point_min",
+                                     "two_point_max", "depth_wedges", "depth_no_wedge", "depth_target",
+                                     "by_bin"};
+    if (st.compliance)
+      keys.insert(keys.end(), {"verdicts", "peak_force", "peak_force_over", "forces", "peak_force_min",
+                               "peak_force_max", "verdict_by_bin"});
+    exactly(j, "tally", keys);
+    Tally t = Tally::of(st);
+    t.samples = count(j["samples"], "tally.samples", 0, kMaxSamples);
+    const std::uint64_t n = t.samples;  // no count exceeds the samples
+    counts(j["outcomes"], "tally.outcomes", t.outcomes, n);
+    counts(j["no_entry"], "tally.no_entry", t.no_entry, n);
+    t.two_points = count(j["two_points"], "tally.two_points", 0, n);
+    t.two_point_min = number(j["two_point_min"], "tally.two_point_min");
+    t.two_point_max = number(j["two_point_max"], "tally.two_point_max");
+    counts(j["depth_wedges"], "tally.depth_wedges", t.depth_wedges, n);
+    counts(j["depth_no_wedge"], "tally.depth_no_wedge", t.depth_no_wedge, n);
+    counts(j["depth_target"], "tally.depth_target", t.depth_target, n);
+    deciles(j["by_bin"], "tally.by_bin", t.by_bin, n);
+    if (st.compliance) {
+      counts(j["verdicts"], "tally.verdicts", t.verdicts, n);
+      counts(j["peak_force"], "tally.peak_force", t.peak_force, n);
+      t.peak_force_over = count(j["peak_force_over"], "tally.peak_force_over", 0, n);
+      t.forces = count(j["forces"], "tally.forces", 0, n);
+      t.peak_force_min = number(j["peak_force_min"], "tally.peak_force_min");
+      t.peak_force_max = number(j["peak_force_max"], "tally.peak_force_max");
+      deciles(j["verdict_by_bin"], "tally.verdict_by_bin", t.verdict_by_bin, n);
+    }
+    try {
+      t.check(st);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: {}", source, e.what()));
+    }
+    return t;
+  }
+};
+
+}  // namespace
+
+nlohmann::json partial_json(const Partial& p) {
+  return {{"format", kPartialFormat},
+          {"version", 1},
+          {"study_source", p.study_source},
+          {"study_toml", p.study_toml},
+          {"samples", p.samples},
+          {"seed", p.seed},
+          {"shard_count", p.shard_count},
+          {"shards", p.shards},
+          {"tally", tally_json(p.tally)}};
+}
+
+Partial partial_from_json(const nlohmann::json& j, const std::string& source) {
+  const PartialReader read{echo(source, 200)};
+  if (!j.is_object() || !j.contains("format") || j["format"] != kPartialFormat)
+    throw InputError(fmt::format("{}: not a dualpeg tolerance partial (format {} version 1)", read.source,
+                                 kPartialFormat));
+  read.exactly(j, "partial",
+               {"format", "version", "study_source", "study_toml", "samples", "seed", "shard_count", "shards",
+                "tally"});
+  if (j["version"] != 1) throw read.error("version", fmt::format("must be 1 (got {})", echo(j["version"].dump())));
+  Partial p;
+  p.study_source = read.text(j["study_source"], "study_source");
+  p.study_toml = read.text(j["study_toml"], "study_toml");
+  p.study = parse_study_toml(p.study_toml, read.source + ": study_toml");
+  p.samples = read.count(j["samples"], "samples", 1, kMaxSamples);
+  p.seed = read.count(j["seed"], "seed", 0, std::numeric_limits<std::uint64_t>::max());
+  p.shard_count = read.count(j["shard_count"], "shard_count", 1, std::uint64_t{1} << 32);
+  const nlohmann::json& shards = j["shards"];
+  if (!shards.is_array() || shards.empty()) throw read.error("shards", "must be a non-empty array of shard numbers");
+  std::uint64_t held = 0;  // the samples of those shards
+  std::set<std::uint64_t> listed;
+  for (std::size_t k = 0; k < shards.size(); ++k) {
+    const std::uint64_t i = read.count(shards[k], fmt::format("shards[{}]", k), 0, p.shard_count - 1);
+    if (!listed.insert(i).second) throw read.error("shards", fmt::format("shard {} is listed twice", i));
+    p.shards.push_back(i);
+    const IndexRange r = shard_range(p.samples, i, p.shard_count);
+    held += r.end - r.first;
+  }
+  p.tally = read.tally(j["tally"], p.study);
+  if (p.tally.samples != held)
+    throw read.error("tally.samples", fmt::format("{}, but its shards of {} samples in {} hold {}", p.tally.samples,
+                                                  p.samples, p.shard_count, held));
+  return p;
 }
 
 nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t seed,

@@ -51,10 +51,27 @@ Study read_study_file(const std::string& path);
 // The study as JSON: {"name", "capture", "depth_bins", "wrench", "inputs": {key: law}}.
 nlohmann::json study_json(const Study& st);
 
-// A tally as JSON and back (partials of --shard). from_json throws InputError
-// naming `source` when the shape is wrong.
+// A tally as JSON (the "tally" of a partial).
 nlohmann::json tally_json(const Tally& t);
-Tally tally_from_json(const nlohmann::json& j, const Study& st, const std::string& source);
+
+// The partial result of `tolerance --shard I/N` (README "Reproducible, and
+// past one machine"): {"format": "dualpeg-tolerance-partial", "version": 1,
+// "study_source", "study_toml", "samples", "seed", "shard_count", "shards":
+// [I...], "tally": tally_json}.
+struct Partial {
+  std::string study_source, study_toml;
+  Study study;  // study_toml read (partial_json writes the text, not this)
+  std::uint64_t samples = 0, seed = 0, shard_count = 0;
+  std::vector<std::uint64_t> shards;
+  Tally tally;
+};
+nlohmann::json partial_json(const Partial& p);
+// A partial read back, trusting nothing (`tolerance merge`): every key of the
+// schema present and no other, every count a whole number in its range, the
+// shards distinct and below shard_count, the study text itself a valid study,
+// the tally's samples those of its shards (shard_range) and its counts
+// consistent (Tally::check). Throws InputError "SOURCE: KEY: what is wrong".
+Partial partial_from_json(const nlohmann::json& j, const std::string& source);
 
 // The report of a whole run (the same for one run and for merged shards):
 // study, samples, seed, outcomes with Wilson intervals, no-entry reasons,

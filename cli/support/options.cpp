@@ -1,6 +1,5 @@
 #include "support/options.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
@@ -24,10 +23,13 @@ double parse_number(const std::string& text, const std::string& what) {
 }
 
 long parse_count(const std::string& text, const std::string& what, long lo, long hi) {
-  const double v = parse_number(text, what);
-  if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
-    throw InputError(fmt::format("{} must be a whole number from {} to {} (got '{}')", what, lo, hi, echo(text)));
-  return static_cast<long>(v);
+  return static_cast<long>(
+      parse_whole(text, what, static_cast<std::uint64_t>(lo), static_cast<std::uint64_t>(hi)));
+}
+
+std::uint64_t parse_samples(const std::string& text, const std::string& what, std::uint64_t lo,
+                            std::uint64_t hi) {
+  return parse_whole(text, what, lo, std::min(hi, kMaxSamples));
 }
 
 std::vector<double> parse_numbers(const std::string& text, const std::string& what,
@@ -47,16 +49,7 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
 }
 
 std::uint64_t parse_uint64(const std::string& text, const std::string& what) {
-  if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) {
-    std::uint64_t v = 0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || end != text.data() + text.size())
-      throw InputError(fmt::format("{} must be a whole number from 0 to 18446744073709551615 (got '{}')",
-                                   what, echo(text)));
-    return v;
-  }
-  constexpr long kExact = 1L << 53;  // doubles are exact integers up to here
-  return static_cast<std::uint64_t>(parse_count(text, what, 0, kExact));
+  return parse_whole(text, what, 0, std::numeric_limits<std::uint64_t>::max());
 }
 
 double parse_ratio(const std::string& text, const std::string& what) {

@@ -22,6 +22,7 @@
 #include <string>
 
 #include "dualpeg/equilibrium.hpp"
+#include "dualpeg/parse.hpp"
 #include "dualpeg/parts.hpp"
 
 namespace dualpeg::cli {
@@ -76,17 +77,20 @@ double parse_ratio(const std::string& text, const std::string& what);
 // Parses a finite number by the one grammar (dualpeg/parse.hpp); throws
 // InputError naming `what`.
 double parse_number(const std::string& text, const std::string& what);
-// A whole number in [lo, hi] by the same grammar (so no hex, no blanks, no sign
-// tricks: `1e6` is a million); throws InputError naming `what`.
+// A whole number in [lo, hi] (0 <= lo), read exactly by the same grammar
+// (dualpeg/parse.hpp: parse_whole; so no hex, no blanks, no sign tricks: `1e6`
+// is a million); throws InputError naming `what`.
 long parse_count(const std::string& text, const std::string& what, long lo, long hi);
+// A sample count: parse_count within the one range of sample counts
+// (parse.hpp: kMaxSamples = 2^53), or a command's smaller cap hi.
+std::uint64_t parse_samples(const std::string& text, const std::string& what,
+                            std::uint64_t lo = 1, std::uint64_t hi = kMaxSamples);
 // "A,B,C": required to names.size() numbers by the same grammar, each named
 // "what NAME" in a message (an empty field, as in "1,,2" or "1,", is refused).
 std::vector<double> parse_numbers(const std::string& text, const std::string& what,
                                   const std::vector<std::string>& names, std::size_t required);
-// A whole number in [0, 2^64 - 1] (a seed): plain digits are read exactly
-// (std::from_chars, so every uint64 is reachable); any other text of the
-// grammar (1e6) must be a whole number at most 2^53, where a double is exact.
-// Throws InputError naming `what`.
+// A whole number in [0, 2^64 - 1] (a seed), read exactly by the same grammar
+// (every uint64 is reachable, `1e19` included). Throws InputError naming `what`.
 std::uint64_t parse_uint64(const std::string& text, const std::string& what);
 
 }  // namespace dualpeg::cli

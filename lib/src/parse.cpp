@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fmt/format.h>
 #include <limits>
+#include <algorithm>
 #include <string>
 
 namespace dualpeg {
@@ -75,6 +76,76 @@ std::string_view number_problem(NumberStatus s) {
       return "is too small for a double (non-zero magnitude below 2.2e-308)";
   }
   return "must be a number";
+}
+
+namespace {
+
+// The value of a decimal-grammar text when it is a whole number in
+// [0, 2^64 - 1] (see parse_whole); nullopt for a fraction, a negative value or
+// an overflow.
+std::optional<std::uint64_t> exact_whole(std::string_view s) {
+  std::size_t i = 0;
+  const bool negative = !s.empty() && s[0] == '-';
+  if (!s.empty() && (s[0] == '+' || s[0] == '-')) ++i;
+  std::string digits;  // the mantissa's digits, the fraction's included
+  std::int64_t scale = 0;  // value = digits × 10^scale
+  for (; i < s.size() && is_digit(s[i]); ++i) digits += s[i];
+  if (i < s.size() && s[i] == '.')
+    for (++i; i < s.size() && is_digit(s[i]); ++i) digits += s[i], --scale;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    const bool minus = i < s.size() && s[i] == '-';
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    std::int64_t e = 0;
+    constexpr std::int64_t kCap = std::int64_t{1} << 60;  // saturate: beyond any text's length
+    for (; i < s.size(); ++i) e = e > kCap / 10 ? kCap : e * 10 + (s[i] - '0');
+    scale += minus ? -e : e;
+  }
+  digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size()));
+  if (digits.empty()) return 0;  // zero, whatever the sign and exponent
+  if (negative) return std::nullopt;
+  // A negative scale drops trailing digits, which must be zeros.
+  for (; scale < 0; ++scale) {
+    if (digits.back() != '0') return std::nullopt;
+    digits.pop_back();
+  }
+  if (scale > 20) return std::nullopt;  // at least 10^20 > 2^64 - 1
+  digits.append(static_cast<std::size_t>(scale), '0');
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+  if (ec != std::errc() || end != digits.data() + digits.size()) return std::nullopt;
+  return v;
+}
+
+// "9007199254740992 (2^53)" for the sample cap, the number otherwise.
+std::string count_bound(std::uint64_t v) {
+  return v == kMaxSamples ? fmt::format("{} (2^53)", v) : fmt::format("{}", v);
+}
+
+}  // namespace
+
+InputError whole_range_error(std::string_view what, std::uint64_t lo, std::uint64_t hi,
+                             std::string_view got) {
+  return InputError(fmt::format("{} must be a whole number from {} to {} (got {})", what,
+                                count_bound(lo), count_bound(hi), got));
+}
+
+std::uint64_t parse_whole(std::string_view text, std::string_view what, std::uint64_t lo,
+                          std::uint64_t hi) {
+  const std::string got = fmt::format("'{}'", echo(text));
+  if (!decimal_grammar(text)) {
+    // "inf" is of the grammar but not whole; anything else is not a number.
+    if (read_number(text).status == NumberStatus::Ok) throw whole_range_error(what, lo, hi, got);
+    throw InputError(fmt::format("{} {} (got {})", what, number_problem(NumberStatus::Malformed), got));
+  }
+  const auto v = exact_whole(text);
+  if (!v || *v < lo || *v > hi) throw whole_range_error(what, lo, hi, got);
+  return *v;
+}
+
+void check_samples(std::uint64_t n, std::string_view what, std::uint64_t lo, std::uint64_t hi) {
+  hi = std::min(hi, kMaxSamples);
+  if (n < lo || n > hi) throw whole_range_error(what, lo, hi, fmt::format("{}", n));
 }
 
 std::string echo(std::string_view text, std::size_t max_chars) {

@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "dualpeg/wedging.hpp"
 
 namespace dualpeg {
@@ -271,6 +272,7 @@ void validate(const Study& st) {
   const auto field = [](Input i, const std::string& what) {
     return InputError(fmt::format("{}: {}", input_key(i), what));
   };
+  check_samples(st.samples, "samples:");
   for (int k = 0; k < kInputs; ++k) {
     const auto i = static_cast<Input>(k);
     try {
@@ -615,6 +617,105 @@ void Tally::merge(const Tally& other) {
     }
 }
 
+void Tally::check(const Study& st) const {
+  const auto require = [](bool ok, std::string_view key, const std::string& what) {
+    if (!ok) throw InputError(fmt::format("tally.{}: {}", key, what));
+  };
+  // Sums of counts each at most samples (<= 2^53 each, a few dozen terms: no
+  // overflow once each count is checked).
+  const auto sum = [&](const auto& counts, std::string_view key) {
+    std::uint64_t total = 0;
+    for (std::uint64_t c : counts) {
+      require(c <= samples, key, fmt::format("a count of {} in a tally of {} samples", c, samples));
+      total += c;
+    }
+    return total;
+  };
+  const auto equal = [&](std::uint64_t got, std::uint64_t want, std::string_view key, std::string_view of) {
+    require(got == want, key, fmt::format("the counts add up to {}, but {} is {}", got, of, want));
+  };
+  const auto at = [](const auto& counts, auto which) { return counts[static_cast<std::size_t>(index(which))]; };
+  require(depth_wedges.size() == static_cast<std::size_t>(st.depth_bins) &&
+              depth_no_wedge.size() == depth_wedges.size() && depth_target.size() == depth_wedges.size(),
+          "depth_wedges", fmt::format("the study has {} depth bins", st.depth_bins));
+  equal(sum(outcomes, "outcomes"), samples, "outcomes", "tally.samples");
+  require(st.has_wrench || at(outcomes, Outcome::Jams) == 0, "outcomes",
+          "jams counted in a study without a [wrench]");
+  const std::uint64_t dne = at(outcomes, Outcome::DoesNotEnter), wedges = at(outcomes, Outcome::Wedges);
+  const std::uint64_t slides = at(outcomes, Outcome::TwoPoint) + at(outcomes, Outcome::Jams);
+  equal(sum(no_entry, "no_entry"), dne, "no_entry", "does-not-enter");
+  require(two_points == slides + wedges, "two_points",
+          fmt::format("{} two-point contacts, but two-point + jams + wedges is {}", two_points, slides + wedges));
+  equal(sum(depth_wedges, "depth_wedges"), wedges, "depth_wedges", "wedges");
+  equal(sum(depth_no_wedge, "depth_no_wedge"), slides, "depth_no_wedge", "two-point + jams");
+  equal(sum(depth_target, "depth_target"), samples - dne - wedges, "depth_target",
+        "the entering samples that do not wedge");
+  // Extremes over `seen` values: 0 when none, else ordered, in [lo_end, hi_end]
+  // and in the first and last non-empty bins of the histogram `h` over
+  // [0, range] (the values at or below range).
+  const auto extremes = [&](double lo, double hi, std::uint64_t seen, std::string_view key,
+                            double lo_end, double hi_end, std::vector<std::uint64_t> h, double range) {
+    if (!seen) {
+      require(lo == 0 && hi == 0, key, "min and max must be 0 when no sample has one");
+      return;
+    }
+    require(std::isfinite(lo) && std::isfinite(hi) && lo_end <= lo && lo <= hi && hi <= hi_end, key,
+            fmt::format("min {} and max {} must satisfy {} <= min <= max <= {}", lo, hi, lo_end, hi_end));
+    const auto first = std::find_if(h.begin(), h.end(), [](auto c) { return c > 0; });
+    const auto last = std::find_if(h.rbegin(), h.rend(), [](auto c) { return c > 0; });
+    if (lo <= range)
+      require(first != h.end() && static_cast<std::size_t>(first - h.begin()) == histogram_bin(lo, range, h.size()),
+              key, fmt::format("min {} is not in the histogram's first non-empty bin", lo));
+    if (hi <= range)
+      require(last != h.rend() && static_cast<std::size_t>(h.rend() - last) - 1 == histogram_bin(hi, range, h.size()),
+              key, fmt::format("max {} is not in the histogram's last non-empty bin", hi));
+  };
+  std::vector<std::uint64_t> two_point_depths(depth_wedges.size());
+  for (std::size_t b = 0; b < depth_wedges.size(); ++b) two_point_depths[b] = depth_wedges[b] + depth_no_wedge[b];
+  extremes(two_point_min, two_point_max, two_points, "two_point_min/max", 0, st.depth_range(), two_point_depths,
+           st.depth_range());
+  // Each input's decile counts: its outcomes (or verdicts) again, when it has spread.
+  const auto deciles = [&](const auto& by_input, const auto& totals, std::string_view key,
+                           const auto& name_of) {
+    for (std::size_t i = 0; i < by_input.size(); ++i) {
+      const std::string name = fmt::format("{}[{}] ({})", key, i, input_key(static_cast<Input>(i)));
+      for (std::size_t o = 0; o < totals.size(); ++o) {
+        std::uint64_t total = 0;
+        for (const auto& bin : by_input[i]) {
+          require(bin[o] <= samples, name, fmt::format("a count of {} in a tally of {} samples", bin[o], samples));
+          total += bin[o];
+        }
+        const std::uint64_t want = st.inputs[i].spread() ? totals[o] : 0;
+        require(total == want, name,
+                fmt::format("its deciles count {} {}, the tally {}", total, name_of(o), want));
+      }
+    }
+  };
+  deciles(by_bin, outcomes, "by_bin", [](std::size_t o) { return outcome_name(kAllOutcomes[o]); });
+  if (!st.compliance) {
+    require(sum(verdicts, "verdicts") == 0 && peak_force.empty() && forces == 0 && peak_force_over == 0,
+            "verdicts", "insertion counts in a study without a [compliance]");
+    return;
+  }
+  const StudyCompliance& c = *st.compliance;
+  require(peak_force.size() == static_cast<std::size_t>(c.force_bins), "peak_force",
+          fmt::format("the study has {} peak-force bins", c.force_bins));
+  equal(sum(verdicts, "verdicts"), samples, "verdicts", "tally.samples");
+  const std::uint64_t with_force = at(verdicts, InsertionVerdict::Inserted) +
+                                   at(verdicts, InsertionVerdict::Jammed) + at(verdicts, InsertionVerdict::Wedged);
+  require(forces == with_force, "forces",
+          fmt::format("{} peak forces, but inserted + jammed + wedged is {}", forces, with_force));
+  require(peak_force_over <= forces, "peak_force_over", fmt::format("{} above the range of {} peaks", peak_force_over, forces));
+  equal(sum(peak_force, "peak_force"), forces - peak_force_over, "peak_force", "forces - peak_force_over");
+  require((peak_force_over > 0) == (forces > 0 && peak_force_max > c.force_max), "peak_force_over",
+          fmt::format("{} peaks above force_max {} but the largest is {}", peak_force_over, c.force_max,
+                      peak_force_max));
+  const double inf = std::numeric_limits<double>::infinity();
+  extremes(peak_force_min, peak_force_max, forces, "peak_force_min/max", -inf, inf, peak_force, c.force_max);
+  deciles(verdict_by_bin, verdicts, "verdict_by_bin",
+          [](std::size_t v) { return verdict_name(kAllInsertionVerdicts[v]); });
+}
+
 IndexRange shard_range(std::uint64_t samples, std::uint64_t i, std::uint64_t n) {
   if (n == 0 || i >= n)
     throw InputError(fmt::format("shard {}/{}: need 0 <= I < N", i, n));
@@ -633,6 +734,7 @@ Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_
     throw InputError("compliance: the study has a [compliance] but the run was given no insertion "
                      "model (tolerance_insertion.hpp: insertion_model())");
   if (end < first) throw InputError("samples: the range is reversed");
+  check_samples(end - first, "samples: the range's size", 0);
   if (threads < 1) throw InputError(fmt::format("threads: must be >= 1 (got {})", threads));
   const std::uint64_t total = end - first;
   // Work is handed out in chunks of samples: large for the geometry-only
@@ -706,11 +808,20 @@ std::uint64_t insertion_failures(const std::array<std::uint64_t, kInsertionVerdi
 
 Interval wilson(std::uint64_t k, std::uint64_t n, double z) {
   if (n == 0) return {0, 1};
-  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
-  const double denom = 1 + z2 / nn;
-  const double centre = (p + z2 / (2 * nn)) / denom;
-  const double half = z / denom * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // The ends for m successes are (a ∓ z·s)/(n + z²) with a = m + z²/2 and
+  // s = √(m(n − m)/n + z²/4). The + end has no cancellation; the − end does
+  // (centre − half-width left 2⁻⁵⁸ for 0 of 100), so it is written as
+  // m² / (n·(a + z·s)): (a − z·s)(a + z·s) = m²(1 + z²/n). So 0 successes give
+  // the lower end 0 exactly, and the mirror (n − k failures) gives k = n the
+  // upper end 1 exactly, each end keeping its relative precision.
+  const double nn = static_cast<double>(n), z2 = z * z;
+  const auto ends = [&](double m) {
+    const double plus = m + z2 / 2 + z * std::sqrt(m * (nn - m) / nn + z2 / 4);
+    return Interval{m * m / (nn * plus), plus / (nn + z2)};
+  };
+  if (2 * k <= n) return ends(static_cast<double>(k));
+  const Interval mirror = ends(static_cast<double>(n - k));
+  return {1 - mirror.hi, 1 - mirror.lo};
 }
 
 namespace {

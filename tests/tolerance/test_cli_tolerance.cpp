@@ -4,6 +4,9 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <tuple>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "../cli/run.hpp"
@@ -223,6 +226,165 @@ TEST_CASE("tolerance: with a compliance, merged shards give the report of one ru
   const std::string rows = slurp(csv);
   CHECK(std::count(rows.begin(), rows.end(), '\n') == 13);
   CHECK_THAT(rows, Catch::Contains(",insertion,peak_force,insertion_depth"));
+}
+
+TEST_CASE("tolerance: one range for every sample count, one grammar for counts and seeds, naming where they came from") {
+  const auto study = write("counts.toml", kStudy);
+  const auto refused = [&](const std::string& args, const std::string& needle) {
+    const auto r = run("tolerance " + args + " --json -");
+    INFO(args << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains(needle));
+    CHECK(r.out.empty());
+  };
+  // 2^64 - 1000 samples ran none (an empty report, exit 0); the one range is [1, 2^53].
+  refused(study.string() + " --samples 18446744073709550616",
+          "--samples must be a whole number from 1 to 9007199254740992 (2^53) (got '18446744073709550616')");
+  refused(study.string() + " --samples 9007199254740993", "--samples must be a whole number from 1 to 9007199254740992");
+  // --seed -1 and --seed 2^64 name the same maximum, 2^64 - 1.
+  for (const char* seed : {"-1", "18446744073709551616", "1.5", "1e20"})
+    refused(study.string() + " --seed " + seed, "--seed must be a whole number from 0 to 18446744073709551615");
+  // The grammar is read exactly: 1e19 is 10^19 (above 2^53, where a double is no longer exact).
+  auto r = run("tolerance " + study.string() + " --samples 1e1 --seed 1e19 --json -");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(nlohmann::json::parse(r.out).at("seed").get<std::uint64_t>() == 10000000000000000000ull);
+  // --shard by the same grammar: 0/1e9 is shard 0 of a billion.
+  const auto part = cli_test::scratch_dir() / "billion.json";
+  r = run("tolerance " + study.string() + " --samples 10 --shard 0/1e9 --json " + part.string());
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(nlohmann::json::parse(slurp(part)).at("shard_count") == 1000000000);
+  refused(study.string() + " --shard 1e9/1e9", "--shard I must be a whole number from 0 to 999999999");
+  refused(study.string() + " --shard 0/0", "--shard N must be a whole number from 1 to 4294967296");
+
+  // The study file: a seed up to 2^64 - 1 as TOML writes it (TOML's integers stop at 2^63 - 1)
+  // or as a string of the grammar; samples as an integer, a whole float or a string.
+  for (const auto& [lines, samples, seed] :
+       {std::tuple{"seed = 18446744073709551615  # 2^64 - 1\nsamples = 30", 30ull, 18446744073709551615ull},
+        std::tuple{"seed = \"1e19\"\nsamples = 30", 30ull, 10000000000000000000ull},
+        std::tuple{"seed = 9223372036854775807\nsamples = 1e1", 10ull, 9223372036854775807ull},
+        std::tuple{"seed = 5\nsamples = \"2e1\"", 20ull, 5ull}}) {
+    std::string text = kStudy;
+    const std::string counts = "samples = 6000\nseed = 5\n";
+    text.replace(text.find(counts), counts.size(), std::string(lines) + "\n");
+    const auto file = write("counts-file.toml", text);
+    r = run("tolerance " + file.string() + " --threads 2 --json -");
+    INFO(lines << ": " << r.err);
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j.at("samples").get<std::uint64_t>() == samples);
+    CHECK(j.at("seed").get<std::uint64_t>() == seed);
+  }
+  // A bad count in the file is blamed on the file's key and line, not on --samples.
+  expect_refused(with_line("samples", "samples = 0"),
+                 "bad.toml:2: samples: must be a whole number from 1 to 9007199254740992 (2^53) (got 0)");
+  expect_refused(with_line("samples", "samples = 18446744073709551616"),
+                 "bad.toml:2: samples: must be a whole number from 1 to 9007199254740992 (2^53) (got '18446744073709551616')");
+  expect_refused(with_line("samples", "samples = 2.5"), "bad.toml:2: samples: must be a whole number from 1 to");
+  expect_refused(with_line("seed", "seed = -1"), "bad.toml:3: seed: must be a whole number from 0 to 18446744073709551615 (got -1)");
+  expect_refused(with_line("seed", "seed = \"0x10\""), "bad.toml:3: seed: must be a number (got '0x10')");
+  expect_refused(with_line("seed", "seed = 1e19"), "bad.toml:3: seed: the float 1e+19 is above 2^53");
+  expect_refused(with_line("seed", "seed = true"), "bad.toml:3: seed: must be a whole number");
+}
+
+TEST_CASE("tolerance: a study with every input fixed: exact Wilson ends, and --svg/--png refused before the work") {
+  const auto study = write("fixed.toml", "sp = 30.0\nsh = 30.0\nd = 10.0\nD = 10.01\nmu = 0.2\ndepth = 5.0\n");
+  // Every sample is inserted (untilted, inside the fit): 0 of 100 has the Wilson
+  // interval [0, z²/(100 + z²)] = [0, 3.841459/103.841459] = [0, 0.0369935]; 100 of 100
+  // [100/103.841459, 1] = [0.963007, 1]. The lower end printed as 3.46945e-18.
+  const auto r = run("tolerance " + study.string() + " --samples 100");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Catch::Contains("does-not-enter                   0             0   [0, 0.0369935]\n"));
+  CHECK_THAT(r.out, Catch::Contains("inserted                       100             1   [0.963007, 1]\n"));
+  CHECK_THAT(r.out, !Catch::Contains("e-1"));
+  // No figure can show a failure rate by input decile: said before the work, exit 2, no file.
+  const auto dir = cli_test::scratch_dir();
+  for (const char* ext : {"svg", "png"}) {
+    const auto fig = dir / (std::string("fixed.") + ext);
+    const auto depth = dir / (std::string("fixed-depth.") + ext);
+    const auto b = run("tolerance " + study.string() + " --samples 10 --" + ext + " " + fig.string());
+    INFO(b.err);
+    CHECK(b.status == 2);
+    CHECK_THAT(b.err, Catch::Contains(std::string("--") + ext + ": every input of the study is fixed"));
+    CHECK(std::count(b.err.begin(), b.err.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(fig));
+    CHECK_FALSE(std::filesystem::exists(depth));
+  }
+  // The same after merging its shards.
+  const auto p0 = dir / "fixed-p0.json", p1 = dir / "fixed-p1.json";
+  REQUIRE(run("tolerance " + study.string() + " --samples 10 --shard 0/2 --json " + p0.string()).status == 0);
+  REQUIRE(run("tolerance " + study.string() + " --samples 10 --shard 1/2 --json " + p1.string()).status == 0);
+  const auto m = run("tolerance merge " + p0.string() + " " + p1.string() + " --svg " + (dir / "fm.svg").string());
+  CHECK(m.status == 2);
+  CHECK_THAT(m.err, Catch::Contains("--svg: every input of the study is fixed"));
+  CHECK_FALSE(std::filesystem::exists(dir / "fm.svg"));
+}
+
+TEST_CASE("tolerance merge: every part is checked against the schema and its own counts before adding") {
+  const auto dir = cli_test::scratch_dir();
+  const auto study = write("merge-check.toml", kStudy);
+  std::vector<std::filesystem::path> parts;
+  for (int i = 0; i < 2; ++i) {
+    parts.push_back(dir / ("mc" + std::to_string(i) + ".json"));
+    const auto r = run("tolerance " + study.string() + " --samples 600 --shard " + std::to_string(i) +
+                       "/2 --json " + parts.back().string());
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+  }
+  const auto good = nlohmann::json::parse(slurp(parts[1]));
+  REQUIRE(good.at("tally").at("samples") == 300);
+  REQUIRE(good.at("tally").at("two_points") > 0);
+  const auto out = dir / "mc-merged.json";
+  REQUIRE(run("tolerance merge " + parts[0].string() + " " + parts[1].string() + " --json " + out.string()).status == 0);
+  std::filesystem::remove(out);
+  // Each broken part: exit 2, one line naming the part file and the key, no report.
+  using J = nlohmann::json;
+  const std::vector<std::pair<std::string, std::function<void(J&)>>> broken = {
+      {"tally.outcomes[1] must be a whole number from 0 to 300 (got -1)", [](J& j) { j["tally"]["outcomes"][1] = -1; }},
+      {"tally.outcomes[1] must be a whole number from 0 to 300 (got 1e+300)", [](J& j) { j["tally"]["outcomes"][1] = 1e300; }},
+      {"tally.outcomes[1] must be a whole number from 0 to 300 (got \"7\")", [](J& j) { j["tally"]["outcomes"][1] = "7"; }},
+      {"tally.outcomes: the counts add up to 301", [](J& j) { j["tally"]["outcomes"][1] = j["tally"]["outcomes"][1].get<int>() + 1; }},
+      {"tally.two_point_min/max: min -1", [](J& j) { j["tally"]["two_point_min"] = -1.0; }},
+      {"tally.by_bin[0][3][1] must be a whole number from 0 to 300 (got 301)", [](J& j) { j["tally"]["by_bin"][0][3][1] = 301; }},
+      {"partial: unknown key 'comment'", [](J& j) { j["comment"] = "hi"; }},
+      {"tally: unknown key 'extra'", [](J& j) { j["tally"]["extra"] = 0; }},
+      {"tally: missing key 'no_entry'", [](J& j) { j["tally"].erase("no_entry"); }},
+      {"partial: missing key 'seed'", [](J& j) { j.erase("seed"); }},
+      {"study_toml:1: malformed TOML", [](J& j) { j["study_toml"] = "sp = ["; }},
+      {"study_toml:10: mu: friction must be > 0", [](J& j) {
+         std::string t = j["study_toml"];
+         const std::string law = "mean = 0.2, sd = 0.03, truncate = [0.05, 0.5]";
+         t.replace(t.find(law), law.size(), "mean = 0.2, sd = 0.1");
+         j["study_toml"] = t;
+       }},
+      {"version: must be 1 (got 2)", [](J& j) { j["version"] = 2; }},
+      {"shards: shard 1 is listed twice", [](J& j) { j["shards"] = {1, 1}; }},
+      {"shards[0] must be a whole number from 0 to 1 (got 2)", [](J& j) { j["shards"] = {2}; }},
+  };
+  for (const auto& [needle, breaks] : broken) {
+    J j = good;
+    breaks(j);
+    const auto bad = write("mc-bad.json", j.dump());
+    const auto r = run("tolerance merge " + parts[0].string() + " " + bad.string() + " --json " + out.string());
+    INFO(needle << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains(bad.string() + ": " + needle));
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  // Consistent counts, but not those of its shard: shard 1 of 3 (200 samples)
+  // relabelled shard 1 of 2 (300 samples).
+  const auto third = dir / "mc-third.json";
+  REQUIRE(run("tolerance " + study.string() + " --samples 600 --shard 1/3 --json " + third.string()).status == 0);
+  J j = J::parse(slurp(third));
+  j["shard_count"] = 2;
+  const auto bad = write("mc-bad.json", j.dump());
+  const auto r = run("tolerance merge " + parts[0].string() + " " + bad.string() + " --json " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains(bad.string() + ": tally.samples: 200, but its shards of 600 samples in 2 hold 300"));
+  CHECK_FALSE(std::filesystem::exists(out));
 }
 
 TEST_CASE("tolerance: --samples, --seed and --threads use the number grammar; the seed spans uint64") {

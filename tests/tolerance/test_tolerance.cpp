@@ -4,9 +4,12 @@
 // independently, and the exactness of shards and threads.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "dualpeg/state_wedging.hpp"
 #include "dualpeg/states.hpp"
 #include "dualpeg/tolerance.hpp"
@@ -92,6 +95,23 @@ double wilson_coverage(std::uint64_t n, double p) {
 }
 
 std::uint64_t count(const Tally& t, Outcome o) { return t.outcomes[static_cast<std::size_t>(index(o))]; }
+
+// A study where every outcome occurs (a wrench, spread in most inputs; sh fixed).
+Study spread_study() {
+  Study st = outer_study();
+  st.input(Input::Sp) = Distribution::band_normal(30.0, -0.01, 0.01, false);
+  st.input(Input::Sh) = Distribution::fixed(30.0);
+  st.input(Input::R1Hole) = Distribution::band_uniform(5.0, 0.0, 0.0075);
+  st.input(Input::R2Hole) = Distribution::band_uniform(5.0, 0.0, 0.0075);
+  st.input(Input::Theta0) = Distribution::normal(0.0, 0.003);
+  st.input(Input::Eps0) = Distribution::uniform(-0.02, 0.02);
+  st.input(Input::Mu) = Distribution::truncated_normal(0.2, 0.05, 0.05, 0.4);
+  st.input(Input::Depth) = Distribution::uniform(5.0, 40.0);
+  st.capture = 0.01;
+  st.has_wrench = true;
+  st.input(Input::WrenchY) = Distribution::uniform(-2.0, 2.0);
+  return st;
+}
 
 }  // namespace
 
@@ -262,18 +282,7 @@ TEST_CASE("Wedge probability under normal theta0 equals the normal tail beyond t
 }
 
 TEST_CASE("Shards and threads give the tally of one run bit for bit") {
-  Study st = outer_study();
-  st.input(Input::Sp) = Distribution::band_normal(30.0, -0.01, 0.01, false);
-  st.input(Input::Sh) = Distribution::fixed(30.0);
-  st.input(Input::R1Hole) = Distribution::band_uniform(5.0, 0.0, 0.0075);
-  st.input(Input::R2Hole) = Distribution::band_uniform(5.0, 0.0, 0.0075);
-  st.input(Input::Theta0) = Distribution::normal(0.0, 0.003);
-  st.input(Input::Eps0) = Distribution::uniform(-0.02, 0.02);
-  st.input(Input::Mu) = Distribution::truncated_normal(0.2, 0.05, 0.05, 0.4);
-  st.input(Input::Depth) = Distribution::uniform(5.0, 40.0);
-  st.capture = 0.01;
-  st.has_wrench = true;
-  st.input(Input::WrenchY) = Distribution::uniform(-2.0, 2.0);
+  const Study st = spread_study();
   const std::uint64_t N = 30000;
   const Tally one = run(st, 11, 0, N, 1);
   // Several outcomes occur, so equality says something.
@@ -320,6 +329,83 @@ TEST_CASE("Wilson interval against a hand computation") {
   const Interval zero = wilson(0, 50);
   CHECK(zero.lo == 0.0);
   CHECK(zero.hi > 0.0);
+}
+
+TEST_CASE("Wilson interval: 0 of n has the lower end 0, n of n the upper end 1, exactly") {
+  // With k = 0 the + end is z²/(n + z²) and the − end (p̂ + z²/2n − z²/2n)/(1 +
+  // z²/n) = 0 in exact arithmetic (Wilson 1927); by symmetry k = n gives
+  // [n/(n + z²), 1]. The centre − half-width form printed 3.46945e-18 for 0 of 100.
+  const double z = 1.959963984540054, z2 = z * z;
+  for (std::uint64_t n : {1ull, 2ull, 3ull, 7ull, 10ull, 50ull, 100ull, 1000ull, 12345ull, 1000000ull, 1ull << 40}) {
+    INFO(n);
+    const double nn = static_cast<double>(n);
+    CHECK(wilson(0, n).lo == 0.0);
+    CHECK(wilson(0, n).hi == Approx(z2 / (nn + z2)).epsilon(1e-13));
+    CHECK(wilson(n, n).hi == 1.0);
+    CHECK(wilson(n, n).lo == Approx(nn / (nn + z2)).epsilon(1e-13));
+  }
+  // A small lower end keeps its digits: 1 of 10^6 against centre − half-width
+  // in long double (64-bit mantissa: the cancellation there costs 2 digits of 19).
+  const long double n = 1e6L, p = 1 / n, zl = z;
+  const long double d = 1 + zl * zl / n, centre = (p + zl * zl / (2 * n)) / d;
+  const long double half = zl / d * std::sqrt(p * (1 - p) / n + zl * zl / (4 * n * n));
+  CHECK(wilson(1, 1000000).lo == Approx(static_cast<double>(centre - half)).epsilon(1e-13));
+}
+
+TEST_CASE("Tally::check accepts what run() counts and refuses every broken relation, naming it") {
+  const Study st = spread_study();
+  const Tally one = run(st, 3, 0, 4000, 1);
+  CHECK_NOTHROW(one.check(st));
+  for (std::uint64_t i = 0; i < 5; ++i) {  // shards too, the empty one of 4000 in 5000 included
+    const IndexRange r = shard_range(4000, i, 5000);
+    CHECK_NOTHROW(run(st, 3, r.first, r.end, 1).check(st));
+  }
+  // Every outcome occurs (each relation below is exercised).
+  for (Outcome o : kAllOutcomes) REQUIRE(count(one, o) > 0);
+  const auto at = [](auto& counts, auto which) -> auto& { return counts[static_cast<std::size_t>(index(which))]; };
+  std::size_t bin = 0;  // a depth bin holding wedges
+  while (one.depth_wedges[bin] == 0) ++bin;
+  REQUIRE(one.by_bin[0][3][1] > 0);  // inserted samples in sp's fourth decile
+  const std::vector<std::pair<std::string, std::function<void(Tally&)>>> broken = {
+      // The outcomes partition the samples.
+      {"tally.outcomes", [&](Tally& t) { ++at(t.outcomes, Outcome::Inserted); }},
+      // A wedge is a two-point contact: moving a count from inserted to wedges breaks two_points.
+      {"tally.two_points", [&](Tally& t) { --at(t.outcomes, Outcome::Inserted), ++at(t.outcomes, Outcome::Wedges); }},
+      // Each sample that does not enter has one reason.
+      {"tally.no_entry", [](Tally& t) { ++t.no_entry[0]; }},
+      // The wedging histogram counts the wedges (and the other the sliding contacts).
+      {"tally.depth_wedges", [&](Tally& t) { --t.depth_wedges[bin], ++t.depth_no_wedge[bin]; }},
+      {"tally.depth_target", [](Tally& t) { ++t.depth_target[0]; }},
+      // A decile count beyond the samples (the sum of 1e300 read as a count), and one moved
+      // across outcomes so that the deciles no longer count the outcomes.
+      {"tally.by_bin[0] (sp): a count of", [&](Tally& t) { t.by_bin[0][3][1] = one.samples + 1; }},
+      {"tally.by_bin[0] (sp): its deciles count", [&](Tally& t) { --t.by_bin[0][3][1], ++t.by_bin[0][3][2]; }},
+      // A fixed input (sh) has no deciles.
+      {"tally.by_bin[1] (sh)", [](Tally& t) { t.by_bin[1][0][1] = 1; }},
+      // The two-point depth lies in [0, depth range] and in the histogram's end bins.
+      {"tally.two_point_min/max", [](Tally& t) { t.two_point_min = -1; }},
+      {"tally.two_point_min/max", [](Tally& t) { t.two_point_max = 40.5; }},
+      {"tally.two_point_min/max", [](Tally& t) { t.two_point_min = t.two_point_max; }},
+      // No insertion counts without a [compliance].
+      {"tally.verdicts", [](Tally& t) { t.verdicts[0] = 1; }},
+  };
+  for (const auto& [needle, breaks] : broken) {
+    Tally t = one;
+    breaks(t);
+    INFO(needle);
+    CHECK_THROWS_WITH(t.check(st), Catch::Contains(needle));
+  }
+  // One range of sample counts (parse.hpp: kMaxSamples = 2^53): a study or a
+  // range beyond it is refused (the range of 2^64 - 1 samples ran none: the
+  // chunk count wrapped to 0, an empty tally and Wilson [0, 1]).
+  Study many = st;
+  many.samples = kMaxSamples + 1;
+  CHECK_THROWS_WITH(validate(many), Catch::Contains("samples: must be a whole number from 1 to 9007199254740992"));
+  CHECK_THROWS_AS(run(st, 3, 0, ~std::uint64_t{0}), InputError);
+  // Jams only when a wrench says what is applied.
+  Study no_wrench = st;
+  no_wrench.has_wrench = false;
+  CHECK_THROWS_WITH(one.check(no_wrench), Catch::Contains("jams counted in a study without a [wrench]"));
 }
 
 TEST_CASE("The sensitivity ranks the input that decides the outcome first") {

@@ -4,6 +4,8 @@
 // give the tally of one run bit for bit, and every sample is counted — a
 // solver failure included.
 #include <catch2/catch.hpp>
+#include <functional>
+#include <vector>
 
 #include "dualpeg/insertion.hpp"
 #include "dualpeg/tolerance.hpp"
@@ -144,6 +146,25 @@ TEST_CASE("Shards and threads with a compliance give the tally of one run bit fo
     merged.merge(run(st, 3, r.first, r.end, 1, {}, {}, insertion_model()));
   }
   CHECK(merged == one);
+  // Tally::check (what `tolerance merge` trusts a part with): the run passes,
+  // each broken relation of the insertion counts is named.
+  CHECK_NOTHROW(one.check(st));
+  REQUIRE(one.peak_force_over > 0);
+  REQUIRE(one.forces > one.peak_force_over);
+  const auto inserted = static_cast<std::size_t>(index(InsertionVerdict::Inserted));
+  const std::vector<std::pair<const char*, std::function<void(Tally&)>>> broken = {
+      {"tally.verdicts", [&](Tally& t) { ++t.verdicts[inserted]; }},  // no longer the samples
+      {"tally.forces", [](Tally& t) { ++t.forces; }},  // not inserted + jammed + wedged
+      {"tally.peak_force:", [](Tally& t) { ++t.peak_force[0]; }},  // bins + above != forces
+      {"tally.peak_force_over", [&](Tally& t) { t.peak_force_max = st.compliance->force_max; }  /* peaks above, none beyond */},
+      {"tally.verdict_by_bin[8] (theta0)", [](Tally& t) { ++t.verdict_by_bin[8][0][0]; }},  // one verdict too many
+  };
+  for (const auto& [needle, breaks] : broken) {
+    Tally t = one;
+    breaks(t);
+    INFO(needle);
+    CHECK_THROWS_WITH(t.check(st), Catch::Contains(needle));
+  }
 }
 
 TEST_CASE("Every sample is counted: solver failures are an outcome of their own") {

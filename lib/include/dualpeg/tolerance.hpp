@@ -169,7 +169,8 @@ struct Study {
   double depth_range() const { return input(Input::Depth).high(); }
 };
 
-// Throws InputError naming the field (its study key) for an invalid law, a
+// Throws InputError naming the field (its study key) for samples outside
+// [1, kMaxSamples] (parse.hpp: the one range of sample counts), an invalid law, a
 // depth that can be ≤ 0, μ that can be ≤ 0, radii that can be ≤ 0, capture < 0,
 // depth_bins outside [1, 10000], and — when every geometry input is fixed —
 // parts that cannot be inserted at all (parts.hpp: validate(g, h)). With a
@@ -300,10 +301,21 @@ struct Tally {
   // Adds another tally of the same study (throws InputError for a different
   // histogram size).
   void merge(const Tally& other);
+  // Throws InputError "tally.KEY: ..." unless the counts are what add() can
+  // produce from `samples` samples of the study (a tally read from a file):
+  // every count at most samples; the outcomes add up to samples; the no-entry
+  // reasons to does-not-enter; the two-point counts, the depth histograms and
+  // each spread input's decile counts to their outcomes (a fixed input's are
+  // 0); jams only with a wrench; the extremes finite, min <= max, inside the
+  // histogram's range and in its lowest and highest non-empty bins (0 when no
+  // sample has one); with a compliance the same of the verdicts, forces and
+  // peak-force histogram (peaks above force_max counted apart).
+  void check(const Study& st) const;
   friend bool operator==(const Tally&, const Tally&) = default;
 };
 
-// Evaluates samples [first, end) with `threads` threads (≥ 1) and returns their
+// Evaluates samples [first, end) (at most kMaxSamples of them, parse.hpp) with
+// `threads` threads (≥ 1) and returns their
 // tally. progress(done, total) is called from the calling thread now and then
 // when given. each(index, inputs, result) is called for every sample in index
 // order when given (the CLI's per-sample CSV); it makes the run keep the
@@ -327,7 +339,8 @@ IndexRange shard_range(std::uint64_t samples, std::uint64_t i, std::uint64_t n);
 
 // The Wilson score interval for k successes in n trials at z (Wilson 1927;
 // z = 1.959963984540054 for 95 %): centre (p̂ + z²/2n)/(1 + z²/n), half-width
-// z/(1 + z²/n)·√(p̂(1 − p̂)/n + z²/4n²). n = 0 gives [0, 1].
+// z/(1 + z²/n)·√(p̂(1 − p̂)/n + z²/4n²), computed without cancellation (k = 0
+// gives lo = 0 and k = n gives hi = 1 exactly). n = 0 gives [0, 1].
 struct Interval {
   double lo = 0, hi = 1;
 };
