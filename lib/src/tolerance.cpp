@@ -685,9 +685,11 @@ void Tally::check(const Study& st) const {
           require(bin[o] <= samples, name, fmt::format("a count of {} in a tally of {} samples", bin[o], samples));
           total += bin[o];
         }
-        const std::uint64_t want = st.inputs[i].spread() ? totals[o] : 0;
-        require(total == want, name,
-                fmt::format("its deciles count {} {}, the tally {}", total, name_of(o), want));
+        if (!st.inputs[i].spread())
+          require(total == 0, name, "the input is fixed: it has no decile counts");
+        else
+          require(total == totals[o], name,
+                  fmt::format("its deciles count {} {}, the tally {}", total, name_of(o), totals[o]));
       }
     }
   };

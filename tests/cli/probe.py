@@ -142,6 +142,7 @@ def cases(d):
     for mode in MODES:
         c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
+    c += cases_tolerance_counts(d)
     return c + model_cases(d)
 
 
@@ -273,6 +274,97 @@ def model_cases(d):
     c.append(Case(sensor, 0, out=d + "/v.csv"))
     c.append(Case(with_value(sensor, "--out", "/dev/full"), 2))
     c.append(Case(with_value(sensor, "--sensor", "-"), 0, out=d + "/v.csv", stdin=d + "/ft.csv"))
+    return c
+
+
+FIXED_STUDY = "samples = 10\nseed = 1\nsp = 30.0\nsh = 30.0\nd = 10.0\nD = 10.05\nmu = 0.2\ndepth = 5.0\n"
+
+
+def fixed_partial(i):
+    """Shard i of 2 of FIXED_STUDY, written by hand: every one of its 5 samples is inserted untilted, its
+    wedging-free depth 5 in the last of 100 depth bins; every input is fixed, so no decile counts."""
+    t = {"samples": 5, "outcomes": [0, 5, 0, 0, 0], "no_entry": [0, 0, 0], "two_points": 0,
+         "two_point_min": 0.0, "two_point_max": 0.0, "depth_wedges": [0] * 100, "depth_no_wedge": [0] * 100,
+         "depth_target": [0] * 99 + [5], "by_bin": [[[0] * 5 for _ in range(10)] for _ in range(12)]}
+    return {"format": "dualpeg-tolerance-partial", "version": 1, "study_source": "fixed.toml",
+            "study_toml": FIXED_STUDY, "samples": 10, "seed": 1, "shard_count": 2, "shards": [i], "tally": t}
+
+
+def cases_tolerance_counts(d):
+    """Issue 20 items 8, 9, 12, 14: one range for every sample count (1 to 2^53) through every command, one
+    exact grammar for counts, seeds and --shard, a study file's counts blamed on its key, merge trusting
+    no count inside a part, and a study with every input fixed asked for figures. The study files and
+    partials are written here, into the case's directory (when it exists: the first call only counts)."""
+    import json
+    c = []
+    files = {"fixed.toml": FIXED_STUDY, "p0.json": json.dumps(fixed_partial(0)),
+             "p1.json": json.dumps(fixed_partial(1))}
+    for name, line in [("zero", "samples = 0"), ("negative", "samples = -1"), ("wide", "samples = 18446744073709551616"),
+                       ("half", "samples = 2.5"), ("bool", "samples = true"), ("hex", 'samples = "0x10"'),
+                       ("seed-neg", "seed = -1"), ("seed-float", "seed = 1e19"), ("seed-wide", "seed = 18446744073709551616")]:
+        files[f"counts-{name}.toml"] = FIXED_STUDY.replace("samples = 10" if "samples" in line else "seed = 1", line)
+    files["counts-seed-max.toml"] = FIXED_STUDY.replace("seed = 1", "seed = 18446744073709551615  # 2^64 - 1")
+    files["counts-seed-string.toml"] = FIXED_STUDY.replace("seed = 1", 'seed = "1e19"')
+
+    def broken(name, change):
+        j = fixed_partial(1)
+        change(j)
+        files[f"bad-{name}.json"] = json.dumps(j)
+        c.append(Case(["tolerance", "merge", d + "/p0.json", d + f"/bad-{name}.json", "--json", d + "/m.json"], 2,
+                      out=d + "/m.json"))
+
+    fixed = d + "/fixed.toml"
+    # Sample counts beyond the one range, through every command that takes one.
+    for wide in ["18446744073709551615", "18446744073709547520", "9007199254740993", "1e300"]:
+        c.append(Case(["tolerance", fixed, "--samples", wide, "--json", d + "/r.json"], 2, out=d + "/r.json"))
+        c.append(Case(["states"] + HOLES + ["--depth-range", "1:5", "--samples", wide], 2))
+        c.append(Case(["envelope", "--mode", "two-point-inner", "--k-range", "0:1", "--samples", wide], 2))
+        c.append(Case(["verify", "--samples", wide], 2))
+    # One grammar: exact beyond 2^53, the same maximum for every bad seed, --shard as every count.
+    for bad in ["-1", "18446744073709551616", "1e20", "1.5", "-0.5e1"]:
+        c.append(Case(["tolerance", fixed, "--seed", bad], 2))
+    for bad in ["1e9/1e9", "0/1e10", "0.5/2", "0/inf"]:
+        c.append(Case(["tolerance", fixed, "--shard", bad, "--json", d + "/s.json"], 2, out=d + "/s.json"))
+    c.append(Case(["tolerance", fixed, "--seed", "1e19", "--json", d + "/r.json"], 0, out=d + "/r.json"))
+    c.append(Case(["tolerance", fixed, "--shard", "0/1e3", "--json", d + "/s.json"], 0, out=d + "/s.json"))
+    # The study file's counts: refused naming the file's key; a seed up to 2^64 - 1 read.
+    for name in ["zero", "negative", "wide", "half", "bool", "hex", "seed-neg", "seed-float", "seed-wide"]:
+        c.append(Case(["tolerance", d + f"/counts-{name}.toml", "--samples", "10", "--json", d + "/r.json"], 2,
+                      out=d + "/r.json"))
+    for name in ["seed-max", "seed-string"]:
+        c.append(Case(["tolerance", d + f"/counts-{name}.toml", "--json", d + "/r.json"], 0, out=d + "/r.json"))
+    # Every input fixed: nothing to draw by input decile; said before the work.
+    for opt, ext in [("--svg", ".svg"), ("--png", ".png")]:
+        c.append(Case(["tolerance", fixed, opt, d + "/f" + ext], 2, out=d + "/f" + ext))
+        c.append(Case(["tolerance", "merge", d + "/p0.json", d + "/p1.json", opt, d + "/f" + ext], 2,
+                      out=d + "/f" + ext))
+    # Merge: the hand-made parts are accepted; each broken relation or key is refused.
+    c.append(Case(["tolerance", "merge", d + "/p0.json", d + "/p1.json", "--json", d + "/m.json"], 0,
+                  out=d + "/m.json"))
+    tally = lambda j: j["tally"]  # noqa: E731
+    broken("negative", lambda j: tally(j)["outcomes"].__setitem__(1, -5))
+    broken("huge", lambda j: tally(j)["outcomes"].__setitem__(1, 1e300))
+    broken("string", lambda j: tally(j)["outcomes"].__setitem__(1, "5"))
+    broken("unsummed", lambda j: tally(j)["outcomes"].__setitem__(2, 1))
+    broken("no-entry", lambda j: tally(j)["no_entry"].__setitem__(0, 1))
+    broken("min", lambda j: tally(j).update(two_point_min=-1.0))
+    broken("extremes", lambda j: tally(j).update(two_point_max=1.0))
+    broken("bin", lambda j: tally(j)["depth_target"].__setitem__(99, 6))
+    broken("decile", lambda j: tally(j)["by_bin"][0][0].__setitem__(1, 5))
+    broken("bins", lambda j: tally(j).update(depth_target=[5]))
+    broken("key", lambda j: j.update(comment="x"))
+    broken("tally-key", lambda j: tally(j).update(verdicts=[0] * 5))
+    broken("missing", lambda j: j.pop("seed"))
+    broken("study", lambda j: j.update(study_toml="sp = ["))
+    broken("study-invalid", lambda j: j.update(study_toml=FIXED_STUDY.replace("mu = 0.2", "mu = -0.2")))
+    broken("version", lambda j: j.update(version=2))
+    broken("shards", lambda j: j.update(shards=[1, 1]))
+    broken("shard-samples", lambda j: j.update(samples=12))  # shard 1 of 2 of 12 holds 6, the tally 5
+    broken("samples-zero", lambda j: j.update(samples=0))
+    if os.path.isdir(d):
+        for name, text in files.items():
+            with open(os.path.join(d, name), "w") as f:
+                f.write(text)
     return c
 
 

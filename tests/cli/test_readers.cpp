@@ -2,9 +2,12 @@
 // input the fuzzers ever found crashing (fuzz/regressions/, replayed here).
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 #include "run.hpp"
 #include "support/options.hpp"
 #include "support/wrench_csv.hpp"
@@ -45,6 +48,56 @@ TEST_CASE("geometry TOML: d or r1 and r2, every key checked") {
   REQUIRE_THROWS_WITH(cli::parse_geometry_toml("mu = nan\nl = 2\nd = 8\nsp = 20\nsh = 21\n", "g"),
                       Contains("mu must be a finite number"));
   REQUIRE_THROWS_WITH(cli::parse_geometry_toml("[mu]\nl = 2\n", "g"), Contains("g:1: 'mu' must be a number"));
+}
+
+TEST_CASE("counts and seeds: one exact grammar (parse_whole), one range for sample counts") {
+  constexpr std::uint64_t kMax = ~std::uint64_t{0};
+  // By hand: each text's value, read without a double.
+  for (const auto& [text, value] : std::vector<std::pair<std::string, std::uint64_t>>{
+           {"0", 0}, {"-0", 0}, {"+0.0e5", 0}, {"0e99999999999999999999999", 0}, {"1e6", 1000000},
+           {"2.50e3", 2500}, {"1.", 1}, {".5e1", 5}, {"+7", 7}, {"1234500e-2", 12345},
+           {"9007199254740993", 9007199254740993ull},  // 2^53 + 1: not a double
+           {"1e19", 10000000000000000000ull}, {"18446744073709551615", kMax},
+           {"1.8446744073709551615e19", kMax}, {"000000000000000000000000042", 42}}) {
+    INFO(text);
+    CHECK(parse_whole(text, "--n", 0, kMax) == value);
+  }
+  // A value and the same digits with the point moved and an exponent to put it
+  // back (formatting, not parsing, makes the text): read back exactly.
+  std::uint64_t v = 0x9E3779B97F4A7C15ull;
+  for (int trial = 0; trial < 200; ++trial) {
+    v = v * 6364136223846793005ull + 1442695040888963407ull;  // Knuth's MMIX LCG
+    const std::string digits = std::to_string(v >> (trial % 64));
+    const std::size_t point = static_cast<std::size_t>(trial) % (digits.size() + 1);
+    const std::string text = digits.substr(0, point) + "." + digits.substr(point) + "0e" +
+                             std::to_string(digits.size() - point);
+    INFO(text);
+    CHECK(parse_whole(text, "--n", 0, kMax) == v >> (trial % 64));
+  }
+  // Refusals: one message each, the field named; the maximum the same for -1 and 2^64.
+  const std::string seed_range = "--seed must be a whole number from 0 to 18446744073709551615";
+  for (const char* bad : {"-1", "18446744073709551616", "1.5", "1e20", "1e-400", "inf", "-5e0",
+                          "1e99999999999999999999999"}) {
+    INFO(bad);
+    CHECK_THROWS_WITH(cli::parse_uint64(bad, "--seed"), Contains(seed_range + " (got '" + bad + "')"));
+  }
+  for (const char* bad : {"0x10", " 1", "1 ", "", "1e", "e5", "nan", "1_000", "--1"}) {
+    INFO(bad);
+    CHECK_THROWS_WITH(cli::parse_uint64(bad, "--seed"), Contains("--seed must be a number"));
+  }
+  // Sample counts: [1, 2^53] everywhere, a command's own cap below it.
+  CHECK(cli::parse_samples("9007199254740992", "--samples") == kMaxSamples);
+  CHECK_THROWS_WITH(cli::parse_samples("9007199254740993", "--samples"),
+                    Contains("--samples must be a whole number from 1 to 9007199254740992 (2^53) (got '9007199254740993')"));
+  CHECK_THROWS_WITH(cli::parse_samples("0", "--samples"), Contains("from 1 to"));
+  CHECK_THROWS_WITH(cli::parse_samples("1e6", "--samples", 2, 100000), Contains("from 2 to 100000"));
+  CHECK_THROWS_WITH(cli::parse_samples("1e20", "--samples", 1, kMax), Contains("from 1 to 9007199254740992 (2^53)"));
+  CHECK_NOTHROW(check_samples(kMaxSamples, "samples"));
+  CHECK_THROWS_WITH(check_samples(kMaxSamples + 1, "samples"),
+                    Contains("samples must be a whole number from 1 to 9007199254740992 (2^53) (got 9007199254740993)"));
+  CHECK_THROWS_WITH(check_samples(1, "states samples", 2, 10), Contains("from 2 to 10 (got 1)"));
+  CHECK(cli::parse_count("1e3", "--threads", 1, 1024) == 1000);
+  CHECK_THROWS_WITH(cli::parse_count("1e9", "--threads", 1, 1024), Contains("--threads must be a whole number from 1 to 1024"));
 }
 
 TEST_CASE("fuzzer regressions replay without crashing") {
