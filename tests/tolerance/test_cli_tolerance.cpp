@@ -240,7 +240,9 @@ TEST_CASE("tolerance: one range for every sample count, one grammar for counts a
   // 2^64 - 1000 samples ran none (an empty report, exit 0); the one range is [1, 2^53].
   refused(study.string() + " --samples 18446744073709550616",
           "--samples must be a whole number from 1 to 9007199254740992 (2^53) (got '18446744073709550616')");
-  refused(study.string() + " --samples 9007199254740993", "--samples must be a whole number from 1 to 9007199254740992");
+  // 2^53 + 1 (a shard of it, so that a build without the range ends: 2^21 samples).
+  refused(study.string() + " --samples 9007199254740993 --shard 0/4294967296",
+          "--samples must be a whole number from 1 to 9007199254740992");
   // --seed -1 and --seed 2^64 name the same maximum, 2^64 - 1.
   for (const char* seed : {"-1", "18446744073709551616", "1.5", "1e20"})
     refused(study.string() + " --seed " + seed, "--seed must be a whole number from 0 to 18446744073709551615");
