@@ -1,6 +1,6 @@
 // dualpeg classify — does a measured wrench (Fx, Fz, M) slide or jam?
 // The wrench is normalised to (X, Y) = (Fx/Fz, M/(r·Fz)) and placed in the
-// mode's jamming diagram (Whitney's reading, DESIGN.md): inside the slide
+// mode's jamming diagram (Whitney's reading, docs/design.md): inside the slide
 // region it slides, outside it jams, within --tol of an edge it is on the
 // boundary. The margin is the signed distance to the nearest edge, > 0 inside.
 #include <cerrno>
@@ -177,6 +177,9 @@ void add_classify(CLI::App& app) {
     if (!rows && out->count() > 0)
       throw InputError("--out is for --csv; with --wrench use --json FILE (or read stdout)");
     OutputPlan plan;
+    plan.add_input("--geometry", o->geometry.file);
+    plan.add_input("--csv", o->csv);
+    plan.add_input("--sensor", sensor->file);
     plan.add(rows ? "--out" : "--json", rows ? o->out : o->json);
     plan.check();
     const ResolvedParts parts = resolve_mode_and_parts(o->mode, o->geometry);
@@ -220,7 +223,7 @@ void add_classify(CLI::App& app) {
       if (parts.exact_wedging && wedge_g.mu == g.mu) j["wedging"]["contacts"] = "exact";
       write_output(o->json, j.dump(2) + "\n");
     }
-    if (o->json != "-")
+    if (!is_standard_output(o->json))
       std::cout << describe(v) << "; " << wedging_words(wedging, v.status == Status::Slide) << "\n";
   });
 }
