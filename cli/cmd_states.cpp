@@ -311,7 +311,7 @@ void add_states(CLI::App& app) {
   cmd->add_option_function<std::string>(
          "--samples",
          [o](const std::string& s) {
-           o->samples = static_cast<int>(parse_count(s, "--samples", kMinSweepSamples, kMaxSweepSamples));
+           o->samples = static_cast<int>(parse_samples(s, "--samples", kMinSweepSamples, kMaxSweepSamples));
          },
          fmt::format("number of depths of the sweep, {} to {} (default 200)", kMinSweepSamples,
                      kMaxSweepSamples))

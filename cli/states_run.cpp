@@ -26,9 +26,9 @@ StatesResult states_at(const Geometry& g, const Holes& h, double depth, std::opt
 }
 
 void require_sweep_samples(long samples, std::string_view what) {
+  // The one message of a count out of range (parse.hpp), as the command's --samples gives it.
   if (samples < kMinSweepSamples || samples > kMaxSweepSamples)
-    throw InputError(fmt::format("{} must be a whole number from {} to {} (got {})", what,
-                                 kMinSweepSamples, kMaxSweepSamples, samples));
+    throw whole_range_error(what, kMinSweepSamples, kMaxSweepSamples, std::to_string(samples));
 }
 
 nlohmann::json wedging_json(const StateWedging& w) {
