@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
 
 #include "support/json.hpp"
 

@@ -151,13 +151,32 @@ void check_samples(std::uint64_t n, std::string_view what, std::uint64_t lo, std
 std::string echo(std::string_view text, std::size_t max_chars) {
   std::string out;
   std::size_t shown = 0, i = 0;
-  for (; i < text.size() && shown < max_chars; ++i, ++shown) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x20 || c == 0x7f) out += fmt::format("\\x{:02x}", c);
-    else out += static_cast<char>(c);
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  for (; i < text.size() && shown < max_chars; ++shown) {
+    const unsigned char c = byte(i);
+    if (c < 0x80) {  // ASCII: C0 controls and DEL escaped
+      out += c < 0x20 || c == 0x7f ? fmt::format("\\x{:02x}", c) : std::string(1, static_cast<char>(c));
+      ++i;
+      continue;
+    }
+    // A well-formed UTF-8 sequence is kept, but the C1 controls U+0080–U+009F
+    // (0xC2 0x80–0x9F: CSI, OSC … to a terminal) are escaped; a byte that does
+    // not start a well-formed sequence (a lone 0x9B is CSI to an 8-bit
+    // terminal) is escaped as itself.
+    const std::size_t len = c >= 0xF0 && c <= 0xF4 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 && c < 0xE0 ? 2 : 0;
+    bool ok = len > 0 && i + len <= text.size();
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (byte(i + k) & 0xC0) == 0x80;
+    if (!ok) {
+      out += fmt::format("\\x{:02x}", c);
+      ++i;
+    } else if (c == 0xC2 && byte(i + 1) < 0xA0) {
+      out += fmt::format("\\u{:04x}", byte(i + 1));
+      i += 2;
+    } else {
+      out.append(text.substr(i, len));
+      i += len;
+    }
   }
-  // Do not cut inside a UTF-8 sequence: finish the character.
-  while (i < text.size() && (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80) out += text[i++];
   if (i < text.size()) out += fmt::format("…({} bytes)", text.size());
   return out;
 }

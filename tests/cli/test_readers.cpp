@@ -139,3 +139,20 @@ TEST_CASE("fuzzer regressions replay without crashing") {
     REQUIRE(replayed > 0);
   }
 }
+
+TEST_CASE("echo: every control character a terminal acts on is shown escaped") {
+  using dualpeg::echo;
+  // Hand-written expectations: C0 and DEL as \xNN; the C1 controls (U+009B CSI is
+  // 0xC2 0x9B in UTF-8) as \u009b; a lone 0x9B byte (CSI to an 8-bit terminal)
+  // and other bytes that are not well-formed UTF-8 as \xNN; other UTF-8 kept.
+  CHECK(echo("a\x1b[2Jb\x07") == "a\\x1b[2Jb\\x07");
+  CHECK(echo("x\x7fy") == "x\\x7fy");
+  CHECK(echo("\xc2\x9b" "31m") == "\\u009b31m");
+  CHECK(echo("\xc2\x85") == "\\u0085");
+  CHECK(echo("\x9b" "31m") == "\\x9b31m");
+  CHECK(echo("\xc0\xaf") == "\\xc0\\xaf");  // an overlong '/' is not UTF-8
+  CHECK(echo("\xe2\x82") == "\\xe2\\x82");  // a cut sequence
+  CHECK(echo("μ = 0.2, ✓, \xc2\xa0") == "μ = 0.2, ✓, \xc2\xa0");  // U+00A0 is printable
+  // Cut after max_chars characters, never inside one.
+  CHECK(echo("μμμμ", 2) == "μμ…(8 bytes)");
+}

@@ -75,8 +75,10 @@ void check_samples(std::uint64_t n, std::string_view what, std::uint64_t lo = 1,
 InputError whole_range_error(std::string_view what, std::uint64_t lo, std::uint64_t hi,
                              std::string_view got);
 
-// A user string made safe to quote in a one-line message: control characters
-// shown as \xNN, and cut to at most max_chars characters with "…(N bytes)".
+// A user string made safe to quote in a one-line message or a terminal: C0
+// controls and DEL shown as \xNN, the C1 controls U+0080–U+009F as \uNNNN, a
+// byte that is not well-formed UTF-8 as \xNN; cut to at most max_chars
+// characters (never inside one) with "…(N bytes)".
 std::string echo(std::string_view text, std::size_t max_chars = 40);
 
 }  // namespace dualpeg
