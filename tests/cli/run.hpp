@@ -42,9 +42,10 @@ inline const std::string kClosed = "<closed>";
 
 // Runs the command with an argument vector (no shell: the arguments may hold
 // any bytes). stdout goes to stdout_path when given (e.g. "/dev/full", or
-// kClosed), otherwise it is captured; stdin comes from stdin_path (default /dev/null).
+// kClosed), or to the open descriptor stdout_fd (a pipe, a file opened for
+// appending), otherwise it is captured; stdin comes from stdin_path (default /dev/null).
 inline Result run_argv(const std::vector<std::string>& args, const std::string& stdout_path = "",
-                       const std::string& stdin_path = "/dev/null") {
+                       const std::string& stdin_path = "/dev/null", int stdout_fd = -1) {
   const auto out_file = scratch_dir() / "argv-stdout.txt";
   const auto err_file = scratch_dir() / "argv-stderr.txt";
   std::vector<std::string> all = {DUALPEG_CLI};
@@ -56,7 +57,9 @@ inline Result run_argv(const std::vector<std::string>& args, const std::string& 
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, stdin_path.c_str(), O_RDONLY, 0);
   const std::string out = stdout_path.empty() ? out_file.string() : stdout_path;
-  if (stdout_path == kClosed)
+  if (stdout_fd >= 0)
+    posix_spawn_file_actions_adddup2(&fa, stdout_fd, 1);
+  else if (stdout_path == kClosed)
     posix_spawn_file_actions_addclose(&fa, 1);
   else
     posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -69,7 +72,7 @@ inline Result run_argv(const std::vector<std::string>& args, const std::string& 
   while (waitpid(pid, &raw, 0) < 0 && errno == EINTR) {
   }
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw),
-          stdout_path.empty() ? slurp(out_file) : "", slurp(err_file)};
+          stdout_path.empty() && stdout_fd < 0 ? slurp(out_file) : "", slurp(err_file)};
 }
 
 // Splits a command line written in a test into words, as a POSIX shell would for

@@ -33,25 +33,7 @@ std::string example(const std::string& path) { return std::string(DUALPEG_SOURCE
 // Runs the command with `out_fd` as its standard output (stdin /dev/null,
 // stderr captured); returns the status and stderr.
 cli_test::Result run_on_fd(const std::vector<std::string>& args, int out_fd) {
-  const auto err_file = cli_test::scratch_dir() / "outputs-stderr.txt";
-  std::vector<std::string> all = {DUALPEG_CLI};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&fa, out_fd, 1);
-  posix_spawn_file_actions_addopen(&fa, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, DUALPEG_CLI, &fa, nullptr, argv.data(), ::environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) return {-2, "", "spawn failed"};
-  int raw = 0;
-  while (waitpid(pid, &raw, 0) < 0 && errno == EINTR) {
-  }
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw), "", cli_test::slurp(err_file)};
+  return cli_test::run_argv(args, "", "/dev/null", out_fd);
 }
 
 // Standard output appended to `log` (a shell's >> log).

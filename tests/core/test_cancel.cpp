@@ -5,6 +5,8 @@
 // stop asked at the first poll ends them (before, they ran to the end).
 #include <catch2/catch.hpp>
 
+#include "../common/worked_insertion.hpp"
+
 #include <numbers>
 #include <thread>
 
@@ -38,24 +40,22 @@ TEST_CASE("a worker that joins a scope reads its flag, never its check", "[cance
     return true;
   });
   CancelState* state = CancelScope::current();
-  bool worker_before = false, worker_after = false;
-  std::thread([&] {
-    const CancelJoin join(state);
-    try {
-      poll_cancel();
-    } catch (const Cancelled&) {
-      worker_before = true;
-    }
-  }).join();
+  // Whether a worker joined to the scope is told to stop when it polls.
+  const auto worker_stops = [&] {
+    bool stopped = false;
+    std::thread([&] {
+      const CancelJoin join(state);
+      try {
+        poll_cancel();
+      } catch (const Cancelled&) {
+        stopped = true;
+      }
+    }).join();
+    return stopped;
+  };
+  const bool worker_before = worker_stops();
   REQUIRE_THROWS_AS(poll_cancel(), Cancelled);  // the owner asks and stops
-  std::thread([&] {
-    const CancelJoin join(state);
-    try {
-      poll_cancel();
-    } catch (const Cancelled&) {
-      worker_after = true;
-    }
-  }).join();
+  const bool worker_after = worker_stops();
   CHECK_FALSE(worker_before);  // nothing asked yet: the worker does not ask itself
   CHECK(worker_after);
   CHECK_FALSE(checked_elsewhere);
@@ -63,15 +63,7 @@ TEST_CASE("a worker that joins a scope reads its flag, never its check", "[cance
 
 TEST_CASE("the long loops of lib stop at a cancellation", "[cancel]") {
   const CancelScope scope([] { return true; });
-  InsertionProblem p;
-  p.g = default_geometry(Mode::TwoPointInner);
-  p.holes = {5.025, 5.025};
-  p.chamfer = {0.5, std::numbers::pi / 4};
-  p.compliance = {10, 1e4, 50};
-  p.error = {0.3, 0.002};
-  p.depth_max = 12;
-  p.steps = 240;
-  CHECK_THROWS_AS(insert(p), Cancelled);
+  CHECK_THROWS_AS(insert(dualpeg::test::worked_insertion()), Cancelled);
 
   const EnvelopeProblem e(Mode::ThreePointOuter, default_geometry(Mode::ThreePointOuter),
                           ParameterBox{Range{0.5, 3}, std::nullopt, Range{0.1, 0.3}});

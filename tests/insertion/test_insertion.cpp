@@ -5,6 +5,8 @@
 // and the states helper's largest tilt (states.hpp, a different algorithm).
 #include <catch2/catch.hpp>
 
+#include "../common/worked_insertion.hpp"
+
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -20,19 +22,8 @@ using namespace dualpeg;
 
 namespace {
 
-// 10 mm pegs on a 30 mm pitch, holes 30.02 apart (the bundled two-point-inner
-// geometry), μ = 0.2, holes 10.05 mm.
-InsertionProblem dual_problem() {
-  InsertionProblem p;
-  p.g = default_geometry(Mode::TwoPointInner);
-  p.holes = {5.025, 5.025};
-  p.chamfer = {0.5, std::numbers::pi / 4};
-  p.compliance = {10, 1e4, 50};
-  p.error = {0.3, 0.002};
-  p.depth_max = 12;
-  p.steps = 240;
-  return p;
-}
+// The README's worked example (tests/common/worked_insertion.hpp).
+InsertionProblem dual_problem() { return dualpeg::test::worked_insertion(); }
 
 // A single peg through the same code: the right hole is so large (R2 = 8 for
 // a 5 mm peg) that the right peg never touches; the left peg (d = 10, D = 10.1)
