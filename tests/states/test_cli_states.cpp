@@ -172,7 +172,14 @@ TEST_CASE("states --depth-range streams: memory does not grow with --samples", "
   const auto dir = std::filesystem::temp_directory_path() / "dualpeg_states_cli";
   std::filesystem::create_directories(dir);
   const auto json = (dir / "stream.json").string(), csv = (dir / "stream.csv").string();
+  // Under AddressSanitizer the command maps terabytes of shadow memory, which
+  // no data limit admits: there the sweep runs unlimited (the output checks
+  // below still hold) and the release build checks the memory.
+#if defined(__SANITIZE_ADDRESS__)
+  const rlim_t heap = RLIM_INFINITY;
+#else
   const rlim_t heap = rlim_t{48} << 20;
+#endif
   REQUIRE(run_with_memory_limit({"states", "--D", "10.05", "--depth-range", "0.5:12", "--samples",
                                  "10000", "--json", json, "--csv", csv},
                                 heap) == 0);
