@@ -38,7 +38,7 @@ void report(benchmark::State& state, const dualpeg::InsertionResult& r) {
 // range(0): depth steps; range(1): 1 = Ipopt at every step (always_ipopt).
 void BM_Insert(benchmark::State& state) {
   const auto p = problem(static_cast<int>(state.range(0)));
-  const dualpeg::InsertionOptions o{state.range(1) == 1};
+  const dualpeg::InsertionOptions o{state.range(1) == 1, 500, dualpeg::StepSolver::Ipopt};
   dualpeg::InsertionResult r;
   for (auto _ : state) {
     r = dualpeg::insert(p, o);

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <numbers>
+#include <optional>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
@@ -26,8 +27,32 @@ struct InsertOptions {
   GeometryOptions geometry;
   std::string chamfer = "0", compliance, error = "0,0", depth_max, steps = "200";
   std::string json, csv, svg, png;
+  std::string solver_name = "active-set";
+  bool solver_name_given = false;
+  bool ipopt_every_step = false;
+  std::optional<int> ipopt_max_iterations;
   InsertionOptions solver;
 };
+
+// --solver and the flags that belong to one solver; a flag that would be
+// ignored is refused, naming it.
+InsertionOptions solver_from(const InsertOptions& o) {
+  InsertionOptions opt = o.solver;
+  opt.solver = parse_step_solver(o.solver_name, "--solver");
+  if (o.ipopt_every_step) {
+    if (opt.solver != StepSolver::Ipopt && o.solver_name_given)
+      throw InputError("--ipopt-every-step runs Ipopt: it cannot go with --solver active-set "
+                       "(use --minimise-every-step)");
+    opt.solver = StepSolver::Ipopt;
+    opt.always_stage1 = true;
+  }
+  if (o.ipopt_max_iterations) {
+    if (opt.solver != StepSolver::Ipopt)
+      throw InputError("--ipopt-max-iterations sets Ipopt's limit: it needs --solver ipopt");
+    opt.ipopt_max_iterations = *o.ipopt_max_iterations;
+  }
+  return opt;
+}
 
 InsertionProblem problem_from(const InsertOptions& o) {
   InsertionProblem p;
@@ -190,14 +215,24 @@ void add_insert(CLI::App& app) {
       ->type_name("L")
       ->required();
   cmd->add_option("--steps", o->steps, "number of depth steps (default 200)")->type_name("N");
-  cmd->add_flag("--ipopt-every-step", o->solver.always_ipopt,
-               "run Ipopt at every step (default: only when the continuation's checks fail)");
+  cmd->add_option_function<std::string>(
+         "--solver",
+         [o](const std::string& s) {
+           o->solver_name = s;
+           o->solver_name_given = true;
+         },
+         "the step minimiser: active-set (default: dense SQP, exact derivatives) or ipopt")
+      ->type_name("active-set|ipopt");
+  cmd->add_flag("--minimise-every-step", o->solver.always_stage1,
+               "run the step minimiser at every step (default: only when the continuation's checks fail)");
+  cmd->add_flag("--ipopt-every-step", o->ipopt_every_step, "--solver ipopt --minimise-every-step");
   cmd->add_option_function<std::string>(
          "--ipopt-max-iterations",
          [o](const std::string& s) {
-           o->solver.ipopt_max_iterations = static_cast<int>(parse_count(s, "--ipopt-max-iterations", 0, 1000000));
+           o->ipopt_max_iterations = static_cast<int>(parse_count(s, "--ipopt-max-iterations", 0, 1000000));
          },
-         "iteration limit of each Ipopt solve, 0 to 1000000 (default 500); hitting it is a solver failure (exit 3)")
+         "with --solver ipopt: iteration limit of each Ipopt solve, 0 to 1000000 (default 500); hitting it "
+         "is a solver failure (exit 3)")
       ->type_name("N");
   cmd->add_option("--json", o->json, "write steps and summary as JSON (- for stdout)")->type_name("FILE|-");
   cmd->add_option("--csv", o->csv, "write one line per step")->type_name("FILE");
@@ -212,7 +247,7 @@ void add_insert(CLI::App& app) {
     plan.add_plot_set("--png", o->png, PlotFormat::Png, {kDiagramSuffix});
     plan.check();
     const InsertionProblem p = problem_from(*o);
-    const InsertionResult r = insert(p, o->solver);
+    const InsertionResult r = insert(p, solver_from(*o));
     for (const auto& [path, format] : {std::pair{o->svg, PlotFormat::Svg}, std::pair{o->png, PlotFormat::Png}})
       if (!path.empty()) {
         plot_forces(p, r, path, format);

@@ -37,6 +37,7 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
         {"ratios", {{"k", number(s.ratios.k)}, {"q", number(s.ratios.q)}}},
         {"support_depth", s.support_depth},
         {"sliding", s.sliding},
+        {"stage1", s.stage1},
         {"ipopt", s.ipopt},
         {"balance_residual", s.balance_residual},
         {"min_gap", number(s.min_gap)}};
@@ -49,6 +50,7 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                             {"peak_fz", r.peak_fz},
                             {"phases", phases},
                             {"reason", r.reason},
+                            {"stage1_solves", r.stats.stage1_solves},
                             {"ipopt_solves", r.stats.ipopt_solves},
                             {"reversed_slips", r.stats.reversed_slips}};
   nlohmann::json input = {

@@ -1,5 +1,6 @@
-// The quasi-static insertion of insertion.hpp: Ipopt names the active set,
-// Newton solves the exact frictional equilibrium on it, every step is checked.
+// The quasi-static insertion of insertion.hpp: stage 1 (the active-set SQP of
+// insertion_step.hpp, or Ipopt) names the active set, Newton solves the exact
+// frictional equilibrium on it, every step is checked.
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
@@ -18,6 +19,8 @@
 #include "dualpeg/contacts.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/insertion_step.hpp"
+#include "dualpeg/parse.hpp"
 #include "dualpeg/wedging.hpp"
 
 namespace dualpeg {
@@ -343,10 +346,37 @@ SubsetSearch search_subsets(const Model& m, SiteSet candidates, SiteSet referenc
 }
 
 // ---------------------------------------------------------------------------
-// Stage 1: Ipopt on the energy with the friction work frozen.
+// Stage 1: the energy with the friction work frozen, minimised.
 struct FrozenFriction {
   Eigen::Vector2d p_P;  // the material point of the pegs at the contact (P)
   Eigen::Vector2d force;  // μ·N̂·t̂ in H
+};
+struct FrozenFrictionSet {  // fixed capacity: no allocation a step
+  std::array<FrozenFriction, kSites> item{};
+  std::size_t size = 0;
+};
+static_assert(kSites <= static_cast<std::size_t>(kMaxStepSites));
+
+FrozenFrictionSet frozen_friction(const Model& m, const Solution& prev) {
+  FrozenFrictionSet out;
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (!prev.active.contains(kAllSites[i]) || prev.normal[i] <= 0) continue;
+    const SiteState st = m.site(prev.q, i, prev.kinds[i]);
+    const Eigen::Vector2d n = normal_in_hole_frame(m.pose(prev.q), st);
+    out.item[out.size++] = {st.p_OC, m.p.g.mu * prev.normal[i] * friction_direction(n)};
+  }
+  return out;
+}
+
+// A stage-1 solver: from `start` (the previous step `prev` moved down with
+// the support), the minimum on the branches `kinds`; its pose and
+// multipliers (the normal forces) in q and normal. False when it fails.
+class StageOne {
+ public:
+  virtual ~StageOne() = default;
+  virtual bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) = 0;
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  std::array<double, kSites> normal{};
 };
 
 class StepNLP : public Ipopt::TNLP {
@@ -356,14 +386,15 @@ class StepNLP : public Ipopt::TNLP {
   // TNLP with the same structure): every site has a gap row; an Open site's
   // row is the constant 1 (no contact possible) with a zero Jacobian row.
   explicit StepNLP(const Model& m) : m_(m) {}
+  const Model& model() const { return m_; }
   // The step to solve: branches, the support depth, the start pose and the
   // friction frozen at the previous step.
   void set_step(const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
-                std::vector<FrozenFriction> friction) {
+                const FrozenFrictionSet& friction) {
     kinds_ = kinds;
     z_s_ = z_s;
     start_ = start;
-    friction_ = std::move(friction);
+    friction_ = friction;
     finished = false;
   }
   // Ipopt's variables u are the spring deflections scaled to unit energy,
@@ -416,7 +447,8 @@ class StepNLP : public Ipopt::TNLP {
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
     const Eigen::Vector3d qq = q_of(x);
     f = 0.5 * (x[0] * x[0] + x[1] * x[1]);
-    for (const auto& fr : friction_) f -= fr.force.dot(to_hole_frame(m_.pose(qq), fr.p_P));
+    for (std::size_t j = 0; j < friction_.size; ++j)
+      f -= friction_.item[j].force.dot(to_hole_frame(m_.pose(qq), friction_.item[j].p_P));
     f /= energy_scale();
     return true;
   }
@@ -424,7 +456,8 @@ class StepNLP : public Ipopt::TNLP {
     const Eigen::Vector3d qq = q_of(x);
     const double c = std::cos(qq[1]), s = std::sin(qq[1]);
     Eigen::Vector3d grad = Eigen::Vector3d::Zero();  // of the friction work, in q
-    for (const auto& fr : friction_) {
+    for (std::size_t j = 0; j < friction_.size; ++j) {
+      const FrozenFriction& fr = friction_.item[j];
       // ∂p_H/∂(x0, θ, l) for p_H = (x0 + c·px + s·pz, l − s·px + c·pz).
       const Eigen::Vector2d dth_p(-s * fr.p_P.x() + c * fr.p_P.y(), -c * fr.p_P.x() - s * fr.p_P.y());
       grad -= Eigen::Vector3d(fr.force.x(), fr.force.dot(dth_p), fr.force.y());
@@ -503,10 +536,10 @@ class StepNLP : public Ipopt::TNLP {
   Kinds kinds_{};
   double z_s_ = 0;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
-  std::vector<FrozenFriction> friction_;
+  FrozenFrictionSet friction_;
 };
 
-class IpoptStage {
+class IpoptStage final : public StageOne {
  public:
   IpoptStage(const Model& m, int max_iterations, InsertionStats& stats)
       : nlp_(new StepNLP(m)), stats_(stats) {
@@ -532,25 +565,75 @@ class IpoptStage {
       throw SolverError("Ipopt could not be initialised");
     stats_.setup_seconds += seconds_since(t0);
   }
-  // Solves one step (StepNLP::set_step); the answer is in nlp(). False when
-  // Ipopt fails. The first solve builds Ipopt's algorithm objects, the later
-  // ones reuse them (ReOptimizeTNLP: same TNLP, same structure).
-  bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start,
-             std::vector<FrozenFriction> friction) {
-    nlp_->set_step(kinds, z_s, start, std::move(friction));
+  // Solves one step (StepNLP::set_step). The first solve builds Ipopt's
+  // algorithm objects, the later ones reuse them (ReOptimizeTNLP: same TNLP,
+  // same structure).
+  bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) override {
+    nlp_->set_step(kinds, z_s, start, frozen_friction(nlp_->model(), prev));
     const auto t0 = std::chrono::steady_clock::now();
     const auto status = stats_.ipopt_solves == 0 ? app_->OptimizeTNLP(nlp_) : app_->ReOptimizeTNLP(nlp_);
     stats_.ipopt_seconds += seconds_since(t0);
     ++stats_.ipopt_solves;
+    ++stats_.stage1_solves;
     if (auto st = app_->Statistics(); IsValid(st)) stats_.ipopt_iterations += st->IterationCount();
+    q = nlp_->q;
+    normal = nlp_->normal;
     return nlp_->finished && (status == Ipopt::Solve_Succeeded ||
                               status == Ipopt::Solved_To_Acceptable_Level);
   }
-  const StepNLP& nlp() const { return *nlp_; }
 
  private:
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   Ipopt::SmartPtr<StepNLP> nlp_;
+  InsertionStats& stats_;
+};
+
+// The same minimum by the active-set SQP of insertion_step.hpp (l eliminated:
+// the axial constraint is linear in l), warm-started from the previous step's
+// active set and normal forces.
+class ActiveSetStage final : public StageOne {
+ public:
+  ActiveSetStage(const Model& m, InsertionStats& stats) : m_(m), stats_(stats) {}
+  bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) override {
+    const InsertionProblem& p = m_.p;
+    const double lc = p.compliance.lc;
+    StepProblem sp;
+    sp.kx = p.compliance.kx;
+    sp.ktheta = p.compliance.ktheta;
+    sp.eps0 = p.error.eps0;
+    sp.theta0 = p.error.theta0;
+    sp.z_s = z_s;
+    sp.length_scale = m_.length_scale + lc;
+    sp.force_scale = m_.force_scale;
+    StepStart s0;
+    s0.deflection = m_.deflection_of(start);
+    const Pose pose = m_.pose(start);
+    for (std::size_t i = 0; i < kSites; ++i) {
+      if (kinds[i] == ChamferKind::Open) continue;
+      const auto k = static_cast<std::size_t>(sp.contacts++);
+      sp.contact[k] = step_contact(pose, m_.site(start, i, kinds[i]), kinds[i], lc, static_cast<int>(i));
+      if (prev.active.contains(kAllSites[i])) {
+        s0.active |= 1u << k;
+        s0.normal[k] = prev.normal[i];
+      }
+    }
+    const FrozenFrictionSet fr = frozen_friction(m_, prev);
+    for (std::size_t j = 0; j < fr.size; ++j)
+      sp.friction[static_cast<std::size_t>(sp.frozen++)] = {fr.item[j].p_P + Eigen::Vector2d(0, lc), fr.item[j].force};
+    const StepAnswer a = solve_step_problem(sp, s0);
+    ++stats_.stage1_solves;
+    stats_.sqp_iterations += a.iterations;
+    if (!a.ok) return false;
+    const double th = p.error.theta0 + a.deflection.y();
+    q = m_.pose_of(a.deflection, z_s + lc * std::cos(th));
+    normal.fill(0);
+    for (int k = 0; k < sp.contacts; ++k)
+      normal[static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site)] = a.normal[static_cast<std::size_t>(k)];
+    return true;
+  }
+
+ private:
+  const Model& m_;
   InsertionStats& stats_;
 };
 
@@ -560,6 +643,7 @@ struct StepResult {
   bool sliding = false;
   Solution sol;     // sliding: the checked equilibrium; not sliding: the stuck pose
   SiteSet touching; // not sliding: the contacts that hold
+  bool stage1 = false;
   bool ipopt = false;
 };
 
@@ -590,17 +674,6 @@ Eigen::Vector3d project_onto_contacts(const Model& m, SiteSet touching, const Ki
     q += jac.completeOrthogonalDecomposition().solve(-c);
   }
   return q;
-}
-
-std::vector<FrozenFriction> frozen_friction(const Model& m, const Solution& prev) {
-  std::vector<FrozenFriction> out;
-  for (std::size_t i = 0; i < kSites; ++i) {
-    if (!prev.active.contains(kAllSites[i]) || prev.normal[i] <= 0) continue;
-    const SiteState st = m.site(prev.q, i, prev.kinds[i]);
-    const Eigen::Vector2d n = normal_in_hole_frame(m.pose(prev.q), st);
-    out.push_back({st.p_OC, m.p.g.mu * prev.normal[i] * friction_direction(n)});
-  }
-  return out;
 }
 
 // The continuation without Ipopt: the free pose while nothing touches, else
@@ -636,12 +709,12 @@ std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const
   return continue_without_ipopt(m, z_s, *mid, stats, halvings - 1);
 }
 
-StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptStage& ipopt,
+StepResult solve_step(const Model& m, double z_s, const Solution& prev, StageOne& stage1,
                       const InsertionOptions& opt, InsertionStats& stats) {
   StepResult res;
   Solution start = prev;
   start.q[2] += z_s - m.support_point(prev.q).y();  // move down with the support
-  if (!opt.always_ipopt) {
+  if (!opt.always_stage1) {
     if (auto sol = continue_without_ipopt(m, z_s, prev, stats, 3)) {
       res.sliding = true;
       res.sol = *sol;
@@ -649,16 +722,18 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, IpoptSta
     }
   }
   // Stage 1.
-  res.ipopt = true;
-  // Ipopt measures each gap on the branch of its start pose; when its answer
+  res.stage1 = true;
+  res.ipopt = opt.solver == StepSolver::Ipopt;
+  // Stage 1 measures each gap on the branch of its start pose; when its answer
   // lies on other branches (a corner passed a chamfer's lower edge within the
   // step), it is solved again from that answer on the answer's branches.
   Kinds kinds = m.kinds_at(start.q);
   Eigen::Vector3d from = start.q;
-  const StepNLP& nlp = ipopt.nlp();
+  const StageOne& nlp = stage1;
   for (int round = 0; round < 4; ++round) {
-    if (!ipopt.solve(kinds, z_s, from, frozen_friction(m, prev)))
-      throw SolverError(fmt::format("Ipopt did not converge at depth {:.6g}", start.q[2]));
+    if (!stage1.solve(kinds, z_s, from, prev))
+      throw SolverError(fmt::format("{} did not converge at depth {:.6g}",
+                                    res.ipopt ? "Ipopt" : "the active-set step solver", start.q[2]));
     const Kinds now = m.kinds_at(nlp.q);
     if (now == kinds) break;
     kinds = now;
@@ -778,6 +853,14 @@ ForceRatios force_ratios(const InsertionStep& s) {
   return kq;
 }
 
+std::string_view step_solver_name(StepSolver s) { return s == StepSolver::Ipopt ? "ipopt" : "active-set"; }
+
+StepSolver parse_step_solver(std::string_view name, std::string_view field) {
+  if (name == "active-set") return StepSolver::ActiveSet;
+  if (name == "ipopt") return StepSolver::Ipopt;
+  throw InputError(fmt::format("{} must be active-set or ipopt (got '{}')", field, echo(name)));
+}
+
 std::string_view outcome_name(InsertionOutcome o) {
   switch (o) {
     case InsertionOutcome::Inserted: return "inserted";
@@ -832,7 +915,14 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   InsertionResult out;
   if (opt.ipopt_max_iterations < 0)
     throw InputError(fmt::format("the Ipopt iteration limit must be >= 0 (got {})", opt.ipopt_max_iterations));
-  IpoptStage ipopt(m, opt.ipopt_max_iterations, out.stats);
+  // Stage 1's solver for the run (Ipopt's application is built only when asked for).
+  std::optional<IpoptStage> ipopt;
+  std::optional<ActiveSetStage> active_set;
+  if (opt.solver == StepSolver::Ipopt)
+    ipopt.emplace(m, opt.ipopt_max_iterations, out.stats);
+  else
+    active_set.emplace(m, out.stats);
+  StageOne& stage1 = ipopt ? static_cast<StageOne&>(*ipopt) : *active_set;
   // The nominal tip depth of the first record: the top surface with a chamfer,
   // just below the sharp edges without one (tilted tips all in their holes).
   const double start =
@@ -849,9 +939,10 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
     poll_cancel();
     const double nominal = start + (p.depth_max - start) * k / p.steps;
     const double z_s = nominal - lc * std::cos(th0);
-    const StepResult sr = solve_step(m, z_s, prev, ipopt, opt, out.stats);
+    const StepResult sr = solve_step(m, z_s, prev, stage1, opt, out.stats);
     InsertionStep st;
     st.support_depth = nominal;
+    st.stage1 = sr.stage1;
     st.ipopt = sr.ipopt;
     st.sliding = sr.sliding;
     st.pose = m.pose(sr.sol.q);

@@ -203,20 +203,25 @@ TEST_CASE("dual pegs with a chamfer: checked at every step, centre far above giv
   CHECK(b.stats.reversed_slips == 0);
 }
 
-TEST_CASE("continuation and Ipopt at every step reach the same equilibria", "[insertion]") {
+TEST_CASE("continuation and the step minimiser (either solver) at every step reach the same equilibria",
+          "[insertion]") {
   InsertionProblem p = dual_problem();
   p.steps = 60;
-  const InsertionResult a = insert(p);
-  const InsertionResult b = insert(p, InsertionOptions{true});
+  for (const StepSolver solver : {StepSolver::ActiveSet, StepSolver::Ipopt}) {
+  INFO(step_solver_name(solver));
+  const InsertionResult a = insert(p, {false, 500, solver});
+  const InsertionResult b = insert(p, {true, 500, solver});
   REQUIRE(a.steps.size() == b.steps.size());
-  CHECK(b.stats.ipopt_solves >= static_cast<int>(b.steps.size()) - 1);
-  CHECK(a.stats.ipopt_solves < b.stats.ipopt_solves);
+  CHECK(b.stats.stage1_solves >= static_cast<int>(b.steps.size()) - 1);
+  CHECK(a.stats.stage1_solves < b.stats.stage1_solves);
+  CHECK(b.stats.ipopt_solves == (solver == StepSolver::Ipopt ? b.stats.stage1_solves : 0));
   for (std::size_t i = 0; i < a.steps.size(); ++i) {
     INFO("step " << i);
     CHECK(a.steps[i].active == b.steps[i].active);
     CHECK(a.steps[i].pose.x0 == Approx(b.steps[i].pose.x0).margin(1e-10));
     CHECK(a.steps[i].pose.theta == Approx(b.steps[i].pose.theta).margin(1e-12));
     CHECK(a.steps[i].wrench[1] == Approx(b.steps[i].wrench[1]).margin(1e-8));
+  }
   }
 }
 
@@ -232,7 +237,7 @@ TEST_CASE("Ipopt at every step from a tilted start with the centre at the tips: 
   p.error = {-0.3, 0.002};
   p.steps = 60;
   const InsertionResult a = insert(p);
-  const InsertionResult b = insert(p, InsertionOptions{true});
+  const InsertionResult b = insert(p, {true, 500, StepSolver::Ipopt});
   check_every_step(p, b);
   REQUIRE(b.steps.size() >= 2);
   REQUIRE(b.steps[0].active.empty());
@@ -478,7 +483,8 @@ TEST_CASE("dualpeg insert: JSON contract on a clean stdout, bad input exit 2", "
 TEST_CASE("dualpeg insert: an Ipopt iteration limit hit is exit 3 naming the depth where it failed",
           "[insertion][cli]") {
   const std::string base =
-      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 10 --steps 50";
+      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 10 --steps 50 "
+      "--solver ipopt";
   // The run without a limit, and the first step at which it needed Ipopt.
   const auto ok = cli_test::run(base + " --json -");
   REQUIRE(ok.status == 0);

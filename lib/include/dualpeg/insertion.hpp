@@ -29,12 +29,15 @@
 //   • At each step the pose is the equilibrium: support wrench + contact
 //     forces = 0 (3 rows at O), every gap ≥ 0, the touching gaps = 0, and the
 //     axial constraint. It is found in two stages:
-//       1. Ipopt minimises the elastic energy plus the friction work,
+//       1. A minimiser (InsertionOptions::solver: the active-set SQP of
+//          insertion_step.hpp, or Ipopt) finds the least elastic energy plus
+//          the friction work,
 //            ½Kx·(S_x − ε0)² + ½Kθ·(θ − θ0)² − Σ μ·N̂_i·t̂_i·p_i(q),
 //          over q = (x0, θ, l) subject to gap_i(q) ≥ 0 and S_z(q) = z_S, with
 //          the friction forces N̂_i, t̂_i frozen at the previous step (the
-//          incremental form of frictional contact); its multipliers are the
-//          normal forces. It names the touching sites (the active set).
+//          incremental form of frictional contact), from the previous pose
+//          moved down with the support; its multipliers are the normal
+//          forces. It names the touching sites (the active set).
 //       2. The exact equilibrium on that active set — (3 + k + 1) equations in
 //          the spring deflections (S_x − ε0, θ − θ0), l, the k normal forces
 //          and F_z, friction at its limit with the normal forces of the
@@ -42,17 +45,17 @@
 //          N_i ≥ 0, every gap ≥ −2.5e-14·(Sh + R1 + R2) (−1e-12 for the
 //          bundled parts), the balance residual ≤ 1e-10 relative
 //          (|Σ wrench| / Σ |wrench|, moments divided by r), the sites on the
-//          branch their pose puts them on (chamfer.hpp). When Ipopt's set is
+//          branch their pose puts them on (chamfer.hpp). When stage 1's set is
 //          not consistent, a primal active-set search follows (add the most
 //          penetrating site, drop the most negative normal force), then every
-//          subset of the sites Ipopt left within 1e-4 of touching. Stage 1 is
+//          subset of the sites stage 1 left within 1e-4 of touching. Stage 1 is
 //          skipped while the previous step's active set, or the primal search
 //          started from it, ends on an equilibrium that passes the checks
 //          (Newton from the previous step; when it does not, the step is
 //          halved up to three times, the intermediate poses not recorded);
-//          InsertionOptions::always_ipopt
-//          turns that off. The one Ipopt application and problem object of a
-//          run is reused from step to step (ReOptimizeTNLP).
+//          InsertionOptions::always_stage1
+//          turns that off. With Ipopt, the one Ipopt application and problem
+//          object of a run is reused from step to step (ReOptimizeTNLP).
 //   • No sliding equilibrium at a step: every consistent active set needs
 //     F_z < 0 (pulling) or a negative normal force. Then the touching contacts
 //     are tested for wedging (a self-balanced force set inside their friction
@@ -116,11 +119,19 @@ struct InsertionProblem {
 // within W of the offsets that fit untilted).
 void validate(const InsertionProblem& p);
 
+// Stage 1's solver: the dense active-set SQP of insertion_step.hpp (no Ipopt
+// in the run: thread-safe, no heap allocation a step) or Ipopt (StepNLP).
+enum class StepSolver { ActiveSet, Ipopt };
+std::string_view step_solver_name(StepSolver s);  // "active-set", "ipopt"
+// Throws InputError naming `field` for any other name.
+StepSolver parse_step_solver(std::string_view name, std::string_view field);
+
 struct InsertionOptions {
-  bool always_ipopt = false;  // stage 1 at every step (benchmarks, checks)
+  bool always_stage1 = false;  // stage 1 at every step (benchmarks, checks)
   // Ipopt's iteration limit (max_iter) of each stage-1 solve, ≥ 0. A solve
   // that stops on it is a failure: insert() throws SolverError naming the depth.
   int ipopt_max_iterations = 500;
+  StepSolver solver = StepSolver::ActiveSet;
 };
 
 // One touching site's forces on the pegs.
@@ -150,7 +161,8 @@ struct InsertionStep {
   double balance_residual = 0;                       // relative (see file comment)
   double min_gap = 0;                                // smallest gap of all sites
   bool sliding = true;                               // false on the final jam/wedge step
-  bool ipopt = false;                                // stage 1 ran at this step
+  bool stage1 = false;                               // stage 1 ran at this step
+  bool ipopt = false;                                // ... and it was Ipopt
 };
 
 enum class InsertionOutcome { Inserted, Jammed, Wedged };
@@ -162,15 +174,17 @@ struct Phase {
 };
 
 struct InsertionStats {
+  int stage1_solves = 0;       // stage-1 solves, either solver
+  long sqp_iterations = 0;     // the active-set solver's SQP iterations, summed
   int ipopt_solves = 0;
   long ipopt_iterations = 0;   // Ipopt iterations, summed over the solves
   double ipopt_seconds = 0;    // inside OptimizeTNLP (first solve) / ReOptimizeTNLP (later ones)
   double setup_seconds = 0;    // IpoptApplication creation and Initialize
   int newton_solves = 0;
   int searched_steps = 0;      // steps (and half steps) settled by the primal active-set search from the
-                               // previous step's set, without Ipopt
+                               // previous step's set, without stage 1
   int halved_steps = 0;        // step halvings of that continuation (intermediate poses
-                               // solved, not recorded) that avoided Ipopt
+                               // solved, not recorded) that avoided stage 1
   int reversed_slips = 0;      // contact-steps whose slip was against the assumed sense
 };
 
