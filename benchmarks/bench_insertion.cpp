@@ -1,8 +1,10 @@
 // Quasi-static insertion (insertion.hpp): a 1000-step run warm-started
-// (continuation, Ipopt only when the active set changes) and with Ipopt at
-// every step, and how Ipopt's time splits between set-up and its solves.
-// Target (issue 13): 1000 steps <= 100 ms warm-started. And `design` over a
-// 5 x 5 error box (the check grid; the solvers work on its corners) <= 10 s.
+// (continuation, stage 1 only when the active set changes) and with stage 1
+// at every step, by the active-set step solver and by Ipopt, and how Ipopt's
+// time splits between set-up and its solves. Targets: 1000 steps <= 100 ms
+// warm-started (issue 13), <= 2 ms with the new step solver (issue 22). And
+// `design` over a 5 x 5 error box (the check grid; the solvers work on its
+// corners) <= 10 s.
 #include <benchmark/benchmark.h>
 
 #include <fmt/format.h>
@@ -26,6 +28,8 @@ dualpeg::InsertionProblem problem(int steps) {
 }
 
 void report(benchmark::State& state, const dualpeg::InsertionResult& r) {
+  state.counters["stage1_solves"] = r.stats.stage1_solves;
+  state.counters["sqp_iterations"] = static_cast<double>(r.stats.sqp_iterations);
   state.counters["ipopt_solves"] = r.stats.ipopt_solves;
   state.counters["ipopt_setup_ms"] = 1e3 * r.stats.setup_seconds;
   state.counters["ipopt_solve_ms"] = 1e3 * r.stats.ipopt_seconds;
@@ -35,10 +39,13 @@ void report(benchmark::State& state, const dualpeg::InsertionResult& r) {
   state.counters["ipopt_iterations"] = static_cast<double>(r.stats.ipopt_iterations);
 }
 
-// range(0): depth steps; range(1): 1 = Ipopt at every step (always_ipopt).
+// range(0): depth steps; range(1): 1 = the step minimiser at every step
+// (always_stage1); range(2): 0 = the active-set solver, 1 = Ipopt. The README
+// worked example, both solvers side by side in one run (issue 22).
 void BM_Insert(benchmark::State& state) {
   const auto p = problem(static_cast<int>(state.range(0)));
-  const dualpeg::InsertionOptions o{state.range(1) == 1, 500, dualpeg::StepSolver::Ipopt};
+  const dualpeg::InsertionOptions o{state.range(1) == 1, 500,
+                                    state.range(2) == 0 ? dualpeg::StepSolver::ActiveSet : dualpeg::StepSolver::Ipopt};
   dualpeg::InsertionResult r;
   for (auto _ : state) {
     r = dualpeg::insert(p, o);
@@ -46,7 +53,14 @@ void BM_Insert(benchmark::State& state) {
   }
   report(state, r);
 }
-BENCHMARK(BM_Insert)->ArgNames({"steps", "ipopt_every_step"})->Args({1000, 0})->Args({100, 0})->Args({1000, 1})
+BENCHMARK(BM_Insert)
+    ->ArgNames({"steps", "every_step", "ipopt"})
+    ->Args({1000, 0, 0})
+    ->Args({1000, 0, 1})
+    ->Args({100, 0, 0})
+    ->Args({100, 0, 1})
+    ->Args({1000, 1, 0})
+    ->Args({100, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
 // The README's design run: Kx 1..100, Kθ 1e2..1e5, Lc 0..60, ε0 ±0.3,

@@ -27,7 +27,7 @@ struct InsertOptions {
   GeometryOptions geometry;
   std::string chamfer = "0", compliance, error = "0,0", depth_max, steps = "200";
   std::string json, csv, svg, png;
-  std::string solver_name = "active-set";
+  std::string solver_name = "ipopt";
   bool solver_name_given = false;
   bool ipopt_every_step = false;
   std::optional<int> ipopt_max_iterations;
@@ -221,7 +221,7 @@ void add_insert(CLI::App& app) {
            o->solver_name = s;
            o->solver_name_given = true;
          },
-         "the step minimiser: active-set (default: dense SQP, exact derivatives) or ipopt")
+         "the step minimiser: ipopt (default) or active-set (dense SQP, exact derivatives, no Ipopt)")
       ->type_name("active-set|ipopt");
   cmd->add_flag("--minimise-every-step", o->solver.always_stage1,
                "run the step minimiser at every step (default: only when the continuation's checks fail)");

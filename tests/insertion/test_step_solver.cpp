@@ -1,0 +1,294 @@
+// Checks of the active-set step solver (insertion_step.hpp): its gap model
+// against chamfer.hpp's gaps (a different code path) and central differences,
+// a one-contact step solved by hand, and the cross-check against Ipopt on a
+// fixed list of random insertions (issue 22).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "dualpeg/chamfer.hpp"
+#include "dualpeg/errors.hpp"
+#include "dualpeg/insertion.hpp"
+#include "dualpeg/insertion_step.hpp"
+
+using namespace dualpeg;
+
+namespace {
+
+// Uniform on [0, 1) from the generator's bits (the same on every platform).
+struct Draw {
+  std::mt19937_64 rng;
+  explicit Draw(std::uint64_t seed) : rng(seed) {}
+  double unit() { return static_cast<double>(rng() >> 11) * 0x1p-53; }
+  double in(double a, double b) { return a + (b - a) * unit(); }
+  double log_in(double a, double b) { return std::exp(in(std::log(a), std::log(b))); }
+  double sign() { return unit() < 0.5 ? -1.0 : 1.0; }
+};
+
+// The issue's ranges: μ 0.1–0.4, Kx 0.1–1e4, Kθ 10–1e6, Lc 0–4000, errors of
+// both signs and both tilt signs, unequal pegs and clearances, chamfers 0–1.
+InsertionProblem random_problem(Draw& d, int steps) {
+  InsertionProblem p;
+  p.g.mu = d.in(0.1, 0.4);
+  p.g.r1 = d.in(4, 6);
+  p.g.r2 = d.in(4, 6);
+  p.g.sp = d.in(20, 40);
+  const double c1 = d.log_in(0.005, 0.05), c2 = d.log_in(0.005, 0.05);
+  p.holes = {p.g.r1 + c1, p.g.r2 + c2};
+  p.g.sh = p.g.sp + d.in(-0.9, 0.9) * (c1 + c2);
+  p.g.l = 10;
+  p.chamfer = {d.unit() < 0.2 ? 0.0 : d.in(0, 1), d.in(30, 60) * std::numbers::pi / 180};
+  p.compliance = {d.log_in(0.1, 1e4), d.log_in(10, 1e6), d.unit() < 0.2 ? 0.0 : d.log_in(1, 4000)};
+  p.error.theta0 = d.sign() * d.log_in(1e-4, 1e-2);
+  // The tips land within the chamfer (insertion.hpp's "does not enter").
+  const FitInterval f = fit(p.g, p.holes, 1.0, 0.0);
+  const double x_land = d.in(f.lo - 0.95 * p.chamfer.width, f.hi + 0.95 * p.chamfer.width);
+  p.error.eps0 = x_land - p.compliance.lc * std::sin(p.error.theta0);
+  p.depth_max = d.in(1, 12);
+  p.steps = steps;
+  return p;
+}
+
+std::string describe(const InsertionProblem& p) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "mu " << p.g.mu << " r " << p.g.r1 << "," << p.g.r2 << " sp " << p.g.sp << " sh " << p.g.sh << " R "
+    << p.holes.R1 << "," << p.holes.R2 << " chamfer " << p.chamfer.width << "," << p.chamfer.angle << " K "
+    << p.compliance.kx << "," << p.compliance.ktheta << "," << p.compliance.lc << " err " << p.error.eps0 << ","
+    << p.error.theta0 << " depth " << p.depth_max << " steps " << p.steps;
+  return s.str();
+}
+
+struct Run {
+  bool failed = false;
+  std::string error;
+  InsertionResult r;
+};
+Run run(const InsertionProblem& p, InsertionOptions o) {
+  Run out;
+  try {
+    out.r = insert(p, o);
+  } catch (const SolverError& e) {
+    out.failed = true;
+    out.error = e.what();
+  }
+  return out;
+}
+
+// How two runs of the same input compare, step by step: the first step at
+// which the active set, the sliding flag or the pose differs beyond 1e-9
+// (lengths relative to the parts' extent L), or −1; and whether that is only
+// the final stuck step of a jam or wedge with the same verdict (its pose is no
+// equilibrium, issue 22 item 4: stage 1's pose projected on the touching
+// contacts, so Ipopt's 1e-8 tolerance shows in it, and its touching set is
+// the sites stage 1 names, where Ipopt leaves multipliers of 1e-6 on sites
+// the exact minimum does not load).
+struct Comparison {
+  int first = -1;
+  bool only_stuck_step = false;
+};
+Comparison compare(const InsertionProblem& p, const InsertionResult& a, const InsertionResult& b) {
+  const double L = p.g.sh + p.holes.R1 + p.holes.R2;
+  const std::size_t n = std::min(a.steps.size(), b.steps.size());
+  Comparison c;
+  for (std::size_t i = 0; i < n && c.first < 0; ++i) {
+    const Pose &x = a.steps[i].pose, &y = b.steps[i].pose;
+    if (a.steps[i].active != b.steps[i].active || a.steps[i].sliding != b.steps[i].sliding ||
+        !(std::abs(x.x0 - y.x0) <= 1e-9 * L) || !(std::abs(x.l - y.l) <= 1e-9 * L) ||
+        !(std::abs(x.theta - y.theta) <= 1e-9))
+      c.first = static_cast<int>(i);
+  }
+  if (c.first < 0 && a.steps.size() != b.steps.size()) c.first = static_cast<int>(n);
+  c.only_stuck_step = c.first >= 0 && a.steps.size() == b.steps.size() &&
+                      static_cast<std::size_t>(c.first) + 1 == a.steps.size() && a.outcome == b.outcome &&
+                      !a.steps.back().sliding && !b.steps.back().sliding;
+  return c;
+}
+
+struct Tally {
+  int runs = 0;
+  // [0]: the minimiser at every step; [1]: the default continuation.
+  int ipopt_failed[2] = {0, 0}, active_set_failed[2] = {0, 0}, only_active_set_failed[2] = {0, 0};
+  int stuck_step_differs[2] = {0, 0}, differ[2] = {0, 0};
+  std::string report;
+};
+
+// Each run with the step minimiser at every step (so that every step is
+// stage 1's) and in the default continuation, by both solvers.
+Tally cross_check(int runs, int steps, std::uint64_t seed) {
+  Draw d(seed);
+  Tally t;
+  while (t.runs < runs) {
+    const InsertionProblem p = random_problem(d, steps);
+    try {
+      validate(p);
+    } catch (const InputError&) {
+      continue;  // drawn outside the valid inputs (e.g. a sharp mouth too shallow)
+    }
+    ++t.runs;
+    for (const int mode : {0, 1}) {
+      const Run a = run(p, {mode == 0, 500, StepSolver::ActiveSet});
+      const Run b = run(p, {mode == 0, 500, StepSolver::Ipopt});
+      const std::string what = describe(p) + (mode == 0 ? " (every step)" : " (continuation)");
+      t.ipopt_failed[mode] += b.failed;
+      t.active_set_failed[mode] += a.failed;
+      if (a.failed || b.failed) {
+        t.only_active_set_failed[mode] += a.failed && !b.failed;
+        t.report += std::string(a.failed ? "active-set failed: " + a.error + "; " : "") +
+                    (b.failed ? "Ipopt failed: " + b.error + "; " : "") + what + "\n";
+        continue;
+      }
+      const Comparison c = compare(p, a.r, b.r);
+      if (c.first < 0) continue;
+      ++(c.only_stuck_step ? t.stuck_step_differs : t.differ)[mode];
+      const auto at = static_cast<std::size_t>(c.first);
+      const auto kind = [&](const InsertionResult& r) {
+        return at >= r.steps.size() ? std::string("ended")
+               : r.steps[at].sliding ? "sliding on " + site_names(r.steps[at].active)
+                                     : "stuck on " + site_names(r.steps[at].active);
+      };
+      t.report += "differ at step " + std::to_string(c.first) + " (active-set: " + kind(a.r) + ", " +
+                  std::string(outcome_name(a.r.outcome)) + "; ipopt: " + kind(b.r) + ", " +
+                  std::string(outcome_name(b.r.outcome)) + "): " + what + "\n";
+    }
+  }
+  return t;
+}
+
+std::string summary(const Tally& t) {
+  std::string s = std::to_string(t.runs) + " runs.";
+  for (const int mode : {0, 1})
+    s += std::string(mode == 0 ? " Every step:" : " Continuation:") + " Ipopt failed " +
+         std::to_string(t.ipopt_failed[mode]) + ", active-set failed " + std::to_string(t.active_set_failed[mode]) +
+         " (where Ipopt did not: " + std::to_string(t.only_active_set_failed[mode]) + "), differ only at the stuck step " +
+         std::to_string(t.stuck_step_differs[mode]) + ", differ otherwise " + std::to_string(t.differ[mode]) + ".";
+  return s + "\n" + t.report;
+}
+
+}  // namespace
+
+TEST_CASE("step contacts: gaps equal chamfer.hpp's on every branch, derivatives equal central differences",
+          "[insertion][step]") {
+  Draw d(7);
+  int checked = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const InsertionProblem p = random_problem(d, 1);
+    if (p.chamfer.width == 0) continue;
+    const double lc = p.compliance.lc;
+    StepProblem sp;
+    sp.kx = p.compliance.kx;
+    sp.ktheta = p.compliance.ktheta;
+    sp.eps0 = p.error.eps0;
+    sp.theta0 = p.error.theta0;
+    sp.z_s = d.in(-0.5, 3) - lc * std::cos(p.error.theta0);
+    // A pose of deflections (δx, δθ) and the same pose as (x0, l, θ).
+    const auto pose_of = [&](const Eigen::Vector2d& dd) {
+      const double th = p.error.theta0 + dd.y();
+      return Pose{p.error.eps0 + dd.x() + lc * std::sin(th), sp.z_s + lc * std::cos(th), th};
+    };
+    const Eigen::Vector2d d0(d.in(-0.05, 0.05), d.in(-0.01, 0.01));
+    const Pose at = pose_of(d0);
+    for (Site s : kAllSites)
+      for (ChamferKind kind : {ChamferKind::Wall, ChamferKind::ChamferFace, ChamferKind::MouthEdge}) {
+        if ((kind == ChamferKind::MouthEdge) != (s.level == Level::Mouth)) continue;
+        const StepContact c = step_contact(at, chamfered_site_state(p.g, p.holes, p.chamfer, at, s, kind), kind, lc, 0);
+        const auto model_gap = [&](const Eigen::Vector2d& dd) {
+          return chamfered_site_state(p.g, p.holes, p.chamfer, pose_of(dd), s, kind).gap;
+        };
+        // Another pose on the same branch: the line data are constant there.
+        const Eigen::Vector2d d1 = d0 + Eigen::Vector2d(d.in(-0.02, 0.02), d.in(-0.005, 0.005));
+        const GapDerivatives g = gap_derivatives(sp, c, d1);
+        const double size = 1 + lc + p.g.sh;
+        INFO(describe(p) << " site " << site_name(s) << " kind " << chamfer_kind_name(kind));
+        CHECK(std::abs(g.gap - model_gap(d1)) <= 1e-13 * size);
+        for (int k = 0; k < 2; ++k) {
+          const double h = k == 0 ? 1e-5 : 1e-6;
+          Eigen::Vector2d e = Eigen::Vector2d::Zero();
+          e[k] = h;
+          const double fd = (model_gap(d1 + e) - model_gap(d1 - e)) / (2 * h);
+          CHECK(std::abs(g.grad[k] - fd) <= 1e-6 * size);
+          const Eigen::Vector2d fd2 = (gap_derivatives(sp, c, d1 + e).grad - gap_derivatives(sp, c, d1 - e).grad) / (2 * h);
+          CHECK(std::abs(g.hess(0, k) - fd2[0]) <= 1e-5 * size);
+          CHECK(std::abs(g.hess(1, k) - fd2[1]) <= 1e-5 * size);
+        }
+        ++checked;
+      }
+  }
+  CHECK(checked > 1000);
+}
+
+TEST_CASE("step solver: one wall contact without friction, by hand", "[insertion][step]") {
+  // A corner w = (a, 0) from S (Lc = 0) against a wall x = b on its right
+  // (normal −x in H), no tilt error: θ = 0 is stationary (Kθ·δθ = N·a·sin θ),
+  // the corner sits on the wall, δx = b − ε0 − a, and the lateral spring is
+  // the normal force: N = Kx·(ε0 + a − b). The axial reaction is 0 (a
+  // horizontal normal, no friction).
+  StepProblem sp;
+  sp.kx = 10;
+  sp.ktheta = 1e4;
+  sp.eps0 = 0.3;
+  sp.z_s = 1;
+  const double a = 5, b = 5.1;
+  sp.contacts = 1;
+  sp.contact[0].line = StepContact::Line::OnHoles;
+  sp.contact[0].normal = {-1, 0};
+  sp.contact[0].point = {a, 0};
+  sp.contact[0].offset = -b;  // n·B = −b
+  sp.length_scale = 40;
+  sp.force_scale = 10;
+  for (const bool warm : {false, true}) {
+    StepStart s0;
+    if (warm) s0.active = 1, s0.normal[0] = 1;
+    const StepAnswer ans = solve_step_problem(sp, s0);
+    REQUIRE(ans.ok);
+    CHECK(ans.active == 1u);
+    CHECK(ans.deflection.x() == Approx(b - sp.eps0 - a).margin(1e-15));
+    CHECK(ans.deflection.y() == Approx(0).margin(1e-15));
+    CHECK(ans.normal[0] == Approx(sp.kx * (sp.eps0 + a - b)).epsilon(1e-14));
+    CHECK(ans.fz == Approx(0).margin(1e-15));
+    CHECK(ans.stationarity <= 1e-11);
+  }
+  // The wall moved out of reach: no contact, the springs at rest.
+  sp.contact[0].offset = -6;
+  const StepAnswer free = solve_step_problem(sp, {});
+  REQUIRE(free.ok);
+  CHECK(free.active == 0u);
+  CHECK(free.deflection.norm() == 0);
+}
+
+TEST_CASE("the active-set step solver and Ipopt agree on 200 random insertions (issue 22)",
+          "[insertion][step]") {
+  // 200 valid inputs, 4 steps each, both solvers, the minimiser at every step
+  // and in the default continuation.
+  const Tally t = cross_check(200, 4, 20261220);
+  INFO(summary(t));
+  CHECK(t.runs == 200);
+  // The new solver never fails where Ipopt succeeds.
+  CHECK(t.only_active_set_failed[0] == 0);
+  CHECK(t.only_active_set_failed[1] == 0);
+  // The default continuation: every step agrees (set and pose to 1e-9) but
+  // the final stuck step of some jams, whose verdict and depth step agree
+  // (Comparison: that pose is no equilibrium).
+  CHECK(t.differ[1] == 0);
+  // At every step: two runs end otherwise (measured, benchmarks/results/
+  // insertion.md): a 1.26 mm first step from the free pose past the chamfer
+  // where the two minimisers reach different local minima from a start
+  // deep in the holes, and one where the same minimum is found but Ipopt's
+  // inexact multipliers lead the search to another sliding set. Both agree
+  // with 8 or more steps, and in the continuation.
+  CHECK(t.differ[0] <= 2);
+  WARN(summary(t));
+}
+
+// The measurement behind the report (hidden: run by name).
+TEST_CASE("step solver cross-check, 300 runs of 20 steps", "[.][step-large]") {
+  const Tally t = cross_check(300, 20, 42);
+  WARN(summary(t));
+  CHECK(t.only_active_set_failed[0] == 0);
+  CHECK(t.only_active_set_failed[1] == 0);
+}
