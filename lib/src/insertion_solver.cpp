@@ -377,6 +377,7 @@ class StageOne {
   virtual bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) = 0;
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
   std::array<double, kSites> normal{};
+  std::string_view failure;  // why the last solve failed, when the solver says
 };
 
 class StepNLP : public Ipopt::TNLP {
@@ -620,9 +621,27 @@ class ActiveSetStage final : public StageOne {
     const FrozenFrictionSet fr = frozen_friction(m_, prev);
     for (std::size_t j = 0; j < fr.size; ++j)
       sp.friction[static_cast<std::size_t>(sp.frozen++)] = {fr.item[j].p_P + Eigen::Vector2d(0, lc), fr.item[j].force};
-    const StepAnswer a = solve_step_problem(sp, s0);
+    StepAnswer a = solve_step_problem(sp, s0);
+    // A start deep in the holes can leave the SQP at a local minimum of the
+    // violation (a peg caught diagonally, where Ipopt's restoration snaps the
+    // pegs upright): then from the springs at rest, then the depth followed
+    // from the previous step's pose in sub-steps, each warm-started.
+    if (!a.ok) a = solve_step_problem(sp, StepStart{});
+    const double z_prev = m_.support_point(prev.q).y();
+    for (int subs = 8; !a.ok && subs <= 64 && z_prev != z_s; subs *= 8) {
+      StepStart s = s0;
+      for (int k = 1; k <= subs; ++k) {
+        sp.z_s = z_prev + (z_s - z_prev) * k / subs;
+        a = solve_step_problem(sp, s);
+        if (!a.ok) break;
+        s.deflection = a.deflection;
+        s.active = a.active;
+        s.normal = a.normal;
+      }
+    }
     ++stats_.stage1_solves;
     stats_.sqp_iterations += a.iterations;
+    failure = a.failure;
     if (!a.ok) return false;
     const double th = p.error.theta0 + a.deflection.y();
     q = m_.pose_of(a.deflection, z_s + lc * std::cos(th));
@@ -732,8 +751,9 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, StageOne
   const StageOne& nlp = stage1;
   for (int round = 0; round < 4; ++round) {
     if (!stage1.solve(kinds, z_s, from, prev))
-      throw SolverError(fmt::format("{} did not converge at depth {:.6g}",
-                                    res.ipopt ? "Ipopt" : "the active-set step solver", start.q[2]));
+      throw SolverError(fmt::format("{} did not converge at depth {:.6g}{}",
+                                    res.ipopt ? "Ipopt" : "the active-set step solver", start.q[2],
+                                    stage1.failure.empty() ? "" : fmt::format(" ({})", stage1.failure)));
     const Kinds now = m.kinds_at(nlp.q);
     if (now == kinds) break;
     kinds = now;

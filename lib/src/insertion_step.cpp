@@ -356,8 +356,29 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
         if (set >> i & 1u) aug += rho * a[static_cast<std::size_t>(i)] * a[static_cast<std::size_t>(i)].transpose();
       b = min_eigenvalue(aug) >= floor ? aug : Mat2(b + (floor - min_eigenvalue(b)) * Mat2::Identity());
     }
-    const QpResult qp = solve_qp(b, h, m, a, c, set);
-    if (!qp.ok) return ans;  // the linearised gaps admit no step
+    QpResult qp = solve_qp(b, h, m, a, c, set);
+    if (!qp.ok) {
+      // The linearised gaps admit no step (a start deep in the holes): the
+      // QP with every row relaxed by the least shift that admits one (found
+      // by bisection; the rows are unit distances in v), a restoration step.
+      double lo = 0, hi = 0;
+      for (int i = 0; i < m; ++i) hi = std::max(hi, -c[static_cast<std::size_t>(i)]);
+      hi = 1.01 * hi + 1e-300;
+      for (int bis = 0; bis < 50 && hi - lo > 1e-9 * hi; ++bis) {
+        const double mid = 0.5 * (lo + hi);
+        std::array<double, kMaxStepSites> shifted = c;
+        for (int i = 0; i < m; ++i) shifted[static_cast<std::size_t>(i)] += mid;
+        (solve_qp(b, h, m, a, shifted, set).ok ? hi : lo) = mid;
+      }
+      std::array<double, kMaxStepSites> shifted = c;
+      for (int i = 0; i < m; ++i) shifted[static_cast<std::size_t>(i)] += hi;
+      qp = solve_qp(b, h, m, a, shifted, set);
+      if (!qp.ok) {
+        ans.failure = "no QP step";
+        return ans;
+      }
+      last_set = ~0u;  // a restoration step: no polishing on its set
+    }
     std::array<double, kMaxStepSites> lam_qp{};
     for (int i = 0; i < m; ++i)
       lam_qp[static_cast<std::size_t>(i)] = qp.lambda[static_cast<std::size_t>(i)] / norm[static_cast<std::size_t>(i)];
@@ -407,12 +428,16 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
                  merit <= merit0 + 1e-4 * t * std::min(slope, 0.0) + 1e-15 * (std::abs(merit0) + 1);
       if (!accepted) t *= 0.5;
     }
-    if (!accepted) return ans;
+    if (!accepted) {
+      ans.failure = "no descent";
+      return ans;
+    }
     d = trial.d;
     pt = trial;
     lambda = lam_qp;
     set = qp.set;
   }
+  ans.failure = "iteration limit";
   return ans;
 }
 

@@ -143,6 +143,7 @@ def cases(d):
         c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
     c += cases_python(d)
+    c += cases_stepsolver(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -332,6 +333,20 @@ def cases_python(d):
     c.append(Case(shard + ["--", "-study.toml"], 2, out=d + "/p.json"))
     c.append(Case(["classify", "--mode", "two-point-inner", "--sensor", d + "/ft.csv", "--sensor-offset", "1",
                    "--sensor-origin", "0,0,1", "--out", d + "/v.csv"], 2, out=d + "/v.csv"))
+    return c
+
+
+def cases_stepsolver(d):
+    """`insert --solver`: an unknown solver name, and a flag that belongs to Ipopt given with the
+    active-set solver (it would be ignored), are refused naming the flag; both solvers run."""
+    c = []
+    run = INSERT + ["--json", d + "/s.json"]
+    for bad in ["newton", "", "Ipopt", "active_set", "\x1b[2J"]:
+        c.append(Case(run + ["--solver", bad], 2, out=d + "/s.json"))
+    c.append(Case(run + ["--solver", "active-set", "--ipopt-max-iterations", "5"], 2, out=d + "/s.json"))
+    c.append(Case(run + ["--solver", "active-set", "--ipopt-every-step"], 2, out=d + "/s.json"))
+    for ok in ["active-set", "ipopt"]:
+        c.append(Case(run + ["--solver", ok, "--minimise-every-step"], 0, out=d + "/s.json"))
     return c
 
 

@@ -552,3 +552,29 @@ TEST_CASE("force ratios of a three-/four-point step from its normal forces, by h
   s.state.mode = Mode::TwoPointInner;
   CHECK(force_ratios(s).k == 1.0);
 }
+
+TEST_CASE("dualpeg insert --solver: both step solvers give the README example's summary; an unknown "
+          "solver or an Ipopt flag with the active-set solver is exit 2 naming the flag", "[insertion][cli]") {
+  const std::string base =
+      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 12 --steps 240";
+  // The README's printed summary (its six significant digits).
+  const auto ipopt = cli_test::run(base + " --solver ipopt");
+  const auto active_set = cli_test::run(base + " --solver active-set");
+  REQUIRE(ipopt.status == 0);
+  REQUIRE(active_set.status == 0);
+  CHECK(active_set.out == ipopt.out);
+  CHECK(active_set.out.rfind("inserted at depth 11.9999; peak insertion force 2.57172\n", 0) == 0);
+  // The active-set run calls no Ipopt: its JSON says stage 1 ran, Ipopt never.
+  const auto j = nlohmann::json::parse(cli_test::run(base + " --solver active-set --json -").out);
+  CHECK(j["summary"]["ipopt_solves"] == 0);
+  CHECK(j["summary"]["stage1_solves"].get<int>() > 0);
+  for (const auto& [args, names] : {std::pair{" --solver newton", "--solver"},
+                                    std::pair{" --solver active-set --ipopt-max-iterations 5", "--ipopt-max-iterations"},
+                                    std::pair{" --solver active-set --ipopt-every-step", "--ipopt-every-step"}}) {
+    INFO(args);
+    const auto bad = cli_test::run(base + args + " --json -");
+    CHECK(bad.status == 2);
+    CHECK(bad.out.empty());
+    CHECK(bad.err.find(names) != std::string::npos);
+  }
+}

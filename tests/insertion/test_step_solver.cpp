@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -54,13 +56,15 @@ InsertionProblem random_problem(Draw& d, int steps) {
   return p;
 }
 
+// The run as `dualpeg insert` arguments.
 std::string describe(const InsertionProblem& p) {
   std::ostringstream s;
   s.precision(17);
-  s << "mu " << p.g.mu << " r " << p.g.r1 << "," << p.g.r2 << " sp " << p.g.sp << " sh " << p.g.sh << " R "
-    << p.holes.R1 << "," << p.holes.R2 << " chamfer " << p.chamfer.width << "," << p.chamfer.angle << " K "
-    << p.compliance.kx << "," << p.compliance.ktheta << "," << p.compliance.lc << " err " << p.error.eps0 << ","
-    << p.error.theta0 << " depth " << p.depth_max << " steps " << p.steps;
+  s << "--mu " << p.g.mu << " --r1 " << p.g.r1 << " --r2 " << p.g.r2 << " --sp " << p.g.sp << " --sh " << p.g.sh
+    << " --R1 " << p.holes.R1 << " --R2 " << p.holes.R2 << " --chamfer " << p.chamfer.width << ","
+    << p.chamfer.angle * 180 / std::numbers::pi << " --compliance " << p.compliance.kx << "," << p.compliance.ktheta
+    << "," << p.compliance.lc << " --error " << p.error.eps0 << "," << p.error.theta0 << " --depth-max "
+    << p.depth_max << " --steps " << p.steps;
   return s.str();
 }
 
@@ -289,6 +293,7 @@ TEST_CASE("the active-set step solver and Ipopt agree on 200 random insertions (
 TEST_CASE("step solver cross-check, 300 runs of 20 steps", "[.][step-large]") {
   const Tally t = cross_check(300, 20, 42);
   WARN(summary(t));
+  if (const char* path = std::getenv("DUALPEG_CROSSCHECK_REPORT")) std::ofstream(path) << summary(t);
   CHECK(t.only_active_set_failed[0] == 0);
   CHECK(t.only_active_set_failed[1] == 0);
 }

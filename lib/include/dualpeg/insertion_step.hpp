@@ -97,6 +97,7 @@ struct StepTolerances {
 
 struct StepAnswer {
   bool ok = false;  // converged and the KKT conditions hold
+  const char* failure = "";  // otherwise why: "no QP step", "no descent", "iteration limit"
   Eigen::Vector2d deflection = Eigen::Vector2d::Zero();  // (δx, δθ)
   std::uint32_t active = 0;                              // bit k: contact k carries N_k ≥ 0
   std::array<double, kMaxStepSites> normal{};            // N_k (0 off the active set)
