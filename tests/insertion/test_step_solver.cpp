@@ -4,6 +4,7 @@
 // fixed list of random insertions (issue 22).
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -12,6 +13,8 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "dualpeg/chamfer.hpp"
 #include "dualpeg/errors.hpp"
@@ -19,6 +22,23 @@
 #include "dualpeg/insertion_step.hpp"
 
 using namespace dualpeg;
+
+// Every allocation of this test program is counted (the step solver must make
+// none).
+namespace {
+std::atomic<long> allocations{0};
+}
+void* operator new(std::size_t n) {
+  ++allocations;
+  if (void* q = std::malloc(n ? n : 1)) return q;
+  throw std::bad_alloc();
+}
+// GCC cannot see that the replaced new above is malloc (-Wmismatched-new-delete).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* q) noexcept { std::free(q); }
+void operator delete(void* q, std::size_t) noexcept { std::free(q); }
+#pragma GCC diagnostic pop
 
 namespace {
 
@@ -124,7 +144,7 @@ struct Tally {
 
 // Each run with the step minimiser at every step (so that every step is
 // stage 1's) and in the default continuation, by both solvers.
-Tally cross_check(int runs, int steps, std::uint64_t seed) {
+Tally cross_check(int runs, int steps, std::uint64_t seed, bool every_step = true) {
   Draw d(seed);
   Tally t;
   while (t.runs < runs) {
@@ -136,6 +156,7 @@ Tally cross_check(int runs, int steps, std::uint64_t seed) {
     }
     ++t.runs;
     for (const int mode : {0, 1}) {
+      if (mode == 0 && !every_step) continue;
       const Run a = run(p, {mode == 0, 500, StepSolver::ActiveSet});
       const Run b = run(p, {mode == 0, 500, StepSolver::Ipopt});
       const std::string what = describe(p) + (mode == 0 ? " (every step)" : " (continuation)");
@@ -176,7 +197,7 @@ std::string summary(const Tally& t) {
 
 }  // namespace
 
-TEST_CASE("step contacts: gaps equal chamfer.hpp's on every branch, derivatives equal central differences",
+TEST_CASE("step contacts: gaps equal chamfer.hpp's on every branch and derivatives equal central differences",
           "[insertion][step]") {
   Draw d(7);
   int checked = 0;
@@ -290,10 +311,67 @@ TEST_CASE("the active-set step solver and Ipopt agree on 200 random insertions (
 }
 
 // The measurement behind the report (hidden: run by name).
-TEST_CASE("step solver cross-check, 300 runs of 20 steps", "[.][step-large]") {
+TEST_CASE("step solver cross-check: 300 runs of 20 steps", "[.][step-large]") {
   const Tally t = cross_check(300, 20, 42);
   WARN(summary(t));
   if (const char* path = std::getenv("DUALPEG_CROSSCHECK_REPORT")) std::ofstream(path) << summary(t);
   CHECK(t.only_active_set_failed[0] == 0);
   CHECK(t.only_active_set_failed[1] == 0);
+}
+
+// The issue's failure count (hidden): 200 runs of the default 200 steps, the
+// continuation only (Ipopt at every step would take 10 minutes).
+TEST_CASE("step solver failures: 200 runs of 200 steps", "[.][step-failures]") {
+  const Tally t = cross_check(200, 200, 60, false);
+  WARN(summary(t));
+  if (const char* path = std::getenv("DUALPEG_CROSSCHECK_REPORT_200")) std::ofstream(path) << summary(t);
+  CHECK(t.only_active_set_failed[1] == 0);
+}
+
+TEST_CASE("step solver: no heap allocation, and the same answers from 4 threads at once", "[insertion][step]") {
+  // A two-contact step with frozen friction: a corner pressed on a wall and
+  // an edge on the peg's side, the support tilted.
+  StepProblem sp;
+  sp.kx = 10;
+  sp.ktheta = 1e4;
+  sp.eps0 = 0.3;
+  sp.theta0 = 0.002;
+  sp.z_s = -49;
+  sp.contacts = 2;
+  sp.contact[0] = {StepContact::Line::OnHoles, {-1, 0}, {5, 50}, -5.05, 0};
+  sp.contact[1] = {StepContact::Line::OnPegs, {-1, 0}, {5.05, 0.5}, -5 - 0.0, 1};
+  sp.frozen = 1;
+  sp.friction[0] = {{5, 50}, {0, -0.2}};
+  sp.length_scale = 90;
+  sp.force_scale = 10;
+  std::vector<StepProblem> problems;
+  for (int k = 0; k < 64; ++k) {
+    StepProblem q = sp;
+    q.eps0 = 0.2 + 0.003 * k;
+    problems.push_back(q);
+  }
+  std::vector<StepAnswer> serial(problems.size());
+  const long before = allocations.load();
+  for (std::size_t k = 0; k < problems.size(); ++k) serial[k] = solve_step_problem(problems[k], {});
+  CHECK(allocations.load() == before);
+  {
+    const std::vector<int> counted(10);  // the counter sees allocations
+    CHECK(allocations.load() > before);
+  }
+  int solved = 0;
+  for (const StepAnswer& a : serial) solved += a.ok;
+  CHECK(solved == static_cast<int>(problems.size()));
+  std::vector<std::vector<StepAnswer>> parallel(4, std::vector<StepAnswer>(problems.size()));
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int rep = 0; rep < 20; ++rep)
+        for (std::size_t k = 0; k < problems.size(); ++k) parallel[t][k] = solve_step_problem(problems[k], {});
+    });
+  for (auto& th : threads) th.join();
+  for (const auto& answers : parallel)
+    for (std::size_t k = 0; k < problems.size(); ++k) {
+      CHECK(answers[k].deflection == serial[k].deflection);
+      CHECK(answers[k].normal == serial[k].normal);
+    }
 }
