@@ -8,10 +8,12 @@
 #include <benchmark/benchmark.h>
 
 #include <fmt/format.h>
+#include <bit>
 #include <numbers>
 
 #include "dualpeg/design.hpp"
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/insertion_step.hpp"
 
 namespace {
 
@@ -62,6 +64,43 @@ BENCHMARK(BM_Insert)
     ->Args({1000, 1, 0})
     ->Args({100, 1, 1})
     ->Unit(benchmark::kMillisecond);
+
+// One stage-1 solve alone: a tilted support, a tip corner pressed on a wall and
+// an edge on the peg's side, frozen friction, from the springs at rest (cold)
+// or warm-started from the answer 0.01 mm above (pose, set, normal forces).
+void BM_StepSolve(benchmark::State& state) {
+  dualpeg::StepProblem sp;
+  sp.kx = 10;
+  sp.ktheta = 1e4;
+  sp.eps0 = 0.3;
+  sp.theta0 = 0.002;
+  sp.z_s = -40;  // the tips 10 mm deep, the mouth edge 0.5 mm below the top
+  sp.contacts = 2;
+  sp.contact[0] = {dualpeg::StepContact::Line::OnHoles, {-1, 0}, {5, 50}, -5.05, 0};
+  sp.contact[1] = {dualpeg::StepContact::Line::OnPegs, {-1, 0}, {5.05, 0.5}, -5, 1};
+  sp.frozen = 1;
+  sp.friction[0] = {{5, 50}, {0, -0.2}};
+  sp.length_scale = 90;
+  sp.force_scale = 10;
+  dualpeg::StepStart start;
+  if (state.range(0) == 1) {  // from the answer 0.01 mm above, as a continuation step
+    dualpeg::StepProblem above = sp;
+    above.z_s -= 0.01;
+    const auto a = dualpeg::solve_step_problem(above, start);
+    start.deflection = a.deflection;
+    start.active = a.active;
+    start.normal = a.normal;
+  }
+  dualpeg::StepAnswer a;
+  for (auto _ : state) {
+    a = dualpeg::solve_step_problem(sp, start);
+    benchmark::DoNotOptimize(a);
+  }
+  state.counters["sqp_iterations"] = a.iterations;
+  state.counters["newton_iterations"] = a.newton_iterations;
+  state.counters["active_sites"] = std::popcount(a.active);
+}
+BENCHMARK(BM_StepSolve)->ArgName("warm")->Arg(0)->Arg(1);
 
 // The README's design run: Kx 1..100, Kθ 1e2..1e5, Lc 0..60, ε0 ±0.3,
 // θ0 ±2 mrad, μ 0.15..0.25, 60 steps to 12 mm; the answer checked on the

@@ -330,7 +330,33 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
   Vec2 d = start.deflection;
   Point pt = evaluate(p, d);
   double penalty = 0;
-  std::uint32_t last_set = ~0u;
+  std::uint32_t last_set = start.active != 0 ? set : ~0u;  // a warm set confirmed by the first QP is polished
+  const auto polished = [&](const Vec2& from, std::uint32_t on, const std::array<double, kMaxStepSites>& n0) {
+    Polished pol = polish(p, from, on, n0);
+    ans.newton_iterations += pol.iterations;
+    const Kkt k = measure(p, pol.pt, on, pol.normal);
+    if (!kkt_holds(p, k, tol) || !(std::abs(p.theta0 + pol.pt.d.y()) < 1)) return false;
+    ans.ok = true;
+    ans.deflection = pol.pt.d;
+    ans.active = on;
+    ans.normal = pol.normal;
+    ans.stationarity = k.stationarity;
+    ans.min_gap = k.min_gap;
+    ans.active_gap = k.active_gap;
+    ans.min_normal = k.min_normal;
+    ans.complementarity = k.complementarity;
+    // F_z: the vertical balance of the normal and frozen friction forces.
+    const Turn t(p.theta0 + ans.deflection.y());
+    double fz = 0;
+    for (int i = 0; i < m; ++i) {
+      const StepContact& sc = p.contact[static_cast<std::size_t>(i)];
+      const Vec2 n = sc.line == StepContact::Line::OnHoles ? sc.normal : t.r(sc.normal);
+      fz -= ans.normal[static_cast<std::size_t>(i)] * n.y();
+    }
+    for (int j = 0; j < p.frozen; ++j) fz -= p.friction[static_cast<std::size_t>(j)].force.y();
+    ans.fz = fz;
+    return true;
+  };
   constexpr int kIterations = 60;
   for (int it = 0; it < kIterations; ++it) {
     ans.iterations = it + 1;
@@ -382,34 +408,11 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
     std::array<double, kMaxStepSites> lam_qp{};
     for (int i = 0; i < m; ++i)
       lam_qp[static_cast<std::size_t>(i)] = qp.lambda[static_cast<std::size_t>(i)] / norm[static_cast<std::size_t>(i)];
-    // The working set repeats: Newton on its KKT equations, checked.
-    if (qp.set == last_set || qp.p.norm() <= 1e-14 * (1 + (d.cwiseQuotient(scale)).norm())) {
-      Polished pol = polish(p, d, qp.set, lam_qp);
-      ans.newton_iterations += pol.iterations;
-      const Kkt k = measure(p, pol.pt, qp.set, pol.normal);
-      if (kkt_holds(p, k, tol) && std::abs(p.theta0 + pol.pt.d.y()) < 1) {
-        ans.ok = true;
-        ans.deflection = pol.pt.d;
-        ans.active = qp.set;
-        ans.normal = pol.normal;
-        ans.stationarity = k.stationarity;
-        ans.min_gap = k.min_gap;
-        ans.active_gap = k.active_gap;
-        ans.min_normal = k.min_normal;
-        ans.complementarity = k.complementarity;
-        // F_z: the vertical balance of the normal and frozen friction forces.
-        const Turn t(p.theta0 + ans.deflection.y());
-        double fz = 0;
-        for (int i = 0; i < m; ++i) {
-          const StepContact& sc = p.contact[static_cast<std::size_t>(i)];
-          const Vec2 n = sc.line == StepContact::Line::OnHoles ? sc.normal : t.r(sc.normal);
-          fz -= ans.normal[static_cast<std::size_t>(i)] * n.y();
-        }
-        for (int j = 0; j < p.frozen; ++j) fz -= p.friction[static_cast<std::size_t>(j)].force.y();
-        ans.fz = fz;
-        return ans;
-      }
-    }
+    // The working set repeats (or is the warm one): Newton on its KKT
+    // equations, checked.
+    if ((qp.set == last_set || qp.p.norm() <= 1e-14 * (1 + (d.cwiseQuotient(scale)).norm())) &&
+        polished(d, qp.set, lam_qp))
+      return ans;
     last_set = qp.set;
     // ℓ1 merit U + ν·Σ max(0, −gap), ν above the multipliers; backtracking.
     double lam_max = 0;
@@ -421,14 +424,15 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
     double t = std::min(1.0, room(d.y(), step_d.y()));
     bool accepted = false;
     Point trial;
-    for (int bt = 0; bt < 60 && !accepted; ++bt) {
+    for (int bt = 0; bt < 40 && !accepted; ++bt) {
       trial = evaluate(p, d + t * step_d);
       const double merit = trial.u.value + penalty * violation(p, trial);
       accepted = std::isfinite(merit) &&
                  merit <= merit0 + 1e-4 * t * std::min(slope, 0.0) + 1e-15 * (std::abs(merit0) + 1);
       if (!accepted) t *= 0.5;
     }
-    if (!accepted) {
+    if (!accepted) {  // no descent on the merit (its curvature): the QP's set may still be the answer
+      if (polished(d, qp.set, lam_qp)) return ans;
       ans.failure = "no descent";
       return ans;
     }
