@@ -95,7 +95,7 @@ void add_envelope(CLI::App& app) {
   cmd->add_option("--mu-range", o->mu_range, "admissible friction: LO:HI (default: the geometry's mu)")
       ->type_name("LO:HI");
   cmd->add_option_function<std::string>(
-         "--samples", [o](const std::string& s) { o->samples = parse_count(s, "--samples", 2, 1000000); },
+         "--samples", [o](const std::string& s) { o->samples = static_cast<long>(parse_samples(s, "--samples", 2, 1000000)); },
          "X samples over [-1/mu_hi, 1/mu_hi], 2 to 1000000 (default 201)")
       ->type_name("N");
   cmd->add_option("--solver", o->solver, "ipopt, nlopt or both (default nlopt)")
@@ -121,6 +121,7 @@ void add_envelope(CLI::App& app) {
     if (nlopt_global->count() > 0 && o->solver == "ipopt")
       throw InputError("--nlopt-global sets NLopt's global stage: it needs --solver nlopt or both");
     OutputPlan plan;
+    plan.add_input("--geometry", o->geometry.file);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     plan.add_plot("--svg", o->svg, PlotFormat::Svg);
@@ -299,8 +300,9 @@ void add_envelope(CLI::App& app) {
       if (!o->ratio_svg.empty()) p.render(o->ratio_svg, PlotFormat::Svg);
       if (!o->ratio_png.empty()) p.render(o->ratio_png, PlotFormat::Png);
     }
-    const bool stdout_taken = o->json == "-" || o->csv == "-" || o->svg == "-" || o->png == "-" ||
-                              o->ratio_svg == "-" || o->ratio_png == "-";
+    bool stdout_taken = false;
+    for (const auto* path : {&o->json, &o->csv, &o->svg, &o->png, &o->ratio_svg, &o->ratio_png})
+      stdout_taken |= is_standard_output(*path);
     if (!stdout_taken) {
       for (const auto& r : runs)
         std::cout << fmt::format("{}: max deviation {:.3g} from the structure reference ({:.3g} "

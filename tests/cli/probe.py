@@ -13,6 +13,7 @@ counts the outcomes:
   hang              did not finish within the timeout
   wrong exit        any other status than the one expected (e.g. 3 for bad input)
   partial file      a refused run left its output file or a temporary behind
+  wrong output      the exit was right but the case's own check of the output failed
 
 Usage: tests/cli/probe.py [path/to/dualpeg] [--every=N]   (default build/cli/dualpeg, every case)
 Prints every failure and the counts; exit status 1 if any failure.
@@ -39,9 +40,10 @@ MODES = ["one-point", "two-point-inner", "two-point-outer", "three-point-outer",
 
 
 class Case:
-    def __init__(self, args, want, out=None, stdin=None, setup=None, label=None, stdout=None):
+    def __init__(self, args, want, out=None, stdin=None, setup=None, label=None, stdout=None, check=None):
         self.args, self.want, self.out, self.stdin, self.setup = args, want, out, stdin, setup
         self.stdout = stdout  # a path to open as standard output (e.g. /dev/full)
+        self.check = check  # check(d, stdout bytes, stderr text) -> what is wrong, or None
         self.label = label or " ".join(a if len(a) < 40 else a[:37] + "..." for a in args)
 
 
@@ -143,6 +145,9 @@ def cases(d):
         c.append(Case(["diagram", "--mode", mode, "--json", d + "/ok-" + mode + ".json"], 0, out=d + "/ok-" + mode + ".json"))
     c.append(Case(["diagram", "--mode", "two-point-inner", "--svg", d + "/ok.svg", "--png", d + "/ok.png"], 0, out=d + "/ok.svg"))
     c += cases_python(d)
+    c += cases_output(d)
+    c += cases_states(d)
+    c += cases_tolerance_counts(d)
     c += cases_stepsolver(d)
     return c + model_cases(d) + cases_misc(d)
 
@@ -278,6 +283,113 @@ def model_cases(d):
     return c
 
 
+def cases_output(d):
+    """Issue 20, items 1-4: where outputs go. A figure name the command derives (FILE-diagram.svg,
+    FILE-depth.svg, a --report folder's REPORT.md) never follows a link planted there; no output may
+    be one of the run's inputs (after links, standard input included); /dev/stdout, /dev/stderr and
+    /dev/fd/N are the streams they name (a pipe works); a user's text reaches the terminal with its
+    control characters escaped. The files these cases need are planted here, in the case's own
+    directory (cases(d) is called with it before the run)."""
+    c = []
+    p = lambda name: os.path.join(d, name)
+    geometry = "mu = 0.2\nl = 5\nd = 10\nsp = 30\nsh = 30.02\n"
+    wrenches = "fx,fz,m\n0,10,0\n1,10,300\n"
+    if os.path.isdir(d) and not os.path.exists(p("victim")):
+        for name, text in [("victim", "precious\n"), ("g.toml", geometry), ("in.csv", wrenches),
+                           ("in-ft.csv", "time,Fx,Fy,Fz,Tx,Ty,Tz\n0,0.1,0,5,0,0.01,0\n"),
+                           ("in-study.toml", STUDY), ("in-contacts.toml", CONTACT_SET),
+                           ("esc-study.toml", STUDY.replace('name = "probe study"', 'name = "a\\u001b[2Jb\\u0007"')),
+                           ("esc-contacts.toml", CONTACT_SET.replace('name = "f1"', 'name = "f\\u001b]0;x\\u0007"'))]:
+            with open(p(name), "w") as f:
+                f.write(text)
+        os.symlink("g.toml", p("g-link.toml"))
+        os.makedirs(p("rep"))
+        for planted in ["l-diagram.svg", "t-depth.svg", "rep/REPORT.md"]:
+            os.symlink(p("victim"), p(planted))
+        os.mkfifo(p("f-diagram.svg"))
+        shutil.copytree(os.path.join(ROOT, "derivations"), p("dv"), ignore=shutil.ignore_patterns("states"))
+        one = p("dv/2.1-one-point.toml")
+        with open(one) as f:
+            text = f.read().replace('title = "one-point contact"', 'title = "one\\u001b[2Jpoint"')
+        with open(one, "w") as f:
+            f.write(text)
+
+    def unchanged(name, text):
+        def check(d_, out, err):
+            with open(os.path.join(d_, name)) as f:
+                return None if f.read() == text else f"{name} was changed"
+        return check
+
+    def no_escape(d_, out, err):
+        return "a control character reached the terminal" if b"\x1b" in out or "\x1b" in err else None
+
+    def is_json(d_, out, err):
+        try:
+            import json
+            json.loads(out)
+            return None
+        except ValueError:
+            return "standard output is not the JSON"
+
+    # 1. Derived names: a planted link (or FIFO) is refused, the victim untouched.
+    victim = unchanged("victim", "precious\n")
+    c.append(Case(INSERT + ["--svg", p("l.svg")], 2, out=p("l.svg"), check=victim))
+    c.append(Case(INSERT + ["--png", p("f.png")], 0, out=p("f.png")))  # another format's sibling: free
+    c.append(Case(INSERT + ["--svg", p("f.svg")], 2, out=p("f.svg")))
+    c.append(Case(["tolerance", p("in-study.toml"), "--samples", "50", "--svg", p("t.svg")], 2, out=p("t.svg"),
+                  check=victim))
+    c.append(Case(["verify", "--samples", "10", "--report", p("rep")], 2, check=victim))
+    # 2. Control characters from a study, a contact set, a derivation folder, a path.
+    c.append(Case(["tolerance", p("esc-study.toml"), "--samples", "50"], 0, check=no_escape))
+    c.append(Case(["wedge", "--contacts", p("esc-contacts.toml")], 0, check=no_escape))
+    c.append(Case(["derive", "--contacts", p("esc-contacts.toml")], 0, check=no_escape))
+    c.append(Case(["diagram", "--mode", "one-point", "--geometry", p("no\x1b[2J.toml")], 2, check=no_escape))
+    c.append(Case(["verify", "--samples", "10", "--derivations", p("dv"), "--report", p("rep2")], 0,
+                  out=p("rep2/REPORT.md"),
+                  check=lambda d_, out, err: "REPORT.md holds ESC" if "\x1b" in open(os.path.join(d_, "rep2/REPORT.md")).read()
+                  else no_escape(d_, out, err)))
+    # 3. An output that is one of the inputs.
+    for argv, name, text in [
+            (["tolerance", p("in-study.toml"), "--samples", "50", "--json", p("in-study.toml")], "in-study.toml", STUDY),
+            (["tolerance", p("in-study.toml"), "--samples", "50", "--csv", p("in-study.toml")], "in-study.toml", STUDY),
+            (["classify", "--mode", "two-point-inner", "--csv", p("in.csv"), "--out", p("in.csv")], "in.csv", wrenches),
+            (["classify", "--mode", "two-point-inner", "--sensor", p("in-ft.csv"), "--sensor-offset", "120", "--out",
+              p("in-ft.csv")], "in-ft.csv", None),
+            (["diagram", "--mode", "two-point-inner", "--geometry", p("g.toml"), "--json", p("g.toml")], "g.toml", geometry),
+            (["diagram", "--mode", "two-point-inner", "--geometry", p("g.toml"), "--csv", p("g-link.toml")], "g.toml",
+             geometry),
+            (["states", "--geometry", p("g.toml"), "--D", "10.05", "--depth", "5", "--csv", p("g.toml")], "g.toml",
+             geometry),
+            (["envelope", "--mode", "three-point-outer", "--k-range", "0:1", "--geometry", p("g.toml"), "--json",
+              p("g-link.toml")], "g.toml", geometry),
+            (INSERT + ["--geometry", p("g.toml"), "--json", p("g.toml")], "g.toml", geometry),
+            (["wedge", "--contacts", p("in-contacts.toml"), "--json", p("in-contacts.toml")], "in-contacts.toml",
+             CONTACT_SET),
+            (["derive", "--contacts", p("in-contacts.toml"), "--out", p("in-contacts.toml")], "in-contacts.toml",
+             CONTACT_SET),
+            (["verify", "--samples", "10", "--paper", p("in-contacts.toml"), "--json", p("in-contacts.toml")],
+             "in-contacts.toml", CONTACT_SET)]:
+        c.append(Case(argv, 2, check=unchanged(name, text) if text else None))
+    c.append(Case(["classify", "--mode", "two-point-inner", "--csv", "-", "--out", p("in.csv")], 2, stdin=p("in.csv"),
+                  check=unchanged("in.csv", wrenches)))
+    c.append(Case(["tolerance", "merge", p("part0.json"), p("part1.json"), "--json", p("part1.json")], 2,
+                  setup="parts",
+                  check=lambda d_, out, err: None if "dualpeg-tolerance-partial" in open(os.path.join(d_, "part1.json")).read()
+                  else "the part was overwritten"))
+    # 4. Streams by name: standard output is a pipe here.
+    for name in ["/dev/stdout", "/proc/self/fd/1", "/dev/fd/1"]:
+        c.append(Case(["diagram", "--mode", "one-point", "--json", name], 0, check=is_json))
+    c.append(Case(["states"] + HOLES + ["--depth", "5", "--json", "/dev/stdout"], 0, check=is_json))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/dev/stderr"], 0,
+                  check=lambda d_, out, err: None if '"mode": "one-point"' in err else "the JSON is not on stderr"))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/dev/stdout", "--csv", "-"], 2))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/proc/self/fd/1", "--svg", "/dev/stdout"], 2))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/dev/fd/9"], 2))
+    c.append(Case(INSERT + ["--svg", "/dev/stdout"], 2))
+    c.append(Case(["diagram", "--mode", "one-point", "--json", "/dev/stdout"], 2, stdout="/dev/full"))
+    return c
+
+
 # Issue 20, items 10, 15, 16, 17: sensor columns, the tool's weight, decimals in contact sets,
 # the compliance box's quantities.
 def misc_files():
@@ -334,6 +446,108 @@ def cases_python(d):
     c.append(Case(["classify", "--mode", "two-point-inner", "--sensor", d + "/ft.csv", "--sensor-offset", "1",
                    "--sensor-origin", "0,0,1", "--out", d + "/v.csv"], 2, out=d + "/v.csv"))
     return c
+
+
+def cases_states(d):
+    """Issue 20, item 6: sweep sizes. Counts beyond the one range (2 ... 100000, CLI and Python)
+    are refused before any work and leave no file; a large sweep streams to its files."""
+    c = []
+    sweep = ["states"] + HOLES + ["--depth-range", "1:5"]
+    for bad in ["100001", "3000000", "10000000", "1e7", "1e18", "18446744073709551615", "2^20"]:
+        c.append(Case(sweep + ["--samples", bad, "--json", d + "/big.json"], 2, out=d + "/big.json"))
+    c.append(Case(sweep + ["--samples", "20000", "--json", d + "/big.json", "--csv", d + "/big.csv"], 0,
+                  out=d + "/big.json"))
+    return c
+
+
+FIXED_STUDY = "samples = 10\nseed = 1\nsp = 30.0\nsh = 30.0\nd = 10.0\nD = 10.05\nmu = 0.2\ndepth = 5.0\n"
+
+
+def fixed_partial(i):
+    """Shard i of 2 of FIXED_STUDY, written by hand: every one of its 5 samples is inserted untilted, its
+    wedging-free depth 5 in the last of 100 depth bins; every input is fixed, so no decile counts."""
+    t = {"samples": 5, "outcomes": [0, 5, 0, 0, 0], "no_entry": [0, 0, 0], "two_points": 0,
+         "two_point_min": 0.0, "two_point_max": 0.0, "depth_wedges": [0] * 100, "depth_no_wedge": [0] * 100,
+         "depth_target": [0] * 99 + [5], "by_bin": [[[0] * 5 for _ in range(10)] for _ in range(12)]}
+    return {"format": "dualpeg-tolerance-partial", "version": 1, "study_source": "fixed.toml",
+            "study_toml": FIXED_STUDY, "samples": 10, "seed": 1, "shard_count": 2, "shards": [i], "tally": t}
+
+
+def cases_tolerance_counts(d):
+    """Issue 20 items 8, 9, 12, 14: one range for every sample count (1 to 2^53) through every command, one
+    exact grammar for counts, seeds and --shard, a study file's counts blamed on its key, merge trusting
+    no count inside a part, and a study with every input fixed asked for figures. The study files and
+    partials are written here, into the case's directory (when it exists: the first call only counts)."""
+    import json
+    c = []
+    files = {"fixed.toml": FIXED_STUDY, "p0.json": json.dumps(fixed_partial(0)),
+             "p1.json": json.dumps(fixed_partial(1))}
+    for name, line in [("zero", "samples = 0"), ("negative", "samples = -1"), ("wide", "samples = 18446744073709551616"),
+                       ("half", "samples = 2.5"), ("bool", "samples = true"), ("hex", 'samples = "0x10"'),
+                       ("seed-neg", "seed = -1"), ("seed-float", "seed = 1e19"), ("seed-wide", "seed = 18446744073709551616")]:
+        files[f"counts-{name}.toml"] = FIXED_STUDY.replace("samples = 10" if "samples" in line else "seed = 1", line)
+    files["counts-seed-max.toml"] = FIXED_STUDY.replace("seed = 1", "seed = 18446744073709551615  # 2^64 - 1")
+    files["counts-seed-string.toml"] = FIXED_STUDY.replace("seed = 1", 'seed = "1e19"')
+
+    def broken(name, change):
+        j = fixed_partial(1)
+        change(j)
+        files[f"bad-{name}.json"] = json.dumps(j)
+        c.append(Case(["tolerance", "merge", d + "/p0.json", d + f"/bad-{name}.json", "--json", d + "/m.json"], 2,
+                      out=d + "/m.json"))
+
+    fixed = d + "/fixed.toml"
+    # Sample counts beyond the one range, through every command that takes one.
+    for wide in ["18446744073709551615", "18446744073709547520", "9007199254740993", "1e300"]:
+        c.append(Case(["tolerance", fixed, "--samples", wide, "--json", d + "/r.json"], 2, out=d + "/r.json"))
+        c.append(Case(["states"] + HOLES + ["--depth-range", "1:5", "--samples", wide], 2))
+        c.append(Case(["envelope", "--mode", "two-point-inner", "--k-range", "0:1", "--samples", wide], 2))
+        c.append(Case(["verify", "--samples", wide], 2))
+    # One grammar: exact beyond 2^53, the same maximum for every bad seed, --shard as every count.
+    for bad in ["-1", "18446744073709551616", "1e20", "1.5", "-0.5e1"]:
+        c.append(Case(["tolerance", fixed, "--seed", bad], 2))
+    for bad in ["1e9/1e9", "0/1e10", "0.5/2", "0/inf"]:
+        c.append(Case(["tolerance", fixed, "--shard", bad, "--json", d + "/s.json"], 2, out=d + "/s.json"))
+    c.append(Case(["tolerance", fixed, "--seed", "1e19", "--json", d + "/r.json"], 0, out=d + "/r.json"))
+    c.append(Case(["tolerance", fixed, "--shard", "0/1e3", "--json", d + "/s.json"], 0, out=d + "/s.json"))
+    # The study file's counts: refused naming the file's key; a seed up to 2^64 - 1 read.
+    for name in ["zero", "negative", "wide", "half", "bool", "hex", "seed-neg", "seed-float", "seed-wide"]:
+        c.append(Case(["tolerance", d + f"/counts-{name}.toml", "--samples", "10", "--json", d + "/r.json"], 2,
+                      out=d + "/r.json"))
+    for name in ["seed-max", "seed-string"]:
+        c.append(Case(["tolerance", d + f"/counts-{name}.toml", "--json", d + "/r.json"], 0, out=d + "/r.json"))
+    # Every input fixed: nothing to draw by input decile; said before the work.
+    for opt, ext in [("--svg", ".svg"), ("--png", ".png")]:
+        c.append(Case(["tolerance", fixed, opt, d + "/f" + ext], 2, out=d + "/f" + ext))
+        c.append(Case(["tolerance", "merge", d + "/p0.json", d + "/p1.json", opt, d + "/f" + ext], 2,
+                      out=d + "/f" + ext))
+    # Merge: the hand-made parts are accepted; each broken relation or key is refused.
+    c.append(Case(["tolerance", "merge", d + "/p0.json", d + "/p1.json", "--json", d + "/m.json"], 0,
+                  out=d + "/m.json"))
+    tally = lambda j: j["tally"]  # noqa: E731
+    broken("negative", lambda j: tally(j)["outcomes"].__setitem__(1, -5))
+    broken("huge", lambda j: tally(j)["outcomes"].__setitem__(1, 1e300))
+    broken("string", lambda j: tally(j)["outcomes"].__setitem__(1, "5"))
+    broken("unsummed", lambda j: tally(j)["outcomes"].__setitem__(2, 1))
+    broken("no-entry", lambda j: tally(j)["no_entry"].__setitem__(0, 1))
+    broken("min", lambda j: tally(j).update(two_point_min=-1.0))
+    broken("extremes", lambda j: tally(j).update(two_point_max=1.0))
+    broken("bin", lambda j: tally(j)["depth_target"].__setitem__(99, 6))
+    broken("decile", lambda j: tally(j)["by_bin"][0][0].__setitem__(1, 5))
+    broken("bins", lambda j: tally(j).update(depth_target=[5]))
+    broken("key", lambda j: j.update(comment="x"))
+    broken("tally-key", lambda j: tally(j).update(verdicts=[0] * 5))
+    broken("missing", lambda j: j.pop("seed"))
+    broken("study", lambda j: j.update(study_toml="sp = ["))
+    broken("study-invalid", lambda j: j.update(study_toml=FIXED_STUDY.replace("mu = 0.2", "mu = -0.2")))
+    broken("version", lambda j: j.update(version=2))
+    broken("shards", lambda j: j.update(shards=[1, 1]))
+    broken("shard-samples", lambda j: j.update(samples=12))  # shard 1 of 2 of 12 holds 6, the tally 5
+    broken("samples-zero", lambda j: j.update(samples=0))
+    if os.path.isdir(d):
+        for name, text in files.items():
+            with open(os.path.join(d, name), "w") as f:
+                f.write(text)
 
 
 def cases_stepsolver(d):
@@ -447,7 +661,7 @@ def setup_special(d, kind):
 
 def main():
     counts = dict.fromkeys(["tried", "clean refusal", "accepted", "silently accepted", "crash", "hang",
-                            "wrong exit", "partial file"], 0)
+                            "wrong exit", "partial file", "wrong output"], 0)
     failures = []
     base = tempfile.mkdtemp(prefix="dualpeg-probe-")
     try:
@@ -505,8 +719,13 @@ def main():
                          and os.path.basename(case.out) not in before):
                 counts["partial file"] += 1
                 failures.append(("partial file", case.label + f" left {temps or case.out}"))
+            if case.check and kind in ("clean refusal", "accepted"):
+                wrong = case.check(d, p.stdout or b"", err)
+                if wrong:
+                    kind = "wrong output"
+                    failures.append((kind, f"{case.label}: {wrong}"))
             counts[kind] += 1
-            if kind not in ("clean refusal", "accepted"):
+            if kind not in ("clean refusal", "accepted", "wrong output"):
                 failures.append((kind, f"{case.label} -> {status}: {err.strip()[:200]}"))
             os.chmod(os.path.join(d, "ro"), 0o700)
             probe_dirs.append(d)
