@@ -548,6 +548,7 @@ def cases_tolerance_counts(d):
         for name, text in files.items():
             with open(os.path.join(d, name), "w") as f:
                 f.write(text)
+    return c
 
 
 def cases_stepsolver(d):
