@@ -310,6 +310,48 @@ TEST_CASE("the active-set step solver and Ipopt agree on 200 random insertions (
   WARN(summary(t));
 }
 
+// Two inputs of the 300 × 20-step cross-check on which the active-set solver
+// failed before its fallbacks, while Ipopt succeeded: (1) from a start deep in
+// the holes the linearised gaps admitted no step ("no QP step": the
+// restoration QP); (2) the SQP stalled at a local minimum of the violation,
+// the left peg caught diagonally at θ = −0.042 where Ipopt snaps the pegs
+// upright to θ = −0.0048 ("iteration limit": the restart from the springs at
+// rest). Both solvers must now give the same run.
+TEST_CASE("step solver: a start deep in the holes and a diagonally caught peg are solved as Ipopt solves them",
+          "[insertion][step]") {
+  const auto problem = [](double mu, double r1, double r2, double sp, double sh, double R1, double R2, double w,
+                          double angle_deg, Compliance k, SupportError e, double depth) {
+    InsertionProblem p;
+    p.g = {mu, 10, r1, r2, sp, sh};
+    p.holes = {R1, R2};
+    p.chamfer = {w, angle_deg * std::numbers::pi / 180};
+    p.compliance = k;
+    p.error = e;
+    p.depth_max = depth;
+    p.steps = 20;
+    return p;
+  };
+  const InsertionProblem cases[] = {
+      problem(0.25757780945465164, 4.3425443931377243, 5.5936915171133572, 26.720095183017563, 26.717450631580927,
+              4.3683799941226509, 5.6019281311617108, 0.38656392012665042, 31.246613157045768,
+              {3430.6933584615485, 3196.7198802381622, 0}, {0.17101165737155261, 0.0025106557449787134},
+              2.1900502573581844),
+      problem(0.15854484079092351, 5.332844999085161, 4.5473173082259599, 38.771908698060081, 38.754795184466751,
+              5.3390633385301856, 4.589623170273561, 0.64209903528912238, 55.389576997487126,
+              {1012.7327297777622, 255070.00102715005, 0}, {-0.26279180576566258, -0.00054263455721492476},
+              3.6592404930060405)};
+  for (const InsertionProblem& p : cases) {
+    INFO(describe(p));
+    const Run a = run(p, {false, 500, StepSolver::ActiveSet});
+    const Run b = run(p, {false, 500, StepSolver::Ipopt});
+    REQUIRE_FALSE(b.failed);
+    REQUIRE_FALSE(a.failed);
+    CHECK(a.r.stats.stage1_solves > 0);
+    CHECK(a.r.outcome == b.r.outcome);
+    CHECK(compare(p, a.r, b.r).first < 0);
+  }
+}
+
 // The measurement behind the report (hidden: run by name).
 TEST_CASE("step solver cross-check: 300 runs of 20 steps", "[.][step-large]") {
   const Tally t = cross_check(300, 20, 42);
