@@ -27,9 +27,12 @@
 // Lagrangian, convexified where indefinite; each QP (2 variables, one row a
 // site) is solved exactly by an active-set search that starts from the warm
 // working set; the ℓ1 merit function with backtracking globalises it. When the
-// working set repeats, Newton on that set's KKT equations (exact Jacobian)
-// polishes the point to round-off, and the answer is accepted only if the KKT
-// conditions hold with the tolerances of StepTolerances. Fixed-capacity Eigen
+// linearised gaps admit no step (a start deep in the holes), the QP with every
+// row relaxed by the least uniform shift that admits one is a restoration
+// step. When the working set repeats (or the first QP confirms the warm one),
+// Newton on that set's KKT equations (exact Jacobian) polishes the point to
+// round-off, and the answer is accepted only if the KKT conditions hold with
+// the tolerances of StepTolerances. Fixed-capacity Eigen
 // types only (no heap allocation), no state between calls: thread-safe.
 //
 // Typical use (insertion_solver.cpp builds the problem from the model):
@@ -48,6 +51,7 @@ namespace dualpeg {
 // The most sites a step carries: the dual-peg model's eight (kAllSites). More
 // pegs only lengthen the list: raise this constant.
 constexpr int kMaxStepSites = 8;
+static_assert(kMaxStepSites <= 32, "sets of contacts are 32-bit masks");
 
 struct StepContact {
   enum class Line : std::uint8_t { OnHoles, OnPegs };
