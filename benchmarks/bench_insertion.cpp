@@ -1,15 +1,19 @@
 // Quasi-static insertion (insertion.hpp): a 1000-step run warm-started
-// (continuation, Ipopt only when the active set changes) and with Ipopt at
-// every step, and how Ipopt's time splits between set-up and its solves.
-// Target (issue 13): 1000 steps <= 100 ms warm-started. And `design` over a
-// 5 x 5 error box (the check grid; the solvers work on its corners) <= 10 s.
+// (continuation, stage 1 only when the active set changes) and with stage 1
+// at every step, by the active-set step solver and by Ipopt, and how Ipopt's
+// time splits between set-up and its solves. Targets: 1000 steps <= 100 ms
+// warm-started (issue 13), <= 2 ms with the new step solver (issue 22). And
+// `design` over a 5 x 5 error box (the check grid; the solvers work on its
+// corners) <= 10 s.
 #include <benchmark/benchmark.h>
 
 #include <fmt/format.h>
+#include <bit>
 #include <numbers>
 
 #include "dualpeg/design.hpp"
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/insertion_step.hpp"
 
 namespace {
 
@@ -26,6 +30,8 @@ dualpeg::InsertionProblem problem(int steps) {
 }
 
 void report(benchmark::State& state, const dualpeg::InsertionResult& r) {
+  state.counters["stage1_solves"] = r.stats.stage1_solves;
+  state.counters["sqp_iterations"] = static_cast<double>(r.stats.sqp_iterations);
   state.counters["ipopt_solves"] = r.stats.ipopt_solves;
   state.counters["ipopt_setup_ms"] = 1e3 * r.stats.setup_seconds;
   state.counters["ipopt_solve_ms"] = 1e3 * r.stats.ipopt_seconds;
@@ -35,10 +41,13 @@ void report(benchmark::State& state, const dualpeg::InsertionResult& r) {
   state.counters["ipopt_iterations"] = static_cast<double>(r.stats.ipopt_iterations);
 }
 
-// range(0): depth steps; range(1): 1 = Ipopt at every step (always_ipopt).
+// range(0): depth steps; range(1): 1 = the step minimiser at every step
+// (always_stage1); range(2): 0 = the active-set solver, 1 = Ipopt. The README
+// worked example, both solvers side by side in one run (issue 22).
 void BM_Insert(benchmark::State& state) {
   const auto p = problem(static_cast<int>(state.range(0)));
-  const dualpeg::InsertionOptions o{state.range(1) == 1};
+  const dualpeg::InsertionOptions o{state.range(1) == 1, 500,
+                                    state.range(2) == 0 ? dualpeg::StepSolver::ActiveSet : dualpeg::StepSolver::Ipopt};
   dualpeg::InsertionResult r;
   for (auto _ : state) {
     r = dualpeg::insert(p, o);
@@ -46,8 +55,52 @@ void BM_Insert(benchmark::State& state) {
   }
   report(state, r);
 }
-BENCHMARK(BM_Insert)->ArgNames({"steps", "ipopt_every_step"})->Args({1000, 0})->Args({100, 0})->Args({1000, 1})
+BENCHMARK(BM_Insert)
+    ->ArgNames({"steps", "every_step", "ipopt"})
+    ->Args({1000, 0, 0})
+    ->Args({1000, 0, 1})
+    ->Args({100, 0, 0})
+    ->Args({100, 0, 1})
+    ->Args({1000, 1, 0})
+    ->Args({100, 1, 1})
     ->Unit(benchmark::kMillisecond);
+
+// One stage-1 solve alone: a tilted support, a tip corner pressed on a wall and
+// an edge on the peg's side, frozen friction, from the springs at rest (cold)
+// or warm-started from the answer 0.01 mm above (pose, set, normal forces).
+void BM_StepSolve(benchmark::State& state) {
+  dualpeg::StepProblem sp;
+  sp.kx = 10;
+  sp.ktheta = 1e4;
+  sp.eps0 = 0.3;
+  sp.theta0 = 0.002;
+  sp.z_s = -40;  // the tips 10 mm deep, the mouth edge 0.5 mm below the top
+  sp.contacts = 2;
+  sp.contact[0] = {dualpeg::StepContact::Line::OnHoles, {-1, 0}, {5, 50}, -5.05, 0};
+  sp.contact[1] = {dualpeg::StepContact::Line::OnPegs, {-1, 0}, {5.05, 0.5}, -5, 1};
+  sp.frozen = 1;
+  sp.friction[0] = {{5, 50}, {0, -0.2}};
+  sp.length_scale = 90;
+  sp.force_scale = 10;
+  dualpeg::StepStart start;
+  if (state.range(0) == 1) {  // from the answer 0.01 mm above, as a continuation step
+    dualpeg::StepProblem above = sp;
+    above.z_s -= 0.01;
+    const auto a = dualpeg::solve_step_problem(above, start);
+    start.deflection = a.deflection;
+    start.active = a.active;
+    start.normal = a.normal;
+  }
+  dualpeg::StepAnswer a;
+  for (auto _ : state) {
+    a = dualpeg::solve_step_problem(sp, start);
+    benchmark::DoNotOptimize(a);
+  }
+  state.counters["sqp_iterations"] = a.iterations;
+  state.counters["newton_iterations"] = a.newton_iterations;
+  state.counters["active_sites"] = std::popcount(a.active);
+}
+BENCHMARK(BM_StepSolve)->ArgName("warm")->Arg(0)->Arg(1);
 
 // The README's design run: Kx 1..100, Kθ 1e2..1e5, Lc 0..60, ε0 ±0.3,
 // θ0 ±2 mrad, μ 0.15..0.25, 60 steps to 12 mm; the answer checked on the

@@ -148,6 +148,7 @@ def cases(d):
     c += cases_output(d)
     c += cases_states(d)
     c += cases_tolerance_counts(d)
+    c += cases_stepsolver(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -547,6 +548,20 @@ def cases_tolerance_counts(d):
         for name, text in files.items():
             with open(os.path.join(d, name), "w") as f:
                 f.write(text)
+    return c
+
+
+def cases_stepsolver(d):
+    """`insert --solver`: an unknown solver name, and a flag that belongs to Ipopt given with the
+    active-set solver (it would be ignored), are refused naming the flag; both solvers run."""
+    c = []
+    run = INSERT + ["--json", d + "/s.json"]
+    for bad in ["newton", "", "Ipopt", "active_set", "\x1b[2J"]:
+        c.append(Case(run + ["--solver", bad], 2, out=d + "/s.json"))
+    c.append(Case(run + ["--solver", "active-set", "--ipopt-max-iterations", "5"], 2, out=d + "/s.json"))
+    c.append(Case(run + ["--solver", "active-set", "--ipopt-every-step"], 2, out=d + "/s.json"))
+    for ok in ["active-set", "ipopt"]:
+        c.append(Case(run + ["--solver", ok, "--minimise-every-step"], 0, out=d + "/s.json"))
     return c
 
 

@@ -194,20 +194,25 @@ TEST_CASE("dual pegs with a chamfer: checked at every step, centre far above giv
   CHECK(b.stats.reversed_slips == 0);
 }
 
-TEST_CASE("continuation and Ipopt at every step reach the same equilibria", "[insertion]") {
+TEST_CASE("continuation and the step minimiser (either solver) at every step reach the same equilibria",
+          "[insertion]") {
   InsertionProblem p = dual_problem();
   p.steps = 60;
-  const InsertionResult a = insert(p);
-  const InsertionResult b = insert(p, InsertionOptions{true});
+  for (const StepSolver solver : {StepSolver::ActiveSet, StepSolver::Ipopt}) {
+  INFO(step_solver_name(solver));
+  const InsertionResult a = insert(p, {false, 500, solver});
+  const InsertionResult b = insert(p, {true, 500, solver});
   REQUIRE(a.steps.size() == b.steps.size());
-  CHECK(b.stats.ipopt_solves >= static_cast<int>(b.steps.size()) - 1);
-  CHECK(a.stats.ipopt_solves < b.stats.ipopt_solves);
+  CHECK(b.stats.stage1_solves >= static_cast<int>(b.steps.size()) - 1);
+  CHECK(a.stats.stage1_solves < b.stats.stage1_solves);
+  CHECK(b.stats.ipopt_solves == (solver == StepSolver::Ipopt ? b.stats.stage1_solves : 0));
   for (std::size_t i = 0; i < a.steps.size(); ++i) {
     INFO("step " << i);
     CHECK(a.steps[i].active == b.steps[i].active);
     CHECK(a.steps[i].pose.x0 == Approx(b.steps[i].pose.x0).margin(1e-10));
     CHECK(a.steps[i].pose.theta == Approx(b.steps[i].pose.theta).margin(1e-12));
     CHECK(a.steps[i].wrench[1] == Approx(b.steps[i].wrench[1]).margin(1e-8));
+  }
   }
 }
 
@@ -223,7 +228,7 @@ TEST_CASE("Ipopt at every step from a tilted start with the centre at the tips: 
   p.error = {-0.3, 0.002};
   p.steps = 60;
   const InsertionResult a = insert(p);
-  const InsertionResult b = insert(p, InsertionOptions{true});
+  const InsertionResult b = insert(p, {true, 500, StepSolver::Ipopt});
   check_every_step(p, b);
   REQUIRE(b.steps.size() >= 2);
   REQUIRE(b.steps[0].active.empty());
@@ -469,7 +474,8 @@ TEST_CASE("dualpeg insert: JSON contract on a clean stdout, bad input exit 2", "
 TEST_CASE("dualpeg insert: an Ipopt iteration limit hit is exit 3 naming the depth where it failed",
           "[insertion][cli]") {
   const std::string base =
-      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 10 --steps 50";
+      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 10 --steps 50 "
+      "--solver ipopt";
   // The run without a limit, and the first step at which it needed Ipopt.
   const auto ok = cli_test::run(base + " --json -");
   REQUIRE(ok.status == 0);
@@ -536,4 +542,30 @@ TEST_CASE("force ratios of a three-/four-point step from its normal forces, by h
   CHECK(std::isinf(force_ratios(s).k));
   s.state.mode = Mode::TwoPointInner;
   CHECK(force_ratios(s).k == 1.0);
+}
+
+TEST_CASE("dualpeg insert --solver: both step solvers give the README example's summary; an unknown "
+          "solver or an Ipopt flag with the active-set solver is exit 2 naming the flag", "[insertion][cli]") {
+  const std::string base =
+      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 12 --steps 240";
+  // The README's printed summary (its six significant digits).
+  const auto ipopt = cli_test::run(base + " --solver ipopt");
+  const auto active_set = cli_test::run(base + " --solver active-set");
+  REQUIRE(ipopt.status == 0);
+  REQUIRE(active_set.status == 0);
+  CHECK(active_set.out == ipopt.out);
+  CHECK(active_set.out.rfind("inserted at depth 11.9999; peak insertion force 2.57172\n", 0) == 0);
+  // The active-set run calls no Ipopt: its JSON says stage 1 ran, Ipopt never.
+  const auto j = nlohmann::json::parse(cli_test::run(base + " --solver active-set --json -").out);
+  CHECK(j["summary"]["ipopt_solves"] == 0);
+  CHECK(j["summary"]["stage1_solves"].get<int>() > 0);
+  for (const auto& [args, names] : {std::pair{" --solver newton", "--solver"},
+                                    std::pair{" --solver active-set --ipopt-max-iterations 5", "--ipopt-max-iterations"},
+                                    std::pair{" --solver active-set --ipopt-every-step", "--ipopt-every-step"}}) {
+    INFO(args);
+    const auto bad = cli_test::run(base + args + " --json -");
+    CHECK(bad.status == 2);
+    CHECK(bad.out.empty());
+    CHECK(bad.err.find(names) != std::string::npos);
+  }
 }
