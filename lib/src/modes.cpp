@@ -107,7 +107,6 @@ bool ModeInfo::uses_k() const { return uses(contacts, Ratio::K); }
 bool ModeInfo::uses_q() const { return uses(contacts, Ratio::Q); }
 
 const ModeInfo& mode_info(Mode m) { return kModes[static_cast<std::size_t>(m)]; }
-std::span<const ModeInfo> mode_table() { return kModes; }
 
 std::string_view mode_name(Mode m) { return mode_info(m).name; }
 std::string_view mode_section(Mode m) { return mode_info(m).section; }

@@ -54,10 +54,6 @@ ForceConvention parse_force_convention(std::string_view text) {
   throw InputError(fmt::format("sensor convention must be on-tool or by-tool (got '{}')", echo(text)));
 }
 
-std::string_view force_convention_name(ForceConvention c) {
-  return c == ForceConvention::OnTool ? "on-tool" : "by-tool";
-}
-
 double torque_scale(std::string_view torque_unit, std::string_view length_unit) {
   double torque_in_nm = 0, length_in_m = 0;
   if (torque_unit == "N*m") torque_in_nm = 1;

@@ -1,5 +1,4 @@
 #include "dualpeg/verify/derivation.hpp"
-#include "text_file.hpp"
 
 #include <fmt/format.h>
 
@@ -78,7 +77,6 @@ static_assert(kind_is<Kind::Row, Step::Row> && kind_is<Kind::Arms, Step::Arms> &
 std::string_view kind_name(Kind k) { return name_in(kKinds, k); }
 std::string_view balance_name(Balance b) { return name_in(kBalances, b); }
 std::string_view meaning_name(Meaning m) { return name_in(kMeanings, m); }
-std::string_view claim_name(ClaimKind c) { return name_in(kClaims, c); }
 std::string convention_name(int moment_sign) { return moment_sign > 0 ? "ccw" : "cw"; }
 
 namespace {
@@ -431,10 +429,6 @@ SectionFile parse_section_toml(const std::string& text, const std::string& path)
     throw InputError(fmt::format("{}:1: expected [[step]] tables", path));
   for (const auto& n : *steps->as_array()) f.steps.push_back(read_step(path, *n.as_table(), f.section));
   return f;
-}
-
-SectionFile read_section_file(const std::string& path) {
-  return parse_section_toml(read_text_file(path, "derivation file"), path);
 }
 
 std::vector<SectionFile> link_derivations(std::vector<SectionFile> files) {

@@ -80,8 +80,6 @@ struct ModeInfo {
 
 // The row of a mode.
 const ModeInfo& mode_info(Mode m);
-// All rows, in the order of kAllModes.
-std::span<const ModeInfo> mode_table();
 
 // Thin readers of the table (kept for the code that uses them).
 // "one-point", "two-point-inner", ... (the CLI's MODE names).

@@ -59,7 +59,6 @@ std::string_view sensor_axis_name(SensorAxis a);  // "+x", "-x", …
 // the one the tool exerts BY itself on the sensor (its negative).
 enum class ForceConvention { OnTool, ByTool };
 ForceConvention parse_force_convention(std::string_view text);  // "on-tool", "by-tool"
-std::string_view force_convention_name(ForceConvention c);
 
 // Where the sensor frame S sits in the pegs' frame P.
 struct SensorPose {

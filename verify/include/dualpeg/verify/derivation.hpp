@@ -81,7 +81,6 @@ std::string_view meaning_name(Meaning m);
 enum class ClaimKind {
   SlopeDepends, ConstantSlope, Shrinks, Cone, Apex, Homogeneous, Least, Wedging
 };
-std::string_view claim_name(ClaimKind c);
 
 // A moment convention's name as in the files (moment = "…"): "ccw" (↶+) for
 // a sign > 0, else "cw" (↷+).
@@ -193,7 +192,6 @@ struct SectionFile {
 
 // Reads and validates one file (syntax, keys, expressions). Cross-references
 // between steps are checked by load_derivations.
-SectionFile read_section_file(const std::string& path);
 SectionFile parse_section_toml(const std::string& text, const std::string& path);
 // The section files of a derivation folder with their manifest's contact sets
 // (paper.hpp's load_derivation_folder(dir).files): sorted by section, ids
