@@ -38,6 +38,7 @@ example failed.
 """
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -219,14 +220,17 @@ def main():
         return 0
     cwd = scratch(build)
     passed = failed = 0
-    for e in found:
-        why = run(e, build, cwd)
-        if why is None:
-            passed += 1
-            print(f"ok     {e.where()}")
-        else:
-            failed += 1
-            print(f"FAILED {e.where()}: {why}")
+    try:
+        for e in found:
+            why = run(e, build, cwd)
+            if why is None:
+                passed += 1
+                print(f"ok     {e.where()}")
+            else:
+                failed += 1
+                print(f"FAILED {e.where()}: {why}")
+    finally:
+        shutil.rmtree(cwd, ignore_errors=True)
     print(f"{passed} passed, {failed} failed")
     return 1 if failed else 0
 
