@@ -24,21 +24,14 @@
 using namespace dualpeg;
 
 // Every allocation of this test program is counted (the step solver must make
-// none).
-namespace {
-std::atomic<long> allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++allocations;
-  if (void* q = std::malloc(n ? n : 1)) return q;
-  throw std::bad_alloc();
-}
-// GCC cannot see that the replaced new above is malloc (-Wmismatched-new-delete).
+// none): every form of the global new and delete is replaced, so that an
+// allocation and its release always meet (AddressSanitizer checks the pairs).
+// GCC cannot see that the replaced new is malloc (-Wmismatched-new-delete).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void operator delete(void* q) noexcept { std::free(q); }
-void operator delete(void* q, std::size_t) noexcept { std::free(q); }
+#include "../common/counting_new.hpp"
 #pragma GCC diagnostic pop
+using dualpeg_test::allocations;
 
 namespace {
 
