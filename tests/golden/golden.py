@@ -16,7 +16,9 @@ exit status, its standard output and its standard error. What is not part of the
 answer is taken out before comparing, and nothing else:
   * JSON members named "seconds" (a run's timing), at any depth; JSON output
     is written back with sorted keys so that the file diffs well;
-  * in text, a duration: a number followed by ' s', ' ms', ' us' or ' µs'.
+  * in text, a duration: a number followed by ' s', ' ms', ' us' or ' µs';
+  * the checkout's location: the build directory's absolute path reads <build>
+    and the repository's <root>, so that a clone elsewhere compares equal.
 """
 import json
 import os
@@ -84,7 +86,8 @@ def without_timings(value):
     return value
 
 
-def normalise(text):
+def normalise(text, build):
+    text = text.replace(os.path.abspath(build), "<build>").replace(ROOT, "<root>")
     stripped = text.strip()
     if stripped.startswith(("{", "[")):
         try:
@@ -101,8 +104,8 @@ def record(build, name, argv):
                           stderr=subprocess.PIPE, timeout=900)
     out = done.stdout.decode("utf-8", "replace")
     err = done.stderr.decode("utf-8", "replace")
-    return (f"$ dualpeg {' '.join(argv)}\nexit {done.returncode}\n--- stdout\n{normalise(out)}"
-            f"--- stderr\n{normalise(err)}")
+    return (f"$ dualpeg {' '.join(argv)}\nexit {done.returncode}\n--- stdout\n{normalise(out, build)}"
+            f"--- stderr\n{normalise(err, build)}")
 
 
 def main():
