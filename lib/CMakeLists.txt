@@ -1,21 +1,17 @@
-# The libraries by layer (docs/design.md "Layers"), split by file name so that new
-# sources land in the right one without editing this file:
-#   dualpeg::model    every lib/src/*.cpp that is not a solver (geometry, contacts,
-#                     statics, diagram, sensor, states, wedging …) — Eigen only
-#   dualpeg::solvers  lib/src/{envelope,insertion,design}_*.cpp and tolerance_insertion.cpp
-#                     (a study's samples through the insertion) — Ipopt, NLopt
+# The libraries by layer (docs/design.md "Layers"), each with its own explicit list:
+# a new source is added to the list of the layer it belongs to.
+#   dualpeg::model    geometry, contacts, statics, diagram, sensor, states, wedging,
+#                     tolerance laws and tallies — Eigen only
+#   dualpeg::solvers  the envelope, insertion and design solvers and a study's samples
+#                     through the insertion (tolerance_insertion) — Ipopt, NLopt
 # Headers of both live in lib/include/dualpeg/ (envelope.hpp belongs to solvers).
-file(GLOB DUALPEG_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-set(DUALPEG_MODEL_SOURCES)
-set(DUALPEG_SOLVER_SOURCES)
-foreach(source ${DUALPEG_LIB_SOURCES})
-  get_filename_component(name ${source} NAME)
-  if(name MATCHES "^(envelope|insertion|design)_" OR name STREQUAL "tolerance_insertion.cpp")
-    list(APPEND DUALPEG_SOLVER_SOURCES ${source})
-  else()
-    list(APPEND DUALPEG_MODEL_SOURCES ${source})
-  endif()
-endforeach()
+set(DUALPEG_MODEL_SOURCES
+  src/cancel.cpp src/chamfer.cpp src/classifier.cpp src/contacts.cpp src/diagram.cpp
+  src/equilibrium.cpp src/geometry.cpp src/modes.cpp src/paper.cpp src/parse.cpp src/parts.cpp
+  src/sensor.cpp src/state_wedging.cpp src/states.cpp src/tolerance.cpp src/wedging.cpp)
+set(DUALPEG_SOLVER_SOURCES
+  src/design_solver.cpp src/envelope_model.cpp src/envelope_region.cpp src/envelope_solvers.cpp
+  src/insertion_solver.cpp src/insertion_step.cpp src/tolerance_insertion.cpp)
 
 set(DUALPEG_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
 

@@ -4,8 +4,13 @@
 # nlohmann/json (report.hpp), so both are public dependencies; toml++ is
 # header-only and private (BUILD_INTERFACE: not needed by consumers).
 # src/judge/ holds the checker's judges, one file per step kind (judge.hpp).
-file(GLOB DUALPEG_VERIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/judge/*.cpp)
+set(DUALPEG_VERIFY_SOURCES
+  src/checker.cpp src/contact_set.cpp src/coverage.cpp src/derivation.cpp src/evaluate.cpp
+  src/latex.cpp src/model.cpp src/numeric.cpp src/paper.cpp src/printer.cpp src/reader.cpp
+  src/report.cpp src/slip_search.cpp src/symbols.cpp src/text_file.cpp src/transcription.cpp
+  src/judge/approximation.cpp src/judge/arms.cpp src/judge/claim.cpp src/judge/common.cpp
+  src/judge/consequence.cpp src/judge/context.cpp src/judge/convention.cpp src/judge/definition.cpp
+  src/judge/gap.cpp src/judge/row.cpp src/judge/sampled_claim.cpp src/judge/section.cpp)
 add_library(dualpeg_verify STATIC ${DUALPEG_VERIFY_SOURCES})
 add_library(dualpeg::verify ALIAS dualpeg_verify)
 target_include_directories(dualpeg_verify PUBLIC
