@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg {
 
@@ -24,15 +25,15 @@ void validate(const Geometry& g, const Holes& h, const Chamfer& ch) {
         ch.width, wall));
 }
 
-std::string_view chamfer_kind_name(ChamferKind k) {
-  switch (k) {
-    case ChamferKind::Wall: return "wall";
-    case ChamferKind::ChamferFace: return "chamfer-face";
-    case ChamferKind::MouthEdge: return "mouth-edge";
-    case ChamferKind::Open: return "open";
-  }
-  return "?";
-}
+namespace {
+constexpr Vocabulary<ChamferKind, 4> kChamferKinds = {{{ChamferKind::Wall, "wall"},
+                                                       {ChamferKind::ChamferFace, "chamfer-face"},
+                                                       {ChamferKind::MouthEdge, "mouth-edge"},
+                                                       {ChamferKind::Open, "open"}}};
+static_assert(in_enum_order(kChamferKinds));
+}  // namespace
+
+std::string_view chamfer_kind_name(ChamferKind k) { return name_of(kChamferKinds, k); }
 
 ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
                          Site s) {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg {
 namespace {
@@ -103,15 +104,15 @@ Region jamming_region(Mode m, const Geometry& g, ForceRatios kq) {
   return region_of_lines(lines, 1.0 / g.mu);
 }
 
-std::string_view status_name(Status s) {
-  switch (s) {
-    case Status::Slide: return "slide";
-    case Status::Jam: return "jam";
-    case Status::Boundary: return "boundary";
-    case Status::NoInsertionForce: return "no-insertion-force";
-  }
-  return "?";
-}
+namespace {
+constexpr Vocabulary<Status, 4> kStatuses = {{{Status::Slide, "slide"},
+                                              {Status::Jam, "jam"},
+                                              {Status::Boundary, "boundary"},
+                                              {Status::NoInsertionForce, "no-insertion-force"}}};
+static_assert(in_enum_order(kStatuses));
+}  // namespace
+
+std::string_view status_name(Status s) { return name_of(kStatuses, s); }
 
 double signed_margin(const Region& region, const Vec2& p) {
   if (!region.bounded) {

@@ -9,6 +9,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg {
 namespace {
@@ -27,6 +28,10 @@ const std::array<AxisFacts, 6> kAxes = {{
     {SensorAxis::PlusZ, "+z", {0, 0, 1}},
     {SensorAxis::MinusZ, "-z", {0, 0, -1}},
 }};
+
+constexpr Vocabulary<ForceConvention, 2> kConventions = {
+    {{ForceConvention::OnTool, "on-tool"}, {ForceConvention::ByTool, "by-tool"}}};
+static_assert(in_enum_order(kConventions));
 
 const AxisFacts& facts(SensorAxis a) { return kAxes[static_cast<std::size_t>(a)]; }
 
@@ -49,9 +54,8 @@ SensorAxis parse_sensor_axis(std::string_view text, std::string_view what) {
 std::string_view sensor_axis_name(SensorAxis a) { return facts(a).name; }
 
 ForceConvention parse_force_convention(std::string_view text) {
-  if (text == "on-tool") return ForceConvention::OnTool;
-  if (text == "by-tool") return ForceConvention::ByTool;
-  throw InputError(fmt::format("sensor convention must be on-tool or by-tool (got '{}')", echo(text)));
+  if (const auto c = find_word(kConventions, text)) return *c;
+  throw InputError(fmt::format("sensor convention must be {} (got '{}')", word_list(kConventions), echo(text)));
 }
 
 double torque_scale(std::string_view torque_unit, std::string_view length_unit) {

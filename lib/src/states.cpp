@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg {
 namespace {
@@ -138,14 +139,14 @@ FitInterval fit(const Geometry& g, const Holes& h, double l, double theta) {
   return f;
 }
 
-std::string_view tilt_limit_name(TiltLimit l) {
-  switch (l) {
-    case TiltLimit::Contact: return "contact";
-    case TiltLimit::LeavesHole: return "leaves-hole";
-    case TiltLimit::SearchLimit: return "search-limit";
-  }
-  return "";
-}
+namespace {
+constexpr Vocabulary<TiltLimit, 3> kTiltLimits = {{{TiltLimit::Contact, "contact"},
+                                                   {TiltLimit::LeavesHole, "leaves-hole"},
+                                                   {TiltLimit::SearchLimit, "search-limit"}}};
+static_assert(in_enum_order(kTiltLimits));
+}  // namespace
+
+std::string_view tilt_limit_name(TiltLimit l) { return name_of(kTiltLimits, l); }
 
 LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt) {
   validate(g, h);
