@@ -81,6 +81,24 @@ if(DUALPEG_PYTHON)
   add_subdirectory(python)
 endif()
 
+# The documentation (docs/CMakeLists.txt): the site (target `docs`) and the man
+# pages. On by default when Sphinx (with MyST, furo, Breathe) and Doxygen are
+# there (scripts/setup.sh installs them) and the Python module is built (the
+# Python API is read from it); off in the sanitizer build.
+find_package(Doxygen QUIET)
+set(DUALPEG_DOCS_DEFAULT OFF)
+if(DUALPEG_PYTHON AND DOXYGEN_FOUND AND NOT DUALPEG_SANITIZE)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sphinx, myst_parser, furo, breathe"
+                  RESULT_VARIABLE sphinx_missing OUTPUT_QUIET ERROR_QUIET)
+  if(sphinx_missing EQUAL 0)
+    set(DUALPEG_DOCS_DEFAULT ON)
+  endif()
+endif()
+option(DUALPEG_DOCS "Build the man pages and the site (target docs)" ${DUALPEG_DOCS_DEFAULT})
+if(DUALPEG_DOCS)
+  add_subdirectory(docs)
+endif()
+
 if(DUALPEG_FUZZ)
   add_subdirectory(fuzz)
 endif()

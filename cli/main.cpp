@@ -55,6 +55,12 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("dualpeg ") + DUALPEG_VERSION);
   app.require_subcommand(1);
   for (auto add : dualpeg::cli::command_registry()) add(app);
+  // --help ends with the manual page built from it (docs/man/, installed by cmake --install).
+  app.footer("Manual: man dualpeg");
+  for (CLI::App* sub : app.get_subcommands({})) {
+    sub->footer("Manual: man dualpeg-" + sub->get_name());
+    for (CLI::App* nested : sub->get_subcommands({})) nested->footer("Manual: man dualpeg-" + sub->get_name());
+  }
   refuse_empty_values(app);
   if (const auto why = unknown_subcommand(app, argc, argv); !why.empty()) {
     std::cerr << "dualpeg: " << why << "\n";
