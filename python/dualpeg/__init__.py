@@ -1,24 +1,27 @@
 """dualpeg: jamming diagrams of dual peg-in-hole insertion, from Python.
 
 The numbers come from the C++ libraries (dualpeg::model, dualpeg::solvers,
-dualpeg::verify) through the extension module ``dualpeg._dualpeg``.
+dualpeg::verify) through the extension module ``dualpeg._dualpeg``; each call
+gives what the matching ``dualpeg`` subcommand gives (its ``--json`` output as a
+dict, or numpy arrays).
 
 Frame and signs (as everywhere in dualpeg): origin O midway between the peg
 tips, x right, z down (insertion), M counter-clockwise positive as drawn with x
 right and z down, M = p_z*F_x - p_x*F_z.  The diagram plane is X = Fx/Fz,
 Y = M/(r*Fz).
 
-Typical use::
-
-    import numpy as np, dualpeg
-    d = dualpeg.diagram("two-point-inner")
-    d.lines            # (2, 7): tilt +, tilt -; columns dualpeg.LINE_COLUMNS
-    d.region.vertices  # (n, 2) in (X, Y)
-    v = dualpeg.classify(d.region, np.array([[1.0, 10.0, 3.0]]))
-    dualpeg.STATUS_NAMES[v["status"][0]]   # 'slide'
-
 Errors: bad input raises ValueError, a solver failure RuntimeError, with the
 library's message (the text the CLI prints after "dualpeg: ").
+
+Examples
+--------
+>>> import numpy as np, dualpeg
+>>> d = dualpeg.diagram("two-point-inner")
+>>> d.lines.shape                  # tilt +, tilt -; columns dualpeg.LINE_COLUMNS
+(2, 7)
+>>> v = dualpeg.classify(d.region, np.array([[1.0, 10.0, 3.0]]))
+>>> dualpeg.STATUS_NAMES[v["status"][0]]
+'slide'
 """
 import json as _json
 import math as _math
@@ -52,8 +55,21 @@ INF = _math.inf
 
 
 def data_dir():
-    """The data directory (derivations/, geometries/): $DUALPEG_DATA_DIR when
-    set, else the share/dualpeg next to this package (build tree or install)."""
+    """The data directory that holds derivations/ and geometries/.
+
+    Returns
+    -------
+    pathlib.Path
+        ``$DUALPEG_DATA_DIR`` when it is set, else the ``share/dualpeg`` next to
+        this package (in the build tree or an install). It is returned
+        whether or not it exists: this function raises nothing.
+
+    Examples
+    --------
+    >>> import dualpeg
+    >>> (dualpeg.data_dir() / "geometries").is_dir()
+    True
+    """
     env = _os.environ.get("DUALPEG_DATA_DIR")
     if env:
         return _pathlib.Path(env)
@@ -61,19 +77,51 @@ def data_dir():
 
 
 def classify(region, wrenches, tol=1e-9, out=None):
-    """Classify wrenches (Fx, Fz, M) against a Region (from diagram() or envelope()).
+    """Classify wrenches (Fx, Fz, M) against a slide region, as ``dualpeg classify``.
 
-    wrenches: an (N, 3) array (or one wrench of shape (3,)).
-    Returns a dict of numpy arrays of length N: "status" (int8 codes, names in
-    STATUS_NAMES: 0 slide, 1 jam, 2 boundary, 3 no-insertion-force), "x", "y"
-    (NaN when Fz <= 0), "margin" (signed distance to the nearest edge, > 0
-    inside; NaN when Fz <= 0 or the region is empty). The loop runs in C++
-    (lib's Classifier: classify() with the region's edges precomputed).
-    For one wrench of shape (3,) the scalar classify() of the lib is called
-    (the CLI's --wrench path): the values are Python scalars and "status" is
-    its name.
-    out: the dict of a previous call on N wrenches; its arrays are written in
-    place and returned (a loop over blocks of a trace then allocates nothing).
+    The loop runs in C++ (lib's Classifier: the region's edges precomputed, one
+    square root per wrench, the GIL released).
+
+    Parameters
+    ----------
+    region : Region
+        The slide region, from ``diagram(...).region`` or an envelope's
+        ``"guaranteed_region"``.
+    wrenches : array_like, shape (N, 3) or (3,)
+        Rows (Fx, Fz, M) at O, in N and N*mm. One wrench of shape (3,) is
+        judged by lib's scalar classify() (the CLI's ``--wrench`` path).
+    tol : float, optional
+        Within this distance of an edge the verdict is ``boundary``
+        (default 1e-9, >= 0).
+    out : dict, optional
+        The dict of a previous call on N wrenches: its arrays are written in
+        place and returned, so a loop over blocks of a trace allocates nothing.
+
+    Returns
+    -------
+    dict
+        For (N, 3): numpy arrays of length N: ``"status"`` (int8 codes, names in
+        STATUS_NAMES: 0 slide, 1 jam, 2 boundary, 3 no-insertion-force), ``"x"``,
+        ``"y"`` (NaN when Fz <= 0) and ``"margin"`` (signed distance to the
+        nearest edge, > 0 inside; NaN when Fz <= 0 or the region is empty).
+        For (3,): the same keys as Python scalars, ``"status"`` its name.
+
+    Raises
+    ------
+    ValueError
+        A wrench that is not finite, an array of the wrong shape or type (a
+        complex array is refused, not cast), a negative tolerance, ``out`` of
+        another length or with a single wrench.
+
+    Examples
+    --------
+    >>> import numpy as np, dualpeg
+    >>> region = dualpeg.diagram("two-point-inner").region
+    >>> v = dualpeg.classify(region, np.array([[1.0, 10.0, 3.0], [0.0, 10.0, 300.0]]))
+    >>> [dualpeg.STATUS_NAMES[s] for s in v["status"]]
+    ['slide', 'jam']
+    >>> dualpeg.classify(region, [1.0, 10.0, 3.0])["status"]
+    'slide'
     """
     w = _dualpeg._real_array(wrenches, "wrenches")
     if w.ndim == 1:
@@ -87,12 +135,52 @@ def classify(region, wrenches, tol=1e-9, out=None):
 
 def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, samples=201,
              solver="nlopt", nlopt_global="direct-l", max_iterations=200, any_spacing=False):
-    """Worst cases over k (and q, mu) ranges, as `dualpeg envelope` (envelope.hpp).
+    """Worst cases over ranges of k (and q, mu), as ``dualpeg envelope`` (envelope.hpp).
 
-    k_range, q_range, mu_range: (lo, hi) tuples (math.inf allowed for ratios).
-    Returns a dict: "x" and "upper_min", "upper_max", "lower_guard" (arrays over
-    the samples) with "<name>_at" dicts of "k", "q", "mu" arrays;
-    "guaranteed_region" (a Region), "outer_area", "worst_case", "x_range".
+    Parameters
+    ----------
+    mode : str
+        ``"three-point-outer"``, ``"three-point-inner"`` or ``"four-point"``
+        (the modes with a force ratio).
+    geometry : Geometry, optional
+        The pegs and holes; default the bundled geometry of the mode.
+    k_range, q_range, mu_range : tuple of two floats
+        (lo, hi) of the force ratios (``math.inf`` allowed) and the friction;
+        ``q_range`` only for four-point contact; without ``mu_range`` mu is
+        the geometry's.
+    samples : int, optional
+        Points along X (default 201).
+    solver : {"nlopt", "ipopt", "both"}, optional
+        The optimiser (default "nlopt").
+    nlopt_global : {"direct-l", "mlsl"}, optional
+        NLopt's global stage on the first X.
+    max_iterations : int, optional
+        The optimisers' iteration limit; reaching it is a solver failure.
+    any_spacing : bool, optional
+        Analyse the mode even when Sp, Sh violate its condition.
+
+    Returns
+    -------
+    dict
+        ``"x"`` and ``"upper_min"``, ``"upper_max"``, ``"lower_guard"`` (arrays
+        over the samples) with ``"<name>_at"`` dicts of ``"k"``, ``"q"``,
+        ``"mu"`` arrays; ``"guaranteed_region"`` (a Region), ``"outer_area"``,
+        ``"worst_case"``, ``"x_range"``, ``"mode"``, ``"geometry"``.
+
+    Raises
+    ------
+    ValueError
+        An inverted, negative or NaN range, mu <= 0, a mode without a force
+        ratio, an unknown solver.
+    RuntimeError
+        An optimiser that does not converge or fails its optimality check.
+
+    Examples
+    --------
+    >>> import dualpeg
+    >>> e = dualpeg.envelope("three-point-outer", k_range=(0.5, 3), samples=11)
+    >>> e["worst_case"]["k"], round(e["guaranteed_region"].area, 6)
+    (3.0, 65.0)
     """
     return _dualpeg._envelope(mode, geometry, _reals(k_range, 2, "k_range"),
                               None if q_range is None else _reals(q_range, 2, "q_range"),
@@ -102,11 +190,40 @@ def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, sampl
 
 
 def verify(derivations=None, *, samples=10000, threads=1, full=False):
-    """Check the paper's derivation step by step (as `dualpeg verify --json -`).
+    """Check the paper's derivation step by step, as ``dualpeg verify --json -``.
 
-    Returns the steps as a list of dicts (id, verdict, …), or with full=True the
-    whole report {"steps", "numeric", "summary"}. derivations: a directory of
-    derivation files (default: the bundled ones, data_dir()/derivations).
+    Parameters
+    ----------
+    derivations : str or path-like, optional
+        A folder of derivation files (a manifest ``paper.toml`` and one file
+        of steps per section); default the bundled paper,
+        ``data_dir() / "derivations"``.
+    samples : int, optional
+        Random geometries of the numeric cross-check (default 10000).
+    threads : int, optional
+        Threads of the numeric cross-check (the report is the same for any).
+    full : bool, optional
+        Return the whole report instead of the steps.
+
+    Returns
+    -------
+    list of dict or dict
+        The steps (``"id"``, ``"holds"``, ``"kind"``, ``"what"``,
+        ``"derived"`` …), or with ``full=True`` the whole report
+        ``{"steps", "numeric", "summary"}``.
+
+    Raises
+    ------
+    ValueError
+        A folder that is not a derivation folder or a malformed file (the
+        message names the file and line).
+
+    Examples
+    --------
+    >>> import dualpeg
+    >>> steps = dualpeg.verify(samples=100)
+    >>> len(steps), sum(not s["holds"] for s in steps)
+    (134, 13)
     """
     path = _pathlib.Path(derivations) if derivations is not None else data_dir() / "derivations"
     report = _json.loads(_dualpeg._verify_json(str(path), _whole(samples, "samples"),
@@ -118,20 +235,56 @@ def sensor_to_wrench(samples, *, x_axis="+x", z_axis="+z", rotation_deg=0.0, off
                      origin=None, reports="on-tool", mass=0.0,
                      center_of_mass=(0.0, 0.0, 0.0), gravity=(0.0, 0.0, 1.0),
                      torque_unit="N*m", length_unit="mm", bias=None, bias_samples=0):
-    """6-axis sensor samples -> the diagram's wrenches (Fx, Fz, M) at O (sensor.hpp).
+    """6-axis sensor samples to the diagram's wrenches (Fx, Fz, M) at O (sensor.hpp).
 
-    samples: (N, 6) array of (Fx, Fy, Fz, Tx, Ty, Tz) in the sensor frame,
-    forces in N, torques in torque_unit. x_axis, z_axis: the sensor axes along
-    the diagram's +x and the pegs' axis +z (down), e.g. "+x", "-z";
-    rotation_deg: the sensor's turn about the pegs' axis; offset: the sensor's
-    origin is this far ABOVE the tips' midpoint on the pegs' axis (same as
-    origin=(0, 0, -offset)); origin: p_OS in the pegs' frame, length_unit
-    (default the tips' midpoint; give offset or origin, not both);
-    reports: "on-tool" or "by-tool"; mass (kg), center_of_mass (pegs' frame),
-    gravity (direction in the pegs' frame): the tool's weight; bias: six values
-    subtracted first, or bias_samples=N: the mean of the first N samples.
-    Returns {"wrench": (N, 3), "dropped": (N, 3) of (Fy, Mx, Mz) at O, "bias"}.
-    Lengths and the resulting M are in length_unit (N*length_unit).
+    Parameters
+    ----------
+    samples : array_like, shape (N, 6)
+        Rows (Fx, Fy, Fz, Tx, Ty, Tz) in the sensor frame: forces in N,
+        torques in ``torque_unit``.
+    x_axis, z_axis : str, optional
+        The sensor axes (with sign, e.g. ``"+x"``, ``"-y"``) along the
+        diagram's +x and along the pegs' axis +z (down, insertion).
+    rotation_deg : float, optional
+        The sensor turned about the pegs' axis, in degrees.
+    offset : float, optional
+        The sensor origin this far above the tips' midpoint on the pegs' axis
+        (the same as ``origin=(0, 0, -offset)``).
+    origin : tuple of three floats, optional
+        The sensor origin p_OS in the pegs' frame, in ``length_unit``
+        (default O). Give ``offset`` or ``origin``, not both.
+    reports : {"on-tool", "by-tool"}, optional
+        Whether the sensor reports the wrench on the tool or by it.
+    mass, center_of_mass, gravity : optional
+        The tool's weight: mass in kg, its centre of mass and the direction
+        of gravity in the pegs' frame.
+    torque_unit : {"N*m", "N*mm"}, optional
+    length_unit : {"mm", "m"}, optional
+        The unit of the geometry, the offsets and the resulting M.
+    bias : sequence of six floats, optional
+        Subtracted from every sample first.
+    bias_samples : int, optional
+        Instead of ``bias``: the mean of the first N samples.
+
+    Returns
+    -------
+    dict
+        ``"wrench"`` (N, 3) of (Fx, Fz, M) at O, ``"dropped"`` (N, 3) of the
+        out-of-plane parts (Fy, Mx, Mz) at O, and the ``"bias"`` used.
+
+    Raises
+    ------
+    ValueError
+        An unknown axis or unit, axes that are not perpendicular, ``offset``
+        with ``origin``, a sample that is not finite, a bias of the wrong
+        length, more bias samples than samples.
+
+    Examples
+    --------
+    >>> import numpy as np, dualpeg
+    >>> s = dualpeg.sensor_to_wrench(np.array([[0.0, 0.0, 10.0, 0.0, 0.003, 0.0]]), offset=100)
+    >>> s["wrench"].tolist()           # Ty = 0.003 N*m = 3 N*mm; no Fx, so M at O is 3
+    [[0.0, 10.0, 3.0]]
     """
     model = _dualpeg._sensor_model(x_axis, z_axis, _real(rotation_deg, "rotation_deg"),
                                    _optional_real(offset, "offset"),
@@ -146,9 +299,37 @@ def sensor_to_wrench(samples, *, x_axis="+x", z_axis="+z", rotation_deg=0.0, off
 
 
 def classify_sensor(region, samples, tol=1e-9, **sensor_options):
-    """sensor_to_wrench(samples, **sensor_options) then classify(region, ...).
+    """Sensor samples classified: ``sensor_to_wrench`` then ``classify``.
 
-    Returns the classify() dict plus "wrench" and "dropped"."""
+    Parameters
+    ----------
+    region : Region
+        The slide region, as for ``classify``.
+    samples : array_like, shape (N, 6)
+        The sensor's rows, as for ``sensor_to_wrench``.
+    tol : float, optional
+        The boundary tolerance of ``classify``.
+    **sensor_options
+        The keywords of ``sensor_to_wrench`` (axes, offset, units, bias …).
+
+    Returns
+    -------
+    dict
+        ``classify``'s dict plus ``"wrench"`` and ``"dropped"``.
+
+    Raises
+    ------
+    ValueError
+        Bad input to either step (the message names the keyword).
+
+    Examples
+    --------
+    >>> import numpy as np, dualpeg
+    >>> region = dualpeg.diagram("two-point-inner").region
+    >>> v = dualpeg.classify_sensor(region, np.array([[0.0, 0.0, 10.0, 0.0, 0.003, 0.0]]), offset=100)
+    >>> dualpeg.STATUS_NAMES[v["status"][0]]
+    'slide'
+    """
     s = sensor_to_wrench(samples, **sensor_options)
     out = dict(classify(region, s["wrench"], tol))
     out["wrench"], out["dropped"] = s["wrench"], s["dropped"]
@@ -157,18 +338,53 @@ def classify_sensor(region, samples, tol=1e-9, **sensor_options):
 
 def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, error=(0.0, 0.0),
            chamfer=0.0, chamfer_angle=45.0, steps=200):
-    """Quasi-static insertion through a compliant support, as `dualpeg insert --json -`.
+    """Quasi-static insertion through a compliant support, as ``dualpeg insert --json -``.
 
-    geometry: the pegs (a Geometry; its l is not used) or None for the bundled
-    two-point-inner parts; D (both holes' diameter) or R1 and R2: the holes;
-    compliance: (kx, ktheta, lc); error: (eps0, theta0 in rad); chamfer: width
-    at every mouth, chamfer_angle in degrees from the hole axis; depth_max: the
-    tips' nominal depth at the last of `steps` steps.
-    Returns the CLI's JSON object as a dict: "steps" (pose, state, forces,
-    wrench, diagram point of every step), "summary" ("outcome": inserted,
-    jammed or wedged; "depth", "peak_fz", "phases", "reason"), "input".
-    ValueError for bad input (the CLI's message, keywords for flags),
-    RuntimeError when the solver finds no checked equilibrium.
+    Parameters
+    ----------
+    geometry : Geometry, optional
+        The pegs (its ``l`` is not used); default the bundled two-point-inner
+        parts.
+    compliance : tuple of three floats
+        (kx, ktheta, lc): lateral stiffness (N/mm), angular stiffness
+        (N*mm/rad), and the compliance centre's height above the tips.
+    depth_max : float
+        The tips' nominal depth at the last step.
+    D : float, optional
+        Both holes' diameter; or ``R1`` and ``R2``, the holes' radii.
+    R1, R2 : float, optional
+    error : tuple of two floats, optional
+        (eps0, theta0): the support's lateral error and its tilt in rad.
+    chamfer : float, optional
+        The chamfer width at every mouth (default 0).
+    chamfer_angle : float, optional
+        The chamfer face's angle from the hole axis, in degrees (default 45).
+    steps : int, optional
+        Depth steps (default 200).
+
+    Returns
+    -------
+    dict
+        The CLI's JSON object: ``"steps"`` (pose, state, forces, wrench and
+        diagram point of every step), ``"summary"`` (``"outcome"``: inserted,
+        jammed or wedged; ``"depth"``, ``"peak_fz"``, ``"phases"``,
+        ``"reason"``), ``"input"``.
+
+    Raises
+    ------
+    ValueError
+        Bad input (the CLI's message, with the keyword for a flag): no holes,
+        a stiffness <= 0, an error that cannot enter the chamfer.
+    RuntimeError
+        The solver finds no checked equilibrium at a depth.
+
+    Examples
+    --------
+    >>> import dualpeg
+    >>> run = dualpeg.insert(D=10.05, chamfer=0.5, compliance=(10, 1e4, 50),
+    ...                      error=(0.3, 0.002), depth_max=12, steps=240)
+    >>> run["summary"]["outcome"], round(run["summary"]["peak_fz"], 3)
+    ('inserted', 2.572)
     """
     return _json.loads(_dualpeg._insert_json(
         geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
@@ -178,30 +394,83 @@ def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, er
 
 
 def wedging(contacts, geometry=None):
-    """Can a contact set wedge at a geometry, as `dualpeg wedge --contacts FILE --json -`.
+    """Can a contact set wedge at a geometry, as ``dualpeg wedge --contacts FILE --json -``.
 
-    contacts: a contact-set file in the format of `dualpeg derive` (TOML;
-    examples/contacts/); geometry: a Geometry, or None for the bundled
-    one-point geometry (the CLI's default). Returns the CLI's JSON object as a
-    dict: "possible", "reason", "witness" (normal and tangential force of each
-    contact, normal forces summing to 1), "contacts" (evaluated positions and
-    normals), "geometry", "ties_ignored". ValueError for a bad file or an
-    expression without a value at the geometry (the CLI's message).
+    Parameters
+    ----------
+    contacts : str or path-like
+        A contact-set file in the format of ``dualpeg derive`` (TOML; see
+        examples/contacts/).
+    geometry : Geometry, optional
+        The geometry its symbols are evaluated at; default the bundled
+        one-point geometry (the CLI's default).
+
+    Returns
+    -------
+    dict
+        The CLI's JSON object: ``"possible"``, ``"reason"``, ``"witness"``
+        (normal and tangential force of each contact, the normal forces
+        summing to 1), ``"contacts"`` (evaluated positions and normals),
+        ``"geometry"``, ``"ties_ignored"``.
+
+    Raises
+    ------
+    ValueError
+        A missing or malformed file, or an expression without a value at the
+        geometry (the CLI's message).
+
+    Examples
+    --------
+    >>> import dualpeg
+    >>> g = dualpeg.Geometry(mu=0.2, l=5, d=10, sp=30, sh=29.98)
+    >>> dualpeg.wedging("examples/contacts/two-point-outer.toml", g)["possible"]   # l = 5 < mu (Sp + d) = 8
+    True
     """
     return _json.loads(_dualpeg._wedge_json(str(contacts), geometry))
 
 
 def states(geometry=None, *, D=None, R1=None, R2=None, depth=None, tilt=None, depth_range=None,
            samples=200):
-    """Which contact state real parts reach, and can it wedge, as `dualpeg states --json -`.
+    """Which contact state real parts reach, and can it wedge, as ``dualpeg states --json -``.
 
-    geometry: the pegs (a Geometry; its l is replaced by the depth) or None for
-    the bundled two-point-outer parts; D or R1 and R2: the holes (required).
-    Either depth (with tilt: also the fit interval there and where pegs at
-    that tilt get stuck) or depth_range=(A, B) with `samples` depths.
-    Returns the CLI's JSON object as a dict: "geometry", and "depth", "tilts"
-    (per tilt sign: theta_max, offset, active sites, mode, name, line,
-    wedging), "wedging_onsets", "fit", "forming"; or "depth_range", "samples".
+    Parameters
+    ----------
+    geometry : Geometry, optional
+        The pegs (its ``l`` is replaced by the depth); default the bundled
+        two-point-outer parts.
+    D : float, optional
+        Both holes' diameter; or ``R1`` and ``R2`` (the holes are required).
+    R1, R2 : float, optional
+    depth : float, optional
+        One depth; with ``tilt`` also the fit interval there and the depth
+        where pegs at that tilt get stuck.
+    tilt : float, optional
+        A tilt in rad (with ``depth``).
+    depth_range : tuple of two floats, optional
+        Instead of ``depth``: (A, B), swept at ``samples`` depths.
+    samples : int, optional
+        Depths of the sweep (2 to 100000, default 200).
+
+    Returns
+    -------
+    dict
+        The CLI's JSON object: ``"geometry"``, and ``"depth"``, ``"tilts"``
+        (per tilt sign: ``theta_max``, ``offset``, ``active`` sites, ``mode``,
+        ``name``, ``line``, ``wedging``), ``"wedging_onsets"``, ``"fit"``,
+        ``"forming"``; or ``"depth_range"`` and ``"samples"``.
+
+    Raises
+    ------
+    ValueError
+        No holes, a hole not larger than its peg, overlapping holes, pegs
+        that miss untilted, a depth <= 0, a tilt of pi/2 or more in size.
+
+    Examples
+    --------
+    >>> import dualpeg
+    >>> st = dualpeg.states(D=10.05, depth=5)
+    >>> [(t["tilt"], t["name"], t["wedging"]["possible"]) for t in st["tilts"]]
+    [('+', 'two-point outer contact (paper §2.3)', True), ('-', 'two-point outer contact (paper §2.3)', True)]
     """
     return _json.loads(_dualpeg._states_json(
         geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
