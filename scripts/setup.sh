@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package dualpeg needs (build, tests, plots, fuzzing).
+# Installs every Debian 12 package dualpeg needs (build, tests, plots, documentation, fuzzing).
 # Quick no-op when everything is present. Run as root (or with sudo available).
 # Usage: scripts/setup.sh [--bench]   (--bench adds the SymPy baseline of benchmarks/)
 set -euo pipefail
@@ -11,6 +11,7 @@ packages=(
   gnuplot-nox
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib  # python/ bindings, tests/python, examples/python
   python3-distributed  # tolerance: dualpeg.tolerance(study, client) on Dask, its LocalCluster test
+  python3-sphinx python3-myst-parser furo doxygen python3-breathe  # docs/: the site, the man pages
 )
 if [[ "${1:-}" == "--bench" ]]; then packages+=(python3-sympy); fi
 

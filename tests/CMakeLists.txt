@@ -53,15 +53,25 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties("cli: hostile-input probe" PROPERTIES TIMEOUT 1200)
 endif()
 
-# The README's examples, run as written (tests/docs/examples.py states the rules):
-# each command a page shows exits 0 and prints what the page shows. Not in the
-# sanitizer build: the examples are about what is printed (the probe above
-# covers memory errors there), and they need the Python module.
+# The examples of the README, the guide (docs/) and the Python docstrings, run
+# as written (tests/docs/examples.py states the rules): each command a page
+# shows exits 0 and prints what the page shows. Not in the sanitizer build: the
+# examples are about what is printed (the probe above covers memory errors
+# there), and they need the Python module.
 if(Python3_Interpreter_FOUND AND DUALPEG_PYTHON AND NOT DUALPEG_SANITIZE)
-  add_test(NAME "docs: README examples run as written"
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/examples.py ${PROJECT_BINARY_DIR}
-            ${PROJECT_SOURCE_DIR}/README.md)
-  set_tests_properties("docs: README examples run as written" PROPERTIES TIMEOUT 1800)
+  add_test(NAME "docs: examples run as written"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/examples.py ${PROJECT_BINARY_DIR})
+  set_tests_properties("docs: examples run as written" PROPERTIES TIMEOUT 2400)
+endif()
+
+# The site builds with no warning (a broken link or reference is one) and the
+# man pages are there (docs/CMakeLists.txt; DUALPEG_DOCS is off in the
+# sanitizer build).
+if(DUALPEG_DOCS)
+  add_test(NAME "docs: the site builds, warnings are errors"
+    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target docs)
+  set_tests_properties("docs: the site builds, warnings are errors" PROPERTIES TIMEOUT 600
+    RUN_SERIAL TRUE)
 endif()
 
 # The regression net (tests/golden/golden.py): every command's output on a fixed

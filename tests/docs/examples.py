@@ -2,8 +2,10 @@
 """The pages' examples, run as written: every command a page shows runs, and
 every output it shows is what the command prints now.
 
-Usage: tests/docs/examples.py BUILD_DIR [PAGE.md ...]    (default: README.md)
+Usage: tests/docs/examples.py BUILD_DIR [PAGE.md ...]
        tests/docs/examples.py BUILD_DIR --list [PAGE.md ...]   (what would run)
+With no PAGE: README.md, every page of the guide (docs/**/*.md) and the
+examples in the docstrings of the Python module (python/dualpeg/__init__.py).
 
 What is an example (the rules a page is written to):
   * Every ```sh block is run, one command at a time, in order, with bash, from a
@@ -26,6 +28,8 @@ What is an example (the rules a page is written to):
     directory, with PYTHONPATH=build/python; it must exit 0.
   * A block opened right below the line `<!-- example: not run (REASON) -->` is
     not run (a set-up line, a cluster job script): the reason is the page's.
+  * The docstrings' `>>>` examples of the Python module run with doctest (from
+    the same scratch directory; '...' in an expected output is any text).
 What may differ between the page and the run (nothing else):
   * blanks at the ends of lines, and blank lines at the end;
   * a line '...' (or '…') in the page's output stands for any number of lines,
@@ -62,7 +66,7 @@ def fences(lines):
     """(start index, info string, body lines, end index) of each fenced block."""
     i = 0
     while i < len(lines):
-        m = re.match(r"^```(\S*)\s*$", lines[i])
+        m = re.match(r"^```(\S*)(?:\s.*)?$", lines[i])  # info: its first word
         if not m:
             i += 1
             continue
@@ -150,6 +154,24 @@ def examples(page):
     return found
 
 
+def guide_pages():
+    """README.md and every Markdown page under docs/, in a stable order."""
+    pages = [os.path.join(ROOT, "README.md")]
+    for folder, dirs, files in os.walk(os.path.join(ROOT, "docs")):
+        dirs[:] = sorted(d for d in dirs if not d.startswith(("_", ".")))
+        pages += [os.path.join(folder, f) for f in sorted(files) if f.endswith(".md")]
+    return pages
+
+
+def docstring_examples():
+    """The Python module's docstring examples, as one example run by doctest."""
+    code = ("import doctest, sys, dualpeg\n"
+            "r = doctest.testmod(dualpeg, optionflags=doctest.ELLIPSIS)\n"
+            "sys.exit(1 if r.failed or not r.attempted else 0)")
+    return Example(os.path.join(ROOT, "python", "dualpeg", "__init__.py"), 1, "python",
+                   [(1, code, None)])
+
+
 def normalise(lines):
     out = [DURATION.sub("<duration>", l.rstrip()) for l in lines]
     while out and not out[-1]:
@@ -210,8 +232,10 @@ def main():
     args = [a for a in sys.argv[1:] if a != "--list"]
     if not args:
         raise SystemExit(__doc__)
-    build, pages = args[0], args[1:] or [os.path.join(ROOT, "README.md")]
+    build, pages = args[0], args[1:] or guide_pages()
     found = [e for p in pages for e in examples(p)]
+    if not args[1:]:
+        found.append(docstring_examples())
     if "--list" in sys.argv:
         for e in found:
             for line, text, shown in e.commands:

@@ -22,6 +22,6 @@ add_test(NAME "package: install, relocate, find_package consumer"
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work "-DGENERATOR=${CMAKE_GENERATOR}"
           -DCHECK_NO_SOURCE_PATH=${check_paths} "-DCONSUMER_LINK_FLAGS=${consumer_link_flags}"
-          "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}" ${python_args}
+          "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}" ${python_args} -DMAN_PAGES=${DUALPEG_DOCS}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_and_consume.cmake)
 set_tests_properties("package: install, relocate, find_package consumer" PROPERTIES TIMEOUT 300)

@@ -34,6 +34,19 @@ foreach(f bin/dualpeg lib/cmake/dualpeg/dualpegConfig.cmake lib/cmake/dualpeg/du
   endif()
 endforeach()
 
+# The man pages (docs/man/, built when DUALPEG_DOCS is on), with no build path in them.
+if(MAN_PAGES)
+  foreach(page dualpeg dualpeg-insert dualpeg-tolerance)
+    if(NOT EXISTS ${moved}/share/man/man1/${page}.1)
+      message(FATAL_ERROR "not installed: share/man/man1/${page}.1")
+    endif()
+  endforeach()
+  file(STRINGS ${moved}/share/man/man1/dualpeg-insert.1 paths REGEX "(${SOURCE_DIR}|${BUILD_DIR})")
+  if(paths)
+    message(FATAL_ERROR "the installed man page holds build-time paths: ${paths}")
+  endif()
+endif()
+
 # No path of the source tree, the build tree or the first prefix in the binary.
 if(CHECK_NO_SOURCE_PATH)
   file(STRINGS ${moved}/bin/dualpeg paths REGEX "(${SOURCE_DIR}|${BUILD_DIR}|prefix-installed)")

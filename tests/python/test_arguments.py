@@ -148,9 +148,9 @@ def test_command_found_beside_the_module(tmp_path):
 
 
 def test_readme_dask_example_runs_as_a_script(tmp_path):
-    # The README's block, as written, run as a script from the source directory
-    # without $DUALPEG_CLI (it used to hang: no __main__ guard under spawn).
-    readme = (pathlib.Path(SOURCE_DIR) / "README.md").read_text()
+    # The guide's block (docs/tolerance.md), as written, run as a script from the
+    # source directory without $DUALPEG_CLI (it used to hang: no __main__ guard under spawn).
+    readme = (pathlib.Path(SOURCE_DIR) / "docs" / "tolerance.md").read_text()
     blocks = [b.split("```", 1)[0] for b in readme.split("```python\n")[1:]]
     (block,) = [b for b in blocks if "LocalCluster(" in b]
     script = tmp_path / "study.py"
