@@ -265,7 +265,7 @@ void add_tolerance(CLI::App& app) {
   auto o = std::make_shared<ToleranceOptions>();
   auto* cmd = app.add_subcommand(
       "tolerance", "probability that a batch of real parts does not enter, jams or wedges");
-  cmd->add_option("study", o->study, "study file (TOML; README 'How often will it jam?')")
+  cmd->add_option("study", o->study, "study file (TOML; docs/tolerance.md)")
       ->type_name("STUDY.toml");
   cmd->add_option_function<std::string>(
          "--samples", [o](const std::string& v) { o->samples = parse_samples(v, "--samples"); },

@@ -58,8 +58,9 @@ int run(int argc, char** argv) {
   // --help ends with the manual page built from it (docs/man/, installed by cmake --install).
   app.footer("Manual: man dualpeg");
   for (CLI::App* sub : app.get_subcommands({})) {
-    sub->footer("Manual: man dualpeg-" + sub->get_name());
-    for (CLI::App* nested : sub->get_subcommands({})) nested->footer("Manual: man dualpeg-" + sub->get_name());
+    const std::string manual = "Manual: man dualpeg-" + sub->get_name();
+    sub->footer(manual);
+    for (CLI::App* nested : sub->get_subcommands({})) nested->footer(manual);  // tolerance merge
   }
   refuse_empty_values(app);
   if (const auto why = unknown_subcommand(app, argc, argv); !why.empty()) {

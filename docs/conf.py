@@ -51,6 +51,8 @@ _commands = {
     "verify": "the paper's derivations checked step by step",
     "wedge": "can a set of contacts wedge",
 }
-man_pages = [("man/dualpeg", "dualpeg", "jamming analysis of dual peg-in-hole insertion", [author], 1)]
-man_pages += [(f"man/dualpeg-{c}", f"dualpeg-{c}", what, [author], 1) for c, what in _commands.items()]
+man_pages = [("man/dualpeg", "dualpeg", "jamming analysis of dual peg-in-hole insertion",
+              [author], 1)]
+man_pages += [(f"man/dualpeg-{c}", f"dualpeg-{c}", what, [author], 1)
+              for c, what in _commands.items()]
 man_show_urls = False

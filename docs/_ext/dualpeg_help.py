@@ -26,8 +26,8 @@ class DualpegHelp(Directive):
         if not cli:
             raise ExtensionError("dualpeg-help: set DUALPEG_CLI to the built dualpeg command")
         argv = ["dualpeg", *self.arguments, "--help"]  # argv[0] is the name the usage line shows
-        done = subprocess.run(argv, executable=cli, stdin=subprocess.DEVNULL, capture_output=True, text=True,
-                              env={**os.environ, "COLUMNS": "100"}, timeout=60)
+        done = subprocess.run(argv, executable=cli, stdin=subprocess.DEVNULL, capture_output=True,
+                              text=True, timeout=60)
         if done.returncode != 0:
             raise ExtensionError(f"dualpeg-help: {' '.join(argv)} exited {done.returncode}: "
                                  f"{done.stderr.strip()}")

@@ -33,7 +33,7 @@ void validate(const Geometry& g) {
     throw InputError(fmt::format(
         "geometry: sp (peg centre distance) must be >= r1 + r2 = {} or the pegs overlap (got {})",
         g.r1 + g.r2, g.sp));
-  // Scales double precision resolves (README "Scales"). The equilibrium rows
+  // Scales double precision resolves (docs/robustness.md "Scales"). The equilibrium rows
   // mix lengths with friction moment arms, so the lines' coefficients are
   // sums of terms of size μ·Sp/r, l/r and λ = l/(2rμ); the two-point band is
   // 2λ high. Measured on eq. (7) (tests/cli/test_scales.cpp): verdicts are
@@ -77,7 +77,7 @@ void check_mode_condition(const Geometry& g, Mode m) {
 }
 
 Geometry default_geometry(Mode m) {
-  // README "Default geometry": ISO 2338 dowel pins, 30 mm pitch, 5 mm in.
+  // docs/getting-started.md "Default geometry": ISO 2338 dowel pins, 30 mm pitch, 5 mm in.
   Geometry g{.mu = 0.2, .l = 5.0, .r1 = 5.0, .r2 = 5.0, .sp = 30.0, .sh = 30.0};
   const ModeInfo& info = mode_info(m);
   switch (info.spacing) {

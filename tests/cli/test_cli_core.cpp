@@ -163,7 +163,7 @@ TEST_CASE("the boundary tolerance must be a finite number >= 0") {
 
 TEST_CASE("insert's diagram marks a jam point beyond the frame, and a one-step state as a dot") {
   const fs::path dir = cli_test::scratch_dir();
-  // The README's jam example: at the jam Fz is almost zero, X = Fx/Fz ~ -8e5.
+  // The guide's jam example (docs/insertion.md): at the jam Fz is almost zero, X = Fx/Fz ~ -8e5.
   const std::string jam = "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,4000 --error -20,0.005 "
                           "--depth-max 12 ";
   const auto r = run(jam + "--svg " + (dir / "jam.svg").string() + " --json -");
@@ -175,7 +175,7 @@ TEST_CASE("insert's diagram marks a jam point beyond the frame, and a one-step s
   char want[128];
   std::snprintf(want, sizeof want, "beyond the frame at X = %.3g, Y = %.3g", x, y);
   REQUIRE_THAT(cli_test::slurp(dir / "jam-diagram.svg"), Contains(want));
-  // The README's first example passes one-point contact in a single step:
+  // The guide's first example (docs/insertion.md) passes one-point contact in a single step:
   // gnuplot's point glyph (pt 7) appears only for that dot.
   const auto f = run("insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 "
                      "--depth-max 12 --steps 240 --json - --svg " + (dir / "far.svg").string());

@@ -1,4 +1,4 @@
-// The README's worked insertion (section "Inserting with a compliance"), shared
+// The guide's worked insertion (docs/insertion.md, "Inserting with a compliance"), shared
 // by the tests that run it: 10 mm pegs on a 30 mm pitch, holes 30.02 apart (the
 // bundled two-point-inner geometry), μ = 0.2, holes 10.05 mm with 0.5 mm × 45°
 // chamfers, a wrist of Kx = 10 N/mm, Kθ = 1e4 N·mm/rad with its centre 50 mm

@@ -6,7 +6,7 @@ import pytest
 import dualpeg
 from conftest import cli_json
 
-# README "Inserting with a compliance": inserted, wedged and jammed.
+# docs/insertion.md "Inserting with a compliance": inserted, wedged and jammed.
 CASES = [
     ((10, 1e4, 50), (0.3, 0.002)),
     ((10, 1e5, 1000), (-10, 0.01)),

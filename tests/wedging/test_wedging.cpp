@@ -136,7 +136,7 @@ TEST_CASE("LP agrees with circuit enumeration on 10^4 random sets of 3 and 4 con
 }
 
 // With normals ±x and one μ, a wedging set always holds a wedging subset of at
-// most three contacts (the proof is in the README, "Can three or four contacts
+// most three contacts (the proof is in docs/wedging.md, "Can three or four contacts
 // wedge…"): write a contact's cone as the segment g = z − x·τ, |τ| ≤ μ, of the
 // (τ, g) plane; all segments span the same τ-interval, so the hull of a group is
 // the quadrilateral of its lowest and highest end points at τ = ±μ, and two hulls

@@ -199,7 +199,7 @@ Derivation load_derivation_folder(const std::string& dir) {
   const std::string path = (fs::path(dir) / "paper.toml").string();
   if (!fs::exists(path, ec))
     throw InputError(fmt::format("{}: no manifest paper.toml (title, symbols, contact sets: see "
-                                 "README, \"Checking your own derivation\")",
+                                 "docs/derivations.md, \"Checking your own derivation\")",
                                  dir));
   // A FIFO or device among the files would block the read or never end: a
   // folder's files must be regular files (links to them are followed).

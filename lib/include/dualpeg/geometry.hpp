@@ -44,7 +44,7 @@ void validate(const Geometry& g);
 // Sp = Sh is tested with a relative tolerance of 1e-9.
 void check_mode_condition(const Geometry& g, Mode m);
 
-// The bundled default geometry for a mode (see README "Default geometry"), from
+// The bundled default geometry for a mode (see docs/getting-started.md "Default geometry"), from
 // the mode's spacing rule and peg sizes in the table of modes.hpp:
 // 10 mm dowel pins (four-point: 10 mm and 8 mm, the paper's unequal pegs) on a
 // 30 mm pitch, inserted 5 mm, μ = 0.2 (lubricated steel); the hole pitch is

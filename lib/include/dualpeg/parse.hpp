@@ -1,7 +1,7 @@
 // dualpeg — reading a number from text: the one grammar every reader uses
 // (command-line flags, ranges, lists, wrench CSV fields).
 //
-// The grammar (README "Numbers"), nothing else:
+// The grammar (docs/robustness.md "Numbers"), nothing else:
 //   number  = [ "+" | "-" ] mantissa [ exponent ]  |  "inf"
 //   mantissa = digits [ "." [ digits ] ]  |  "." digits
 //   exponent = ( "e" | "E" ) [ "+" | "-" ] digits
