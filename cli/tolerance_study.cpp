@@ -70,22 +70,19 @@ Distribution read_law(const toml::node& node, const At& at) {
   };
   const toml::node* dist_node = take("dist");
   if (!dist_node || !dist_node->is_string())
-    throw at.error("a table input needs dist = \"fixed\" | \"normal\" | \"uniform\" | \"band\"");
+    throw at.error(fmt::format("a table input needs dist = \"{}\" | \"band\"",
+                               fmt::join(kLawNames, "\" | \"")));
   const std::string dist = *dist_node->value<std::string>();
+  // The laws of tolerance_laws.hpp, each reading its own keys; a band is read here.
+  const LawReader fields_of_law{
+      [&](std::string_view key) { return number_of(need(key), at, key); },
+      [&](std::string_view key) -> std::optional<std::pair<double, double>> {
+        if (const toml::node* n = take(key)) return pair_of(*n, at, key);
+        return std::nullopt;
+      }};
   Distribution d;
-  if (dist == "fixed") {
-    d = Distribution::fixed(number_of(need("value"), at, "value"));
-  } else if (dist == "normal") {
-    const double mean = number_of(need("mean"), at, "mean");
-    const double sd = number_of(need("sd"), at, "sd");
-    if (const toml::node* tr = take("truncate")) {
-      const auto [lo, hi] = pair_of(*tr, at, "truncate");
-      d = Distribution::truncated_normal(mean, sd, lo, hi);
-    } else {
-      d = Distribution::normal(mean, sd);
-    }
-  } else if (dist == "uniform") {
-    d = Distribution::uniform(number_of(need("lo"), at, "lo"), number_of(need("hi"), at, "hi"));
+  if (auto law = dualpeg::read_law(dist, fields_of_law)) {
+    d = std::move(*law);
   } else if (dist == "band") {
     const double nominal = number_of(need("nominal"), at, "nominal");
     const toml::node* tol = take("tol");
@@ -120,8 +117,8 @@ Distribution read_law(const toml::node& node, const At& at) {
       throw at.error(fmt::format("unknown reading read = \"{}\" (expected uniform or normal)", how));
     }
   } else {
-    throw at.error(fmt::format(
-        "unknown distribution '{}' (expected fixed, normal, uniform or band)", dist));
+    throw at.error(fmt::format("unknown distribution '{}' (expected {} or band)", dist,
+                               fmt::join(kLawNames, ", ")));
   }
   if (!fields.empty())
     throw at.error(fmt::format("unknown field '{}' for dist = \"{}\"", fields.begin()->first, dist));
@@ -345,17 +342,9 @@ Study read_study_file(const std::string& path) { return parse_study_toml(read_fi
 namespace {
 
 nlohmann::json law_json(const Distribution& d) {
-  using K = Distribution::Kind;
-  nlohmann::json j;
-  switch (d.kind) {
-    case K::Fixed: j = {{"dist", "fixed"}, {"value", d.value}}; break;
-    case K::Uniform: j = {{"dist", "uniform"}, {"lo", d.lo}, {"hi", d.hi}}; break;
-    case K::Normal:
-      j = {{"dist", "normal"}, {"mean", d.mean}, {"sd", d.sd}};
-      if (d.truncated) j["truncate"] = {d.lo, d.hi};
-      break;
-  }
-  j["given_as"] = d.origin;
+  nlohmann::json j = {{"dist", d.name()}, {"given_as", d.origin}};
+  d.write({[&](std::string_view key, double v) { j[std::string(key)] = v; },
+           [&](std::string_view key, double lo, double hi) { j[std::string(key)] = {lo, hi}; }});
   return j;
 }
 

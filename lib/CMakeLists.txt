@@ -8,7 +8,11 @@
 set(DUALPEG_MODEL_SOURCES
   src/cancel.cpp src/chamfer.cpp src/classifier.cpp src/contacts.cpp src/diagram.cpp
   src/equilibrium.cpp src/geometry.cpp src/modes.cpp src/paper.cpp src/parse.cpp src/parts.cpp
-  src/sensor.cpp src/state_wedging.cpp src/states.cpp src/tolerance.cpp src/wedging.cpp)
+  src/sensor.cpp src/state_wedging.cpp src/states.cpp src/wedging.cpp
+  # tolerance studies, by role
+  src/tolerance_laws.cpp src/tolerance_random.cpp src/tolerance_validate.cpp
+  src/tolerance_evaluate.cpp src/tolerance_tally.cpp src/tolerance_run.cpp
+  src/tolerance_summary.cpp)
 set(DUALPEG_SOLVER_SOURCES
   src/design_solver.cpp src/envelope_model.cpp src/envelope_region.cpp src/envelope_solvers.cpp
   src/insertion_solver.cpp src/insertion_step.cpp src/tolerance_insertion.cpp)

@@ -17,11 +17,16 @@ void validate(const Geometry& g, const Holes& h, const Chamfer& ch) {
     throw InputError(fmt::format(
         "chamfer: angle must be between 0 and 90 degrees from the hole axis (got {} deg)",
         ch.angle * 180 / std::numbers::pi));
-  const double wall = g.sh - h.R1 - h.R2;
-  if (!(2 * ch.width < wall))
-    throw InputError(fmt::format(
-        "chamfer: width {} leaves no wall between the holes: 2 x width must be < sh - R1 - R2 = {}",
-        ch.width, wall));
+  require_wall_between_holes(ch.width, g.sh, h.R1, h.R2, "chamfer");
+}
+
+void require_wall_between_holes(double width, double sh, double R1, double R2,
+                                std::string_view field, std::string_view where) {
+  const double wall = sh - R1 - R2;
+  if (!(2 * width < wall))
+    throw InputError(fmt::format("{}: width {} leaves no wall between the holes: 2 x width must "
+                                 "be < sh - R1 - R2 = {}{}",
+                                 field, width, wall, where));
 }
 
 std::string_view chamfer_kind_name(ChamferKind k) {

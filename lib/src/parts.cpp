@@ -23,31 +23,42 @@ void require_finite(double v, std::string_view field) {
 
 }  // namespace
 
+FitFault fit_fault(const Geometry& g, const Holes& h) {
+  if (!(h.R1 > g.r1)) return FitFault::LeftHole;
+  if (!(h.R2 > g.r2)) return FitFault::RightHole;
+  if (!(g.sh > h.R1 + h.R2)) return FitFault::HolesOverlap;
+  // At θ = 0 the pair fits iff the offsets allowed by the two holes overlap:
+  // |Sh − Sp| ≤ c1 + c2 (docs/states-closed-forms.md, eq. 3).
+  if (!(std::abs(g.sh - g.sp) <= clearance_left(g, h) + clearance_right(g, h))) return FitFault::Misfit;
+  return FitFault::None;
+}
+
 void validate(const Geometry& g, const Holes& h) {
   validate(g);
   require_finite(h.R1, "R1 (left hole radius)");
   require_finite(h.R2, "R2 (right hole radius)");
-  if (!(h.R1 > g.r1))
-    throw InputError(fmt::format(
-        "holes: R1 (left hole radius) = {} must be larger than its peg's radius r1 = {}", h.R1,
-        g.r1));
-  if (!(h.R2 > g.r2))
-    throw InputError(fmt::format(
-        "holes: R2 (right hole radius) = {} must be larger than its peg's radius r2 = {}", h.R2,
-        g.r2));
-  if (!(g.sh > h.R1 + h.R2))
-    throw InputError(fmt::format(
-        "holes: the holes overlap: sh (hole centre distance) = {} must be > R1 + R2 = {}", g.sh,
-        h.R1 + h.R2));
-  // At θ = 0 the pair fits iff the offsets allowed by the two holes overlap:
-  // |Sh − Sp| ≤ c1 + c2 (docs/states-closed-forms.md, eq. 3).
-  const double room = clearance_left(g, h) + clearance_right(g, h);
-  const double misfit = std::abs(g.sh - g.sp) - room;
-  if (misfit > 0)
-    throw InputError(fmt::format(
-        "holes: the pegs do not fit even untilted: |sh - sp| = {} exceeds the clearances "
-        "c1 + c2 = {} by {}",
-        std::abs(g.sh - g.sp), room, misfit));
+  switch (fit_fault(g, h)) {
+    case FitFault::None: return;
+    case FitFault::LeftHole:
+      throw InputError(fmt::format(
+          "holes: R1 (left hole radius) = {} must be larger than its peg's radius r1 = {}", h.R1,
+          g.r1));
+    case FitFault::RightHole:
+      throw InputError(fmt::format(
+          "holes: R2 (right hole radius) = {} must be larger than its peg's radius r2 = {}", h.R2,
+          g.r2));
+    case FitFault::HolesOverlap:
+      throw InputError(fmt::format(
+          "holes: the holes overlap: sh (hole centre distance) = {} must be > R1 + R2 = {}", g.sh,
+          h.R1 + h.R2));
+    case FitFault::Misfit: {
+      const double room = clearance_left(g, h) + clearance_right(g, h);
+      throw InputError(fmt::format(
+          "holes: the pegs do not fit even untilted: |sh - sp| = {} exceeds the clearances "
+          "c1 + c2 = {} by {}",
+          std::abs(g.sh - g.sp), room, std::abs(g.sh - g.sp) - room));
+    }
+  }
 }
 
 void validate(const Pose& p) {

@@ -41,16 +41,16 @@ Study outer_study() {
 
 Geometry geometry_of(const Study& st) {
   Geometry g;
-  g.sp = st.input(Input::Sp).value;
-  g.sh = st.input(Input::Sh).value;
-  g.r1 = st.input(Input::R1Peg).value;
-  g.r2 = st.input(Input::R2Peg).value;
-  g.mu = st.input(Input::Mu).value;
-  g.l = st.input(Input::Depth).value;
+  g.sp = st.input(Input::Sp).low();
+  g.sh = st.input(Input::Sh).low();
+  g.r1 = st.input(Input::R1Peg).low();
+  g.r2 = st.input(Input::R2Peg).low();
+  g.mu = st.input(Input::Mu).low();
+  g.l = st.input(Input::Depth).low();
   return g;
 }
 Holes holes_of(const Study& st) {
-  return {st.input(Input::R1Hole).value, st.input(Input::R2Hole).value};
+  return {st.input(Input::R1Hole).low(), st.input(Input::R2Hole).low()};
 }
 
 // The test's own wedging decision at tilt θ: states' forming depth, the exact
@@ -153,8 +153,8 @@ TEST_CASE("The normal quantile inverts Phi and matches tabulated values") {
 
 TEST_CASE("Laws: bands, truncation, scaling and refusals") {
   const Distribution t3 = Distribution::band_normal(10.0, -0.009, 0.0, false);
-  CHECK(t3.mean == Approx(9.9955));
-  CHECK(t3.sd == Approx(0.0015));  // half-width 0.0045 = 3 sd
+  CHECK(std::get<NormalLaw>(t3.law).mean == Approx(9.9955));
+  CHECK(std::get<NormalLaw>(t3.law).sd == Approx(0.0015));  // half-width 0.0045 = 3 sd
   const Distribution u = Distribution::band_uniform(10.0, 0.0, 0.015);
   CHECK(u.quantile(0.5) == Approx(10.0075));
   CHECK(u.scaled(0.5).quantile(1.0) == Approx(5.0075));

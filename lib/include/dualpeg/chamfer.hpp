@@ -57,6 +57,11 @@ struct Chamfer {
 // Throws InputError naming the field: W finite ≥ 0, 0 < α < π/2, and room for
 // the two inner chamfers on the wall between the holes: 2·W < Sh − R1 − R2.
 void validate(const Geometry& g, const Holes& h, const Chamfer& ch);
+// That room, stated once: throws InputError "FIELD: width W leaves no wall
+// between the holes: ..." unless 2·width < sh − R1 − R2, `where` said after the
+// numbers (a tolerance study checks it at its laws' ends).
+void require_wall_between_holes(double width, double sh, double R1, double R2,
+                                std::string_view field, std::string_view where = {});
 
 enum class ChamferKind { Wall, ChamferFace, MouthEdge, Open };
 std::string_view chamfer_kind_name(ChamferKind k);  // "wall", "chamfer-face", "mouth-edge", "open"

@@ -72,6 +72,24 @@ struct Holes {
 // Validates the geometry too (geometry.hpp).
 void validate(const Geometry& g, const Holes& h);
 
+// The rules of validate(g, h) on the holes, stated once: the first that the
+// parts break, or None. validate(g, h) throws it with its numbers; a tolerance
+// study counts a sample that breaks one as parts that do not enter
+// (tolerance.hpp: NoEntry::Parts).
+enum class FitFault {
+  None,
+  LeftHole,      // R1 ≤ r1 (or not a number)
+  RightHole,     // R2 ≤ r2
+  HolesOverlap,  // Sh ≤ R1 + R2
+  Misfit         // |Sh − Sp| > c1 + c2: the pegs do not fit even untilted
+};
+FitFault fit_fault(const Geometry& g, const Holes& h);
+
+// The insertion model's limit on the support's angular error, |θ0| < 0.2 rad
+// (insertion.hpp: validate); a tolerance study with a compliance refuses a tilt
+// law that reaches it (tolerance.hpp: validate).
+inline constexpr double kInsertionTiltLimit = 0.2;
+
 // The radial clearances c1 = R1 − r1, c2 = R2 − r2.
 inline double clearance_left(const Geometry& g, const Holes& h) { return h.R1 - g.r1; }
 inline double clearance_right(const Geometry& g, const Holes& h) { return h.R2 - g.r2; }

@@ -71,59 +71,16 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "dualpeg/parts.hpp"
 #include "dualpeg/states.hpp"
+#include "dualpeg/tolerance_laws.hpp"
 
 namespace dualpeg {
-
-// ---------------------------------------------------------------- distributions
-
-// One input's law. Every draw is quantile(u) of a uniform u in (0, 1), so the
-// input's decile bin of a draw is floor(10·u) whatever the law.
-struct Distribution {
-  enum class Kind { Fixed, Normal, Uniform };
-  Kind kind = Kind::Fixed;
-  double value = 0;            // Fixed
-  double mean = 0, sd = 0;     // Normal
-  double lo = 0, hi = 0;       // Uniform support; Normal truncation when truncated
-  bool truncated = false;      // Normal only
-  std::string origin;          // how the study gave it ("±0.01 as normal, t = 3 sd"), for reports
-  double mass_lo = 0, mass_hi = 1;  // Φ at the truncation ends (set by truncated_normal)
-
-  static Distribution fixed(double v);
-  static Distribution normal(double mean, double sd);
-  static Distribution truncated_normal(double mean, double sd, double lo, double hi);
-  static Distribution uniform(double lo, double hi);
-  // A tolerance band nominal + [lower, upper] read as uniform on the band, or
-  // as normal centred on the band with half-width = 3σ (truncated to the band
-  // when truncate is set).
-  static Distribution band_uniform(double nominal, double lower, double upper);
-  static Distribution band_normal(double nominal, double lower, double upper, bool truncate);
-
-  // Throws InputError (message without the field name; the reader adds it):
-  // non-finite parameters, sd < 0, hi < lo, a truncation whose probability
-  // mass is below 1e-12.
-  void validate() const;
-  bool spread() const { return kind != Kind::Fixed; }
-  // The inverse CDF at u ∈ (0, 1) (truncated normal: of the truncated law).
-  double quantile(double u) const;
-  // The same law scaled by a > 0 (a diameter's law → the radius's).
-  Distribution scaled(double a) const;
-  // The smallest and largest value a draw can take. The stream's uniforms lie
-  // in [2⁻⁵³, 1 − 2⁻⁵³] (sample_uniform), so an untruncated normal draws within
-  // mean ± 8.21σ exactly: these are those ends, not a rule of thumb.
-  double low() const;
-  double high() const;
-};
-
-// The standard normal CDF Φ and its inverse (Acklam's rational approximation
-// refined by one Halley step on erfc: relative error ~1e-15).
-double normal_cdf(double z);
-double normal_quantile(double p);
 
 // ---------------------------------------------------------------- the study
 
@@ -189,7 +146,8 @@ std::array<std::uint32_t, 4> philox4x32_10(std::array<std::uint32_t, 4> ctr,
                                            std::array<std::uint32_t, 2> key);
 // The uniform in (0, 1) that sample number `sample` uses for input i: the top
 // 52 bits k of words 2(i mod 2), 2(i mod 2)+1 of the Philox block (sample, i / 2)
-// under key seed, as (k + 0.5)·2⁻⁵² — exact, never 0 or 1, in [2⁻⁵³, 1 − 2⁻⁵³].
+// under key seed, as (k + 0.5)·2⁻⁵² — exact, never 0 or 1, in [2⁻⁵³, 1 − 2⁻⁵³]
+// (kUniformMin, kUniformMax).
 double sample_uniform(std::uint64_t seed, std::uint64_t sample, Input i);
 
 // ---------------------------------------------------------------- one sample
@@ -217,6 +175,16 @@ struct SampleInputs {
   double operator[](Input i) const { return value[static_cast<std::size_t>(index(i))]; }
 };
 SampleInputs draw(const Study& st, std::uint64_t seed, std::uint64_t sample);
+// A sample's parts: its geometry (μ its friction, l its target depth) and holes.
+Geometry sample_geometry(const SampleInputs& in);
+Holes sample_holes(const SampleInputs& in);
+// draw() for any number of laws: value[k] = laws[k].quantile(u_k) and bin[k] =
+// floor(10·u_k) with u_k the stream's uniform at position k (sample_uniform's
+// rule, k for index(i)); a fixed law gives its value and bin 0. An odd count's
+// last law takes the first half of its block. value and bin hold laws.size()
+// entries.
+void draw_laws(std::span<const Distribution> laws, std::uint64_t seed, std::uint64_t sample,
+               std::span<double> value, std::span<std::uint8_t> bin);
 
 // The insertion outcome of a sample (with a compliance; see the file comment).
 enum class InsertionVerdict { DoesNotEnter, Inserted, Jammed, Wedged, SolverFailed };
