@@ -149,6 +149,7 @@ def cases(d):
     c += cases_states(d)
     c += cases_tolerance_counts(d)
     c += cases_stepsolver(d)
+    c += cases_tolerance_laws(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -562,6 +563,57 @@ def cases_stepsolver(d):
     c.append(Case(run + ["--solver", "active-set", "--ipopt-every-step"], 2, out=d + "/s.json"))
     for ok in ["active-set", "ipopt"]:
         c.append(Case(run + ["--solver", ok, "--minimise-every-step"], 0, out=d + "/s.json"))
+    return c
+
+
+def cases_tolerance_laws(d):
+    """Issue 21: the study file's laws come from one table (lib tolerance_laws.hpp). For each law, each of
+    its keys missing, not a number or not finite, a key it does not take, and `dist` not a string are
+    refused naming the input; each law given well is accepted and the --json report writes it back under
+    the same keys (the reader and the report share the table)."""
+    import json
+    c = []
+    laws = {"fixed": {"value": "0.001"}, "normal": {"mean": "0.0", "sd": "0.001"},
+            "uniform": {"lo": "-0.002", "hi": "0.002"}}
+    files = {}
+
+    def names_theta0(_d, _out, err):
+        return None if ": theta0: " in err else "the message does not name theta0"
+
+    def study(name, law):
+        files[name] = FIXED_STUDY + "theta0 = { " + law + " }\n"
+        return d + "/" + name
+
+    def written_back(dist, keys):
+        def check(_d, _out, _err):
+            with open(_d + "/r.json") as f:
+                got = json.load(f)["study"]["inputs"]["theta0"]
+            want = {"dist": dist, **{k: float(v) for k, v in keys.items()}}
+            return None if all(got.get(k) == v for k, v in want.items()) else f"theta0 written as {got}"
+        return check
+
+    for dist, keys in laws.items():
+        given = ", ".join(f"{k} = {v}" for k, v in keys.items())
+        c.append(Case(["tolerance", study(f"law-{dist}.toml", f'dist = "{dist}", {given}'), "--json",
+                       d + "/r.json"], 0, out=d + "/r.json", check=written_back(dist, keys)))
+        for key in keys:
+            for bad, what in [(None, "missing"), ('"x"', "string"), ("nan", "nan"), ("inf", "inf")]:
+                law = ", ".join([f'dist = "{dist}"'] + [f"{k} = {bad if k == key else v}" for k, v in keys.items()
+                                                        if k != key or bad is not None])
+                c.append(Case(["tolerance", study(f"law-{dist}-{key}-{what}.toml", law),
+                               "--json", d + "/r.json"], 2, out=d + "/r.json", check=names_theta0))
+        c.append(Case(["tolerance", study(f"law-{dist}-extra.toml", f'dist = "{dist}", {given}, tol = 1'),
+                       "--json", d + "/r.json"], 2, out=d + "/r.json", check=names_theta0))
+    for name, law in [("truncate-scalar", 'dist = "normal", mean = 0.0, sd = 0.001, truncate = 1'),
+                      ("truncate-empty", 'dist = "normal", mean = 0.0, sd = 0.001, truncate = [1, 1]'),
+                      ("dist-number", "dist = 3"), ("dist-unknown", 'dist = "Fixed", value = 0'),
+                      ("dist-band-as-law", 'dist = "band", value = 0')]:
+        c.append(Case(["tolerance", study(f"law-{name}.toml", law), "--json", d + "/r.json"], 2,
+                      out=d + "/r.json", check=names_theta0))
+    if os.path.isdir(d):
+        for name, text in files.items():
+            with open(os.path.join(d, name), "w") as f:
+                f.write(text)
     return c
 
 

@@ -5,9 +5,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "dualpeg/chamfer.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/state_wedging.hpp"
@@ -466,4 +469,140 @@ TEST_CASE("The two-contact closed form on the hot path agrees with the LP on sam
   CHECK(compared > 1000);
   CHECK(wedging > 100);
   CHECK(compared - wedging > 100);
+}
+
+// ---------------------------------------------------------------- laws and shared rules
+
+namespace {
+// The uniform of stream position k by tolerance.hpp's rule, straight from the
+// Philox block (sample, k / 2): the top 52 bits of words 2(k mod 2), 2(k mod 2)+1.
+double stream_uniform(std::uint64_t seed, std::uint64_t sample, std::uint32_t k) {
+  const auto w = philox4x32_10({static_cast<std::uint32_t>(sample), static_cast<std::uint32_t>(sample >> 32),
+                                k / 2, 0u},
+                               {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)});
+  const std::size_t j = 2 * (k % 2);
+  const std::uint64_t bits = ((std::uint64_t{w[j]} << 32) | w[j + 1]) >> 12;
+  return (static_cast<double>(bits) + 0.5) / 4503599627370496.0;
+}
+}  // namespace
+
+TEST_CASE("draw_laws draws every law of an odd count, the last from the first half of its block") {
+  // Three uniform laws on [0, 10]: value = 10·u at each stream position.
+  const std::vector<Distribution> laws(3, Distribution::uniform(0.0, 10.0));
+  std::vector<double> value(3, -1.0);
+  std::vector<std::uint8_t> bin(3, 99);
+  draw_laws(laws, 11, 4, value, bin);
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    const double u = stream_uniform(11, 4, k);
+    CHECK(value[k] == 10 * u);
+    CHECK(bin[k] == static_cast<std::uint8_t>(std::floor(10 * u)));
+  }
+  // A fixed law between them keeps its value and bin 0; the others are unmoved.
+  std::vector<Distribution> mixed = laws;
+  mixed[1] = Distribution::fixed(2.5);
+  draw_laws(mixed, 11, 4, value, bin);
+  CHECK(value[1] == 2.5);
+  CHECK(bin[1] == 0);
+  CHECK(value[2] == 10 * stream_uniform(11, 4, 2));
+  // The study's draw is the same rule over its twelve inputs.
+  const Study st = spread_study();
+  const SampleInputs in = draw(st, 11, 4);
+  CHECK(in[Input::Theta0] == st.input(Input::Theta0).quantile(stream_uniform(11, 4, index(Input::Theta0))));
+  CHECK(in[Input::WrenchY] == 4 * stream_uniform(11, 4, index(Input::WrenchY)) - 2);
+}
+
+TEST_CASE("The laws' table names each law once and reads back what it writes") {
+  CHECK(std::vector<std::string_view>(kLawNames.begin(), kLawNames.end()) ==
+        std::vector<std::string_view>{"fixed", "normal", "uniform"});
+  // Each law written and read again through its own keys gives the same law.
+  for (const Distribution& d :
+       {Distribution::fixed(1.5), Distribution::normal(0.2, 0.05),
+        Distribution::truncated_normal(0.2, 0.05, 0.1, 0.4), Distribution::uniform(-1.0, 3.0)}) {
+    std::map<std::string, std::vector<double>, std::less<>> keys;
+    d.write({[&](std::string_view k, double v) { keys[std::string(k)] = {v}; },
+             [&](std::string_view k, double lo, double hi) { keys[std::string(k)] = {lo, hi}; }});
+    const LawReader reader{
+        [&](std::string_view k) { return keys.at(std::string(k)).at(0); },
+        [&](std::string_view k) -> std::optional<std::pair<double, double>> {
+          const auto it = keys.find(k);
+          if (it == keys.end()) return std::nullopt;
+          return std::pair{it->second.at(0), it->second.at(1)};
+        }};
+    const auto again = read_law(d.name(), reader);
+    REQUIRE(again);
+    CHECK(again->origin == d.origin);
+    for (double u : {kUniformMin, 0.1, 0.5, 0.93, kUniformMax}) CHECK(again->quantile(u) == d.quantile(u));
+    CHECK(again->low() == d.low());
+    CHECK(again->high() == d.high());
+  }
+  CHECK(Distribution::truncated_normal(0.2, 0.05, 0.1, 0.4).origin == "truncated normal");
+  CHECK_FALSE(read_law("band", {}));  // a band is a reading of the study file, not a law
+  CHECK_FALSE(read_law("gauss", {}));
+  // The untruncated normal's ends: the quantiles of the stream's extreme uniforms.
+  const Distribution n = Distribution::normal(1.0, 2.0);
+  CHECK(n.low() == 1.0 + 2.0 * normal_quantile(0x1p-53));
+  CHECK(n.high() == 1.0 + 2.0 * normal_quantile(1 - 0x1p-53));
+}
+
+TEST_CASE("A sample's parts do not enter exactly when parts.hpp's validate refuses them") {
+  // Holes 10.02 / 2 on a 30 mm pitch, pins 10 / 2: c1 + c2 = 0.02 (README "Default geometry").
+  Geometry g;
+  g.sp = 30.0, g.r1 = 5.0, g.r2 = 5.0, g.mu = 0.2, g.l = 5.0;
+  const Holes h{5.01, 5.01};
+  // |Sh − Sp| ≤ 0.02 fits; beyond it does not (by hand: c1 + c2 = 2·0.01).
+  struct Case {
+    double sh;
+    Holes holes;
+    FitFault fault;
+  };
+  for (const Case& c : {Case{30.015, h, FitFault::None}, Case{29.985, h, FitFault::None},
+                        Case{30.03, h, FitFault::Misfit}, Case{29.97, h, FitFault::Misfit},
+                        Case{30.0, Holes{5.0, 5.01}, FitFault::LeftHole},
+                        Case{30.0, Holes{5.01, 4.9}, FitFault::RightHole},
+                        Case{10.02, h, FitFault::HolesOverlap}}) {
+    INFO("sh = " << c.sh << ", R1 = " << c.holes.R1 << ", R2 = " << c.holes.R2);
+    Geometry at = g;
+    at.sh = c.sh;
+    CHECK(fit_fault(at, c.holes) == c.fault);
+    bool refused = false;
+    try {
+      validate(at, c.holes);
+    } catch (const InputError&) {
+      refused = true;
+    }
+    CHECK(refused == (c.fault != FitFault::None));
+    // The same parts as one tolerance sample, untilted and centred.
+    Study st = outer_study();
+    st.input(Input::Sh) = Distribution::fixed(c.sh);
+    st.input(Input::R1Hole) = Distribution::fixed(c.holes.R1);
+    st.input(Input::R2Hole) = Distribution::fixed(c.holes.R2);
+    st.input(Input::Eps0) = Distribution::fixed(0.5 * (c.sh - 30.0));  // the centre of the fit
+    const SampleResult r = evaluate(st, draw(st, 1, 0));
+    CHECK((r.no_entry == NoEntry::Parts) == refused);
+  }
+}
+
+TEST_CASE("The chamfer wall rule reads the same for one part and for a study's laws") {
+  Geometry g;
+  g.sp = 30.0, g.sh = 30.0, g.r1 = 5.0, g.r2 = 5.0, g.mu = 0.2, g.l = 5.0;
+  const Holes h{5.25, 5.25};
+  // The wall between the holes is 30 − 2·5.25 = 19.5 (exact): a width of 9.75 leaves none.
+  CHECK_NOTHROW(validate(g, h, Chamfer{9.74, 0.7}));
+  CHECK_THROWS_WITH(validate(g, h, Chamfer{9.75, 0.7}),
+                    Catch::Equals("chamfer: width 9.75 leaves no wall between the holes: 2 x width "
+                                  "must be < sh - R1 - R2 = 19.5"));
+  // A study takes the smallest wall its laws can draw: Sh ≥ 29.5, R ≤ 5.25 → 19.
+  Study st = outer_study();
+  st.input(Input::Sh) = Distribution::uniform(29.5, 30.5);
+  st.input(Input::R1Hole) = Distribution::uniform(5.125, 5.25);
+  st.input(Input::R2Hole) = Distribution::uniform(5.125, 5.25);
+  st.compliance = StudyCompliance{10, 1e4, 50, 9.5, 0.7, 10, 100, 10};
+  CHECK_THROWS_WITH(validate(st), Catch::Equals("compliance.chamfer: width 9.5 leaves no wall between "
+                                                "the holes: 2 x width must be < sh - R1 - R2 = 19 "
+                                                "(at the laws' ends)"));
+  st.compliance->chamfer_width = 9.25;
+  CHECK_NOTHROW(validate(st));
+  // The insertion model's tilt limit, the one constant of parts.hpp.
+  st.input(Input::Theta0) = Distribution::uniform(-kInsertionTiltLimit, 0.0);
+  CHECK_THROWS_WITH(validate(st), Catch::StartsWith("theta0: the tilt can reach 0.2 rad"));
 }
