@@ -8,34 +8,21 @@
 
 namespace dualpeg {
 
+// The names, in the enumerations' order (tolerance.hpp).
 std::string_view outcome_name(Outcome o) {
-  switch (o) {
-    case Outcome::DoesNotEnter: return "does-not-enter";
-    case Outcome::Inserted: return "inserted";
-    case Outcome::TwoPoint: return "two-point";
-    case Outcome::Jams: return "jams";
-    case Outcome::Wedges: return "wedges";
-  }
-  return "";
+  static constexpr std::array<std::string_view, kOutcomes> names = {
+      "does-not-enter", "inserted", "two-point", "jams", "wedges"};
+  return names[static_cast<std::size_t>(index(o))];
 }
 std::string_view verdict_name(InsertionVerdict v) {
-  switch (v) {
-    case InsertionVerdict::DoesNotEnter: return "does-not-enter";
-    case InsertionVerdict::Inserted: return "inserted";
-    case InsertionVerdict::Jammed: return "jammed";
-    case InsertionVerdict::Wedged: return "wedged";
-    case InsertionVerdict::SolverFailed: return "solver-failed";
-  }
-  return "";
+  static constexpr std::array<std::string_view, kInsertionVerdicts> names = {
+      "does-not-enter", "inserted", "jammed", "wedged", "solver-failed"};
+  return names[static_cast<std::size_t>(index(v))];
 }
 std::string_view no_entry_name(NoEntry r) {
-  switch (r) {
-    case NoEntry::None: return "none";
-    case NoEntry::Parts: return "parts";
-    case NoEntry::Offset: return "offset";
-    case NoEntry::Tilt: return "tilt";
-  }
-  return "";
+  static constexpr std::array<std::string_view, kNoEntryReasons + 1> names = {"none", "parts", "offset",
+                                                                              "tilt"};
+  return names[static_cast<std::size_t>(r)];
 }
 
 Geometry sample_geometry(const SampleInputs& in) {
