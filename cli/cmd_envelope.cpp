@@ -28,17 +28,9 @@ struct EnvelopeCliOptions {
   std::string mode;
   GeometryOptions geometry;
   std::string k_range, q_range, mu_range;
-  long samples = 201;
-  std::string solver = "nlopt", nlopt_global = "direct-l";
-  int max_iterations = 200;
+  EnvelopeStudyOptions study;
   std::string fan_k = "0,0.25,0.5,1,2,4,inf";
   std::string json, csv, svg, png, ratio_svg, ratio_png;
-};
-
-struct SolverRun {
-  Solver solver;
-  Envelope envelope;
-  double deviation = 0, deviation_grid = 0;
 };
 
 // "a,b,c" by the list rules of --wrench (wrench_csv.hpp's split_fields: blanks
@@ -95,16 +87,24 @@ void add_envelope(CLI::App& app) {
   cmd->add_option("--mu-range", o->mu_range, "admissible friction: LO:HI (default: the geometry's mu)")
       ->type_name("LO:HI");
   cmd->add_option_function<std::string>(
-         "--samples", [o](const std::string& s) { o->samples = static_cast<long>(parse_samples(s, "--samples", 2, 1000000)); },
+         "--samples", [o](const std::string& s) { o->study.samples = static_cast<int>(parse_samples(s, "--samples", 2, 1000000)); },
          "X samples over [-1/mu_hi, 1/mu_hi], 2 to 1000000 (default 201)")
       ->type_name("N");
-  cmd->add_option("--solver", o->solver, "ipopt, nlopt or both (default nlopt)")
+  cmd->add_option_function<std::string>(
+         "--solver", [o](const std::string& s) { o->study.solvers = parse_envelope_solvers(s, "--solver"); },
+         "ipopt, nlopt or both (default nlopt)")
       ->check(CLI::IsMember({"ipopt", "nlopt", "both"}));
-  auto* nlopt_global = cmd->add_option("--nlopt-global", o->nlopt_global, "NLopt's global stage: direct-l or mlsl")
-                           ->check(CLI::IsMember({"direct-l", "mlsl"}));
+  auto* nlopt_global =
+      cmd->add_option_function<std::string>(
+             "--nlopt-global",
+             [o](const std::string& s) { o->study.solve.nlopt_global = parse_nlopt_global(s, "--nlopt-global"); },
+             "NLopt's global stage: direct-l or mlsl")
+          ->check(CLI::IsMember({"direct-l", "mlsl"}));
   cmd->add_option_function<std::string>(
          "--max-iterations",
-         [o](const std::string& s) { o->max_iterations = static_cast<int>(parse_count(s, "--max-iterations", 0, 1000000)); },
+         [o](const std::string& s) {
+           o->study.solve.max_iterations = static_cast<int>(parse_count(s, "--max-iterations", 0, 1000000));
+         },
          "iteration limit of each local solve, 0 to 1000000 (default 200); hitting it is a failure")
       ->type_name("N");
   cmd->add_option("--fan-k", o->fan_k, "k values of the plotted fan (default 0,0.25,0.5,1,2,4,inf)")
@@ -118,7 +118,7 @@ void add_envelope(CLI::App& app) {
   cmd->add_option("--ratio-png", o->ratio_png, "plot (b) as PNG")->type_name("FILE");
 
   cmd->callback([o, nlopt_global] {
-    if (nlopt_global->count() > 0 && o->solver == "ipopt")
+    if (nlopt_global->count() > 0 && o->study.solvers == EnvelopeSolvers::Ipopt)
       throw InputError("--nlopt-global sets NLopt's global stage: it needs --solver nlopt or both");
     OutputPlan plan;
     plan.add_input("--geometry", o->geometry.file);
@@ -136,59 +136,19 @@ void add_envelope(CLI::App& app) {
     if (!o->q_range.empty()) box.q = parse_range(o->q_range, "--q-range", RangeKind::ForceRatio);
     if (!o->mu_range.empty()) box.mu = parse_range(o->mu_range, "--mu-range", RangeKind::Friction);
     const EnvelopeProblem problem(mode, g, box);
-    const std::vector<double> fan_k = parse_list(o->fan_k, "--fan-k");
-
-    // Solve, then compare with the references (no optimiser). The grid is for
-    // information: its size is budgeted so that it costs about what a solver
-    // sweep does (2e7 line evaluations), never less than the box corners.
-    const int n_samples = static_cast<int>(o->samples);
-    Progress progress(o->solver == "both" ? 5 : 4);
-    progress.stage("structure reference");
-    const Envelope structure = reference_envelope(problem, n_samples, Reference::Structure);
-    int free = 0;
-    for (const auto& r : problem.share_box()) free += r.degenerate() ? 0 : 1;
-    const double budget = std::min(20000.0, 2e7 / n_samples);
-    const int grid_points =
-        free == 0 ? 1 : std::max(2, static_cast<int>(std::floor(std::pow(budget, 1.0 / free) + 1e-9)));
-    progress.stage("grid reference");
-    const Envelope grid = reference_envelope(problem, n_samples, Reference::Grid, grid_points);
-    std::vector<SolverRun> runs;
-    std::vector<std::string> notes;
-    bool nlopt_wanted = o->solver != "ipopt";
-    for (Solver s : {Solver::Ipopt, Solver::NLopt}) {
-      if (s == Solver::Ipopt ? o->solver == "nlopt" : !nlopt_wanted) continue;
-      progress.stage(fmt::format("{} sweep", solver_name(s)));
-      EnvelopeOptions eo;
-      eo.solver = s;
-      eo.max_iterations = o->max_iterations;
-      eo.nlopt_global = o->nlopt_global == "mlsl" ? NloptGlobal::MlslLds : NloptGlobal::DirectL;
-      Envelope solved;
-      try {
-        solved = compute_envelope(problem, n_samples, eo);
-      } catch (const SolverError& e) {
-        // Ipopt is the exact-Hessian option; when it does not converge (e.g.
-        // four-point, k, q in 0:inf, mu in 0.01:10), NLopt answers, said so.
-        if (s != Solver::Ipopt) throw;
-        notes.push_back(fmt::format("Ipopt failed ({}); the envelope is NLopt's", e.what()));
-        std::cerr << "dualpeg: note: " << notes.back() << "\n";
-        nlopt_wanted = true;
-        continue;
-      }
-      SolverRun run{s, std::move(solved)};
-      run.deviation = max_deviation(run.envelope, structure);
-      run.deviation_grid = max_deviation(run.envelope, grid);
-      runs.push_back(std::move(run));
-    }
-    const Envelope& env = runs.back().envelope;  // nlopt's when both ran
-    progress.stage("guaranteed region and worst case");
-    const GuaranteedRegion gr = guaranteed_region(problem, env);
-    const WorstCase worst = worst_case(problem);
-    const double q_fan = problem.uses_q() ? problem.box().q->lo : 1.0;
-    std::vector<ForceRatios> ratios;
-    for (double k : fan_k) ratios.push_back({k, q_fan});
-    Geometry g_fan = g;
-    g_fan.mu = problem.mu_lo();
-    const Fan fan_plus = fan(mode, g_fan, ratios, Tilt::Plus);
+    EnvelopeStudyOptions so = o->study;
+    so.fan_k = parse_list(o->fan_k, "--fan-k");
+    Progress progress(so.solvers == EnvelopeSolvers::Both ? 5 : 4);
+    so.on_stage = [&progress](std::string_view what) { progress.stage(std::string(what)); };
+    so.on_note = [](std::string_view note) { std::cerr << "dualpeg: note: " << note << "\n"; };
+    const EnvelopeStudy study = envelope_study(problem, so);
+    const Envelope& env = study.envelope();  // nlopt's when both ran
+    const GuaranteedRegion& gr = study.region;
+    const WorstCase& worst = study.worst;
+    const std::vector<SolverRun>& runs = study.runs;
+    const Fan& fan_plus = study.fan;
+    const Geometry& g_fan = study.fan_geometry;
+    const double q_fan = study.fan_q;
 
     // Outputs, all computed before anything is written.
     const bool uses_q = problem.uses_q();
@@ -222,10 +182,10 @@ void add_envelope(CLI::App& app) {
                          {"mu", worst.at.mu},
                          {"area", worst.area},
                          {"evaluations", worst.evaluations}};
-      j["notes"] = notes;
+      j["notes"] = study.notes;
       j["reference"] = {{"kind", "structure (t-vertices x {mu ends, mu*}), no optimiser"},
                         {"grid", "every box corner plus a uniform grid in (t_k, t_q, mu)"},
-                        {"grid_points", grid_points}};
+                        {"grid_points", study.grid_points}};
       for (const auto& r : runs)
         j["solvers"][std::string(solver_name(r.solver))] = {
             {"max_deviation", r.deviation},

@@ -1,16 +1,18 @@
 # The libraries by layer (docs/design.md "Layers"), each with its own explicit list:
 # a new source is added to the list of the layer it belongs to.
 #   dualpeg::model    geometry, contacts, statics, diagram, sensor, states, wedging,
-#                     tolerance laws and tallies — Eigen only
+#                     tolerance laws and tallies, the envelope's model — Eigen only
 #   dualpeg::solvers  the envelope, insertion and design solvers and a study's samples
 #                     through the insertion (tolerance_insertion) — Ipopt, NLopt
-# Headers of both live in lib/include/dualpeg/ (envelope.hpp belongs to solvers).
+# Headers of both live in lib/include/dualpeg/ (envelope.hpp belongs to solvers,
+# envelope_model.hpp to the model); no model source includes a solvers header.
 set(DUALPEG_MODEL_SOURCES
   src/cancel.cpp src/chamfer.cpp src/classifier.cpp src/contacts.cpp src/diagram.cpp
-  src/equilibrium.cpp src/geometry.cpp src/modes.cpp src/paper.cpp src/parse.cpp src/parts.cpp
-  src/sensor.cpp src/state_wedging.cpp src/states.cpp src/tolerance.cpp src/wedging.cpp)
+  src/envelope_model.cpp src/equilibrium.cpp src/geometry.cpp src/modes.cpp src/paper.cpp
+  src/parse.cpp src/parts.cpp src/sensor.cpp
+  src/state_wedging.cpp src/states.cpp src/tolerance.cpp src/wedging.cpp)
 set(DUALPEG_SOLVER_SOURCES
-  src/design_solver.cpp src/envelope_model.cpp src/envelope_region.cpp src/envelope_solvers.cpp
+  src/design_solver.cpp src/envelope_region.cpp src/envelope_solvers.cpp src/envelope_study.cpp
   src/insertion_solver.cpp src/insertion_step.cpp src/tolerance_insertion.cpp)
 
 set(DUALPEG_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,5 @@
 // The envelope's model: ranges, the share parametrisation and the tilt line
-// Y(X; t_k, t_q, μ) with exact derivatives (envelope.hpp).
+// Y(X; t_k, t_q, μ) with exact derivatives (envelope_model.hpp).
 #include <Eigen/Geometry>
 #include <cerrno>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "dualpeg/envelope.hpp"
+#include "dualpeg/envelope_model.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/errors.hpp"
 
@@ -283,13 +283,6 @@ std::vector<double> EnvelopeProblem::x_samples(int n) const {
   for (int i = 0; i < n; ++i) x[i] = -a + 2 * a * i / (n - 1);
   x.back() = a;
   return x;
-}
-
-std::string_view solver_name(Solver s) { return s == Solver::Ipopt ? "ipopt" : "nlopt"; }
-Solver parse_solver(std::string_view s) {
-  if (s == "ipopt") return Solver::Ipopt;
-  if (s == "nlopt") return Solver::NLopt;
-  throw InputError(fmt::format("unknown solver '{}' (expected ipopt or nlopt)", s));
 }
 
 }  // namespace dualpeg

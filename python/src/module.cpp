@@ -278,21 +278,19 @@ py::dict envelope(const std::string& mode, const std::optional<Geometry>& geomet
   box.k = to_range(k_range, "k_range", RangeKind::ForceRatio);
   if (q_range) box.q = to_range(*q_range, "q_range", RangeKind::ForceRatio);
   if (mu_range) box.mu = to_range(*mu_range, "mu_range", RangeKind::Friction);
-  if (nlopt_global != "direct-l" && nlopt_global != "mlsl")
-    throw InputError(fmt::format("nlopt_global must be direct-l or mlsl (got '{}')", nlopt_global));
-  EnvelopeOptions o;
-  o.solver = parse_solver(solver);
-  o.nlopt_global = nlopt_global == "mlsl" ? NloptGlobal::MlslLds : NloptGlobal::DirectL;
-  o.max_iterations = count_of<int>(max_iterations, "max_iterations");
+  // The command line's study (envelope.hpp: envelope_study), so the same
+  // fallback; the references (the command's deviations) are left out.
+  EnvelopeStudyOptions so;
+  so.samples = samples;
+  so.solvers = parse_envelope_solvers(solver, "solver");
+  so.solve.nlopt_global = parse_nlopt_global(nlopt_global, "nlopt_global");
+  so.solve.max_iterations = count_of<int>(max_iterations, "max_iterations");
+  so.references = false;
   const EnvelopeProblem problem(m, g, box);
-  Envelope env;
-  GuaranteedRegion gr;
-  WorstCase worst;
-  interruptible([&] {
-    env = compute_envelope(problem, samples, o);
-    gr = guaranteed_region(problem, env);
-    worst = worst_case(problem);
-  });
+  const EnvelopeStudy study = interruptible([&] { return envelope_study(problem, so); });
+  const Envelope& env = study.envelope();
+  const GuaranteedRegion& gr = study.region;
+  const WorstCase& worst = study.worst;
   const auto n = static_cast<py::ssize_t>(env.samples.size());
   const auto column = [&](auto get) {
     Array a(n);
@@ -328,6 +326,19 @@ py::dict envelope(const std::string& mode, const std::optional<Geometry>& geomet
   wc["mu"] = worst.at.mu;
   wc["area"] = worst.area;
   out["worst_case"] = wc;
+  py::list notes;
+  for (const auto& note : study.notes) notes.append(note);
+  out["notes"] = notes;
+  py::dict solvers;  // per sweep that answered, as the command's JSON "solvers"
+  for (const auto& r : study.runs) {
+    py::dict d;
+    d["iterations"] = r.envelope.stats.iterations;
+    d["evaluations"] = r.envelope.stats.evaluations;
+    d["local_solves"] = r.envelope.stats.local_solves;
+    d["seconds"] = r.envelope.stats.seconds;
+    solvers[py::str(std::string(solver_name(r.solver)))] = d;
+  }
+  out["solvers"] = solvers;
   return out;
 }
 

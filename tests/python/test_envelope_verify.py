@@ -12,19 +12,28 @@ def num(v):
     return {"inf": math.inf, "-inf": -math.inf}.get(v, v) if isinstance(v, str) else v
 
 
-@pytest.mark.parametrize("mode,k,q,mu", [
-    ("three-point-outer", (0.5, math.inf), None, None),
-    ("four-point", (0.2, 5), (0.5, 2), (0.15, 0.3)),
+@pytest.mark.parametrize("mode,k,q,mu,solver", [
+    ("three-point-outer", (0.5, math.inf), None, None, "nlopt"),
+    ("four-point", (0.2, 5), (0.5, 2), (0.15, 0.3), "nlopt"),
+    ("three-point-inner", (0.1, 10), None, (0.1, 0.4), "both"),
+    # Ipopt does not converge here: both fall back to NLopt, said in a note
+    # (before the study moved into lib, Python raised RuntimeError).
+    ("four-point", (0, math.inf), (0, math.inf), (0.01, 10), "ipopt"),
 ])
-def test_envelope_equals_cli_json(mode, k, q, mu):
+def test_envelope_equals_cli_json(mode, k, q, mu, solver):
     fmt = lambda r: f"{r[0]:.17g}:{'inf' if math.isinf(r[1]) else format(r[1], '.17g')}"
-    args = ["envelope", "--mode", mode, "--k-range", fmt(k), "--samples", 51, "--json", "-"]
+    args = ["envelope", "--mode", mode, "--k-range", fmt(k), "--samples", 51, "--solver", solver,
+            "--json", "-"]
     if q:
         args += ["--q-range", fmt(q)]
     if mu:
         args += ["--mu-range", fmt(mu)]
     j = cli_json(*args)
-    e = dualpeg.envelope(mode, k_range=k, q_range=q, mu_range=mu, samples=51)
+    e = dualpeg.envelope(mode, k_range=k, q_range=q, mu_range=mu, samples=51, solver=solver)
+    assert e["notes"] == j["notes"]
+    assert sorted(e["solvers"]) == sorted(j["solvers"])
+    if solver == "ipopt":
+        assert list(e["solvers"]) == ["nlopt"] and e["notes"][0].startswith("Ipopt failed")
     for key in ("x", "upper_min", "upper_max", "lower_guard"):
         np.testing.assert_allclose(e[key], [s[key] for s in j["samples"]], rtol=1e-12, atol=1e-12)
     for key in ("upper_min_at", "upper_max_at", "lower_guard_at"):

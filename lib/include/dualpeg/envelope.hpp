@@ -14,20 +14,11 @@
 //   * the fan: the lines for a list of (k, q) and the cone apex (paper §3, 4.1–4.3);
 //   * two references that use no optimiser, to check the solvers against.
 //
-// Parametrisation. The model depends on k only through the share
-// t_k = k/(1+k) ∈ [0, 1] (equilibrium.hpp: f_base = g/(1+k) = (1−t)·g,
-// f_tied = g·k/(1+k) = t·g), likewise q through t_q. Every optimiser and grid
-// works in (t_k, t_q, μ): k = ∞ is t = 1, a finite bound.
-//
-// Structure (used only by the structure reference, which checks its μ form on a
-// fourth μ; the tests compare it with the grid; proved with GiNaC on the
-// symbolic model in tests/verify/test_envelope_structure.cpp):
-// at fixed X and μ the line value is
-// affine in t_k and in t_q (eqs. 15, 19, 23 are linear in k/(1+k)), with a
-// constant sign of ∂Y/∂t inside the strip |X| ≤ 1/μ (the cone apex sits on the
-// strip's edge), so its extremes over a t-range are at the range ends; in μ,
-// Y = A·μ + B/μ + C with B = ±l/(2r) (λ = l/(2rμ)), so an extremum over a
-// μ-range can be interior, at μ* = √(B/A).
+// The model (ranges, parametrisation, the tilt line, EnvelopeProblem) is in
+// envelope_model.hpp, with the structure the references use; the whole study
+// the command line and Python run (both references, the solvers with the
+// Ipopt → NLopt fallback, the region, the worst case, the fan) is
+// envelope_study() at the end.
 //
 // Typical use:
 //   EnvelopeProblem p(Mode::ThreePointOuter, g, {.k = {0.5, INFINITY}});
@@ -37,86 +28,24 @@
 //   Verdict v = classify(gr.region, g.r(), {fx, fz, m});
 #pragma once
 
-#include <Eigen/Core>
-#include <array>
+#include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "dualpeg/diagram.hpp"
+#include "dualpeg/envelope_model.hpp"
 
 namespace dualpeg {
 
-// A closed interval [lo, hi] of admissible values.
-struct Range {
-  double lo = 0, hi = 0;
-  bool degenerate() const { return lo == hi; }
-};
-
-// What a range holds: force ratios are ≥ 0 and may reach +∞; friction and a
-// stiffness are finite and > 0; a height (the compliance centre's) is finite
-// and ≥ 0.
-enum class RangeKind { ForceRatio, Friction, Stiffness, Height };
-
-// Throws InputError naming `what` unless lo ≤ hi, neither is NaN, and the kind's
-// domain holds (ratio: 0 ≤ lo, hi ≤ +∞; friction, stiffness: 0 < lo, hi < ∞;
-// height: 0 ≤ lo, hi < ∞). The message names the kind's quantity.
-void validate(const Range& r, std::string_view what, RangeKind kind);
-// Parses "LO:HI" (numbers; "inf" allowed for ratios), validates it, and throws
-// InputError naming `what` and quoting the text when it is malformed.
-Range parse_range(std::string_view text, std::string_view what, RangeKind kind);
-
-// t = k/(1+k) ∈ [0, 1] (k = ∞ → 1) and its inverse (t = 1 → ∞).
-double ratio_to_share(double k);
-double share_to_ratio(double t);
-
-// One configuration of the unknowns.
-struct Parameters {
-  double k = 1, q = 1, mu = 0;
-};
-
-// The admissible ranges. An unset μ range means the geometry's μ.
-struct ParameterBox {
-  Range k{1, 1};
-  std::optional<Range> q;   // only for four-point contact
-  std::optional<Range> mu;
-};
-
-// The value of one tilt's sliding line as a function of (X; t_k, t_q, μ), with
-// exact first and second derivatives in p = (t_k, t_q, μ).
-//
-// Built from the lib's model: the two group columns c_0, c_1 of the
-// EquilibriumSystem (equilibrium.hpp) are multi-affine in (t_k, t_q, μ) —
-// shares (1−t, t), contact columns (n, −μ, z·n + μ·x) — so they are taken from
-// EquilibriumSystem::group_matrix() at the 8 corners (t_k, t_q ∈ {0, 1},
-// μ ∈ {μ_a, μ_b}) and interpolated. The line is the plane through c_0, c_1:
-// with v = c_0 × c_1,  Y = −(v_x·X + v_z)/(r·v_M)  (the lib's sliding_line).
-// Derivatives follow by the product rule on v and the quotient rule on Y.
-class LineModel {
- public:
-  using Vec3 = std::array<double, 3>;
-  // Throws InputError when the mode's tilt does not have exactly two force
-  // groups (one-point contact) or the geometry is invalid. mu_a ≠ mu_b are the
-  // interpolation nodes (any two positive values; best the range ends).
-  LineModel(Mode m, Tilt t, const Geometry& g, double mu_a, double mu_b);
-
-  double value(double X, const Vec3& p) const;
-  // Value, gradient ∂Y/∂p and Hessian ∂²Y/∂p² (symmetric, full).
-  double value(double X, const Vec3& p, Vec3& grad, std::array<Vec3, 3>& hess) const;
-
- private:
-  // corner_[g][a][b][c]: group g's column at t_k = a, t_q = b, μ = mu node c.
-  Eigen::Vector3d corner_[2][2][2][2];
-  double mu_a_, mu_b_, r_;
-};
-
 enum class Solver { Ipopt, NLopt };
 std::string_view solver_name(Solver s);   // "ipopt", "nlopt"
-Solver parse_solver(std::string_view s);  // throws InputError
 
 // NLopt's global stage (run on the first X, then the local SLSQP is warm-started).
 enum class NloptGlobal { DirectL, MlslLds };
+// "direct-l", "mlsl"; throws InputError naming `field` for any other word.
+NloptGlobal parse_nlopt_global(std::string_view name, std::string_view field);
 // NLopt's local algorithm (also MLSL's local stage): SLSQP (the default),
 // CCSAQ or L-BFGS (all gradient-based, bound-constrained).
 enum class NloptLocalSolver { Slsqp, Ccsaq, Lbfgs };
@@ -160,42 +89,6 @@ struct Envelope {
   double x_limit = 0;     // the samples span [−x_limit, x_limit]
   std::vector<EnvelopeSample> samples;
   SolverStats stats;
-};
-
-// The problem: a mode (three-point outer/inner or four-point), its geometry
-// and the ranges. The X-range is the strip valid for every admissible μ,
-// |X| ≤ 1/μ_hi (with a fixed μ: the one-point boundaries ±1/μ of eq. 3).
-class EnvelopeProblem {
- public:
-  // Throws InputError for a mode without a force ratio, a q range on a mode
-  // without q, an invalid range or geometry. Does NOT check the mode's Sp/Sh
-  // condition (the CLI does, geometry.hpp: check_mode_condition).
-  EnvelopeProblem(Mode m, const Geometry& g, ParameterBox box);
-
-  Mode mode() const { return mode_; }
-  const Geometry& geometry() const { return g_; }
-  const ParameterBox& box() const { return box_; }
-  bool uses_q() const;
-  double x_limit() const { return 1.0 / mu_hi(); }
-  double mu_lo() const;
-  double mu_hi() const;
-  // The optimisation box in p = (t_k, t_q, μ); an unused or degenerate
-  // coordinate has lo = hi.
-  std::array<Range, 3> share_box() const;
-  Parameters parameters(const LineModel::Vec3& p) const;  // back to (k, q, μ)
-  const LineModel& line(Tilt t) const { return t == Tilt::Plus ? plus_ : minus_; }
-  // +1 when wrenches above the tilt's line jam (SlidingLine::jam_side); the
-  // same at every corner of the box, else the constructor throws SolverError.
-  int jam_side(Tilt t) const { return t == Tilt::Plus ? jam_plus_ : jam_minus_; }
-  // The X samples: n ≥ 2 evenly spaced points from −x_limit to x_limit.
-  std::vector<double> x_samples(int n) const;
-
- private:
-  Mode mode_;
-  Geometry g_;
-  ParameterBox box_;
-  LineModel plus_, minus_;
-  int jam_plus_ = 1, jam_minus_ = -1;
 };
 
 // The envelope by optimisation. For each X and each objective (min Y⁺, max Y⁺,
@@ -266,5 +159,56 @@ struct Fan {
 };
 Fan fan(Mode m, const Geometry& g, const std::vector<ForceRatios>& ratios,
         Tilt t = Tilt::Plus);
+
+// ---------------------------------------------------------------------------
+// The envelope study: what `dualpeg envelope` and Python's envelope() run.
+
+// Which solvers sweep: one, or both (Ipopt, then NLopt, whose envelope is the
+// answer).
+enum class EnvelopeSolvers { Ipopt, NLopt, Both };
+// "ipopt", "nlopt", "both"; throws InputError naming `field` for any other word.
+EnvelopeSolvers parse_envelope_solvers(std::string_view name, std::string_view field);
+
+struct EnvelopeStudyOptions {
+  int samples = 201;  // X samples (compute_envelope)
+  EnvelopeSolvers solvers = EnvelopeSolvers::NLopt;
+  EnvelopeOptions solve;  // its `solver` is set for each sweep
+  // The references (no optimiser) every sweep is compared with: the
+  // structure one, and the grid for information, budgeted to cost about what
+  // a sweep does (2e7 line evaluations, never fewer points than the box
+  // corners). Off: no deviations (SolverRun's are NaN).
+  bool references = true;
+  // The fan's k values (q: the q range's low end), the command line's default.
+  std::vector<double> fan_k = {0, 0.25, 0.5, 1, 2, 4, std::numeric_limits<double>::infinity()};
+  // Called with the name of each stage as it starts (progress), and with each
+  // note as it is made; either may be empty.
+  std::function<void(std::string_view)> on_stage, on_note;
+};
+
+struct SolverRun {
+  Solver solver = Solver::NLopt;
+  Envelope envelope;
+  double deviation = 0, deviation_grid = 0;  // max_deviation from the references
+};
+
+struct EnvelopeStudy {
+  Envelope structure, grid;  // the references (empty when not asked for)
+  int grid_points = 0;
+  std::vector<SolverRun> runs;     // the sweeps that answered, in order
+  std::vector<std::string> notes;  // e.g. the fallback taken
+  GuaranteedRegion region;         // of envelope()
+  WorstCase worst;
+  Geometry fan_geometry;           // the problem's at μ = μ_lo
+  double fan_q = 1;                // the q of every fan line (1 without q)
+  Fan fan;                         // tilt +
+  // The answer: the last sweep's envelope (NLopt's when both ran).
+  const Envelope& envelope() const { return runs.back().envelope; }
+};
+
+// Runs the study. Ipopt is the exact-Hessian option; when its sweep throws
+// SolverError (e.g. four-point, k, q in 0:inf, mu in 0.01:10) NLopt sweeps
+// instead and a note says so. Throws what the sweeps and fan throw
+// (InputError, SolverError: NLopt's failure has no fallback).
+EnvelopeStudy envelope_study(const EnvelopeProblem& p, const EnvelopeStudyOptions& o);
 
 }  // namespace dualpeg
