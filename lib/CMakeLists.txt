@@ -13,7 +13,7 @@ set(DUALPEG_MODEL_SOURCES
   src/state_wedging.cpp src/states.cpp src/tolerance.cpp src/wedging.cpp)
 set(DUALPEG_SOLVER_SOURCES
   src/design_solver.cpp src/envelope_region.cpp src/envelope_solvers.cpp src/envelope_study.cpp
-  src/insertion_solver.cpp src/insertion_step.cpp src/tolerance_insertion.cpp)
+  src/insertion_solver.cpp src/insertion_step.cpp src/ipopt_lock.cpp src/tolerance_insertion.cpp)
 
 set(DUALPEG_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
 

@@ -17,6 +17,7 @@
 #include "dualpeg/design.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
+#include "ipopt_lock.hpp"
 
 namespace dualpeg {
 namespace {
@@ -304,7 +305,7 @@ DesignResult design_ipopt(const DesignProblem& d, const DesignOptions& o) {
     return ev.result("ipopt", "no free coordinate", seconds_since(t0));
   }
   ev.f_scale();
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  LockedIpopt app = IpoptApplicationFactory();  // ipopt_lock.hpp: one solve at a time
   auto opt = app->Options();
   opt->SetStringValue("sb", "yes");
   opt->SetIntegerValue("print_level", 0);

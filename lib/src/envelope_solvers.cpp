@@ -15,6 +15,7 @@
 #include "dualpeg/cancel.hpp"
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
+#include "ipopt_lock.hpp"
 
 namespace dualpeg {
 namespace {
@@ -243,7 +244,7 @@ class IpoptChunks {
  private:
   Objective* o_;
   EnvelopeOptions opt_;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  LockedIpopt app_;  // ipopt_lock.hpp: one solve at a time
 };
 
 // ---------------------------------------------------------------------------

@@ -22,6 +22,7 @@
 #include "dualpeg/insertion_step.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/wedging.hpp"
+#include "ipopt_lock.hpp"
 
 namespace dualpeg {
 namespace {
@@ -584,7 +585,7 @@ class IpoptStage final : public StageOne {
   }
 
  private:
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  LockedIpopt app_;  // ipopt_lock.hpp: one solve at a time
   Ipopt::SmartPtr<StepNLP> nlp_;
   InsertionStats& stats_;
 };

@@ -1,7 +1,6 @@
 #include "dualpeg/tolerance_insertion.hpp"
 
 #include <exception>
-#include <mutex>
 
 #include "dualpeg/errors.hpp"
 
@@ -25,14 +24,6 @@ InsertionProblem sample_insertion_problem(const Study& st, const SampleInputs& i
   return p;
 }
 
-namespace {
-// Ipopt's linear solver here, Debian's sequential MUMPS 5.5, keeps module-level
-// state (dmumps_load): two insertions at once in one process crash in
-// dmumps_upper_predict. One insertion at a time per process; studies scale
-// over processes (--shard, Dask), not threads.
-std::mutex solver_mutex;
-}  // namespace
-
 SampleInsertion insert_sample(const Study& st, const SampleInputs& in) {
   const InsertionProblem p = sample_insertion_problem(st, in);
   SampleInsertion out;
@@ -43,10 +34,9 @@ SampleInsertion insert_sample(const Study& st, const SampleInputs& in) {
     return out;
   }
   try {
-    const InsertionResult r = [&] {
-      const std::lock_guard lock(solver_mutex);
-      return insert(p);
-    }();
+    // Samples run on every thread at once: only the Ipopt solves inside take
+    // turns (ipopt_lock.hpp), so the answer is the same for any thread count.
+    const InsertionResult r = insert(p);
     out.verdict = r.outcome == InsertionOutcome::Inserted ? InsertionVerdict::Inserted
                   : r.outcome == InsertionOutcome::Jammed ? InsertionVerdict::Jammed
                                                           : InsertionVerdict::Wedged;

@@ -1,6 +1,7 @@
 // `dualpeg tolerance`: study-file refusals (exit 2 naming FILE:LINE and the
 // field, no output written), shards merged equal to one run byte for byte,
-// thread count irrelevant.
+// thread count irrelevant (with a compliance too: the insertions run on every
+// thread, their Ipopt solves taking turns).
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -226,6 +227,26 @@ TEST_CASE("tolerance: with a compliance, merged shards give the report of one ru
   const std::string rows = slurp(csv);
   CHECK(std::count(rows.begin(), rows.end(), '\n') == 13);
   CHECK_THAT(rows, Catch::Contains(",insertion,peak_force,insertion_depth"));
+}
+
+TEST_CASE("tolerance: with a compliance the insertions run on every thread and the report is the same for any count") {
+  // The bundled wrist study (100 steps a sample): its insertions reach Ipopt
+  // often enough that 4 threads without the Ipopt lock crash in MUMPS
+  // (SIGSEGV, or "DEALLOCATE unallocated 'load_flops'"); with it each
+  // thread count gives the report of one thread byte for byte.
+  const auto dir = cli_test::scratch_dir();
+  const std::string study = std::string(DUALPEG_SOURCE_DIR) + "/examples/tolerance/dowel-pins-h7h6-wrist.toml";
+  std::string first;
+  for (int threads : {1, 4}) {
+    const auto out = dir / ("wrist-" + std::to_string(threads) + ".json");
+    const auto r = run("tolerance " + study + " --samples 200 --threads " + std::to_string(threads) +
+                       " --json " + out.string());
+    INFO(threads << " threads: " << r.err);
+    REQUIRE(r.status == 0);
+    if (threads == 1) first = slurp(out);
+    else CHECK(slurp(out) == first);
+  }
+  CHECK(nlohmann::json::parse(first).at("insertion").at("outcomes").at("inserted").at("count").get<int>() > 0);
 }
 
 TEST_CASE("tolerance: one range for every sample count, one grammar for counts and seeds, naming where they came from") {

@@ -139,7 +139,13 @@ TEST_CASE("Shards and threads with a compliance give the tally of one run bit fo
   CHECK(total == N);
   CHECK(kinds >= 2);
   CHECK(one.forces > 0);
-  CHECK(run(st, 3, 0, N, 2, {}, {}, insertion_model()) == one);
+  // The insertions run on every thread at once, Ipopt's solves taking turns
+  // (ipopt_lock.hpp): any thread count gives the same tally (and, without the
+  // lock, several threads crash in MUMPS).
+  for (int threads : {2, 3, 4}) {
+    INFO(threads << " threads");
+    CHECK(run(st, 3, 0, N, threads, {}, {}, insertion_model()) == one);
+  }
   Tally merged = Tally::of(st);
   for (std::uint64_t i = 3; i-- > 0;) {
     const IndexRange r = shard_range(N, i, 3);

@@ -25,10 +25,11 @@
 // SolverError, or an inconsistent intermediate the solver reports) →
 // solver-failed, counted and reported.
 //
-// Threads: insert() runs one at a time per process (a lock): Ipopt's linear
-// solver as packaged (sequential MUMPS 5.5) is not thread-safe. The geometry
-// evaluation of the same samples still runs on every thread; the insertions
-// scale over processes (`--shard`, dualpeg.tolerance on Dask).
+// Threads: the insertions of a study's samples run on all of run()'s threads
+// at once. Ipopt's linear solver as packaged (sequential MUMPS 5.5) is not
+// thread-safe, so its solves inside insert() take turns (one lock,
+// lib/src/ipopt_lock.hpp); each sample's answer depends on that sample alone,
+// so a study's report is the same for any thread count and shard split.
 #pragma once
 
 #include "dualpeg/insertion.hpp"
