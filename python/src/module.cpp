@@ -474,17 +474,21 @@ py::dict sensor_to_wrench(const Array& samples, SensorModel m, const py::int_& b
   const SensorTransform to_o(m);
   Array wrench({n, py::ssize_t{3}}), dropped({n, py::ssize_t{3}});
   double *pw = wrench.mutable_data(), *pd = dropped.mutable_data();
-  for (py::ssize_t i = 0; i < n; ++i) {
-    const PlanarWrench p = [&] {
-      try {
-        return to_o(sample(i));
-      } catch (const InputError& e) {
-        throw InputError(fmt::format("samples row {}: {}", i, e.what()));
+  {
+    // The loop touches only these buffers: other Python threads run meanwhile.
+    const py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const PlanarWrench p = [&] {
+        try {
+          return to_o(sample(i));
+        } catch (const InputError& e) {
+          throw InputError(fmt::format("samples row {}: {}", i, e.what()));
+        }
+      }();
+      for (int c = 0; c < 3; ++c) {
+        pw[3 * i + c] = p.wrench(c);
+        pd[3 * i + c] = p.dropped(c);
       }
-    }();
-    for (int c = 0; c < 3; ++c) {
-      pw[3 * i + c] = p.wrench(c);
-      pd[3 * i + c] = p.dropped(c);
     }
   }
   py::dict out;

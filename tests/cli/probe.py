@@ -149,6 +149,7 @@ def cases(d):
     c += cases_states(d)
     c += cases_tolerance_counts(d)
     c += cases_stepsolver(d)
+    c += cases_envelope(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -564,6 +565,27 @@ def cases_stepsolver(d):
         c.append(Case(run + ["--solver", ok, "--minimise-every-step"], 0, out=d + "/s.json"))
     return c
 
+
+def cases_envelope(d):
+    """The envelope study in lib (its words are enums at the option), and Ipopt from several
+    threads: an unknown --solver / --nlopt-global word is refused naming the flag; the Ipopt ->
+    NLopt fallback answers (exit 0, said on stderr and in the JSON); a study with a compliance on
+    4 threads runs its insertions at once (it crashed in MUMPS without the Ipopt lock)."""
+    c = []
+    env = ["envelope", "--mode", "four-point", "--k-range", "0:inf", "--q-range", "0:inf", "--json",
+           d + "/e.json"]
+    for flag in ["--solver", "--nlopt-global"]:
+        for bad in ["Both", "", "ipopt,nlopt", "direct_l", "\x1b[2J"]:
+            c.append(Case(env + [flag, bad], 2, out=d + "/e.json"))
+
+    def fell_back(d_, out, err):
+        return None if "note: Ipopt failed" in err else "no fallback note on stderr"
+    c.append(Case(env + ["--mu-range", "0.01:10", "--samples", "21", "--solver", "ipopt"], 0,
+                  out=d + "/e.json", check=fell_back))
+    wrist = os.path.join(ROOT, "examples/tolerance/dowel-pins-h7h6-wrist.toml")
+    c.append(Case(["tolerance", wrist, "--samples", "100", "--threads", "4", "--json", d + "/t.json"], 0,
+                  out=d + "/t.json"))
+    return c
 
 def prepare(d):
     os.makedirs(os.path.join(d, "ro"))
