@@ -3,8 +3,9 @@
 // threads — target ≥ 10^6 samples/s on 2 threads (issue 14) — and the parts of
 // one sample: the draw, the evaluation, the two-contact closed form against the
 // LP it replaces on the hot path; and a study with a compliance (each sample
-// also runs insertion.hpp's quasi-static insertion): samples per second on one
-// thread (insertions run one at a time per process: tolerance_insertion.hpp).
+// also runs insertion.hpp's quasi-static insertion): samples per second on 1
+// and 2 threads (the insertions run at once, their Ipopt solves one at a time:
+// tolerance_insertion.hpp).
 #include <benchmark/benchmark.h>
 
 #include "dualpeg/tolerance.hpp"
@@ -48,8 +49,11 @@ void tolerance_run(benchmark::State& state) {
 }
 
 // The dowel study through the wrist of examples/tolerance/dowel-pins-h7h6-wrist.toml
-// (Kx = 10 N/mm, Kθ = 10^4 N·mm/rad, Lc = 50 mm, 0.3 mm chamfers, 100 steps).
+// (Kx = 10 N/mm, Kθ = 10^4 N·mm/rad, Lc = 50 mm, 0.3 mm chamfers, 100 steps),
+// on state.range(0) threads (the insertions run at once, their Ipopt solves
+// taking turns: lib/src/ipopt_lock.hpp).
 void tolerance_insertion_run(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
   Study st = dowel_study();
   StudyCompliance c;
   c.kx = 10;
@@ -62,9 +66,10 @@ void tolerance_insertion_run(benchmark::State& state) {
   const std::uint64_t n = 32;
   std::uint64_t seed = 1;
   for (auto _ : state)
-    benchmark::DoNotOptimize(run(st, seed++, 0, n, 1, {}, {}, insertion_model()));
+    benchmark::DoNotOptimize(run(st, seed++, 0, n, threads, {}, {}, insertion_model()));
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
-  state.SetLabel("study with insertion (100 steps), 1 thread");
+  state.SetLabel(threads == 1 ? "study with insertion (100 steps), 1 thread"
+                              : "study with insertion (100 steps), 2 threads");
 }
 
 void draw_one(benchmark::State& state) {
@@ -100,7 +105,7 @@ void wedging_lp(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(tolerance_run)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(tolerance_insertion_run)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(tolerance_insertion_run)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(draw_one);
 BENCHMARK(evaluate_one);
 BENCHMARK(wedging_closed_form);
