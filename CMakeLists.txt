@@ -57,6 +57,7 @@ endforeach()
 
 add_subdirectory(lib)
 add_subdirectory(verify)
+add_subdirectory(io)
 add_subdirectory(cli)
 include(cmake/package.cmake)  # dualpegConfig.cmake, version file, export
 

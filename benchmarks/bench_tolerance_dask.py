@@ -3,11 +3,12 @@ LocalCluster of 1 worker and of 2 workers, same study, same shards, and the
 ratio of their wall-clock times. Run once by hand (not by ctest); the issue
 asks for >= 1.7x on a run of at least 30 s.
 
-    PYTHONPATH=build/python DUALPEG_CLI=build/cli/dualpeg \\
+    PYTHONPATH=build/python \\
         /usr/bin/python3 benchmarks/bench_tolerance_dask.py [--samples N] [--shards K]
 
 Prints one line per cluster size: wall seconds, the CPU seconds of the
-workers' `dualpeg` processes (children of this process's cluster), the load
+finished child processes (the cluster's workers, which run the shards in
+process through the module), the load
 average before and after, and at the end the ratio and whether the two
 reports are equal byte for byte (they must be).
 """
@@ -55,7 +56,7 @@ def main():
               f"({a.samples / wall / 1e6:.2f} M samples/s); load average {load0:.2f} -> {load1:.2f}")
     ratio = results[1][0] / results[2][0]
     print(f"speed-up 2 workers / 1 worker: {ratio:.2f}x; reports equal: {results[1][1] == results[2][1]}")
-    print(f"CPU seconds of the dualpeg processes (all runs): {children_cpu():.1f}")
+    print(f"CPU seconds of the child processes (all runs): {children_cpu():.1f}")
 
 
 if __name__ == "__main__":

@@ -15,15 +15,15 @@
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/json.hpp"
+#include "dualpeg/io/wedging_report.hpp"
+#include "dualpeg/io/wrench_csv.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/command.hpp"
-#include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/parts_mode.hpp"
-#include "support/wedging_report.hpp"
 #include "support/sensor_csv.hpp"
-#include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
 namespace {

@@ -15,6 +15,7 @@
 #include <iostream>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/files.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/verify/contact_set.hpp"
 #include "support/command.hpp"
@@ -49,7 +50,7 @@ void run(const DeriveOptions& o) {
   plan.add_input("--contacts", o.contacts);
   plan.add("--out", o.out);
   plan.check();
-  const verify::ContactSet set = verify::parse_contact_set_toml(read_file(o.contacts), o.contacts);
+  const verify::ContactSet set = verify::parse_contact_set_toml(io::read_file(o.contacts), o.contacts);
   const std::string& name = set.name;
   const auto& cs = set.contacts;
   const auto& s = verify::symbols();

@@ -11,10 +11,10 @@
 
 #include "dualpeg/design.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/json.hpp"
 #include "dualpeg/parse.hpp"
 #include "insertion_options.hpp"
 #include "support/command.hpp"
-#include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
 

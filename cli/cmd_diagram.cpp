@@ -6,14 +6,14 @@
 #include <iostream>
 
 #include "dualpeg/diagram.hpp"
+#include "dualpeg/io/json.hpp"
+#include "dualpeg/io/wedging_report.hpp"
 #include "dualpeg/paper.hpp"
 #include "support/command.hpp"
-#include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/parts_mode.hpp"
 #include "support/plot.hpp"
-#include "support/wedging_report.hpp"
 
 namespace dualpeg::cli {
 namespace {

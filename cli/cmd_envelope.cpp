@@ -13,13 +13,13 @@
 
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/json.hpp"
+#include "dualpeg/io/wrench_csv.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/command.hpp"
-#include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
-#include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
 namespace {

@@ -12,10 +12,10 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/io/insertion_json.hpp"
+#include "dualpeg/io/json.hpp"
 #include "insertion_options.hpp"
 #include "support/command.hpp"
-#include "support/insertion_json.hpp"
-#include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"

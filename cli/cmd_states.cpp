@@ -14,15 +14,15 @@
 #include <numbers>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/json.hpp"
+#include "dualpeg/io/states_run.hpp"
 #include "dualpeg/state_wedging.hpp"
 #include "dualpeg/states.hpp"
 #include "support/command.hpp"
-#include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
 #include "support/progress.hpp"
-#include "states_run.hpp"
 
 namespace dualpeg::cli {
 namespace {

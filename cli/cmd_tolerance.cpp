@@ -1,5 +1,5 @@
 // dualpeg tolerance — how often does a batch of real parts not enter, jam or
-// wedge? Draws samples of a study file (tolerance_study.hpp), evaluates each by
+// wedge? Draws samples of a study file (dualpeg/io/tolerance_study.hpp), evaluates each by
 // the exact kinematics (lib: tolerance.hpp) and reports outcome probabilities
 // with Wilson 95 % intervals, the wedging-free depth and a sensitivity ranking.
 //
@@ -16,19 +16,19 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <iostream>
-#include <set>
 #include <unistd.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/files.hpp"
+#include "dualpeg/io/json.hpp"
+#include "dualpeg/io/tolerance_run.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/tolerance_insertion.hpp"
 #include "support/command.hpp"
-#include "support/json.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
 #include "support/plot.hpp"
 #include "support/progress.hpp"
-#include "tolerance_study.hpp"
 
 namespace dualpeg::cli {
 namespace {
@@ -46,7 +46,7 @@ std::pair<std::uint64_t, std::uint64_t> parse_shard(const std::string& text) {
   const auto slash = text.find('/');
   if (slash == std::string::npos)
     throw InputError(fmt::format("--shard must be I/N with 0 <= I < N <= 2^32 (got '{}')", echo(text)));
-  const std::uint64_t n = parse_whole(text.substr(slash + 1), "--shard N", 1, std::uint64_t{1} << 32);
+  const std::uint64_t n = parse_whole(text.substr(slash + 1), "--shard N", 1, kMaxShards);
   return {parse_whole(text.substr(0, slash), "--shard I", 0, n - 1), n};
 }
 
@@ -207,48 +207,9 @@ void run_study(const ToleranceOptions& o) {
 }
 
 void merge_parts(const ToleranceOptions& o) {
-  if (o.parts.empty()) throw InputError("tolerance merge: give the partial results to merge");
-  std::optional<Partial> run;  // the first part's run (study, samples, seed, shard count)
-  std::set<std::uint64_t> seen;
-  std::optional<Tally> total;
-  for (const auto& path : o.parts) {
-    const std::string name = echo(path, 200);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(read_file(path));
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(fmt::format("{}: not JSON: {}", name, e.what()));
-    }
-    Partial p;
-    try {
-      p = partial_from_json(j, path);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(fmt::format("{}: not a tolerance partial: {}", name, e.what()));
-    }
-    if (!run) {
-      run = p;
-    } else if (p.study_toml != run->study_toml || p.samples != run->samples || p.seed != run->seed ||
-               p.shard_count != run->shard_count) {
-      throw InputError(fmt::format(
-          "{}: belongs to another run (study, samples, seed or shard count differ from {})", name,
-          echo(o.parts.front(), 200)));
-    }
-    for (const std::uint64_t k : p.shards)
-      if (!seen.insert(k).second)
-        throw InputError(fmt::format("{}: shard {}/{} is given twice", name, k, run->shard_count));
-    if (!total) total = std::move(p.tally);
-    else total->merge(p.tally);
-  }
-  const std::uint64_t count = run->shard_count;
-  if (seen.size() != count) {
-    std::string missing;
-    for (std::uint64_t k = 0; k < count && missing.size() < 200; ++k)
-      if (!seen.count(k)) missing += fmt::format("{}{}", missing.empty() ? "" : ", ", k);
-    throw InputError(fmt::format("tolerance merge: missing shards of {}: {}", count, missing));
-  }
-  // Each part's tally holds its shards' samples, and the shards are all there once.
-  check_outputs(o, run->study);
-  write_report(run->study, run->samples, run->seed, *total, o);
+  const Partial run = merge_partials(o.parts, [&o](std::size_t k) { return read_file(o.parts[k]); });
+  check_outputs(o, run.study);
+  write_report(run.study, run.samples, run.seed, run.tally, o);
 }
 
 void add_output_options(CLI::App& cmd, ToleranceOptions& o) {
@@ -277,7 +238,7 @@ void add_tolerance(CLI::App& app) {
       ->type_name("S");
   cmd->add_option_function<std::string>(
          "--threads",
-         [o](const std::string& v) { o->threads = static_cast<int>(parse_count(v, "--threads", 1, 1024)); },
+         [o](const std::string& v) { o->threads = static_cast<int>(parse_count(v, "--threads", 1, kMaxThreads)); },
          "threads, 1 to 1024 (default 1; the result does not depend on it)")
       ->type_name("N");
   cmd->add_option("--shard", o->shard, "run piece I of N (0 <= I < N) and write a partial result")

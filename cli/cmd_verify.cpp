@@ -10,6 +10,7 @@
 
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/files.hpp"
 #include "dualpeg/paper.hpp"
 #include "dualpeg/verify/coverage.hpp"
 #include "dualpeg/verify/numeric.hpp"

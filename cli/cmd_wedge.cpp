@@ -12,11 +12,11 @@
 #include <iostream>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/wedge_run.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/command.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
-#include "wedge_run.hpp"
 
 namespace dualpeg::cli {
 namespace {

@@ -1,6 +1,6 @@
 # The CMake package: `find_package(dualpeg CONFIG REQUIRED)` in a downstream
-# project gives the imported targets dualpeg::model, dualpeg::solvers and
-# dualpeg::verify (static libraries; their dependencies are found again by
+# project gives the imported targets dualpeg::model, dualpeg::solvers,
+# dualpeg::verify and dualpeg::io (static libraries; their dependencies are found again by
 # dualpegConfig.cmake), installed under lib/cmake/dualpeg.
 include(CMakePackageConfigHelpers)
 set(DUALPEG_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/dualpeg)

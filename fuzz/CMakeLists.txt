@@ -4,7 +4,7 @@
 # live in fuzz/regressions/<target>/ and are replayed by the test suite.
 foreach(target geometry wrench_csv csv_stream)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE dualpeg_cli_support)
+  target_link_libraries(fuzz_${target} PRIVATE dualpeg_io)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
 if(TARGET dualpeg_verify AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_derivation.cpp)

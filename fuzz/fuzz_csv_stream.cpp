@@ -12,8 +12,8 @@
 
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/wrench_csv.hpp"
 #include "dualpeg/parse.hpp"
-#include "support/wrench_csv.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const dualpeg::Geometry g = dualpeg::default_geometry(dualpeg::Mode::ThreePointOuter);
@@ -32,12 +32,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   try {
-    dualpeg::cli::WrenchCsvReader reader("fuzz.csv");
-    dualpeg::cli::LineReader lines(fd, "fuzz.csv", {}, 64);
+    dualpeg::io::WrenchCsvReader reader("fuzz.csv");
+    dualpeg::io::LineReader lines(fd, "fuzz.csv", {}, 64);
     std::string_view line;
     while (lines.next(line))
       if (auto row = reader.line(line))
-        if (row->error.empty() && dualpeg::cli::wrench_problem(row->wrench, g.r()).empty())
+        if (row->error.empty() && dualpeg::io::wrench_problem(row->wrench, g.r()).empty())
           (void)dualpeg::classify(region, g.r(), row->wrench);
   } catch (const dualpeg::InputError&) {
   }

@@ -23,7 +23,7 @@ function(dualpeg_test_program name folder)
 endfunction()
 
 dualpeg_test_program(test_core core dualpeg fmt::fmt)
-dualpeg_test_program(test_cli cli dualpeg dualpeg_cli_support fmt::fmt nlohmann_json::nlohmann_json)
+dualpeg_test_program(test_cli cli dualpeg dualpeg_io dualpeg_cli_support fmt::fmt nlohmann_json::nlohmann_json)
 if(TARGET dualpeg_verify)
   dualpeg_test_program(test_verify verify dualpeg dualpeg_verify fmt::fmt nlohmann_json::nlohmann_json)
 endif()
@@ -36,7 +36,7 @@ dualpeg_test_program(test_insertion insertion dualpeg fmt::fmt nlohmann_json::nl
 dualpeg_test_program(test_sensor sensor dualpeg_model fmt::fmt)
 dualpeg_test_program(test_classifier classifier dualpeg fmt::fmt)
 
-dualpeg_test_program(test_tolerance tolerance dualpeg dualpeg_cli_support fmt::fmt nlohmann_json::nlohmann_json)
+dualpeg_test_program(test_tolerance tolerance dualpeg dualpeg_io fmt::fmt nlohmann_json::nlohmann_json)
 
 # The hostile-input probe (tests/cli/probe.py): some 700 runs of the command with
 # bad numbers, paths, special files and files; every one must be a clean refusal

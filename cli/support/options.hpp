@@ -1,19 +1,11 @@
 // dualpeg CLI — the geometry, mode and force-ratio options shared by the
-// subcommands, and the geometry file format.
+// subcommands.
 //
-// Geometry comes from --geometry FILE.toml and/or the flags --mu --l --d | --r1
-// --r2 --sp --sh (a flag overrides the file). With neither, the bundled default
-// geometry of the mode is used (geometry.hpp: default_geometry). The mode's
-// Sp/Sh condition is enforced unless --any-spacing is given.
-//
-// Geometry file (TOML, flat, lengths in one unit):
-//   mu = 0.2
-//   l  = 5.0
-//   d  = 10.0        # or r1 = 5.0 and r2 = 4.0
-//   sp = 30.0
-//   sh = 30.02
-// Unknown keys, non-numbers and a d given together with r1/r2 are errors that
-// name the file and line.
+// Geometry comes from --geometry FILE.toml (the format: dualpeg/io/geometry_file.hpp)
+// and/or the flags --mu --l --d | --r1 --r2 --sp --sh (a flag overrides the
+// file). With neither, the bundled default geometry of the mode is used
+// (geometry.hpp: default_geometry). The mode's Sp/Sh condition is enforced
+// unless --any-spacing is given.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -22,10 +14,14 @@
 #include <string>
 
 #include "dualpeg/equilibrium.hpp"
+#include "dualpeg/io/geometry_file.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/parts.hpp"
 
 namespace dualpeg::cli {
+
+// The io layer's readers and builders (dualpeg/io/), used unqualified in the commands.
+using namespace dualpeg::io;
 
 struct GeometryOptions {
   std::string file;
@@ -36,18 +32,6 @@ struct GeometryOptions {
 void add_geometry_options(CLI::App& cmd, GeometryOptions& o);
 // The validated geometry for the mode (file, flags, defaults; condition check).
 Geometry resolve_geometry(const GeometryOptions& o, Mode m);
-// Reads a geometry file; throws InputError "FILE:LINE: ..." on bad content.
-// With depth given (a command that takes the depth from its own option) the
-// file's l is not needed and depth stands in for it.
-Geometry read_geometry_file(const std::string& path, std::optional<Holes>* holes = nullptr,
-                            std::optional<double> depth = std::nullopt);
-// Parses geometry TOML text (used by read_geometry_file and the fuzzer). The
-// hole keys D (both holes' diameter) or R1 and R2 are read into *holes; when
-// holes is null they are refused (the command does not use holes).
-Geometry parse_geometry_toml(std::string_view text, const std::string& source_name,
-                             std::optional<Holes>* holes = nullptr,
-                             std::optional<double> depth = std::nullopt);
-
 // The pegs and, when given (--D | --R1 --R2, or the file's D | R1, R2), the
 // holes, validated together (parts.hpp: validate). Without pegs' options or a
 // file the pegs are default_geometry(fallback). The mode condition is not

@@ -192,40 +192,6 @@ bool ends_with(std::string_view s, std::string_view tail) {
 }  // namespace
 
 // ---------------------------------------------------------------------------
-// Reading
-
-std::string read_file(const std::string& path, std::size_t max_bytes) {
-  if (path.empty()) throw InputError("cannot read '': the path is empty");
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(fmt::format("cannot read {}: {}", quote(path), std::strerror(errno)));
-  struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-    ::close(fd);
-    throw InputError(fmt::format("cannot read {}: it is a directory", quote(path)));
-  }
-  std::string text;
-  char buf[65536];
-  while (true) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int e = errno;
-      ::close(fd);
-      throw InputError(fmt::format("cannot read {}: {}", quote(path), std::strerror(e)));
-    }
-    if (n == 0) break;
-    if (text.size() + static_cast<std::size_t>(n) > max_bytes) {
-      ::close(fd);
-      throw InputError(fmt::format("cannot read {}: larger than {} bytes (the limit for this file)",
-                                   quote(path), max_bytes));
-    }
-    text.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return text;
-}
-
-// ---------------------------------------------------------------------------
 // Checking destinations
 
 std::string_view plot_extension(PlotFormat f) {

@@ -1,4 +1,5 @@
-// dualpeg CLI — every file the command writes or reads, in one place.
+// dualpeg CLI — every file the command writes, in one place (input files are
+// read by dualpeg/io/files.hpp: read_file, capped).
 //
 // Outputs. A destination is checked before anything is computed
 // (OutputPlan::check), so a bad path gives an early, clear error and no work
@@ -47,13 +48,6 @@
 #include <vector>
 
 namespace dualpeg::cli {
-
-// The largest file read_file accepts (geometry TOML, derivation files): 4 MiB.
-inline constexpr std::size_t kMaxInputFileBytes = std::size_t{4} << 20;
-
-// Reads a whole file of at most max_bytes; throws InputError naming the file
-// when it is missing, a directory, unreadable or larger than the cap.
-std::string read_file(const std::string& path, std::size_t max_bytes = kMaxInputFileBytes);
 
 // The image formats a plot option writes; the file name must end in the
 // format's extension (".svg", ".png", ".pdf"), or be "-" for stdout, or an

@@ -15,9 +15,9 @@
 #include <optional>
 #include <string>
 
+#include "dualpeg/io/wedging_report.hpp"
 #include "dualpeg/state_wedging.hpp"
 #include "support/options.hpp"
-#include "support/wedging_report.hpp"
 
 namespace dualpeg::cli {
 

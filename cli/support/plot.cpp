@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/files.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/output.hpp"
 
@@ -285,7 +286,7 @@ void Plot::render(const std::string& path, PlotFormat format, Naming naming) con
   run_gnuplot(scratch.path(), s);
   std::string bytes;
   try {
-    bytes = read_file(image, std::size_t{1} << 30);
+    bytes = io::read_file(image, std::size_t{1} << 30);
   } catch (const InputError& e) {
     throw SolverError(fmt::format("gnuplot drew nothing for {}: {}", echo(path, 200), e.what()));
   }

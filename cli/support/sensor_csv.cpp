@@ -15,10 +15,10 @@
 #include <optional>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/wrench_csv.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/options.hpp"
 #include "support/output.hpp"
-#include "support/wrench_csv.hpp"
 
 namespace dualpeg::cli {
 namespace {
@@ -178,7 +178,7 @@ void classify_sensor_csv(const SensorCsvOptions& o, const Region& region, double
   if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode))
     throw InputError(fmt::format("cannot read {}: it is a directory", name));
 
-  // Streamed (support/wrench_csv.hpp's LineReader: one line at a time, lines
+  // Streamed (dualpeg/io/wrench_csv.hpp's LineReader: one line at a time, lines
   // capped) into an OutputFile (support/output.hpp: a file appears at commit).
   // The output is opened once the input's header has been read, so a log
   // that is refused at its header leaves stdout empty.

@@ -42,7 +42,7 @@ except ImportError as _e:
 from ._dualpeg import (LINE_COLUMNS, MODES, STATUS_NAMES, Diagram, Geometry, Region,  # noqa: F401
                        diagram, torque_scale)
 from ._arguments import optional_real as _optional_real, real as _real, reals as _reals, whole as _whole
-from .tolerance import tolerance  # noqa: F401  (Dask or local; drives the dualpeg command)
+from .tolerance import tolerance  # noqa: F401  (Dask or local; runs in this process)
 
 __all__ = ["MODES", "LINE_COLUMNS", "STATUS_NAMES", "Geometry", "Region", "Diagram", "diagram",
            "classify", "envelope", "verify", "data_dir", "sensor_to_wrench", "classify_sensor",

@@ -27,13 +27,17 @@
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/io/files.hpp"
+#include "dualpeg/io/geometry_file.hpp"
+#include "dualpeg/io/insertion_json.hpp"
+#include "dualpeg/io/states_run.hpp"
+#include "dualpeg/io/tolerance_run.hpp"
+#include "dualpeg/io/wedge_run.hpp"
+#include "dualpeg/parse.hpp"
 #include "dualpeg/sensor.hpp"
+#include "dualpeg/tolerance.hpp"
 #include "dualpeg/verify/numeric.hpp"
 #include "dualpeg/verify/report.hpp"
-#include "support/insertion_json.hpp"
-#include "support/output.hpp"
-#include "states_run.hpp"
-#include "wedge_run.hpp"
 
 namespace py = pybind11;
 using namespace dualpeg;
@@ -361,7 +365,7 @@ Holes holes_of(const Geometry& g, std::optional<double> D, std::optional<double>
   return h;
 }
 
-// `dualpeg states --json` (the same functions, cli/states_run): at one depth
+// `dualpeg states --json` (the same functions, dualpeg/io/states_run.hpp): at one depth
 // (with a tilt: the fit interval and where the pegs get stuck) or over a
 // depth range; the pegs given or the bundled two-point-outer ones.
 std::string states_json(const std::optional<Geometry>& geometry, std::optional<double> D,
@@ -380,19 +384,19 @@ std::string states_json(const std::optional<Geometry>& geometry, std::optional<d
     const auto [lo, hi] = *depth_range;
     if (!(lo > 0) || !(hi > 0)) throw InputError("depth_range: both ends must be > 0");
     if (!(hi > lo)) throw InputError(fmt::format("depth_range needs A < B (got ({}, {}))", lo, hi));
-    cli::require_sweep_samples(samples, "samples");
+    io::require_sweep_samples(samples, "samples");
   }
   if (tilt && !(std::abs(*tilt) < std::numbers::pi / 2))
     throw InputError(fmt::format("tilt must satisfy |THETA| < pi/2 (got {})", *tilt));
   const Holes h = holes_of(g, D, R1, R2, "states");
   return interruptible([&] {
-    if (depth) return cli::states_json(cli::states_at(g, h, *depth, tilt)).dump(2);
-    return cli::sweep_json(g, h, depth_range->first, depth_range->second, static_cast<int>(samples));
+    if (depth) return io::states_json(io::states_at(g, h, *depth, tilt)).dump(2);
+    return io::sweep_json(g, h, depth_range->first, depth_range->second, static_cast<int>(samples));
   });
 }
 
 // The quasi-static insertion (insertion.hpp) as `dualpeg insert --json`
-// writes it (the same function, cli::insertion_json); __init__.py parses the
+// writes it (the same function, io::insertion_json); __init__.py parses the
 // text. The pegs are the given geometry (its l replaced by depth_max) or the bundled
 // two-point-inner one, as the CLI's default; the holes are required.
 std::string insert_json(const std::optional<Geometry>& geometry, std::optional<double> D,
@@ -417,7 +421,7 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
     throw InputError(fmt::format("steps must be a whole number between 1 and 1000000 (got {})", steps));
   p.steps = static_cast<int>(steps);
   validate(p);
-  return interruptible([&] { return cli::insertion_json(p, insert(p)).dump(2); });
+  return interruptible([&] { return io::insertion_json(p, insert(p)).dump(2); });
 }
 
 // The pose as the CLI's --sensor-offset D | --sensor-origin X,Y,Z (not both).
@@ -483,6 +487,65 @@ py::dict sensor_to_wrench(const Array& samples, SensorModel m, const py::int_& b
   return out;
 }
 
+// tolerance() in this process, through the io layer as `dualpeg tolerance`
+// (dualpeg/io/tolerance_run.hpp): the study read by the capped reader, the
+// report and the partials byte for byte what `--json -` writes. samples, seed
+// and threads arrive as the decimal text of Python ints (tolerance.py) and are
+// read by the command's grammar and ranges (parse.hpp: parse_whole), in the
+// command's order, so a refusal is the command's message with the keyword
+// for the flag.
+struct StudyRun {
+  Study study;
+  std::uint64_t samples = 0, seed = 0;
+};
+
+StudyRun study_run(const std::string& text, const std::string& source,
+                   const std::optional<std::string>& samples, const std::optional<std::string>& seed) {
+  const std::optional<std::uint64_t> n = samples ? std::optional(parse_whole(*samples, "samples", 1, kMaxSamples))
+                                                 : std::nullopt;
+  const std::optional<std::uint64_t> s =
+      seed ? std::optional(parse_whole(*seed, "seed", 0, std::numeric_limits<std::uint64_t>::max())) : std::nullopt;
+  if (text.size() > io::kMaxInputFileBytes)  // a shard's text (a file's was capped when read)
+    throw InputError(io::too_large(echo(source, 200), io::kMaxInputFileBytes));
+  StudyRun r{io::parse_study_toml(text, source)};
+  r.samples = n.value_or(r.study.samples);
+  r.seed = s.value_or(r.study.seed);
+  return r;
+}
+
+std::string report_text_json(const Study& st, std::uint64_t samples, std::uint64_t seed, const Tally& t) {
+  return io::report_json(st, samples, seed, t, summarise(st, t)).dump(2) + "\n";
+}
+
+// A whole run: `dualpeg tolerance STUDY --json - --threads T [--samples N] [--seed S]`.
+std::string tolerance_json(const std::string& path, const std::optional<std::string>& samples,
+                           const std::optional<std::string>& seed, const std::string& threads_text) {
+  const auto threads = static_cast<int>(parse_whole(threads_text, "threads", 1, io::kMaxThreads));
+  const StudyRun r = study_run(io::read_file(path), path, samples, seed);
+  const Tally t = interruptible([&] { return io::run_cancellable(r.study, r.seed, {0, r.samples}, threads); });
+  return report_text_json(r.study, r.samples, r.seed, t);
+}
+
+// Shard index of count (a Dask task): `dualpeg tolerance --shard I/N --json -`.
+std::string tolerance_shard(const std::string& text, const std::string& index_text,
+                            const std::string& count_text, const std::optional<std::string>& samples,
+                            const std::optional<std::string>& seed) {
+  const StudyRun r = study_run(text, "study_text", samples, seed);
+  const std::uint64_t count = parse_whole(count_text, "count", 1, io::kMaxShards);
+  const std::uint64_t index = parse_whole(index_text, "index", 0, count - 1);
+  const IndexRange range = shard_range(r.samples, index, count);
+  const Tally t = interruptible([&] { return io::run_cancellable(r.study, r.seed, range, 1); });
+  return io::partial_json({"study_text", text, r.study, r.samples, r.seed, count, {index}, t}).dump() + "\n";
+}
+
+// The shards' partials (texts) added up: `dualpeg tolerance merge PARTS --json -`.
+std::string tolerance_merge(const std::vector<std::string>& parts) {
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < parts.size(); ++k) names.push_back(fmt::format("part {}", k));
+  const io::Partial run = io::merge_partials(names, [&parts](std::size_t k) { return parts[k]; });
+  return report_text_json(run.study, run.samples, run.seed, run.tally);
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_dualpeg, mod) {
@@ -515,6 +578,10 @@ PYBIND11_MODULE(_dualpeg, mod) {
            py::arg("r2") = py::none())
       .def_static("default", [](const std::string& mode) { return default_geometry(parse_mode(mode)); },
                   py::arg("mode"), "The bundled default geometry of a mode")
+      .def_static("from_file", [](const std::string& path) { return io::read_geometry_file(path); },
+                  py::arg("path"),
+                  "A geometry file (TOML: mu, l, d | r1, r2, sp, sh), read as `--geometry FILE` is "
+                  "(dualpeg/io/geometry_file.hpp)")
       .def_readonly("mu", &Geometry::mu)
       .def_readonly("l", &Geometry::l)
       .def_readonly("r1", &Geometry::r1)
@@ -562,12 +629,12 @@ PYBIND11_MODULE(_dualpeg, mod) {
 
   mod.def("_insert_json", &insert_json);
   mod.def("_states_json", &states_json);
-  // `dualpeg wedge --contacts FILE --json` (the same functions, cli/wedge_run):
+  // `dualpeg wedge --contacts FILE --json` (the same functions, dualpeg/io/wedge_run.hpp):
   // the geometry given or the bundled one-point geometry, as the CLI's default.
   mod.def("_wedge_json", [](const std::string& contacts, const std::optional<Geometry>& geometry) {
     const Geometry g = geometry ? *geometry : default_geometry(Mode::OnePoint);
     validate(g);
-    return cli::wedge_json(cli::wedge_run(contacts, g)).dump(2);
+    return io::wedge_json(io::wedge_run(contacts, g)).dump(2);
   });
 
   py::class_<SensorModel>(mod, "SensorModel", "How a 6-axis sensor sits on the tool (sensor.hpp)");
@@ -577,6 +644,14 @@ PYBIND11_MODULE(_dualpeg, mod) {
           "Factor from a torque unit (N*m, N*mm) to N*(length unit: mm, m)");
   mod.def("_sensor_to_wrench", &sensor_to_wrench);
   mod.def("_real_array", &real_array, py::arg("array"), py::arg("what"));
-  // A study file's text by the command's own capped reader (support/output.hpp).
-  mod.def("_read_input_file", [](const std::string& path) { return cli::read_file(path); });
+  // A study file's text by the command's own capped reader (dualpeg/io/files.hpp).
+  mod.def("_read_input_file", [](const std::string& path) { return io::read_file(path); });
+  mod.def("_tolerance_json", &tolerance_json);
+  mod.def("_tolerance_shard", &tolerance_shard);
+  mod.def("_tolerance_merge", &tolerance_merge);
+  // The checks of a run (tolerance_json's) on the client before a cluster run:
+  // its errors name the study file, as a local run's do.
+  mod.def("_tolerance_check", [](const std::string& text, const std::string& path,
+                                 const std::optional<std::string>& samples,
+                                 const std::optional<std::string>& seed) { study_run(text, path, samples, seed); });
 }

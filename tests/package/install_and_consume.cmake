@@ -27,7 +27,7 @@ file(MAKE_DIRECTORY ${WORK_DIR}/elsewhere)
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${first})
 file(RENAME ${first} ${moved})  # the install must not remember where it was put
 foreach(f bin/dualpeg lib/cmake/dualpeg/dualpegConfig.cmake lib/cmake/dualpeg/dualpegConfigVersion.cmake
-          include/dualpeg/diagram.hpp include/dualpeg/verify/checker.hpp
+          include/dualpeg/diagram.hpp include/dualpeg/verify/checker.hpp include/dualpeg/io/geometry_file.hpp
           share/dualpeg/derivations share/dualpeg/geometries)
   if(NOT EXISTS ${moved}/${f})
     message(FATAL_ERROR "not installed: ${f}")
@@ -50,9 +50,10 @@ run(${CMAKE_COMMAND} --build ${WORK_DIR}/consumer)
 run(${WORK_DIR}/consumer/consumer)
 # (0, 10, 0): a pure push, X = Y = 0, inside every two-point region (|X| < 1/mu,
 # the lines' intercepts ±… straddle 0); M = 1e4 at Fz = 10: Y = 1e4/(5·10) = 200,
-# far above any line whose |intercept| is a few units: jams.
-if(NOT out STREQUAL "slide\njam\n")
-  message(FATAL_ERROR "consumer printed '${out}', expected slide then jam")
+# far above any line whose |intercept| is a few units: jams. Then the geometry
+# text with r1 = 5, r2 = 4 read by dualpeg::io: r = (5 + 4)/2 = 4.5.
+if(NOT out STREQUAL "slide\njam\nr 4.5\n")
+  message(FATAL_ERROR "consumer printed '${out}', expected slide, jam, then r 4.5")
 endif()
 
 # The installed command finds its data relative to itself: `verify` reads

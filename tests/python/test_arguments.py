@@ -1,7 +1,7 @@
 """What the command refuses, Python refuses (issue 20, items 5, 11 and 13): counts
 that are not whole numbers, complex arrays, offset with origin, shards without a
-client; tolerance() reads the study only through the command's capped reader and
-raises ValueError for every bad path."""
+client; tolerance() reads the study only through the command's capped reader (in
+this process, dualpeg::io) and raises ValueError for every bad path."""
 import ast
 import os
 import pathlib
@@ -137,19 +137,22 @@ def test_study_path_starting_with_dash(tmp_path, monkeypatch):
     assert report["samples"] == 5
 
 
-def test_command_found_beside_the_module(tmp_path):
-    # Neither $DUALPEG_CLI nor dualpeg on PATH: the command of the same build tree.
-    env = {k: v for k, v in os.environ.items() if k != "DUALPEG_CLI"}
-    env["PATH"] = "/usr/bin:/bin"
+def test_runs_in_process_without_the_command(tmp_path):
+    # No dualpeg command reachable: $DUALPEG_CLI names one that fails, PATH has
+    # none, and a program= is refused. tolerance() runs through the module (it
+    # used to run the command of the build tree, or $DUALPEG_CLI).
+    env = dict(os.environ, DUALPEG_CLI="/bin/false", PATH="/usr/bin:/bin")
     code = f"from dualpeg.tolerance import tolerance; print(tolerance({str(STUDY)!r}, samples=7)['samples'])"
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
     assert p.returncode == 0, p.stderr
     assert p.stdout == "7\n"
+    with pytest.raises(ValueError, match="program is no longer used"):
+        tolerance(STUDY, samples=7, program="/usr/local/bin/dualpeg")
 
 
 def test_readme_dask_example_runs_as_a_script(tmp_path):
     # The README's block, as written, run as a script from the source directory
-    # without $DUALPEG_CLI (it used to hang: no __main__ guard under spawn).
+    # (it used to hang: no __main__ guard under spawn).
     readme = (pathlib.Path(SOURCE_DIR) / "README.md").read_text()
     blocks = [b.split("```", 1)[0] for b in readme.split("```python\n")[1:]]
     (block,) = [b for b in blocks if "LocalCluster(" in b]

@@ -1,6 +1,6 @@
 """Ctrl-C (SIGINT) stops a long call with KeyboardInterrupt while it runs (issue 20,
 item 18): lib's loops poll a cancellation check that runs Python's signal handlers;
-tolerance() ends its wait for the command and kills it.
+tolerance() polls it between pieces of its run (dualpeg/io/tolerance_run.hpp).
 
 Each call below runs far longer than the wait and the guard (insert about a
 minute, the envelope and the check of the paper 30 s or more, the study hours);

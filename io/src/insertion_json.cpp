@@ -1,10 +1,10 @@
-#include "support/insertion_json.hpp"
+#include "dualpeg/io/insertion_json.hpp"
 
 #include <numbers>
 
-#include "support/json.hpp"
+#include "dualpeg/io/json.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& r) {
   nlohmann::json steps = nlohmann::json::array();
@@ -62,4 +62,4 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
   return {{"steps", steps}, {"summary", summary}, {"input", input}};
 }
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

@@ -1,4 +1,4 @@
-// dualpeg CLI — the JSON shapes every subcommand shares, so that a geometry, a
+// dualpeg io — the JSON shapes every subcommand shares, so that a geometry, a
 // line or a region looks the same in every output.
 //
 // Non-finite numbers, which JSON cannot hold, are written as the strings "inf",
@@ -10,7 +10,7 @@
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/paper.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 nlohmann::json number(double v);
 nlohmann::json geometry_json(const Geometry& g);
@@ -22,4 +22,4 @@ nlohmann::json printed_line_json(const paper::PrintedLine& line, Tilt tilt);
 // {"bounded", "empty", "vertices": [[X, Y], …], "area"} (area null when unbounded).
 nlohmann::json region_json(const Region& region);
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

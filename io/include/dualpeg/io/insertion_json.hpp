@@ -1,4 +1,4 @@
-// dualpeg CLI — the JSON of an insertion run (`dualpeg insert --json`), shared
+// dualpeg io — the JSON of an insertion run (`dualpeg insert --json`), shared
 // with the Python module's dualpeg.insert() so that both give the same object.
 //
 // {"steps": [{"depth", "offset", "theta", "state": {"active", "mode", "label",
@@ -14,8 +14,8 @@
 
 #include "dualpeg/insertion.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& r);
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

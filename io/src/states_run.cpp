@@ -1,4 +1,4 @@
-#include "states_run.hpp"
+#include "dualpeg/io/states_run.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>
@@ -6,9 +6,9 @@
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
 
-#include "support/json.hpp"
+#include "dualpeg/io/json.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 StatesResult states_at(const Geometry& g, const Holes& h, double depth, std::optional<double> tilt) {
   StatesResult res;
@@ -173,4 +173,4 @@ std::string sweep_json(const Geometry& g, const Holes& h, double lo, double hi, 
   return text += kSweepJsonTail;
 }
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

@@ -1,8 +1,8 @@
-#include "support/json.hpp"
+#include "dualpeg/io/json.hpp"
 
 #include <cmath>
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 nlohmann::json number(double v) {
   if (std::isfinite(v)) return v;
@@ -54,4 +54,4 @@ nlohmann::json region_json(const Region& region) {
           {"area", region.bounded ? nlohmann::json(region.area) : nlohmann::json(nullptr)}};
 }
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

@@ -1,4 +1,4 @@
-// dualpeg CLI — the wrench CSV reader of `dualpeg classify --csv`, streamed.
+// dualpeg io — the wrench CSV reader of `dualpeg classify --csv`, streamed.
 //
 // Columns fx, fz, m (any order, names case-insensitive, other columns ignored,
 // when a header row names them; without a header the first three columns in
@@ -31,7 +31,7 @@
 #include <string_view>
 #include <vector>
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 inline constexpr std::size_t kMaxCsvLineBytes = 65536;
 // The smallest |Fz| a row may have (other than 0, "no insertion force"):
@@ -99,4 +99,4 @@ std::string wrench_problem(const Eigen::Vector3d& w, double r);
 // Every row of a whole text (tests, fuzzer): the same reader over a string.
 std::vector<WrenchRow> parse_wrench_csv(std::string_view text, const std::string& source_name);
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

@@ -1,14 +1,14 @@
-#include "wedge_run.hpp"
+#include "dualpeg/io/wedge_run.hpp"
 
 #include <fmt/format.h>
 #include <ginac/ginac.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/json.hpp"
+#include "dualpeg/io/wedging_report.hpp"
 #include "dualpeg/verify/contact_set.hpp"
-#include "support/json.hpp"
-#include "support/wedging_report.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 namespace {
 
 // The value of a position expression at the geometry; refuses expressions
@@ -83,4 +83,4 @@ nlohmann::json wedge_json(const WedgeRun& run) {
   return j;
 }
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

@@ -1,4 +1,4 @@
-// dualpeg CLI — the tolerance study file (TOML) and the JSON of studies, tallies
+// dualpeg io — the tolerance study file (TOML) and the JSON of studies, tallies
 // and reports of `dualpeg tolerance` (lib: tolerance.hpp).
 //
 // Study file (lengths in one unit, angles in rad; README "How often will it jam?"):
@@ -43,7 +43,7 @@
 
 #include "dualpeg/tolerance.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 Study parse_study_toml(std::string_view text, const std::string& source_name);
 Study read_study_file(const std::string& path);
@@ -83,4 +83,4 @@ nlohmann::json report_json(const Study& st, std::uint64_t samples, std::uint64_t
 std::string report_text(const Study& st, std::uint64_t samples, std::uint64_t seed,
                         const Tally& t, const Summary& s);
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

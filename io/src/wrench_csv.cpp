@@ -1,4 +1,4 @@
-#include "support/wrench_csv.hpp"
+#include "dualpeg/io/wrench_csv.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -11,7 +11,7 @@
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 namespace {
 
 constexpr const char* kColumns[] = {"fx", "fz", "m"};
@@ -182,4 +182,4 @@ std::vector<WrenchRow> parse_wrench_csv(std::string_view text, const std::string
   return rows;
 }
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

@@ -1,10 +1,10 @@
-#include "support/wedging_report.hpp"
+#include "dualpeg/io/wedging_report.hpp"
 
 #include <fmt/format.h>
 
-#include "support/json.hpp"
+#include "dualpeg/io/json.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 nlohmann::json wedging_json(const WedgingResult& r) {
   nlohmann::json witness = nlohmann::json::array();
@@ -44,4 +44,4 @@ std::string wedging_words(const ModeWedging& w, bool slide) {
                : "wedging possible at this depth";
 }
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

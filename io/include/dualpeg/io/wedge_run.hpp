@@ -1,4 +1,4 @@
-// dualpeg CLI — `dualpeg wedge --contacts FILE`: can a contact set in the
+// dualpeg io — `dualpeg wedge --contacts FILE`: can a contact set in the
 // format of `derive` wedge at a geometry, and the JSON of the answer; shared
 // with the Python module's dualpeg.wedging() so that both give the same object.
 //
@@ -14,7 +14,7 @@
 
 #include "dualpeg/wedging.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 // One wedging test of a contact set.
 struct WedgeRun {
@@ -36,4 +36,4 @@ WedgeRun wedge_run(const std::string& contacts, const Geometry& geometry);
 //  "x", "z", "n", "mu"}], "ties_ignored"}.
 nlohmann::json wedge_json(const WedgeRun& run);
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

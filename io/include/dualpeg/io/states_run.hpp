@@ -1,4 +1,4 @@
-// dualpeg CLI — `dualpeg states`: the contact states of real parts at a depth
+// dualpeg io — `dualpeg states`: the contact states of real parts at a depth
 // (or over a depth range) and the JSON of them; shared with the Python
 // module's dualpeg.states() so that both give the same object.
 #pragma once
@@ -14,7 +14,7 @@
 #include "dualpeg/state_wedging.hpp"
 #include "dualpeg/states.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 using TiltResult = TiltState;
 using DepthResult = DepthStates;
@@ -62,4 +62,4 @@ std::string sweep_json(const Geometry& g, const Holes& h, double lo, double hi, 
 // the exact contacts of a state.
 nlohmann::json wedging_json(const StateWedging& w);
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

@@ -1,4 +1,4 @@
-#include "tolerance_study.hpp"
+#include "dualpeg/io/tolerance_study.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +11,12 @@
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/files.hpp"
+#include "dualpeg/io/json.hpp"
+#include "dualpeg/io/tolerance_run.hpp"
 #include "dualpeg/parse.hpp"
-#include "support/json.hpp"
-#include "support/output.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 namespace {
 
 // Where an error is: "FILE:LINE: key".
@@ -550,7 +551,7 @@ Partial partial_from_json(const nlohmann::json& j, const std::string& source) {
   p.study = parse_study_toml(p.study_toml, read.source + ": study_toml");
   p.samples = read.count(j["samples"], "samples", 1, kMaxSamples);
   p.seed = read.count(j["seed"], "seed", 0, std::numeric_limits<std::uint64_t>::max());
-  p.shard_count = read.count(j["shard_count"], "shard_count", 1, std::uint64_t{1} << 32);
+  p.shard_count = read.count(j["shard_count"], "shard_count", 1, kMaxShards);
   const nlohmann::json& shards = j["shards"];
   if (!shards.is_array() || shards.empty()) throw read.error("shards", "must be a non-empty array of shard numbers");
   std::uint64_t held = 0;  // the samples of those shards
@@ -709,4 +710,4 @@ std::string report_text(const Study& st, std::uint64_t samples, std::uint64_t se
   return out;
 }
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io

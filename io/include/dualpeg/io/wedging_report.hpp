@@ -1,4 +1,4 @@
-// dualpeg CLI — how wedging is reported: the JSON object and the text of the
+// dualpeg io — how wedging is reported: the JSON object and the text of the
 // `wedge` subcommand and the wedging line of `diagram` and `classify`.
 //
 // Without holes, a mode's wedging is judged on its small-angle contacts
@@ -12,7 +12,7 @@
 
 #include "dualpeg/wedging.hpp"
 
-namespace dualpeg::cli {
+namespace dualpeg::io {
 
 // {"possible": bool, "reason": "...", "witness": [{"site", "normal", "tangential"}]}
 // (witness empty when not possible).
@@ -35,4 +35,4 @@ nlohmann::json wedging_json(const ModeWedging& w);
 // words after a verdict; `slide` adds that the verdict does not guarantee motion.
 std::string wedging_words(const ModeWedging& w, bool slide);
 
-}  // namespace dualpeg::cli
+}  // namespace dualpeg::io
