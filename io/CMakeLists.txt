@@ -4,8 +4,8 @@
 # the JSON of states, wedging and insertion runs, and the capped reader of input
 # files. Exported as dualpeg::io. Over the model, the solvers and the checker
 # (wedge_run reads a contact set with verify's reader); never over CLI11 or cli/.
-# Public headers include nlohmann/json; toml++ is header-only and private
-# (BUILD_INTERFACE: not needed by consumers).
+# Public headers include nlohmann/json; toml++ is private, but a consumer links
+# it (Debian's is a shared library, not header-only): dualpegConfig.cmake finds it.
 set(DUALPEG_IO_SOURCES
   src/files.cpp src/geometry_file.cpp src/insertion_json.cpp src/json.cpp src/states_run.cpp
   src/tolerance_run.cpp src/tolerance_study.cpp src/wedge_run.cpp src/wedging_report.cpp src/wrench_csv.cpp)
@@ -14,7 +14,7 @@ add_library(dualpeg::io ALIAS dualpeg_io)
 target_include_directories(dualpeg_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(dualpeg_io PUBLIC dualpeg_model dualpeg_solvers dualpeg_verify nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 # PIC: it also links into the Python module.
 set_target_properties(dualpeg_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 

@@ -2,7 +2,8 @@
 # against lib's contact model; the CLI's `verify` and `derive` use it.
 # Exported as dualpeg::verify. Its public headers include GiNaC (expr.hpp) and
 # nlohmann/json (report.hpp), so both are public dependencies; toml++ is
-# header-only and private (BUILD_INTERFACE: not needed by consumers).
+# private, but a consumer links it (Debian's is a shared library, not
+# header-only): dualpegConfig.cmake finds it.
 # src/judge/ holds the checker's judges, one file per step kind (judge.hpp).
 set(DUALPEG_VERIFY_SOURCES
   src/checker.cpp src/contact_set.cpp src/coverage.cpp src/derivation.cpp src/evaluate.cpp
@@ -17,7 +18,7 @@ target_include_directories(dualpeg_verify PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dualpeg_verify PUBLIC dualpeg_model PkgConfig::GINAC nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt $<BUILD_INTERFACE:tomlplusplus::tomlplusplus>)
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
 set_target_properties(dualpeg_verify PROPERTIES EXPORT_NAME verify POSITION_INDEPENDENT_CODE ON)
 
 install(TARGETS dualpeg_verify EXPORT dualpegTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
