@@ -13,8 +13,10 @@
 #include <pybind11/pybind11.h>
 #include <type_traits>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
@@ -578,7 +580,7 @@ PYBIND11_MODULE(_dualpeg, mod) {
            py::arg("r2") = py::none())
       .def_static("default", [](const std::string& mode) { return default_geometry(parse_mode(mode)); },
                   py::arg("mode"), "The bundled default geometry of a mode")
-      .def_static("from_file", [](const std::string& path) { return io::read_geometry_file(path); },
+      .def_static("from_file", [](const std::filesystem::path& path) { return io::read_geometry_file(path.string()); },
                   py::arg("path"),
                   "A geometry file (TOML: mu, l, d | r1, r2, sp, sh), read as `--geometry FILE` is "
                   "(dualpeg/io/geometry_file.hpp)")
