@@ -48,20 +48,21 @@ SensorAxis parse_sensor_axis(std::string_view text, std::string_view what) {
 
 std::string_view sensor_axis_name(SensorAxis a) { return facts(a).name; }
 
-ForceConvention parse_force_convention(std::string_view text) {
+ForceConvention parse_force_convention(std::string_view text, std::string_view what) {
   if (text == "on-tool") return ForceConvention::OnTool;
   if (text == "by-tool") return ForceConvention::ByTool;
-  throw InputError(fmt::format("sensor convention must be on-tool or by-tool (got '{}')", echo(text)));
+  throw InputError(fmt::format("{} must be on-tool or by-tool (got '{}')", what, echo(text)));
 }
 
-double torque_scale(std::string_view torque_unit, std::string_view length_unit) {
+double torque_scale(std::string_view torque_unit, std::string_view length_unit, std::string_view torque_what,
+                    std::string_view length_what) {
   double torque_in_nm = 0, length_in_m = 0;
   if (torque_unit == "N*m") torque_in_nm = 1;
   else if (torque_unit == "N*mm") torque_in_nm = 1e-3;
-  else throw InputError(fmt::format("torque unit must be N*m or N*mm (got '{}')", echo(torque_unit)));
+  else throw InputError(fmt::format("{} must be N*m or N*mm (got '{}')", torque_what, echo(torque_unit)));
   if (length_unit == "m") length_in_m = 1;
   else if (length_unit == "mm") length_in_m = 1e-3;
-  else throw InputError(fmt::format("length unit must be mm or m (got '{}')", echo(length_unit)));
+  else throw InputError(fmt::format("{} must be mm or m (got '{}')", length_what, echo(length_unit)));
   return torque_in_nm / length_in_m;
 }
 

@@ -440,7 +440,7 @@ SensorModel sensor_model(const std::string& x_axis, const std::string& z_axis, d
   if (offset && origin) throw InputError("give either offset or origin, not both");
   if (offset) m.pose.origin = Eigen::Vector3d(0, 0, -*offset);
   if (origin) m.pose.origin = Eigen::Vector3d((*origin)[0], (*origin)[1], (*origin)[2]);
-  m.convention = parse_force_convention(reports);
+  m.convention = parse_force_convention(reports, "reports");
   m.gravity.mass = mass;
   m.gravity.center_of_mass = Eigen::Vector3d(center_of_mass[0], center_of_mass[1], center_of_mass[2]);
   m.gravity.direction = Eigen::Vector3d(gravity[0], gravity[1], gravity[2]);
@@ -641,7 +641,8 @@ PYBIND11_MODULE(_dualpeg, mod) {
 
   py::class_<SensorModel>(mod, "SensorModel", "How a 6-axis sensor sits on the tool (sensor.hpp)");
   mod.def("_sensor_model", &sensor_model);
-  mod.def("torque_scale", [](const std::string& t, const std::string& l) { return torque_scale(t, l); },
+  mod.def("torque_scale",
+          [](const std::string& t, const std::string& l) { return torque_scale(t, l, "torque_unit", "length_unit"); },
           py::arg("torque_unit") = "N*m", py::arg("length_unit") = "mm",
           "Factor from a torque unit (N*m, N*mm) to N*(length unit: mm, m)");
   mod.def("_sensor_to_wrench", &sensor_to_wrench);

@@ -23,7 +23,8 @@ CONTACTS = f"{SOURCE_DIR}/examples/contacts/two-point-inner.toml"
 SENSOR_LOG = f"{SOURCE_DIR}/examples/sensor/insertion.csv"
 
 # The flag of the command -> the keyword of Python, for the cases that name one.
-SPELLING = {"--samples": "samples", "--seed": "seed", "--threads": "threads", "--sensor-x": "x_axis"}
+SPELLING = {"--samples": "samples", "--seed": "seed", "--threads": "threads", "--sensor-x": "x_axis",
+            "--sensor-reports": "reports", "--torque-unit": "torque_unit", "--length-unit": "length_unit"}
 
 
 def python_error(call):
@@ -166,6 +167,10 @@ def test_sensor_log_same_numbers():
     assert {"slide", "jam"} <= set(statuses)  # not vacuous
 
 
-def test_bad_sensor_axis_same_error():
-    same_error(["classify", "--mode", "two-point-inner", "--sensor", SENSOR_LOG, "--sensor-x", "q"],
-               lambda: dualpeg.sensor_to_wrench(np.zeros((1, 6)), x_axis="q"), "--sensor-x")
+@pytest.mark.parametrize("flag, value", [("--sensor-x", "q"), ("--sensor-reports", "sideways"),
+                                         ("--torque-unit", "N*cm"), ("--length-unit", "cm")])
+def test_bad_sensor_option_same_error(flag, value):
+    # Python named the convention and the units "sensor convention", "torque
+    # unit", "length unit", not by their keywords.
+    same_error(["classify", "--mode", "two-point-inner", "--sensor", SENSOR_LOG, flag, value],
+               lambda: dualpeg.sensor_to_wrench(np.zeros((1, 6)), **{SPELLING[flag]: value}), flag)

@@ -80,7 +80,7 @@ def test_bad_sensor_options():
         dualpeg.sensor_to_wrench(s, x_axis="-z", z_axis="+z")
     with pytest.raises(ValueError, match="x_axis"):
         dualpeg.sensor_to_wrench(s, x_axis="up")
-    with pytest.raises(ValueError, match="torque unit"):
+    with pytest.raises(ValueError, match="torque_unit must be"):
         dualpeg.sensor_to_wrench(s, torque_unit="lbf*in")
     with pytest.raises(ValueError, match=r"\(N, 6\)"):
         dualpeg.sensor_to_wrench(np.zeros((2, 3)))

@@ -58,7 +58,9 @@ std::string_view sensor_axis_name(SensorAxis a);  // "+x", "-x", …
 // (most vendors' convention for a tool mounted on the sensor's tool side), or
 // the one the tool exerts BY itself on the sensor (its negative).
 enum class ForceConvention { OnTool, ByTool };
-ForceConvention parse_force_convention(std::string_view text);  // "on-tool", "by-tool"
+// "on-tool", "by-tool"; InputError names `what` (the front end's field).
+ForceConvention parse_force_convention(std::string_view text,
+                                       std::string_view what = "sensor convention");
 
 // Where the sensor frame S sits in the pegs' frame P.
 struct SensorPose {
@@ -95,8 +97,11 @@ struct SensorModel {
   SensorSample bias = SensorSample::Zero();
 };
 // The factor from a torque unit ("N*m" or "N*mm") to N·(length unit: "mm" or
-// "m"): torque_scale("N*m", "mm") = 1000. Throws InputError naming the unit.
-double torque_scale(std::string_view torque_unit, std::string_view length_unit);
+// "m"): torque_scale("N*m", "mm") = 1000. Throws InputError naming the unit
+// as torque_what or length_what (the front end's field).
+double torque_scale(std::string_view torque_unit, std::string_view length_unit,
+                    std::string_view torque_what = "torque unit",
+                    std::string_view length_what = "length unit");
 
 // The scale rule for the tool's weight: m·g and its moment about O,
 // |centre of mass|·m·g, must be finite doubles (a weight of 1e308 kg · 9.8 m/s²
