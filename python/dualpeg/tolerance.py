@@ -43,23 +43,15 @@ def _texts(samples, seed):
             None if seed is None else str(_whole(seed, "seed")))
 
 
-def _no_program(program):
-    # The keyword of the former subprocess runner: refused rather than ignored.
-    if program is not None:
-        raise ValueError("program is no longer used: tolerance runs in this process (leave it out)")
-
-
-def run_shard(study_text, index, count, samples=None, seed=None, program=None):
+def run_shard(study_text, index, count, samples=None, seed=None):
     """Shard ``index`` of ``count`` of the study given as TOML text: the partial
     result's JSON text (as ``dualpeg tolerance --shard I/N --json -``). Runs
     where it is called (a Dask worker)."""
-    _no_program(program)
     return _dualpeg._tolerance_shard(study_text, str(_whole(index, "index")),
                                      str(_whole(count, "count")), *_texts(samples, seed))
 
 
-def tolerance_json(study, client=None, samples=None, seed=None, shards=None, threads=None,
-                   program=None):
+def tolerance_json(study, client=None, samples=None, seed=None, shards=None, threads=None):
     """The report of ``dualpeg tolerance STUDY --json -`` as text.
 
     study: path of a study file (TOML). client: a dask.distributed Client, or
@@ -68,7 +60,6 @@ def tolerance_json(study, client=None, samples=None, seed=None, shards=None, thr
     not depend on it. shards without a client, or threads with one (each shard
     is one task), is refused rather than ignored.
     """
-    _no_program(program)
     path = _os.fspath(study)
     if client is None:
         if shards is not None:
@@ -92,8 +83,8 @@ def tolerance_json(study, client=None, samples=None, seed=None, shards=None, thr
     return _dualpeg._tolerance_merge(client.gather(futures))
 
 
-def tolerance(study, client=None, samples=None, seed=None, shards=None, threads=None, program=None):
+def tolerance(study, client=None, samples=None, seed=None, shards=None, threads=None):
     """The report of a tolerance study as a dict (see tolerance_json): outcomes
     with counts, probabilities and Wilson 95 % intervals, the two-point depth
     histograms, the wedging-free depth quantiles and the sensitivity ranking."""
-    return _json.loads(tolerance_json(study, client, samples, seed, shards, threads, program))
+    return _json.loads(tolerance_json(study, client, samples, seed, shards, threads))

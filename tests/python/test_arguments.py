@@ -139,14 +139,14 @@ def test_study_path_starting_with_dash(tmp_path, monkeypatch):
 
 def test_runs_in_process_without_the_command(tmp_path):
     # No dualpeg command reachable: $DUALPEG_CLI names one that fails, PATH has
-    # none, and a program= is refused. tolerance() runs through the module (it
+    # none, and there is no program= keyword any more. tolerance() runs through the module (it
     # used to run the command of the build tree, or $DUALPEG_CLI).
     env = dict(os.environ, DUALPEG_CLI="/bin/false", PATH="/usr/bin:/bin")
     code = f"from dualpeg.tolerance import tolerance; print(tolerance({str(STUDY)!r}, samples=7)['samples'])"
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=60)
     assert p.returncode == 0, p.stderr
     assert p.stdout == "7\n"
-    with pytest.raises(ValueError, match="program is no longer used"):
+    with pytest.raises(TypeError, match="program"):
         tolerance(STUDY, samples=7, program="/usr/local/bin/dualpeg")
 
 
