@@ -153,8 +153,7 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
   for (const auto& name : order) {
     const InsertionStep& s = *last[name];
     if (!s.state.mode || s.on_chamfer) continue;
-    Geometry g = p.g;
-    g.l = std::max(s.pose.l - p.chamfer.height(), 1e-9 * g.sp);
+    const Geometry g = diagram_geometry(p, s.pose.l);
     const Region region = jamming_region(*s.state.mode, g, s.ratios);
     for (const auto& v : region.vertices) region_y = std::max(region_y, std::abs(v.y()));
     if (region.bounded && !region.empty()) {

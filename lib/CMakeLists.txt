@@ -11,7 +11,8 @@ set(DUALPEG_MODEL_SOURCES
   src/sensor.cpp src/state_wedging.cpp src/states.cpp src/tolerance.cpp src/wedging.cpp)
 set(DUALPEG_SOLVER_SOURCES
   src/design_solver.cpp src/envelope_model.cpp src/envelope_region.cpp src/envelope_solvers.cpp
-  src/insertion_solver.cpp src/insertion_step.cpp src/tolerance_insertion.cpp)
+  src/insertion_active_set.cpp src/insertion_driver.cpp src/insertion_equilibrium.cpp
+  src/insertion_ipopt.cpp src/insertion_model.cpp src/insertion_step.cpp src/tolerance_insertion.cpp)
 
 set(DUALPEG_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/include)
 

@@ -208,6 +208,28 @@ struct Polished {
   std::array<double, kMaxStepSites> normal{};
   int iterations = 0;
 };
+// The Newton step of polish's KKT system at x (pt its point, n its normals):
+// false when the Jacobian is singular.
+bool kkt_newton_step(const StepProblem& p, const Point& pt, const std::array<double, kMaxStepSites>& n,
+                     const int (&idx)[2], int k, const Eigen::Vector4d& x, Eigen::Vector4d& step) {
+  Eigen::Matrix4d jac = Eigen::Matrix4d::Identity();
+  Eigen::Vector4d f = Eigen::Vector4d::Zero();
+  jac.topLeftCorner<2, 2>() = lagrangian_hessian(p, pt, n);
+  f.head<2>() = pt.u.grad;
+  for (int j = 0; j < k; ++j) {
+    const auto& g = pt.gap[static_cast<std::size_t>(idx[j])];
+    jac.block<2, 1>(0, 2 + j) = -g.grad;
+    jac.block<1, 2>(2 + j, 0) = g.grad.transpose();
+    jac(2 + j, 2 + j) = 0;
+    f.head<2>() -= x[2 + j] * g.grad;
+    f[2 + j] = g.gap;
+  }
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(jac);
+  if (lu.rank() < 4) return false;
+  step = lu.solve(-f);
+  return true;
+}
+
 Polished polish(const StepProblem& p, const Vec2& d0, std::uint32_t set, const std::array<double, kMaxStepSites>& n0) {
   int idx[2] = {-1, -1}, k = 0;
   for (int i = 0; i < p.contacts && k < 2; ++i)
@@ -238,21 +260,8 @@ Polished polish(const StepProblem& p, const Vec2& d0, std::uint32_t set, const s
     if (!r.allFinite() || r.lpNorm<Eigen::Infinity>() == 0) break;
     std::array<double, kMaxStepSites> n = out.normal;
     for (int j = 0; j < k; ++j) n[static_cast<std::size_t>(idx[j])] = x[2 + j];
-    Eigen::Matrix4d jac = Eigen::Matrix4d::Identity();
-    Eigen::Vector4d f = Eigen::Vector4d::Zero();
-    jac.topLeftCorner<2, 2>() = lagrangian_hessian(p, pt, n);
-    f.head<2>() = pt.u.grad;
-    for (int j = 0; j < k; ++j) {
-      const auto& g = pt.gap[static_cast<std::size_t>(idx[j])];
-      jac.block<2, 1>(0, 2 + j) = -g.grad;
-      jac.block<1, 2>(2 + j, 0) = g.grad.transpose();
-      jac(2 + j, 2 + j) = 0;
-      f.head<2>() -= x[2 + j] * g.grad;
-      f[2 + j] = g.gap;
-    }
-    const Eigen::FullPivLU<Eigen::Matrix4d> lu(jac);
-    if (lu.rank() < 4) break;
-    const Eigen::Vector4d step = lu.solve(-f);
+    Eigen::Vector4d step;
+    if (!kkt_newton_step(p, pt, n, idx, k, x, step)) break;
     double t = 1;
     bool better = false;
     Point trial_pt;
@@ -299,20 +308,15 @@ GapDerivatives gap_derivatives(const StepProblem& p, const StepContact& c, const
   return gap_at(p, c, d, Turn(p.theta0 + d.y()));
 }
 
-StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, const StepTolerances& tol) {
-  StepAnswer ans;
+namespace {
+
+using Normals = std::array<double, kMaxStepSites>;
+
+// The warm working set: the previous step's active contacts, at most two
+// (the two largest normal forces), and their multipliers.
+std::uint32_t warm_set(const StepProblem& p, const StepStart& start, Normals& lambda) {
   const int m = p.contacts;
-  const Vec2 scale(1 / std::sqrt(p.kx), 1 / std::sqrt(p.ktheta));  // d = scale ⊙ v
-  // |θ0 + δθ| ≤ 1 rad (Ipopt's bound): the steps are cut short of it.
-  const auto room = [&](double dth, double step) {
-    const double th = p.theta0 + dth, to = th + step;
-    if (to > 1) return (1 - th) / step;
-    if (to < -1) return (-1 - th) / step;
-    return 1.0;
-  };
-  // The warm working set: the previous step's active contacts, at most two
-  // (the two largest normal forces).
-  std::array<double, kMaxStepSites> lambda{};
+  lambda = {};
   std::uint32_t set = 0;
   for (int i = 0; i < m; ++i)
     if (start.active >> i & 1u) lambda[static_cast<std::size_t>(i)] = std::max(start.normal[static_cast<std::size_t>(i)], 0.0);
@@ -326,117 +330,160 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
   }
   for (int i = 0; i < m; ++i)
     if (!(set >> i & 1u)) lambda[static_cast<std::size_t>(i)] = 0;
+  return set;
+}
 
-  Vec2 d = start.deflection;
-  Point pt = evaluate(p, d);
+// Newton on the KKT equations of `on` from `from`, checked; on success the
+// answer (with F_z from the vertical balance of the normal and frozen
+// friction forces) is written to ans.
+bool polished_answer(const StepProblem& p, const Vec2& from, std::uint32_t on, const Normals& n0,
+                     const StepTolerances& tol, StepAnswer& ans) {
+  Polished pol = polish(p, from, on, n0);
+  ans.newton_iterations += pol.iterations;
+  const Kkt k = measure(p, pol.pt, on, pol.normal);
+  if (!kkt_holds(p, k, tol) || !(std::abs(p.theta0 + pol.pt.d.y()) < 1)) return false;
+  ans.ok = true;
+  ans.deflection = pol.pt.d;
+  ans.active = on;
+  ans.normal = pol.normal;
+  ans.stationarity = k.stationarity;
+  ans.min_gap = k.min_gap;
+  ans.active_gap = k.active_gap;
+  ans.min_normal = k.min_normal;
+  ans.complementarity = k.complementarity;
+  const Turn t(p.theta0 + ans.deflection.y());
+  double fz = 0;
+  for (int i = 0; i < p.contacts; ++i) {
+    const StepContact& sc = p.contact[static_cast<std::size_t>(i)];
+    const Vec2 n = sc.line == StepContact::Line::OnHoles ? sc.normal : t.r(sc.normal);
+    fz -= ans.normal[static_cast<std::size_t>(i)] * n.y();
+  }
+  for (int j = 0; j < p.frozen; ++j) fz -= p.friction[static_cast<std::size_t>(j)].force.y();
+  ans.fz = fz;
+  return true;
+}
+
+// One SQP iteration's QP in the scaled deflections v: B = Σ·∇²L·Σ made
+// positive definite, first by the working rows' augmented-Lagrangian term
+// (which leaves the step on them unchanged), then by a shift of the spectrum;
+// the rows scaled to unit normals (`norm`: the scale of each).
+struct SqpQp {
+  Mat2 b;
+  Vec2 h;
+  std::array<Vec2, kMaxStepSites> a{};
+  Normals c{}, norm{};
+};
+SqpQp sqp_qp(const StepProblem& p, const Point& pt, const Normals& lambda, std::uint32_t set, const Vec2& scale) {
+  SqpQp q;
+  q.b = scale.asDiagonal() * lagrangian_hessian(p, pt, lambda) * scale.asDiagonal();
+  q.h = scale.cwiseProduct(pt.u.grad);
+  for (int i = 0; i < p.contacts; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Vec2 ai = scale.cwiseProduct(pt.gap[k].grad);
+    q.norm[k] = std::max(ai.norm(), 1e-300);
+    q.a[k] = ai / q.norm[k];
+    q.c[k] = pt.gap[k].gap / q.norm[k];
+  }
+  const double floor = 1e-8 * std::max(1.0, q.b.norm());
+  if (min_eigenvalue(q.b) < floor) {
+    const double rho = 2 * (floor - min_eigenvalue(q.b)) + q.b.norm();
+    Mat2 aug = q.b;
+    for (int i = 0; i < p.contacts; ++i)
+      if (set >> i & 1u) aug += rho * q.a[static_cast<std::size_t>(i)] * q.a[static_cast<std::size_t>(i)].transpose();
+    q.b = min_eigenvalue(aug) >= floor ? aug : Mat2(q.b + (floor - min_eigenvalue(q.b)) * Mat2::Identity());
+  }
+  return q;
+}
+
+// The linearised gaps admit no step (a start deep in the holes): the QP with
+// every row relaxed by the least shift that admits one (found by bisection;
+// the rows are unit distances in v), a restoration step.
+QpResult restoration_qp(const SqpQp& q, int m, std::uint32_t set) {
+  const auto shifted_by = [&](double shift) {
+    Normals c = q.c;
+    for (int i = 0; i < m; ++i) c[static_cast<std::size_t>(i)] += shift;
+    return c;
+  };
+  double lo = 0, hi = 0;
+  for (int i = 0; i < m; ++i) hi = std::max(hi, -q.c[static_cast<std::size_t>(i)]);
+  hi = 1.01 * hi + 1e-300;
+  for (int bis = 0; bis < 50 && hi - lo > 1e-9 * hi; ++bis) {
+    const double mid = 0.5 * (lo + hi);
+    (solve_qp(q.b, q.h, m, q.a, shifted_by(mid), set).ok ? hi : lo) = mid;
+  }
+  return solve_qp(q.b, q.h, m, q.a, shifted_by(hi), set);
+}
+
+// The ℓ1 merit U + ν·Σ max(0, −gap) along the step from pt, backtracking
+// (Armijo) from the longest step `t0` that keeps |θ| ≤ 1; false when no step
+// descends.
+bool merit_line_search(const StepProblem& p, const Point& pt, const Vec2& step_d, double slope_u,
+                       double penalty, double t0, Point& trial) {
+  const double merit0 = pt.u.value + penalty * violation(p, pt);
+  const double slope = slope_u - penalty * violation(p, pt);
+  double t = t0;
+  for (int bt = 0; bt < 40; ++bt, t *= 0.5) {
+    trial = evaluate(p, pt.d + t * step_d);
+    const double merit = trial.u.value + penalty * violation(p, trial);
+    if (std::isfinite(merit) && merit <= merit0 + 1e-4 * t * std::min(slope, 0.0) + 1e-15 * (std::abs(merit0) + 1))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, const StepTolerances& tol) {
+  StepAnswer ans;
+  const int m = p.contacts;
+  const Vec2 scale(1 / std::sqrt(p.kx), 1 / std::sqrt(p.ktheta));  // d = scale ⊙ v
+  // |θ0 + δθ| ≤ 1 rad (Ipopt's bound): the steps are cut short of it.
+  const auto room = [&](double dth, double step) {
+    const double th = p.theta0 + dth, to = th + step;
+    if (to > 1) return (1 - th) / step;
+    if (to < -1) return (-1 - th) / step;
+    return 1.0;
+  };
+  Normals lambda{};
+  std::uint32_t set = warm_set(p, start, lambda);
+  Point pt = evaluate(p, start.deflection);
   double penalty = 0;
   std::uint32_t last_set = start.active != 0 ? set : ~0u;  // a warm set confirmed by the first QP is polished
-  const auto polished = [&](const Vec2& from, std::uint32_t on, const std::array<double, kMaxStepSites>& n0) {
-    Polished pol = polish(p, from, on, n0);
-    ans.newton_iterations += pol.iterations;
-    const Kkt k = measure(p, pol.pt, on, pol.normal);
-    if (!kkt_holds(p, k, tol) || !(std::abs(p.theta0 + pol.pt.d.y()) < 1)) return false;
-    ans.ok = true;
-    ans.deflection = pol.pt.d;
-    ans.active = on;
-    ans.normal = pol.normal;
-    ans.stationarity = k.stationarity;
-    ans.min_gap = k.min_gap;
-    ans.active_gap = k.active_gap;
-    ans.min_normal = k.min_normal;
-    ans.complementarity = k.complementarity;
-    // F_z: the vertical balance of the normal and frozen friction forces.
-    const Turn t(p.theta0 + ans.deflection.y());
-    double fz = 0;
-    for (int i = 0; i < m; ++i) {
-      const StepContact& sc = p.contact[static_cast<std::size_t>(i)];
-      const Vec2 n = sc.line == StepContact::Line::OnHoles ? sc.normal : t.r(sc.normal);
-      fz -= ans.normal[static_cast<std::size_t>(i)] * n.y();
-    }
-    for (int j = 0; j < p.frozen; ++j) fz -= p.friction[static_cast<std::size_t>(j)].force.y();
-    ans.fz = fz;
-    return true;
-  };
   constexpr int kIterations = 60;
   for (int it = 0; it < kIterations; ++it) {
     ans.iterations = it + 1;
-    // The QP in v: B = Σ·∇²L·Σ made positive definite, first by the working
-    // rows' augmented-Lagrangian term (which leaves the step on them
-    // unchanged), then by a shift of the spectrum.
-    Mat2 b = scale.asDiagonal() * lagrangian_hessian(p, pt, lambda) * scale.asDiagonal();
-    const Vec2 h = scale.cwiseProduct(pt.u.grad);
-    std::array<Vec2, kMaxStepSites> a{};
-    std::array<double, kMaxStepSites> c{}, norm{};
-    for (int i = 0; i < m; ++i) {
-      const auto& g = pt.gap[static_cast<std::size_t>(i)];
-      const Vec2 ai = scale.cwiseProduct(g.grad);
-      norm[static_cast<std::size_t>(i)] = std::max(ai.norm(), 1e-300);
-      a[static_cast<std::size_t>(i)] = ai / norm[static_cast<std::size_t>(i)];
-      c[static_cast<std::size_t>(i)] = g.gap / norm[static_cast<std::size_t>(i)];
-    }
-    const double floor = 1e-8 * std::max(1.0, b.norm());
-    if (min_eigenvalue(b) < floor) {
-      const double rho = 2 * (floor - min_eigenvalue(b)) + b.norm();
-      Mat2 aug = b;
-      for (int i = 0; i < m; ++i)
-        if (set >> i & 1u) aug += rho * a[static_cast<std::size_t>(i)] * a[static_cast<std::size_t>(i)].transpose();
-      b = min_eigenvalue(aug) >= floor ? aug : Mat2(b + (floor - min_eigenvalue(b)) * Mat2::Identity());
-    }
-    QpResult qp = solve_qp(b, h, m, a, c, set);
+    const SqpQp q = sqp_qp(p, pt, lambda, set, scale);
+    QpResult qp = solve_qp(q.b, q.h, m, q.a, q.c, set);
     if (!qp.ok) {
-      // The linearised gaps admit no step (a start deep in the holes): the
-      // QP with every row relaxed by the least shift that admits one (found
-      // by bisection; the rows are unit distances in v), a restoration step.
-      double lo = 0, hi = 0;
-      for (int i = 0; i < m; ++i) hi = std::max(hi, -c[static_cast<std::size_t>(i)]);
-      hi = 1.01 * hi + 1e-300;
-      for (int bis = 0; bis < 50 && hi - lo > 1e-9 * hi; ++bis) {
-        const double mid = 0.5 * (lo + hi);
-        std::array<double, kMaxStepSites> shifted = c;
-        for (int i = 0; i < m; ++i) shifted[static_cast<std::size_t>(i)] += mid;
-        (solve_qp(b, h, m, a, shifted, set).ok ? hi : lo) = mid;
-      }
-      std::array<double, kMaxStepSites> shifted = c;
-      for (int i = 0; i < m; ++i) shifted[static_cast<std::size_t>(i)] += hi;
-      qp = solve_qp(b, h, m, a, shifted, set);
+      qp = restoration_qp(q, m, set);
       if (!qp.ok) {
         ans.failure = "no QP step";
         return ans;
       }
       last_set = ~0u;  // a restoration step: no polishing on its set
     }
-    std::array<double, kMaxStepSites> lam_qp{};
+    Normals lam_qp{};
     for (int i = 0; i < m; ++i)
-      lam_qp[static_cast<std::size_t>(i)] = qp.lambda[static_cast<std::size_t>(i)] / norm[static_cast<std::size_t>(i)];
+      lam_qp[static_cast<std::size_t>(i)] = qp.lambda[static_cast<std::size_t>(i)] / q.norm[static_cast<std::size_t>(i)];
     // The working set repeats (or is the warm one): Newton on its KKT
     // equations, checked.
-    if ((qp.set == last_set || qp.p.norm() <= 1e-14 * (1 + (d.cwiseQuotient(scale)).norm())) &&
-        polished(d, qp.set, lam_qp))
+    if ((qp.set == last_set || qp.p.norm() <= 1e-14 * (1 + (pt.d.cwiseQuotient(scale)).norm())) &&
+        polished_answer(p, pt.d, qp.set, lam_qp, tol, ans))
       return ans;
     last_set = qp.set;
-    // ℓ1 merit U + ν·Σ max(0, −gap), ν above the multipliers; backtracking.
+    // The penalty ν above the multipliers.
     double lam_max = 0;
     for (int i = 0; i < m; ++i) lam_max = std::max(lam_max, lam_qp[static_cast<std::size_t>(i)]);
     penalty = std::max(penalty, 1.5 * lam_max + 1e-12 * p.force_scale);
     const Vec2 step_d = scale.cwiseProduct(qp.p);
-    const double merit0 = pt.u.value + penalty * violation(p, pt);
-    const double slope = h.dot(qp.p) - penalty * violation(p, pt);
-    double t = std::min(1.0, room(d.y(), step_d.y()));
-    bool accepted = false;
     Point trial;
-    for (int bt = 0; bt < 40 && !accepted; ++bt) {
-      trial = evaluate(p, d + t * step_d);
-      const double merit = trial.u.value + penalty * violation(p, trial);
-      accepted = std::isfinite(merit) &&
-                 merit <= merit0 + 1e-4 * t * std::min(slope, 0.0) + 1e-15 * (std::abs(merit0) + 1);
-      if (!accepted) t *= 0.5;
-    }
-    if (!accepted) {  // no descent on the merit (its curvature): the QP's set may still be the answer
-      if (polished(d, qp.set, lam_qp)) return ans;
+    if (!merit_line_search(p, pt, step_d, q.h.dot(qp.p), penalty, std::min(1.0, room(pt.d.y(), step_d.y())),
+                           trial)) {
+      // No descent on the merit (its curvature): the QP's set may still be the answer.
+      if (polished_answer(p, pt.d, qp.set, lam_qp, tol, ans)) return ans;
       ans.failure = "no descent";
       return ans;
     }
-    d = trial.d;
     pt = trial;
     lambda = lam_qp;
     set = qp.set;

@@ -212,6 +212,11 @@ struct InsertionResult {
 // forces) keeps the ratios of the last sliding step in the same mode.
 ForceRatios force_ratios(const InsertionStep& s);
 
+// The geometry of a step's jamming diagram at tip depth `depth`: the parts and
+// μ of p with the lever l the depth below the chamfer (the walls start at the
+// chamfer's height h_c, chamfer.hpp), at least 1e-9·Sp.
+Geometry diagram_geometry(const InsertionProblem& p, double depth);
+
 // Runs the insertion (validates p). Throws SolverError naming the depth when
 // no checked equilibrium and no jam/wedge verdict can be established.
 InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt = {});

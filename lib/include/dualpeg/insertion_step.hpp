@@ -35,7 +35,7 @@
 // the tolerances of StepTolerances. Fixed-capacity Eigen
 // types only (no heap allocation), no state between calls: thread-safe.
 //
-// Typical use (insertion_solver.cpp builds the problem from the model):
+// Typical use (insertion_active_set.cpp builds the problem from the model):
 //   StepProblem sp{...};  StepStart s0{prev_deflection, prev_active, prev_normals};
 //   StepAnswer a = solve_step_problem(sp, s0);  if (a.ok) ... a.deflection, a.normal
 #pragma once

@@ -1,0 +1,94 @@
+// Stage 1 by the dense active-set SQP of insertion_step.hpp
+// (insertion_stage1.hpp): the model's sites as step contacts.
+#include "dualpeg/insertion_step.hpp"
+#include "insertion_stage1.hpp"
+
+namespace dualpeg::insertion {
+namespace {
+
+static_assert(kSites <= static_cast<std::size_t>(kMaxStepSites));
+
+// The same minimum by the active-set SQP of insertion_step.hpp (l eliminated:
+// the axial constraint is linear in l), warm-started from the previous step's
+// active set and normal forces.
+class ActiveSetStage final : public StageOne {
+ public:
+  ActiveSetStage(const Model& m, InsertionStats& stats) : m_(m), stats_(stats) {}
+  bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) override {
+    const InsertionProblem& p = m_.p;
+    const double lc = p.compliance.lc;
+    StepProblem sp;
+    StepStart s0;
+    build(kinds, z_s, start, prev, sp, s0);
+    StepAnswer a = solve_step_problem(sp, s0);
+    // A start deep in the holes can leave the SQP at a local minimum of the
+    // violation (a peg caught diagonally, where Ipopt's restoration snaps the
+    // pegs upright): then from the springs at rest, then the depth followed
+    // from the previous step's pose in sub-steps, each warm-started.
+    if (!a.ok) a = solve_step_problem(sp, StepStart{});
+    const double z_prev = m_.support_point(prev.q).y();
+    for (int subs = 8; !a.ok && subs <= 64 && z_prev != z_s; subs *= 8) {
+      StepStart s = s0;
+      for (int k = 1; k <= subs; ++k) {
+        sp.z_s = z_prev + (z_s - z_prev) * k / subs;
+        a = solve_step_problem(sp, s);
+        if (!a.ok) break;
+        s.deflection = a.deflection;
+        s.active = a.active;
+        s.normal = a.normal;
+      }
+    }
+    ++stats_.stage1_solves;
+    stats_.sqp_iterations += a.iterations;
+    failure = a.failure;
+    if (!a.ok) return false;
+    const double th = p.error.theta0 + a.deflection.y();
+    q = m_.pose_of(a.deflection, z_s + lc * std::cos(th));
+    normal.fill(0);
+    for (int k = 0; k < sp.contacts; ++k)
+      normal[static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site)] = a.normal[static_cast<std::size_t>(k)];
+    return true;
+  }
+
+ private:
+  // The step problem in the model's terms: every site not Open as a contact
+  // on its branch at `start`, the previous step's active set and normal forces
+  // as the warm start, the previous friction frozen.
+  void build(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev, StepProblem& sp,
+             StepStart& s0) const {
+    const InsertionProblem& p = m_.p;
+    const double lc = p.compliance.lc;
+    sp.kx = p.compliance.kx;
+    sp.ktheta = p.compliance.ktheta;
+    sp.eps0 = p.error.eps0;
+    sp.theta0 = p.error.theta0;
+    sp.z_s = z_s;
+    sp.length_scale = m_.length_scale + lc;
+    sp.force_scale = m_.force_scale;
+    s0.deflection = m_.deflection_of(start);
+    const Pose pose = m_.pose(start);
+    for (std::size_t i = 0; i < kSites; ++i) {
+      if (kinds[i] == ChamferKind::Open) continue;
+      const auto k = static_cast<std::size_t>(sp.contacts++);
+      sp.contact[k] = step_contact(pose, m_.site(start, i, kinds[i]), kinds[i], lc, static_cast<int>(i));
+      if (prev.active.contains(kAllSites[i])) {
+        s0.active |= 1u << k;
+        s0.normal[k] = prev.normal[i];
+      }
+    }
+    const FrozenFrictionSet fr = frozen_friction(m_, prev);
+    for (std::size_t j = 0; j < fr.size; ++j)
+      sp.friction[static_cast<std::size_t>(sp.frozen++)] = {fr.item[j].p_P + Eigen::Vector2d(0, lc), fr.item[j].force};
+  }
+
+  const Model& m_;
+  InsertionStats& stats_;
+};
+
+}  // namespace
+
+std::unique_ptr<StageOne> make_active_set_stage(const Model& m, InsertionStats& stats) {
+  return std::make_unique<ActiveSetStage>(m, stats);
+}
+
+}  // namespace dualpeg::insertion

@@ -1,0 +1,439 @@
+// The quasi-static insertion of insertion.hpp: the continuation over the depth
+// steps. Stage 1 (insertion_stage1.hpp) names the active set, stage 2
+// (insertion_equilibrium.hpp) solves the exact frictional equilibrium on it,
+// every step is checked, and a step with no sliding equilibrium is judged
+// jammed or wedged.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "dualpeg/cancel.hpp"
+#include "dualpeg/contacts.hpp"
+#include "dualpeg/errors.hpp"
+#include "dualpeg/insertion.hpp"
+#include "dualpeg/parse.hpp"
+#include "dualpeg/wedging.hpp"
+#include "insertion_equilibrium.hpp"
+#include "insertion_stage1.hpp"
+
+namespace dualpeg {
+namespace {
+
+using namespace insertion;
+
+// ---------------------------------------------------------------------------
+// The step outcome.
+struct StepResult {
+  bool sliding = false;
+  Solution sol;     // sliding: the checked equilibrium; not sliding: the stuck pose
+  SiteSet touching; // not sliding: the contacts that hold
+  bool stage1 = false;
+  bool ipopt = false;
+};
+
+// The continuation without Ipopt: the free pose while nothing touches, else
+// the previous active set and (when it no longer holds) the primal search
+// from it. When that does not end on a checked equilibrium the step is
+// halved (at most `halvings` times, the intermediate poses not recorded);
+// nullopt sends the step to Ipopt.
+std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const Solution& prev,
+                                               InsertionStats& stats, int halvings) {
+  if (prev.active.empty()) {
+    Solution free;
+    free.q = m.rest(z_s);
+    free.kinds = m.kinds_at(free.q);
+    bool clear = true;
+    for (std::size_t i = 0; i < kSites; ++i)
+      clear = clear && m.site(free.q, i, free.kinds[i]).gap >= m.gap_floor;
+    if (clear) return free;
+  }
+  const double z_prev = m.support_point(prev.q).y();
+  Solution guess = prev;
+  guess.q[2] += z_s - z_prev;  // move down with the support
+  guess.kinds = m.kinds_at(guess.q);
+  std::vector<SiteSet> visited;
+  const ActiveSetSearch search = search_active_set(m, prev.active, guess, z_s, visited, stats.newton_solves);
+  if (search.last == Check::Ok) {
+    if (visited.size() > 1) ++stats.searched_steps;
+    return search.sol;
+  }
+  if (halvings == 0) return std::nullopt;
+  const auto mid = continue_without_ipopt(m, 0.5 * (z_prev + z_s), prev, stats, halvings - 1);
+  if (!mid) return std::nullopt;
+  ++stats.halved_steps;
+  return continue_without_ipopt(m, z_s, *mid, stats, halvings - 1);
+}
+
+// Stage 1 from the previous step moved down with the support. It measures
+// each gap on the branch of its start pose; when its answer lies on other
+// branches (a corner passed a chamfer's lower edge within the step), it is
+// solved again from that answer on the answer's branches. The answer as a
+// guess for stage 2, with the sites it names (touching and loaded) and those
+// it leaves within 1e-4 of touching (`near`).
+struct Stage1Guess {
+  Solution guess;
+  SiteSet named, near;
+};
+Stage1Guess stage1_guess(const Model& m, double z_s, const Solution& prev, StageOne& stage1, bool ipopt) {
+  Solution start = prev;
+  start.q[2] += z_s - m.support_point(prev.q).y();  // move down with the support
+  Kinds kinds = m.kinds_at(start.q);
+  Eigen::Vector3d from = start.q;
+  for (int round = 0; round < 4; ++round) {
+    if (!stage1.solve(kinds, z_s, from, prev))
+      throw SolverError(fmt::format("{} did not converge at depth {:.6g}{}",
+                                    ipopt ? "Ipopt" : "the active-set step solver", start.q[2],
+                                    stage1.failure.empty() ? "" : fmt::format(" ({})", stage1.failure)));
+    const Kinds now = m.kinds_at(stage1.q);
+    if (now == kinds) break;
+    kinds = now;
+    from = stage1.q;
+  }
+  Stage1Guess out;
+  Solution& guess = out.guess;
+  guess = start;
+  guess.q = stage1.q;
+  guess.deflection = m.deflection_of(stage1.q);
+  guess.kinds = m.kinds_at(stage1.q);
+  for (std::size_t i = 0; i < kSites; ++i) {
+    const double gap = m.site(stage1.q, i, guess.kinds[i]).gap;
+    if (gap <= 1e-6 * m.length_scale && stage1.normal[i] > 1e-9 * m.force_scale)
+      out.named.insert(kAllSites[i]);
+    if (gap <= 1e-4 * m.length_scale) out.near.insert(kAllSites[i]);
+    guess.normal[i] = std::max(stage1.normal[i], prev.normal[i]);
+  }
+  guess.fz = std::max(prev.fz, 0.0);
+  return out;
+}
+
+// No sliding equilibrium: the pose the touching contacts fix (where the pegs
+// stick), from the searches' pulling set or else the guess projected onto
+// the touching sites; a mouth site whose edge B is below the peg's tip there
+// (Open: its gap is +∞) touches nothing and is left out.
+StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet touching,
+                      const std::optional<Solution>& pulling) {
+  StepResult res;
+  if (touching.empty())
+    throw SolverError(fmt::format(
+        "no checked equilibrium at depth {:.6g}: Ipopt's pose touches nothing but the free pose "
+        "penetrates", guess.q[2]));
+  if (pulling) {
+    res.sol = *pulling;
+  } else {
+    res.sol = guess;
+    res.sol.q = project_onto_contacts(m, touching, guess.kinds, z_s, guess.q);
+    if (!res.sol.q.allFinite())
+      throw SolverError(fmt::format(
+          "no checked equilibrium at depth {:.6g}: the stuck pose on {} could not be found",
+          guess.q[2], site_names(touching)));
+    res.sol.deflection = m.deflection_of(res.sol.q);
+  }
+  const Kinds at_stuck = m.kinds_at(res.sol.q);
+  for (std::size_t i = 0; i < kSites; ++i)
+    if (at_stuck[i] == ChamferKind::Open) touching.erase(kAllSites[i]);
+  if (touching.empty())
+    throw SolverError(fmt::format("no checked equilibrium at depth {:.6g}: the stuck pose touches nothing",
+                                  res.sol.q[2]));
+  res.touching = touching;
+  res.sol.active = touching;
+  return res;
+}
+
+// From stage 1's guess: the primal active-set search from its set, then
+// every subset of the near sites by how much it differs from that set; the
+// first consistent set slides, else the step is stuck.
+StepResult settle_stage1(const Model& m, double z_s, Stage1Guess g, InsertionStats& stats) {
+  StepResult res;
+  std::vector<SiteSet> visited;
+  const ActiveSetSearch search = search_active_set(m, g.named, g.guess, z_s, visited, stats.newton_solves);
+  if (search.last == Check::Ok) {
+    res.sliding = true;
+    res.sol = search.sol;
+    return res;
+  }
+  g.near.bits = static_cast<std::uint8_t>(g.near.bits | search.added.bits);
+  std::optional<Solution> pulling;
+  if (search.last == Check::Pulling) {
+    pulling = search.sol;
+    g.named = search.set;
+  }
+  const SubsetSearch sub = search_subsets(m, g.near, g.named, g.guess, z_s, visited, stats.newton_solves);
+  if (sub.found) {
+    res.sliding = true;
+    res.sol = *sub.found;
+    return res;
+  }
+  if (!pulling && sub.pulling) {
+    pulling = sub.pulling;
+    g.named = sub.pulling->active;
+  }
+  return stuck_step(m, z_s, g.guess, g.named.empty() ? g.near : g.named, pulling);
+}
+
+StepResult solve_step(const Model& m, double z_s, const Solution& prev, StageOne& stage1,
+                      const InsertionOptions& opt, InsertionStats& stats) {
+  StepResult res;
+  if (!opt.always_stage1) {
+    if (auto sol = continue_without_ipopt(m, z_s, prev, stats, 3)) {
+      res.sliding = true;
+      res.sol = *sol;
+      return res;
+    }
+  }
+  const bool ipopt = opt.solver == StepSolver::Ipopt;
+  res = settle_stage1(m, z_s, stage1_guess(m, z_s, prev, stage1, ipopt), stats);
+  res.stage1 = true;
+  res.ipopt = ipopt;
+  return res;
+}
+
+std::string step_label(const InsertionStep& s) {
+  if (s.active.empty()) return "free";
+  if (s.on_chamfer) return "chamfer crossing";
+  if (s.state.mode) return std::string(mode_name(*s.state.mode));
+  return s.state.name;
+}
+
+// The slide region of the step's state, for its diagram point: the paper
+// mode's region, the one line of a two-site state, or none.
+std::optional<Region> state_region(const InsertionStep& s, const InsertionProblem& p) {
+  if (s.active.empty() || s.on_chamfer) return std::nullopt;
+  const Geometry g = diagram_geometry(p, s.pose.l);
+  try {
+    if (s.state.mode) return jamming_region(*s.state.mode, g, s.ratios);
+    const auto line = state_line(s.state, g);
+    if (line) {
+      const SlidingLine lines[] = {*line};
+      return region_of_lines(lines, 1.0 / g.mu);
+    }
+    if (s.active.size() == 1) return jamming_region(Mode::OnePoint, g);
+  } catch (const InputError&) {
+  }
+  return std::nullopt;
+}
+
+// The depth at which the tilted tips are all below sharp mouth edges.
+double sharp_edge_depth(const InsertionProblem& p) {
+  return std::sin(std::abs(p.error.theta0)) * (p.g.sp / 2 + std::max(p.g.r1, p.g.r2));
+}
+
+// A step's record from its solution: pose, active sites with their forces
+// (and slips since `prev` when `moved`), the support wrench (F_z of the last
+// sliding step `last_fz` when stuck), the balance residual and the least gap.
+InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
+                          double last_fz, InsertionStats& stats) {
+  const InsertionProblem& p = m.p;
+  InsertionStep st;
+  st.stage1 = sr.stage1;
+  st.ipopt = sr.ipopt;
+  st.sliding = sr.sliding;
+  st.pose = m.pose(sr.sol.q);
+  st.active = sr.sliding ? sr.sol.active : sr.touching;
+  st.state = name_state(st.active, st.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double magnitude = 0;
+  const double r = p.g.r();
+  const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
+  const Kinds kinds = m.kinds_at(sr.sol.q);
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (!st.active.contains(kAllSites[i])) continue;
+    const SiteState ss = m.site(sr.sol.q, i, kinds[i]);
+    if (kinds[i] == ChamferKind::ChamferFace) st.on_chamfer = true;
+    SiteForce f;
+    f.site = kAllSites[i];
+    f.kind = kinds[i];
+    f.p_H = ss.p_H;
+    f.n_H = normal_in_hole_frame(st.pose, ss);
+    f.t_H = friction_direction(f.n_H);
+    if (sr.sliding) {
+      f.normal = sr.sol.normal[i];
+      f.tangential = p.g.mu * f.normal;
+      const Eigen::Vector3d w = contact_wrench(sr.sol.q, f.p_H, f.normal * f.n_H + f.tangential * f.t_H);
+      sum += scaled(w);
+      magnitude += scaled(w).norm();
+      if (moved) {
+        const Eigen::Vector2d before = to_hole_frame(m.pose(prev.q), ss.p_OC);
+        f.slip = -(f.p_H - before).dot(f.t_H);
+        if (prev.active.contains(kAllSites[i]) && f.slip < -1e-12 * m.length_scale) ++stats.reversed_slips;
+      }
+    }
+    st.forces.push_back(f);
+  }
+  st.wrench = m.support_wrench(sr.sol.q, sr.sol.deflection, sr.sliding ? sr.sol.fz : last_fz);
+  if (sr.sliding) {
+    sum += scaled(st.wrench);
+    magnitude += scaled(st.wrench).norm();
+    st.balance_residual = magnitude > 0 ? sum.norm() / magnitude : 0.0;
+  }
+  st.min_gap = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < kSites; ++i) st.min_gap = std::min(st.min_gap, m.site(sr.sol.q, i, kinds[i]).gap);
+  st.label = step_label(st);
+  return st;
+}
+
+// The verdict on the last (stuck) step: wedged when its touching contacts can
+// hold a self-balanced force set inside their friction cones (wedging.hpp,
+// exact LP), else jammed.
+void judge_stuck(const InsertionProblem& p, InsertionResult& out) {
+  const InsertionStep& st = out.steps.back();
+  std::vector<FrictionContact> contacts;
+  for (const SiteForce& f : st.forces)
+    contacts.push_back({std::string(site_name(f.site)), f.p_H - Eigen::Vector2d(st.pose.x0, st.pose.l), f.n_H,
+                        p.g.mu});
+  const WedgingResult wr = wedging_test(contacts);
+  const bool wedge = wr.possible;
+  out.outcome = wedge ? InsertionOutcome::Wedged : InsertionOutcome::Jammed;
+  out.reason = fmt::format("{} at depth {:.6g}: no sliding equilibrium with a push on {} ({})",
+                           wedge ? "wedged" : "jammed", st.pose.l, site_names(st.active),
+                           wedge ? "the contacts wedge: " + wr.reason
+                                 : std::string("the support wrench is outside the state's slide region"));
+}
+
+// Consecutive steps with the same label, as depth intervals.
+std::vector<Phase> phases_of(const std::vector<InsertionStep>& steps) {
+  std::vector<Phase> phases;
+  for (const InsertionStep& s : steps) {
+    if (phases.empty() || phases.back().state != s.label)
+      phases.push_back({s.label, s.pose.l, s.pose.l});
+    else
+      phases.back().to = s.pose.l;
+  }
+  return phases;
+}
+
+}  // namespace
+
+ForceRatios force_ratios(const InsertionStep& s) {
+  ForceRatios kq;
+  if (!s.state.mode) return kq;
+  const std::vector<Contact> contacts =
+      mode_contacts(*s.state.mode, s.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+  const auto normal_at = [&s](Site site) {
+    for (const SiteForce& f : s.forces)
+      if (f.site == site) return f.normal;
+    return 0.0;
+  };
+  for (const Contact& c : contacts) {
+    if (c.ratio == Ratio::None) continue;
+    const double tied = normal_at(site_of(c));
+    const double base = normal_at(site_of(contacts[static_cast<std::size_t>(c.tied_to)]));
+    const double ratio = base > 0 ? tied / base : tied > 0 ? std::numeric_limits<double>::infinity() : 1.0;
+    (c.ratio == Ratio::K ? kq.k : kq.q) = ratio;
+  }
+  return kq;
+}
+
+Geometry diagram_geometry(const InsertionProblem& p, double depth) {
+  Geometry g = p.g;
+  g.l = std::max(depth - p.chamfer.height(), 1e-9 * p.g.sp);
+  return g;
+}
+
+std::string_view step_solver_name(StepSolver s) { return s == StepSolver::Ipopt ? "ipopt" : "active-set"; }
+
+StepSolver parse_step_solver(std::string_view name, std::string_view field) {
+  if (name == "active-set") return StepSolver::ActiveSet;
+  if (name == "ipopt") return StepSolver::Ipopt;
+  throw InputError(fmt::format("{} must be active-set or ipopt (got '{}')", field, echo(name)));
+}
+
+std::string_view outcome_name(InsertionOutcome o) {
+  switch (o) {
+    case InsertionOutcome::Inserted: return "inserted";
+    case InsertionOutcome::Jammed: return "jammed";
+    case InsertionOutcome::Wedged: return "wedged";
+  }
+  return "?";
+}
+
+void validate(const InsertionProblem& p) {
+  validate(p.g, p.holes);
+  validate(p.g, p.holes, p.chamfer);
+  const auto positive = [](double v, const char* field) {
+    if (!std::isfinite(v) || !(v > 0))
+      throw InputError(fmt::format("{} must be a finite number > 0 (got {})", field, v));
+  };
+  positive(p.compliance.kx, "compliance: KX (lateral stiffness)");
+  positive(p.compliance.ktheta, "compliance: KTHETA (angular stiffness)");
+  if (!std::isfinite(p.compliance.lc) || p.compliance.lc < 0)
+    throw InputError(fmt::format("compliance: LC (height of the compliance centre above the tips) "
+                                 "must be a finite number >= 0 (got {})", p.compliance.lc));
+  if (!std::isfinite(p.error.eps0))
+    throw InputError(fmt::format("error: EPS0 (lateral error) must be finite (got {})", p.error.eps0));
+  if (!std::isfinite(p.error.theta0) || !(std::abs(p.error.theta0) < 0.2))
+    throw InputError(fmt::format(
+        "error: THETA0 (angular error) must be finite with |THETA0| < 0.2 rad (got {})",
+        p.error.theta0));
+  positive(p.depth_max, "depth-max");
+  if (p.steps <= 0 || p.steps > 1000000)
+    throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", p.steps));
+  // The tips' midpoint lands at x = ε0 + Lc·sin θ0; the offsets that fit
+  // untilted are [lo, hi] (states.hpp: fit at θ = 0, independent of depth).
+  const FitInterval f = fit(p.g, p.holes, 1.0, 0.0);
+  const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
+  const double clearance = x_land >= 0 ? f.hi : -f.lo;
+  if (std::abs(x_land) > clearance + p.chamfer.width)
+    throw InputError(fmt::format(
+        "does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (--error EPS0)",
+        std::abs(x_land), p.chamfer.width, clearance));
+  if (p.chamfer.width == 0) {
+    const double start = sharp_edge_depth(p);
+    if (!(p.depth_max > start))
+      throw InputError(fmt::format(
+          "depth-max {} must exceed the depth {:.6g} at which the tilted tips are below the "
+          "sharp mouth edges", p.depth_max, start));
+  }
+}
+
+InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
+  validate(p);
+  const Model m(p);
+  InsertionResult out;
+  if (opt.ipopt_max_iterations < 0)
+    throw InputError(fmt::format("the Ipopt iteration limit must be >= 0 (got {})", opt.ipopt_max_iterations));
+  // Stage 1's solver for the run (Ipopt's application is built only when asked for).
+  const std::unique_ptr<StageOne> stage1 = opt.solver == StepSolver::Ipopt
+                                               ? make_ipopt_stage(m, opt.ipopt_max_iterations, out.stats)
+                                               : make_active_set_stage(m, out.stats);
+  // The nominal tip depth of the first record: the top surface with a chamfer,
+  // just below the sharp edges without one (tilted tips all in their holes).
+  const double start = p.chamfer.width > 0
+                           ? 0.0
+                           : sharp_edge_depth(p) * (1 + 1e-9) + 1e-9 * m.length_scale;
+  const double lc = p.compliance.lc, th0 = p.error.theta0;
+  Solution prev;
+  prev.q = m.rest(start - lc * std::cos(th0));
+  prev.kinds = m.kinds_at(prev.q);
+  double last_fz = 0;
+  for (int k = 0; k <= p.steps; ++k) {
+    poll_cancel();
+    const double nominal = start + (p.depth_max - start) * k / p.steps;
+    const StepResult sr = solve_step(m, nominal - lc * std::cos(th0), prev, *stage1, opt, out.stats);
+    InsertionStep st = record_step(m, sr, prev, k > 0, last_fz, out.stats);
+    st.support_depth = nominal;
+    if (sr.sliding)
+      st.ratios = force_ratios(st);
+    else if (!out.steps.empty() && out.steps.back().state.mode == st.state.mode)
+      st.ratios = out.steps.back().ratios;
+    if (st.wrench[1] > 0) {
+      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.g.r() * st.wrench[1]));
+      if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
+    }
+    out.peak_fz = std::max(out.peak_fz, st.wrench[1]);
+    out.steps.push_back(st);
+    if (!sr.sliding) {
+      judge_stuck(p, out);
+      break;
+    }
+    last_fz = sr.sol.fz;
+    prev = sr.sol;
+  }
+  out.depth = out.steps.back().pose.l;
+  out.phases = phases_of(out.steps);
+  return out;
+}
+
+}  // namespace dualpeg

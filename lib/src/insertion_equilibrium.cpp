@@ -1,0 +1,226 @@
+// Stage 2 of insertion.hpp (insertion_equilibrium.hpp): Newton on the exact
+// equilibrium of an active set, its checks, and the active-set searches.
+#include "insertion_equilibrium.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <bit>
+
+namespace dualpeg::insertion {
+namespace {
+
+// ---------------------------------------------------------------------------
+// Stage 2: Newton on the exact equilibrium of an active set.
+// Unknowns u = (δx, δθ, l, N_1..N_k, F_z); rows: balance (3, forces / F, moment
+// / (F·r)), gaps (k, / L), axial constraint (1, / L).
+class ActiveSetEquations {
+ public:
+  ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s)
+      : m_(m), kinds_(kinds), z_s_(z_s) {
+    for (Site s : kAllSites)
+      if (active.contains(s)) sites_.push_back(static_cast<std::size_t>(index(s)));
+  }
+  int size() const { return 4 + static_cast<int>(sites_.size()); }
+  const std::vector<std::size_t>& sites() const { return sites_; }
+
+  Eigen::VectorXd residual(const Eigen::VectorXd& u) const {
+    const Eigen::Vector3d q = m_.pose_of(u.head<2>(), u[2]);
+    const int k = static_cast<int>(sites_.size());
+    Eigen::Vector3d w = m_.support_wrench(q, u.head<2>(), u[3 + k]);
+    Eigen::VectorXd r(size());
+    for (int j = 0; j < k; ++j) {
+      const SiteState st = m_.site(q, sites_[static_cast<std::size_t>(j)],
+                                   kinds_[sites_[static_cast<std::size_t>(j)]]);
+      const Eigen::Vector2d n = normal_in_hole_frame(m_.pose(q), st);
+      const Eigen::Vector2d f = u[3 + j] * (n + m_.p.g.mu * friction_direction(n));
+      w += contact_wrench(q, st.p_H, f);
+      r[3 + j] = st.gap / m_.length_scale;
+    }
+    r[0] = w[0] / m_.force_scale;
+    r[1] = w[1] / m_.force_scale;
+    r[2] = w[2] / (m_.force_scale * m_.p.g.r());
+    r[3 + k] = (m_.support_point(q).y() - z_s_) / m_.length_scale;
+    return r;
+  }
+
+  // Newton with a central-difference Jacobian, run until the residual stops
+  // falling (round-off of the actual forces, whatever their size); true when it
+  // got there and the scaled residual is small.
+  bool solve(Eigen::VectorXd& u) const {
+    const int n = size();
+    Eigen::VectorXd typical(n);
+    typical << m_.length_scale, 1.0, m_.length_scale, Eigen::VectorXd::Constant(n - 4, m_.force_scale),
+        m_.force_scale;
+    Eigen::VectorXd r = residual(u);
+    for (int it = 0; it < 40; ++it) {
+      if (!r.allFinite()) return false;
+      if (r.lpNorm<Eigen::Infinity>() == 0) return true;
+      Eigen::MatrixXd jac(n, n);
+      for (int c = 0; c < n; ++c) {
+        const double h = 1e-7 * (std::abs(u[c]) + 1e-3 * typical[c]);
+        Eigen::VectorXd up = u, um = u;
+        up[c] += h;
+        um[c] -= h;
+        jac.col(c) = (residual(up) - residual(um)) / (2 * h);
+      }
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(jac);
+      if (lu.rank() < n) return false;
+      const Eigen::VectorXd step = lu.solve(-r);
+      // Backtrack on the residual norm (the kinematics is nonlinear in θ).
+      double t = 1.0;
+      Eigen::VectorXd trial, rt;
+      bool better = false;
+      for (int b = 0; b < 30 && !better; ++b, t *= 0.5) {
+        trial = u + t * step;
+        rt = residual(trial);
+        better = rt.allFinite() && rt.norm() < r.norm();
+      }
+      if (!better) break;  // stagnation: round-off reached
+      u = trial;
+      r = rt;
+    }
+    return r.lpNorm<Eigen::Infinity>() <= 1e-10;
+  }
+
+ private:
+  const Model& m_;
+  Kinds kinds_;
+  double z_s_;
+  std::vector<std::size_t> sites_;
+};
+
+}  // namespace
+
+Check judge(const Model& m, const Solution& sol, std::size_t* offender) {
+  double worst = 0;
+  std::size_t who = kSites;
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (sol.active.contains(kAllSites[i])) continue;
+    const double gap = m.site(sol.q, i, sol.kinds[i]).gap;
+    if (gap < m.gap_floor && gap < worst) worst = gap, who = i;
+  }
+  if (who < kSites) {
+    if (offender) *offender = who;
+    return Check::Penetration;
+  }
+  for (std::size_t i = 0; i < kSites; ++i)
+    if (sol.active.contains(kAllSites[i]) && sol.normal[i] < worst) worst = sol.normal[i], who = i;
+  if (who < kSites) {
+    if (offender) *offender = who;
+    return Check::NegativeNormal;
+  }
+  if (!sol.active.empty() && sol.fz < 0) return Check::Pulling;
+  return Check::Ok;
+}
+
+Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, Solution start,
+                       Solution& out, int& newton_solves, std::size_t* offender) {
+  if (active.empty()) {
+    // No contact: the springs at rest, exactly (Newton would stop at
+    // round-off-sized forces, whose relative balance means nothing).
+    out = Solution{};
+    out.q = m.rest(z_s);
+    out.kinds = m.kinds_at(out.q);
+    return judge(m, out, offender);
+  }
+  for (int round = 0; round < 4; ++round) {
+    ActiveSetEquations eq(m, active, kinds, z_s);
+    const int k = static_cast<int>(eq.sites().size());
+    Eigen::VectorXd u(eq.size());
+    u.head<2>() = start.deflection;
+    u[2] = start.q[2];
+    for (int j = 0; j < k; ++j) u[3 + j] = std::max(start.normal[eq.sites()[static_cast<std::size_t>(j)]], 0.0);
+    u[3 + k] = start.fz;
+    ++newton_solves;
+    if (!eq.solve(u)) return Check::NotConverged;
+    out = Solution{};
+    out.q = m.pose_of(u.head<2>(), u[2]);
+    out.deflection = u.head<2>();
+    out.active = active;
+    out.kinds = kinds;
+    out.fz = u[3 + k];
+    for (int j = 0; j < k; ++j) out.normal[eq.sites()[static_cast<std::size_t>(j)]] = u[3 + j];
+    if (relative_balance(m, out) > 1e-10) return Check::NotConverged;
+    const Kinds now = m.kinds_at(out.q);
+    if (now == kinds) return judge(m, out, offender);
+    // A corner passed B, or B passed the tip plane: re-solve on the new branch.
+    kinds = now;
+    start = out;
+  }
+  return Check::KindChanged;
+}
+
+ActiveSetSearch search_active_set(const Model& m, SiteSet set, Solution guess, double z_s,
+                                  std::vector<SiteSet>& visited, int& newton_solves) {
+  ActiveSetSearch out;
+  for (int it = 0; it < 16; ++it) {
+    if (std::find(visited.begin(), visited.end(), set) != visited.end()) break;
+    visited.push_back(set);
+    std::size_t who = kSites;
+    out.set = set;
+    out.last = solve_active_set(m, set, guess.kinds, z_s, guess, out.sol, newton_solves, &who);
+    if (out.last == Check::Penetration) {
+      set.insert(kAllSites[who]);
+      out.added.insert(kAllSites[who]);
+      guess.q = out.sol.q;
+      guess.deflection = out.sol.deflection;
+    } else if (out.last == Check::NegativeNormal) {
+      set.erase(kAllSites[who]);
+    } else {
+      break;
+    }
+  }
+  return out;
+}
+
+SubsetSearch search_subsets(const Model& m, SiteSet candidates, SiteSet reference, const Solution& guess,
+                            double z_s, const std::vector<SiteSet>& visited, int& newton_solves) {
+  std::vector<std::uint8_t> subsets;
+  for (unsigned b = 0; b < 256; ++b)
+    if ((b & ~candidates.bits) == 0) subsets.push_back(static_cast<std::uint8_t>(b));
+  std::stable_sort(subsets.begin(), subsets.end(), [&](std::uint8_t a, std::uint8_t b) {
+    return std::popcount(static_cast<unsigned>(a ^ reference.bits)) <
+           std::popcount(static_cast<unsigned>(b ^ reference.bits));
+  });
+  SubsetSearch out;
+  for (auto b : subsets) {
+    const SiteSet cand{b};
+    if (std::find(visited.begin(), visited.end(), cand) != visited.end()) continue;
+    Solution sol;
+    const Check c = solve_active_set(m, cand, guess.kinds, z_s, guess, sol, newton_solves);
+    if (c == Check::Ok) {
+      out.found = sol;
+      return out;
+    }
+    if (!out.pulling && c == Check::Pulling) out.pulling = sol;  // sol.active = cand
+  }
+  return out;
+}
+
+Eigen::Vector3d project_onto_contacts(const Model& m, SiteSet touching, const Kinds& kinds,
+                                      double z_s, Eigen::Vector3d q) {
+  const auto constraints = [&](const Eigen::Vector3d& qq) {
+    Eigen::VectorXd c(1 + touching.size());
+    int j = 0;
+    for (std::size_t i = 0; i < kSites; ++i)
+      if (touching.contains(kAllSites[i])) c[j++] = m.site(qq, i, kinds[i]).gap / m.length_scale;
+    c[j] = (m.support_point(qq).y() - z_s) / m.length_scale;
+    return c;
+  };
+  for (int it = 0; it < 20; ++it) {
+    const Eigen::VectorXd c = constraints(q);
+    if (c.lpNorm<Eigen::Infinity>() <= 1e-15) break;
+    Eigen::MatrixXd jac(c.size(), 3);
+    for (int k = 0; k < 3; ++k) {
+      const double h = 1e-7 * (std::abs(q[k]) + (k == 1 ? 1e-3 : 1e-3 * m.length_scale));
+      Eigen::Vector3d qp = q, qm = q;
+      qp[k] += h;
+      qm[k] -= h;
+      jac.col(k) = (constraints(qp) - constraints(qm)) / (2 * h);
+    }
+    q += jac.completeOrthogonalDecomposition().solve(-c);
+  }
+  return q;
+}
+
+}  // namespace dualpeg::insertion

@@ -1,0 +1,55 @@
+// Stage 2 of insertion.hpp (internal to lib/src): the exact frictional
+// equilibrium on an active set, solved by Newton and checked, and the searches
+// over active sets that start from a guess.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "insertion_model.hpp"
+
+namespace dualpeg::insertion {
+
+enum class Check { Ok, NotConverged, NegativeNormal, Pulling, Penetration, KindChanged };
+
+// The checks of a solved set: no inactive site penetrates, no normal force is
+// negative, the contacts push (F_z ≥ 0). `offender`: the most penetrating
+// inactive site, or the most negative normal.
+Check judge(const Model& m, const Solution& sol, std::size_t* offender);
+
+// Solves an active set from a start and checks the result (insertion.hpp).
+Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, Solution start,
+                       Solution& out, int& newton_solves, std::size_t* offender = nullptr);
+
+// A primal active-set search: solve `set` from `guess`; on a penetration add
+// the most penetrating site (and restart from the penetrating pose), on a
+// negative normal force drop that site, until the set is consistent (Ok), its
+// contacts would have to pull (Pulling), a set repeats (`visited`) or 16
+// rounds pass. Every answer passes solve_active_set's checks.
+struct ActiveSetSearch {
+  Check last = Check::NotConverged;
+  Solution sol;   // of the last set solved
+  SiteSet set;    // the last set solved
+  SiteSet added;  // the sites added for penetrating
+};
+ActiveSetSearch search_active_set(const Model& m, SiteSet set, Solution guess, double z_s,
+                                  std::vector<SiteSet>& visited, int& newton_solves);
+
+// The subsets of `candidates` not yet `visited`, nearest to `reference` first
+// (fewest sites added or dropped), each solved from `guess` until one is
+// consistent (found). `pulling`: the first subset whose contacts would have to
+// pull, with its pose (where the pegs stick), when one was met.
+struct SubsetSearch {
+  std::optional<Solution> found;
+  std::optional<Solution> pulling;
+};
+SubsetSearch search_subsets(const Model& m, SiteSet candidates, SiteSet reference, const Solution& guess,
+                            double z_s, const std::vector<SiteSet>& visited, int& newton_solves);
+
+// The pose nearest q (least-norm Gauss–Newton steps) on which the touching
+// sites' gaps and the axial constraint are zero: where a minimiser's approximate
+// pose of a stuck step (gaps met to its tolerance only) puts the pegs exactly.
+Eigen::Vector3d project_onto_contacts(const Model& m, SiteSet touching, const Kinds& kinds, double z_s,
+                                      Eigen::Vector3d q);
+
+}  // namespace dualpeg::insertion

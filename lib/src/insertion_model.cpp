@@ -1,0 +1,95 @@
+// The insertion model (insertion_model.hpp): scales, springs, gaps, friction.
+#include "insertion_model.hpp"
+
+#include <algorithm>
+
+namespace dualpeg::insertion {
+
+Model::Model(const InsertionProblem& pr) : p(pr) {
+  length_scale = pr.g.sh + pr.holes.R1 + pr.holes.R2;
+  const double room = std::max({std::abs(pr.error.eps0), pr.chamfer.width,
+                                clearance_left(pr.g, pr.holes), 1e-3 * length_scale});
+  force_scale = pr.compliance.kx * room +
+                pr.compliance.ktheta * std::max(std::abs(pr.error.theta0), 1e-3) / pr.g.r();
+  gap_floor = -2.5e-14 * length_scale;
+}
+
+Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
+  Kinds k{};
+  for (Site s : kAllSites)
+    k[static_cast<std::size_t>(index(s))] = natural_kind(p.g, p.holes, p.chamfer, pose(q), s);
+  return k;
+}
+
+SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
+  return chamfered_site_state(p.g, p.holes, p.chamfer, pose(q), kAllSites[i], kind);
+}
+
+Eigen::Vector3d Model::gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
+  const double c = std::cos(q[1]), s = std::sin(q[1]);
+  const SiteState st = site(q, i, kind);
+  const Eigen::Vector2d n = normal_in_hole_frame(pose(q), st);
+  switch (kind) {
+    case ChamferKind::Wall:
+    case ChamferKind::ChamferFace: {
+      // gap = n_H·(c_H − B) with n_H fixed (horizontal on the wall):
+      // ∂c_H/∂θ = (−s·xs, −c·xs) for the corner (xs, 0).
+      const double xs = st.p_OC.x();
+      return {n.x(), n.dot(Eigen::Vector2d(-s * xs, -c * xs)), n.y()};
+    }
+    case ChamferKind::MouthEdge: {
+      // gap = σ·(e_x − xs), e = R(θ)ᵀ·(B − O); n_P = (−σ, 0).
+      const double sigma = -st.n.x();
+      const Eigen::Vector2d e = to_peg_frame(pose(q), st.p_H);  // (xs, e_y): the edge in P
+      return {-sigma * c, -sigma * e.y(), sigma * s};
+    }
+    case ChamferKind::Open: break;
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+Eigen::Vector3d Model::support_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& dfl, double fz) const {
+  const Eigen::Vector2d d = support_point(q) - Eigen::Vector2d(q[0], q[2]);
+  const double fx = -p.compliance.kx * dfl[0];
+  return {fx, fz, -p.compliance.ktheta * dfl[1] + d.y() * fx - d.x() * fz};  // M = p_z·F_x − p_x·F_z
+}
+
+Eigen::Vector2d friction_direction(const Eigen::Vector2d& n_H) {
+  Eigen::Vector2d t(-n_H.y(), n_H.x());
+  return t.y() < 0 ? t : Eigen::Vector2d(-t);
+}
+
+Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& p_H, const Eigen::Vector2d& f) {
+  const Eigen::Vector2d d = p_H - Eigen::Vector2d(q[0], q[2]);
+  return {f.x(), f.y(), d.y() * f.x() - d.x() * f.y()};
+}
+
+double relative_balance(const Model& m, const Solution& sol) {
+  const double r = m.p.g.r();
+  const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
+  Eigen::Vector3d sum = scaled(m.support_wrench(sol.q, sol.deflection, sol.fz));
+  double size = sum.norm();
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (!sol.active.contains(kAllSites[i])) continue;
+    const SiteState st = m.site(sol.q, i, sol.kinds[i]);
+    const Eigen::Vector2d n = normal_in_hole_frame(m.pose(sol.q), st);
+    const Eigen::Vector3d w =
+        scaled(contact_wrench(sol.q, st.p_H, sol.normal[i] * (n + m.p.g.mu * friction_direction(n))));
+    sum += w;
+    size += w.norm();
+  }
+  return size > 0 ? sum.norm() / size : 0.0;
+}
+
+FrozenFrictionSet frozen_friction(const Model& m, const Solution& prev) {
+  FrozenFrictionSet out;
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (!prev.active.contains(kAllSites[i]) || prev.normal[i] <= 0) continue;
+    const SiteState st = m.site(prev.q, i, prev.kinds[i]);
+    const Eigen::Vector2d n = normal_in_hole_frame(m.pose(prev.q), st);
+    out.item[out.size++] = {st.p_OC, m.p.g.mu * prev.normal[i] * friction_direction(n)};
+  }
+  return out;
+}
+
+}  // namespace dualpeg::insertion

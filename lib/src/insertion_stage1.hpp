@@ -1,0 +1,31 @@
+// Stage 1 of insertion.hpp (internal to lib/src): the energy with the friction
+// work frozen at the previous step, minimised over the pose subject to the
+// gaps. Two solvers: Ipopt (insertion_ipopt.cpp) and the dense active-set SQP
+// of insertion_step.hpp (insertion_active_set.cpp).
+#pragma once
+
+#include <memory>
+#include <string_view>
+
+#include "insertion_model.hpp"
+
+namespace dualpeg::insertion {
+
+// A stage-1 solver: from `start` (the previous step `prev` moved down with
+// the support), the minimum on the branches `kinds`; its pose and
+// multipliers (the normal forces) in q and normal. False when it fails.
+class StageOne {
+ public:
+  virtual ~StageOne() = default;
+  virtual bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) = 0;
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  std::array<double, kSites> normal{};
+  std::string_view failure;  // why the last solve failed, when the solver says
+};
+
+// Ipopt's application is built here (once a run); `stats` collects its counts
+// and times. Throws SolverError when Ipopt cannot be initialised.
+std::unique_ptr<StageOne> make_ipopt_stage(const Model& m, int max_iterations, InsertionStats& stats);
+std::unique_ptr<StageOne> make_active_set_stage(const Model& m, InsertionStats& stats);
+
+}  // namespace dualpeg::insertion
