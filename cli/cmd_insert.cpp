@@ -73,9 +73,10 @@ InsertionProblem problem_from(const InsertOptions& o) {
 std::string to_csv(const InsertionResult& r) {
   std::string s = "depth,offset,theta,state,fx,fz,m,x,y,margin\n";
   const auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.17g}", *v) : std::string(); };
-  for (const InsertionStep& st : r.steps)
-    s += fmt::format("{:.17g},{:.17g},{:.17g},\"{}\",{:.17g},{:.17g},{:.17g},{},{},{}\n", st.pose.l,
-                     st.pose.x0, st.pose.theta, st.label, st.wrench[0], st.wrench[1], st.wrench[2],
+  for (const InsertionStep& st : r.steps)  // a jam's last step has no fz (insertion.hpp): empty
+    s += fmt::format("{:.17g},{:.17g},{:.17g},\"{}\",{:.17g},{},{:.17g},{},{},{}\n", st.pose.l,
+                     st.pose.x0, st.pose.theta, st.label, st.wrench[0],
+                     opt(st.sliding ? std::optional(st.wrench[1]) : std::nullopt), st.wrench[2],
                      opt(st.diagram_point ? std::optional(st.diagram_point->x()) : std::nullopt),
                      opt(st.diagram_point ? std::optional(st.diagram_point->y()) : std::nullopt),
                      opt(st.margin));
@@ -91,9 +92,11 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
                         p.error.theta0, outcome_name(r.outcome), r.depth));
   plot.set_axis_labels("depth l of the tips", "force (M / r in force units)");
   double lo = 0, hi = 0;
-  for (const auto& s : r.steps)
-    lo = std::min({lo, s.wrench[0], s.wrench[1], s.wrench[2] / p.g.r()}),
-    hi = std::max({hi, s.wrench[0], s.wrench[1], s.wrench[2] / p.g.r()});
+  for (const auto& s : r.steps) {
+    const double fz = s.sliding ? s.wrench[1] : 0.0;  // a jam's last step has no Fz
+    lo = std::min({lo, s.wrench[0], fz, s.wrench[2] / p.g.r()});
+    hi = std::max({hi, s.wrench[0], fz, s.wrench[2] / p.g.r()});
+  }
   if (!(hi > lo)) hi = lo + 1;
   const double pad = 0.08 * (hi - lo);
   lo -= pad, hi += pad;
@@ -115,7 +118,7 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
   }
   std::vector<Eigen::Vector2d> fz, fx, m;
   for (const auto& s : r.steps) {
-    fz.push_back({s.pose.l, s.wrench[1]});
+    if (s.sliding) fz.push_back({s.pose.l, s.wrench[1]});
     fx.push_back({s.pose.l, s.wrench[0]});
     m.push_back({s.pose.l, s.wrench[2] / p.g.r()});
   }
@@ -125,7 +128,8 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
   if (r.outcome != InsertionOutcome::Inserted) {
     plot.vertical(r.depth, fmt::format("{} at l = {:.4g}", outcome_name(r.outcome), r.depth),
                   "dt 2 lw 2 lc rgb '#000000'");
-    plot.point(r.depth, r.steps.back().wrench[1], std::string(outcome_name(r.outcome)), true);
+    plot.point(r.depth, fz.empty() ? 0.0 : fz.back().y(),
+               fmt::format("{} (F_z unbounded)", outcome_name(r.outcome)), true);
   }
   plot.render(path, format);
 }
@@ -188,8 +192,9 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
 }
 
 std::string summary(const InsertionResult& r) {
-  std::string s = fmt::format("{} at depth {:.6g}; peak insertion force {:.6g}\n", outcome_name(r.outcome),
-                              r.depth, r.peak_fz);
+  std::string s = fmt::format("{} at depth {:.6g}; peak insertion force {:.6g}{}\n", outcome_name(r.outcome),
+                              r.depth, r.peak_fz,
+                              r.outcome == InsertionOutcome::Inserted ? "" : " on the way (unbounded at the end)");
   for (const Phase& ph : r.phases) s += fmt::format("  {:.6g} .. {:.6g}  {}\n", ph.from, ph.to, ph.state);
   if (!r.reason.empty()) s += "  " + r.reason + "\n";
   if (r.stats.reversed_slips > 0)

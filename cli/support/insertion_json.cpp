@@ -14,9 +14,11 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
     for (const SiteForce& f : s.forces) {
       active.push_back(site_name(f.site));
       if (f.kind == ChamferKind::ChamferFace) chamfer.push_back(site_name(f.site));
-      forces.push_back({{"site", site_name(f.site)}, {"normal", f.normal},
-                        {"tangential", f.tangential}, {"kind", chamfer_kind_name(f.kind)},
-                        {"slip", f.slip}});
+      // A stuck step is no equilibrium: its sites touch but carry no forces (insertion.hpp).
+      const auto force = [&s](double v) { return s.sliding ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      forces.push_back({{"site", site_name(f.site)}, {"normal", force(f.normal)},
+                        {"tangential", force(f.tangential)}, {"kind", chamfer_kind_name(f.kind)},
+                        {"slip", force(f.slip)}});
     }
     nlohmann::json j = {
         {"depth", s.pose.l},
@@ -29,7 +31,9 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                    {"name", s.state.name},
                    {"on_chamfer", chamfer}}},
         {"forces", forces},
-        {"wrench", {{"fx", s.wrench[0]}, {"fz", s.wrench[1]}, {"m", s.wrench[2]}}},
+        {"wrench", {{"fx", s.wrench[0]},
+                    {"fz", s.sliding ? nlohmann::json(s.wrench[1]) : nlohmann::json(nullptr)},
+                    {"m", s.wrench[2]}}},
         {"diagram_point", s.diagram_point ? nlohmann::json{{"x", s.diagram_point->x()},
                                                            {"y", s.diagram_point->y()}}
                                           : nlohmann::json(nullptr)},
@@ -39,7 +43,8 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
         {"sliding", s.sliding},
         {"stage1", s.stage1},
         {"ipopt", s.ipopt},
-        {"balance_residual", s.balance_residual},
+        {"balance_residual", s.balance_residual ? nlohmann::json(*s.balance_residual) : nlohmann::json(nullptr)},
+        {"reason", s.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.reason)},
         {"min_gap", number(s.min_gap)}};
     steps.push_back(std::move(j));
   }
@@ -48,6 +53,8 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
   nlohmann::json summary = {{"outcome", outcome_name(r.outcome)},
                             {"depth", r.depth},
                             {"peak_fz", r.peak_fz},
+                            // a jam or wedge: no push moves the pegs on (insertion.hpp)
+                            {"fz_unbounded_at_end", r.outcome != InsertionOutcome::Inserted},
                             {"phases", phases},
                             {"reason", r.reason},
                             {"stage1_solves", r.stats.stage1_solves},

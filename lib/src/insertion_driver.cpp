@@ -215,16 +215,34 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
   return std::nullopt;
 }
 
+// The compliance's scales, by geometry.cpp's rule (ratios within 1e-12 to
+// 1e12, the range double precision resolves): the angular stiffness against
+// the lateral one over the pegs' size, Kθ/(Kx·r²), and Lc/r. Beyond, the
+// balance of the two springs is lost to round-off (Kx = 1e20 against
+// Kθ = 1e4 gave a spring force of 1e304).
+void validate_scales(const InsertionProblem& p) {
+  const double r = p.g.r(), ratio = p.compliance.ktheta / (p.compliance.kx * r * r);
+  const auto refuse = [](std::string_view what, double v, std::string_view bound) {
+    throw InputError(fmt::format(
+        "compliance: the scales are too far apart to compute with: {} = {:.3g} ({}; double "
+        "precision cannot resolve the balance beyond)",
+        what, v, bound));
+  };
+  constexpr double kLo = 1e-12, kHi = 1e12;
+  if (!(ratio >= kLo && ratio <= kHi)) refuse("KTHETA/(KX*r^2)", ratio, "allowed 1e-12 to 1e12");
+  if (!(p.compliance.lc / r <= kHi)) refuse("LC/r", p.compliance.lc / r, "allowed up to 1e12");
+}
+
 // The depth at which the tilted tips are all below sharp mouth edges.
 double sharp_edge_depth(const InsertionProblem& p) {
   return std::sin(std::abs(p.error.theta0)) * (p.g.sp / 2 + std::max(p.g.r1, p.g.r2));
 }
 
 // A step's record from its solution: pose, active sites with their forces
-// (and slips since `prev` when `moved`), the support wrench (F_z of the last
-// sliding step `last_fz` when stuck), the balance residual and the least gap.
+// (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
+// insertion.hpp), the balance residual and the least gap.
 InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
-                          double last_fz, InsertionStats& stats) {
+                          InsertionStats& stats) {
   const InsertionProblem& p = m.p;
   InsertionStep st;
   st.stage1 = sr.stage1;
@@ -262,7 +280,8 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
     }
     st.forces.push_back(f);
   }
-  st.wrench = m.support_wrench(sr.sol.q, sr.sol.deflection, sr.sliding ? sr.sol.fz : last_fz);
+  st.wrench = m.support_wrench(sr.sol.q, sr.sol.deflection, sr.sliding ? sr.sol.fz : 0.0);
+  if (!sr.sliding) st.wrench[1] = std::numeric_limits<double>::quiet_NaN();
   if (sr.sliding) {
     sum += scaled(st.wrench);
     magnitude += scaled(st.wrench).norm();
@@ -286,10 +305,12 @@ void judge_stuck(const InsertionProblem& p, InsertionResult& out) {
   const WedgingResult wr = wedging_test(contacts);
   const bool wedge = wr.possible;
   out.outcome = wedge ? InsertionOutcome::Wedged : InsertionOutcome::Jammed;
-  out.reason = fmt::format("{} at depth {:.6g}: no sliding equilibrium with a push on {} ({})",
+  out.reason = fmt::format("{} at depth {:.6g}: no sliding equilibrium with a push on {} ({}); no push "
+                           "moves the pegs on: the insertion force there is unbounded",
                            wedge ? "wedged" : "jammed", st.pose.l, site_names(st.active),
                            wedge ? "the contacts wedge: " + wr.reason
                                  : std::string("the support wrench is outside the state's slide region"));
+  out.steps.back().reason = out.reason;
 }
 
 // Consecutive steps with the same label, as depth intervals.
@@ -361,6 +382,7 @@ void validate(const InsertionProblem& p) {
   if (!std::isfinite(p.compliance.lc) || p.compliance.lc < 0)
     throw InputError(fmt::format("compliance: LC (height of the compliance centre above the tips) "
                                  "must be a finite number >= 0 (got {})", p.compliance.lc));
+  validate_scales(p);
   if (!std::isfinite(p.error.eps0))
     throw InputError(fmt::format("error: EPS0 (lateral error) must be finite (got {})", p.error.eps0));
   if (!std::isfinite(p.error.theta0) || !(std::abs(p.error.theta0) < 0.2))
@@ -407,28 +429,30 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   Solution prev;
   prev.q = m.rest(start - lc * std::cos(th0));
   prev.kinds = m.kinds_at(prev.q);
-  double last_fz = 0;
   for (int k = 0; k <= p.steps; ++k) {
     poll_cancel();
     const double nominal = start + (p.depth_max - start) * k / p.steps;
     const StepResult sr = solve_step(m, nominal - lc * std::cos(th0), prev, *stage1, opt, out.stats);
-    InsertionStep st = record_step(m, sr, prev, k > 0, last_fz, out.stats);
+    InsertionStep st = record_step(m, sr, prev, k > 0, out.stats);
     st.support_depth = nominal;
     if (sr.sliding)
       st.ratios = force_ratios(st);
     else if (!out.steps.empty() && out.steps.back().state.mode == st.state.mode)
       st.ratios = out.steps.back().ratios;
-    if (st.wrench[1] > 0) {
+    // Stuck: the point's limit as the push grows, (0, Lc·sin θ / r) (the
+    // axial reaction at S has the moment arm Lc·sin θ about O).
+    if (!sr.sliding)
+      st.diagram_point = Eigen::Vector2d(0.0, lc * std::sin(st.pose.theta) / p.g.r());
+    else if (st.wrench[1] > 0)
       st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.g.r() * st.wrench[1]));
+    if (st.diagram_point)
       if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
-    }
-    out.peak_fz = std::max(out.peak_fz, st.wrench[1]);
+    if (sr.sliding) out.peak_fz = std::max(out.peak_fz, st.wrench[1]);
     out.steps.push_back(st);
     if (!sr.sliding) {
       judge_stuck(p, out);
       break;
     }
-    last_fz = sr.sol.fz;
     prev = sr.sol;
   }
   out.depth = out.steps.back().pose.l;

@@ -149,6 +149,7 @@ def cases(d):
     c += cases_states(d)
     c += cases_tolerance_counts(d)
     c += cases_stepsolver(d)
+    c += cases_insertion(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -562,6 +563,32 @@ def cases_stepsolver(d):
     c.append(Case(run + ["--solver", "active-set", "--ipopt-every-step"], 2, out=d + "/s.json"))
     for ok in ["active-set", "ipopt"]:
         c.append(Case(run + ["--solver", ok, "--minimise-every-step"], 0, out=d + "/s.json"))
+    return c
+
+
+def cases_insertion(d):
+    """`insert`: compliance scales too far apart to compute with (a stiffness ratio Kθ/(Kx·r²) or Lc/r
+    beyond 1e-12 .. 1e12) are refused naming the field; a jam's last step is no equilibrium: its JSON
+    has "fz": null and no normal forces, and the summary says the force is unbounded."""
+    import json
+    c = []
+    run = INSERT + ["--json", d + "/i.json"]
+    for bad in ["1e20,1e4,50", "1e-3,1e20,50", "1e300,1,0", "10,1e4,1e14"]:
+        c.append(Case(with_value(run, "--compliance", bad), 2, out=d + "/i.json"))
+
+    def jam_check(_d, out, _err):
+        doc = json.loads(out)
+        last = doc["steps"][-1]
+        if doc["summary"]["outcome"] != "jammed":
+            return "not jammed: " + doc["summary"]["outcome"]
+        if last["wrench"]["fz"] is not None or last["balance_residual"] is not None:
+            return "the jam step reports an fz or a balance residual"
+        if any(f["normal"] is not None for f in last["forces"]) or not doc["summary"]["fz_unbounded_at_end"]:
+            return "the jam step reports normal forces, or the summary does not say unbounded"
+        return None
+    jam = ["insert", "--D", "10.05", "--chamfer", "0.5", "--compliance", "10,1e4,4000", "--error", "-20,0.005",
+           "--depth-max", "15", "--steps", "300", "--json", "-"]
+    c.append(Case(jam, 0, check=jam_check, label="insert: a jam's last step has fz null"))
     return c
 
 

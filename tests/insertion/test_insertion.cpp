@@ -55,12 +55,15 @@ void check_every_step(const InsertionProblem& p, const InsertionResult& r) {
     const double fx_round = 1e-13 * p.compliance.kx * (std::abs(s.pose.x0) + lc + std::abs(p.error.eps0));
     REQUIRE(std::abs(s.wrench[0] - fx) <= fx_round);
     // S − O = (−Lc sin θ, −Lc cos θ); M = p_z·F_x − p_x·F_z + the angular spring.
+    // A stuck step has no F_z (no equilibrium): its M is the springs' alone.
+    REQUIRE(std::isnan(s.wrench[1]) == !s.sliding);
+    const double fz = s.sliding ? s.wrench[1] : 0.0;
     const double spring = -p.compliance.ktheta * (th - p.error.theta0);
-    const double m = spring - lc * std::cos(th) * fx + lc * std::sin(th) * s.wrench[1];
+    const double m = spring - lc * std::cos(th) * fx + lc * std::sin(th) * fz;
     REQUIRE(std::abs(s.wrench[2] - m) <=
             lc * fx_round + 1e-13 * p.compliance.ktheta * std::abs(th) +
-                1e-12 * (std::abs(spring) + lc * std::abs(fx) + lc * std::abs(s.wrench[1])));
-    Eigen::Vector3d sum(s.wrench[0], s.wrench[1], s.wrench[2] / rr);
+                1e-12 * (std::abs(spring) + lc * std::abs(fx) + lc * std::abs(fz)));
+    Eigen::Vector3d sum(s.wrench[0], fz, s.wrench[2] / rr);
     double size = sum.norm();
     for (const SiteForce& f : s.forces) {
       REQUIRE(f.n_H.norm() == Approx(1.0).epsilon(1e-12));
@@ -408,6 +411,75 @@ TEST_CASE("a centre far above the tips with a tilt error: wedged shallow, jammed
   CHECK(j.depth > 4.0);
   REQUIRE(j.steps.back().margin);
   CHECK(*j.steps.back().margin < 0);
+}
+
+TEST_CASE("a jam's last step is no equilibrium: pose, touching sites, the springs' Fx and M, no Fz, "
+          "no forces, no residual, a reason; the peak is the largest force on the way", "[insertion][jam]") {
+  InsertionProblem p = dual_problem();
+  p.depth_max = 15;
+  p.steps = 300;
+  p.compliance = {10, 1e4, 4000};
+  p.error = {-20, 0.005};
+  const InsertionResult j = insert(p);
+  REQUIRE(j.outcome == InsertionOutcome::Jammed);
+  const InsertionStep& end = j.steps.back();
+  REQUIRE_FALSE(end.sliding);
+  CHECK(std::isnan(end.wrench[1]));
+  CHECK_FALSE(end.balance_residual);
+  // Its diagram point: the limit as the push grows, (0, Lc·sin θ / r).
+  REQUIRE(end.diagram_point);
+  CHECK(end.diagram_point->x() == 0);
+  CHECK(end.diagram_point->y() == Approx(p.compliance.lc * std::sin(end.pose.theta) / p.g.r()).epsilon(1e-12));
+  REQUIRE_FALSE(end.forces.empty());
+  for (const SiteForce& f : end.forces) CHECK(f.normal == 0);
+  CHECK(end.reason.find("unbounded") != std::string::npos);
+  CHECK(end.reason == j.reason);
+  // Fx and M of the springs at the stuck pose, by hand: S − O = (−Lc sin θ,
+  // −Lc cos θ), Fx = −Kx·(S_x − ε0), M = −Kθ·(θ − θ0) + (S − O)_z·Fx.
+  const double th = end.pose.theta, lc = p.compliance.lc;
+  const double fx = -p.compliance.kx * (end.pose.x0 - lc * std::sin(th) - p.error.eps0);
+  CHECK(end.wrench[0] == Approx(fx).epsilon(1e-9));
+  CHECK(end.wrench[2] == Approx(-p.compliance.ktheta * (th - p.error.theta0) - lc * std::cos(th) * fx).epsilon(1e-9));
+  // The peak: the largest Fz of the sliding steps, recounted here.
+  double peak = 0;
+  for (const InsertionStep& s : j.steps)
+    if (s.sliding) peak = std::max(peak, s.wrench[1]);
+  CHECK(j.peak_fz == peak);
+  CHECK(peak > 0);
+
+  // The command line: "fz": null, no forces, no residual, said in text and JSON.
+  const std::string args = "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,4000 --error -20,0.005 "
+                           "--depth-max 15 --steps 300";
+  const auto js = cli_test::run(args + " --json -");
+  REQUIRE(js.status == 0);
+  const auto doc = nlohmann::json::parse(js.out);
+  const auto& last = doc["steps"].back();
+  CHECK(last["wrench"]["fz"].is_null());
+  CHECK(last["wrench"]["fx"].is_number());
+  CHECK(last["balance_residual"].is_null());
+  for (const auto& f : last["forces"]) CHECK(f["normal"].is_null());
+  CHECK(last["reason"].get<std::string>().find("unbounded") != std::string::npos);
+  CHECK(doc["summary"]["fz_unbounded_at_end"] == true);
+  CHECK(doc["steps"][0]["balance_residual"].is_number());
+  const auto text = cli_test::run(args);
+  CHECK(text.out.find("unbounded") != std::string::npos);
+}
+
+TEST_CASE("absurd stiffness is refused naming the field, by the scales rule of the geometry",
+          "[insertion][jam]") {
+  // Kθ/(Kx·r²) outside 1e-12 .. 1e12 (geometry.cpp's bounds): 1e4/(1e20·5.0²) = 4e-18.
+  InsertionProblem p = dual_problem();
+  p.compliance = {1e20, 1e4, 50};
+  CHECK_THROWS_WITH(validate(p), Catch::Contains("KTHETA/(KX*r^2)"));
+  p.compliance = {1e-3, 1e20, 50};
+  CHECK_THROWS_WITH(validate(p), Catch::Contains("KTHETA/(KX*r^2)"));
+  p.compliance = {10, 1e4, 1e14};
+  CHECK_THROWS_WITH(validate(p), Catch::Contains("LC/r"));
+  const auto r = cli_test::run(
+      "insert --compliance 1e20,1e4,50 --error 0.3,0.002 --chamfer 0.5 --D 10.05 --depth-max 12 --json -");
+  CHECK(r.status == 2);
+  CHECK(r.out.empty());
+  CHECK(r.err.find("KTHETA/(KX*r^2)") != std::string::npos);
 }
 
 TEST_CASE("insertion input is validated, naming the field", "[insertion]") {

@@ -59,10 +59,13 @@
 //   • No sliding equilibrium at a step: every consistent active set needs
 //     F_z < 0 (pulling) or a negative normal force. Then the touching contacts
 //     are tested for wedging (a self-balanced force set inside their friction
-//     cones); if they can wedge the outcome is Wedged, otherwise Jammed. The
-//     support wrench at O (F_z = the push of the last sliding step) is placed
-//     on the state's jamming diagram (diagram.hpp); as the robot pushes harder
-//     the point moves toward (0, Lc·sin θ / r).
+//     cones); if they can wedge the outcome is Wedged, otherwise Jammed. That
+//     last step is no equilibrium: it reports the stuck pose, the touching
+//     sites and the springs' Fx and M there, but no F_z (no push moves the
+//     pegs on: with the rigid axial support the force grows without bound),
+//     no normal forces and no balance residual. The run's peak force is the
+//     largest F_z on the way. Its diagram point is where the point goes as
+//     the robot pushes harder: (0, Lc·sin θ / r).
 //
 // Validity: rigid parts, planar, quasi-static, Coulomb friction with the
 // sliding sense fixed (insertion): InsertionStep::slip reports the actual slip
@@ -113,7 +116,8 @@ struct InsertionProblem {
 };
 
 // Throws InputError naming the field: the parts (parts.hpp, chamfer.hpp),
-// stiffnesses > 0 and finite, Lc ≥ 0, depth_max > 0, steps in 1..10^6,
+// stiffnesses > 0 and finite with Kθ/(Kx·r²) and Lc/r within the scales
+// double precision resolves (1e-12 to 1e12, as geometry.cpp's), Lc ≥ 0, depth_max > 0, steps in 1..10^6,
 // |θ0| < 0.2 rad, and the error within the chamfer: "does not enter: lateral
 // error 1.2 > chamfer 0.5 + clearance 0.05" (the tips' midpoint must land
 // within W of the offsets that fit untilted).
@@ -157,14 +161,22 @@ struct InsertionStep {
   bool on_chamfer = false;        // some active site is on a chamfer face
   State state;                    // name_state of the active sites (tilt: sign of θ)
   std::string label;              // "free", "chamfer crossing", a mode name, or the state's name
-  std::vector<SiteForce> forces;  // in kAllSites order
-  Eigen::Vector3d wrench = Eigen::Vector3d::Zero();  // support wrench at O, H axes: (Fx, Fz, M)
-  std::optional<Eigen::Vector2d> diagram_point;      // (Fx/Fz, M/(r·Fz)) when Fz > 0
+  std::vector<SiteForce> forces;  // in kAllSites order (stuck step: the touching sites, no forces)
+  // The support wrench at O, H axes: (Fx, Fz, M). On the final jam/wedge step
+  // (sliding false) no equilibrium exists: Fz is NaN (the push it would take
+  // is unbounded, the axial support being rigid), Fx and M are the springs'
+  // at the stuck pose (M without the axial reaction's moment), the forces
+  // carry no normal force (0) and balance_residual is empty.
+  Eigen::Vector3d wrench = Eigen::Vector3d::Zero();
+  // (Fx/Fz, M/(r·Fz)) when Fz > 0; on the final jam/wedge step its limit as
+  // the push grows, (0, Lc·sin θ / r).
+  std::optional<Eigen::Vector2d> diagram_point;
   std::optional<double> margin;                      // signed distance to the state's region
   ForceRatios ratios;  // the paper's k, q of a three-/four-point step (force_ratios); 1 otherwise
-  double balance_residual = 0;                       // relative (see file comment)
+  std::optional<double> balance_residual;            // relative (see file comment); sliding steps only
   double min_gap = 0;                                // smallest gap of all sites
   bool sliding = true;                               // false on the final jam/wedge step
+  std::string reason;                                // the final jam/wedge step: why, in words
   bool stage1 = false;                               // stage 1 ran at this step
   bool ipopt = false;                                // ... and it was Ipopt
 };
@@ -196,7 +208,7 @@ struct InsertionResult {
   std::vector<InsertionStep> steps;
   InsertionOutcome outcome = InsertionOutcome::Inserted;
   double depth = 0;     // where it ended (l of the last step)
-  double peak_fz = 0;
+  double peak_fz = 0;   // the largest Fz of the sliding steps (a jam's force at the jam is unbounded)
   std::vector<Phase> phases;
   std::string reason;   // for a jam/wedge: which contacts, why
   InsertionStats stats;
