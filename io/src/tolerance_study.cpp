@@ -131,7 +131,7 @@ Distribution read_law(const toml::node& node, const At& at) {
   return d;
 }
 
-// A whole number in [lo, hi] (README "How often will it jam?"): a TOML integer,
+// A whole number in [lo, hi] (docs/tolerance.md): a TOML integer,
 // a float that is whole (1e6) up to 2^53 (beyond, a float is not the number
 // written), or a string read by the number grammar, exactly
 // ("18446744073709551615", "1e6"; parse.hpp: parse_whole). One message with

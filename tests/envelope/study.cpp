@@ -14,7 +14,7 @@
 using namespace dualpeg;
 
 TEST_CASE("envelope_study falls back from Ipopt to NLopt and says so") {
-  // README "Solver fallback": Ipopt does not converge on this box.
+  // docs/robustness.md "Solver fallback": Ipopt does not converge on this box.
   const double inf = INFINITY;
   const EnvelopeProblem p(Mode::FourPoint, default_geometry(Mode::FourPoint),
                           {.k = {0, inf}, .q = Range{0, inf}, .mu = Range{0.01, 10}});

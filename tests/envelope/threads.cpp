@@ -42,7 +42,7 @@ std::vector<double> numbers_of(const DesignResult& d) {
           d.corners.margin, d.check.margin, static_cast<double>(d.evaluations)};
 }
 
-// The README worked example, pushed 12 deep (Ipopt is insert's default stage 1).
+// The worked example (docs/insertion.md), pushed 12 deep (Ipopt is insert's default stage 1).
 InsertionProblem worked_example() {
   InsertionProblem p;
   p.g = default_geometry(Mode::TwoPointInner);

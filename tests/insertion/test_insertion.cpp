@@ -22,7 +22,7 @@ using namespace dualpeg;
 
 namespace {
 
-// The README's worked example (tests/common/worked_insertion.hpp).
+// The worked example of docs/insertion.md (tests/common/worked_insertion.hpp).
 InsertionProblem dual_problem() { return dualpeg::test::worked_insertion(); }
 
 // A single peg through the same code: the right hole is so large (R2 = 8 for
@@ -616,11 +616,11 @@ TEST_CASE("force ratios of a three-/four-point step from its normal forces, by h
   CHECK(force_ratios(s).k == 1.0);
 }
 
-TEST_CASE("dualpeg insert --solver: both step solvers give the README example's summary; an unknown "
+TEST_CASE("dualpeg insert --solver: both step solvers give the worked example's summary; an unknown "
           "solver or an Ipopt flag with the active-set solver is exit 2 naming the flag", "[insertion][cli]") {
   const std::string base =
       "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 12 --steps 240";
-  // The README's printed summary (its six significant digits).
+  // The printed summary of docs/insertion.md (its six significant digits).
   const auto ipopt = cli_test::run(base + " --solver ipopt");
   const auto active_set = cli_test::run(base + " --solver active-set");
   REQUIRE(ipopt.status == 0);

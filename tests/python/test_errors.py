@@ -57,7 +57,7 @@ def test_bad_ranges_and_options():
 
 def test_solver_failure_is_runtime_error():
     # An iteration limit of 0 stops every local solve before it can meet the
-    # optimality check (README: a failure, exit 3) — the same in Python.
+    # optimality check (docs/design.md "Errors": a failure, exit 3) — the same in Python.
     msg, status = cli_error("envelope", "--mode", "three-point-inner", "--k-range", "0.3:7",
                             "--mu-range", "0.1:0.3", "--max-iterations", 0, "--samples", 11)
     assert status == 3 and msg.startswith("solver failure: ")

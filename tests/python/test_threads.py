@@ -20,7 +20,7 @@ import dualpeg
 
 STUDY = sys.argv[1]
 CALLS = {
-    # README worked example; insert's step solver is Ipopt by default.
+    # worked example (docs/insertion.md); insert's step solver is Ipopt by default.
     "insert": lambda: dualpeg.insert(D=10.05, chamfer=0.5, compliance=(10, 1e4, 50),
                                      error=(0.3, 0.002), depth_max=12, steps=1000),
     "insert-tilted": lambda: dualpeg.insert(D=10.05, chamfer=0.5, compliance=(10, 1e4, 50),

@@ -22,7 +22,7 @@ using namespace dualpeg;
 
 namespace {
 
-// The default outer geometry of README "Default geometry": 10 mm pins on a
+// The default outer geometry of docs/getting-started.md "Default geometry": 10 mm pins on a
 // 30 mm pitch, holes 29.98 apart, 10.04 mm holes (radial clearance 0.02, the states example).
 Study outer_study() {
   Study st;
@@ -545,7 +545,7 @@ TEST_CASE("The laws' table names each law once and reads back what it writes") {
 }
 
 TEST_CASE("A sample's parts do not enter exactly when parts.hpp's validate refuses them") {
-  // Holes 10.02 / 2 on a 30 mm pitch, pins 10 / 2: c1 + c2 = 0.02 (README "Default geometry").
+  // Holes 10.02 / 2 on a 30 mm pitch, pins 10 / 2: c1 + c2 = 0.02 (docs/getting-started.md "Default geometry").
   Geometry g;
   g.sp = 30.0, g.r1 = 5.0, g.r2 = 5.0, g.mu = 0.2, g.l = 5.0;
   const Holes h{5.01, 5.01};

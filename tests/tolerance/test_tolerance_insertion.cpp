@@ -15,7 +15,7 @@ using namespace dualpeg;
 
 namespace {
 
-// README "Inserting with a compliance": the default two-point-inner parts
+// docs/insertion.md "Inserting with a compliance": the default two-point-inner parts
 // (10 mm pegs on a 30 mm pitch, holes 30.02 apart, 10.05 mm holes, μ = 0.2),
 // 0.5 mm chamfers, a wrist of Kx = 10, Kθ = 10⁴ at Lc, pushed 12 deep.
 struct Case {
@@ -85,7 +85,7 @@ std::uint64_t count(const Tally& t, InsertionVerdict v) {
 }  // namespace
 
 TEST_CASE("A study with a compliance and no spread gives dualpeg insert's answer with probability 1") {
-  // Three cases of the README's insertion section: inserted, wedged, jammed.
+  // Three cases of docs/insertion.md: inserted, wedged, jammed.
   const Case cases[] = {{10, 1e4, 50, 0.3, 0.002}, {10, 1e5, 1000, -10, 0.01}, {10, 1e4, 4000, -20, 0.005}};
   std::array<bool, kInsertionVerdicts> seen{};
   for (const Case& c : cases) {

@@ -32,7 +32,7 @@
 // same numbers for every other input (common random numbers: "what does halving
 // the pitch tolerance buy" is a paired comparison).
 //
-// Definitions used for every sample (README "How often will it jam?"):
+// Definitions used for every sample (docs/tolerance.md):
 //   • Kinematics: the robot holds the tilt θ0 (angularly stiff); laterally the
 //     walls guide the pegs (one-point contact slides them across), so at tilt
 //     θ0 the pegs stop where the fit interval of states.hpp closes: the

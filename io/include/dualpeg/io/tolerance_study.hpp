@@ -1,7 +1,7 @@
 // dualpeg io — the tolerance study file (TOML) and the JSON of studies, tallies
 // and reports of `dualpeg tolerance` (lib: tolerance.hpp).
 //
-// Study file (lengths in one unit, angles in rad; README "How often will it jam?"):
+// Study file (lengths in one unit, angles in rad; docs/tolerance.md):
 //   name = "10 mm pins 10 h6 in 10 H7 holes"
 //   samples = 100000          # defaults for --samples and --seed
 //   seed = 1
@@ -54,7 +54,7 @@ nlohmann::json study_json(const Study& st);
 // A tally as JSON (the "tally" of a partial).
 nlohmann::json tally_json(const Tally& t);
 
-// The partial result of `tolerance --shard I/N` (README "Reproducible, and
+// The partial result of `tolerance --shard I/N` (docs/tolerance.md "Reproducible, and
 // past one machine"): {"format": "dualpeg-tolerance-partial", "version": 1,
 // "study_source", "study_toml", "samples", "seed", "shard_count", "shards":
 // [I...], "tally": tally_json}.
