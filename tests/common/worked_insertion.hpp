@@ -7,6 +7,7 @@
 
 #include <numbers>
 
+#include "dualpeg/design.hpp"
 #include "dualpeg/geometry.hpp"
 #include "dualpeg/insertion.hpp"
 
@@ -22,6 +23,23 @@ inline InsertionProblem worked_insertion() {
   p.depth_max = 12;
   p.steps = 240;
   return p;
+}
+
+// A cheap design over the same parts: only Kx free (log scale, 1..100), the centre at
+// the tips, a 2 x 2 error box of ±0.3 mm and ±2 mrad, μ = 0.2, 30 steps to depth 6.
+inline DesignProblem small_design() {
+  DesignProblem d;
+  d.g = default_geometry(Mode::TwoPointInner);
+  d.holes = {5.025, 5.025};
+  d.chamfer = {0.5, std::numbers::pi / 4};
+  d.errors = {{-0.3, 0.3}, {-0.002, 0.002}};
+  d.mu = {0.2, 0.2};
+  d.bounds = {{1, 100}, {1e3, 1e3}, {0, 0}};
+  d.depth_max = 6;
+  d.steps = 30;
+  d.box_points = 2;
+  d.mu_points = 1;
+  return d;
 }
 
 }  // namespace dualpeg::test

@@ -16,6 +16,7 @@
 #include "dualpeg/design.hpp"
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/insertion.hpp"
+#include "../common/worked_insertion.hpp"
 
 using namespace dualpeg;
 
@@ -44,34 +45,11 @@ std::vector<double> numbers_of(const DesignResult& d) {
 
 // The worked example (docs/insertion.md), pushed 12 deep (Ipopt is insert's default stage 1).
 InsertionProblem worked_example() {
-  InsertionProblem p;
-  p.g = default_geometry(Mode::TwoPointInner);
-  p.holes = {5.025, 5.025};
-  p.chamfer = {0.5, std::numbers::pi / 4};
-  p.compliance = {10, 1e4, 50};
-  p.error = {0.3, 0.002};
-  p.depth_max = 12;
+  InsertionProblem p = test::worked_insertion();
   p.g.l = 12;
   p.steps = 400;
   return p;
 }
-
-// Only Kx free (1..100), the centre at the tips: a cheap design by Ipopt.
-DesignProblem small_design() {
-  DesignProblem d;
-  d.g = default_geometry(Mode::TwoPointInner);
-  d.holes = {5.025, 5.025};
-  d.chamfer = {0.5, std::numbers::pi / 4};
-  d.errors = {{-0.3, 0.3}, {-0.002, 0.002}};
-  d.mu = {0.2, 0.2};
-  d.bounds = {{1, 100}, {1e3, 1e3}, {0, 0}};
-  d.depth_max = 6;
-  d.steps = 30;
-  d.box_points = 2;
-  d.mu_points = 1;
-  return d;
-}
-
 }  // namespace
 
 TEST_CASE("Envelopes and a design and an insertion by Ipopt on four threads at once give the answers of each alone") {
@@ -84,7 +62,7 @@ TEST_CASE("Envelopes and a design and an insertion by Ipopt on four threads at o
       [&] { return numbers_of(compute_envelope(four, 201, ipopt)); },
       [&] { return numbers_of(compute_envelope(outer, 401, ipopt)); },
       [] { return numbers_of(insert(worked_example())); },
-      [] { return numbers_of(design(small_design(), DesignSolver::Ipopt)); },
+      [] { return numbers_of(design(test::small_design(), DesignSolver::Ipopt)); },
   };
   std::vector<std::vector<double>> alone, together(calls.size());
   for (const auto& call : calls) alone.push_back(call());

@@ -12,27 +12,11 @@
 #include "../cli/run.hpp"
 #include "dualpeg/design.hpp"
 #include "dualpeg/errors.hpp"
+#include "../common/worked_insertion.hpp"
 
 using namespace dualpeg;
 
 namespace {
-
-// The default geometry with a chamfer; only Kx is free (log scale, 1..100),
-// the centre at the tips: cheap runs, a one-dimensional search.
-DesignProblem small_design() {
-  DesignProblem d;
-  d.g = default_geometry(Mode::TwoPointInner);
-  d.holes = {5.025, 5.025};
-  d.chamfer = {0.5, std::numbers::pi / 4};
-  d.errors = {{-0.3, 0.3}, {-0.002, 0.002}};
-  d.mu = {0.2, 0.2};
-  d.bounds = {{1, 100}, {1e3, 1e3}, {0, 0}};
-  d.depth_max = 6;
-  d.steps = 30;
-  d.box_points = 2;
-  d.mu_points = 1;
-  return d;
-}
 
 // The wedge reserve of a run, written here from the step forces: for each
 // pair of contacts pushed from opposite sides, the larger of the angles
@@ -85,7 +69,7 @@ GridPoint evaluate_here(const DesignProblem& d, double kx) {
 }  // namespace
 
 TEST_CASE("design: the margin of a run is the wedge reserve written here", "[design]") {
-  const DesignProblem d = small_design();
+  const DesignProblem d = test::small_design();
   for (double kx : {1.0, 30.0}) {
     const InsertionProblem p = insertion_problem(d, {kx, 1e3, 0}, {0.3, 0.002, 0.2});
     const InsertionResult r = insert(p);
@@ -93,7 +77,7 @@ TEST_CASE("design: the margin of a run is the wedge reserve written here", "[des
   }
   // A wedged run (tests/insertion/test_insertion.cpp: wedged shallow) counts
   // minus the fraction of the depth it did not reach.
-  DesignProblem w = small_design();
+  DesignProblem w = test::small_design();
   w.depth_max = 15;
   w.steps = 300;
   const InsertionProblem p = insertion_problem(w, {10, 1e5, 1000}, {-10, 0.01, 0.2});
@@ -103,7 +87,7 @@ TEST_CASE("design: the margin of a run is the wedge reserve written here", "[des
 }
 
 TEST_CASE("design: NLopt and Ipopt answers against a grid over Kx computed here", "[design]") {
-  const DesignProblem d = small_design();
+  const DesignProblem d = test::small_design();
   // The grid here: 9 log-spaced Kx values (the reference's points with 9 per axis).
   std::vector<GridPoint> grid;
   for (int i = 0; i < 9; ++i) grid.push_back(evaluate_here(d, std::pow(100.0, i / 8.0)));
@@ -138,7 +122,7 @@ TEST_CASE("design: NLopt and Ipopt answers against a grid over Kx computed here"
 TEST_CASE("design: a box where nothing works is feasible = false with the best margin", "[design]") {
   // Centre 1000 above the tips with a 10 mrad tilt: two-point inner contact
   // forms shallow and wedges (test_insertion.cpp) for every Kx of the box.
-  DesignProblem d = small_design();
+  DesignProblem d = test::small_design();
   d.errors = {{-10, -10}, {0.01, 0.01}};
   d.bounds = {{5, 20}, {1e5, 1e5}, {1000, 1000}};
   const DesignResult r = design(d, DesignSolver::NLopt, {8, 4, 4});
