@@ -174,8 +174,9 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
   for (const auto& name : order) plot.curve(paths[name], "path: " + name);
   const auto& end = r.steps.back();
   if (r.outcome != InsertionOutcome::Inserted && end.diagram_point) {
-    // A push that has almost no Fz left puts the point far outside the frame:
-    // mark it on the frame's edge, towards it, with its coordinates.
+    // The stuck pose's point (where the wrench point goes as the push grows,
+    // docs/insertion.md); one outside the frame is marked on the frame's edge,
+    // towards it, with its coordinates.
     const double x = end.diagram_point->x(), y = end.diagram_point->y();
     const std::string what = fmt::format("{} (l = {:.3g})", outcome_name(r.outcome), end.pose.l);
     if (std::abs(x) <= xmax && std::abs(y) <= ymax) {

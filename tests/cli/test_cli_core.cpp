@@ -161,19 +161,23 @@ TEST_CASE("the boundary tolerance must be a finite number >= 0") {
   REQUIRE_THAT(r.out, Contains("boundary"));
 }
 
-TEST_CASE("insert's diagram marks a jam point beyond the frame, and a one-step state as a dot") {
+TEST_CASE("insert's diagram marks the jam's point, and a one-step state as a dot") {
   const fs::path dir = cli_test::scratch_dir();
-  // The guide's jam example (docs/insertion.md): at the jam Fz is almost zero, X = Fx/Fz ~ -8e5.
+  // The guide's jam example (docs/insertion.md). The last step is no equilibrium: as the push
+  // grows without bound the wrench point goes to X = Fx/Fz -> 0, Y = M/(r·Fz) -> the axial
+  // reaction's own moment arm, Lc·sin θ / r (the support's axis sits Lc above the tips and is
+  // tilted by θ): Lc = 4000, r = 5.
   const std::string jam = "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,4000 --error -20,0.005 "
                           "--depth-max 12 ";
   const auto r = run(jam + "--svg " + (dir / "jam.svg").string() + " --json -");
   REQUIRE(r.status == 0);
   const auto last = nlohmann::json::parse(r.out)["steps"].back();
   REQUIRE(last["diagram_point"].is_object());
-  const double x = last["diagram_point"]["x"], y = last["diagram_point"]["y"];
-  REQUIRE(std::abs(x) > 100);  // far outside the strip |X| <= 1/mu = 5
+  const double x = last["diagram_point"]["x"], y = last["diagram_point"]["y"], theta = last["theta"];
+  REQUIRE(x == 0.0);
+  REQUIRE(y == Approx(4000 * std::sin(theta) / 5).epsilon(1e-12));
   char want[128];
-  std::snprintf(want, sizeof want, "beyond the frame at X = %.3g, Y = %.3g", x, y);
+  std::snprintf(want, sizeof want, "jammed (l = %.3g)", double(last["depth"]));
   REQUIRE_THAT(cli_test::slurp(dir / "jam-diagram.svg"), Contains(want));
   // The guide's first example (docs/insertion.md) passes one-point contact in a single step:
   // gnuplot's point glyph (pt 7) appears only for that dot.
