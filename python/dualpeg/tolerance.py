@@ -44,21 +44,76 @@ def _texts(samples, seed):
 
 
 def run_shard(study_text, index, count, samples=None, seed=None):
-    """Shard ``index`` of ``count`` of the study given as TOML text: the partial
-    result's JSON text (as ``dualpeg tolerance --shard I/N --json -``). Runs
-    where it is called (a Dask worker)."""
+    """One shard of a study: the partial result, as ``dualpeg tolerance --shard I/N --json -``.
+
+    Runs where it is called (a Dask worker); the shards of a study, merged,
+    give the report of one run bit for bit.
+
+    Parameters
+    ----------
+    study_text : str
+        The study file's text (TOML).
+    index, count : int
+        This shard is ``index`` of ``count`` (0 <= index < count).
+    samples, seed : int, optional
+        As the study's own ``samples`` and ``seed``, which they replace.
+
+    Returns
+    -------
+    str
+        The partial result's JSON text (integer counts only).
+
+    Raises
+    ------
+    ValueError
+        A bad study, or index/count/samples/seed out of range (named).
+
+    Examples
+    --------
+    >>> from dualpeg.tolerance import run_shard
+    >>> text = open("examples/tolerance/dowel-pins-h7h6.toml").read()
+    >>> import json
+    >>> part = json.loads(run_shard(text, 0, 2, samples=10))
+    >>> part["format"], part["samples"], part["shard_count"]
+    ('dualpeg-tolerance-partial', 10, 2)
+    """
     return _dualpeg._tolerance_shard(study_text, str(_whole(index, "index")),
                                      str(_whole(count, "count")), *_texts(samples, seed))
 
 
 def tolerance_json(study, client=None, samples=None, seed=None, shards=None, threads=None):
-    """The report of ``dualpeg tolerance STUDY --json -`` as text.
+    """The report of ``dualpeg tolerance STUDY --json -``, as text.
 
-    study: path of a study file (TOML). client: a dask.distributed Client, or
-    None to run locally with ``threads`` threads (default 1). shards: the
-    number of pieces on the cluster (default: 4 per worker); the result does
-    not depend on it. shards without a client, or threads with one (each shard
-    is one task), is refused rather than ignored.
+    Parameters
+    ----------
+    study : str or os.PathLike
+        Path of a study file (TOML; read by the command's capped reader).
+    client : dask.distributed.Client, optional
+        Run the shards on this cluster; None (default) runs here.
+    samples, seed : int, optional
+        Replace the study's own ``samples`` and ``seed``.
+    shards : int, optional
+        Pieces on the cluster (default: 4 per worker); the report does not
+        depend on it. Only with a client.
+    threads : int, optional
+        Threads of a local run (default 1). Only without a client.
+
+    Returns
+    -------
+    str
+        The report's JSON text, byte for byte the command's.
+
+    Raises
+    ------
+    ValueError
+        A bad study (naming the file and key), a bad count, ``shards``
+        without a client or ``threads`` with one.
+
+    Examples
+    --------
+    >>> from dualpeg.tolerance import tolerance_json
+    >>> tolerance_json("examples/tolerance/dowel-pins-h7h6.toml", samples=100)[:1]
+    '{'
     """
     path = _os.fspath(study)
     if client is None:
@@ -84,7 +139,30 @@ def tolerance_json(study, client=None, samples=None, seed=None, shards=None, thr
 
 
 def tolerance(study, client=None, samples=None, seed=None, shards=None, threads=None):
-    """The report of a tolerance study as a dict (see tolerance_json): outcomes
-    with counts, probabilities and Wilson 95 % intervals, the two-point depth
-    histograms, the wedging-free depth quantiles and the sensitivity ranking."""
+    """The report of a tolerance study, as a dict.
+
+    Parameters
+    ----------
+    study, client, samples, seed, shards, threads
+        As for :func:`tolerance_json`.
+
+    Returns
+    -------
+    dict
+        Outcomes with counts, probabilities and Wilson 95 % intervals, the
+        two-point depth histograms, the wedging-free depth quantiles and the
+        sensitivity ranking (the command's ``--json``).
+
+    Raises
+    ------
+    ValueError
+        As :func:`tolerance_json`.
+
+    Examples
+    --------
+    >>> from dualpeg.tolerance import tolerance
+    >>> report = tolerance("examples/tolerance/dowel-pins-h7h6.toml", samples=1000, seed=1)
+    >>> report["samples"]
+    1000
+    """
     return _json.loads(tolerance_json(study, client, samples, seed, shards, threads))

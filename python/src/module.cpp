@@ -587,18 +587,86 @@ PYBIND11_MODULE(_dualpeg, mod) {
   mod.attr("LINE_COLUMNS") = py::tuple(line_columns);
   mod.attr("STATUS_NAMES") = py::tuple(statuses);  // index = the status code of classify()
 
-  py::class_<Geometry>(mod, "Geometry",
-                       "Peg and hole dimensions (geometry.hpp); lengths in one unit (mm in the "
-                       "bundled files). Give d for equal pegs or r1 and r2.")
+  py::class_<Geometry>(mod, "Geometry", R"doc(Peg and hole dimensions (geometry.hpp), and the friction and depth.
+
+Lengths in one unit (mm in the bundled files).
+
+Parameters
+----------
+mu : float
+    Coulomb friction coefficient (> 0).
+l : float
+    Insertion depth (> 0).
+sp, sh : float
+    Centre distances of the pegs and of the holes.
+d : float, optional
+    Diameter of both pegs; or give ``r1`` and ``r2``.
+r1, r2 : float, optional
+    Radii of the left and right peg.
+
+Raises
+------
+ValueError
+    A value outside the model's domain, naming the field.
+
+Examples
+--------
+>>> import dualpeg
+>>> g = dualpeg.Geometry(mu=0.2, l=5, sp=30, sh=30.02, d=10)
+>>> g
+Geometry(mu=0.2, l=5, r1=5, r2=5, sp=30, sh=30.02)
+>>> round(g.lambda_, 6)
+2.5
+)doc")
       .def(py::init(&make_geometry), py::kw_only(), py::arg("mu"), py::arg("l"), py::arg("sp"),
            py::arg("sh"), py::arg("d") = py::none(), py::arg("r1") = py::none(),
            py::arg("r2") = py::none())
       .def_static("default", [](const std::string& mode) { return default_geometry(parse_mode(mode)); },
-                  py::arg("mode"), "The bundled default geometry of a mode")
+                  py::arg("mode"), R"doc(The bundled default geometry of a mode.
+
+Parameters
+----------
+mode : str
+    A mode name (``dualpeg.MODES``).
+
+Returns
+-------
+Geometry
+
+Raises
+------
+ValueError
+    An unknown mode.
+
+Examples
+--------
+>>> import dualpeg
+>>> dualpeg.Geometry.default("four-point")
+Geometry(mu=0.2, l=5, r1=5, r2=4, sp=30, sh=30)
+)doc")
       .def_static("from_file", [](const std::filesystem::path& path) { return io::read_geometry_file(path.string()); },
-                  py::arg("path"),
-                  "A geometry file (TOML: mu, l, d | r1, r2, sp, sh), read as `--geometry FILE` is "
-                  "(dualpeg/io/geometry_file.hpp)")
+                  py::arg("path"), R"doc(A geometry file, read as ``--geometry FILE`` is (dualpeg/io/geometry_file.hpp).
+
+Parameters
+----------
+path : str or os.PathLike
+    A TOML file with ``mu``, ``l``, ``sp``, ``sh`` and ``d`` or ``r1``, ``r2``.
+
+Returns
+-------
+Geometry
+
+Raises
+------
+ValueError
+    An unreadable file, a missing or bad key (named), a value outside the domain.
+
+Examples
+--------
+>>> import dualpeg
+>>> dualpeg.Geometry.from_file("geometries/inner.toml")
+Geometry(mu=0.2, l=5, r1=5, r2=5, sp=30, sh=30.02)
+)doc")
       .def_readonly("mu", &Geometry::mu)
       .def_readonly("l", &Geometry::l)
       .def_readonly("r1", &Geometry::r1)
@@ -612,7 +680,19 @@ PYBIND11_MODULE(_dualpeg, mod) {
                            g.r1, g.r2, g.sp, g.sh);
       });
 
-  py::class_<PyRegion>(mod, "Region", "A slide region (diagram.hpp) with its moment normaliser r")
+  py::class_<PyRegion>(mod, "Region", R"doc(A slide region of the jamming diagram (diagram.hpp), with its moment normaliser r.
+
+A wrench (X, Y) = (Fx/Fz, M/(r Fz)) inside the region slides; outside, it jams.
+Attributes: ``vertices`` (n, 2), ``half_planes`` (n, 3) rows (a_X, a_Y, b) with
+a·(X, Y) <= b, ``area``, ``bounded``, ``empty``, ``r``.
+
+Examples
+--------
+>>> import dualpeg
+>>> reg = dualpeg.diagram("two-point-inner").region
+>>> reg.bounded, reg.vertices.shape[1]
+(True, 2)
+)doc")
       .def_property_readonly("vertices", [](const PyRegion& r) { return vertices_array(r.region); },
                              "(n, 2) counter-clockwise vertices in (X, Y); empty when empty")
       .def_property_readonly("half_planes", [](const PyRegion& r) { return half_planes_array(r.region); },
@@ -622,7 +702,19 @@ PYBIND11_MODULE(_dualpeg, mod) {
       .def_property_readonly("empty", [](const PyRegion& r) { return r.region.empty(); })
       .def_readonly("r", &PyRegion::r);
 
-  py::class_<PyDiagram>(mod, "Diagram", "The jamming diagram of one mode")
+  py::class_<PyDiagram>(mod, "Diagram", R"doc(The jamming diagram of one mode (what :func:`diagram` returns).
+
+Attributes: ``mode``, ``geometry``, ``k``, ``q``, ``lines`` (2, 7): the sliding
+lines of tilt + and tilt −, columns ``dualpeg.LINE_COLUMNS``; ``region``
+(:class:`Region`).
+
+Examples
+--------
+>>> import dualpeg
+>>> d = dualpeg.diagram("two-point-inner")
+>>> d.mode, d.lines.shape
+('two-point-inner', (2, 7))
+)doc")
       .def_property_readonly("mode", [](const PyDiagram& d) { return std::string(mode_name(d.mode)); })
       .def_readonly("geometry", &PyDiagram::geometry)
       .def_property_readonly("k", [](const PyDiagram& d) { return d.ratios.k; })
@@ -633,8 +725,37 @@ PYBIND11_MODULE(_dualpeg, mod) {
 
   mod.def("diagram", &diagram, py::arg("mode"), py::arg("geometry") = py::none(), py::kw_only(),
           py::arg("k") = py::none(), py::arg("q") = py::none(), py::arg("any_spacing") = false,
-          "The jamming diagram of a mode; k, q (>= 0, math.inf allowed; default 1) only for the "
-          "modes that have them");
+          R"doc(The jamming diagram of a mode, as ``dualpeg diagram --mode MODE``.
+
+Parameters
+----------
+mode : str
+    A mode name (``dualpeg.MODES``).
+geometry : Geometry, optional
+    Default: the mode's bundled geometry.
+k, q : float, optional
+    The force ratios (>= 0, ``math.inf`` allowed; default 1), only for the
+    modes that have them.
+any_spacing : bool, optional
+    Skip the mode's spacing condition (Sp against Sh).
+
+Returns
+-------
+Diagram
+
+Raises
+------
+ValueError
+    An unknown mode, a ratio the mode does not have or out of range, a
+    geometry that breaks the mode's condition.
+
+Examples
+--------
+>>> import dualpeg
+>>> d = dualpeg.diagram("three-point-outer", k=2)
+>>> d.k
+2.0
+)doc");
   mod.def("_classify_many", &classify_many, py::arg("region"), py::arg("wrenches"),
           py::arg("tol") = 1e-9, py::arg("out") = py::none());
   mod.def("_classify_one", &classify_one, py::arg("region"), py::arg("wrench"), py::arg("tol") = 1e-9);
@@ -659,7 +780,30 @@ PYBIND11_MODULE(_dualpeg, mod) {
   mod.def("torque_scale",
           [](const std::string& t, const std::string& l) { return torque_scale(t, l, "torque_unit", "length_unit"); },
           py::arg("torque_unit") = "N*m", py::arg("length_unit") = "mm",
-          "Factor from a torque unit (N*m, N*mm) to N*(length unit: mm, m)");
+          R"doc(The factor from a torque unit to N·(length unit).
+
+Parameters
+----------
+torque_unit : str
+    ``"N*m"`` or ``"N*mm"``.
+length_unit : str
+    ``"mm"`` or ``"m"``.
+
+Returns
+-------
+float
+
+Raises
+------
+ValueError
+    An unknown unit, naming the keyword.
+
+Examples
+--------
+>>> import dualpeg
+>>> dualpeg.torque_scale("N*m", "mm")
+1000.0
+)doc");
   mod.def("_sensor_to_wrench", &sensor_to_wrench);
   mod.def("_real_array", &real_array, py::arg("array"), py::arg("what"));
   // A study file's text by the command's own capped reader (dualpeg/io/files.hpp).

@@ -28,7 +28,8 @@ What is an example (the rules a page is written to):
     directory, with PYTHONPATH=build/python; it must exit 0.
   * A block opened right below the line `<!-- example: not run (REASON) -->` is
     not run (a set-up line, a cluster job script): the reason is the page's.
-  * The docstrings' `>>>` examples of the Python module run with doctest (from
+  * The docstrings' `>>>` examples of the Python module (the package, its
+    tolerance module and the C++ bindings) run with doctest (from
     the same scratch directory; '...' in an expected output is any text).
 What may differ between the page and the run (nothing else):
   * blanks at the ends of lines, and blank lines at the end;
@@ -165,9 +166,11 @@ def guide_pages():
 
 def docstring_examples():
     """The Python module's docstring examples, as one example run by doctest."""
+    # The package, its tolerance module and the bindings (Geometry, diagram, …).
     code = ("import doctest, sys, dualpeg\n"
-            "r = doctest.testmod(dualpeg, optionflags=doctest.ELLIPSIS)\n"
-            "sys.exit(1 if r.failed or not r.attempted else 0)")
+            "mods = [dualpeg, sys.modules['dualpeg.tolerance'], dualpeg._dualpeg]\n"
+            "rs = [doctest.testmod(m, optionflags=doctest.ELLIPSIS) for m in mods]\n"
+            "sys.exit(1 if any(r.failed or not r.attempted for r in rs) else 0)")
     return Example(os.path.join(ROOT, "python", "dualpeg", "__init__.py"), 1, "python",
                    [(1, code, None)])
 
