@@ -5,6 +5,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
+#include "scales.hpp"
 
 namespace dualpeg {
 namespace {
@@ -41,12 +42,9 @@ void validate(const Geometry& g) {
   // or the moment row degenerates. The bounds keep a factor >= 100 from there.
   const auto within = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
   const auto refuse = [](std::string_view what, double v, std::string_view bound) {
-    throw InputError(fmt::format(
-        "geometry: the scales are too far apart to compute with: {} = {:.3g} ({}; double "
-        "precision cannot resolve the diagram beyond)",
-        what, v, bound));
+    refuse_scale("geometry", "the diagram", what, v, bound);
   };
-  constexpr double kLo = 1e-12, kHi = 1e12;
+  constexpr double kLo = kScaleLo, kHi = kScaleHi;
   if (!within(g.mu, kLo, kHi)) refuse("mu", g.mu, "allowed 1e-12 to 1e12");
   if (!within(g.r1 / g.r2, kLo, kHi)) refuse("r1/r2", g.r1 / g.r2, "allowed 1e-12 to 1e12");
   if (!within(g.l / g.r(), kLo, kHi)) refuse("l/r", g.l / g.r(), "allowed 1e-12 to 1e12");

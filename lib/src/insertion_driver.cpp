@@ -18,6 +18,7 @@
 #include "dualpeg/parts.hpp"
 #include "dualpeg/wedging.hpp"
 #include "insertion_equilibrium.hpp"
+#include "scales.hpp"
 #include "insertion_stage1.hpp"
 
 namespace dualpeg {
@@ -224,12 +225,9 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
 void validate_scales(const InsertionProblem& p) {
   const double r = p.g.r(), ratio = p.compliance.ktheta / (p.compliance.kx * r * r);
   const auto refuse = [](std::string_view what, double v, std::string_view bound) {
-    throw InputError(fmt::format(
-        "compliance: the scales are too far apart to compute with: {} = {:.3g} ({}; double "
-        "precision cannot resolve the balance beyond)",
-        what, v, bound));
+    refuse_scale("compliance", "the balance", what, v, bound);
   };
-  constexpr double kLo = 1e-12, kHi = 1e12;
+  constexpr double kLo = kScaleLo, kHi = kScaleHi;
   if (!(ratio >= kLo && ratio <= kHi)) refuse("KTHETA/(KX*r^2)", ratio, "allowed 1e-12 to 1e12");
   if (!(p.compliance.lc / r <= kHi)) refuse("LC/r", p.compliance.lc / r, "allowed up to 1e12");
 }
