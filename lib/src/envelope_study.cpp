@@ -11,32 +11,24 @@
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg {
 namespace {
 
-template <class E>
-struct Word {
-  E value;
-  std::string_view name;
-};
-
-constexpr std::array<Word<Solver>, 2> kSolverWords{{{Solver::Ipopt, "ipopt"}, {Solver::NLopt, "nlopt"}}};
-constexpr std::array<Word<EnvelopeSolvers>, 3> kSolversWords{
+constexpr Vocabulary<Solver, 2> kSolverWords{{{Solver::Ipopt, "ipopt"}, {Solver::NLopt, "nlopt"}}};
+constexpr Vocabulary<EnvelopeSolvers, 3> kSolversWords{
     {{EnvelopeSolvers::Ipopt, "ipopt"}, {EnvelopeSolvers::NLopt, "nlopt"}, {EnvelopeSolvers::Both, "both"}}};
-constexpr std::array<Word<NloptGlobal>, 2> kNloptGlobalWords{
+constexpr Vocabulary<NloptGlobal, 2> kNloptGlobalWords{
     {{NloptGlobal::DirectL, "direct-l"}, {NloptGlobal::MlslLds, "mlsl"}}};
+static_assert(in_enum_order(kSolverWords) && in_enum_order(kSolversWords) && in_enum_order(kNloptGlobalWords));
 
 // The value named `name` in `words`, or InputError naming `field` and listing
 // the words ("a, b or c").
 template <class E, std::size_t N>
-E parse_word(const std::array<Word<E>, N>& words, std::string_view name, std::string_view field) {
-  for (const auto& w : words)
-    if (w.name == name) return w.value;
-  std::string list;
-  for (std::size_t i = 0; i < N; ++i)
-    list += fmt::format("{}{}", i == 0 ? "" : i + 1 == N ? " or " : ", ", words[i].name);
-  throw InputError(fmt::format("{} must be {} (got '{}')", field, list, echo(name)));
+E parse_word(const Vocabulary<E, N>& words, std::string_view name, std::string_view field) {
+  if (const auto w = find_word(words, name)) return *w;
+  throw InputError(fmt::format("{} must be {} (got '{}')", field, word_list(words), echo(name)));
 }
 
 // The grid reference's points per free coordinate: its size is budgeted so
@@ -51,11 +43,7 @@ int grid_points_for(const EnvelopeProblem& p, int samples) {
 
 }  // namespace
 
-std::string_view solver_name(Solver s) {
-  for (const auto& w : kSolverWords)
-    if (w.value == s) return w.name;
-  return "?";
-}
+std::string_view solver_name(Solver s) { return name_of(kSolverWords, s); }
 
 NloptGlobal parse_nlopt_global(std::string_view name, std::string_view field) {
   return parse_word(kNloptGlobalWords, name, field);
