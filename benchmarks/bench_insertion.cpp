@@ -19,7 +19,9 @@ namespace {
 
 dualpeg::InsertionProblem problem(int steps) {
   dualpeg::InsertionProblem p;
-  p.g = dualpeg::default_geometry(dualpeg::Mode::TwoPointInner);
+  const dualpeg::Geometry g = dualpeg::default_geometry(dualpeg::Mode::TwoPointInner);
+  p.parts = g;
+  p.friction = g.friction;
   p.holes = {5.025, 5.025};
   p.chamfer = {0.5, std::numbers::pi / 4};
   p.compliance = {10, 1e4, 50};
@@ -107,7 +109,7 @@ BENCHMARK(BM_StepSolve)->ArgName("warm")->Arg(0)->Arg(1);
 // 5 x 5 error grid x 2 μ (50 runs).
 dualpeg::DesignProblem design_problem() {
   dualpeg::DesignProblem d;
-  d.g = dualpeg::default_geometry(dualpeg::Mode::TwoPointInner);
+  d.parts = dualpeg::default_geometry(dualpeg::Mode::TwoPointInner);
   d.holes = {5.025, 5.025};
   d.chamfer = {0.5, std::numbers::pi / 4};
   d.errors = {{-0.3, 0.3}, {-0.002, 0.002}};

@@ -32,7 +32,7 @@ void model_line(benchmark::State& state) {
   double k = 0.5;
   for (auto _ : state) {
     k = k < 8 ? k * 1.01 : 0.5;
-    const EquilibriumSystem sys(placed, g.mu, {k, 2.0});
+    const EquilibriumSystem sys(placed, g.friction.mu, {k, 2.0});
     benchmark::DoNotOptimize(sys.sliding_line(g.r()));
   }
   state.SetLabel(std::string(mode_name(m)));

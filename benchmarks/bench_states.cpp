@@ -60,7 +60,7 @@ BENCHMARK(BM_FormingDepth);
 // What `dualpeg states --depth-range 0.5:20 --samples 10000` computes.
 void BM_SweepDepths(benchmark::State& state) {
   const Geometry g = pegs();
-  for (auto _ : state) benchmark::DoNotOptimize(sweep_depths(g, kHoles, 0.5, 20, 10000));
+  for (auto _ : state) benchmark::DoNotOptimize(sweep_depths(g, kHoles, g.friction, 0.5, 20, 10000));
 }
 BENCHMARK(BM_SweepDepths)->Unit(benchmark::kMillisecond);
 

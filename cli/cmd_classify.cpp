@@ -187,20 +187,20 @@ void add_classify(CLI::App& app) {
     const Geometry g = parts.g;
     const Eigen::Vector3d w = o->wrench.empty() ? Eigen::Vector3d::Zero() : parse_wrench(o->wrench, g.r());
     Region region;
-    Geometry wedge_g = g;  // wedging at the largest friction the options allow
+    Friction wedge_friction = g.friction;  // wedging at the largest friction the options allow
     if (!o->k_range.empty()) {
       ParameterBox box;
       box.k = parse_range(o->k_range, "--k-range", RangeKind::ForceRatio);
       if (!o->q_range.empty()) box.q = parse_range(o->q_range, "--q-range", RangeKind::ForceRatio);
       if (!o->mu_range.empty()) box.mu = parse_range(o->mu_range, "--mu-range", RangeKind::Friction);
-      if (box.mu) wedge_g.mu = box.mu->hi;
+      if (box.mu) wedge_friction.mu = box.mu->hi;
       region = guaranteed_region(mode, g, box).region;
     } else {
       region = jamming_region(mode, g, resolve_ratios(o->ratios, mode));
     }
-    const ModeWedging wedging = parts.exact_wedging && wedge_g.mu == g.mu
-                                    ? *parts.exact_wedging  // the parts' exact contacts
-                                    : mode_wedging(mode, wedge_g);
+    const bool exact_contacts = parts.exact_wedging && wedge_friction.mu == g.friction.mu;
+    const ModeWedging wedging = exact_contacts ? *parts.exact_wedging  // the parts' exact contacts
+                                               : mode_wedging(mode, Geometry{g, wedge_friction, g.l});
     if (wedging.possible() && (!sensor->file.empty() || !o->csv.empty()))
       std::cerr << "dualpeg: " << wedging_words(wedging, true) << "\n";
     if (!sensor->file.empty()) {
@@ -219,8 +219,8 @@ void add_classify(CLI::App& app) {
       if (v.status != Status::NoInsertionForce) j["x"] = v.x, j["y"] = v.y;
       j["margin"] = v.margin ? nlohmann::json(*v.margin) : nlohmann::json(nullptr);
       j["wedging"] = wedging_json(wedging);
-      j["wedging"]["mu"] = wedge_g.mu;
-      if (parts.exact_wedging && wedge_g.mu == g.mu) j["wedging"]["contacts"] = "exact";
+      j["wedging"]["mu"] = wedge_friction.mu;
+      if (exact_contacts) j["wedging"]["contacts"] = "exact";
       write_output(o->json, j.dump(2) + "\n");
     }
     if (!is_standard_output(o->json))

@@ -75,11 +75,14 @@ ComplianceBounds parse_bounds(const std::string& text) {
   return b;
 }
 
-DesignProblem problem_from(const DesignCliOptions& o) {
+// The design problem, and the geometry as given (its μ and l are not the
+// design's, which uses the μ range and the end depth; the JSON echoes them).
+DesignProblem problem_from(const DesignCliOptions& o, Geometry& given) {
   DesignProblem d;
   d.depth_max = parse_number(o.depth_max, "--depth-max");
   const ChamferedParts parts = resolve_chamfered_parts(o.geometry, o.chamfer, "design", d.depth_max);
-  d.g = parts.g;
+  given = parts.g;
+  d.parts = parts.g;
   d.holes = parts.holes;
   d.chamfer = parts.chamfer;
   d.errors = parse_error_box(o.error_box);
@@ -176,7 +179,8 @@ void add_design(CLI::App& app) {
     plan.add_input("--geometry", o->geometry.file);
     plan.add("--json", o->json);
     plan.check();
-    const DesignProblem d = problem_from(*o);
+    Geometry given;
+    const DesignProblem d = problem_from(*o, given);
     const int reference_points = static_cast<int>(parse_count(o->reference_points, "--reference-points", 2, 20));
     // Stage-by-stage progress on stderr, only when it is a terminal.
     const bool terminal = ::isatty(STDERR_FILENO) == 1;
@@ -213,7 +217,7 @@ void add_design(CLI::App& app) {
         {"solvers", solvers},
         {"reference", run_json(reference)},
         {"input",
-         {{"geometry", geometry_json(d.g)},
+         {{"geometry", geometry_json(given)},
           {"holes", {{"R1", d.holes.R1}, {"R2", d.holes.R2}}},
           {"chamfer", {{"width", d.chamfer.width}, {"angle_deg", d.chamfer.angle * 180 / std::numbers::pi}}},
           {"error_box", {{"eps0", {d.errors.eps0.lo, d.errors.eps0.hi}}, {"theta0", {d.errors.theta0.lo, d.errors.theta0.hi}}}},

@@ -65,7 +65,7 @@ Diagram compute(const DiagramOptions& o) {
   d.paper_deviation =
       std::max(deviation(d.plus, d.paper_plus), deviation(d.minus, d.paper_minus));
   const SlidingLine lines[] = {d.plus, d.minus};
-  d.region = region_of_lines(lines, 1.0 / d.g.mu);
+  d.region = region_of_lines(lines, 1.0 / d.g.friction.mu);
   d.wedging = parts.exact_wedging ? *parts.exact_wedging : mode_wedging(d.mode, d.g);
   return d;
 }
@@ -94,7 +94,7 @@ nlohmann::json to_json(const Diagram& d) {
 
 std::string to_csv(const Diagram& d) {
   std::string s = "series,x,y\n";
-  const double xl = 1.0 / d.g.mu;
+  const double xl = 1.0 / d.g.friction.mu;
   for (auto [name, line] : {std::pair{"line+", d.plus}, std::pair{"line-", d.minus}}) {
     if (line.vertical) continue;
     for (double X : {-xl, xl}) s += fmt::format("{},{},{}\n", name, X, line.at(X));
@@ -107,7 +107,7 @@ std::string summary(const Diagram& d) {
   std::string s = fmt::format("{} contact (paper §{}, eq. {})\n", mode_name(d.mode),
                               mode_section(d.mode), mode_equation(d.mode));
   s += fmt::format("  geometry: mu={} l={} r1={} r2={} sp={} sh={}  (r={}, lambda={:.6g})\n",
-                   d.g.mu, d.g.l, d.g.r1, d.g.r2, d.g.sp, d.g.sh, d.g.r(), d.g.lambda());
+                   d.g.friction.mu, d.g.l, d.g.r1, d.g.r2, d.g.sp, d.g.sh, d.g.r(), d.g.lambda());
   if (mode_uses_k(d.mode))
     s += fmt::format("  ratios: k={}{}\n", d.kq.k, mode_uses_q(d.mode) ? fmt::format(" q={}", d.kq.q) : "");
   for (auto [t, line] : {std::pair{Tilt::Plus, d.plus}, std::pair{Tilt::Minus, d.minus}}) {
@@ -120,7 +120,7 @@ std::string summary(const Diagram& d) {
   s += fmt::format("  paper eq. ({}): max |deviation| = {:.3g}\n", mode_equation(d.mode),
                    d.paper_deviation);
   if (!d.region.bounded)
-    s += fmt::format("  slide region: the strip |X| <= {:.6g} (unbounded in Y)\n", 1 / d.g.mu);
+    s += fmt::format("  slide region: the strip |X| <= {:.6g} (unbounded in Y)\n", 1 / d.g.friction.mu);
   else if (d.region.empty())
     s += "  slide region: empty (every wrench jams)\n";
   else
@@ -132,9 +132,9 @@ std::string summary(const Diagram& d) {
 }
 
 void plot(const Diagram& d, const std::string& path, PlotFormat format) {
-  const double xl = 1.0 / d.g.mu;
+  const double xl = 1.0 / d.g.friction.mu;
   std::string title = fmt::format("{} contact, eq. ({}): μ = {}, l = {}, r_1 = {}, r_2 = {}, S_p = {}",
-                                  mode_title(d.mode), mode_equation(d.mode), d.g.mu, d.g.l, d.g.r1,
+                                  mode_title(d.mode), mode_equation(d.mode), d.g.friction.mu, d.g.l, d.g.r1,
                                   d.g.r2, d.g.sp);
   if (mode_uses_k(d.mode)) title += fmt::format(", k = {}", d.kq.k);
   if (mode_uses_q(d.mode)) title += fmt::format(", q = {}", d.kq.q);

@@ -198,7 +198,7 @@ void add_envelope(CLI::App& app) {
       for (const auto& l : fan_plus.lines)
         lines.push_back({{"k", number(l.kq.k)}, {"q", uses_q ? number(l.kq.q) : nlohmann::json(nullptr)},
                          {"line", line_json(l.line, Tilt::Plus)}});
-      j["fan"] = {{"mu", g_fan.mu},
+      j["fan"] = {{"mu", g_fan.friction.mu},
                   {"lines", lines},
                   {"apex", fan_plus.apex ? nlohmann::json{fan_plus.apex->x(), fan_plus.apex->y()}
                                          : nlohmann::json(nullptr)}};
@@ -221,7 +221,7 @@ void add_envelope(CLI::App& app) {
     if (!o->svg.empty() || !o->png.empty()) {
       Plot p(fmt::format("(a) {}: fan of lines in k, envelope, guaranteed region", what));
       if (!gr.region.empty()) p.polygon(gr.region.vertices, "guaranteed slide region");
-      const double a = 1 / g_fan.mu;
+      const double a = 1 / g_fan.friction.mu;
       // One distinct colour per fan line (gnuplot's own cycle repeats after 8).
       static const char* fan_colours[] = {"#1b9e77", "#d95f02", "#7570b3", "#e7298a",
                                           "#66a61e", "#e6ab02", "#a6761d", "#666666"};
@@ -247,7 +247,7 @@ void add_envelope(CLI::App& app) {
       // (b) Y⁺ against the force ratio, as t = k/(1+k) ∈ [0, 1], at five X.
       Plot p(fmt::format("(b) {}: M/(r Fz) against the force ratio", what));
       p.set_axis_labels("k / (1 + k)", "M / (r F_z)");
-      const double a = 1 / g_fan.mu;
+      const double a = 1 / g_fan.friction.mu;
       for (double frac : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
         const double X = frac * a;
         std::vector<Eigen::Vector2d> pts;

@@ -58,7 +58,8 @@ InsertionProblem problem_from(const InsertOptions& o) {
   InsertionProblem p;
   p.depth_max = parse_number(o.depth_max, "--depth-max");
   const ChamferedParts parts = resolve_chamfered_parts(o.geometry, o.chamfer, "insert", p.depth_max);
-  p.g = parts.g;
+  p.parts = parts.g;
+  p.friction = parts.g.friction;
   p.holes = parts.holes;
   p.chamfer = parts.chamfer;
   const auto k = parse_numbers(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
@@ -94,8 +95,8 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
   double lo = 0, hi = 0;
   for (const auto& s : r.steps) {
     const double fz = s.sliding ? s.wrench[1] : 0.0;  // a jam's last step has no Fz
-    lo = std::min({lo, s.wrench[0], fz, s.wrench[2] / p.g.r()});
-    hi = std::max({hi, s.wrench[0], fz, s.wrench[2] / p.g.r()});
+    lo = std::min({lo, s.wrench[0], fz, s.wrench[2] / p.parts.r()});
+    hi = std::max({hi, s.wrench[0], fz, s.wrench[2] / p.parts.r()});
   }
   if (!(hi > lo)) hi = lo + 1;
   const double pad = 0.08 * (hi - lo);
@@ -120,7 +121,7 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
   for (const auto& s : r.steps) {
     if (s.sliding) fz.push_back({s.pose.l, s.wrench[1]});
     fx.push_back({s.pose.l, s.wrench[0]});
-    m.push_back({s.pose.l, s.wrench[2] / p.g.r()});
+    m.push_back({s.pose.l, s.wrench[2] / p.parts.r()});
   }
   plot.curve(fz, "F_z (insertion force)", "lw 2.6 lc rgb '#1f4e9c'");
   plot.curve(fx, "F_x", "lw 2.2 lc rgb '#c0392b'");
@@ -138,7 +139,7 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
 // path: the sibling of the user's --svg/--png (Naming::Derived: never followed).
 void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std::string& path, PlotFormat format) {
   Plot plot("Wrench point path over the states' jamming diagrams");
-  const double xl = 1 / p.g.mu;
+  const double xl = 1 / p.friction.mu;
   std::map<std::string, std::vector<Eigen::Vector2d>> paths;
   std::vector<std::string> order;
   double ymax = 1;

@@ -85,7 +85,7 @@ std::string csv_rows(const DepthResult& d) {
 
 std::string parts_line(const Geometry& g, const Holes& h) {
   return fmt::format(
-      "parts: mu={} r1={} r2={} sp={} | holes R1={} R2={} sh={}  (c1={:.6g}, c2={:.6g})\n", g.mu,
+      "parts: mu={} r1={} r2={} sp={} | holes R1={} R2={} sh={}  (c1={:.6g}, c2={:.6g})\n", g.friction.mu,
       g.r1, g.r2, g.sp, h.R1, h.R2, g.sh, clearance_left(g, h), clearance_right(g, h));
 }
 
@@ -195,7 +195,7 @@ void plot_map(const ModeMap& m, const Geometry& g, const Holes& h, double lo, do
               const std::string& path, PlotFormat format) {
   Plot p(fmt::format("Largest tilt and contact state: r_1 = {}, r_2 = {}, S_p = {}, R_1 = {}, "
                      "R_2 = {}, S_h = {}, μ = {}",
-                     g.r1, g.r2, g.sp, h.R1, h.R2, g.sh, g.mu));
+                     g.r1, g.r2, g.sp, h.R1, h.R2, g.sh, g.friction.mu));
   p.set_axis_labels("depth l", "largest tilt θ (mrad; tilt − below the axis)");
   static const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                                   "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
@@ -278,7 +278,7 @@ void run_sweep(const StatesOptions& o) {
   const auto total = static_cast<std::uint64_t>(o.samples);
   const std::uint64_t every = std::max<std::uint64_t>(1, total / 200);
   std::uint64_t done = 0;
-  sweep_depths(g, h, lo, hi, o.samples, [&](const DepthResult& d) {
+  sweep_depths(g, h, g.friction, lo, hi, o.samples, [&](const DepthResult& d) {
     if (json) json->write(sweep_json_sample(d, done == 0));
     if (csv) csv->write(csv_rows(d));
     runs.add(d);

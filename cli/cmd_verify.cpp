@@ -40,7 +40,7 @@ struct VerifyOptions {
 // geometry of the mode; a fan over k for the three- and four-point modes.
 verify::Figure section_figure(Mode m, const std::string& dir) {
   const Geometry g = default_geometry(m);
-  const double xl = 1 / g.mu;
+  const double xl = 1 / g.friction.mu;
   Plot p(fmt::format("§{} {}: model (solid) vs print (dashed)", mode_section(m), mode_name(m)));
   const std::vector<double> ks = mode_uses_k(m) ? std::vector<double>{0.25, 1, 4} : std::vector<double>{1};
   for (double k : ks) {
@@ -61,7 +61,7 @@ verify::Figure section_figure(Mode m, const std::string& dir) {
   p.render((std::filesystem::path(dir) / file).string(), PlotFormat::Svg, Naming::Derived);
   return {file, fmt::format("§{} {} at the default geometry (mu = {:g}, l = {:g}, Sp = {:g}): the "
                             "model's two tilt lines and the printed line with its mirror",
-                            mode_section(m), mode_name(m), g.mu, g.l, g.sp)};
+                            mode_section(m), mode_name(m), g.friction.mu, g.l, g.sp)};
 }
 
 // The report's own file in the --report folder.

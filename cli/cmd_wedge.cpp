@@ -31,7 +31,7 @@ std::string summary(const WedgeRun& run) {
   std::string s = fmt::format("{}: wedging {}\n", echo(run.name, run.name.size()),
                               run.result.possible ? "possible" : "not possible");
   s += fmt::format("  {}\n", echo(run.result.reason, run.result.reason.size()));  // names the contacts
-  s += fmt::format("  geometry: mu={} l={} r1={} r2={} sp={} sh={}\n", g.mu, g.l, g.r1, g.r2, g.sp,
+  s += fmt::format("  geometry: mu={} l={} r1={} r2={} sp={} sh={}\n", g.friction.mu, g.l, g.r1, g.r2, g.sp,
                    g.sh);
   if (run.result.possible) {
     s += "  witness (normal forces sum to 1; tangential along t = (n_z, -n_x)):\n";

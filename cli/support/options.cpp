@@ -102,7 +102,7 @@ Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
             flag));
       return *v;
     };
-    g.mu = need(o.mu, "--mu");
+    g.friction.mu = need(o.mu, "--mu");
     g.l = need(o.l, "--l");
     g.sp = need(o.sp, "--sp");
     g.sh = need(o.sh, "--sh");
@@ -110,7 +110,7 @@ Geometry resolve_geometry(const GeometryOptions& o, Mode m) {
   } else {
     g = default_geometry(m);
   }
-  if (o.mu) g.mu = *o.mu;
+  if (o.mu) g.friction.mu = *o.mu;
   if (o.l) g.l = *o.l;
   if (o.sp) g.sp = *o.sp;
   if (o.sh) g.sh = *o.sh;
@@ -132,7 +132,7 @@ PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback, std::optional<d
     pegs.file.clear();
     const Geometry from_file = read_geometry_file(o.file, &parts.holes, depth);
     // Flags override the file (resolve_geometry's rule), so start from it.
-    if (!pegs.mu) pegs.mu = from_file.mu;
+    if (!pegs.mu) pegs.mu = from_file.friction.mu;
     if (!pegs.l) pegs.l = from_file.l;
     if (!pegs.sp) pegs.sp = from_file.sp;
     if (!pegs.sh) pegs.sh = from_file.sh;

@@ -41,7 +41,7 @@ ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions
   out.g = parts.g;
   out.holes = parts.holes;
   const Tilt chosen = m.tilt_sign == "+" ? Tilt::Plus : Tilt::Minus;
-  const DepthStates at = states_at_depth(out.g, *out.holes, out.g.l);
+  const DepthStates at = states_at_depth(out.g, *out.holes, out.g.friction, out.g.l);
   const TiltState& st = at.tilts[chosen == Tilt::Plus ? 0 : 1];
   // "at depth 5, tilt +: two-point outer contact (paper §2.3)"; the state's
   // name may be a sentence ("the right peg leaves its hole …").

@@ -55,7 +55,7 @@ Geometry parse_geometry_toml(std::string_view text, const std::string& source_na
     return *v;
   };
   Geometry g;
-  g.mu = need(mu, "mu");
+  g.friction.mu = need(mu, "mu");
   g.l = depth ? *depth : need(l, "l");
   g.sp = need(sp, "sp");
   g.sh = need(sh, "sh");

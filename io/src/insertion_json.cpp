@@ -61,7 +61,7 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                             {"ipopt_solves", r.stats.ipopt_solves},
                             {"reversed_slips", r.stats.reversed_slips}};
   nlohmann::json input = {
-      {"geometry", geometry_json(p.g)},
+      {"geometry", geometry_json(Geometry{p.parts, p.friction, p.depth_max})},
       {"holes", {{"R1", p.holes.R1}, {"R2", p.holes.R2}}},
       {"chamfer", {{"width", p.chamfer.width}, {"angle_deg", p.chamfer.angle * 180 / std::numbers::pi}}},
       {"compliance", {{"kx", p.compliance.kx}, {"ktheta", p.compliance.ktheta}, {"lc", p.compliance.lc}}},

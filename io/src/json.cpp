@@ -11,7 +11,7 @@ nlohmann::json number(double v) {
 }
 
 nlohmann::json geometry_json(const Geometry& g) {
-  return {{"mu", g.mu}, {"l", g.l},   {"r1", g.r1},        {"r2", g.r2},
+  return {{"mu", g.friction.mu}, {"l", g.l},   {"r1", g.r1},        {"r2", g.r2},
           {"sp", g.sp}, {"sh", g.sh}, {"r", g.r()}, {"lambda", g.lambda()}};
 }
 

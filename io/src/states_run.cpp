@@ -12,16 +12,15 @@ namespace dualpeg::io {
 
 StatesResult states_at(const Geometry& g, const Holes& h, double depth, std::optional<double> tilt) {
   StatesResult res;
-  res.g = g;
-  res.g.l = depth;
+  res.g = Geometry{g, g.friction, depth};
   res.h = h;
-  res.at = states_at_depth(res.g, res.h, depth);
+  res.at = states_at_depth(g, h, g.friction, depth);
   for (Tilt t : {Tilt::Plus, Tilt::Minus})
-    res.onsets[t == Tilt::Plus ? 0 : 1] = wedging_onsets(res.g, res.h, t);
+    res.onsets[t == Tilt::Plus ? 0 : 1] = wedging_onsets(g, h, g.friction, t);
   if (tilt) {
     res.tilt = *tilt;
-    res.fit = fit(res.g, res.h, depth, *tilt);
-    if (*tilt != 0) res.forming = forming_state(res.g, res.h, *tilt);
+    res.fit = fit(g, h, depth, *tilt);
+    if (*tilt != 0) res.forming = forming_state(g, h, g.friction, *tilt);
   }
   return res;
 }
@@ -166,7 +165,7 @@ std::string sweep_json_sample(const DepthResult& d, bool first) {
 std::string sweep_json(const Geometry& g, const Holes& h, double lo, double hi, int samples) {
   std::string text = sweep_json_head(g, h, lo, hi);
   bool first = true;
-  sweep_depths(g, h, lo, hi, samples, [&](const DepthResult& d) {
+  sweep_depths(g, h, g.friction, lo, hi, samples, [&](const DepthResult& d) {
     text += sweep_json_sample(d, first);
     first = false;
   });

@@ -44,7 +44,7 @@ WedgeRun wedge_run(const std::string& contacts, const Geometry& geometry) {
   run.g = geometry;
   const auto& s = verify::symbols();
   const Geometry& g = run.g;
-  const GiNaC::exmap values = {{s.mu, g.mu},       {s.l, g.l},
+  const GiNaC::exmap values = {{s.mu, g.friction.mu},       {s.l, g.l},
                                {s.r1, g.r1},       {s.r2, g.r2},
                                {s.r, g.r()},       {s.d, 2 * g.r()},
                                {s.Sp, g.sp},       {s.Sh, g.sh},
@@ -59,7 +59,7 @@ WedgeRun wedge_run(const std::string& contacts, const Geometry& geometry) {
                             {evaluate(c.x, values, contacts, c.name, "x"),
                              evaluate(c.z, values, contacts, c.name, "z")},
                             {nx, 0.0},
-                            g.mu});
+                            g.friction.mu});
     run.has_ties = run.has_ties || c.tied_to >= 0;
   }
   run.result = wedging_test(run.contacts);

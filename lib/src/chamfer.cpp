@@ -11,7 +11,7 @@ namespace dualpeg {
 
 double Chamfer::height() const { return width == 0 ? 0.0 : width / std::tan(angle); }
 
-void validate(const Geometry& g, const Holes& h, const Chamfer& ch) {
+void validate(const Parts& g, const Holes& h, const Chamfer& ch) {
   if (!std::isfinite(ch.width) || ch.width < 0)
     throw InputError(fmt::format("chamfer: width must be a finite number >= 0 (got {})", ch.width));
   if (!std::isfinite(ch.angle) || !(ch.angle > 0) || !(ch.angle < std::numbers::pi / 2))
@@ -40,7 +40,7 @@ static_assert(in_enum_order(kChamferKinds));
 
 std::string_view chamfer_kind_name(ChamferKind k) { return name_of(kChamferKinds, k); }
 
-ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
+ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, const Pose& pose,
                          Site s) {
   const double hc = ch.height();
   if (s.level == Level::Tip) {
@@ -52,7 +52,7 @@ ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, c
   return b.y() < 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
 }
 
-SiteState chamfered_site_state(const Geometry& g, const Holes& h, const Chamfer& ch,
+SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch,
                                const Pose& pose, Site s, ChamferKind kind) {
   const double hc = ch.height();
   switch (kind) {

@@ -343,8 +343,8 @@ std::vector<Scenario> grid_scenarios(const DesignProblem& d) { return scenarios_
 
 InsertionProblem insertion_problem(const DesignProblem& d, const Compliance& c, const Scenario& s) {
   InsertionProblem p;
-  p.g = d.g;
-  p.g.mu = s.mu;
+  p.parts = d.parts;
+  p.friction = {s.mu};
   p.holes = d.holes;
   p.chamfer = d.chamfer;
   p.compliance = c;
@@ -355,8 +355,8 @@ InsertionProblem insertion_problem(const DesignProblem& d, const Compliance& c, 
 }
 
 void validate(const DesignProblem& d) {
-  validate(d.g, d.holes);
-  validate(d.g, d.holes, d.chamfer);
+  validate(d.parts, d.holes);
+  validate(d.parts, d.holes, d.chamfer);
   const auto range = [](const Range& r, const char* what) {
     if (std::isnan(r.lo) || std::isnan(r.hi) || !std::isfinite(r.lo) || !std::isfinite(r.hi))
       throw InputError(fmt::format("{}: the ends must be finite numbers (got {}:{})", what, r.lo, r.hi));
@@ -389,7 +389,7 @@ void validate(const DesignProblem& d) {
 double scenario_margin(const InsertionProblem& p, const InsertionResult& r) {
   if (r.outcome != InsertionOutcome::Inserted)
     return -std::max(1 - r.depth / p.depth_max, 1.0 / p.steps);
-  const double cone = std::atan(p.g.mu);
+  const double cone = std::atan(p.friction.mu);
   double margin = std::numbers::pi / 2 - cone;
   for (const InsertionStep& s : r.steps) {
     if (!s.sliding) continue;

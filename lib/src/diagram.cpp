@@ -101,7 +101,7 @@ Region region_of_lines(std::span<const SlidingLine> lines, double x_limit) {
 
 Region jamming_region(Mode m, const Geometry& g, ForceRatios kq) {
   const SlidingLine lines[] = {mode_line(m, Tilt::Plus, g, kq), mode_line(m, Tilt::Minus, g, kq)};
-  return region_of_lines(lines, 1.0 / g.mu);
+  return region_of_lines(lines, 1.0 / g.friction.mu);
 }
 
 namespace {

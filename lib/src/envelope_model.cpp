@@ -180,7 +180,7 @@ double LineModel::value(double X, const Vec3& p, Vec3& grad, std::array<Vec3, 3>
 
 namespace {
 
-double mu_node_a(const Geometry& g, const ParameterBox& b) { return b.mu ? b.mu->lo : g.mu; }
+double mu_node_a(const Geometry& g, const ParameterBox& b) { return b.mu ? b.mu->lo : g.friction.mu; }
 double mu_node_b(const Geometry& g, const ParameterBox& b) {
   return b.mu && !b.mu->degenerate() ? b.mu->hi : 2 * mu_node_a(g, b);
 }
@@ -202,10 +202,8 @@ ParameterBox checked(Mode m, const Geometry& g, ParameterBox box) {
     validate(*box.mu, "mu range", RangeKind::Friction);
     // Each end must be a friction the geometry can be computed with.
     for (double mu : {box.mu->lo, box.mu->hi}) {
-      Geometry gm = g;
-      gm.mu = mu;
       try {
-        validate(gm);
+        validate(Geometry{g, {mu}, g.l});
       } catch (const InputError& e) {
         throw InputError(fmt::format("mu range end {}: {}", mu, e.what()));
       }
@@ -230,9 +228,7 @@ EnvelopeProblem::EnvelopeProblem(Mode m, const Geometry& g, ParameterBox box)
       LineModel::Vec3 p;
       for (int i = 0; i < 3; ++i) p[i] = (corner >> i) & 1 ? sb[i].hi : sb[i].lo;
       const Parameters par = parameters(p);
-      Geometry gm = g_;
-      gm.mu = par.mu;
-      const int s = mode_line(m, t, gm, {par.k, uses_q() ? par.q : 1.0}).jam_side;
+      const int s = mode_line(m, t, geometry_at(par.mu), {par.k, uses_q() ? par.q : 1.0}).jam_side;
       if (side && *side != s)
         throw SolverError(fmt::format(
             "the jam side of the tilt-{} line changes over the ranges (k = {}, q = {}, mu = {}): "
@@ -245,8 +241,8 @@ EnvelopeProblem::EnvelopeProblem(Mode m, const Geometry& g, ParameterBox box)
 }
 
 bool EnvelopeProblem::uses_q() const { return mode_uses_q(mode_); }
-double EnvelopeProblem::mu_lo() const { return box_.mu ? box_.mu->lo : g_.mu; }
-double EnvelopeProblem::mu_hi() const { return box_.mu ? box_.mu->hi : g_.mu; }
+double EnvelopeProblem::mu_lo() const { return box_.mu ? box_.mu->lo : g_.friction.mu; }
+double EnvelopeProblem::mu_hi() const { return box_.mu ? box_.mu->hi : g_.friction.mu; }
 
 std::array<Range, 3> EnvelopeProblem::share_box() const {
   std::array<Range, 3> b;

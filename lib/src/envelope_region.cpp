@@ -20,9 +20,7 @@ using Vec3 = LineModel::Vec3;
 // The lib's line of a tilt at a configuration given in share coordinates.
 SlidingLine line_at(const EnvelopeProblem& p, Tilt t, const Vec3& share) {
   const Parameters par = p.parameters(share);
-  Geometry g = p.geometry();
-  g.mu = par.mu;
-  return mode_line(p.mode(), t, g, {par.k, p.uses_q() ? par.q : 1.0});
+  return mode_line(p.mode(), t, p.geometry_at(par.mu), {par.k, p.uses_q() ? par.q : 1.0});
 }
 
 // Running extrema of the three objectives at every X.
@@ -261,9 +259,7 @@ struct AreaObjective {
     Vec3 share = base;
     for (int i = 0; i < n; ++i) share[free[i]] = x[i];
     const Parameters par = p->parameters(share);
-    Geometry g = p->geometry();
-    g.mu = par.mu;
-    const double a = jamming_region(p->mode(), g, {par.k, p->uses_q() ? par.q : 1.0}).area;
+    const double a = jamming_region(p->mode(), p->geometry_at(par.mu), {par.k, p->uses_q() ? par.q : 1.0}).area;
     ++evaluations;
     if (a < best) best = a, best_share = share;
     return a;

@@ -96,8 +96,7 @@ EnvelopeStudy envelope_study(const EnvelopeProblem& p, const EnvelopeStudyOption
   st.fan_q = p.uses_q() ? p.box().q->lo : 1.0;
   std::vector<ForceRatios> ratios;
   for (double k : o.fan_k) ratios.push_back({k, st.fan_q});
-  st.fan_geometry = p.geometry();
-  st.fan_geometry.mu = p.mu_lo();
+  st.fan_geometry = p.geometry_at(p.mu_lo());
   st.fan = fan(p.mode(), st.fan_geometry, ratios, Tilt::Plus);
   return st;
 }

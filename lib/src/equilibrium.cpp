@@ -158,7 +158,7 @@ SlidingLine EquilibriumSystem::sliding_line(double r) const {
 SlidingLine mode_line(Mode m, Tilt t, const Geometry& g, ForceRatios kq) {
   validate(g);
   const auto placed = place(mode_contacts(m, t), g);
-  return EquilibriumSystem(placed, g.mu, kq).sliding_line(g.r());
+  return EquilibriumSystem(placed, g.friction.mu, kq).sliding_line(g.r());
 }
 
 }  // namespace dualpeg

@@ -209,7 +209,7 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
     const auto line = state_line(s.state, g);
     if (line) {
       const SlidingLine lines[] = {*line};
-      return region_of_lines(lines, 1.0 / g.mu);
+      return region_of_lines(lines, 1.0 / g.friction.mu);
     }
     if (s.active.size() == 1) return jamming_region(Mode::OnePoint, g);
   } catch (const InputError&) {
@@ -223,7 +223,7 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
 // balance of the two springs is lost to round-off (Kx = 1e20 against
 // Kθ = 1e4 gave a spring force of 1e304).
 void validate_scales(const InsertionProblem& p) {
-  const double r = p.g.r(), ratio = p.compliance.ktheta / (p.compliance.kx * r * r);
+  const double r = p.parts.r(), ratio = p.compliance.ktheta / (p.compliance.kx * r * r);
   const auto refuse = [](std::string_view what, double v, std::string_view bound) {
     refuse_scale("compliance", "the balance", what, v, bound);
   };
@@ -234,7 +234,7 @@ void validate_scales(const InsertionProblem& p) {
 
 // The depth at which the tilted tips are all below sharp mouth edges.
 double sharp_edge_depth(const InsertionProblem& p) {
-  return std::sin(std::abs(p.error.theta0)) * (p.g.sp / 2 + std::max(p.g.r1, p.g.r2));
+  return std::sin(std::abs(p.error.theta0)) * (p.parts.sp / 2 + std::max(p.parts.r1, p.parts.r2));
 }
 
 // A step's record from its solution: pose, active sites with their forces
@@ -252,7 +252,7 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
   st.state = name_state(st.active, st.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double magnitude = 0;
-  const double r = p.g.r();
+  const double r = p.parts.r();
   const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
   const Kinds kinds = m.kinds_at(sr.sol.q);
   for (std::size_t i = 0; i < kSites; ++i) {
@@ -267,7 +267,7 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
     f.t_H = friction_direction(f.n_H);
     if (sr.sliding) {
       f.normal = sr.sol.normal[i];
-      f.tangential = p.g.mu * f.normal;
+      f.tangential = p.friction.mu * f.normal;
       const Eigen::Vector3d w = contact_wrench(sr.sol.q, f.p_H, f.normal * f.n_H + f.tangential * f.t_H);
       sum += scaled(w);
       magnitude += scaled(w).norm();
@@ -300,7 +300,7 @@ void judge_stuck(const InsertionProblem& p, InsertionResult& out) {
   std::vector<FrictionContact> contacts;
   for (const SiteForce& f : st.forces)
     contacts.push_back({std::string(site_name(f.site)), f.p_H - Eigen::Vector2d(st.pose.x0, st.pose.l), f.n_H,
-                        p.g.mu});
+                        p.friction.mu});
   const WedgingResult wr = wedging_test(contacts);
   const bool wedge = wr.possible;
   out.outcome = wedge ? InsertionOutcome::Wedged : InsertionOutcome::Jammed;
@@ -347,9 +347,7 @@ ForceRatios force_ratios(const InsertionStep& s) {
 }
 
 Geometry diagram_geometry(const InsertionProblem& p, double depth) {
-  Geometry g = p.g;
-  g.l = std::max(depth - p.chamfer.height(), 1e-9 * p.g.sp);
-  return g;
+  return Geometry{p.parts, p.friction, std::max(depth - p.chamfer.height(), 1e-9 * p.parts.sp)};
 }
 
 std::string_view step_solver_name(StepSolver s) { return s == StepSolver::Ipopt ? "ipopt" : "active-set"; }
@@ -370,8 +368,9 @@ std::string_view outcome_name(InsertionOutcome o) {
 }
 
 void validate(const InsertionProblem& p) {
-  validate(p.g, p.holes);
-  validate(p.g, p.holes, p.chamfer);
+  validate(p.friction);
+  validate(p.parts, p.holes);
+  validate(p.parts, p.holes, p.chamfer);
   const auto positive = [](double v, const char* field) {
     if (!std::isfinite(v) || !(v > 0))
       throw InputError(fmt::format("{} must be a finite number > 0 (got {})", field, v));
@@ -393,7 +392,7 @@ void validate(const InsertionProblem& p) {
     throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", p.steps));
   // The tips' midpoint lands at x = ε0 + Lc·sin θ0; the offsets that fit
   // untilted are [lo, hi] (states.hpp: fit at θ = 0, independent of depth).
-  const FitInterval f = fit(p.g, p.holes, 1.0, 0.0);
+  const FitInterval f = fit(p.parts, p.holes, 1.0, 0.0);
   const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
   const double clearance = x_land >= 0 ? f.hi : -f.lo;
   if (std::abs(x_land) > clearance + p.chamfer.width)
@@ -441,9 +440,9 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
     // Stuck: the point's limit as the push grows, (0, Lc·sin θ / r) (the
     // axial reaction at S has the moment arm Lc·sin θ about O).
     if (!sr.sliding)
-      st.diagram_point = Eigen::Vector2d(0.0, lc * std::sin(st.pose.theta) / p.g.r());
+      st.diagram_point = Eigen::Vector2d(0.0, lc * std::sin(st.pose.theta) / p.parts.r());
     else if (st.wrench[1] > 0)
-      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.g.r() * st.wrench[1]));
+      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.parts.r() * st.wrench[1]));
     if (st.diagram_point)
       if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
     if (sr.sliding) out.peak_fz = std::max(out.peak_fz, st.wrench[1]);

@@ -32,13 +32,13 @@ class ActiveSetEquations {
       const SiteState st = m_.site(q, sites_[static_cast<std::size_t>(j)],
                                    kinds_[sites_[static_cast<std::size_t>(j)]]);
       const Eigen::Vector2d n = normal_in_hole_frame(m_.pose(q), st);
-      const Eigen::Vector2d f = u[3 + j] * (n + m_.p.g.mu * friction_direction(n));
+      const Eigen::Vector2d f = u[3 + j] * (n + m_.p.friction.mu * friction_direction(n));
       w += contact_wrench(q, st.p_H, f);
       r[3 + j] = st.gap / m_.length_scale;
     }
     r[0] = w[0] / m_.force_scale;
     r[1] = w[1] / m_.force_scale;
-    r[2] = w[2] / (m_.force_scale * m_.p.g.r());
+    r[2] = w[2] / (m_.force_scale * m_.p.parts.r());
     r[3 + k] = (m_.support_point(q).y() - z_s_) / m_.length_scale;
     return r;
   }

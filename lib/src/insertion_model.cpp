@@ -6,23 +6,23 @@
 namespace dualpeg::insertion {
 
 Model::Model(const InsertionProblem& pr) : p(pr) {
-  length_scale = pr.g.sh + pr.holes.R1 + pr.holes.R2;
+  length_scale = pr.parts.sh + pr.holes.R1 + pr.holes.R2;
   const double room = std::max({std::abs(pr.error.eps0), pr.chamfer.width,
-                                clearance_left(pr.g, pr.holes), 1e-3 * length_scale});
+                                clearance_left(pr.parts, pr.holes), 1e-3 * length_scale});
   force_scale = pr.compliance.kx * room +
-                pr.compliance.ktheta * std::max(std::abs(pr.error.theta0), 1e-3) / pr.g.r();
+                pr.compliance.ktheta * std::max(std::abs(pr.error.theta0), 1e-3) / pr.parts.r();
   gap_floor = -2.5e-14 * length_scale;
 }
 
 Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
   Kinds k{};
   for (Site s : kAllSites)
-    k[static_cast<std::size_t>(index(s))] = natural_kind(p.g, p.holes, p.chamfer, pose(q), s);
+    k[static_cast<std::size_t>(index(s))] = natural_kind(p.parts, p.holes, p.chamfer, pose(q), s);
   return k;
 }
 
 SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
-  return chamfered_site_state(p.g, p.holes, p.chamfer, pose(q), kAllSites[i], kind);
+  return chamfered_site_state(p.parts, p.holes, p.chamfer, pose(q), kAllSites[i], kind);
 }
 
 Eigen::Vector3d Model::gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
@@ -65,7 +65,7 @@ Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& 
 }
 
 double relative_balance(const Model& m, const Solution& sol) {
-  const double r = m.p.g.r();
+  const double r = m.p.parts.r();
   const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
   Eigen::Vector3d sum = scaled(m.support_wrench(sol.q, sol.deflection, sol.fz));
   double size = sum.norm();
@@ -74,7 +74,7 @@ double relative_balance(const Model& m, const Solution& sol) {
     const SiteState st = m.site(sol.q, i, sol.kinds[i]);
     const Eigen::Vector2d n = normal_in_hole_frame(m.pose(sol.q), st);
     const Eigen::Vector3d w =
-        scaled(contact_wrench(sol.q, st.p_H, sol.normal[i] * (n + m.p.g.mu * friction_direction(n))));
+        scaled(contact_wrench(sol.q, st.p_H, sol.normal[i] * (n + m.p.friction.mu * friction_direction(n))));
     sum += w;
     size += w.norm();
   }
@@ -87,7 +87,7 @@ FrozenFrictionSet frozen_friction(const Model& m, const Solution& prev) {
     if (!prev.active.contains(kAllSites[i]) || prev.normal[i] <= 0) continue;
     const SiteState st = m.site(prev.q, i, prev.kinds[i]);
     const Eigen::Vector2d n = normal_in_hole_frame(m.pose(prev.q), st);
-    out.item[out.size++] = {st.p_OC, m.p.g.mu * prev.normal[i] * friction_direction(n)};
+    out.item[out.size++] = {st.p_OC, m.p.friction.mu * prev.normal[i] * friction_direction(n)};
   }
   return out;
 }

@@ -20,12 +20,12 @@ struct Symbols {
 };
 Symbols symbols(const Geometry& g) {
   const double r = g.r();
-  return {g.mu, g.l, r, 2 * r, g.sp, g.r1, g.r2, g.l / (2 * r * g.mu)};
+  return {g.friction.mu, g.l, r, 2 * r, g.sp, g.r1, g.r2, g.l / (2 * r * g.friction.mu)};
 }
 
 }  // namespace
 
-PrintedLine eq3(const Geometry& g) { return {.vertical = true, .x = -1 / g.mu}; }
+PrintedLine eq3(const Geometry& g) { return {.vertical = true, .x = -1 / g.friction.mu}; }
 
 PrintedLine eq7(const Geometry& g) {
   const auto s = symbols(g);

@@ -23,7 +23,7 @@ void require_finite(double v, std::string_view field) {
 
 }  // namespace
 
-FitFault fit_fault(const Geometry& g, const Holes& h) {
+FitFault fit_fault(const Parts& g, const Holes& h) {
   if (!(h.R1 > g.r1)) return FitFault::LeftHole;
   if (!(h.R2 > g.r2)) return FitFault::RightHole;
   if (!(g.sh > h.R1 + h.R2)) return FitFault::HolesOverlap;
@@ -33,7 +33,7 @@ FitFault fit_fault(const Geometry& g, const Holes& h) {
   return FitFault::None;
 }
 
-void validate(const Geometry& g, const Holes& h) {
+void validate(const Parts& g, const Holes& h) {
   validate(g);
   require_finite(h.R1, "R1 (left hole radius)");
   require_finite(h.R2, "R2 (right hole radius)");
@@ -115,7 +115,7 @@ Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H) {
 
 namespace {
 // site_state with cos θ and sin θ given (shared by site_state and offset_bounds).
-SiteState site_state(const Geometry& g, const Holes& h, const Pose& pose, Site site, double c,
+SiteState site_state(const Parts& g, const Holes& h, const Pose& pose, Site site, double c,
                      double s) {
   const double xs = side_x(g, site), xw = wall_x(g, h, site), sigma = side_sign(site);
   SiteState st;
@@ -141,11 +141,11 @@ SiteState site_state(const Geometry& g, const Holes& h, const Pose& pose, Site s
 }
 }  // namespace
 
-SiteState site_state(const Geometry& g, const Holes& h, const Pose& pose, Site site) {
+SiteState site_state(const Parts& g, const Holes& h, const Pose& pose, Site site) {
   return site_state(g, h, pose, site, std::cos(pose.theta), std::sin(pose.theta));
 }
 
-std::array<OffsetBound, 8> offset_bounds(const Geometry& g, const Holes& h, double l,
+std::array<OffsetBound, 8> offset_bounds(const Parts& g, const Holes& h, double l,
                                          double theta) {
   // site_state's gaps solved for x0 (gap = 0), written out so that one cos/sin
   // serves all eight (tests/states checks them against site_state):
@@ -163,7 +163,7 @@ std::array<OffsetBound, 8> offset_bounds(const Geometry& g, const Holes& h, doub
   return out;
 }
 
-std::array<double, 8> gaps(const Geometry& g, const Holes& h, const Pose& pose) {
+std::array<double, 8> gaps(const Parts& g, const Holes& h, const Pose& pose) {
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   std::array<double, 8> out{};
   for (Site site : kAllSites)
@@ -171,7 +171,7 @@ std::array<double, 8> gaps(const Geometry& g, const Holes& h, const Pose& pose) 
   return out;
 }
 
-double tilt_limit_in_hole(const Geometry& g, double l, Tilt tilt) {
+double tilt_limit_in_hole(const Parts& g, double l, Tilt tilt) {
   // A tip corner at x_P rises to z_H = l − sin θ·x_P; the outer corner of the
   // peg on the rising side (x_P = +(Sp/2 + r2) for θ > 0) reaches z = 0 first.
   const double reach = g.sp / 2 + (tilt == Tilt::Plus ? g.r2 : g.r1);
@@ -179,6 +179,6 @@ double tilt_limit_in_hole(const Geometry& g, double l, Tilt tilt) {
   return ratio >= 1 ? std::numbers::pi / 2 : std::asin(ratio);
 }
 
-double touch_tolerance(const Geometry& g, const Holes& h) { return 1e-9 * (g.sh + h.R1 + h.R2); }
+double touch_tolerance(const Parts& g, const Holes& h) { return 1e-9 * (g.sh + h.R1 + h.R2); }
 
 }  // namespace dualpeg

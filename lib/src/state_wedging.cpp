@@ -8,18 +8,18 @@
 
 namespace dualpeg {
 
-std::vector<FrictionContact> site_contacts(const Geometry& g, const Holes& h, const Pose& pose,
+std::vector<FrictionContact> site_contacts(const Parts& g, const Holes& h, Friction f, const Pose& pose,
                                            SiteSet sites) {
   std::vector<FrictionContact> out;
   for (Site s : kAllSites)
     if (sites.contains(s)) {
       const SiteState st = site_state(g, h, pose, s);
-      out.push_back({std::string(site_name(s)), st.p_OC, st.n, g.mu});
+      out.push_back({std::string(site_name(s)), st.p_OC, st.n, f.mu});
     }
   return out;
 }
 
-StateWedging state_wedging(const Geometry& g, const Holes& h, const Pose& pose, SiteSet sites,
+StateWedging state_wedging(const Parts& g, const Holes& h, Friction f, const Pose& pose, SiteSet sites,
                            bool witness) {
   StateWedging w;
   if (sites.size() < 2) {
@@ -34,29 +34,29 @@ StateWedging state_wedging(const Geometry& g, const Holes& h, const Pose& pose, 
     for (Site s : kAllSites)
       if (sites.contains(s)) {
         const SiteState st = site_state(g, h, pose, s);
-        pair[k].p = st.p_OC, pair[k].n = st.n, pair[k].mu = g.mu;
+        pair[k].p = st.p_OC, pair[k].n = st.n, pair[k].mu = f.mu;
         ++k;
       }
     w.result.possible = two_contact_wedging(pair[0], pair[1]);
     return w;
   }
-  w.contacts = site_contacts(g, h, pose, sites);
+  w.contacts = site_contacts(g, h, f, pose, sites);
   w.result = wedging_test(w.contacts);
   return w;
 }
 
-FormingState forming_state(const Geometry& g, const Holes& h, double theta) {
-  FormingState f;
-  f.depth = forming_depth(g, h, theta);
+FormingState forming_state(const Parts& g, const Holes& h, Friction f, double theta) {
+  FormingState fs;
+  fs.depth = forming_depth(g, h, theta);
   const Tilt tilt = theta >= 0 ? Tilt::Plus : Tilt::Minus;
-  if (!f.depth.exists) {
-    f.state = name_state({}, tilt);
-    f.wedging.result.reason = f.depth.reason;
-    return f;
+  if (!fs.depth.exists) {
+    fs.state = name_state({}, tilt);
+    fs.wedging.result.reason = fs.depth.reason;
+    return fs;
   }
-  f.state = name_state(f.depth.active, tilt);
-  f.wedging = state_wedging(g, h, {f.depth.x0, f.depth.l, theta}, f.depth.active);
-  return f;
+  fs.state = name_state(fs.depth.active, tilt);
+  fs.wedging = state_wedging(g, h, f, {fs.depth.x0, fs.depth.l, theta}, fs.depth.active);
+  return fs;
 }
 
 namespace {
@@ -80,7 +80,7 @@ struct PairClosure {
   bool closes = false;
   double l = 0, x0 = 0;
 };
-PairClosure close_pair(const Geometry& g, const Holes& h, const Pair& p, double theta) {
+PairClosure close_pair(const Parts& g, const Holes& h, const Pair& p, double theta) {
   const auto b = offset_bounds(g, h, 0.0, theta);
   const auto& ba = b[static_cast<std::size_t>(index(p.a))];
   const auto& bb = b[static_cast<std::size_t>(index(p.b))];
@@ -100,7 +100,7 @@ PairClosure close_pair(const Geometry& g, const Holes& h, const Pair& p, double 
 
 }  // namespace
 
-std::vector<TwoPointOnset> wedging_onsets(const Geometry& g, const Holes& h, Tilt tilt) {
+std::vector<TwoPointOnset> wedging_onsets(const Parts& g, const Holes& h, Friction f, Tilt tilt) {
   validate(g, h);
   const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
   std::vector<TwoPointOnset> out;
@@ -118,7 +118,7 @@ std::vector<TwoPointOnset> wedging_onsets(const Geometry& g, const Holes& h, Til
     o.room = std::abs(ba.x0_bound - bb.x0_bound);
     o.spread = std::abs(site_state(g, h, {0, 1, 0}, p.a).p_OC.x() -
                         site_state(g, h, {0, 1, 0}, p.b).p_OC.x());
-    o.theta_small_angle = sign * o.room / (g.mu * o.spread);
+    o.theta_small_angle = sign * o.room / (f.mu * o.spread);
     // Exact: wedges(θ) is false at small |θ| (the pair closes deep, l > μ·Δx)
     // and true once the closing depth is shallow enough; bisect on |θ|.
     const auto wedges = [&](double a, PairClosure* at) {
@@ -126,7 +126,7 @@ std::vector<TwoPointOnset> wedging_onsets(const Geometry& g, const Holes& h, Til
       if (at) *at = c;
       if (!c.closes) return false;
       if (a >= tilt_limit_in_hole(g, c.l, tilt)) return false;  // a peg has left its hole
-      const auto cs = site_contacts(g, h, {c.x0, c.l, sign * a}, o.pair);
+      const auto cs = site_contacts(g, h, f, {c.x0, c.l, sign * a}, o.pair);
       return two_contact_wedging(cs[0], cs[1]);
     };
     // Scan up from well below the small-angle value in steps of 2% (the
@@ -153,36 +153,35 @@ std::vector<TwoPointOnset> wedging_onsets(const Geometry& g, const Holes& h, Til
   return out;
 }
 
-DepthStates states_at_depth(const Geometry& g_in, const Holes& h, double l, bool witness) {
-  Geometry g = g_in;
-  g.l = l;
+DepthStates states_at_depth(const Parts& g, const Holes& h, Friction f, double l, bool witness) {
+  const Geometry at{g, f, l};  // the paper's case at this depth, for the states' lines
   DepthStates d;
   d.depth = l;
   for (Tilt t : {Tilt::Plus, Tilt::Minus}) {
     TiltState& r = d.tilts[t == Tilt::Plus ? 0 : 1];
     r.largest = largest_tilt(g, h, l, t);
     r.state = name_state(r.largest.active, t, r.largest.limit);
-    r.line = state_line(r.state, g);
+    r.line = state_line(r.state, at);
     r.wedging =
-        state_wedging(g, h, {r.largest.x0, l, r.largest.theta}, r.largest.active, witness);
+        state_wedging(g, h, f, {r.largest.x0, l, r.largest.theta}, r.largest.active, witness);
   }
   return d;
 }
 
-void sweep_depths(const Geometry& g, const Holes& h, double lo, double hi, int samples,
+void sweep_depths(const Parts& g, const Holes& h, Friction f, double lo, double hi, int samples,
                   const std::function<void(const DepthStates&)>& each) {
   if (!(samples >= 2)) throw InputError(fmt::format("samples must be >= 2 (got {})", samples));
   for (int i = 0; i < samples; ++i) {
     poll_cancel();
-    each(states_at_depth(g, h, lo + (hi - lo) * i / (samples - 1), false));
+    each(states_at_depth(g, h, f, lo + (hi - lo) * i / (samples - 1), false));
   }
 }
 
-std::vector<DepthStates> sweep_depths(const Geometry& g, const Holes& h, double lo, double hi,
+std::vector<DepthStates> sweep_depths(const Parts& g, const Holes& h, Friction f, double lo, double hi,
                                       int samples) {
   std::vector<DepthStates> out;
   if (samples >= 2) out.reserve(static_cast<std::size_t>(samples));
-  sweep_depths(g, h, lo, hi, samples, [&](const DepthStates& d) { out.push_back(d); });
+  sweep_depths(g, h, f, lo, hi, samples, [&](const DepthStates& d) { out.push_back(d); });
   return out;
 }
 

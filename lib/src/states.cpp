@@ -67,7 +67,7 @@ SiteSet touching_at(const std::array<OffsetBound, 8>& b, double x0, double tol) 
 struct Jet {
   double value = 0, slope = 0, curvature = 0, third = 0;
 };
-std::array<Jet, 8> bound_jets(const Geometry& g, const Holes& h, double l, double sign, double a,
+std::array<Jet, 8> bound_jets(const Parts& g, const Holes& h, double l, double sign, double a,
                               double a_end) {
   const double c = std::cos(a), s = std::sin(a);
   const double ce = std::cos(a_end), se = std::sin(a_end);
@@ -112,7 +112,7 @@ std::string mode_words(Mode m) {
 
 }  // namespace
 
-FitInterval fit(const Geometry& g, const Holes& h, double l, double theta) {
+FitInterval fit(const Parts& g, const Holes& h, double l, double theta) {
   require_depth(l);
   require_tilt(theta);
   const auto b = offset_bounds(g, h, l, theta);
@@ -148,7 +148,7 @@ static_assert(in_enum_order(kTiltLimits));
 
 std::string_view tilt_limit_name(TiltLimit l) { return name_of(kTiltLimits, l); }
 
-LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt) {
+LargestTilt largest_tilt(const Parts& g, const Holes& h, double l, Tilt tilt) {
   validate(g, h);
   require_depth(l);
   const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
@@ -209,7 +209,7 @@ LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt)
   return out;
 }
 
-FormingDepth forming_depth(const Geometry& g, const Holes& h, double theta) {
+FormingDepth forming_depth(const Parts& g, const Holes& h, double theta) {
   validate(g, h);
   require_tilt(theta);
   FormingDepth out;
@@ -281,7 +281,7 @@ std::optional<Mode> paper_mode(SiteSet active, Tilt t) {
   return std::nullopt;
 }
 
-SiteSet touching_sites(const Geometry& g, const Holes& h, const Pose& pose) {
+SiteSet touching_sites(const Parts& g, const Holes& h, const Pose& pose) {
   const auto b = offset_bounds(g, h, pose.l, pose.theta);
   return touching_at(b, pose.x0, touch_tolerance(g, h));
 }
@@ -328,7 +328,7 @@ std::optional<SlidingLine> state_line(const State& st, const Geometry& g, ForceR
     if (st.active.contains(s)) cs.push_back({cs.empty() ? "f1" : "f2", s.peg, s.side, s.level});
   try {
     const auto placed = place(cs, g);
-    return EquilibriumSystem(placed, g.mu, kq).sliding_line(g.r());
+    return EquilibriumSystem(placed, g.friction.mu, kq).sliding_line(g.r());
   } catch (const InputError&) {
     return std::nullopt;  // two contacts that put no constraint on M
   }

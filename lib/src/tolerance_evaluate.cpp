@@ -31,13 +31,13 @@ Geometry sample_geometry(const SampleInputs& in) {
   g.sh = in[Input::Sh];
   g.r1 = in[Input::R1Peg];
   g.r2 = in[Input::R2Peg];
-  g.mu = in[Input::Mu];
+  g.friction.mu = in[Input::Mu];
   g.l = in[Input::Depth];
   return g;
 }
 Holes sample_holes(const SampleInputs& in) { return {in[Input::R1Hole], in[Input::R2Hole]}; }
 
-bool sites_can_wedge(const Geometry& g, const Holes& h, const Pose& pose, SiteSet active) {
+bool sites_can_wedge(const Parts& g, const Holes& h, Friction f, const Pose& pose, SiteSet active) {
   // The exact contacts at the pose (names left empty: no allocation on the hot path).
   std::array<FrictionContact, 8> cs;
   std::size_t n = 0;
@@ -46,7 +46,7 @@ bool sites_can_wedge(const Geometry& g, const Holes& h, const Pose& pose, SiteSe
       const SiteState at = site_state(g, h, pose, s);
       cs[n].p = at.p_OC;
       cs[n].n = at.n;
-      cs[n].mu = g.mu;
+      cs[n].mu = f.mu;
       ++n;
     }
   if (n < 2) return false;  // one contact cannot balance itself
@@ -60,7 +60,7 @@ namespace {
 // of its sliding line (jam side) or beyond the one-point limits |X| = 1/μ
 // (docs/design.md, Whitney's reading). The paper's small-angle model at depth l.
 bool wrench_jams(const Geometry& g, SiteSet active, Tilt tilt, double X, double Y) {
-  if (std::abs(X) > 1 / g.mu) return true;
+  if (std::abs(X) > 1 / g.friction.mu) return true;
   State st;
   st.active = active;
   st.tilt = tilt;
@@ -99,14 +99,12 @@ void two_point_outcome(const Study& st, const SampleInputs& in, const Geometry& 
   out.two_point = true;
   out.depth = fd.l;
   out.active = fd.active;
-  out.can_wedge = sites_can_wedge(g, h, Pose{fd.x0, fd.l, theta}, fd.active);
+  out.can_wedge = sites_can_wedge(g, h, g.friction, Pose{fd.x0, fd.l, theta}, fd.active);
   if (out.can_wedge) {
     out.outcome = Outcome::Wedges;
     out.wedging_free_depth = fd.l;
   } else if (st.has_wrench) {
-    Geometry at = g;
-    at.l = fd.l;
-    out.outcome = wrench_jams(at, fd.active, theta > 0 ? Tilt::Plus : Tilt::Minus,
+    out.outcome = wrench_jams(Geometry{g, g.friction, fd.l}, fd.active, theta > 0 ? Tilt::Plus : Tilt::Minus,
                               in[Input::WrenchX], in[Input::WrenchY])
                       ? Outcome::Jams
                       : Outcome::TwoPoint;

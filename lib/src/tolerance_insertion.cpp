@@ -9,12 +9,11 @@ namespace dualpeg {
 InsertionProblem sample_insertion_problem(const Study& st, const SampleInputs& in) {
   const StudyCompliance& c = st.compliance.value();
   InsertionProblem p;
-  p.g.sp = in[Input::Sp];
-  p.g.sh = in[Input::Sh];
-  p.g.r1 = in[Input::R1Peg];
-  p.g.r2 = in[Input::R2Peg];
-  p.g.mu = in[Input::Mu];
-  p.g.l = in[Input::Depth];  // not used by the insertion (its depth is the run's)
+  p.parts.sp = in[Input::Sp];
+  p.parts.sh = in[Input::Sh];
+  p.parts.r1 = in[Input::R1Peg];
+  p.parts.r2 = in[Input::R2Peg];
+  p.friction = {in[Input::Mu]};
   p.holes = {in[Input::R1Hole], in[Input::R2Hole]};
   p.chamfer = {c.chamfer_width, c.chamfer_angle};
   p.compliance = {c.kx, c.ktheta, c.lc};

@@ -316,7 +316,7 @@ std::vector<FrictionContact> mode_friction_contacts(Mode m, Tilt t, const Geomet
   std::vector<FrictionContact> out;
   for (const Contact& c : mode_contacts(m, t)) {
     const PlacedContact pc = place(c, g);
-    out.push_back({site_name(c), pc.p_OC, Eigen::Vector2d(pc.n_x, 0.0), g.mu});
+    out.push_back({site_name(c), pc.p_OC, Eigen::Vector2d(pc.n_x, 0.0), g.friction.mu});
   }
   return out;
 }

@@ -153,7 +153,7 @@ Geometry make_geometry(double mu, double l, double sp, double sh, std::optional<
                        std::optional<double> r1, std::optional<double> r2) {
   if (d && (r1 || r2)) throw InputError("give either d or r1 and r2, not both");
   if (!d && !(r1 && r2)) throw InputError("missing d: give d (or both r1 and r2)");
-  Geometry g{mu, l, d ? *d / 2 : *r1, d ? *d / 2 : *r2, sp, sh};
+  Geometry g({.r1 = d ? *d / 2 : *r1, .r2 = d ? *d / 2 : *r2, .sp = sp, .sh = sh}, {mu}, l);
   validate(g);
   return g;
 }
@@ -390,8 +390,8 @@ std::string states_json(const std::optional<Geometry>& geometry, std::optional<d
   if (depth && depth_range) throw InputError("give either depth or depth_range, not both");
   if (!depth && !depth_range) throw InputError("give depth or depth_range=(A, B)");
   if (tilt && !depth) throw InputError("tilt needs depth (not depth_range)");
-  Geometry g = geometry ? *geometry : default_geometry(Mode::TwoPointOuter);
-  g.l = depth ? *depth : depth_range->first;  // the depth stands in for l, as in the CLI
+  const Geometry given = geometry ? *geometry : default_geometry(Mode::TwoPointOuter);
+  const Geometry g{given, given.friction, depth ? *depth : depth_range->first};  // the depth stands in for l, as in the CLI
   if (depth && !(*depth > 0)) throw InputError(fmt::format("depth must be > 0 (got {})", *depth));
   if (depth_range) {
     const auto [lo, hi] = *depth_range;
@@ -419,8 +419,10 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
                         const py::int_& steps_arg) {
   const long steps = count_of<long>(steps_arg, "steps");
   InsertionProblem p;
-  p.g = geometry ? *geometry : default_geometry(Mode::TwoPointInner);
-  p.holes = holes_of(p.g, D, R1, R2, "insert");
+  const Geometry g = geometry ? *geometry : default_geometry(Mode::TwoPointInner);
+  p.parts = g;
+  p.friction = g.friction;
+  p.holes = holes_of(g, D, R1, R2, "insert");
   p.chamfer.width = chamfer;
   if (!(chamfer_angle_deg > 0 && chamfer_angle_deg < 90))
     throw InputError(fmt::format("chamfer_angle must be between 0 and 90 degrees (got {})",
@@ -429,7 +431,6 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
   p.compliance = {compliance[0], compliance[1], compliance[2]};
   p.error = {error[0], error[1]};
   p.depth_max = depth_max;
-  if (depth_max > 0) p.g.l = depth_max;  // as the CLI: the end depth stands in for l
   if (steps < 1 || steps > 1000000)
     throw InputError(fmt::format("steps must be a whole number between 1 and 1000000 (got {})", steps));
   p.steps = static_cast<int>(steps);
@@ -667,7 +668,7 @@ Examples
 >>> dualpeg.Geometry.from_file("geometries/inner.toml")
 Geometry(mu=0.2, l=5, r1=5, r2=5, sp=30, sh=30.02)
 )doc")
-      .def_readonly("mu", &Geometry::mu)
+      .def_property_readonly("mu", [](const Geometry& g) { return g.friction.mu; })
       .def_readonly("l", &Geometry::l)
       .def_readonly("r1", &Geometry::r1)
       .def_readonly("r2", &Geometry::r2)
@@ -676,7 +677,7 @@ Geometry(mu=0.2, l=5, r1=5, r2=5, sp=30, sh=30.02)
       .def_property_readonly("r", &Geometry::r, "(r1 + r2)/2, the moment normaliser")
       .def_property_readonly("lambda_", &Geometry::lambda, "l/(2 r mu)")
       .def("__repr__", [](const Geometry& g) {
-        return fmt::format("Geometry(mu={:g}, l={:g}, r1={:g}, r2={:g}, sp={:g}, sh={:g})", g.mu, g.l,
+        return fmt::format("Geometry(mu={:g}, l={:g}, r1={:g}, r2={:g}, sp={:g}, sh={:g})", g.friction.mu, g.l,
                            g.r1, g.r2, g.sp, g.sh);
       });
 

@@ -15,7 +15,9 @@ namespace dualpeg::test {
 
 inline InsertionProblem worked_insertion() {
   InsertionProblem p;
-  p.g = default_geometry(Mode::TwoPointInner);
+  const Geometry g = default_geometry(Mode::TwoPointInner);
+  p.parts = g;
+  p.friction = g.friction;
   p.holes = {5.025, 5.025};
   p.chamfer = {0.5, std::numbers::pi / 4};
   p.compliance = {10, 1e4, 50};
@@ -29,7 +31,7 @@ inline InsertionProblem worked_insertion() {
 // the tips, a 2 x 2 error box of ±0.3 mm and ±2 mrad, μ = 0.2, 30 steps to depth 6.
 inline DesignProblem small_design() {
   DesignProblem d;
-  d.g = default_geometry(Mode::TwoPointInner);
+  d.parts = default_geometry(Mode::TwoPointInner);
   d.holes = {5.025, 5.025};
   d.chamfer = {0.5, std::numbers::pi / 4};
   d.errors = {{-0.3, 0.3}, {-0.002, 0.002}};

@@ -60,13 +60,13 @@ inline double y_at(const std::vector<C>& cs, const dualpeg::Geometry& g, double 
   for (const auto& c : cs) a[c.group] += c.n * c.weight, b[c.group] += c.weight;
   // a0 g0 + a1 g1 = −X ;  μ (b0 g0 + b1 g1) = 1
   const double det = a[0] * b[1] - a[1] * b[0];
-  const double g0 = (-X * b[1] - a[1] / g.mu) / det;
-  const double g1 = (a[0] / g.mu + X * b[0]) / det;
+  const double g0 = (-X * b[1] - a[1] / g.friction.mu) / det;
+  const double g1 = (a[0] / g.friction.mu + X * b[0]) / det;
   const double gs[2] = {g0, g1};
   double moment_of_contacts = 0;
   for (const auto& c : cs) {
     const double f = c.weight * gs[c.group];
-    moment_of_contacts += c.z * (c.n * f) - c.x * (-g.mu * f);
+    moment_of_contacts += c.z * (c.n * f) - c.x * (-g.friction.mu * f);
   }
   return -moment_of_contacts / g.r();
 }
@@ -75,7 +75,7 @@ inline double y_at(const std::vector<C>& cs, const dualpeg::Geometry& g, double 
 // difference over the whole range keeps rounding small even for tiny μ).
 inline Line line(dualpeg::Mode m, const dualpeg::Geometry& g, double k, double q) {
   const auto cs = contacts(m, g, k, q);
-  const double xl = 1 / g.mu, y_left = y_at(cs, g, -xl), y_right = y_at(cs, g, xl);
+  const double xl = 1 / g.friction.mu, y_left = y_at(cs, g, -xl), y_right = y_at(cs, g, xl);
   return {(y_right - y_left) / (2 * xl), 0.5 * (y_left + y_right)};
 }
 

@@ -34,7 +34,7 @@ TEST_CASE("the equilibrium system and its line make no heap allocation") {
   double sink = 0;
   const long before = allocations.load();
   for (int i = 0; i < 1000; ++i) {
-    const EquilibriumSystem sys(placed, g.mu, {0.1 * i, 2});
+    const EquilibriumSystem sys(placed, g.friction.mu, {0.1 * i, 2});
     const SlidingLine line = sys.sliding_line(g.r());
     sink += line.slope + sys.normal_forces({1, 10, 3}).f(0);
   }

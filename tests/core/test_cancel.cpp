@@ -74,5 +74,5 @@ TEST_CASE("the long loops of lib stop at a cancellation", "[cancel]") {
   }
 
   const Geometry g = default_geometry(Mode::TwoPointOuter);
-  CHECK_THROWS_AS(sweep_depths(g, {5.02, 5.02}, 1, 20, 10), Cancelled);
+  CHECK_THROWS_AS(sweep_depths(g, {5.02, 5.02}, g.friction, 1, 20, 10), Cancelled);
 }

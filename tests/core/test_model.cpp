@@ -25,7 +25,7 @@ struct Sampler {
   double uniform(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(rng); }
   Geometry geometry(bool equal_pegs) {
     Geometry g;
-    g.mu = uniform(0.01, 1.5);
+    g.friction.mu = uniform(0.01, 1.5);
     g.l = uniform(0.01, 50);
     g.r1 = uniform(0.5, 20);
     g.r2 = equal_pegs ? g.r1 : uniform(0.5, 20);
@@ -55,17 +55,17 @@ TEST_CASE("every mode's line matches the hand derivation on random geometries") 
       const double k = s.ratio(), q = s.ratio();
       const SlidingLine model = mode_line(m, Tilt::Plus, g, {k, q});
       const hand::Line expected = hand::line(m, g, k, q);
-      INFO("mu=" << g.mu << " l=" << g.l << " r1=" << g.r1 << " r2=" << g.r2 << " sp=" << g.sp
+      INFO("mu=" << g.friction.mu << " l=" << g.l << " r1=" << g.r1 << " r2=" << g.r2 << " sp=" << g.sp
                  << " k=" << k << " q=" << q);
       REQUIRE_FALSE(model.vertical);
       // Scale for the relative test: the size of the terms that make up Y.
-      const double scale = std::abs(expected.intercept) + std::abs(expected.slope / g.mu) + 1;
-      REQUIRE(std::abs(model.slope - expected.slope) <= 1e-12 * scale * g.mu);
+      const double scale = std::abs(expected.intercept) + std::abs(expected.slope / g.friction.mu) + 1;
+      REQUIRE(std::abs(model.slope - expected.slope) <= 1e-12 * scale * g.friction.mu);
       REQUIRE(std::abs(model.intercept - expected.intercept) <= 1e-12 * scale);
       // The valid range is |X| <= 1/μ: there both group forces stay >= 0
       // (f ∝ Fz ± μFx for every mode, §2.2–2.6).
-      REQUIRE(close(model.x_min, -1 / g.mu));
-      REQUIRE(close(model.x_max, 1 / g.mu));
+      REQUIRE(close(model.x_min, -1 / g.friction.mu));
+      REQUIRE(close(model.x_max, 1 / g.friction.mu));
     }
   }
 }
@@ -78,8 +78,8 @@ TEST_CASE("one-point contact gives the vertical boundary X = -1/mu and its mirro
     const SlidingLine plus = mode_line(Mode::OnePoint, Tilt::Plus, g);
     const SlidingLine minus = mode_line(Mode::OnePoint, Tilt::Minus, g);
     REQUIRE(plus.vertical);
-    REQUIRE(close(plus.x, -1 / g.mu));
-    REQUIRE(close(minus.x, 1 / g.mu));
+    REQUIRE(close(plus.x, -1 / g.friction.mu));
+    REQUIRE(close(minus.x, 1 / g.friction.mu));
     // Friction below its limit holds a wrench further out: X < -1/mu jams.
     REQUIRE(plus.jam_side == -1);
     REQUIRE(minus.jam_side == +1);
@@ -155,7 +155,7 @@ TEST_CASE("the single-peg limit is Whitney's parallelogram") {
 TEST_CASE("normal forces balance a wrench on the line and are >= 0 inside the valid range") {
   const Geometry g = default_geometry(Mode::ThreePointOuter);
   const auto placed = place(mode_contacts(Mode::ThreePointOuter, Tilt::Plus), g);
-  const EquilibriumSystem sys(placed, g.mu, {2.0, 1.0});
+  const EquilibriumSystem sys(placed, g.friction.mu, {2.0, 1.0});
   const SlidingLine line = sys.sliding_line(g.r());
   const double fz = 100;
   // By hand (§2.4): f1 = (Fz - mu Fx)/(2 mu), f2 = (Fz + mu Fx)/(2 mu (1 + k)), f3 = k f2.
@@ -163,9 +163,9 @@ TEST_CASE("normal forces balance a wrench on the line and are >= 0 inside the va
   const auto f = sys.normal_forces({fx, fz, line.at(X) * g.r() * fz});
   REQUIRE(f.residual < 1e-12);
   REQUIRE(f.all_nonnegative);
-  REQUIRE(f.f(0) == Approx((fz - g.mu * fx) / (2 * g.mu)).epsilon(1e-12));
-  REQUIRE(f.f(1) == Approx((fz + g.mu * fx) / (2 * g.mu * 3)).epsilon(1e-12));
-  REQUIRE(f.f(2) == Approx(2 * (fz + g.mu * fx) / (2 * g.mu * 3)).epsilon(1e-12));
+  REQUIRE(f.f(0) == Approx((fz - g.friction.mu * fx) / (2 * g.friction.mu)).epsilon(1e-12));
+  REQUIRE(f.f(1) == Approx((fz + g.friction.mu * fx) / (2 * g.friction.mu * 3)).epsilon(1e-12));
+  REQUIRE(f.f(2) == Approx(2 * (fz + g.friction.mu * fx) / (2 * g.friction.mu * 3)).epsilon(1e-12));
   // Beyond X = 1/mu, f1 would have to pull.
   const auto beyond = sys.normal_forces({6.0 * fz, fz, line.at(6.0) * g.r() * fz});
   REQUIRE_FALSE(beyond.all_nonnegative);
@@ -194,7 +194,7 @@ TEST_CASE("area shrinks as k grows (the bands stay parallel: area = 4c/mu)") {
   for (double k : {0.0, 0.5, 1.0, 2.0, 10.0, kInf}) {
     const Region region = jamming_region(Mode::ThreePointOuter, g, {k, 1});
     const hand::Line h = hand::line(Mode::ThreePointOuter, g, k, 1);
-    REQUIRE(region.area == Approx(4 * h.intercept / g.mu).epsilon(1e-12));
+    REQUIRE(region.area == Approx(4 * h.intercept / g.friction.mu).epsilon(1e-12));
     REQUIRE(region.area < previous);
     previous = region.area;
   }
@@ -203,7 +203,7 @@ TEST_CASE("area shrinks as k grows (the bands stay parallel: area = 4c/mu)") {
 TEST_CASE("an empty region when the four-point intercept goes negative") {
   // k = q = inf: intercept = lambda - Sp/(2r) (hand: both (1-k)/(1+k) -> -1,
   // the r1, r2 terms cancel). Shallow insertion makes it negative.
-  Geometry g{.mu = 0.2, .l = 1, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30};
+  Geometry g{{.r1 = 5, .r2 = 5, .sp = 30, .sh = 30}, {0.2}, 1};
   const hand::Line h = hand::line(Mode::FourPoint, g, kInf, kInf);
   REQUIRE(h.intercept == Approx(g.lambda() - g.sp / (2 * g.r())));
   REQUIRE(h.intercept < 0);

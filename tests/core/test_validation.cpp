@@ -9,7 +9,7 @@ using namespace dualpeg;
 using Catch::Matchers::Contains;
 
 namespace {
-Geometry valid() { return {.mu = 0.2, .l = 5, .r1 = 5, .r2 = 5, .sp = 30, .sh = 30.02}; }
+Geometry valid() { return {{.r1 = 5, .r2 = 5, .sp = 30, .sh = 30.02}, {0.2}, 5}; }
 }  // namespace
 
 TEST_CASE("geometry fields are checked one by one") {
@@ -19,9 +19,9 @@ TEST_CASE("geometry fields are checked one by one") {
     const char* says;
   };
   const Bad cases[] = {
-      {[](Geometry& g) { g.mu = 0; }, "mu (friction coefficient) must be > 0"},
-      {[](Geometry& g) { g.mu = -0.1; }, "mu (friction coefficient) must be > 0"},
-      {[](Geometry& g) { g.mu = NAN; }, "mu must be a finite number"},
+      {[](Geometry& g) { g.friction.mu = 0; }, "mu (friction coefficient) must be > 0"},
+      {[](Geometry& g) { g.friction.mu = -0.1; }, "mu (friction coefficient) must be > 0"},
+      {[](Geometry& g) { g.friction.mu = NAN; }, "mu must be a finite number"},
       {[](Geometry& g) { g.l = 0; }, "l (insertion depth) must be > 0"},
       {[](Geometry& g) { g.l = INFINITY; }, "l must be a finite number"},
       {[](Geometry& g) { g.r1 = -1; }, "r1 (left peg radius) must be > 0"},
@@ -78,9 +78,9 @@ TEST_CASE("contact sets that give no line are refused") {
 
 TEST_CASE("scales too far apart to compute with are refused, not turned into NaN") {
   Geometry g = valid();
-  g.mu = 1e-310;  // l/(2 r mu) overflows
+  g.friction.mu = 1e-310;  // l/(2 r mu) overflows
   REQUIRE_THROWS_WITH(validate(g), Contains("too far apart"));
   g = valid();
-  g.l = 1e-320, g.mu = 1e300;  // lambda underflows to 0
+  g.l = 1e-320, g.friction.mu = 1e300;  // lambda underflows to 0
   REQUIRE_THROWS_WITH(validate(g), Contains("too far apart"));
 }

@@ -18,7 +18,7 @@ inline constexpr dualpeg::Mode kRatioModes[] = {dualpeg::Mode::ThreePointOuter,
 inline dualpeg::Geometry random_geometry(std::mt19937& rng, bool equal_pegs) {
   std::uniform_real_distribution<double> u(0, 1);
   dualpeg::Geometry g;
-  g.mu = 0.05 + 0.75 * u(rng);
+  g.friction.mu = 0.05 + 0.75 * u(rng);
   g.l = 0.5 + 20 * u(rng);
   g.r1 = 1 + 9 * u(rng);
   g.r2 = equal_pegs ? g.r1 : 1 + 9 * u(rng);
@@ -41,7 +41,7 @@ inline dualpeg::ParameterBox random_box(std::mt19937& rng, dualpeg::Mode m, cons
   dualpeg::ParameterBox b;
   b.k = random_ratio_range(rng);
   if (dualpeg::mode_uses_q(m)) b.q = random_ratio_range(rng);
-  if (vary_mu) b.mu = dualpeg::Range{g.mu, g.mu * (1.2 + 2 * u(rng))};
+  if (vary_mu) b.mu = dualpeg::Range{g.friction.mu, g.friction.mu * (1.2 + 2 * u(rng))};
   return b;
 }
 

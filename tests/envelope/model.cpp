@@ -12,7 +12,7 @@ namespace {
 
 // The lib's line value at share coordinates p = (t_k, t_q, μ).
 double lib_value(Mode m, Tilt t, Geometry g, double X, const LineModel::Vec3& p) {
-  g.mu = p[2];
+  g.friction.mu = p[2];
   return mode_line(m, t, g, {share_to_ratio(p[0]), share_to_ratio(p[1])}).at(X);
 }
 
@@ -26,9 +26,9 @@ TEST_CASE("LineModel reproduces the lib's sliding line and its derivatives") {
     const Mode m = envtest::kRatioModes[trial % 3];
     const Tilt t = trial % 2 ? Tilt::Plus : Tilt::Minus;
     const Geometry g = random_geometry(rng, m != Mode::FourPoint || trial % 4 == 0);
-    const LineModel model(m, t, g, g.mu, 2.5 * g.mu);
+    const LineModel model(m, t, g, g.friction.mu, 2.5 * g.friction.mu);
     for (int point = 0; point < 5; ++point) {
-      const LineModel::Vec3 p{0.05 + 0.9 * u(rng), 0.05 + 0.9 * u(rng), g.mu * (0.5 + 3 * u(rng))};
+      const LineModel::Vec3 p{0.05 + 0.9 * u(rng), 0.05 + 0.9 * u(rng), g.friction.mu * (0.5 + 3 * u(rng))};
       const double X = (2 * u(rng) - 1) / p[2];
       LineModel::Vec3 grad;
       std::array<LineModel::Vec3, 3> hess;
@@ -71,7 +71,7 @@ TEST_CASE("LineModel at the corners t = 0, 1 is the lib's line at k = 0, inf") {
   const LineModel model(Mode::FourPoint, Tilt::Plus, g, 0.1, 0.4);
   for (double tk : {0.0, 1.0})
     for (double tq : {0.0, 1.0})
-      CHECK(model.value(2.0, {tk, tq, g.mu}) ==
+      CHECK(model.value(2.0, {tk, tq, g.friction.mu}) ==
             Approx(mode_line(Mode::FourPoint, Tilt::Plus, g,
                              {tk == 1 ? envtest::kInf : 0.0, tq == 1 ? envtest::kInf : 0.0})
                        .at(2.0))

@@ -76,5 +76,5 @@ TEST_CASE("the share t = k/(1+k) maps [0, inf] onto [0, 1]") {
   CHECK(lo.k == 0.3);
   CHECK(std::isinf(hi.k));
   CHECK(lo.q == 0.7);
-  CHECK(hi.mu == g.mu);
+  CHECK(hi.mu == g.friction.mu);
 }

@@ -13,18 +13,18 @@ TEST_CASE("guaranteed region of three-point outer with fixed mu is the region at
   // the intersection is the region at k_hi, a parallelogram with vertical sides
   // and area 4c/μ, c = (2/(1+k))·Sp/(4r) + λ.
   const Geometry g = default_geometry(Mode::ThreePointOuter);
-  const double k_hi = 3, r = g.r(), lambda = g.l / (2 * r * g.mu), d = 2 * r;
+  const double k_hi = 3, r = g.r(), lambda = g.l / (2 * r * g.friction.mu), d = 2 * r;
   const EnvelopeProblem p(Mode::ThreePointOuter, g, envtest::box({0.5, k_hi}));
   for (Solver s : {Solver::NLopt, Solver::Ipopt}) {
     const GuaranteedRegion gr = guaranteed_region(p, compute_envelope(p, 101, envtest::opts(s)));
     const double c = (2 / (1 + k_hi)) * g.sp / (4 * r) + lambda;
-    CHECK(gr.region.area == Approx(4 * c / g.mu).epsilon(1e-10));
-    CHECK(gr.outer_area == Approx(4 * c / g.mu).epsilon(1e-10));
+    CHECK(gr.region.area == Approx(4 * c / g.friction.mu).epsilon(1e-10));
+    CHECK(gr.outer_area == Approx(4 * c / g.friction.mu).epsilon(1e-10));
     REQUIRE(gr.region.vertices.size() == 4);
     const double alpha = g.sp / d + 2 * lambda + 1;
     const double y_right = ((1 - k_hi) / (1 + k_hi)) * g.sp / d - 1;
     const std::vector<Eigen::Vector2d> expected = {
-        {-1 / g.mu, alpha}, {1 / g.mu, y_right}, {1 / g.mu, -alpha}, {-1 / g.mu, -y_right}};
+        {-1 / g.friction.mu, alpha}, {1 / g.friction.mu, y_right}, {1 / g.friction.mu, -alpha}, {-1 / g.friction.mu, -y_right}};
     for (const auto& v : expected) {
       double nearest = INFINITY;
       for (const auto& w : gr.region.vertices) nearest = std::min(nearest, (v - w).norm());
@@ -63,7 +63,7 @@ TEST_CASE("guaranteed region: inside for every configuration of a parameter grid
                                   sb[2].lo + (sb[2].hi - sb[2].lo) * c / 6};
           const Parameters par = p.parameters(s);
           Geometry gm = g;
-          gm.mu = par.mu;
+          gm.friction.mu = par.mu;
           regions.push_back(jamming_region(m, gm, {par.k, p.uses_q() ? par.q : 1.0}));
         }
     int inside = 0;
@@ -94,12 +94,12 @@ TEST_CASE("worst case is the least area over the box (grid reference, hand value
                                                sb[1].lo + (sb[1].hi - sb[1].lo) * b / 10,
                                                sb[2].lo + (sb[2].hi - sb[2].lo) * c / 10});
           Geometry gm = g;
-          gm.mu = par.mu;
+          gm.friction.mu = par.mu;
           grid_min = std::min(grid_min, jamming_region(m, gm, {par.k, p.uses_q() ? par.q : 1.0}).area);
         }
     CHECK(w.area <= grid_min + 1e-9);
     Geometry gw = g;
-    gw.mu = w.at.mu;
+    gw.friction.mu = w.at.mu;
     CHECK(w.area == Approx(jamming_region(m, gw, {w.at.k, p.uses_q() ? w.at.q : 1.0}).area));
   }
   // Three-point outer: area 4c/μ with c = (2/(1+k))Sp/(4r) + l/(2rμ) falls with k and μ.
@@ -116,28 +116,28 @@ TEST_CASE("fan apex where the hand derivation puts it (paper §3, claims 4.1–4
   const std::vector<ForceRatios> ks = {{0, 1}, {0.5, 1}, {1, 1}, {2, 1}, {envtest::kInf, 1}};
   {
     const Geometry g = default_geometry(Mode::ThreePointOuter);
-    const double d = 2 * g.r(), lambda = g.l / (d * g.mu);
+    const double d = 2 * g.r(), lambda = g.l / (d * g.friction.mu);
     const Fan f = fan(Mode::ThreePointOuter, g, ks);
     REQUIRE(f.apex);
-    CHECK(f.apex->x() == Approx(-1 / g.mu).epsilon(1e-10));
+    CHECK(f.apex->x() == Approx(-1 / g.friction.mu).epsilon(1e-10));
     CHECK(f.apex->y() == Approx(g.sp / d + 2 * lambda + 1).epsilon(1e-10));  // α
   }
   {
     const Geometry g = default_geometry(Mode::ThreePointInner);
     const Fan f = fan(Mode::ThreePointInner, g, ks);
     REQUIRE(f.apex);
-    CHECK(f.apex->x() == Approx(1 / g.mu).epsilon(1e-10));
+    CHECK(f.apex->x() == Approx(1 / g.friction.mu).epsilon(1e-10));
     CHECK(f.apex->y() == Approx(g.sp / (2 * g.r()) - 1).epsilon(1e-10));  // +Y(1/μ), not −γ
   }
   {
     const Geometry g = default_geometry(Mode::FourPoint);  // r1 = 5, r2 = 4
-    const double r = g.r(), lambda = g.l / (2 * r * g.mu);
+    const double r = g.r(), lambda = g.l / (2 * r * g.friction.mu);
     for (double q : {0.5, 1.0, 2.0}) {
       std::vector<ForceRatios> fan_k;
       for (const auto& kq : ks) fan_k.push_back({kq.k, q});
       const Fan f = fan(Mode::FourPoint, g, fan_k);
       REQUIRE(f.apex);
-      CHECK(f.apex->x() == Approx(1 / g.mu).epsilon(1e-10));
+      CHECK(f.apex->x() == Approx(1 / g.friction.mu).epsilon(1e-10));
       CHECK(f.apex->y() == Approx(2 * ((1 - q) / (1 + q)) * g.sp / (4 * r) -
                                   (g.r1 + q * g.r2) / (r * (1 + q)))
                                .epsilon(1e-10));
@@ -146,7 +146,7 @@ TEST_CASE("fan apex where the hand derivation puts it (paper §3, claims 4.1–4
     std::vector<ForceRatios> fan_q = {{k, 0}, {k, 0.5}, {k, 1}, {k, 3}};
     const Fan f = fan(Mode::FourPoint, g, fan_q);
     REQUIRE(f.apex);
-    CHECK(f.apex->x() == Approx(-1 / g.mu).epsilon(1e-10));
+    CHECK(f.apex->x() == Approx(-1 / g.friction.mu).epsilon(1e-10));
     CHECK(f.apex->y() == Approx(2 * lambda + 2 * ((1 - k) / (1 + k)) * g.sp / (4 * r) +
                                 (g.r1 + k * g.r2) / (r * (1 + k)))
                              .epsilon(1e-10));

@@ -30,7 +30,7 @@ void check_arguments(const EnvelopeProblem& p, const Envelope& e) {
     const auto& s = e.samples[i];
     for (const auto* ex : {&s.upper_min, &s.upper_max}) {
       Geometry g = p.geometry();
-      g.mu = ex->at.mu;
+      g.friction.mu = ex->at.mu;
       const double y = mode_line(p.mode(), Tilt::Plus, g, {ex->at.k, p.uses_q() ? ex->at.q : 1.0}).at(s.x);
       CHECK(std::abs(y - ex->value) <= 1e-9 * (1 + std::abs(y)));
       CHECK(ex->at.k >= p.box().k.lo);
@@ -52,7 +52,7 @@ TEST_CASE("optimiser envelopes equal the references on random geometries and ran
     const Geometry g = envtest::random_geometry(rng, m != Mode::FourPoint);
     const ParameterBox box = envtest::random_box(rng, m, g, vary_mu);
     INFO(fmt::format("{} mu={} l={} r1={} r2={} sp={} k=[{},{}] q=[{},{}] mu range {}",
-                     mode_name(m), g.mu, g.l, g.r1, g.r2, g.sp, box.k.lo, box.k.hi,
+                     mode_name(m), g.friction.mu, g.l, g.r1, g.r2, g.sp, box.k.lo, box.k.hi,
                      box.q ? box.q->lo : -1, box.q ? box.q->hi : -1, vary_mu));
     const EnvelopeProblem p(m, g, box);
     const int samples = 41;
@@ -112,12 +112,12 @@ TEST_CASE("degenerate ranges: lo = hi, hi = inf, lo = hi = inf") {
   // Y = −μ(Sp/(2r) + λ + 1)X + λ; it bounds the fan from below for X > −1/μ.
   const EnvelopeProblem p(Mode::ThreePointOuter, g, envtest::box({0, envtest::kInf}));
   const Envelope e = compute_envelope(p, 11, envtest::opts(Solver::Ipopt));
-  const double r = g.r(), lambda = g.l / (2 * r * g.mu);
+  const double r = g.r(), lambda = g.l / (2 * r * g.friction.mu);
   for (const auto& s : e.samples) {
     CHECK(s.upper_min.value ==
-          Approx(-g.mu * (g.sp / (2 * r) + lambda + 1) * s.x + lambda).margin(1e-9));
+          Approx(-g.friction.mu * (g.sp / (2 * r) + lambda + 1) * s.x + lambda).margin(1e-9));
     // k = 0: Y = −μ(λ + 1)X + Sp/(2r) + λ.
-    CHECK(s.upper_max.value == Approx(-g.mu * (lambda + 1) * s.x + g.sp / (2 * r) + lambda).margin(1e-9));
+    CHECK(s.upper_max.value == Approx(-g.friction.mu * (lambda + 1) * s.x + g.sp / (2 * r) + lambda).margin(1e-9));
     if (s.x > -e.x_limit) CHECK(std::isinf(s.upper_min.at.k));
   }
 }

@@ -57,7 +57,7 @@ TEST_CASE("envelope_study with both solvers answers with NLopt's envelope, the f
   CHECK(st.notes.empty());
   CHECK(stages == std::vector<std::string>{"structure reference", "grid reference", "ipopt sweep",
                                            "nlopt sweep", "guaranteed region and worst case"});
-  CHECK(st.fan_geometry.mu == 0.1);
+  CHECK(st.fan_geometry.friction.mu == 0.1);
   REQUIRE(st.fan.lines.size() == 2);
   CHECK(st.fan.lines[1].kq.k == 3);
   // Two free coordinates (t_k, mu): the grid's budget min(20000, 2e7/31) = 20000

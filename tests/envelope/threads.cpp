@@ -46,8 +46,7 @@ std::vector<double> numbers_of(const DesignResult& d) {
 // The worked example (docs/insertion.md), pushed 12 deep (Ipopt is insert's default stage 1).
 InsertionProblem worked_example() {
   InsertionProblem p = test::worked_insertion();
-  p.g.l = 12;
-  p.steps = 400;
+    p.steps = 400;
   return p;
 }
 }  // namespace

@@ -25,7 +25,7 @@ namespace {
 // reached (design.hpp's definition).
 double margin_here(const InsertionProblem& p, const InsertionResult& r) {
   if (r.outcome != InsertionOutcome::Inserted) return -std::max(1 - r.depth / p.depth_max, 1.0 / p.steps);
-  const double cone = std::atan(p.g.mu);
+  const double cone = std::atan(p.friction.mu);
   double m = std::numbers::pi / 2 - cone;
   for (const auto& s : r.steps) {
     if (!s.sliding) continue;
@@ -51,8 +51,8 @@ GridPoint evaluate_here(const DesignProblem& d, double kx) {
   for (double e : {d.errors.eps0.lo, d.errors.eps0.hi})
     for (double t : {d.errors.theta0.lo, d.errors.theta0.hi}) {
       InsertionProblem p;
-      p.g = d.g;
-      p.g.mu = d.mu.lo;
+      p.parts = d.parts;
+      p.friction.mu = d.mu.lo;
       p.holes = d.holes;
       p.chamfer = d.chamfer;
       p.compliance = {kx, d.bounds.ktheta.lo, d.bounds.lc.lo};

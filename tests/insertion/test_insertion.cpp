@@ -30,7 +30,8 @@ InsertionProblem dual_problem() { return dualpeg::test::worked_insertion(); }
 // is Whitney's peg, its axis 7 to the left of O.
 InsertionProblem single_peg_problem() {
   InsertionProblem p;
-  p.g = {0.2, 1.0, 5.0, 5.0, 14.0, 14.0};
+  p.parts = {5.0, 5.0, 14.0, 14.0};
+  p.friction = {0.2};
   p.holes = {5.05, 8.0};
   p.chamfer = {0.0};
   p.compliance = {10, 1e4, 2};
@@ -45,7 +46,7 @@ InsertionProblem single_peg_problem() {
 // ≥ 0, friction μ·N on the tangent pointing up, no gap below −1e-12, touching
 // gaps zero.
 void check_every_step(const InsertionProblem& p, const InsertionResult& r) {
-  const double mu = p.g.mu, rr = p.g.r(), lc = p.compliance.lc;
+  const double mu = p.friction.mu, rr = p.parts.r(), lc = p.compliance.lc;
   for (const InsertionStep& s : r.steps) {
     INFO("depth " << s.pose.l);
     const double th = s.pose.theta;
@@ -80,8 +81,8 @@ void check_every_step(const InsertionProblem& p, const InsertionResult& r) {
     }
     if (s.sliding && size > 0) REQUIRE(sum.norm() / size <= 1e-9);
     for (Site site : kAllSites) {
-      const ChamferKind k = natural_kind(p.g, p.holes, p.chamfer, s.pose, site);
-      const double gap = chamfered_site_state(p.g, p.holes, p.chamfer, s.pose, site, k).gap;
+      const ChamferKind k = natural_kind(p.parts, p.holes, p.chamfer, s.pose, site);
+      const double gap = chamfered_site_state(p.parts, p.holes, p.chamfer, s.pose, site, k).gap;
       REQUIRE(gap >= -1e-12);
       if (s.sliding && s.active.contains(site)) REQUIRE(std::abs(gap) <= 1e-12);
     }
@@ -226,7 +227,7 @@ TEST_CASE("Ipopt at every step from a tilted start with the centre at the tips: 
   // Newton on the empty set stopped at round-off-sized forces (1e-300) whose
   // "relative" balance is O(1): the free first step was refused (exit 3).
   InsertionProblem p = dual_problem();
-  p.g.mu = 0.15;
+  p.friction.mu = 0.15;
   p.compliance = {100, 100, 0};
   p.error = {-0.3, 0.002};
   p.steps = 60;
@@ -253,7 +254,7 @@ TEST_CASE("a stuck step names only sites that touch: a mouth edge below the peg'
   // normal), and the wedging test refused its zero normal: InputError out
   // of insert(), "normal must be a unit vector (got 0, 0)".
   InsertionProblem p = dual_problem();
-  p.g.mu = 0.16235801561683555;
+  p.friction.mu = 0.16235801561683555;
   p.compliance = {2.0011275668753452, 125.8617721719928, 5.4005827189038147};
   p.error = {-0.19797154233170938, -0.00094604640824812809};
   p.steps = 60;
@@ -263,7 +264,7 @@ TEST_CASE("a stuck step names only sites that touch: a mouth edge below the peg'
   for (const InsertionStep& s : r.steps)
     for (Site site : kAllSites)
       if (s.active.contains(site))
-        CHECK(natural_kind(p.g, p.holes, p.chamfer, s.pose, site) != ChamferKind::Open);
+        CHECK(natural_kind(p.parts, p.holes, p.chamfer, s.pose, site) != ChamferKind::Open);
 }
 
 TEST_CASE("single peg, rigid tilt: two-point contact begins where the tilted peg spans the hole "
@@ -359,8 +360,7 @@ TEST_CASE("dual pegs, rigid tilt: two-point contact begins where the largest til
   check_every_step(p, r);
   // The states helper's largest tilt decreases with depth: bisect for the
   // depth where it equals θ0.
-  Geometry g = p.g;
-  g.l = 5;
+  const Parts& g = p.parts;
   double lo = 1, hi = 14;
   REQUIRE(largest_tilt(g, p.holes, lo, Tilt::Plus).theta > theta0);
   REQUIRE(largest_tilt(g, p.holes, hi, Tilt::Plus).theta < theta0);
@@ -429,7 +429,7 @@ TEST_CASE("a jam's last step is no equilibrium: pose, touching sites, the spring
   // Its diagram point: the limit as the push grows, (0, Lc·sin θ / r).
   REQUIRE(end.diagram_point);
   CHECK(end.diagram_point->x() == 0);
-  CHECK(end.diagram_point->y() == Approx(p.compliance.lc * std::sin(end.pose.theta) / p.g.r()).epsilon(1e-12));
+  CHECK(end.diagram_point->y() == Approx(p.compliance.lc * std::sin(end.pose.theta) / p.parts.r()).epsilon(1e-12));
   REQUIRE_FALSE(end.forces.empty());
   for (const SiteForce& f : end.forces) CHECK(f.normal == 0);
   CHECK(end.reason.find("unbounded") != std::string::npos);

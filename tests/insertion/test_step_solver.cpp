@@ -49,19 +49,18 @@ struct Draw {
 // both signs and both tilt signs, unequal pegs and clearances, chamfers 0–1.
 InsertionProblem random_problem(Draw& d, int steps) {
   InsertionProblem p;
-  p.g.mu = d.in(0.1, 0.4);
-  p.g.r1 = d.in(4, 6);
-  p.g.r2 = d.in(4, 6);
-  p.g.sp = d.in(20, 40);
+  p.friction.mu = d.in(0.1, 0.4);
+  p.parts.r1 = d.in(4, 6);
+  p.parts.r2 = d.in(4, 6);
+  p.parts.sp = d.in(20, 40);
   const double c1 = d.log_in(0.005, 0.05), c2 = d.log_in(0.005, 0.05);
-  p.holes = {p.g.r1 + c1, p.g.r2 + c2};
-  p.g.sh = p.g.sp + d.in(-0.9, 0.9) * (c1 + c2);
-  p.g.l = 10;
+  p.holes = {p.parts.r1 + c1, p.parts.r2 + c2};
+  p.parts.sh = p.parts.sp + d.in(-0.9, 0.9) * (c1 + c2);
   p.chamfer = {d.unit() < 0.2 ? 0.0 : d.in(0, 1), d.in(30, 60) * std::numbers::pi / 180};
   p.compliance = {d.log_in(0.1, 1e4), d.log_in(10, 1e6), d.unit() < 0.2 ? 0.0 : d.log_in(1, 4000)};
   p.error.theta0 = d.sign() * d.log_in(1e-4, 1e-2);
   // The tips land within the chamfer (insertion.hpp's "does not enter").
-  const FitInterval f = fit(p.g, p.holes, 1.0, 0.0);
+  const FitInterval f = fit(p.parts, p.holes, 1.0, 0.0);
   const double x_land = d.in(f.lo - 0.95 * p.chamfer.width, f.hi + 0.95 * p.chamfer.width);
   p.error.eps0 = x_land - p.compliance.lc * std::sin(p.error.theta0);
   p.depth_max = d.in(1, 12);
@@ -73,7 +72,7 @@ InsertionProblem random_problem(Draw& d, int steps) {
 std::string describe(const InsertionProblem& p) {
   std::ostringstream s;
   s.precision(17);
-  s << "--mu " << p.g.mu << " --r1 " << p.g.r1 << " --r2 " << p.g.r2 << " --sp " << p.g.sp << " --sh " << p.g.sh
+  s << "--mu " << p.friction.mu << " --r1 " << p.parts.r1 << " --r2 " << p.parts.r2 << " --sp " << p.parts.sp << " --sh " << p.parts.sh
     << " --R1 " << p.holes.R1 << " --R2 " << p.holes.R2 << " --chamfer " << p.chamfer.width << ","
     << p.chamfer.angle * 180 / std::numbers::pi << " --compliance " << p.compliance.kx << "," << p.compliance.ktheta
     << "," << p.compliance.lc << " --error " << p.error.eps0 << "," << p.error.theta0 << " --depth-max "
@@ -110,7 +109,7 @@ struct Comparison {
   bool only_stuck_step = false;
 };
 Comparison compare(const InsertionProblem& p, const InsertionResult& a, const InsertionResult& b) {
-  const double L = p.g.sh + p.holes.R1 + p.holes.R2;
+  const double L = p.parts.sh + p.holes.R1 + p.holes.R2;
   const std::size_t n = std::min(a.steps.size(), b.steps.size());
   Comparison c;
   for (std::size_t i = 0; i < n && c.first < 0; ++i) {
@@ -214,14 +213,14 @@ TEST_CASE("step contacts: gaps equal chamfer.hpp's on every branch and derivativ
     for (Site s : kAllSites)
       for (ChamferKind kind : {ChamferKind::Wall, ChamferKind::ChamferFace, ChamferKind::MouthEdge}) {
         if ((kind == ChamferKind::MouthEdge) != (s.level == Level::Mouth)) continue;
-        const StepContact c = step_contact(at, chamfered_site_state(p.g, p.holes, p.chamfer, at, s, kind), kind, lc, 0);
+        const StepContact c = step_contact(at, chamfered_site_state(p.parts, p.holes, p.chamfer, at, s, kind), kind, lc, 0);
         const auto model_gap = [&](const Eigen::Vector2d& dd) {
-          return chamfered_site_state(p.g, p.holes, p.chamfer, pose_of(dd), s, kind).gap;
+          return chamfered_site_state(p.parts, p.holes, p.chamfer, pose_of(dd), s, kind).gap;
         };
         // Another pose on the same branch: the line data are constant there.
         const Eigen::Vector2d d1 = d0 + Eigen::Vector2d(d.in(-0.02, 0.02), d.in(-0.005, 0.005));
         const GapDerivatives g = gap_derivatives(sp, c, d1);
-        const double size = 1 + lc + p.g.sh;
+        const double size = 1 + lc + p.parts.sh;
         INFO(describe(p) << " site " << site_name(s) << " kind " << chamfer_kind_name(kind));
         CHECK(std::abs(g.gap - model_gap(d1)) <= 1e-13 * size);
         for (int k = 0; k < 2; ++k) {
@@ -315,7 +314,8 @@ TEST_CASE("step solver: a start deep in the holes and a diagonally caught peg ar
   const auto problem = [](double mu, double r1, double r2, double sp, double sh, double R1, double R2, double w,
                           double angle_deg, Compliance k, SupportError e, double depth) {
     InsertionProblem p;
-    p.g = {mu, 10, r1, r2, sp, sh};
+    p.parts = {r1, r2, sp, sh};
+    p.friction = {mu};
     p.holes = {R1, R2};
     p.chamfer = {w, angle_deg * std::numbers::pi / 180};
     p.compliance = k;

@@ -94,15 +94,15 @@ TEST_CASE("GiNaC: zero-tilt fit and the two-point relations to second order", "[
 
 namespace {
 
-struct Parts {
+struct PartsWithHoles {
   dualpeg::Geometry g;
   dualpeg::Holes h;
 };
 
 // A geometry with clearances c1, c2 and Sh − Sp = delta.
-Parts parts(double c1, double c2, double delta, double r1 = 5, double r2 = 4) {
-  Parts p;
-  p.g.mu = 0.2;
+PartsWithHoles parts(double c1, double c2, double delta, double r1 = 5, double r2 = 4) {
+  PartsWithHoles p;
+  p.g.friction.mu = 0.2;
   p.g.l = 1;
   p.g.r1 = r1;
   p.g.r2 = r2;
@@ -124,7 +124,7 @@ TEST_CASE("exact forming depth tends to the closed forms at theta = 1e-4 ... 1e-
           "[closed-forms][limits]") {
   using namespace dualpeg;
   struct Case {
-    Parts p;
+    PartsWithHoles p;
     SiteSet pair;
     double room, k;
   };
@@ -171,7 +171,7 @@ TEST_CASE("which state is reached: the closed-form condition of eq. (9) on rando
     for (int k = 0; k < 4; ++k)
       if (k != best && rooms[k] - rooms[best] < 0.02 * rooms[best]) clear = false;
     if (!clear) continue;
-    const Parts p = parts(c1, c2, delta);
+    const PartsWithHoles p = parts(c1, c2, delta);
     // Deep, so the tilt is ~1e-4 and the second-order terms do not matter.
     const double l = rooms[best] / 1e-4;
     const LargestTilt lt = largest_tilt(p.g, p.h, l, Tilt::Plus);
@@ -198,7 +198,7 @@ TEST_CASE("which state is reached: the closed-form condition of eq. (9) on rando
 TEST_CASE("unequal clearances: Sp < Sh does not give two-point inner", "[closed-forms]") {
   using namespace dualpeg;
   // Sh − Sp = 0.005 > 0 (the paper's inner condition), but c2 − c1 = 0.02 > 0.005.
-  const Parts p = parts(0.01, 0.03, 0.005);
+  const PartsWithHoles p = parts(0.01, 0.03, 0.005);
   const LargestTilt lt = largest_tilt(p.g, p.h, 100, Tilt::Plus);
   const State st = name_state(lt.active, Tilt::Plus, lt.limit);
   CHECK_FALSE(st.mode);
@@ -211,8 +211,8 @@ TEST_CASE("smallest wedging tilt: exact tends to room/(mu * spread) as clearance
   double previous = 1;
   for (double scale : {1.0, 0.1, 0.01}) {
     // Two-point outer, the default-like geometry, clearances scaled down.
-    const Parts p = parts(0.025 * scale, 0.025 * scale, -0.02 * scale, 5, 5);
-    const auto onsets = wedging_onsets(p.g, p.h, Tilt::Plus);
+    const PartsWithHoles p = parts(0.025 * scale, 0.025 * scale, -0.02 * scale, 5, 5);
+    const auto onsets = wedging_onsets(p.g, p.h, p.g.friction, Tilt::Plus);
     const auto& outer = onsets[1];
     REQUIRE(outer.found);
     CHECK(outer.pair == sites({"left.outer.mouth", "right.outer.tip"}));

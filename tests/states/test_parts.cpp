@@ -16,7 +16,7 @@ namespace {
 // Unequal pegs and clearances so that no two formulas coincide by accident.
 Geometry pegs() {
   Geometry g;
-  g.mu = 0.3;
+  g.friction.mu = 0.3;
   g.l = 5;
   g.r1 = 5;
   g.r2 = 4;

@@ -71,7 +71,7 @@ struct Sampler {
   double u(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(rng); }
   HandFit parts(bool equal_clearance) {
     HandFit p;
-    p.g.mu = u(0.05, 0.8);
+    p.g.friction.mu = u(0.05, 0.8);
     p.g.r1 = u(1, 10);
     p.g.r2 = u(1, 10);
     p.g.sp = p.g.r1 + p.g.r2 + u(1, 40);
@@ -213,7 +213,7 @@ TEST_CASE("largest tilt agrees with an independent scan-and-bisect on the hand f
 // l*·(1 ± δ), δ from 1e-9 to 1e-4, at the issue's parts and at random ones.
 TEST_CASE("largest tilt does not step over a narrow closed window (issue 20 item 11a)", "[states]") {
   HandFit issue;
-  issue.g.mu = 0.4143;
+  issue.g.friction.mu = 0.4143;
   issue.g.r1 = 4.227;
   issue.g.r2 = 4.1099;
   issue.g.sp = 37.9449;

@@ -48,7 +48,7 @@ Geometry geometry_of(const Study& st) {
   g.sh = st.input(Input::Sh).low();
   g.r1 = st.input(Input::R1Peg).low();
   g.r2 = st.input(Input::R2Peg).low();
-  g.mu = st.input(Input::Mu).low();
+  g.friction.mu = st.input(Input::Mu).low();
   g.l = st.input(Input::Depth).low();
   return g;
 }
@@ -66,7 +66,7 @@ bool wedges_by_lp(const Geometry& g, const Holes& h, double theta) {
   for (Site s : kAllSites)
     if (fd.active.contains(s)) {
       const SiteState at = site_state(g, h, Pose{fd.x0, fd.l, theta}, s);
-      cs.push_back({std::string(site_name(s)), at.p_OC, at.n, g.mu});
+      cs.push_back({std::string(site_name(s)), at.p_OC, at.n, g.friction.mu});
     }
   return wedging_test(cs).possible;
 }
@@ -244,7 +244,7 @@ TEST_CASE("Wedge probability under normal theta0 equals the normal tail beyond t
   // The states helper's onset search (state_wedging.hpp, its own bisection on
   // the closed form) finds the same tilt for the pair that forms first.
   int onsets = 0;
-  for (const TwoPointOnset& o : wedging_onsets(g, h, Tilt::Plus))
+  for (const TwoPointOnset& o : wedging_onsets(g, h, g.friction, Tilt::Plus))
     if (o.found && o.forms_first) {
       CHECK(o.theta_exact == Approx(plus).epsilon(1e-9));
       ++onsets;
@@ -449,7 +449,7 @@ TEST_CASE("The two-contact closed form on the hot path agrees with the LP on sam
     if (!r.two_point) continue;
     Geometry g;
     g.sp = in[Input::Sp], g.sh = in[Input::Sh], g.r1 = in[Input::R1Peg], g.r2 = in[Input::R2Peg];
-    g.mu = in[Input::Mu], g.l = r.depth;
+    g.friction.mu = in[Input::Mu], g.l = r.depth;
     const Holes h{in[Input::R1Hole], in[Input::R2Hole]};
     std::vector<FrictionContact> cs;
     const double theta = in[Input::Theta0];
@@ -457,11 +457,11 @@ TEST_CASE("The two-contact closed form on the hot path agrees with the LP on sam
     for (Site s : kAllSites)
       if (r.active.contains(s)) {
         const SiteState at = site_state(g, h, Pose{fd.x0, fd.l, theta}, s);
-        cs.push_back({std::string(site_name(s)), at.p_OC, at.n, g.mu});
+        cs.push_back({std::string(site_name(s)), at.p_OC, at.n, g.friction.mu});
       }
     REQUIRE(cs.size() == 2);
     CHECK(r.can_wedge == wedging_test(cs).possible);
-    CHECK(r.can_wedge == state_wedging(g, h, Pose{fd.x0, fd.l, theta}, r.active, false).result.possible);
+    CHECK(r.can_wedge == state_wedging(g, h, g.friction, Pose{fd.x0, fd.l, theta}, r.active, false).result.possible);
     ++compared;
     wedging += r.can_wedge;
   }
@@ -547,7 +547,7 @@ TEST_CASE("The laws' table names each law once and reads back what it writes") {
 TEST_CASE("A sample's parts do not enter exactly when parts.hpp's validate refuses them") {
   // Holes 10.02 / 2 on a 30 mm pitch, pins 10 / 2: c1 + c2 = 0.02 (docs/getting-started.md "Default geometry").
   Geometry g;
-  g.sp = 30.0, g.r1 = 5.0, g.r2 = 5.0, g.mu = 0.2, g.l = 5.0;
+  g.sp = 30.0, g.r1 = 5.0, g.r2 = 5.0, g.friction.mu = 0.2, g.l = 5.0;
   const Holes h{5.01, 5.01};
   // |Sh − Sp| ≤ 0.02 fits; beyond it does not (by hand: c1 + c2 = 2·0.01).
   struct Case {
@@ -584,7 +584,7 @@ TEST_CASE("A sample's parts do not enter exactly when parts.hpp's validate refus
 
 TEST_CASE("The chamfer wall rule reads the same for one part and for a study's laws") {
   Geometry g;
-  g.sp = 30.0, g.sh = 30.0, g.r1 = 5.0, g.r2 = 5.0, g.mu = 0.2, g.l = 5.0;
+  g.sp = 30.0, g.sh = 30.0, g.r1 = 5.0, g.r2 = 5.0, g.friction.mu = 0.2, g.l = 5.0;
   const Holes h{5.25, 5.25};
   // The wall between the holes is 30 − 2·5.25 = 19.5 (exact): a width of 9.75 leaves none.
   CHECK_NOTHROW(validate(g, h, Chamfer{9.74, 0.7}));

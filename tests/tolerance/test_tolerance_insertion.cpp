@@ -54,11 +54,10 @@ Study fixed_study(const Case& c) {
 // KX,KTHETA,LC --error EPS0,THETA0 --depth-max 12 --steps 40`, written out.
 InsertionResult insert_by_hand(const Case& c) {
   InsertionProblem p;
-  p.g.mu = 0.2;
-  p.g.l = 1.0;
-  p.g.r1 = p.g.r2 = 5.0;
-  p.g.sp = 30.0;
-  p.g.sh = 30.02;
+  p.friction.mu = 0.2;
+  p.parts.r1 = p.parts.r2 = 5.0;
+  p.parts.sp = 30.0;
+  p.parts.sh = 30.02;
   p.holes = {5.025, 5.025};
   p.chamfer.width = 0.5;
   p.compliance = {c.kx, c.ktheta, c.lc};

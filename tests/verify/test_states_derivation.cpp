@@ -175,7 +175,7 @@ TEST_CASE("states: the small-angle forms are the limits of lib's exact gaps") {
   // site_state (exact rotation). Its error is O(θ²): relative to the size of
   // the first-order change (θ·(l + Sp)) it shrinks like θ, and e(θ)/θ² stays
   // put from θ = 1e-4 to 1e-6.
-  const dualpeg::Geometry g{0.2, 5, 5, 5, 30, 29.98};
+  const dualpeg::Geometry g({.r1 = 5, .r2 = 5, .sp = 30, .sh = 29.98}, {0.2}, 5);
   const dualpeg::Holes h{5.025, 5.03};
   const double x0 = 0.003, l = 5;
   const auto& table = symbol_table();

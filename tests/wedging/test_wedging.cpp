@@ -289,8 +289,12 @@ TEST_CASE("paper modes at small angle against the hand-derived conditions") {
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> U(0, 1);
     for (int trial = 0; trial < 2000; ++trial) {
-      Geometry g{.mu = 0.05 + 0.6 * U(rng), .l = 0.2 + 20 * U(rng), .r1 = 1 + 9 * U(rng),
-                 .r2 = 1 + 9 * U(rng), .sp = 0, .sh = 1};
+      Geometry g;  // drawn in the order mu, l, r1, r2, sp
+      g.friction.mu = 0.05 + 0.6 * U(rng);
+      g.l = 0.2 + 20 * U(rng);
+      g.r1 = 1 + 9 * U(rng);
+      g.r2 = 1 + 9 * U(rng);
+      g.sh = 1;
       g.sp = g.r1 + g.r2 + 40 * U(rng);
       for (Mode m : kAllModes)
         for (Tilt t : {Tilt::Plus, Tilt::Minus}) {
@@ -299,7 +303,7 @@ TEST_CASE("paper modes at small angle against the hand-derived conditions") {
           for (std::size_t i = 0; i < cs.size(); ++i)
             for (std::size_t j = i + 1; j < cs.size(); ++j) pair = pair || hand_pair_rule(cs[i], cs[j]);
           INFO(fmt::format("{} tilt {} mu={} l={} r1={} r2={} sp={}", mode_name(m), tilt_sign(t),
-                           g.mu, g.l, g.r1, g.r2, g.sp));
+                           g.friction.mu, g.l, g.r1, g.r2, g.sp));
           REQUIRE(wedging_test(cs).possible == pair);
         }
     }
@@ -312,7 +316,7 @@ TEST_CASE("Whitney's single peg in two-point contact wedges when l < mu d") {
   for (double mu : {0.1, 0.2, 0.5}) {
     for (double factor : {0.5, 0.99, 1.01, 3.0}) {
       Geometry g = default_geometry(Mode::FourPoint);
-      g.mu = mu;
+      g.friction.mu = mu;
       g.l = factor * mu * 2 * g.r1;
       const auto all = mode_friction_contacts(Mode::FourPoint, Tilt::Plus, g);
       // f1 = left.outer.mouth, f2 = left.inner.tip: the left peg alone.

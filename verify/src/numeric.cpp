@@ -27,7 +27,7 @@ struct Sample {
   Geometry g;
   double k, q;
   std::array<double, 8> vars() const {
-    return {g.mu, g.l, g.r(), g.r1, g.r2, g.sp, k, q};
+    return {g.friction.mu, g.l, g.r(), g.r1, g.r2, g.sp, k, q};
   }
 };
 
@@ -44,7 +44,7 @@ constexpr std::size_t kBlock = 1 << 16;
 Sample draw(std::mt19937_64& rng, Pegs pegs) {
   std::uniform_real_distribution<double> U(0.0, 1.0);
   Sample s;
-  s.g.mu = 0.05 + 0.95 * U(rng);
+  s.g.friction.mu = 0.05 + 0.95 * U(rng);
   s.g.l = 0.1 + 39.9 * U(rng);
   s.g.r1 = 0.5 + 9.5 * U(rng);
   s.g.r2 = pegs == Pegs::Equal ? s.g.r1 : 0.5 + 9.5 * U(rng);
@@ -181,7 +181,7 @@ std::vector<Sample> make_samples(Pegs pegs, long n, std::uint64_t seed, int thre
 SlidingLine model_line_of(const std::vector<Contact>& contacts, const Sample& s) {
   std::array<PlacedContact, 8> placed;
   for (std::size_t c = 0; c < contacts.size(); ++c) placed[c] = place(contacts[c], s.g);
-  return EquilibriumSystem(std::span(placed.data(), contacts.size()), s.g.mu, {s.k, s.q})
+  return EquilibriumSystem(std::span(placed.data(), contacts.size()), s.g.friction.mu, {s.k, s.q})
       .sliding_line(s.g.r());
 }
 

@@ -56,7 +56,7 @@ struct Chamfer {
 
 // Throws InputError naming the field: W finite ≥ 0, 0 < α < π/2, and room for
 // the two inner chamfers on the wall between the holes: 2·W < Sh − R1 − R2.
-void validate(const Geometry& g, const Holes& h, const Chamfer& ch);
+void validate(const Parts& g, const Holes& h, const Chamfer& ch);
 // That room, stated once: throws InputError "FIELD: width W leaves no wall
 // between the holes: ..." unless 2·width < sh − R1 − R2, `where` said after the
 // numbers (a tolerance study checks it at its laws' ends).
@@ -69,12 +69,12 @@ std::string_view chamfer_kind_name(ChamferKind k);  // "wall", "chamfer-face", "
 // The branch a site is on at a pose (see the file comment): a tip site is on
 // the face while its corner is above B (z_H < h_c), a mouth site is Open while
 // B is below the tip plane of the pegs (in P, z_P(B) ≥ 0).
-ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
+ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, const Pose& pose,
                          Site s);
 
 // The site's state measured on the given branch (for Open: gap = +∞, the rest
 // zero). gap_per_x0 = ∂gap/∂x0. n is in P (as parts.hpp) and p_H in H.
-SiteState chamfered_site_state(const Geometry& g, const Holes& h, const Chamfer& ch,
+SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch,
                                const Pose& pose, Site s, ChamferKind kind);
 
 // The site's normal in H (the direction of the hole's force on the pegs).

@@ -79,7 +79,7 @@ std::string_view objective_name(DesignObjective o);        // "peak-fz"
 DesignObjective parse_objective(std::string_view text);    // throws InputError
 
 struct DesignProblem {
-  Geometry g;  // pegs (g.mu is not used: μ is the range's)
+  Parts parts;  // the pegs and the holes' pitch (μ is the range's)
   Holes holes;
   Chamfer chamfer;
   ErrorBox errors;

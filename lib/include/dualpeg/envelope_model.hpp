@@ -105,6 +105,8 @@ class EnvelopeProblem {
 
   Mode mode() const { return mode_; }
   const Geometry& geometry() const { return g_; }
+  // The problem's parts and depth at friction μ (a point of the μ range).
+  Geometry geometry_at(double mu) const { return {g_, {mu}, g_.l}; }
   const ParameterBox& box() const { return box_; }
   bool uses_q() const;
   double x_limit() const { return 1.0 / mu_hi(); }

@@ -106,7 +106,8 @@ struct SupportError {
 };
 
 struct InsertionProblem {
-  Geometry g;           // pegs and μ (g.l is not used: the depth is the run's)
+  Parts parts;          // the pegs and the holes' pitch (the depth is the run's)
+  Friction friction;
   Holes holes;
   Chamfer chamfer;
   Compliance compliance;

@@ -70,7 +70,7 @@ struct Holes {
 // do not overlap (Sh > R1 + R2), and pegs that fit at zero tilt, which needs
 // |Sh − Sp| ≤ c1 + c2 with c_i = R_i − r_i (else it says by how much they miss).
 // Validates the geometry too (geometry.hpp).
-void validate(const Geometry& g, const Holes& h);
+void validate(const Parts& g, const Holes& h);
 
 // The rules of validate(g, h) on the holes, stated once: the first that the
 // parts break, or None. validate(g, h) throws it with its numbers; a tolerance
@@ -83,7 +83,7 @@ enum class FitFault {
   HolesOverlap,  // Sh ≤ R1 + R2
   Misfit         // |Sh − Sp| > c1 + c2: the pegs do not fit even untilted
 };
-FitFault fit_fault(const Geometry& g, const Holes& h);
+FitFault fit_fault(const Parts& g, const Holes& h);
 
 // The insertion model's limit on the support's angular error, |θ0| < 0.2 rad
 // (insertion.hpp: validate); a tolerance study with a compliance refuses a tilt
@@ -91,8 +91,8 @@ FitFault fit_fault(const Geometry& g, const Holes& h);
 inline constexpr double kInsertionTiltLimit = 0.2;
 
 // The radial clearances c1 = R1 − r1, c2 = R2 − r2.
-inline double clearance_left(const Geometry& g, const Holes& h) { return h.R1 - g.r1; }
-inline double clearance_right(const Geometry& g, const Holes& h) { return h.R2 - g.r2; }
+inline double clearance_left(const Parts& g, const Holes& h) { return h.R1 - g.r1; }
+inline double clearance_right(const Parts& g, const Holes& h) { return h.R2 - g.r2; }
 
 // The pegs' pose in the hole frame.
 struct Pose {
@@ -156,9 +156,9 @@ struct SiteState {
   Eigen::Vector2d n;        // unit normal in P: direction of the hole's force on the pegs
   Eigen::Vector2d p_H;      // the same point in H
 };
-SiteState site_state(const Geometry& g, const Holes& h, const Pose& pose, Site s);
+SiteState site_state(const Parts& g, const Holes& h, const Pose& pose, Site s);
 // The eight gaps, in kAllSites order.
-std::array<double, 8> gaps(const Geometry& g, const Holes& h, const Pose& pose);
+std::array<double, 8> gaps(const Parts& g, const Holes& h, const Pose& pose);
 
 // A site's gap as a half-line in x0 at fixed depth and tilt: gap ≥ 0 exactly
 // when x0 ≥ x0_bound (lower) or x0 ≤ x0_bound (upper). Exact: the gap is affine
@@ -168,7 +168,7 @@ struct OffsetBound {
   bool lower = true;    // gap_per_x0 > 0
   double gap_per_x0 = 0;  // a: the gap at x0 is a·(x0 − x0_bound)
 };
-std::array<OffsetBound, 8> offset_bounds(const Geometry& g, const Holes& h, double l,
+std::array<OffsetBound, 8> offset_bounds(const Parts& g, const Holes& h, double l,
                                          double theta);
 
 // Signs and abscissae of the sites (shared by parts.cpp and chamfer.cpp).
@@ -179,10 +179,10 @@ inline double peg_sign(Peg p) { return p == Peg::Left ? -1.0 : 1.0; }
 inline double side_sign(Site s) { return s.side == Side::Outer ? peg_sign(s.peg) : -peg_sign(s.peg); }
 // x of the peg's side in P (±Sp/2 ± r), and of its hole's wall on the same
 // side in H (±Sh/2 ± R).
-inline double side_x(const Geometry& g, Site s) {
+inline double side_x(const Parts& g, Site s) {
   return peg_sign(s.peg) * g.sp / 2 + side_sign(s) * (s.peg == Peg::Left ? g.r1 : g.r2);
 }
-inline double wall_x(const Geometry& g, const Holes& h, Site s) {
+inline double wall_x(const Parts& g, const Holes& h, Site s) {
   return peg_sign(s.peg) * g.sh / 2 + side_sign(s) * (s.peg == Peg::Left ? h.R1 : h.R2);
 }
 
@@ -193,11 +193,11 @@ Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H);
 // The largest |θ| (for the sign of `tilt`) at which every tip corner is still
 // below the mouth plane at depth l: sin|θ| = l / (Sp/2 + r) of the peg whose
 // outer tip corner rises (the right peg for θ > 0). π/2 when l is deeper.
-double tilt_limit_in_hole(const Geometry& g, double l, Tilt tilt);
+double tilt_limit_in_hole(const Parts& g, double l, Tilt tilt);
 
 // Gaps count as touching when ≤ touch_tolerance(g, h) = 1e-9·(Sh + R1 + R2),
 // a billionth of the parts' extent (round-off of the exact kinematics is ~1e-15
 // of it; ties closer than this are reported as simultaneous contact).
-double touch_tolerance(const Geometry& g, const Holes& h);
+double touch_tolerance(const Parts& g, const Holes& h);
 
 }  // namespace dualpeg

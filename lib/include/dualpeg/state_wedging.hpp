@@ -27,9 +27,9 @@
 
 namespace dualpeg {
 
-// The touching sites at a pose as friction contacts (μ = g.mu): p = p_OC and
+// The touching sites at a pose as friction contacts (μ = f.mu): p = p_OC and
 // n = the hole's force direction, both in the pegs' frame; named by site.
-std::vector<FrictionContact> site_contacts(const Geometry& g, const Holes& h, const Pose& pose,
+std::vector<FrictionContact> site_contacts(const Parts& g, const Holes& h, Friction f, const Pose& pose,
                                            SiteSet sites);
 
 struct StateWedging {
@@ -39,7 +39,7 @@ struct StateWedging {
 // wedging_test over site_contacts (none possible for fewer than two contacts).
 // With witness = false two contacts are decided by the closed form
 // two_contact_wedging (no forces and no contacts kept; 50 ns instead of an LP).
-StateWedging state_wedging(const Geometry& g, const Holes& h, const Pose& pose, SiteSet sites,
+StateWedging state_wedging(const Parts& g, const Holes& h, Friction f, const Pose& pose, SiteSet sites,
                            bool witness = true);
 
 // The state at the depth where pegs tilted by θ get stuck (forming_depth), and
@@ -49,7 +49,7 @@ struct FormingState {
   State state;
   StateWedging wedging;
 };
-FormingState forming_state(const Geometry& g, const Holes& h, double theta);
+FormingState forming_state(const Parts& g, const Holes& h, Friction f, double theta);
 
 // One two-point state of a tilt sign: the pair's smallest wedging tilt.
 struct TwoPointOnset {
@@ -66,7 +66,7 @@ struct TwoPointOnset {
 };
 // The four two-point states of a tilt sign: two-point inner, two-point outer,
 // and each peg's own (the mirrored sites for Tilt::Minus). Validates g, h.
-std::vector<TwoPointOnset> wedging_onsets(const Geometry& g, const Holes& h, Tilt tilt);
+std::vector<TwoPointOnset> wedging_onsets(const Parts& g, const Holes& h, Friction f, Tilt tilt);
 
 // The states at N depths from lo to hi (evenly spaced), both tilt signs, with
 // their lines and wedging (without witnesses): what `dualpeg states
@@ -81,12 +81,12 @@ struct DepthStates {
   double depth = 0;
   std::array<TiltState, 2> tilts;  // [0] tilt "+", [1] tilt "−"
 };
-DepthStates states_at_depth(const Geometry& g, const Holes& h, double l, bool witness = true);
-std::vector<DepthStates> sweep_depths(const Geometry& g, const Holes& h, double lo, double hi,
+DepthStates states_at_depth(const Parts& g, const Holes& h, Friction f, double l, bool witness = true);
+std::vector<DepthStates> sweep_depths(const Parts& g, const Holes& h, Friction f, double lo, double hi,
                                       int samples);
 // The same sweep streamed: each depth's states handed to `each` in order as
 // soon as they are known (memory independent of `samples`).
-void sweep_depths(const Geometry& g, const Holes& h, double lo, double hi, int samples,
+void sweep_depths(const Parts& g, const Holes& h, Friction f, double lo, double hi, int samples,
                   const std::function<void(const DepthStates&)>& each);
 
 }  // namespace dualpeg

@@ -58,7 +58,7 @@ struct FitInterval {
   std::string reason;      // when empty or not in the hole: why, naming the sites
 };
 // Throws InputError for l ≤ 0, |θ| ≥ π/2 or NaN. Does not validate g, h.
-FitInterval fit(const Geometry& g, const Holes& h, double l, double theta);
+FitInterval fit(const Parts& g, const Holes& h, double l, double theta);
 
 // What ends the tilt.
 enum class TiltLimit {
@@ -79,7 +79,7 @@ struct LargestTilt {
 // the certified stepping of the file comment. Validates g, h and l > 0. At
 // the search's end (a tip leaving its hole, 1.4 rad) the limit is Contact
 // when the fit is closed there to within the touch tolerance.
-LargestTilt largest_tilt(const Geometry& g, const Holes& h, double l, Tilt tilt);
+LargestTilt largest_tilt(const Parts& g, const Holes& h, double l, Tilt tilt);
 
 // The depth at which pegs tilted by θ (≠ 0) stop: the largest l with a fit.
 struct FormingDepth {
@@ -89,7 +89,7 @@ struct FormingDepth {
   SiteSet active;
   std::string reason;   // when !exists
 };
-FormingDepth forming_depth(const Geometry& g, const Holes& h, double theta);
+FormingDepth forming_depth(const Parts& g, const Holes& h, double theta);
 
 // A contact state: the touching sites with a name.
 struct State {
@@ -114,6 +114,6 @@ SiteSet mode_sites(Mode m, Tilt t);
 // The paper mode whose sites are exactly `active` (no allocation).
 std::optional<Mode> paper_mode(SiteSet active, Tilt t);
 // The sites touching (gap ≤ touch_tolerance) at a pose: the state at one pose.
-SiteSet touching_sites(const Geometry& g, const Holes& h, const Pose& pose);
+SiteSet touching_sites(const Parts& g, const Holes& h, const Pose& pose);
 
 }  // namespace dualpeg

@@ -231,7 +231,7 @@ SampleResult evaluate(const Study& st, const SampleInputs& in);
 // (wedging_possible) for three or more. Friction μ = g.mu at every contact.
 // The same decision as state_wedging(g, h, pose, active, false).result.possible
 // (state_wedging.hpp; tested equal) without its named contacts' allocations.
-bool sites_can_wedge(const Geometry& g, const Holes& h, const Pose& pose, SiteSet active);
+bool sites_can_wedge(const Parts& g, const Holes& h, Friction f, const Pose& pose, SiteSet active);
 
 // ---------------------------------------------------------------- counts
 

@@ -58,12 +58,17 @@ void judge_abbreviation(const SectionFile& f, const Equation& eq, StepResult& re
   std::uniform_real_distribution<double> U(0.1, 5.0);
   bool ok = true;
   for (int i = 0; i < 20 && ok; ++i) {
-    Geometry g{U(rng) / 5, U(rng), U(rng), U(rng), 0, 1};
+    Geometry g;  // drawn in the order mu, l, r1, r2
+    g.friction.mu = U(rng) / 5;
+    g.l = U(rng);
+    g.r1 = U(rng);
+    g.r2 = U(rng);
+    g.sh = 1;
     if (f.pegs == Pegs::Equal) g.r2 = g.r1;
     g.sp = g.r1 + g.r2 + U(rng);
     const auto& s = symbols();
     const ex v = evalf(in_model_terms(eq.last(), f.pegs)
-                           .subs(lst{s.mu == g.mu, s.l == g.l, s.r == g.r(), s.r1 == g.r1,
+                           .subs(lst{s.mu == g.friction.mu, s.l == g.l, s.r == g.r(), s.r1 == g.r1,
                                      s.r2 == g.r2, s.Sp == g.sp}));
     ok = is_a<numeric>(v) && std::abs(ex_to<numeric>(v).to_double() - g.lambda()) <=
                                  1e-12 * std::max(1.0, g.lambda());

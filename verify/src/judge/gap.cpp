@@ -26,7 +26,7 @@ void judge_gap(const Step& st, const Step::Definition& d, StepResult& res, State
   bool numeric_value = true;
   for (int i = 0; i < 24 && numeric_value; ++i) {
     Geometry g;
-    g.mu = 0.2;
+    g.friction.mu = 0.2;
     g.r1 = 0.5 + 4 * U(rng);
     g.r2 = 0.5 + 4 * U(rng);
     g.sp = g.r1 + g.r2 + 1 + 10 * U(rng);
