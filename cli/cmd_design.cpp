@@ -6,13 +6,15 @@
 #include <fmt/format.h>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <unistd.h>
 
 #include "dualpeg/design.hpp"
 #include "dualpeg/errors.hpp"
-#include "dualpeg/io/json.hpp"
+#include "dualpeg/io/design_json.hpp"
 #include "dualpeg/parse.hpp"
+#include "dualpeg/vocabulary.hpp"
 #include "insertion_options.hpp"
 #include "support/command.hpp"
 #include "support/options.hpp"
@@ -25,7 +27,7 @@ struct DesignCliOptions {
   GeometryOptions geometry;
   std::string chamfer = "0", error_box, mu_range, bounds, objective = "peak-fz";
   std::string depth_max, steps = "60", box_points = "5", mu_points = "2", reference_points = "3";
-  std::string solver = "nlopt";
+  DesignSolvers solvers = DesignSolvers::NLopt;
   DesignOptions budget;
   std::string json;
 };
@@ -58,19 +60,24 @@ ErrorBox parse_error_box(const std::string& text) {
   return {parse_interval(parts[0], "--error-box EPS"), parse_interval(parts[1], "--error-box THETA")};
 }
 
+// The command line's names of the compliance axes in --bounds (main's kFlagSpelling
+// spells the fields "bounds.kx" ... the same way).
+constexpr Vocabulary<ComplianceAxis, 3> kBoundWords = {
+    {{ComplianceAxis::Kx, "KX"}, {ComplianceAxis::Ktheta, "KTHETA"}, {ComplianceAxis::Lc, "LC"}}};
+static_assert(in_enum_order(kBoundWords));
+
 // "KX=A:B,KTHETA=A:B,LC=A:B", each name once.
 ComplianceBounds parse_bounds(const std::string& text) {
   const std::string shape = "KX=A:B,KTHETA=A:B,LC=A:B";
   ComplianceBounds b;
-  std::set<std::string> seen;
+  std::set<ComplianceAxis> seen;
   for (const std::string& item : split(text, "--bounds", 3, shape)) {
     const auto eq = item.find('=');
-    const std::string name = eq == std::string::npos ? item : item.substr(0, eq);
-    Range* target = name == "KX" ? &b.kx : name == "KTHETA" ? &b.ktheta : name == "LC" ? &b.lc : nullptr;
-    if (eq == std::string::npos || !target || !seen.insert(name).second)
+    const auto axis = eq == std::string::npos ? std::nullopt : find_word(kBoundWords, item.substr(0, eq));
+    if (!axis || !seen.insert(*axis).second)
       throw InputError(fmt::format("--bounds expects {} (got '{}')", shape, echo(text)));
-    *target = parse_range(item.substr(eq + 1), "--bounds " + name,
-                          name == "LC" ? RangeKind::Height : RangeKind::Stiffness);
+    b[*axis] = parse_range(item.substr(eq + 1), fmt::format("--bounds {}", name_of(kBoundWords, *axis)),
+                           range_kind(*axis));
   }
   return b;
 }
@@ -93,43 +100,6 @@ DesignProblem problem_from(const DesignCliOptions& o) {
   return d;
 }
 
-nlohmann::json compliance_json(const Compliance& c) {
-  return {{"kx", c.kx}, {"ktheta", c.ktheta}, {"lc", c.lc}};
-}
-
-nlohmann::json scenario_json(const ScenarioResult& s) {
-  nlohmann::json j = {{"eps0", s.scenario.eps0}, {"theta0", s.scenario.theta0}, {"mu", s.scenario.mu},
-                      {"outcome", s.failed ? "solver failure" : outcome_name(s.outcome)},
-                      {"depth", s.depth},   {"peak_fz", s.peak_fz}, {"margin", s.margin}};
-  if (s.failed) j["failure"] = s.failure;
-  return j;
-}
-
-nlohmann::json evaluation_json(const DesignEvaluation& e) {
-  return {{"peak_fz", e.peak_fz}, {"margin", e.margin}, {"feasible", e.feasible()},
-          {"failures", e.failures}, {"worst", scenario_json(e.worst)}};
-}
-
-nlohmann::json run_json(const DesignResult& r) {
-  return {{"method", r.method},          {"status", r.status},
-          {"compliance", compliance_json(r.compliance)},
-          {"corners", evaluation_json(r.corners)}, {"check", evaluation_json(r.check)},
-          {"feasible", r.feasible},      {"best_margin", r.best_margin},
-          {"evaluations", r.evaluations}, {"seconds", r.seconds}};
-}
-
-// The chosen design: the feasible answer with the least checked peak force,
-// else the answer with the largest checked margin.
-const DesignResult& chosen(const std::vector<DesignResult>& runs) {
-  const DesignResult* best = &runs.front();
-  for (const DesignResult& r : runs) {
-    const bool better = r.feasible ? (!best->feasible || r.check.peak_fz < best->check.peak_fz)
-                                   : (!best->feasible && r.check.margin > best->check.margin);
-    if (better) best = &r;
-  }
-  return *best;
-}
-
 void add_design(CLI::App& app) {
   auto o = std::make_shared<DesignCliOptions>();
   auto* cmd = app.add_subcommand(
@@ -150,8 +120,10 @@ void add_design(CLI::App& app) {
   cmd->add_option("--box-points", o->box_points, "error grid of the check, points per axis (default 5)")
       ->type_name("N");
   cmd->add_option("--mu-points", o->mu_points, "mu values from A to B (default 2: the ends)")->type_name("N");
-  cmd->add_option("--solver", o->solver, "nlopt, ipopt or both (default nlopt)")
-      ->check(CLI::IsMember({"nlopt", "ipopt", "both"}));
+  cmd->add_option_function<std::string>(
+         "--solver", [o](const std::string& s) { o->solvers = parse_design_solvers(s, "--solver"); },
+         "nlopt, ipopt or both (default nlopt)")
+      ->check(CLI::IsMember(words_of(kDesignSolverChoices)));
   cmd->add_option("--reference-points", o->reference_points,
                   "grid reference over the compliance box, points per free axis, 2 to 20 (default 3)")
       ->type_name("N");
@@ -183,66 +155,10 @@ void add_design(CLI::App& app) {
     const auto stage = [terminal](const char* what) {
       if (terminal) std::cerr << "\r\033[Kdualpeg design: " << what << " ..." << std::flush;
     };
-    std::vector<DesignResult> runs;
-    if (o->solver != "ipopt") stage("NLopt"), runs.push_back(design(d, DesignSolver::NLopt, o->budget));
-    if (o->solver != "nlopt") stage("Ipopt"), runs.push_back(design(d, DesignSolver::Ipopt, o->budget));
-    stage("grid reference");
-    const DesignResult reference = design_reference(d, reference_points);
+    const DesignStudy st = design_study(d, o->solvers, o->budget, reference_points, stage);
     if (terminal) std::cerr << "\r\033[K" << std::flush;
-    runs.push_back(reference);
-    const DesignResult& best = chosen(runs);
-    nlohmann::json solvers = nlohmann::json::array();
-    for (std::size_t i = 0; i + 1 < runs.size(); ++i) {
-      nlohmann::json j = run_json(runs[i]);
-      // Against the reference: the relative excess of the checked peak force
-      // (< 0: the solver found a better design than the grid).
-      j["excess_over_reference"] = runs[i].feasible && reference.feasible
-                                       ? nlohmann::json(runs[i].check.peak_fz / reference.check.peak_fz - 1)
-                                       : nlohmann::json(nullptr);
-      solvers.push_back(j);
-    }
-    const nlohmann::json out = {
-        {"feasible", best.feasible},
-        {"compliance", compliance_json(best.compliance)},
-        {"chosen_by", best.method},
-        {"peak_fz", best.check.peak_fz},
-        {"margin", best.check.margin},
-        {"worst", scenario_json(best.check.worst)},
-        {"best_margin", best.check.margin},
-        {"objective", objective_name(d.objective)},
-        {"solvers", solvers},
-        {"reference", run_json(reference)},
-        {"input",
-         {{"geometry", geometry_json(d.g)},
-          {"holes", {{"R1", d.holes.R1}, {"R2", d.holes.R2}}},
-          {"chamfer", {{"width", d.chamfer.width}, {"angle_deg", d.chamfer.angle * 180 / std::numbers::pi}}},
-          {"error_box", {{"eps0", {d.errors.eps0.lo, d.errors.eps0.hi}}, {"theta0", {d.errors.theta0.lo, d.errors.theta0.hi}}}},
-          {"mu_range", {d.mu.lo, d.mu.hi}},
-          {"bounds", {{"kx", {d.bounds.kx.lo, d.bounds.kx.hi}}, {"ktheta", {d.bounds.ktheta.lo, d.bounds.ktheta.hi}},
-                      {"lc", {d.bounds.lc.lo, d.bounds.lc.hi}}}},
-          {"depth_max", d.depth_max}, {"steps", d.steps}, {"box_points", d.box_points}, {"mu_points", d.mu_points}}}};
-    if (!o->json.empty()) write_output(o->json, out.dump(2) + "\n");
-    if (!is_standard_output(o->json)) {
-      const ScenarioResult& w = best.check.worst;
-      std::string s = best.feasible
-                          ? fmt::format("feasible: Kx = {:.6g}, Ktheta = {:.6g}, Lc = {:.6g} (by {}); peak insertion force {:.6g}\n",
-                                        best.compliance.kx, best.compliance.ktheta, best.compliance.lc, best.method,
-                                        best.check.peak_fz)
-                          : fmt::format("no compliance in the bounds works: best margin {:.6g} at Kx = {:.6g}, "
-                                        "Ktheta = {:.6g}, Lc = {:.6g} (by {})\n",
-                                        best.check.margin, best.compliance.kx, best.compliance.ktheta,
-                                        best.compliance.lc, best.method);
-      s += fmt::format("  worst case: eps0 = {:.6g}, theta0 = {:.6g}, mu = {:.6g}: {} at depth {:.6g}, margin {:.6g}\n",
-                       w.scenario.eps0, w.scenario.theta0, w.scenario.mu,
-                       w.failed ? std::string("solver failure") : std::string(outcome_name(w.outcome)), w.depth,
-                       w.margin);
-      for (const DesignResult& r : runs)
-        s += fmt::format("  {:6} {:40} peak {:.6g}, margin {:.6g}, {} evaluations, {:.2f} s ({})\n", r.method,
-                         fmt::format("Kx = {:.4g}, Ktheta = {:.4g}, Lc = {:.4g}", r.compliance.kx,
-                                     r.compliance.ktheta, r.compliance.lc),
-                         r.check.peak_fz, r.check.margin, r.evaluations, r.seconds, r.status);
-      std::cout << s;
-    }
+    if (!o->json.empty()) write_output(o->json, design_json(d, st).dump(2) + "\n");
+    if (!is_standard_output(o->json)) std::cout << design_report(st);
   });
 }
 DUALPEG_COMMAND(add_design);

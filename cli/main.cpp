@@ -10,6 +10,7 @@
 #include "dualpeg/parse.hpp"
 #include "support/command.hpp"
 #include "support/output.hpp"
+#include "support/spelling.hpp"
 
 namespace {
 
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
     status = run(argc, argv);
     dualpeg::cli::finish_standard_output();
   } catch (const dualpeg::InputError& e) {
-    std::cerr << "dualpeg: " << first_line(e.what()) << "\n";
+    std::cerr << "dualpeg: " << first_line(spelled(e, dualpeg::cli::kFlagSpelling)) << "\n";
     status = 2;
   } catch (const dualpeg::SolverError& e) {
     std::cerr << "dualpeg: solver failure: " << first_line(e.what()) << "\n";

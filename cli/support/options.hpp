@@ -12,16 +12,26 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "dualpeg/equilibrium.hpp"
 #include "dualpeg/io/geometry_file.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/parts.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg::cli {
 
 // The io layer's readers and builders (dualpeg/io/), used unqualified in the commands.
 using namespace dualpeg::io;
+
+// A vocabulary's words, in its order, for CLI11's IsMember (vocabulary.hpp: the one table).
+template <class E, std::size_t N>
+std::vector<std::string> words_of(const Vocabulary<E, N>& words) {
+  std::vector<std::string> out;
+  for (const auto& w : words) out.emplace_back(w.name);
+  return out;
+}
 
 struct GeometryOptions {
   std::string file;

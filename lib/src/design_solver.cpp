@@ -22,6 +22,10 @@
 namespace dualpeg {
 namespace {
 
+// Within the message of an error-box corner that does not enter, the run's
+// lateral error is the corner's EPS.
+constexpr FieldSpelling kCornerSpelling[] = {{"error.eps0", "--error EPS0"}};
+
 // n evenly spaced values from lo to hi, ends included (one value when lo = hi).
 std::vector<double> points(const Range& r, int n) {
   if (r.degenerate() || n < 2) return {r.lo};
@@ -329,14 +333,24 @@ double angle_to(const Eigen::Vector2d& n, const Eigen::Vector2d& from, const Eig
 
 }  // namespace
 
-std::string_view objective_name(DesignObjective) { return "peak-fz"; }
+std::string_view objective_name(DesignObjective o) { return name_of(kDesignObjectives, o); }
 
-DesignObjective parse_objective(std::string_view text) {
-  if (text == "peak-fz") return DesignObjective::PeakFz;
-  throw InputError(fmt::format("--objective must be peak-fz (got '{}')", echo(text)));
+DesignObjective parse_objective(std::string_view text) { return parse_word(kDesignObjectives, text, "objective"); }
+
+std::string_view design_solver_name(DesignSolver s) { return name_of(kDesignSolvers, s); }
+
+std::vector<DesignSolver> solvers_of(DesignSolvers choice) {
+  switch (choice) {
+    case DesignSolvers::NLopt: return {DesignSolver::NLopt};
+    case DesignSolvers::Ipopt: return {DesignSolver::Ipopt};
+    case DesignSolvers::Both: break;
+  }
+  return {DesignSolver::NLopt, DesignSolver::Ipopt};
 }
 
-std::string_view design_solver_name(DesignSolver s) { return s == DesignSolver::NLopt ? "nlopt" : "ipopt"; }
+DesignSolvers parse_design_solvers(std::string_view text, std::string_view field) {
+  return parse_word(kDesignSolverChoices, text, field);
+}
 
 std::vector<Scenario> corner_scenarios(const DesignProblem& d) { return scenarios_on(d, 2); }
 std::vector<Scenario> grid_scenarios(const DesignProblem& d) { return scenarios_on(d, d.box_points); }
@@ -357,31 +371,32 @@ InsertionProblem insertion_problem(const DesignProblem& d, const Compliance& c, 
 void validate(const DesignProblem& d) {
   validate(d.g, d.holes);
   validate(d.g, d.holes, d.chamfer);
-  const auto range = [](const Range& r, const char* what) {
+  // The fields are the library's names (design.hpp's kDesignFields); each front end spells them.
+  const auto range = [](const Range& r, const char* field) {
     if (std::isnan(r.lo) || std::isnan(r.hi) || !std::isfinite(r.lo) || !std::isfinite(r.hi))
-      throw InputError(fmt::format("{}: the ends must be finite numbers (got {}:{})", what, r.lo, r.hi));
-    if (r.lo > r.hi) throw InputError(fmt::format("{}: the range is inverted ({} > {})", what, r.lo, r.hi));
+      throw InputError(Field{field}, fmt::format(": the ends must be finite numbers (got {}:{})", r.lo, r.hi));
+    if (r.lo > r.hi) throw InputError(Field{field}, fmt::format(": the range is inverted ({} > {})", r.lo, r.hi));
   };
-  range(d.errors.eps0, "--error-box EPS");
-  range(d.errors.theta0, "--error-box THETA");
-  range(d.mu, "--mu-range");
-  if (!(d.mu.lo > 0)) throw InputError(fmt::format("--mu-range: mu must be > 0 (got {})", d.mu.lo));
+  range(d.errors.eps0, "error_box.eps");
+  range(d.errors.theta0, "error_box.theta");
+  range(d.mu, "mu_range");
+  if (!(d.mu.lo > 0)) throw InputError(Field{"mu_range"}, fmt::format(": mu must be > 0 (got {})", d.mu.lo));
   // The compliance box by the rule parse_range applies (envelope.hpp's RangeKind).
-  validate(d.bounds.kx, "--bounds KX", RangeKind::Stiffness);
-  validate(d.bounds.ktheta, "--bounds KTHETA", RangeKind::Stiffness);
-  validate(d.bounds.lc, "--bounds LC", RangeKind::Height);
+  for (const auto& [axis, name] : kComplianceAxes)
+    validate(d.bounds[axis], fmt::format("bounds.{}", name), range_kind(axis));
   if (d.box_points < 2 || d.box_points > 50)
-    throw InputError(fmt::format("--box-points must be between 2 and 50 (got {})", d.box_points));
+    throw InputError(Field{"box_points"}, fmt::format(" must be between 2 and 50 (got {})", d.box_points));
   if (d.mu_points < 1 || d.mu_points > 20)
-    throw InputError(fmt::format("--mu-points must be between 1 and 20 (got {})", d.mu_points));
+    throw InputError(Field{"mu_points"}, fmt::format(" must be between 1 and 20 (got {})", d.mu_points));
   // The landing offset ε0 + Lc·sin θ0 is extreme at the corners of (ε0, θ0, Lc).
   for (const Scenario& s : corner_scenarios(d))
     for (double lc : {d.bounds.lc.lo, d.bounds.lc.hi}) {
       try {
         validate(insertion_problem(d, {d.bounds.kx.lo, d.bounds.ktheta.lo, lc}, s));
       } catch (const InputError& e) {
-        throw InputError(fmt::format("--error-box corner EPS = {}, THETA = {} with LC = {}: {}", s.eps0,
-                                     s.theta0, lc, e.what()));
+        // The corner's EPS is the run's lateral error (the inner message's error.eps0).
+        throw InputError(Field{"error_box"}, fmt::format(" corner EPS = {}, THETA = {} with LC = {}: {}", s.eps0,
+                                                         s.theta0, lc, spelled(e, kCornerSpelling)));
       }
     }
 }
@@ -433,15 +448,27 @@ DesignEvaluation evaluate_design(const DesignProblem& d, const Compliance& c,
   return e;
 }
 
+void validate(const DesignOptions& o) {
+  for (const auto& [field, n] : {std::pair{"global_evaluations", o.global_evaluations},
+                                 {"local_evaluations", o.local_evaluations},
+                                 {"ipopt_iterations", o.ipopt_iterations}})
+    if (n < 1 || n > 100000) throw InputError(Field{field}, fmt::format(" must be between 1 and 100000 (got {})", n));
+}
+
 DesignResult design(const DesignProblem& d, DesignSolver s, const DesignOptions& o) {
   validate(d);
+  validate(o);
   return s == DesignSolver::NLopt ? design_nlopt(d, o) : design_ipopt(d, o);
+}
+
+void validate_reference_points(int grid_points) {
+  if (grid_points < 2 || grid_points > 20)
+    throw InputError(Field{"reference_points"}, fmt::format(" must be between 2 and 20 (got {})", grid_points));
 }
 
 DesignResult design_reference(const DesignProblem& d, int grid_points) {
   validate(d);
-  if (grid_points < 2 || grid_points > 20)
-    throw InputError(fmt::format("--reference-points must be between 2 and 20 (got {})", grid_points));
+  validate_reference_points(grid_points);
   const auto t0 = std::chrono::steady_clock::now();
   Evaluator ev(d);
   const std::size_t n = ev.box().dims();
@@ -457,6 +484,30 @@ DesignResult design_reference(const DesignProblem& d, int grid_points) {
     ev(t);
   }
   return ev.result("grid", fmt::format("{} points", total), seconds_since(t0));
+}
+
+DesignStudy design_study(const DesignProblem& d, DesignSolvers solvers, const DesignOptions& o,
+                         int reference_points, const std::function<void(const char*)>& on_stage) {
+  const auto stage = [&](const char* what) {
+    if (on_stage) on_stage(what);
+  };
+  validate(d);  // every input before the first run
+  validate(o);
+  validate_reference_points(reference_points);
+  DesignStudy st;
+  for (DesignSolver s : solvers_of(solvers)) {
+    stage(s == DesignSolver::NLopt ? "NLopt" : "Ipopt");
+    st.runs.push_back(design(d, s, o));
+  }
+  stage("grid reference");
+  st.runs.push_back(design_reference(d, reference_points));
+  for (std::size_t i = 0; i < st.runs.size(); ++i) {
+    const DesignResult &r = st.runs[i], &best = st.best();
+    const bool better = r.feasible ? (!best.feasible || r.check.peak_fz < best.check.peak_fz)
+                                   : (!best.feasible && r.check.margin > best.check.margin);
+    if (better) st.chosen = i;
+  }
+  return st;
 }
 
 }  // namespace dualpeg

@@ -42,16 +42,16 @@ const RangeDomain& domain_of(RangeKind kind) {
 
 void validate(const Range& r, std::string_view what, RangeKind kind) {
   if (std::isnan(r.lo) || std::isnan(r.hi))
-    throw InputError(fmt::format("{}: the range ends must be numbers, got {}:{}", what, r.lo, r.hi));
+    throw InputError(Field{std::string(what)}, fmt::format(": the range ends must be numbers, got {}:{}", r.lo, r.hi));
   if (r.lo > r.hi)
-    throw InputError(
-        fmt::format("{}: the lower end {} is greater than the upper end {} (give LO:HI with LO <= HI)",
-                    what, r.lo, r.hi));
+    throw InputError(Field{std::string(what)},
+                     fmt::format(": the lower end {} is greater than the upper end {} (give LO:HI with LO <= HI)",
+                                 r.lo, r.hi));
   const RangeDomain& d = domain_of(kind);
   const bool lo_ok = d.lo_may_be_zero ? r.lo >= 0 : r.lo > 0;
   const bool hi_ok = d.hi_may_be_inf || std::isfinite(r.hi);
   if (!lo_ok || !hi_ok)
-    throw InputError(fmt::format("{}: {} must be {}{}{}, got {}:{}", what, d.quantity,
+    throw InputError(Field{std::string(what)}, fmt::format(": {} must be {}{}{}, got {}:{}", d.quantity,
                                  d.hi_may_be_inf ? "" : "finite and ", d.lo_may_be_zero ? ">= 0" : "> 0",
                                  d.hi_may_be_inf ? " (inf allowed)" : "", r.lo, r.hi));
 }

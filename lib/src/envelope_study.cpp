@@ -23,14 +23,6 @@ constexpr Vocabulary<NloptGlobal, 2> kNloptGlobalWords{
     {{NloptGlobal::DirectL, "direct-l"}, {NloptGlobal::MlslLds, "mlsl"}}};
 static_assert(in_enum_order(kSolverWords) && in_enum_order(kSolversWords) && in_enum_order(kNloptGlobalWords));
 
-// The value named `name` in `words`, or InputError naming `field` and listing
-// the words ("a, b or c").
-template <class E, std::size_t N>
-E parse_word(const Vocabulary<E, N>& words, std::string_view name, std::string_view field) {
-  if (const auto w = find_word(words, name)) return *w;
-  throw InputError(fmt::format("{} must be {} (got '{}')", field, word_list(words), echo(name)));
-}
-
 // The grid reference's points per free coordinate: its size is budgeted so
 // that it costs about what a solver sweep does (2e7 line evaluations), never
 // less than the box corners.

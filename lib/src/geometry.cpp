@@ -68,10 +68,10 @@ void check_mode_condition(const Geometry& g, Mode m) {
     case Spacing::Equal: holds = equal; break;
   }
   if (!holds)
-    throw InputError(fmt::format(
-        "mode {} needs {} (paper §{}; sp and sh within a relative 1e-9 count as equal); got "
-        "sp = {} and sh = {} (pass --any-spacing to analyse it anyway)",
-        mode_name(m), mode_condition(m), mode_section(m), g.sp, g.sh));
+    throw InputError(fmt::format("mode {} needs {} (paper §{}; sp and sh within a relative 1e-9 count as equal); "
+                                 "got sp = {} and sh = {} (pass ",
+                                 mode_name(m), mode_condition(m), mode_section(m), g.sp, g.sh),
+                     Field{"any_spacing"}, " to analyse it anyway)");  // the front end spells the switch
 }
 
 Geometry default_geometry(Mode m) {

@@ -388,7 +388,8 @@ void validate(const InsertionProblem& p) {
     throw InputError(fmt::format(
         "error: THETA0 (angular error) must be finite with |THETA0| < {} rad (got {})",
         kInsertionTiltLimit, p.error.theta0));
-  positive(p.depth_max, "depth-max");
+  if (!std::isfinite(p.depth_max) || !(p.depth_max > 0))  // fields named as errors.hpp says
+    throw InputError(Field{"depth_max"}, fmt::format(" must be a finite number > 0 (got {})", p.depth_max));
   if (p.steps <= 0 || p.steps > 1000000)
     throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", p.steps));
   // The tips' midpoint lands at x = ε0 + Lc·sin θ0; the offsets that fit
@@ -397,15 +398,14 @@ void validate(const InsertionProblem& p) {
   const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
   const double clearance = x_land >= 0 ? f.hi : -f.lo;
   if (std::abs(x_land) > clearance + p.chamfer.width)
-    throw InputError(fmt::format(
-        "does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (--error EPS0)",
-        std::abs(x_land), p.chamfer.width, clearance));
+    throw InputError(fmt::format("does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (",
+                                 std::abs(x_land), p.chamfer.width, clearance),
+                     Field{"error.eps0"}, ")");
   if (p.chamfer.width == 0) {
     const double start = sharp_edge_depth(p);
     if (!(p.depth_max > start))
-      throw InputError(fmt::format(
-          "depth-max {} must exceed the depth {:.6g} at which the tilted tips are below the "
-          "sharp mouth edges", p.depth_max, start));
+      throw InputError(Field{"depth_max"}, fmt::format(" {} must exceed the depth {:.6g} at which the tilted tips "
+                                                       "are below the sharp mouth edges", p.depth_max, start));
   }
 }
 

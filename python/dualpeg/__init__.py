@@ -49,7 +49,7 @@ from .tolerance import tolerance  # noqa: F401  (Dask or local; runs in this pro
 
 __all__ = ["MODES", "LINE_COLUMNS", "STATUS_NAMES", "Geometry", "Region", "Diagram", "diagram",
            "classify", "envelope", "verify", "data_dir", "sensor_to_wrench", "classify_sensor",
-           "torque_scale", "tolerance", "insert", "wedging", "states"]
+           "torque_scale", "tolerance", "insert", "design", "wedging", "states"]
 
 INF = _math.inf
 
@@ -391,6 +391,96 @@ def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, er
         _reals(compliance, 3, "compliance"), _reals(error, 2, "error"),
         _real(depth_max, "depth_max"), _real(chamfer, "chamfer"),
         _real(chamfer_angle, "chamfer_angle"), _whole(steps, "steps")))
+
+
+def design(geometry=None, *, error_box, mu_range, bounds, depth_max, D=None, R1=None, R2=None,
+           chamfer=0.0, chamfer_angle=45.0, steps=60, box_points=5, mu_points=2, objective="peak-fz",
+           solver="nlopt", reference_points=3, global_evaluations=60, local_evaluations=40,
+           max_iterations=15):
+    """The support compliance within bounds that inserts for every error in a box
+    and every mu in a range, with the least peak force, as ``dualpeg design --json -``.
+
+    Parameters
+    ----------
+    geometry : Geometry, optional
+        The pegs (its ``mu`` and ``l`` are not used); default the bundled
+        two-point-inner parts.
+    error_box : pair of (lo, hi) pairs
+        ((eps0_lo, eps0_hi), (theta0_lo, theta0_hi)): the support's lateral
+        error and its tilt in rad.
+    mu_range : (lo, hi)
+        The friction range (lo > 0).
+    bounds : dict
+        The compliance box: ``{"kx": (lo, hi), "ktheta": (lo, hi), "lc": (lo, hi)}``
+        (stiffnesses > 0, the compliance centre's height lc >= 0).
+    depth_max : float
+        The tips' nominal depth at the last step of every run.
+    D : float, optional
+        Both holes' diameter; or ``R1`` and ``R2``, the holes' radii.
+    R1, R2 : float, optional
+    chamfer : float, optional
+        The chamfer width at every mouth (default 0).
+    chamfer_angle : float, optional
+        The chamfer face's angle from the hole axis, in degrees (default 45).
+    steps : int, optional
+        Depth steps of each insertion run (default 60).
+    box_points : int, optional
+        The check's error grid, points per axis, 2 to 50 (default 5).
+    mu_points : int, optional
+        mu values from lo to hi, 1 to 20 (default 2: the ends).
+    objective : str, optional
+        What to minimise: ``"peak-fz"`` (the default and only one).
+    solver : str, optional
+        ``"nlopt"`` (default), ``"ipopt"`` or ``"both"``; the grid reference
+        always runs.
+    reference_points : int, optional
+        The grid reference's points per free axis, 2 to 20 (default 3).
+    global_evaluations, local_evaluations, max_iterations : int, optional
+        NLopt DIRECT-L's and COBYLA's budgets, Ipopt's iteration limit
+        (defaults 60, 40, 15).
+
+    Returns
+    -------
+    dict
+        The CLI's JSON object: ``"feasible"``, ``"compliance"`` (kx, ktheta,
+        lc), ``"chosen_by"``, ``"peak_fz"``, ``"margin"``, ``"worst"``,
+        ``"solvers"``, ``"reference"``, ``"input"``.
+
+    Raises
+    ------
+    ValueError
+        Bad input, the CLI's message with the keyword for its flag (e.g.
+        ``box_points`` for ``--box-points``, ``bounds['kx']`` for
+        ``--bounds KX``).
+    RuntimeError
+        An internal failure of NLopt or Ipopt.
+
+    Examples
+    --------
+    >>> import dualpeg
+    >>> r = dualpeg.design(D=10.05, chamfer=0.5, error_box=((-0.3, 0.3), (-0.002, 0.002)),
+    ...                    mu_range=(0.2, 0.2), mu_points=1, depth_max=6, steps=20, box_points=2,
+    ...                    bounds={"kx": (1, 100), "ktheta": (1e3, 1e3), "lc": (0, 0)},
+    ...                    global_evaluations=8, local_evaluations=4)
+    >>> r["feasible"], r["chosen_by"], r["compliance"]["kx"], round(r["peak_fz"], 4)
+    (True, 'nlopt', 1.0, 0.137)
+    """
+    if isinstance(error_box, (str, bytes)) or not hasattr(error_box, "__len__") or len(error_box) != 2:
+        raise ValueError(f"error_box must be two (lo, hi) pairs (got {error_box!r})")
+    if not isinstance(bounds, dict):
+        raise ValueError(f"bounds must be a dict of (lo, hi) pairs (got {bounds!r})")
+    for key in bounds:
+        if not isinstance(key, str):
+            raise ValueError(f"bounds has a key {key!r} that is not a string")
+    return _json.loads(_dualpeg._design_json(
+        geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
+        tuple(_reals(r, 2, f"error_box[{i}]") for i, r in enumerate(error_box)),
+        _reals(mu_range, 2, "mu_range"), {k: _reals(v, 2, f"bounds[{k!r}]") for k, v in bounds.items()},
+        _real(depth_max, "depth_max"), _real(chamfer, "chamfer"), _real(chamfer_angle, "chamfer_angle"),
+        _whole(steps, "steps"), _whole(box_points, "box_points"), _whole(mu_points, "mu_points"),
+        objective, solver, _whole(reference_points, "reference_points"),
+        _whole(global_evaluations, "global_evaluations"), _whole(local_evaluations, "local_evaluations"),
+        _whole(max_iterations, "max_iterations")))
 
 
 def wedging(contacts, geometry=None):

@@ -7,8 +7,9 @@
 // the GIL released, and long calls stay open to Ctrl-C (interruptible).
 //
 // Errors: InputError → ValueError, SolverError → RuntimeError, with the
-// library's message — the same text the CLI prints after "dualpeg: " (the CLI's
-// own option parsing aside: Python arguments are named like the keywords).
+// library's message — the same text the CLI prints after "dualpeg: " but for
+// the field (errors.hpp): the CLI spells it as its flag, Python as its keyword
+// (kKeywordSpelling); the CLI's own option parsing aside.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <type_traits>
@@ -19,6 +20,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -28,7 +30,9 @@
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/design.hpp"
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/io/design_json.hpp"
 #include "dualpeg/io/files.hpp"
 #include "dualpeg/io/geometry_file.hpp"
 #include "dualpeg/io/insertion_json.hpp"
@@ -47,6 +51,32 @@ using namespace dualpeg;
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// Python's spelling of the library's fields (errors.hpp): the keyword argument,
+// with the item where the keyword takes a tuple or a dict. The exception
+// translator shows every InputError with it.
+constexpr FieldSpelling kKeywordSpelling[] = {
+    // design.hpp's kDesignFields (design())
+    {"error_box", "error_box"},
+    {"error_box.eps", "error_box[0]"},
+    {"error_box.theta", "error_box[1]"},
+    {"mu_range", "mu_range"},
+    {"bounds.kx", "bounds['kx']"},
+    {"bounds.ktheta", "bounds['ktheta']"},
+    {"bounds.lc", "bounds['lc']"},
+    {"box_points", "box_points"},
+    {"mu_points", "mu_points"},
+    {"objective", "objective"},
+    {"reference_points", "reference_points"},
+    {"global_evaluations", "global_evaluations"},
+    {"local_evaluations", "local_evaluations"},
+    {"ipopt_iterations", "max_iterations"},
+    // insertion.hpp's validate (insert())
+    {"error.eps0", "error[0]"},
+    {"depth_max", "depth_max"},
+    // geometry.hpp's check_mode_condition (diagram())
+    {"any_spacing", "any_spacing=True"},
+};
 
 // An array argument of real numbers as float64: an integer or float array (or
 // what numpy makes one of); a complex, bool, string or object array is
@@ -408,10 +438,32 @@ std::string states_json(const std::optional<Geometry>& geometry, std::optional<d
   });
 }
 
+// The pegs, holes and chamfer of insert() and design(), as the CLI's
+// --geometry/--D/--chamfer: the given geometry (its l replaced by depth_max) or the
+// bundled two-point-inner one, as the CLI's default; the holes are required.
+struct ChamferedParts {
+  Geometry g;
+  Holes holes;
+  Chamfer chamfer;
+};
+ChamferedParts chamfered_parts(const std::optional<Geometry>& geometry, std::optional<double> D,
+                               std::optional<double> R1, std::optional<double> R2, double chamfer,
+                               double chamfer_angle_deg, double depth_max, const char* command) {
+  ChamferedParts out;
+  out.g = geometry ? *geometry : default_geometry(Mode::TwoPointInner);
+  out.holes = holes_of(out.g, D, R1, R2, command);
+  out.chamfer.width = chamfer;
+  if (!(chamfer_angle_deg > 0 && chamfer_angle_deg < 90))
+    throw InputError(fmt::format("chamfer_angle must be between 0 and 90 degrees (got {})",
+                                 chamfer_angle_deg));
+  out.chamfer.angle = chamfer_angle_deg * std::numbers::pi / 180;
+  if (depth_max > 0) out.g.l = depth_max;  // as the CLI: the end depth stands in for l
+  return out;
+}
+
 // The quasi-static insertion (insertion.hpp) as `dualpeg insert --json`
 // writes it (the same function, io::insertion_json); __init__.py parses the
-// text. The pegs are the given geometry (its l replaced by depth_max) or the bundled
-// two-point-inner one, as the CLI's default; the holes are required.
+// text.
 std::string insert_json(const std::optional<Geometry>& geometry, std::optional<double> D,
                         std::optional<double> R1, std::optional<double> R2,
                         const std::array<double, 3>& compliance, const std::array<double, 2>& error,
@@ -419,22 +471,70 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
                         const py::int_& steps_arg) {
   const long steps = count_of<long>(steps_arg, "steps");
   InsertionProblem p;
-  p.g = geometry ? *geometry : default_geometry(Mode::TwoPointInner);
-  p.holes = holes_of(p.g, D, R1, R2, "insert");
-  p.chamfer.width = chamfer;
-  if (!(chamfer_angle_deg > 0 && chamfer_angle_deg < 90))
-    throw InputError(fmt::format("chamfer_angle must be between 0 and 90 degrees (got {})",
-                                 chamfer_angle_deg));
-  p.chamfer.angle = chamfer_angle_deg * std::numbers::pi / 180;
+  const ChamferedParts parts = chamfered_parts(geometry, D, R1, R2, chamfer, chamfer_angle_deg, depth_max, "insert");
+  p.g = parts.g;
+  p.holes = parts.holes;
+  p.chamfer = parts.chamfer;
   p.compliance = {compliance[0], compliance[1], compliance[2]};
   p.error = {error[0], error[1]};
   p.depth_max = depth_max;
-  if (depth_max > 0) p.g.l = depth_max;  // as the CLI: the end depth stands in for l
   if (steps < 1 || steps > 1000000)
     throw InputError(fmt::format("steps must be a whole number between 1 and 1000000 (got {})", steps));
   p.steps = static_cast<int>(steps);
   validate(p);
   return interruptible([&] { return io::insertion_json(p, insert(p)).dump(2); });
+}
+
+// The compliance box from Python's dict {"kx": (lo, hi), "ktheta": ..., "lc": ...}:
+// exactly design.hpp's axes.
+ComplianceBounds bounds_of(const std::map<std::string, std::array<double, 2>>& given) {
+  ComplianceBounds b;
+  for (const auto& [key, range] : given)
+    if (!find_word(kComplianceAxes, key))
+      throw InputError(fmt::format("bounds has no key '{}' (its keys are {})", echo(key),
+                                   word_list(kComplianceAxes, " and ")));
+  for (const auto& [axis, key] : kComplianceAxes) {
+    const auto it = given.find(std::string(key));
+    if (it == given.end())
+      throw InputError(fmt::format("bounds needs the keys {} (got no '{}')", word_list(kComplianceAxes, " and "), key));
+    b[axis] = {it->second[0], it->second[1]};
+  }
+  return b;
+}
+
+// The compliance design (design.hpp: design_study) as `dualpeg design --json`
+// writes it (the same functions, io::design_json); __init__.py parses the text.
+std::string design_json(const std::optional<Geometry>& geometry, std::optional<double> D,
+                        std::optional<double> R1, std::optional<double> R2,
+                        const std::array<std::array<double, 2>, 2>& error_box,
+                        const std::array<double, 2>& mu_range,
+                        const std::map<std::string, std::array<double, 2>>& bounds, double depth_max,
+                        double chamfer, double chamfer_angle_deg, const py::int_& steps,
+                        const py::int_& box_points, const py::int_& mu_points, const std::string& objective,
+                        const std::string& solver, const py::int_& reference_points,
+                        const py::int_& global_evaluations, const py::int_& local_evaluations,
+                        const py::int_& max_iterations) {
+  DesignProblem d;
+  const ChamferedParts parts = chamfered_parts(geometry, D, R1, R2, chamfer, chamfer_angle_deg, depth_max, "design");
+  d.g = parts.g;
+  d.holes = parts.holes;
+  d.chamfer = parts.chamfer;
+  d.errors = {{error_box[0][0], error_box[0][1]}, {error_box[1][0], error_box[1][1]}};
+  d.mu = {mu_range[0], mu_range[1]};
+  d.bounds = bounds_of(bounds);
+  d.depth_max = depth_max;
+  d.steps = count_of<int>(steps, "steps");
+  d.box_points = count_of<int>(box_points, "box_points");
+  d.mu_points = count_of<int>(mu_points, "mu_points");
+  d.objective = parse_objective(objective);
+  const DesignSolvers solvers = parse_design_solvers(solver, "solver");
+  DesignOptions o;
+  o.global_evaluations = count_of<int>(global_evaluations, "global_evaluations");
+  o.local_evaluations = count_of<int>(local_evaluations, "local_evaluations");
+  o.ipopt_iterations = count_of<int>(max_iterations, "max_iterations");
+  const int grid = count_of<int>(reference_points, "reference_points");
+  validate(d);
+  return interruptible([&] { return io::design_json(d, design_study(d, solvers, o, grid)).dump(2); });
 }
 
 // The pose as the CLI's --sensor-offset D | --sensor-origin X,Y,Z (not both).
@@ -572,7 +672,7 @@ PYBIND11_MODULE(_dualpeg, mod) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      PyErr_SetString(PyExc_ValueError, spelled(e, kKeywordSpelling).c_str());
     } catch (const SolverError& e) {
       PyErr_SetString(PyExc_RuntimeError, e.what());
     }
@@ -766,6 +866,7 @@ Examples
           py::arg("threads"));
 
   mod.def("_insert_json", &insert_json);
+  mod.def("_design_json", &design_json);
   mod.def("_states_json", &states_json);
   // `dualpeg wedge --contacts FILE --json` (the same functions, dualpeg/io/wedge_run.hpp):
   // the geometry given or the bundled one-point geometry, as the CLI's default.

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <nlohmann/json.hpp>
@@ -181,4 +182,67 @@ TEST_CASE("dualpeg design: bad input exits 2 naming the field, no output", "[des
     CHECK(r.out.empty());
     CHECK(r.err.find(b.says) != std::string::npos);
   }
+}
+
+TEST_CASE("design: InputError names the library's field, never a front end's flag", "[design]") {
+  // Each bad input of the problem, with the field (design.hpp's kDesignFields)
+  // its message must carry and the message after the field.
+  struct Bad {
+    std::function<void(DesignProblem&)> make;
+    std::string field, rest;
+  };
+  for (const Bad& b :
+       {Bad{[](DesignProblem& d) { d.errors.eps0 = {0.3, -0.3}; }, "error_box.eps", ": the range is inverted (0.3 > -0.3)"},
+        Bad{[](DesignProblem& d) { d.errors.theta0 = {0, NAN}; }, "error_box.theta",
+            ": the ends must be finite numbers (got 0:nan)"},
+        Bad{[](DesignProblem& d) { d.mu = {0, 0.2}; }, "mu_range", ": mu must be > 0 (got 0)"},
+        Bad{[](DesignProblem& d) { d.bounds.kx = {0, 10}; }, "bounds.kx",
+            ": a stiffness must be finite and > 0, got 0:10"},
+        Bad{[](DesignProblem& d) { d.bounds.lc = {-1, 0}; }, "bounds.lc",
+            ": the height of the compliance centre must be finite and >= 0, got -1:0"},
+        Bad{[](DesignProblem& d) { d.box_points = 1; }, "box_points", " must be between 2 and 50 (got 1)"},
+        Bad{[](DesignProblem& d) { d.mu_points = 21; }, "mu_points", " must be between 1 and 20 (got 21)"},
+        // Lateral error 2 at the first corner against chamfer 0.5 + clearance 0.015 (test::small_design's
+        // pegs r = 5 at pitch 30 in holes R = 5.025 at pitch 30.02: each has 0.025 - 0.01 of play).
+        Bad{[](DesignProblem& d) { d.errors.eps0 = {-2, 2}; }, "error_box",
+            " corner EPS = -2, THETA = -0.002 with LC = 0: does not enter: lateral error 2 > chamfer 0.5 + "
+            "clearance 0.015 (--error EPS0)"}}) {
+    DesignProblem d = test::small_design();
+    b.make(d);
+    INFO(b.field);
+    try {
+      validate(d);
+      FAIL("validate accepted it");
+    } catch (const InputError& e) {
+      CHECK(e.field() == b.field);
+      CHECK(std::string(e.what()) == b.field + b.rest);
+      if (b.field != "error_box") CHECK(std::string(e.what()).find("--") == std::string::npos);
+    }
+  }
+  const auto field_of = [](const std::function<void()>& run) -> std::string {
+    try {
+      run();
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find("--") == std::string::npos);
+      return e.field();
+    }
+    return "(accepted)";
+  };
+  CHECK(field_of([] { design_reference(test::small_design(), 1); }) == "reference_points");
+  CHECK(field_of([] { design(test::small_design(), DesignSolver::NLopt, {0, 4, 4}); }) == "global_evaluations");
+  CHECK(field_of([] { design(test::small_design(), DesignSolver::Ipopt, {8, 4, 0}); }) == "ipopt_iterations");
+  CHECK(field_of([] { parse_objective("mean-fz"); }) == "objective");
+  CHECK(field_of([] { parse_design_solvers("all", "solver"); }) == "solver");
+}
+
+TEST_CASE("design: the solver choices and the objective come from one table each", "[design]") {
+  CHECK(word_list(kDesignSolverChoices) == "nlopt, ipopt or both");
+  CHECK(parse_design_solvers("both", "solver") == DesignSolvers::Both);
+  CHECK(solvers_of(DesignSolvers::Both) == std::vector<DesignSolver>{DesignSolver::NLopt, DesignSolver::Ipopt});
+  CHECK(solvers_of(DesignSolvers::Ipopt) == std::vector<DesignSolver>{DesignSolver::Ipopt});
+  CHECK(design_solver_name(DesignSolver::Ipopt) == "ipopt");
+  CHECK(objective_name(parse_objective("peak-fz")) == "peak-fz");
+  ComplianceBounds b{{1, 2}, {3, 4}, {5, 6}};
+  CHECK(b[ComplianceAxis::Ktheta].hi == 4);
+  CHECK(range_kind(ComplianceAxis::Lc) == RangeKind::Height);
 }

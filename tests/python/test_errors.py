@@ -29,7 +29,9 @@ def test_mode_condition_same_message_as_cli():
     g = dualpeg.Geometry(mu=0.2, l=5, d=10, sp=30, sh=29.98)
     with pytest.raises(ValueError) as e:
         dualpeg.diagram("two-point-inner", g)
-    assert str(e.value) == msg
+    # The one difference: the switch that skips the check, as each front end spells it.
+    assert msg.endswith("(pass --any-spacing to analyse it anyway)")
+    assert str(e.value) == msg.replace("--any-spacing", "any_spacing=True")
     assert dualpeg.diagram("two-point-inner", g, any_spacing=True).region.area > 0
 
 

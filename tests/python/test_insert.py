@@ -48,7 +48,7 @@ def test_insert_with_given_pegs_equals_cli():
     (dict(compliance=(10, 1e4, -1)), "compliance: LC"),
     (dict(error=(3.0, 0.0)), "does not enter: lateral error"),
     (dict(error=(0.0, 0.3)), "THETA0"),
-    (dict(depth_max=-1), "depth-max must be a finite number > 0"),
+    (dict(depth_max=-1), "depth_max must be a finite number > 0"),  # the keyword (errors.hpp: the field)
     (dict(steps=0), "steps must be a whole number between 1 and 1000000"),
     (dict(steps=2.5), "steps must be a whole number"),
     (dict(chamfer_angle=95), "chamfer_angle must be between 0 and 90 degrees"),

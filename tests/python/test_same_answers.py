@@ -174,3 +174,95 @@ def test_bad_sensor_option_same_error(flag, value):
     # unit", "length unit", not by their keywords.
     same_error(["classify", "--mode", "two-point-inner", "--sensor", SENSOR_LOG, flag, value],
                lambda: dualpeg.sensor_to_wrench(np.zeros((1, 6)), **{SPELLING[flag]: value}), flag)
+
+
+# --- a design: one field, each front end's spelling of it ---------------------
+# The library names a field by its own name (errors.hpp: "error_box.eps"); the
+# command prints its flag ("--error-box EPS"), Python its keyword
+# ("error_box[0]"). The rest of the message is the same text.
+
+DESIGN_FLAGS = {"--D": "10.05", "--chamfer": "0.5", "--depth-max": "6", "--steps": "10", "--box-points": "2",
+                "--error-box": "-0.3:0.3,-0.002:0.002", "--mu-range": "0.2:0.2", "--mu-points": "1",
+                "--bounds": "KX=1:100,KTHETA=1e3:1e3,LC=0:0", "--global-evaluations": "8",
+                "--local-evaluations": "4", "--reference-points": "2"}
+DESIGN_KEYWORDS = dict(D=10.05, chamfer=0.5, depth_max=6, steps=10, box_points=2,
+                       error_box=((-0.3, 0.3), (-0.002, 0.002)), mu_range=(0.2, 0.2), mu_points=1,
+                       bounds={"kx": (1, 100), "ktheta": (1e3, 1e3), "lc": (0, 0)}, global_evaluations=8,
+                       local_evaluations=4, reference_points=2)
+
+
+def design_cli(**flags):
+    args = ["design"]
+    for flag, value in {**DESIGN_FLAGS, **flags}.items():
+        args.append(f"{flag}={value}")  # "=": a value may start with '-'
+    return args
+
+
+def without_seconds(value):
+    if isinstance(value, dict):
+        return {k: without_seconds(v) for k, v in value.items() if k != "seconds"}
+    if isinstance(value, list):
+        return [without_seconds(v) for v in value]
+    return value
+
+
+def test_design_same_answer():
+    cli = cli_json(*design_cli(**{"--json": "-"}))
+    py = dualpeg.design(**DESIGN_KEYWORDS)
+    assert without_seconds(py) == without_seconds(cli)
+    assert py["feasible"] and py["input"]["bounds"]["kx"] == [1.0, 100.0]
+
+
+# (the command's flags, Python's keywords, the command's spelling, Python's)
+SPELLED = [
+    ({"--error-box": "0.3:-0.3,0:0.001"}, dict(error_box=((0.3, -0.3), (0, 0.001))),
+     "--error-box EPS", "error_box[0]"),
+    ({"--error-box": "0:0.1,0.002:-0.002"}, dict(error_box=((0, 0.1), (0.002, -0.002))),
+     "--error-box THETA", "error_box[1]"),
+    ({"--bounds": "KX=0:10,KTHETA=1e3:1e4,LC=0:10"}, dict(bounds={"kx": (0, 10), "ktheta": (1e3, 1e4), "lc": (0, 10)}),
+     "--bounds KX", "bounds['kx']"),
+    ({"--bounds": "KX=1:10,KTHETA=1e3:1e4,LC=-1:10"}, dict(bounds={"kx": (1, 10), "ktheta": (1e3, 1e4), "lc": (-1, 10)}),
+     "--bounds LC", "bounds['lc']"),
+    # A corner of the box that does not enter the chamfer (lateral error 2 > 0.5 + 0.015).
+    ({"--error-box": "-2:2,0:0.001"}, dict(error_box=((-2, 2), (0, 0.001))), "--error-box", "error_box"),
+]
+
+
+@pytest.mark.parametrize("flags, keywords, flag, keyword", SPELLED)
+def test_design_error_spelled_by_each_front_end(flags, keywords, flag, keyword):
+    msg, status = cli_error(*design_cli(**flags))
+    assert status == 2 and (msg.startswith(flag + ":") or msg.startswith(flag + " "))
+    py = python_error(lambda: dualpeg.design(**{**DESIGN_KEYWORDS, **keywords}))
+    assert py == keyword + msg[len(flag):]
+    # Neither shows the library's own name of the field.
+    for library_name in ("error_box.", "bounds."):
+        assert library_name not in msg and library_name not in py
+
+
+def test_insert_error_spelled_by_each_front_end():
+    # The tips land 3 off centre. The default pegs (r = 5, pitch 30) in holes R = 5.025 at pitch
+    # 30.02 have 0.025 - 0.01 of play each: chamfer 0 + clearance 0.015 does not take them.
+    msg, status = cli_error("insert", "--D", "10.05", "--compliance", "10,1e4,50", "--error", "3,0",
+                            "--depth-max", "6")
+    assert status == 2
+    assert msg == "does not enter: lateral error 3 > chamfer 0 + clearance 0.015 (--error EPS0)"
+    py = python_error(lambda: dualpeg.insert(D=10.05, compliance=(10, 1e4, 50), error=(3, 0), depth_max=6))
+    assert py == msg.replace("(--error EPS0)", "(error[0])")
+
+
+# Values the command refuses in its own option parsing (a count's range) reach
+# the library only from Python: the message names the keyword.
+@pytest.mark.parametrize("keywords, says", [
+    (dict(box_points=1), "box_points must be between 2 and 50 (got 1)"),
+    (dict(mu_points=0), "mu_points must be between 1 and 20 (got 0)"),
+    (dict(reference_points=21), "reference_points must be between 2 and 20 (got 21)"),
+    (dict(max_iterations=0), "max_iterations must be between 1 and 100000 (got 0)"),
+    (dict(mu_range=(0, 0.2)), "mu_range: mu must be > 0 (got 0)"),
+    (dict(objective="mean-fz"), "objective must be peak-fz (got 'mean-fz')"),
+    (dict(solver="all"), "solver must be nlopt, ipopt or both (got 'all')"),
+    (dict(bounds={"kx": (1, 2), "ktheta": (1, 2)}), "bounds needs the keys kx, ktheta and lc (got no 'lc')"),
+    (dict(bounds={"kx": (1, 2), "ktheta": (1, 2), "lc": (0, 1), "ky": (1, 2)}),
+     "bounds has no key 'ky' (its keys are kx, ktheta and lc)"),
+])
+def test_design_python_names_its_keyword(keywords, says):
+    assert python_error(lambda: dualpeg.design(**{**DESIGN_KEYWORDS, **keywords})) == says

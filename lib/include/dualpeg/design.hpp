@@ -55,12 +55,17 @@
 //   r.feasible, r.compliance, r.check.worst, r.check.margin ...
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "dualpeg/envelope.hpp"  // Range
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg {
 
@@ -69,14 +74,31 @@ struct ErrorBox {
   Range eps0, theta0;
 };
 
+// The compliance box's axes, named as its fields ("bounds.kx") and Python's keys.
+enum class ComplianceAxis { Kx, Ktheta, Lc };
+inline constexpr Vocabulary<ComplianceAxis, 3> kComplianceAxes = {
+    {{ComplianceAxis::Kx, "kx"}, {ComplianceAxis::Ktheta, "ktheta"}, {ComplianceAxis::Lc, "lc"}}};
+static_assert(in_enum_order(kComplianceAxes));
+
 // Bounds of the compliance box.
 struct ComplianceBounds {
   Range kx, ktheta, lc;
+  const Range& operator[](ComplianceAxis a) const {
+    return a == ComplianceAxis::Kx ? kx : a == ComplianceAxis::Ktheta ? ktheta : lc;
+  }
+  Range& operator[](ComplianceAxis a) { return const_cast<Range&>(std::as_const(*this)[a]); }
 };
+// A stiffness (> 0) or the height Lc (>= 0): envelope.hpp's rule for the axis's range.
+constexpr RangeKind range_kind(ComplianceAxis a) {
+  return a == ComplianceAxis::Lc ? RangeKind::Height : RangeKind::Stiffness;
+}
 
+// What the design minimises (one table per word set: vocabulary.hpp).
 enum class DesignObjective { PeakFz };
+inline constexpr Vocabulary<DesignObjective, 1> kDesignObjectives = {{{DesignObjective::PeakFz, "peak-fz"}}};
+static_assert(in_enum_order(kDesignObjectives));
 std::string_view objective_name(DesignObjective o);        // "peak-fz"
-DesignObjective parse_objective(std::string_view text);    // throws InputError
+DesignObjective parse_objective(std::string_view text);    // throws InputError (field "objective")
 
 struct DesignProblem {
   Geometry g;  // pegs (g.mu is not used: μ is the range's)
@@ -92,7 +114,16 @@ struct DesignProblem {
   DesignObjective objective = DesignObjective::PeakFz;
 };
 
-// Throws InputError naming the field: the parts and chamfer, every range
+// The fields the InputErrors of validate and design_reference name (errors.hpp:
+// InputError::field()); each front end spells every one (the command line's
+// flags, Python's keywords). A message from insert()'s validate keeps its own
+// fields (insertion.hpp), within the corner's message of "error_box".
+inline constexpr std::array<std::string_view, 14> kDesignFields = {
+    "error_box", "error_box.eps", "error_box.theta", "mu_range", "bounds.kx", "bounds.ktheta",
+    "bounds.lc", "box_points", "mu_points", "objective", "reference_points",
+    "global_evaluations", "local_evaluations", "ipopt_iterations"};  // the last three: DesignOptions
+
+// Throws InputError naming the field (kDesignFields): the parts and chamfer, every range
 // (lo ≤ hi, no NaN), Kx, Kθ bounds > 0 and finite, Lc bounds ≥ 0 and finite,
 // μ in (0, ∞), box_points in 2..50, mu_points in 1..20, and every corner of
 // the error box entering at both Lc bounds (insertion.hpp's validate, its
@@ -138,13 +169,29 @@ DesignEvaluation evaluate_design(const DesignProblem& d, const Compliance& c,
                                  const std::vector<Scenario>& scenarios);
 
 enum class DesignSolver { NLopt, Ipopt };
+inline constexpr Vocabulary<DesignSolver, 2> kDesignSolvers = {
+    {{DesignSolver::NLopt, "nlopt"}, {DesignSolver::Ipopt, "ipopt"}}};
+static_assert(in_enum_order(kDesignSolvers));
 std::string_view design_solver_name(DesignSolver s);  // "nlopt", "ipopt"
 
-struct DesignOptions {
+// The solvers a front end runs before the grid reference: one or both.
+enum class DesignSolvers { NLopt, Ipopt, Both };
+inline constexpr Vocabulary<DesignSolvers, 3> kDesignSolverChoices = {
+    {{DesignSolvers::NLopt, "nlopt"}, {DesignSolvers::Ipopt, "ipopt"}, {DesignSolvers::Both, "both"}}};
+static_assert(in_enum_order(kDesignSolverChoices));
+// The solvers of a choice, in the order they run.
+std::vector<DesignSolver> solvers_of(DesignSolvers choice);
+// Throws InputError naming `field` for any other word.
+DesignSolvers parse_design_solvers(std::string_view text, std::string_view field);
+
+struct DesignOptions {  // each in 1..100000 (design() throws InputError naming the field)
   int global_evaluations = 60;  // NLopt DIRECT-L's budget
   int local_evaluations = 40;   // COBYLA's budget
   int ipopt_iterations = 15;    // Ipopt's max_iter (each costs 1 + 2·dims evaluations)
 };
+void validate(const DesignOptions& o);  // InputError naming the field
+// InputError "reference_points" unless 2 <= grid_points <= 20 (design_reference's).
+void validate_reference_points(int grid_points);
 
 struct DesignResult {
   std::string method;          // "nlopt", "ipopt", "grid"
@@ -169,5 +216,20 @@ DesignResult design(const DesignProblem& d, DesignSolver s, const DesignOptions&
 // evaluated on the corner set; the best feasible point (least F), else the
 // largest G; then checked on the full error grid like the solvers' answers.
 DesignResult design_reference(const DesignProblem& d, int grid_points);
+
+// What the front ends run (`dualpeg design`, Python's design()): the chosen
+// solvers, then the grid reference, and the design chosen among them: the
+// feasible answer with the least checked peak force, else the one with the
+// largest checked margin.
+struct DesignStudy {
+  std::vector<DesignResult> runs;  // the solvers' in order, then the reference (last)
+  std::size_t chosen = 0;          // index into runs
+  const DesignResult& reference() const { return runs.back(); }
+  const DesignResult& best() const { return runs[chosen]; }
+};
+// Validates every input first. on_stage, when given, is told each stage's
+// name before it runs ("NLopt", "Ipopt", "grid reference").
+DesignStudy design_study(const DesignProblem& d, DesignSolvers solvers, const DesignOptions& o,
+                         int reference_points, const std::function<void(const char*)>& on_stage = {});
 
 }  // namespace dualpeg

@@ -43,7 +43,8 @@ enum class RangeKind { ForceRatio, Friction, Stiffness, Height };
 
 // Throws InputError naming `what` unless lo ≤ hi, neither is NaN, and the kind's
 // domain holds (ratio: 0 ≤ lo, hi ≤ +∞; friction, stiffness: 0 < lo, hi < ∞;
-// height: 0 ≤ lo, hi < ∞). The message names the kind's quantity.
+// height: 0 ≤ lo, hi < ∞). The message names the kind's quantity; `what` is
+// its field (errors.hpp): the library's name, or a front end's own spelling.
 void validate(const Range& r, std::string_view what, RangeKind kind);
 // Parses "LO:HI" (numbers; "inf" allowed for ratios), validates it, and throws
 // InputError naming `what` and quoting the text when it is malformed.

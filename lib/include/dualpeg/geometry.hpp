@@ -40,7 +40,7 @@ void validate(const Geometry& g);
 // equation, condition, contacts — are in the one table of modes.hpp.
 
 // Throws InputError quoting the mode's condition (modes.hpp) when the geometry
-// violates it.
+// violates it; its field "any_spacing" (errors.hpp) is the switch that skips the check.
 // Sp = Sh is tested with a relative tolerance of 1e-9.
 void check_mode_condition(const Geometry& g, Mode m);
 

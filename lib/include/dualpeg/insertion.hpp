@@ -120,7 +120,8 @@ struct InsertionProblem {
 // double precision resolves (1e-12 to 1e12, as geometry.cpp's), Lc ≥ 0, depth_max > 0, steps in 1..10^6,
 // |θ0| < 0.2 rad, and the error within the chamfer: "does not enter: lateral
 // error 1.2 > chamfer 0.5 + clearance 0.05" (the tips' midpoint must land
-// within W of the offsets that fit untilted).
+// within W of the offsets that fit untilted). Fields (errors.hpp) a front end
+// spells: "depth_max", and "error.eps0" ending the "does not enter" message.
 void validate(const InsertionProblem& p);
 
 // Stage 1's solver: Ipopt (StepNLP), or the dense active-set SQP of

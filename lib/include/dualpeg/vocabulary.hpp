@@ -10,11 +10,15 @@
 //   name_of(kColours, Colour::Green)  -> "green"
 //   find_word(kColours, "red")        -> Colour::Red (std::nullopt for an unknown word)
 //   word_list(kColours)               -> "red or green"
+//   parse_word(kColours, "blue", "colour") -> InputError "colour must be red or green (got 'blue')"
 #include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
+
+#include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"  // echo
 
 namespace dualpeg {
 
@@ -56,6 +60,13 @@ std::string word_list(const Vocabulary<E, N>& words, std::string_view last_separ
     s += words[i].name;
   }
   return s;
+}
+
+// The value named `text`, or InputError with `field` (errors.hpp) listing the words.
+template <class E, std::size_t N>
+E parse_word(const Vocabulary<E, N>& words, std::string_view text, std::string_view field) {
+  if (const auto w = find_word(words, text)) return *w;
+  throw InputError(Field{std::string(field)}, " must be " + word_list(words) + " (got '" + echo(text) + "')");
 }
 
 }  // namespace dualpeg

@@ -1,0 +1,29 @@
+// dualpeg io — the JSON and the text report of a compliance design
+// (`dualpeg design`, design.hpp's design_study), shared with the Python
+// module's dualpeg.design() so that both give the same object.
+//
+// {"feasible", "compliance": {"kx", "ktheta", "lc"}, "chosen_by", "peak_fz",
+//  "margin", "worst": SCENARIO, "best_margin", "objective",
+//  "solvers": [RUN + {"excess_over_reference"}], "reference": RUN,
+//  "input": {"geometry", "holes", "chamfer", "error_box", "mu_range", "bounds",
+//            "depth_max", "steps", "box_points", "mu_points"}}
+// RUN: {"method", "status", "compliance", "corners": EVALUATION, "check":
+//   EVALUATION, "feasible", "best_margin", "evaluations", "seconds"};
+// EVALUATION: {"peak_fz", "margin", "feasible", "failures", "worst": SCENARIO};
+// SCENARIO: {"eps0", "theta0", "mu", "outcome", "depth", "peak_fz", "margin"[, "failure"]}.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "dualpeg/design.hpp"
+
+namespace dualpeg::io {
+
+nlohmann::json design_json(const DesignProblem& d, const DesignStudy& st);
+
+// "feasible: Kx = …" (or "no compliance in the bounds works: …"), the worst
+// case, and one line per run.
+std::string design_report(const DesignStudy& st);
+
+}  // namespace dualpeg::io
