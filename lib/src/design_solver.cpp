@@ -24,7 +24,7 @@ namespace {
 
 // Within the message of an error-box corner that does not enter, the run's
 // lateral error is the corner's EPS.
-constexpr FieldSpelling kCornerSpelling[] = {{"error.eps0", "--error EPS0"}};
+constexpr FieldSpelling kCornerSpelling[] = {{"error.eps0", "EPS"}};
 
 // n evenly spaced values from lo to hi, ends included (one value when lo = hi).
 std::vector<double> points(const Range& r, int n) {

@@ -206,7 +206,7 @@ TEST_CASE("design: InputError names the library's field, never a front end's fla
         // pegs r = 5 at pitch 30 in holes R = 5.025 at pitch 30.02: each has 0.025 - 0.01 of play).
         Bad{[](DesignProblem& d) { d.errors.eps0 = {-2, 2}; }, "error_box",
             " corner EPS = -2, THETA = -0.002 with LC = 0: does not enter: lateral error 2 > chamfer 0.5 + "
-            "clearance 0.015 (--error EPS0)"}}) {
+            "clearance 0.015 (EPS)"}}) {
     DesignProblem d = test::small_design();
     b.make(d);
     INFO(b.field);
@@ -216,7 +216,7 @@ TEST_CASE("design: InputError names the library's field, never a front end's fla
     } catch (const InputError& e) {
       CHECK(e.field() == b.field);
       CHECK(std::string(e.what()) == b.field + b.rest);
-      if (b.field != "error_box") CHECK(std::string(e.what()).find("--") == std::string::npos);
+      CHECK(std::string(e.what()).find("--") == std::string::npos);
     }
   }
   const auto field_of = [](const std::function<void()>& run) -> std::string {
