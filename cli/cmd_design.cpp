@@ -5,7 +5,6 @@
 // compliance box (no optimiser).
 #include <fmt/format.h>
 #include <iostream>
-#include <numbers>
 #include <optional>
 #include <set>
 #include <unistd.h>
@@ -25,7 +24,8 @@ namespace {
 
 struct DesignCliOptions {
   GeometryOptions geometry;
-  std::string chamfer = "0", error_box, mu_range, bounds, objective = "peak-fz";
+  std::string chamfer = "0", error_box, mu_range, bounds;
+  DesignObjective objective = DesignObjective::PeakFz;
   std::string depth_max, steps = "60", box_points = "5", mu_points = "2", reference_points = "3";
   DesignSolvers solvers = DesignSolvers::NLopt;
   DesignOptions budget;
@@ -92,7 +92,7 @@ DesignProblem problem_from(const DesignCliOptions& o) {
   d.errors = parse_error_box(o.error_box);
   d.mu = parse_range(o.mu_range, "--mu-range", RangeKind::Friction);
   d.bounds = parse_bounds(o.bounds);
-  d.objective = parse_objective(o.objective);
+  d.objective = o.objective;
   d.steps = static_cast<int>(parse_count(o.steps, "--steps", 1, 100000));
   d.box_points = static_cast<int>(parse_count(o.box_points, "--box-points", 2, 50));
   d.mu_points = static_cast<int>(parse_count(o.mu_points, "--mu-points", 1, 20));
@@ -112,7 +112,10 @@ void add_design(CLI::App& app) {
   cmd->add_option("--bounds", o->bounds, "compliance box: stiffnesses > 0, LC >= 0")
       ->type_name("KX=A:B,KTHETA=A:B,LC=A:B")
       ->required();
-  cmd->add_option("--objective", o->objective, "what to minimise: peak-fz (default)")->type_name("peak-fz");
+  cmd->add_option_function<std::string>(
+         "--objective", [o](const std::string& s) { o->objective = parse_objective(s); },
+         "what to minimise: peak-fz (default)")
+      ->type_name("peak-fz");
   cmd->add_option("--depth-max", o->depth_max, "nominal depth of the tips at the last step")
       ->type_name("L")
       ->required();

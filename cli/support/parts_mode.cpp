@@ -3,8 +3,16 @@
 #include <fmt/format.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg::cli {
+namespace {
+
+// --tilt-sign's words (sites.hpp: Tilt).
+constexpr Vocabulary<Tilt, 2> kTiltSigns = {{{Tilt::Plus, "+"}, {Tilt::Minus, "-"}}};
+static_assert(in_enum_order(kTiltSigns));
+
+}  // namespace
 
 void add_mode_options(CLI::App& cmd, ModeOptions& o) {
   cmd.add_option("--mode", o.mode,
@@ -24,8 +32,7 @@ ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions
     read_geometry_file(go.file, &h);
     return h.has_value();
   }();
-  if (m.tilt_sign != "+" && m.tilt_sign != "-")
-    throw InputError(fmt::format("--tilt-sign must be + or - (got '{}')", m.tilt_sign));
+  const Tilt chosen = parse_word(kTiltSigns, m.tilt_sign, "--tilt-sign");
   ResolvedParts out;
   if (!holes_given) {
     if (m.mode.empty()) throw InputError("--mode is required (or give the holes: --D or --R1 --R2)");
@@ -40,7 +47,6 @@ ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions
   const PartsSpec parts = resolve_parts(go, asked.value_or(Mode::TwoPointOuter));
   out.g = parts.g;
   out.holes = parts.holes;
-  const Tilt chosen = m.tilt_sign == "+" ? Tilt::Plus : Tilt::Minus;
   const DepthStates at = states_at_depth(out.g, *out.holes, out.g.l);
   const TiltState& st = at.tilts[chosen == Tilt::Plus ? 0 : 1];
   // "at depth 5, tilt +: two-point outer contact (paper §2.3)"; the state's

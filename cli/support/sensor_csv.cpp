@@ -139,9 +139,7 @@ SensorModel resolve_sensor_model(const SensorCsvOptions& o) {
   m.pose.rotation = parse_number(o.rotation_deg, "--sensor-rotation") * std::numbers::pi / 180;
   if (!o.offset.empty()) m.pose.origin = {0, 0, -parse_number(o.offset, "--sensor-offset")};
   if (!o.origin.empty()) m.pose.origin = parse_vector<3>(o.origin, "--sensor-origin");
-  if (o.reports != "on-tool" && o.reports != "by-tool")
-    throw InputError(fmt::format("--sensor-reports must be on-tool or by-tool (got '{}')", o.reports));
-  m.convention = parse_force_convention(o.reports);
+  m.convention = parse_force_convention(o.reports, "--sensor-reports");
   m.gravity.mass = parse_number(o.mass, "--tool-mass");
   if (m.gravity.mass < 0) throw InputError(fmt::format("--tool-mass must be >= 0 (got '{}')", o.mass));
   m.gravity.center_of_mass = parse_vector<3>(o.center_of_mass, "--tool-com");
@@ -150,11 +148,7 @@ SensorModel resolve_sensor_model(const SensorCsvOptions& o) {
     throw InputError(fmt::format("--tool-mass {} (with --tool-com): {}", echo(o.mass), why));
   if (m.gravity.mass > 0 && m.gravity.direction.norm() == 0)
     throw InputError("--gravity must not be 0,0,0 with a --tool-mass");
-  if (o.torque_unit != "N*m" && o.torque_unit != "N*mm")
-    throw InputError(fmt::format("--torque-unit must be N*m or N*mm (got '{}')", o.torque_unit));
-  if (o.length_unit != "mm" && o.length_unit != "m")
-    throw InputError(fmt::format("--length-unit must be mm or m (got '{}')", o.length_unit));
-  m.torque_scale = torque_scale(o.torque_unit, o.length_unit);
+  m.torque_scale = torque_scale(o.torque_unit, o.length_unit, "--torque-unit", "--length-unit");
   if (!o.bias.empty()) m.bias = parse_vector<6>(o.bias, "--bias");
   validate(m);
   return m;

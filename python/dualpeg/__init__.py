@@ -11,7 +11,8 @@ right and z down, M = p_z*F_x - p_x*F_z.  The diagram plane is X = Fx/Fz,
 Y = M/(r*Fz).
 
 Errors: bad input raises ValueError, a solver failure RuntimeError, with the
-library's message (the text the CLI prints after "dualpeg: ").
+library's message (the text the CLI prints after "dualpeg: ", naming the
+keyword where the CLI names its flag: ``box_points`` for ``--box-points``).
 
 Examples
 --------

@@ -152,6 +152,7 @@ def cases(d):
     c += cases_tolerance_laws(d)
     c += cases_envelope(d)
     c += cases_insertion(d)
+    c += cases_errors(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -663,6 +664,47 @@ def cases_insertion(d):
     jam = ["insert", "--D", "10.05", "--chamfer", "0.5", "--compliance", "10,1e4,4000", "--error", "-20,0.005",
            "--depth-max", "15", "--steps", "300", "--json", "-"]
     c.append(Case(jam, 0, check=jam_check, label="insert: a jam's last step has fz null"))
+    return c
+
+
+def cases_errors(d):
+    """Fields (errors.hpp): the library names an input by its own name, the command prints its
+    flag (cli/support/spelling.hpp). A refusal from the library's check names the flag, never the
+    library's name of the field (a field missing from the command's table would show it); an
+    option word is refused by its one table naming the flag."""
+    c = []
+    library_names = ("error_box", "bounds.", "mu_range", "box_points", "error.eps0", "any_spacing",
+                     "depth_max", "ipopt_iterations", "reference_points")
+
+    def names_flag(flag):
+        def check(_d, _out, err):
+            if flag not in err:
+                return f"does not name {flag}"
+            leaked = [n for n in library_names if n in err]
+            return f"names the library's field {leaked[0]}" if leaked else None
+        return check
+    design = ["design", "--D", "10.05", "--chamfer", "0.5", "--mu-range", "0.15:0.25", "--depth-max", "6",
+              "--bounds", "KX=1:100,KTHETA=1e2:1e5,LC=0:60", "--json", d + "/d.json"]
+    for box, flag in [("0.3:-0.3,0:0.001", "--error-box EPS:"), ("0:0.1,0.002:-0.002", "--error-box THETA:"),
+                      ("-2:2,0:0.001", "--error-box corner"), ("nan:1,0:0", "--error-box EPS")]:
+        c.append(Case(design + ["--error-box=" + box], 2, out=d + "/d.json", check=names_flag(flag)))
+    ok_box = ["--error-box=-0.3:0.3,0:0.001"]
+    for flag, bads in [("--solver", ["all", "NLOPT", "\x1b[2J"]), ("--objective", ["mean-fz", "\x1b[2J"]),
+                       ("--bounds", ["KX=1:10,KY=1:10,LC=0:1", "KX=1:10,KX=1:10,LC=0:1", "kx=1:10,ktheta=1:10,lc=0:1"])]:
+        for bad in bads:
+            c.append(Case(design + ok_box + [flag, bad], 2, out=d + "/d.json", check=names_flag(flag)))
+    c.append(Case(with_value(INSERT, "--error", "3,0") + ["--json", d + "/i.json"], 2, out=d + "/i.json",
+                  check=names_flag("(--error EPS0)")))
+    c.append(Case(["diagram", "--mode", "two-point-outer"] + GEOM + ["--json", d + "/g.json"], 2,
+                  out=d + "/g.json", check=names_flag("--any-spacing")))
+    states = ["diagram", "--mode", "auto", "--D", "10.05", "--mu", "0.2", "--l", "5", "--d", "10", "--sp", "30",
+              "--sh", "30", "--json", d + "/g.json"]
+    sensor = ["classify", "--mode", "two-point-inner", "--sensor", d + "/ft.csv", "--sensor-offset", "120",
+              "--out", d + "/v.csv"]
+    for argv, flag, out in [(states, "--tilt-sign", "/g.json"), (sensor, "--sensor-reports", "/v.csv"),
+                            (sensor, "--torque-unit", "/v.csv"), (sensor, "--length-unit", "/v.csv")]:
+        for bad in ["x", "\x1b[2J"]:
+            c.append(Case(argv + [flag, bad], 2, out=d + out, check=names_flag(flag)))
     return c
 
 
