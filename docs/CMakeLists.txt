@@ -26,8 +26,12 @@ add_custom_command(OUTPUT ${doxygen_out}/xml/index.xml
   COMMENT "Doxygen: the C++ API of lib/include/dualpeg"
   VERBATIM)
 
+# The one table of subcommands (docs/man/commands.tsv: name, TAB, summary).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/man/commands.tsv)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/man/commands.tsv command_rows REGEX "^[a-z]")
 set(man_pages dualpeg)
-foreach(cmd classify derive design diagram envelope insert states tolerance verify wedge)
+foreach(row IN LISTS command_rows)
+  string(REGEX REPLACE "\t.*" "" cmd "${row}")
   list(APPEND man_pages dualpeg-${cmd})
 endforeach()
 list(TRANSFORM man_pages APPEND .1 OUTPUT_VARIABLE man_files)

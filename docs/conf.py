@@ -39,18 +39,10 @@ autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # pybind11 signatures carry C++ types
 
 # One man page per subcommand, plus dualpeg(1): docs/man/dualpeg-CMD.md.
-_commands = {
-    "classify": "does a wrench slide or jam, with its margin",
-    "derive": "the sliding lines of your own contact set",
-    "design": "the compliance that inserts for every error and friction",
-    "diagram": "the jamming diagram of a contact mode",
-    "envelope": "worst cases over the force ratios and friction",
-    "insert": "quasi-static insertion through a compliance",
-    "states": "which contact state real parts reach, and can it wedge",
-    "tolerance": "how often a batch of parts fails",
-    "verify": "the paper's derivations checked step by step",
-    "wedge": "can a set of contacts wedge",
-}
+# The one table of subcommands (docs/man/commands.tsv), also read by docs/CMakeLists.txt.
+_commands = dict(line.rstrip("\n").split("\t", 1)
+                 for line in open(os.path.join(os.path.dirname(__file__), "man", "commands.tsv"), encoding="utf-8")
+                 if line.strip() and not line.startswith("#"))
 man_pages = [("man/dualpeg", "dualpeg", "jamming analysis of dual peg-in-hole insertion",
               [author], 1)]
 man_pages += [(f"man/dualpeg-{c}", f"dualpeg-{c}", what, [author], 1)

@@ -62,6 +62,8 @@ if(Python3_Interpreter_FOUND AND DUALPEG_PYTHON AND NOT DUALPEG_SANITIZE)
   add_test(NAME "docs: examples run as written"
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/examples.py ${PROJECT_BINARY_DIR})
   set_tests_properties("docs: examples run as written" PROPERTIES TIMEOUT 2400)
+  add_test(NAME "docs: one man page and one table row per subcommand"
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/man_table.py $<TARGET_FILE:dualpeg_cli>)
   add_test(NAME "docs: the examples' rules"
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_examples.py)
 endif()
