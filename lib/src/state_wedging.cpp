@@ -145,8 +145,8 @@ std::vector<TwoPointOnset> wedging_onsets(const Parts& g, const Holes& h, Fricti
       o.found = true;
       o.theta_exact = sign * hi;
       o.depth_at_onset = c.l;
-      const FormingDepth f = forming_depth(g, h, sign * hi);
-      o.forms_first = f.exists && f.active == o.pair;
+      const FormingDepth fd = forming_depth(g, h, sign * hi);
+      o.forms_first = fd.exists && fd.active == o.pair;
     }
     out.push_back(o);
   }
