@@ -1,0 +1,498 @@
+// Any number of pegs in a row (row.hpp): parts.hpp's gaps and states.hpp's fit
+// and largest tilt with the sites numbered instead of named. The formulas are
+// those of parts.cpp and states.cpp, term for term, so that two pegs give the
+// same numbers (tests/states/test_row.cpp); the switch-over of the two-peg
+// code onto this one is issue 23's next step.
+#include "dualpeg/row.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "dualpeg/errors.hpp"
+#include "dualpeg/parse.hpp"
+#include "scales.hpp"
+
+namespace dualpeg {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// The largest tilt's search stops here, as states.cpp's (80°).
+constexpr double kSearchLimit = 1.4;
+
+[[noreturn]] void refuse(std::string field, std::string rest) {
+  throw InputError(Field{std::move(field)}, std::move(rest));
+}
+// "peg2.r", "hole3.x": the entry's field, numbered from 1 as the sites are.
+std::string entry(std::string_view kind, std::size_t i, std::string_view key) {
+  return fmt::format("{}{}.{}", kind, i + 1, key);
+}
+void require_finite(double v, const std::string& field) {
+  if (!std::isfinite(v)) refuse(field, fmt::format(" must be a finite number (got {})", v));
+}
+void require_depth(double l) {
+  if (!std::isfinite(l)) refuse("depth", fmt::format(" must be a finite number (got {})", l));
+  if (!(l > 0)) refuse("depth", fmt::format(" must be > 0 (got {})", l));
+}
+void require_tilt(double theta) {
+  if (!std::isfinite(theta)) refuse("tilt", fmt::format(" must be a finite number (got {})", theta));
+  if (!(std::abs(theta) < std::numbers::pi / 2))
+    refuse("tilt", fmt::format(": |theta| must be < pi/2 (got {})", theta));
+}
+
+// σ: −1 on a left flank, +1 on a right one (parts.hpp's side_sign).
+double flank_sign(Flank f) { return f == Flank::Left ? -1.0 : 1.0; }
+// x of the peg's flank in P and of its hole's wall on the same side in H.
+double side_x(const Row& row, RowSite s) {
+  const RowPeg& p = row.pegs[static_cast<std::size_t>(s.peg)];
+  return p.x + flank_sign(s.flank) * p.r;
+}
+double wall_x(const Row& row, RowSite s) {
+  const RowHole& h = row.holes[static_cast<std::size_t>(s.peg)];
+  return h.x + flank_sign(s.flank) * h.R;
+}
+int site_count(const Row& row) { return 4 * row.size(); }
+
+// The ends of the fit interval with the sites that set them (states.cpp's Ends).
+struct Ends {
+  double lo = -kInf, hi = kInf;
+  int lo_site = 0, hi_site = 2;
+};
+Ends ends(const std::array<OffsetBound, kMaxRowSites>& b, int sites) {
+  Ends e;
+  for (int i = 0; i < sites; ++i) {
+    const OffsetBound& bi = b[static_cast<std::size_t>(i)];
+    if (bi.lower && bi.x0_bound > e.lo) e.lo = bi.x0_bound, e.lo_site = i;
+    if (!bi.lower && bi.x0_bound < e.hi) e.hi = bi.x0_bound, e.hi_site = i;
+  }
+  return e;
+}
+RowSiteSet touching_at(const std::array<OffsetBound, kMaxRowSites>& b, int sites, double x0,
+                       double tol) {
+  RowSiteSet set;
+  for (int i = 0; i < sites; ++i) {
+    const OffsetBound& bi = b[static_cast<std::size_t>(i)];
+    if (bi.gap_per_x0 * (x0 - bi.x0_bound) <= tol) set.bits |= std::uint64_t{1} << i;
+  }
+  return set;
+}
+
+// parts.cpp's site_state with cos θ and sin θ given.
+SiteState site_state(const Row& row, const Pose& pose, RowSite site, double c, double s) {
+  const double xs = side_x(row, site), xw = wall_x(row, site), sigma = flank_sign(site.flank);
+  const auto to_hole = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
+    return {pose.x0 + c * p.x() + s * p.y(), pose.l - s * p.x() + c * p.y()};
+  };
+  SiteState st;
+  if (site.level == Level::Tip) {
+    // The corner (xs, 0) of P against the wall x = xw of H, horizontally.
+    st.p_OC = {xs, 0.0};
+    st.p_H = to_hole(st.p_OC);
+    st.gap = sigma * (xw - st.p_H.x());
+    st.gap_per_x0 = -sigma;
+    st.n = {-sigma * c, -sigma * s};
+  } else {
+    // The edge (xw, 0) of H seen in P, R(θ)ᵀ·((xw, 0) − (x0, l)), against the flank.
+    const double dx = xw - pose.x0, dz = -pose.l;
+    const Eigen::Vector2d e(c * dx - s * dz, s * dx + c * dz);
+    st.gap = sigma * (e.x() - xs);
+    st.gap_per_x0 = -sigma * c;
+    st.p_OC = {xs, e.y()};
+    st.p_H = to_hole(st.p_OC);
+    st.n = {-sigma, 0.0};
+  }
+  return st;
+}
+
+// states.cpp's Jet and bound_jets for one site: the bound x0_k(θ) at θ =
+// sign·α on a step [α, α_end] (the derivation is in states.cpp).
+struct Jet {
+  double value = 0, slope = 0, curvature = 0, third = 0;
+};
+struct StepTrig {
+  double c, s, ce, se, st;  // cos α, sin α, cos α_end, sin α_end, sin θ
+};
+Jet bound_jet(double xs, double xw, Level level, double l, double sign, const StepTrig& k) {
+  const double ax = std::abs(xs);
+  if (level == Level::Tip) return {xw - k.c * xs, k.s * xs, k.c * xs, k.se * ax};
+  const double n_end = 2 * l * k.se + ax * (1 + k.se * k.se);
+  return {xw + (k.st * l - xs) / k.c, (sign * l - k.s * xs) / (k.c * k.c),
+          (2 * sign * l * k.s - xs * (1 + k.s * k.s)) / (k.c * k.c * k.c),
+          (2 * (l + k.se * ax) + 3 * k.se * n_end) / (k.ce * k.ce * k.ce * k.ce)};
+}
+
+// states.cpp's safe_step: the largest h ≤ span over which f + f′·t − m·t²/2 ≥ 0.
+double safe_step(double f, double slope, double m, double span) {
+  if (f + span * (slope - m * span / 2) >= 0) return span;
+  if (m <= 0) return std::min(span, f / -slope);
+  const double root = std::sqrt(slope * slope + 2 * m * f);
+  const double h = slope >= 0 ? (slope + root) / m : 2 * f / (root - slope);
+  return std::min(span, h);
+}
+
+double holes_extent(const Row& row) {
+  return (row.holes.back().x + row.holes.back().R) - (row.holes.front().x - row.holes.front().R);
+}
+
+}  // namespace
+
+void validate(const Row& row) {
+  const std::size_t n = row.pegs.size();
+  if (n == 0) refuse("peg", ": a row needs at least one peg (none given)");
+  if (n > static_cast<std::size_t>(kMaxPegs))
+    refuse("peg", fmt::format(": at most {} pegs (got {})", kMaxPegs, n));
+  if (row.holes.size() != n)
+    refuse("hole", fmt::format(": one hole a peg is needed ({} holes for {} pegs)",
+                               row.holes.size(), n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const RowPeg& p = row.pegs[i];
+    const RowHole& h = row.holes[i];
+    require_finite(p.x, entry("peg", i, "x"));
+    require_finite(p.r, entry("peg", i, "r"));
+    if (!(p.r > 0)) refuse(entry("peg", i, "r"), fmt::format(" must be > 0 (got {})", p.r));
+    require_finite(h.x, entry("hole", i, "x"));
+    require_finite(h.R, entry("hole", i, "R"));
+    if (!(h.R > p.r))
+      refuse(entry("hole", i, "R"),
+             fmt::format(" = {} must be larger than its peg's radius {} = {}", h.R,
+                         entry("peg", i, "r"), p.r));
+    if (!std::isfinite(h.chamfer.width) || h.chamfer.width < 0)
+      refuse(entry("hole", i, "chamfer"),
+             fmt::format(" (width) must be a finite number >= 0 (got {})", h.chamfer.width));
+    if (!std::isfinite(h.chamfer.angle) || !(h.chamfer.angle > 0) ||
+        !(h.chamfer.angle < std::numbers::pi / 2))
+      refuse(entry("hole", i, "chamfer_angle"),
+             fmt::format(" must be between 0 and 90 degrees from the hole axis (got {} deg)",
+                         h.chamfer.angle * 180 / std::numbers::pi));
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    const RowPeg &a = row.pegs[i - 1], &b = row.pegs[i];
+    // Touching pegs are allowed, as two pegs with Sp = r1 + r2 are (geometry.hpp).
+    if (!(b.x - a.x >= a.r + b.r))
+      refuse(entry("peg", i, "x"),
+             fmt::format(" = {} overlaps {}: the pegs go left to right with their axes at least "
+                         "r{} + r{} = {} apart (got {})",
+                         b.x, fmt::format("peg{}", i), i, i + 1, a.r + b.r, b.x - a.x));
+    const RowHole &ha = row.holes[i - 1], &hb = row.holes[i];
+    if (!(hb.x - ha.x > ha.R + hb.R))
+      refuse(entry("hole", i, "x"),
+             fmt::format(" = {} overlaps {}: the holes go left to right with their axes more than "
+                         "R{} + R{} = {} apart (got {})",
+                         hb.x, fmt::format("hole{}", i), i, i + 1, ha.R + hb.R, hb.x - ha.x));
+    // The two chamfers on the wall between the holes need room (chamfer.hpp).
+    const double wall = hb.x - ha.x - ha.R - hb.R;
+    if (!(ha.chamfer.width + hb.chamfer.width < wall))
+      refuse(entry("hole", i, "chamfer"),
+             fmt::format(": the chamfers of hole{} and hole{} ({} + {}) leave no wall between "
+                         "them (it is {} wide)",
+                         i, i + 1, ha.chamfer.width, hb.chamfer.width, wall));
+  }
+  // Scales (docs/robustness.md "Scales"): round-off of the gaps is 1e-16 of the
+  // largest coordinate; a radius below 1e-12 of it is not resolved.
+  double size = 0, r_min = kInf;
+  std::size_t i_min = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    size = std::max({size, std::abs(row.pegs[i].x) + row.pegs[i].r,
+                     std::abs(row.holes[i].x) + row.holes[i].R});
+    if (row.pegs[i].r < r_min) r_min = row.pegs[i].r, i_min = i;
+  }
+  if (!(size / r_min <= kScaleHi))
+    refuse(entry("peg", i_min, "r"),
+           fmt::format(": the scales are too far apart to compute with: the parts' extent / r "
+                       "= {:.3g} (allowed up to 1e12)",
+                       size / r_min));
+  // At zero tilt peg i allows h_i − p_i − c_i ≤ x0 ≤ h_i − p_i + c_i (its tip
+  // bounds, offset_bounds at θ = 0); the pegs fit when these meet.
+  double lo = -kInf, hi = kInf;
+  std::size_t i_lo = 0, i_hi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const RowSite left{static_cast<int>(i), Flank::Left, Level::Tip};
+    const RowSite right{static_cast<int>(i), Flank::Right, Level::Tip};
+    const double l_i = wall_x(row, left) - side_x(row, left);
+    const double h_i = wall_x(row, right) - side_x(row, right);
+    if (l_i > lo) lo = l_i, i_lo = i;
+    if (h_i < hi) hi = h_i, i_hi = i;
+  }
+  if (!(lo <= hi))
+    refuse(entry("hole", std::max(i_lo, i_hi), "x"),
+           fmt::format(": the pegs do not fit even untilted: peg{} needs x0 >= {} but peg{} "
+                       "needs x0 <= {} (short by {:.6g})",
+                       i_lo + 1, lo, i_hi + 1, hi, lo - hi));
+}
+
+Row row_of(const Parts& g, const Holes& h, const Chamfer& ch) {
+  Row row;
+  row.pegs = {{-g.sp / 2, g.r1}, {g.sp / 2, g.r2}};
+  row.holes = {{-g.sh / 2, h.R1, ch}, {g.sh / 2, h.R2, ch}};
+  return row;
+}
+
+std::string site_name(RowSite s) {
+  return fmt::format("peg{}.{}.{}", s.peg + 1, s.flank == Flank::Left ? "left" : "right",
+                     s.level == Level::Tip ? "tip" : "mouth");
+}
+
+RowSite parse_row_site(std::string_view name, int pegs) {
+  const auto fail = [&]() -> RowSite {
+    throw InputError(fmt::format(
+        "unknown contact site '{}' (expected peg1 to peg{} then .left or .right then .tip or "
+        ".mouth, e.g. peg1.left.tip)",
+        echo(name), pegs));
+  };
+  if (!name.starts_with("peg")) return fail();
+  std::string_view rest = name.substr(3);
+  int i = 0;
+  const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), i);
+  if (ec != std::errc() || end == rest.data() || rest.front() == '0' || i < 1 || i > pegs)
+    return fail();
+  rest.remove_prefix(static_cast<std::size_t>(end - rest.data()));
+  for (Flank f : {Flank::Left, Flank::Right})
+    for (Level v : {Level::Tip, Level::Mouth}) {
+      const RowSite s{i - 1, f, v};
+      if (site_name(s) == name) return s;
+    }
+  return fail();
+}
+
+RowSite row_site(Site s) {
+  const bool left_peg = s.peg == Peg::Left;
+  // The left peg's outer flank and the right peg's inner flank face −x.
+  const bool faces_left = left_peg == (s.side == Side::Outer);
+  return {left_peg ? 0 : 1, faces_left ? Flank::Left : Flank::Right, s.level};
+}
+
+Site pair_site(RowSite s) {
+  if (s.peg < 0 || s.peg > 1)
+    throw std::invalid_argument(fmt::format("{} has no two-peg name", site_name(s)));
+  const bool left_peg = s.peg == 0;
+  const bool outer = left_peg == (s.flank == Flank::Left);
+  return {left_peg ? Peg::Left : Peg::Right, outer ? Side::Outer : Side::Inner, s.level};
+}
+
+RowSiteSet row_sites(SiteSet set) {
+  RowSiteSet out;
+  for (Site s : kAllSites)
+    if (set.contains(s)) out.insert(row_site(s));
+  return out;
+}
+
+SiteSet pair_sites(RowSiteSet set) {
+  SiteSet out;
+  for (int i = 0; i < 64; ++i)
+    if ((set.bits >> i) & 1u) out.insert(pair_site(row_site_at(i)));
+  return out;
+}
+
+std::string site_names(RowSiteSet set, std::string_view sep) {
+  std::string out;
+  for (int i = 0; i < 64; ++i)
+    if ((set.bits >> i) & 1u) {
+      if (!out.empty()) out += sep;
+      out += site_name(row_site_at(i));
+    }
+  return out;
+}
+
+SiteState site_state(const Row& row, const Pose& pose, RowSite s) {
+  return site_state(row, pose, s, std::cos(pose.theta), std::sin(pose.theta));
+}
+
+std::array<double, kMaxRowSites> gaps(const Row& row, const Pose& pose) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  std::array<double, kMaxRowSites> out;
+  out.fill(kInf);
+  for (int i = 0; i < site_count(row); ++i)
+    out[static_cast<std::size_t>(i)] = site_state(row, pose, row_site_at(i), c, s).gap;
+  return out;
+}
+
+std::array<OffsetBound, kMaxRowSites> offset_bounds(const Row& row, double l, double theta) {
+  // parts.cpp's offset_bounds: site_state's gaps solved for x0 (gap = 0).
+  const double c = std::cos(theta), s = std::sin(theta);
+  std::array<OffsetBound, kMaxRowSites> out;
+  for (int i = 0; i < site_count(row); ++i) {
+    const RowSite site = row_site_at(i);
+    const double xs = side_x(row, site), xw = wall_x(row, site), sigma = flank_sign(site.flank);
+    const bool tip = site.level == Level::Tip;
+    const double a = tip ? -sigma : -sigma * c;
+    out[static_cast<std::size_t>(i)] = {tip ? xw - c * xs : xw + (s * l - xs) / c, a > 0, a};
+  }
+  return out;
+}
+
+double touch_tolerance(const Row& row) { return 1e-9 * holes_extent(row); }
+
+double tilt_limit_in_hole(const Row& row, double l, Tilt tilt) {
+  // A tip corner at x_P rises to z_H = l − sin θ·x_P: for θ > 0 the rightmost
+  // corner first, for θ < 0 the leftmost.
+  const double reach = tilt == Tilt::Plus ? row.pegs.back().x + row.pegs.back().r
+                                          : -(row.pegs.front().x - row.pegs.front().r);
+  if (!(reach > 0)) return std::numbers::pi / 2;
+  const double ratio = l / reach;
+  return ratio >= 1 ? std::numbers::pi / 2 : std::asin(ratio);
+}
+
+RowSiteSet touching_sites(const Row& row, const Pose& pose) {
+  const auto b = offset_bounds(row, pose.l, pose.theta);
+  return touching_at(b, site_count(row), pose.x0, touch_tolerance(row));
+}
+
+RowFit fit(const Row& row, double l, double theta) {
+  require_depth(l);
+  require_tilt(theta);
+  const auto b = offset_bounds(row, l, theta);
+  const Ends e = ends(b, site_count(row));
+  RowFit f;
+  f.lo = e.lo;
+  f.hi = e.hi;
+  f.lo_site = row_site_at(e.lo_site);
+  f.hi_site = row_site_at(e.hi_site);
+  f.empty = !(e.lo <= e.hi);
+  f.in_hole = std::abs(theta) < tilt_limit_in_hole(row, l, theta >= 0 ? Tilt::Plus : Tilt::Minus);
+  if (!f.empty) {
+    const double tol = touch_tolerance(row);
+    f.at_lo = touching_at(b, site_count(row), e.lo, tol);
+    f.at_hi = touching_at(b, site_count(row), e.hi, tol);
+  }
+  return f;
+}
+
+RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt) {
+  validate(row);
+  require_depth(l);
+  const int n = row.size();
+  const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
+  const double cap = std::min(tilt_limit_in_hole(row, l, tilt), kSearchLimit);
+  // states.cpp's certified second-order steps (states.hpp, file comment) over
+  // every pair of an upper bound (a right flank's site) and a lower bound (a
+  // left flank's): on a step no pair width's lower parabola reaches zero.
+  const double noise = 1e-15 * holes_extent(row);
+  std::array<Jet, 2 * kMaxPegs> uppers, lowers;
+  double a = 0;
+  double span = cap;
+  for (int step = 0; a < cap; ++step) {
+    if (step == 10000)
+      throw std::logic_error(fmt::format("largest_tilt: no convergence at depth {}", l));
+    span = std::min(span, cap - a);
+    const StepTrig k{std::cos(a), std::sin(a), std::cos(a + span), std::sin(a + span),
+                     sign * std::sin(a)};
+    for (int i = 0; i < n; ++i)
+      for (int v = 0; v < 2; ++v) {
+        const Level level = v == 0 ? Level::Tip : Level::Mouth;
+        const RowSite lo{i, Flank::Left, level}, up{i, Flank::Right, level};
+        lowers[static_cast<std::size_t>(2 * i + v)] =
+            bound_jet(side_x(row, lo), wall_x(row, lo), level, l, sign, k);
+        uppers[static_cast<std::size_t>(2 * i + v)] =
+            bound_jet(side_x(row, up), wall_x(row, up), level, l, sign, k);
+      }
+    double t = span;
+    for (int i = 0; i < 2 * n; ++i) {
+      const Jet& up = uppers[static_cast<std::size_t>(i)];
+      for (int j = 0; j < 2 * n; ++j) {
+        const Jet& lo = lowers[static_cast<std::size_t>(j)];
+        const double f = up.value - lo.value;
+        const double m = std::abs(up.curvature - lo.curvature) + span * (up.third + lo.third);
+        t = std::min(t, safe_step(f > noise ? f : 0.0, up.slope - lo.slope, m, t));
+      }
+    }
+    if (!(a + t > a)) break;  // at a zero of the width
+    a = a + t >= cap ? cap : a + t;
+    span = 2 * t;
+  }
+  RowLargestTilt out;
+  out.tilt = tilt;
+  out.theta = sign * a;
+  const auto bounds = offset_bounds(row, l, out.theta);
+  const Ends e = ends(bounds, site_count(row));
+  const double tol = touch_tolerance(row);
+  out.limit = a < cap || e.hi - e.lo <= tol ? TiltLimit::Contact
+              : cap < kSearchLimit          ? TiltLimit::LeavesHole
+                                            : TiltLimit::SearchLimit;
+  out.x0 = 0.5 * (e.lo + e.hi);
+  out.active = touching_at(bounds, site_count(row), out.x0, tol);
+  out.lower = row_site_at(e.lo_site);
+  out.upper = row_site_at(e.hi_site);
+  return out;
+}
+
+RowState state_reached(const RowLargestTilt& lt, int pegs) {
+  RowState st;
+  st.active = lt.active;
+  st.tilt = lt.tilt;
+  st.limit = lt.limit;
+  // As name_state (states.cpp): a paper mode only where a contact ends the tilt.
+  if (pegs == 2 && lt.limit == TiltLimit::Contact) st.mode = paper_mode(pair_sites(lt.active), lt.tilt);
+  return st;
+}
+
+RowState state_reached(const Row& row, double l, Tilt tilt) {
+  return state_reached(largest_tilt(row, l, tilt), row.size());
+}
+
+std::string state_name(const RowState& st, int pegs) {
+  if (st.limit == TiltLimit::LeavesHole)
+    return fmt::format("peg{} leaves its hole (a tip corner reaches the mouth plane)",
+                       st.tilt == Tilt::Plus ? pegs : 1);
+  if (st.limit == TiltLimit::SearchLimit) return "no contact up to 1.4 rad";
+  if (st.active.empty()) return "no contact";
+  if (st.mode) return fmt::format("{}: {}", name_state(pair_sites(st.active), st.tilt).name,
+                                  site_names(st.active));
+  for (int i = 0; i < pegs; ++i)
+    for (Level tip_side : {Level::Tip, Level::Mouth}) {
+      // Whitney's two-point contact of one peg: one flank's tip and the other's mouth.
+      const Level other = tip_side == Level::Tip ? Level::Mouth : Level::Tip;
+      RowSiteSet own;
+      own.insert({i, Flank::Left, tip_side});
+      own.insert({i, Flank::Right, other});
+      if (st.active == own)
+        return fmt::format("peg{}'s own two-point contact ({})", i + 1, site_names(own));
+    }
+  return fmt::format("contact at {}", site_names(st.active));
+}
+
+std::vector<FrictionContact> site_contacts(const Row& row, Friction f, const Pose& pose,
+                                           RowSiteSet sites) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  std::vector<FrictionContact> out;
+  for (int i = 0; i < site_count(row); ++i)
+    if ((sites.bits >> i) & 1u) {
+      const SiteState st = site_state(row, pose, row_site_at(i), c, s);
+      out.push_back({site_name(row_site_at(i)), st.p_OC, st.n, f.mu});
+    }
+  return out;
+}
+
+StateWedging state_wedging(const Row& row, Friction f, const Pose& pose, RowSiteSet sites,
+                           bool witness) {
+  StateWedging w;
+  const int count = sites.size();
+  if (count < 2) {
+    w.result.possible = false;
+    w.result.reason = count == 0 ? "no contact" : "a single contact cannot wedge";
+    return w;
+  }
+  if (!witness && count <= static_cast<int>(kWedgingStackContacts)) {
+    // The decision alone, without names or a vector (the sweep's hot path).
+    std::array<FrictionContact, kWedgingStackContacts> cs;
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    std::size_t k = 0;
+    for (int i = 0; i < site_count(row); ++i)
+      if ((sites.bits >> i) & 1u) {
+        const SiteState st = site_state(row, pose, row_site_at(i), c, s);
+        cs[k].p = st.p_OC, cs[k].n = st.n, cs[k].mu = f.mu;
+        ++k;
+      }
+    w.result.possible = k == 2 ? two_contact_wedging(cs[0], cs[1])
+                               : wedging_possible(std::span<const FrictionContact>(cs.data(), k));
+    return w;
+  }
+  w.contacts = site_contacts(row, f, pose, sites);
+  w.result = wedging_test(w.contacts);
+  return w;
+}
+
+}  // namespace dualpeg
