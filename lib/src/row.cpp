@@ -134,8 +134,9 @@ double safe_step(double f, double slope, double m, double span) {
   return std::min(span, h);
 }
 
+// (x_N + R_N) − (x_1 − R_1), summed as parts.cpp's Sh + R1 + R2 for two holes.
 double holes_extent(const Row& row) {
-  return (row.holes.back().x + row.holes.back().R) - (row.holes.front().x - row.holes.front().R);
+  return (row.holes.back().x - row.holes.front().x) + row.holes.front().R + row.holes.back().R;
 }
 
 }  // namespace
