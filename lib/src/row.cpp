@@ -31,8 +31,9 @@ constexpr double kSearchLimit = 1.4;
 std::string entry(std::string_view kind, std::size_t i, std::string_view key) {
   return fmt::format("{}{}.{}", kind, i + 1, key);
 }
-void require_finite(double v, const std::string& field) {
-  if (!std::isfinite(v)) refuse(field, fmt::format(" must be a finite number (got {})", v));
+// The field's name is built only to refuse (validate is on largest_tilt's path).
+void require_finite(double v, std::string_view kind, std::size_t i, std::string_view key) {
+  if (!std::isfinite(v)) refuse(entry(kind, i, key), fmt::format(" must be a finite number (got {})", v));
 }
 void require_depth(double l) {
   if (!std::isfinite(l)) refuse("depth", fmt::format(" must be a finite number (got {})", l));
@@ -115,14 +116,18 @@ struct Jet {
 };
 struct StepTrig {
   double c, s, ce, se, st;  // cos α, sin α, cos α_end, sin α_end, sin θ
+  double ic, ic2, ic3, ice4;  // 1/c, 1/c², 1/c³, 1/c_end⁴: one division a step
+  StepTrig(double a, double a_end, double sign)
+      : c(std::cos(a)), s(std::sin(a)), ce(std::cos(a_end)), se(std::sin(a_end)), st(sign * s),
+        ic(1 / c), ic2(ic * ic), ic3(ic2 * ic), ice4(1 / (ce * ce * ce * ce)) {}
 };
 Jet bound_jet(double xs, double xw, Level level, double l, double sign, const StepTrig& k) {
   const double ax = std::abs(xs);
   if (level == Level::Tip) return {xw - k.c * xs, k.s * xs, k.c * xs, k.se * ax};
   const double n_end = 2 * l * k.se + ax * (1 + k.se * k.se);
-  return {xw + (k.st * l - xs) / k.c, (sign * l - k.s * xs) / (k.c * k.c),
-          (2 * sign * l * k.s - xs * (1 + k.s * k.s)) / (k.c * k.c * k.c),
-          (2 * (l + k.se * ax) + 3 * k.se * n_end) / (k.ce * k.ce * k.ce * k.ce)};
+  return {xw + (k.st * l - xs) * k.ic, (sign * l - k.s * xs) * k.ic2,
+          (2 * sign * l * k.s - xs * (1 + k.s * k.s)) * k.ic3,
+          (2 * (l + k.se * ax) + 3 * k.se * n_end) * k.ice4};
 }
 
 // states.cpp's safe_step: the largest h ≤ span over which f + f′·t − m·t²/2 ≥ 0.
@@ -152,11 +157,11 @@ void validate(const Row& row) {
   for (std::size_t i = 0; i < n; ++i) {
     const RowPeg& p = row.pegs[i];
     const RowHole& h = row.holes[i];
-    require_finite(p.x, entry("peg", i, "x"));
-    require_finite(p.r, entry("peg", i, "r"));
+    require_finite(p.x, "peg", i, "x");
+    require_finite(p.r, "peg", i, "r");
     if (!(p.r > 0)) refuse(entry("peg", i, "r"), fmt::format(" must be > 0 (got {})", p.r));
-    require_finite(h.x, entry("hole", i, "x"));
-    require_finite(h.R, entry("hole", i, "R"));
+    require_finite(h.x, "hole", i, "x");
+    require_finite(h.R, "hole", i, "R");
     if (!(h.R > p.r))
       refuse(entry("hole", i, "R"),
              fmt::format(" = {} must be larger than its peg's radius {} = {}", h.R,
@@ -338,8 +343,23 @@ double tilt_limit_in_hole(const Row& row, double l, Tilt tilt) {
 }
 
 RowSiteSet touching_sites(const Row& row, const Pose& pose) {
-  const auto b = offset_bounds(row, pose.l, pose.theta);
-  return touching_at(b, site_count(row), pose.x0, touch_tolerance(row));
+  // site_state's gaps written out (no division, one sin/cos): the state at a
+  // pose is on the hot path of a sweep.
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta), tol = touch_tolerance(row);
+  const double lift = s * pose.l;
+  RowSiteSet set;
+  for (int i = 0; i < row.size(); ++i) {
+    const RowPeg& p = row.pegs[static_cast<std::size_t>(i)];
+    const RowHole& h = row.holes[static_cast<std::size_t>(i)];
+    const double left_side = p.x - p.r, right_side = p.x + p.r;
+    const double left_wall = h.x - h.R - pose.x0, right_wall = h.x + h.R - pose.x0;
+    // Tip: σ·(x_wall − x0 − c·x_side); mouth: σ·(c·(x_wall − x0) + s·l − x_side).
+    const double gaps[4] = {c * left_side - left_wall, left_side - c * left_wall - lift,
+                            right_wall - c * right_side, c * right_wall + lift - right_side};
+    for (int k = 0; k < 4; ++k)
+      if (gaps[k] <= tol) set.bits |= std::uint64_t{1} << (4 * i + k);
+  }
+  return set;
 }
 
 RowFit fit(const Row& row, double l, double theta) {
@@ -373,28 +393,43 @@ RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt) {
   // left flank's): on a step no pair width's lower parabola reaches zero.
   const double noise = 1e-15 * holes_extent(row);
   std::array<Jet, 2 * kMaxPegs> uppers, lowers;
+  // Over a step each bound stays within its own parabola: an upper bound is
+  // at least up_min there, a lower bound at most lo_max (the ends of
+  // value + slope·τ ∓ (|curvature| + span·third)·τ²/2, concave or convex). A
+  // pair with up_min − lo_max > noise cannot close on the step, since its
+  // own parabola lies above the difference of the two: it is skipped, and the
+  // pairs left are those near closing (few, once the steps are short).
+  std::array<double, 2 * kMaxPegs> up_min, lo_max;
   double a = 0;
   double span = cap;
   for (int step = 0; a < cap; ++step) {
     if (step == 10000)
       throw std::logic_error(fmt::format("largest_tilt: no convergence at depth {}", l));
     span = std::min(span, cap - a);
-    const StepTrig k{std::cos(a), std::sin(a), std::cos(a + span), std::sin(a + span),
-                     sign * std::sin(a)};
+    const StepTrig k(a, a + span, sign);
+    double lo_max_all = -kInf;
     for (int i = 0; i < n; ++i)
       for (int v = 0; v < 2; ++v) {
         const Level level = v == 0 ? Level::Tip : Level::Mouth;
         const RowSite lo{i, Flank::Left, level}, up{i, Flank::Right, level};
-        lowers[static_cast<std::size_t>(2 * i + v)] =
-            bound_jet(side_x(row, lo), wall_x(row, lo), level, l, sign, k);
-        uppers[static_cast<std::size_t>(2 * i + v)] =
-            bound_jet(side_x(row, up), wall_x(row, up), level, l, sign, k);
+        const auto at = static_cast<std::size_t>(2 * i + v);
+        const Jet& jl = lowers[at] = bound_jet(side_x(row, lo), wall_x(row, lo), level, l, sign, k);
+        const Jet& ju = uppers[at] = bound_jet(side_x(row, up), wall_x(row, up), level, l, sign, k);
+        const double bend_l = (std::abs(jl.curvature) + span * jl.third) * span * span / 2;
+        const double bend_u = (std::abs(ju.curvature) + span * ju.third) * span * span / 2;
+        lo_max[at] = std::max(jl.value, jl.value + jl.slope * span + bend_l);
+        up_min[at] = std::min(ju.value, ju.value + ju.slope * span - bend_u);
+        lo_max_all = std::max(lo_max_all, lo_max[at]);
       }
     double t = span;
     for (int i = 0; i < 2 * n; ++i) {
-      const Jet& up = uppers[static_cast<std::size_t>(i)];
+      const auto ui = static_cast<std::size_t>(i);
+      if (up_min[ui] - lo_max_all > noise) continue;
+      const Jet& up = uppers[ui];
       for (int j = 0; j < 2 * n; ++j) {
-        const Jet& lo = lowers[static_cast<std::size_t>(j)];
+        const auto lj = static_cast<std::size_t>(j);
+        if (up_min[ui] - lo_max[lj] > noise) continue;
+        const Jet& lo = lowers[lj];
         const double f = up.value - lo.value;
         const double m = std::abs(up.curvature - lo.curvature) + span * (up.third + lo.third);
         t = std::min(t, safe_step(f > noise ? f : 0.0, up.slope - lo.slope, m, t));

@@ -6,6 +6,7 @@
 #include <Eigen/QR>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -243,6 +244,34 @@ TEST_CASE("two pegs: every row function equals the two-peg one, sites mapped", "
   CHECK(contact > kCases);
   CHECK(leaves > 100);
   CHECK(touching_seen > kCases);
+}
+
+// Issue 20 item 11a through the row: just deeper than where the left peg's own
+// pair first closes, its width dips below zero over a window of 1e-4 rad that
+// a coarse search steps over; the row's pruned steps must not.
+TEST_CASE("two pegs: the narrow closed window of issue 20 is not stepped over", "[row][pair]") {
+  Parts g;
+  g.r1 = 4.227, g.r2 = 4.1099, g.sp = 37.9449, g.sh = 37.940604;
+  const Holes h{4.232783, 4.141432};
+  const Row row = row_of(g, h);
+  // The issue's numbers (tests/states/test_states.cpp checks them exactly).
+  const RowLargestTilt lt = largest_tilt(row, 0.9367254, Tilt::Minus);
+  CHECK(std::abs(lt.theta + 0.024613) < 5e-7);
+  CHECK(lt.active == rset({"peg1.right.mouth", "peg1.left.tip"}));
+  // Around it, and across depths, the row equals the two-peg search.
+  for (int k = -200; k <= 200; ++k) {
+    const double l = 0.9367254 * (1 + 1e-6 * k * std::abs(k) / 40);
+    for (Tilt t : {Tilt::Plus, Tilt::Minus}) {
+      const LargestTilt two = largest_tilt(g, h, l, t);
+      const RowLargestTilt mine = largest_tilt(row, l, t);
+      INFO(std::setprecision(17) << "l " << l << " row " << mine.theta << " two " << two.theta);
+      // Near the tangency the width is flat, so the round-off of the widths
+      // (1e-15 of the extent, summed in another order here) moves its zero by
+      // up to ~1e-10 of θ (measured 1.5e-10): 1e-9 of θ.
+      CHECK(std::abs(mine.theta - two.theta) <= 1e-9 * std::abs(two.theta));
+      CHECK(mine.active == row_sites(two.active));
+    }
+  }
 }
 
 TEST_CASE("two pegs: a state's wedging equals the two-peg one on random parts", "[row][pair][wedging]") {

@@ -1,0 +1,74 @@
+// Benchmarks of a row of pegs (issue 23, row.hpp): the state at one pose and
+// the largest tilt at one depth for N = 1, 2, 4, 8 pegs. Targets (the issue):
+// ≤ 200 ns and ≤ 5 µs at N = 8 (benchmarks/results/rows.md). The two-peg
+// code's figures for the same parts are bench_states' BM_StateAtPose and
+// BM_LargestTilt.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+
+#include "opaque.hpp"
+
+#include "dualpeg/row.hpp"
+
+namespace {
+
+using namespace dualpeg;
+
+// N pins of radius 5 on a 30 mm pitch in 10.05 mm holes (bench_states' pegs
+// and holes), the outermost holes 0.02 mm closer than their pins (for two,
+// bench_states' two-point-outer default Sh = Sp − 0.02), so the outermost
+// pins bound the tilt.
+Row pins(int n) {
+  Row row;
+  for (int i = 0; i < n; ++i) {
+    const double x = 30.0 * (i - (n - 1) / 2.0);
+    row.pegs.push_back({x, 5.0});
+    row.holes.push_back({x * (1 - 0.02 / (30.0 * std::max(1, n - 1))), 5.025, {}});
+  }
+  return row;
+}
+
+// The touching sites at the pose where the largest tilt ends (contacts close).
+void BM_RowStateAtPose(benchmark::State& state) {
+  const Row row = pins(static_cast<int>(state.range(0)));
+  const RowLargestTilt lt = largest_tilt(row, 5.0, Tilt::Plus);
+  const Pose at{lt.x0, 5.0, lt.theta};
+  for (auto _ : state) {
+    const Pose pose{bench::opaque(at.x0), at.l, bench::opaque(at.theta)};
+    benchmark::DoNotOptimize(touching_sites(row, pose));
+  }
+  state.counters["touching"] = static_cast<double>(touching_sites(row, at).size());
+}
+BENCHMARK(BM_RowStateAtPose)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+
+// The largest tilt at l = 5 (a contact ends it), with validate(row).
+void BM_RowLargestTilt(benchmark::State& state) {
+  const Row row = pins(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(largest_tilt(row, bench::opaque(5.0), Tilt::Plus));
+}
+BENCHMARK(BM_RowLargestTilt)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+
+// Shallow (l = 0.5): a tip corner leaves its hole first, the longest search.
+void BM_RowLargestTiltShallow(benchmark::State& state) {
+  const Row row = pins(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(largest_tilt(row, bench::opaque(0.5), Tilt::Plus));
+}
+BENCHMARK(BM_RowLargestTiltShallow)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+
+// The state reached with its wedging decision (no witness): what a depth sweep
+// computes per depth and tilt sign.
+void BM_RowStateWedging(benchmark::State& state) {
+  const Row row = pins(static_cast<int>(state.range(0)));
+  const Friction mu{0.2};
+  for (auto _ : state) {
+    const double l = bench::opaque(5.0);
+    const RowLargestTilt lt = largest_tilt(row, l, Tilt::Plus);
+    benchmark::DoNotOptimize(state_wedging(row, mu, {lt.x0, l, lt.theta}, lt.active, false));
+  }
+}
+BENCHMARK(BM_RowStateWedging)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+
+}  // namespace
+
+BENCHMARK_MAIN();
