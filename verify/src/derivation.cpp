@@ -12,6 +12,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parts.hpp"
+#include "dualpeg/row.hpp"
 #include "dualpeg/verify/paper.hpp"
 
 namespace dualpeg::verify {
@@ -270,7 +271,9 @@ Step::Definition read_definition(StepReader& r, const Step& s) {
   if (d.meaning == Meaning::Gap) {
     d.site = r.str("site", true);
     try {
-      (void)parse_site(d.site);
+      // A row's site (row.hpp) by its form; the row's size is the manifest's (judge/gap.cpp).
+      if (d.site.starts_with("peg")) (void)parse_row_site(d.site, kMaxPegs);
+      else (void)parse_site(d.site);
     } catch (const InputError& e) {
       r.fail("site", e.what());
     }
