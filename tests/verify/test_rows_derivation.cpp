@@ -83,6 +83,19 @@ printed = "g_3lm = x0 + cos(theta)*(p3 + r3) - (h3 - R3)"
 )toml");
   CHECK_FALSE(step(gap, "gap:wrong").holds);
   CHECK(step(gap, "gap:wrong").note.find("NOT this site's gap") != std::string::npos);
+  // A site beyond the pegs the manifest declares (p1 to p3) is refused, naming the step.
+  CHECK_THROWS_WITH(check_with("1-gaps.toml", R"toml(
+[[step]]
+id = "gap:beyond"
+kind = "definition"
+meaning = "gap"
+site = "peg4.left.tip"
+latex = 'g_{1lt} = x_0'
+printed = "g_1lt = x0"
+)toml"),
+                    Catch::Matchers::Contains("step 'gap:beyond'") &&
+                        Catch::Matchers::Contains("peg4.left.tip") &&
+                        Catch::Matchers::Contains("p1 to p3"));
   // The least a alone does not decide the pair: peg 1's own contact needs b1
   // least too.
   const CheckReport claim = check_with("4-which-pair.toml", R"toml(

@@ -75,7 +75,13 @@ void judge_gap(const Step& st, const Step::Definition& d, StepResult& res, State
     // The row's pegs: p1, p2, … as far as the manifest declares them.
     int n = 0;
     while (n < kMaxPegs && symbol_table().count(fmt::format("p{}", n + 1))) ++n;
-    const RowSite site = parse_row_site(d.site, std::max(n, 1));
+    RowSite site;
+    try {
+      site = parse_row_site(d.site, std::max(n, 1));
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: step '{}': {} (the manifest declares the axes p1 to p{})",
+                                   st.where, st.id, e.what(), n));
+    }
     judge_row_gap(eq, d, site, n, res);
     res.follows = res.holds;
     set_derived(res, {eq});
