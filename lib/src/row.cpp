@@ -1,8 +1,11 @@
 // Any number of pegs in a row (row.hpp): parts.hpp's gaps and states.hpp's fit
 // and largest tilt with the sites numbered instead of named. The formulas are
-// those of parts.cpp and states.cpp, term for term, so that two pegs give the
-// same numbers (tests/states/test_row.cpp); the switch-over of the two-peg
-// code onto this one is issue 23's next step.
+// those of parts.cpp and states.cpp (the largest tilt takes 1/cos θ once a
+// step and skips the pairs that cannot close), so that two pegs give the same
+// numbers to round-off (tests/states/test_row.cpp). safe_step and the jets
+// are states.cpp's, copied while the two-peg code stays as it is: the
+// switch-over of the two-peg code onto this one (issue 23's next step)
+// leaves one copy.
 #include "dualpeg/row.hpp"
 
 #include <algorithm>
@@ -116,7 +119,7 @@ struct Jet {
 };
 struct StepTrig {
   double c, s, ce, se, st;  // cos α, sin α, cos α_end, sin α_end, sin θ
-  double ic, ic2, ic3, ice4;  // 1/c, 1/c², 1/c³, 1/c_end⁴: one division a step
+  double ic, ic2, ic3, ice4;  // 1/c, 1/c², 1/c³, 1/c_end⁴: two divisions a step
   StepTrig(double a, double a_end, double sign)
       : c(std::cos(a)), s(std::sin(a)), ce(std::cos(a_end)), se(std::sin(a_end)), st(sign * s),
         ic(1 / c), ic2(ic * ic), ic3(ic2 * ic), ice4(1 / (ce * ce * ce * ce)) {}
@@ -181,13 +184,13 @@ void validate(const Row& row) {
     if (!(b.x - a.x >= a.r + b.r))
       refuse(entry("peg", i, "x"),
              fmt::format(" = {} overlaps {}: the pegs go left to right with their axes at least "
-                         "r{} + r{} = {} apart (got {})",
+                         "peg{}.r + peg{}.r = {} apart (got {})",
                          b.x, fmt::format("peg{}", i), i, i + 1, a.r + b.r, b.x - a.x));
     const RowHole &ha = row.holes[i - 1], &hb = row.holes[i];
     if (!(hb.x - ha.x > ha.R + hb.R))
       refuse(entry("hole", i, "x"),
              fmt::format(" = {} overlaps {}: the holes go left to right with their axes more than "
-                         "R{} + R{} = {} apart (got {})",
+                         "hole{}.R + hole{}.R = {} apart (got {})",
                          hb.x, fmt::format("hole{}", i), i, i + 1, ha.R + hb.R, hb.x - ha.x));
     // The two chamfers on the wall between the holes need room (chamfer.hpp).
     const double wall = hb.x - ha.x - ha.R - hb.R;
