@@ -31,9 +31,11 @@
 // kinematics here treat every mouth edge as sharp, as states.hpp does.
 //
 // Cost: the gaps, the fit, the touching set and the state at one pose are O(N)
-// with one sin/cos; the largest tilt is O(N²) per certified step (every pair
-// of a lower and an upper bound, as states.hpp), about 2 steps on average.
-// Nothing allocates except the names and the witness of a wedge.
+// with one sin/cos; the largest tilt is O(N²) per certified step at worst
+// (every pair of a lower and an upper bound, as states.hpp), close to O(N)
+// once the steps are short (pairs that cannot close on a step are skipped):
+// 47 ns and 3.7 µs at N = 8 (benchmarks/results/rows.md). Nothing allocates
+// except the names, a refusal and the witness of a wedge.
 //
 // Typical use:
 //   Row row = row_of(parts, holes);                 // or io::read_parts_file
