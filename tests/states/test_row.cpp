@@ -566,6 +566,32 @@ TEST_CASE("wedging of many contacts: the LP against an enumeration of cone edges
   CHECK(many > 600);
 }
 
+// derivations/rows/largest-tilt.md, "Wedging": one mouth contact at (x_m, −l)
+// pushed toward +x and several tip contacts at (x_k, 0) pushed toward −x (a
+// state of tilt + with a tie) wedge exactly when l < μ·max|x_k − x_m|, the
+// farthest tip's pair: the LP on random such sets.
+TEST_CASE("wedging: one mouth and several tips wedge exactly when the farthest tip's pair does",
+          "[row][wedging]") {
+  Rng rnd(5);
+  int yes = 0, no = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const double mu = rnd.u(0.05, 1), l = rnd.u(0.1, 20), xm = rnd.u(-20, 20);
+    std::vector<FrictionContact> cs = {{"mouth", {xm, -l}, {1, 0}, mu}};
+    double far = 0;
+    for (int k = 0, tips = rnd.i(2, 4); k < tips; ++k) {
+      const double x = rnd.u(-30, 30);
+      cs.push_back({"tip", {x, 0}, {-1, 0}, mu});
+      far = std::max(far, std::abs(x - xm));
+    }
+    if (std::abs(l - mu * far) <= 1e-6 * l) continue;  // the cones' border
+    const bool hand = l < mu * far;
+    CHECK(wedging_test(cs).possible == hand);
+    (hand ? yes : no)++;
+  }
+  CHECK(yes > 500);
+  CHECK(no > 500);
+}
+
 TEST_CASE("row validation names each bad entry", "[row][input]") {
   const Row good{{{-12, 3}, {0, 2.5}, {9, 2}}, {{-12, 3.02, {}}, {0.01, 2.53, {}}, {9, 2.03, {}}}};
   REQUIRE_NOTHROW(validate(good));

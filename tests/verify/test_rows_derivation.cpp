@@ -58,6 +58,10 @@ TEST_CASE("rows: every step's verdict, by hand") {
       expected[fmt::format("which:{}{}", i, j)] = true;
     }
   }
+  // Wedging (largest-tilt.md): a mouth at (x_m, -l) and a tip at (x_t, 0), opposed
+  // normals, wedge exactly when l < mu*|x_t - x_m|: 2 r1, P12 + P23 + r1 + r3 and
+  // P12 + P23 - r1 - r3 for sections 5.1 to 5.3.
+  for (const char* id : {"wedge:5.1", "wedge:5.2", "wedge:5.3"}) expected[id] = true;
   REQUIRE(rep.steps.size() == expected.size());
   for (const auto& [id, holds] : expected) {
     INFO(id << ": " << step(rep, id).note);
