@@ -45,6 +45,7 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
         {"ipopt", s.ipopt},
         {"balance_residual", s.balance_residual ? nlohmann::json(*s.balance_residual) : nlohmann::json(nullptr)},
         {"reason", s.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.reason)},
+        {"event", s.event.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.event)},
         {"min_gap", number(s.min_gap)}};
     steps.push_back(std::move(j));
   }
@@ -59,6 +60,7 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                             {"reason", r.reason},
                             {"stage1_solves", r.stats.stage1_solves},
                             {"ipopt_solves", r.stats.ipopt_solves},
+                            {"event_solves", r.stats.event_solves},
                             {"reversed_slips", r.stats.reversed_slips}};
   nlohmann::json input = {
       {"geometry", geometry_json(p.g)},

@@ -5,9 +5,9 @@
 //   "name", "on_chamfer"}, "forces": [{"site", "normal", "tangential", "kind",
 //   "slip"}], "wrench": {"fx", "fz", "m"}, "diagram_point": {"x", "y"} | null,
 //   "margin", "support_depth", "sliding", "balance_residual", "reason",
-//   "min_gap"}],
+//   "event", "min_gap"}],
 //  "summary": {"outcome", "depth", "peak_fz", "fz_unbounded_at_end", "phases",
-//   "reason", "ipopt_solves", "reversed_slips"},
+//   "reason", "ipopt_solves", "event_solves", "reversed_slips"},
 // The final step of a jam or wedge (sliding false) is no equilibrium: its
 // "fz", forces' "normal", "tangential", "slip" and "balance_residual" are
 // null, and "reason" says why (insertion.hpp).

@@ -313,6 +313,211 @@ void judge_stuck(const InsertionProblem& p, InsertionResult& out) {
   out.steps.back().reason = out.reason;
 }
 
+// What an event changes: sliding or stuck, the touching sites, and those of
+// them on a chamfer face.
+struct Signature {
+  bool sliding = true;
+  std::uint8_t active = 0, on_face = 0;
+  friend bool operator==(const Signature&, const Signature&) = default;
+};
+Signature signature_of(const Model& m, const StepResult& sr) {
+  Signature g;
+  g.sliding = sr.sliding;
+  g.active = (sr.sliding ? sr.sol.active : sr.touching).bits;
+  const Kinds kinds = m.kinds_at(sr.sol.q);
+  for (std::size_t i = 0; i < kSites; ++i)
+    if ((g.active >> i & 1u) && kinds[i] == ChamferKind::ChamferFace) g.on_face = static_cast<std::uint8_t>(g.on_face | 1u << i);
+  return g;
+}
+
+// The event from a to b in words: "contact closes: right.inner.tip; chamfer
+// face -> wall: left.outer.tip", or the onset of no sliding equilibrium.
+std::string event_name(const Signature& a, const Signature& b) {
+  if (!b.sliding) return "no sliding equilibrium (onset of the jam or wedge)";
+  std::string out;
+  const auto add = [&out](std::string_view what, unsigned bits) {
+    if (bits == 0) return;
+    out += fmt::format("{}{}: {}", out.empty() ? "" : "; ", what, site_names(SiteSet{static_cast<std::uint8_t>(bits)}));
+  };
+  add("contact closes", b.active & ~a.active & 0xffu);
+  add("contact opens", a.active & ~b.active & 0xffu);
+  const unsigned both = a.active & b.active;
+  add("chamfer face -> wall", both & a.on_face & ~b.on_face & 0xffu);
+  add("wall -> chamfer face", both & b.on_face & ~a.on_face & 0xffu);
+  return out;
+}
+
+// The continuation over the depth (insertion.hpp): the steps of the user's
+// grid, each reached through sub-steps of at most 1/kEventGrid of the depth
+// range (not recorded), so that no event hides between grid points. Where the
+// signature changes between two solved depths, the change is located by
+// bisection on the support depth (each trial solved from the last pose before
+// it) to kEventTolerance, and the poses on both sides are recorded with the
+// event: the peak force and every phase boundary do not depend on the grid.
+class Continuation {
+ public:
+  static constexpr int kEventGrid = 256;
+  static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
+
+  Continuation(const Model& m, StageOne& stage1, const InsertionOptions& opt, InsertionResult& out)
+      : m_(m), stage1_(stage1), opt_(opt), out_(out) {}
+
+  // The first record at `nominal` from the rest pose; false when it is stuck.
+  bool begin(double nominal, const Solution& rest) {
+    start_ = nominal;
+    const StepResult sr = solve(nominal, rest);
+    moved_to(sr, nominal, true);
+    prev_signature_ = signature_of(m_, sr);
+    return append(sr, nominal, rest, false, "");
+  }
+
+  // From the last pose to `target`, recording events on the way and the pose
+  // at `target`; false when the run ended stuck.
+  bool advance(double target) {
+    const double range = std::max(m_.p.depth_max - start_, 0.0);
+    const double h_max = range / kEventGrid, tol = kEventTolerance * std::max(1.0, range);
+    while (prev_nominal_ < target) {
+      poll_cancel();
+      const int n = std::max(1, static_cast<int>(std::ceil((target - prev_nominal_) / h_max - 1e-9)));
+      const double next = n == 1 ? target : prev_nominal_ + (target - prev_nominal_) / n;
+      const StepResult sr = solve(next, prev_);
+      const Signature sig = signature_of(m_, sr);
+      if (sig == prev_signature_) {
+        if (next == target && !append(sr, next, prev_, true, "")) return false;
+        moved_to(sr, next, next == target);
+        continue;
+      }
+      if (!locate(next, sr, sig, tol, next == target)) return false;
+    }
+    return true;
+  }
+
+ private:
+  // A grid or sub-step, or (`trial`) a trial of the event search: trials
+  // follow the old branch by continuation even with always_stage1 (a
+  // minimiser started near an event may jump to the other branch before the
+  // old one ends).
+  StepResult solve(double nominal, const Solution& from, bool trial = false) {
+    InsertionOptions opt = opt_;
+    if (trial) opt.always_stage1 = false;
+    StepResult sr = solve_step(m_, nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0), from, stage1_,
+                               opt, out_.stats);
+    stage1_since_ = stage1_since_ || sr.stage1;
+    ipopt_since_ = ipopt_since_ || sr.ipopt;
+    return sr;
+  }
+
+  // Bisection between the last pose (prev_nominal_) and `hi`, where the
+  // signature is `sig`; each trial is solved from the nearest pose before it
+  // that keeps the old signature (following the old branch as far as it
+  // goes, whatever the grid). Records both sides and moves on from the far
+  // one. When the old branch, followed, reaches `hi` after all, there was no
+  // event (the jump came from the sub-step's length): the run goes on from
+  // there (recorded when `hi` is the grid's target).
+  bool locate(double hi, StepResult hi_res, Signature sig, double tol, bool hi_is_target) {
+    const double end = hi;
+    double lo = prev_nominal_;
+    std::optional<StepResult> lo_res;
+    const auto from = [&]() -> const Solution& { return lo_res ? lo_res->sol : prev_; };
+    while (hi - lo > tol) {
+      const double mid = 0.5 * (lo + hi);
+      if (mid <= lo || mid >= hi) break;
+      StepResult r = solve(mid, from(), true);
+      ++out_.stats.event_solves;
+      const Signature g = signature_of(m_, r);
+      if (g == prev_signature_) {
+        lo = mid;
+        lo_res = std::move(r);
+      } else {
+        hi = mid;
+        hi_res = std::move(r);
+        sig = g;
+      }
+    }
+    if (lo_res) {
+      StepResult again = solve(hi, from(), true);
+      ++out_.stats.event_solves;
+      if (signature_of(m_, again) == prev_signature_) {
+        if (hi_is_target && !append(again, hi, from(), true, "")) return false;
+        moved_to(again, hi, hi_is_target);
+        return true;
+      }
+      hi_res = std::move(again);
+      sig = signature_of(m_, hi_res);
+    }
+    // A stuck point that the old branch meets only where a contact closes or
+    // opens (its gap and its normal force both 0 to round-off, where the
+    // checks refuse both sets) is not a jam: the pegs slide on just past it.
+    // The first depth past it, 1e-9 to 1e-5 of the range on, that slides
+    // stands for the far side.
+    const double range = std::max(m_.p.depth_max - start_, 0.0);
+    for (double f = 1e-9; !sig.sliding && f <= 1.001e-5 && hi + f * range <= end; f *= 10) {
+      StepResult past = solve(hi + f * range, from(), true);
+      ++out_.stats.event_solves;
+      if (!past.sliding) continue;
+      hi += f * range;
+      hi_res = std::move(past);
+      sig = signature_of(m_, hi_res);
+    }
+    const std::string what = event_name(prev_signature_, sig);
+    // The side before: the last trial on the old branch, or the pose the
+    // search started from when no trial fell before the event.
+    if (lo_res && !append(*lo_res, lo, prev_, true, "before: " + what)) return false;
+    if (!lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, true, "before: " + what))
+      return false;
+    if (!append(hi_res, hi, lo_res ? lo_res->sol : prev_, true, what)) return false;
+    moved_to(hi_res, hi, true);
+    prev_signature_ = sig;
+    return true;
+  }
+
+  // Records a step; false (after the verdict) when it is stuck.
+  bool append(const StepResult& sr, double nominal, const Solution& before, bool moved, std::string event) {
+    const InsertionProblem& p = m_.p;
+    InsertionStep st = record_step(m_, sr, before, moved, out_.stats);
+    st.support_depth = nominal;
+    st.stage1 = stage1_since_;  // here or at the unrecorded poses since the last record
+    st.ipopt = ipopt_since_;
+    stage1_since_ = ipopt_since_ = false;
+    st.event = std::move(event);
+    if (sr.sliding)
+      st.ratios = force_ratios(st);
+    else if (!out_.steps.empty() && out_.steps.back().state.mode == st.state.mode)
+      st.ratios = out_.steps.back().ratios;
+    // Stuck: the point's limit as the push grows, (0, Lc·sin θ / r) (the
+    // axial reaction at S has the moment arm Lc·sin θ about O).
+    if (!sr.sliding)
+      st.diagram_point = Eigen::Vector2d(0.0, p.compliance.lc * std::sin(st.pose.theta) / p.g.r());
+    else if (st.wrench[1] > 0)
+      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.g.r() * st.wrench[1]));
+    if (st.diagram_point)
+      if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
+    if (sr.sliding) out_.peak_fz = std::max(out_.peak_fz, st.wrench[1]);
+    out_.steps.push_back(std::move(st));
+    if (sr.sliding) return true;
+    judge_stuck(p, out_);
+    return false;
+  }
+
+  void moved_to(const StepResult& sr, double nominal, bool recorded) {
+    prev_res_ = sr;
+    prev_ = sr.sol;
+    prev_nominal_ = nominal;
+    prev_recorded_ = recorded;
+  }
+
+  const Model& m_;
+  StageOne& stage1_;
+  const InsertionOptions& opt_;
+  InsertionResult& out_;
+  double start_ = 0, prev_nominal_ = 0;
+  StepResult prev_res_;  // the last pose solved (prev_ its solution), recorded or not
+  Solution prev_;
+  bool prev_recorded_ = false;
+  bool stage1_since_ = false, ipopt_since_ = false;
+  Signature prev_signature_;
+};
+
 // Consecutive steps with the same label, as depth intervals.
 std::vector<Phase> phases_of(const std::vector<InsertionStep>& steps) {
   std::vector<Phase> phases;
@@ -425,36 +630,13 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   const double start = p.chamfer.width > 0
                            ? 0.0
                            : sharp_edge_depth(p) * (1 + 1e-9) + 1e-9 * m.length_scale;
-  const double lc = p.compliance.lc, th0 = p.error.theta0;
-  Solution prev;
-  prev.q = m.rest(start - lc * std::cos(th0));
-  prev.kinds = m.kinds_at(prev.q);
-  for (int k = 0; k <= p.steps; ++k) {
-    poll_cancel();
-    const double nominal = start + (p.depth_max - start) * k / p.steps;
-    const StepResult sr = solve_step(m, nominal - lc * std::cos(th0), prev, *stage1, opt, out.stats);
-    InsertionStep st = record_step(m, sr, prev, k > 0, out.stats);
-    st.support_depth = nominal;
-    if (sr.sliding)
-      st.ratios = force_ratios(st);
-    else if (!out.steps.empty() && out.steps.back().state.mode == st.state.mode)
-      st.ratios = out.steps.back().ratios;
-    // Stuck: the point's limit as the push grows, (0, Lc·sin θ / r) (the
-    // axial reaction at S has the moment arm Lc·sin θ about O).
-    if (!sr.sliding)
-      st.diagram_point = Eigen::Vector2d(0.0, lc * std::sin(st.pose.theta) / p.g.r());
-    else if (st.wrench[1] > 0)
-      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.g.r() * st.wrench[1]));
-    if (st.diagram_point)
-      if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
-    if (sr.sliding) out.peak_fz = std::max(out.peak_fz, st.wrench[1]);
-    out.steps.push_back(st);
-    if (!sr.sliding) {
-      judge_stuck(p, out);
-      break;
+  Solution rest;
+  rest.q = m.rest(start - p.compliance.lc * std::cos(p.error.theta0));
+  rest.kinds = m.kinds_at(rest.q);
+  Continuation run{m, *stage1, opt, out};
+  if (run.begin(start, rest))
+    for (int k = 1; k <= p.steps && run.advance(start + (p.depth_max - start) * k / p.steps); ++k) {
     }
-    prev = sr.sol;
-  }
   out.depth = out.steps.back().pose.l;
   out.phases = phases_of(out.steps);
   return out;

@@ -7,6 +7,7 @@
 
 #include "../common/worked_insertion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -507,7 +508,11 @@ TEST_CASE("dualpeg insert: JSON contract on a clean stdout, bad input exit 2", "
   const auto ok = cli_test::run(base + " --json -");
   REQUIRE(ok.status == 0);
   const auto j = nlohmann::json::parse(ok.out);  // the whole stdout: no Ipopt banner
-  REQUIRE(j["steps"].size() == 51);
+  // The grid's 51 steps, and both sides of each located event.
+  std::size_t grid = 0;
+  for (const auto& s : j["steps"]) grid += s["event"].is_null() ? 1 : 0;
+  REQUIRE(grid == 51);
+  REQUIRE((j["steps"].size() - grid) % 2 == 0);
   for (const char* key : {"depth", "offset", "theta", "state", "forces", "wrench", "diagram_point", "margin"})
     CHECK(j["steps"][10].contains(key));
   CHECK(j["steps"][10]["state"].contains("active"));
@@ -569,9 +574,12 @@ TEST_CASE("dualpeg insert: an Ipopt iteration limit hit is exit 3 naming the dep
   REQUIRE(at != std::string::npos);
   const double depth = std::stod(failed.err.substr(at + says.size()));
   // The message gives the depth of the pegs moved down with the support from
-  // the previous step (before the equilibrium at that step): within the
-  // step's tilt change of the recorded depth, and 6 significant digits.
-  CHECK(depth == Approx(ipopt_depth).margin(1e-3));
+  // the previous pose (before the equilibrium there). A record's "ipopt"
+  // covers the unrecorded sub-steps since the record before it: the failing
+  // depth is at most that record's, and not more than a grid step (10/50)
+  // above it.
+  CHECK(depth <= ipopt_depth + 1e-3);
+  CHECK(depth >= ipopt_depth - 0.2 - 1e-3);
 }
 
 TEST_CASE("force ratios of a three-/four-point step from its normal forces, by hand", "[insertion]") {
@@ -626,7 +634,8 @@ TEST_CASE("dualpeg insert --solver: both step solvers give the README example's 
   REQUIRE(ipopt.status == 0);
   REQUIRE(active_set.status == 0);
   CHECK(active_set.out == ipopt.out);
-  CHECK(active_set.out.rfind("inserted at depth 11.9999; peak insertion force 2.57172\n", 0) == 0);
+  // The peak located at the chamfer's lower edge (2.57172 sampled at 240 steps before).
+  CHECK(active_set.out.rfind("inserted at depth 11.9999; peak insertion force 2.72652\n", 0) == 0);
   // The active-set run calls no Ipopt: its JSON says stage 1 ran, Ipopt never.
   const auto j = nlohmann::json::parse(cli_test::run(base + " --solver active-set --json -").out);
   CHECK(j["summary"]["ipopt_solves"] == 0);
@@ -640,4 +649,66 @@ TEST_CASE("dualpeg insert --solver: both step solvers give the README example's 
     CHECK(bad.out.empty());
     CHECK(bad.err.find(names) != std::string::npos);
   }
+}
+
+TEST_CASE("events located: the README example's peak and phase boundaries do not depend on --steps, the "
+          "first contact's depth by hand", "[insertion][events]") {
+  InsertionProblem p = dual_problem();  // --compliance 10,1e4,50 --error 0.3,0.002 --chamfer 0.5 --D 10.05
+  p.depth_max = 12;
+  std::vector<InsertionResult> runs;
+  for (int steps : {1, 5, 60, 240, 1000}) {
+    p.steps = steps;
+    runs.push_back(insert(p));
+  }
+  const InsertionResult& ref = runs.back();
+  REQUIRE(ref.outcome == InsertionOutcome::Inserted);
+  for (const InsertionResult& r : runs) {
+    CHECK(std::abs(r.peak_fz / ref.peak_fz - 1) <= 1e-6);
+    REQUIRE(r.phases.size() == ref.phases.size());
+    for (std::size_t i = 0; i < r.phases.size(); ++i) {
+      CHECK(r.phases[i].state == ref.phases[i].state);
+      CHECK(std::abs(r.phases[i].from - ref.phases[i].from) <= 1e-6 * ref.phases[i].from + 1e-12);
+      CHECK(std::abs(r.phases[i].to - ref.phases[i].to) <= 1e-6 * ref.phases[i].to + 1e-12);
+    }
+  }
+  // The first contact, by hand: the pegs hang free at the rest pose, O at
+  // x0 = ε0 + Lc·sin θ0, θ = θ0, l = the support's nominal depth. The left
+  // peg's inner tip corner, at px = −Sp/2 + r1 in P, is at
+  // (x0 + cos θ0·px, l − sin θ0·px) in H; the left hole's inner chamfer face
+  // runs from (xw + W, 0) to (xw, h_c), xw = −Sh/2 + R1, so the corner meets
+  // it where x_c = xw + W − (W/h_c)·z_c.
+  const double th = p.error.theta0, px = -p.g.sp / 2 + p.g.r1, xw = -p.g.sh / 2 + p.holes.R1;
+  const double W = p.chamfer.width, hc = p.chamfer.height();
+  const double xc = p.error.eps0 + p.compliance.lc * std::sin(th) + std::cos(th) * px;
+  const double l_contact = (xw + W - xc) * hc / W + std::sin(th) * px;
+  for (const InsertionResult& r : runs) {
+    const auto first = std::find_if(r.steps.begin(), r.steps.end(),
+                                    [](const InsertionStep& s) { return !s.event.empty(); });
+    REQUIRE(first != r.steps.end());
+    CHECK(first->event == "before: contact closes: left.inner.tip");
+    CHECK(std::abs(first->pose.l - l_contact) <= 1e-9);
+    CHECK(std::abs(std::next(first)->pose.l - l_contact) <= 1e-9);
+    CHECK(std::next(first)->event == "contact closes: left.inner.tip");
+  }
+  // The centre at the tips (README: LC = 0, Kθ = 1e3) slides in at any grid:
+  // the points where a contact closes or opens are not jams.
+  InsertionProblem rcc = dual_problem();
+  rcc.compliance = {10, 1e3, 0};
+  rcc.depth_max = 12;
+  std::vector<double> peaks;
+  for (int steps : {1, 5, 240}) {
+    rcc.steps = steps;
+    const InsertionResult r = insert(rcc);
+    CHECK(r.outcome == InsertionOutcome::Inserted);
+    peaks.push_back(r.peak_fz);
+  }
+  for (double pk : peaks) CHECK(std::abs(pk / peaks.back() - 1) <= 1e-6);
+
+  // The other step solver (a different algorithm) locates the same peak.
+  p.steps = 5;
+  InsertionOptions ipopt;
+  ipopt.solver = StepSolver::Ipopt;
+  InsertionOptions active_set;
+  active_set.solver = StepSolver::ActiveSet;
+  CHECK(std::abs(insert(p, ipopt).peak_fz / insert(p, active_set).peak_fz - 1) <= 1e-6);
 }

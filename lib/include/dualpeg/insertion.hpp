@@ -67,6 +67,15 @@
 //     largest F_z on the way. Its diagram point is where the point goes as
 //     the robot pushes harder: (0, Lc·sin θ / r).
 //
+//   • Events located: the steps of the grid are reached through sub-steps of
+//     at most 1/256 of the depth range (not recorded). Where two solved depths
+//     differ in the touching sites, in which of them are on a chamfer face or
+//     in sliding/stuck, the change is located by bisection on the support
+//     depth to 2.5e-11·max(1, range) (each trial continued from the nearest
+//     pose before it on the old branch), and the steps on both sides are
+//     recorded with InsertionStep::event. So the peak force (on a chamfer
+//     face it sits at the corner's passing the lower edge) and every phase
+//     boundary are the same for any number of steps.
 // Validity: rigid parts, planar, quasi-static, Coulomb friction with the
 // sliding sense fixed (insertion): InsertionStep::slip reports the actual slip
 // of each contact so that a reversed slip (which the model does not cover) is
@@ -177,7 +186,13 @@ struct InsertionStep {
   double min_gap = 0;                                // smallest gap of all sites
   bool sliding = true;                               // false on the final jam/wedge step
   std::string reason;                                // the final jam/wedge step: why, in words
-  bool stage1 = false;                               // stage 1 ran at this step
+  // A located event (insertion.hpp): "contact closes: SITES", "contact opens:
+  // SITES", "chamfer face -> wall: SITES", "wall -> chamfer face: SITES"
+  // (joined by "; "), or the onset of no sliding equilibrium, on the first
+  // step after it; the last step before it has "before: " and the same text.
+  // Empty on the grid's steps.
+  std::string event;
+  bool stage1 = false;  // stage 1 ran at this step or the unrecorded poses since the last record
   bool ipopt = false;                                // ... and it was Ipopt
 };
 
@@ -202,6 +217,7 @@ struct InsertionStats {
   int halved_steps = 0;        // step halvings of that continuation (intermediate poses
                                // solved, not recorded) that avoided stage 1
   int reversed_slips = 0;      // contact-steps whose slip was against the assumed sense
+  int event_solves = 0;        // steps solved to locate events (bisection)
 };
 
 struct InsertionResult {
