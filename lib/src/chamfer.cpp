@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/vocabulary.hpp"
 
 namespace dualpeg {
 
@@ -17,22 +18,27 @@ void validate(const Geometry& g, const Holes& h, const Chamfer& ch) {
     throw InputError(fmt::format(
         "chamfer: angle must be between 0 and 90 degrees from the hole axis (got {} deg)",
         ch.angle * 180 / std::numbers::pi));
-  const double wall = g.sh - h.R1 - h.R2;
-  if (!(2 * ch.width < wall))
-    throw InputError(fmt::format(
-        "chamfer: width {} leaves no wall between the holes: 2 x width must be < sh - R1 - R2 = {}",
-        ch.width, wall));
+  require_wall_between_holes(ch.width, g.sh, h.R1, h.R2, "chamfer");
 }
 
-std::string_view chamfer_kind_name(ChamferKind k) {
-  switch (k) {
-    case ChamferKind::Wall: return "wall";
-    case ChamferKind::ChamferFace: return "chamfer-face";
-    case ChamferKind::MouthEdge: return "mouth-edge";
-    case ChamferKind::Open: return "open";
-  }
-  return "?";
+void require_wall_between_holes(double width, double sh, double R1, double R2,
+                                std::string_view field, std::string_view where) {
+  const double wall = sh - R1 - R2;
+  if (!(2 * width < wall))
+    throw InputError(fmt::format("{}: width {} leaves no wall between the holes: 2 x width must "
+                                 "be < sh - R1 - R2 = {}{}",
+                                 field, width, wall, where));
 }
+
+namespace {
+constexpr Vocabulary<ChamferKind, 4> kChamferKinds = {{{ChamferKind::Wall, "wall"},
+                                                       {ChamferKind::ChamferFace, "chamfer-face"},
+                                                       {ChamferKind::MouthEdge, "mouth-edge"},
+                                                       {ChamferKind::Open, "open"}}};
+static_assert(in_enum_order(kChamferKinds));
+}  // namespace
+
+std::string_view chamfer_kind_name(ChamferKind k) { return name_of(kChamferKinds, k); }
 
 ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
                          Site s) {

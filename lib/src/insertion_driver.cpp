@@ -15,6 +15,7 @@
 #include "dualpeg/errors.hpp"
 #include "dualpeg/insertion.hpp"
 #include "dualpeg/parse.hpp"
+#include "dualpeg/parts.hpp"
 #include "dualpeg/wedging.hpp"
 #include "insertion_equilibrium.hpp"
 #include "insertion_stage1.hpp"
@@ -590,10 +591,10 @@ void validate(const InsertionProblem& p) {
   validate_scales(p);
   if (!std::isfinite(p.error.eps0))
     throw InputError(fmt::format("error: EPS0 (lateral error) must be finite (got {})", p.error.eps0));
-  if (!std::isfinite(p.error.theta0) || !(std::abs(p.error.theta0) < 0.2))
+  if (!std::isfinite(p.error.theta0) || !(std::abs(p.error.theta0) < kInsertionTiltLimit))
     throw InputError(fmt::format(
-        "error: THETA0 (angular error) must be finite with |THETA0| < 0.2 rad (got {})",
-        p.error.theta0));
+        "error: THETA0 (angular error) must be finite with |THETA0| < {} rad (got {})",
+        kInsertionTiltLimit, p.error.theta0));
   positive(p.depth_max, "depth-max");
   if (p.steps <= 0 || p.steps > 1000000)
     throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", p.steps));

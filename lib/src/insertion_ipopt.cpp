@@ -8,6 +8,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "insertion_stage1.hpp"
+#include "ipopt_lock.hpp"
 
 namespace dualpeg::insertion {
 namespace {
@@ -206,7 +207,7 @@ class IpoptStage final : public StageOne {
   }
 
  private:
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  LockedIpopt app_;  // ipopt_lock.hpp: one solve at a time
   Ipopt::SmartPtr<StepNLP> nlp_;
   InsertionStats& stats_;
 };
