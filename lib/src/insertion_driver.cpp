@@ -355,18 +355,23 @@ std::string event_name(const Signature& a, const Signature& b) {
 // bisection on the support depth (each trial solved from the last pose before
 // it) to kEventTolerance, and the poses on both sides are recorded with the
 // event: the peak force and every phase boundary do not depend on the grid.
+// The trials use the active-set stage 1 (`trial_stage`) even when the run's
+// is Ipopt (35 Ipopt solves an event made `design` 25 times slower); the
+// event's far side is then solved again by the run's solver, and only when it
+// disagrees (signature or pose) is the event located again with that solver.
 class Continuation {
  public:
   static constexpr int kEventGrid = 256;
   static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
 
-  Continuation(const Model& m, StageOne& stage1, const InsertionOptions& opt, InsertionResult& out)
-      : m_(m), stage1_(stage1), opt_(opt), out_(out) {}
+  Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, const InsertionOptions& opt,
+               InsertionResult& out)
+      : m_(m), stage1_(stage1), trial_stage_(trial_stage), opt_(opt), out_(out) {}
 
   // The first record at `nominal` from the rest pose; false when it is stuck.
   bool begin(double nominal, const Solution& rest) {
     start_ = nominal;
-    const StepResult sr = solve(nominal, rest);
+    const StepResult sr = solve(nominal, rest, stage1_);
     moved_to(sr, nominal, true);
     prev_signature_ = signature_of(m_, sr);
     return append(sr, nominal, rest, false, "");
@@ -381,7 +386,7 @@ class Continuation {
       poll_cancel();
       const int n = std::max(1, static_cast<int>(std::ceil((target - prev_nominal_) / h_max - 1e-9)));
       const double next = n == 1 ? target : prev_nominal_ + (target - prev_nominal_) / n;
-      const StepResult sr = solve(next, prev_);
+      const StepResult sr = solve(next, prev_, stage1_);
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
         if (next == target && !append(sr, next, prev_, true, "")) return false;
@@ -394,28 +399,40 @@ class Continuation {
   }
 
  private:
-  // A grid or sub-step, or (`trial`) a trial of the event search: trials
-  // follow the old branch by continuation even with always_stage1 (a
+  // The outcome of an event search between the last pose and `hi`: the last
+  // trial on the old branch (lo_res at lo, none when no trial fell before the
+  // event), the first past it (hi_res at hi, signature sig), or `none` when
+  // the old branch, followed, reached `hi` after all.
+  struct Located {
+    double lo = 0, hi = 0;
+    std::optional<StepResult> lo_res;
+    StepResult hi_res;
+    Signature sig;
+    bool none = false;
+  };
+
+  // A grid or sub-step by `stage`, or (`trial`) a step of the event search:
+  // trials follow the old branch by continuation even with always_stage1 (a
   // minimiser started near an event may jump to the other branch before the
   // old one ends).
-  StepResult solve(double nominal, const Solution& from, bool trial = false) {
+  StepResult solve(double nominal, const Solution& from, StageOne& stage, bool trial = false) {
     InsertionOptions opt = opt_;
     if (trial) opt.always_stage1 = false;
-    StepResult sr = solve_step(m_, nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0), from, stage1_,
+    if (&stage != &stage1_) opt.solver = StepSolver::ActiveSet;
+    StepResult sr = solve_step(m_, nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0), from, stage,
                                opt, out_.stats);
     stage1_since_ = stage1_since_ || sr.stage1;
     ipopt_since_ = ipopt_since_ || sr.ipopt;
+    if (trial) ++out_.stats.event_solves;
     return sr;
   }
 
   // Bisection between the last pose (prev_nominal_) and `hi`, where the
-  // signature is `sig`; each trial is solved from the nearest pose before it
-  // that keeps the old signature (following the old branch as far as it
-  // goes, whatever the grid). Records both sides and moves on from the far
-  // one. When the old branch, followed, reaches `hi` after all, there was no
-  // event (the jump came from the sub-step's length): the run goes on from
-  // there (recorded when `hi` is the grid's target).
-  bool locate(double hi, StepResult hi_res, Signature sig, double tol, bool hi_is_target) {
+  // signature is `sig`, by `stage`; each trial is solved from the nearest
+  // pose before it that keeps the old signature (following the old branch as
+  // far as it goes, whatever the grid).
+  Located bisect(double hi, StepResult hi_res, Signature sig, double tol, StageOne& stage) {
+    Located e;
     const double end = hi;
     double lo = prev_nominal_;
     std::optional<StepResult> lo_res;
@@ -423,8 +440,7 @@ class Continuation {
     while (hi - lo > tol) {
       const double mid = 0.5 * (lo + hi);
       if (mid <= lo || mid >= hi) break;
-      StepResult r = solve(mid, from(), true);
-      ++out_.stats.event_solves;
+      StepResult r = solve(mid, from(), stage, true);
       const Signature g = signature_of(m_, r);
       if (g == prev_signature_) {
         lo = mid;
@@ -436,12 +452,13 @@ class Continuation {
       }
     }
     if (lo_res) {
-      StepResult again = solve(hi, from(), true);
-      ++out_.stats.event_solves;
+      StepResult again = solve(hi, from(), stage, true);
       if (signature_of(m_, again) == prev_signature_) {
-        if (hi_is_target && !append(again, hi, from(), true, "")) return false;
-        moved_to(again, hi, hi_is_target);
-        return true;
+        e.none = true;
+        e.hi = hi;
+        e.hi_res = std::move(again);
+        e.lo_res = std::move(lo_res);
+        return e;
       }
       hi_res = std::move(again);
       sig = signature_of(m_, hi_res);
@@ -453,22 +470,58 @@ class Continuation {
     // stands for the far side.
     const double range = std::max(m_.p.depth_max - start_, 0.0);
     for (double f = 1e-9; !sig.sliding && f <= 1.001e-5 && hi + f * range <= end; f *= 10) {
-      StepResult past = solve(hi + f * range, from(), true);
-      ++out_.stats.event_solves;
+      StepResult past = solve(hi + f * range, from(), stage, true);
       if (!past.sliding) continue;
       hi += f * range;
       hi_res = std::move(past);
       sig = signature_of(m_, hi_res);
     }
-    const std::string what = event_name(prev_signature_, sig);
+    e.lo = lo;
+    e.hi = hi;
+    e.lo_res = std::move(lo_res);
+    e.hi_res = std::move(hi_res);
+    e.sig = sig;
+    return e;
+  }
+
+  // The same step by both solvers: the signature, and the pose to 1e-9 of
+  // the model's length scale.
+  bool same_step(const StepResult& a, const StepResult& b) const {
+    return signature_of(m_, a) == signature_of(m_, b) &&
+           (a.sol.q - b.sol.q).cwiseAbs().maxCoeff() <= 1e-9 * (m_.length_scale + m_.p.compliance.lc);
+  }
+
+  // Locates the event and records both sides, then moves on from the far
+  // one. When the old branch, followed, reaches `hi` after all, there was no
+  // event (the jump came from the sub-step's length): the run goes on from
+  // there (recorded when `hi` is the grid's target).
+  bool locate(double hi, const StepResult& hi_res, Signature sig, double tol, bool hi_is_target) {
+    Located e = bisect(hi, hi_res, sig, tol, trial_stage_);
+    if (&trial_stage_ != &stage1_) {
+      // The cross-check: the run's own solver at the far side (the old
+      // branch's side is continued without stage 1).
+      const Solution& before = e.lo_res ? e.lo_res->sol : prev_;
+      StepResult own = solve(e.hi, before, stage1_, true);
+      if (same_step(own, e.hi_res))
+        e.hi_res = std::move(own);
+      else
+        e = bisect(hi, hi_res, sig, tol, stage1_);
+    }
+    const Solution& before = e.lo_res ? e.lo_res->sol : prev_;
+    if (e.none) {
+      if (hi_is_target && !append(e.hi_res, e.hi, before, true, "")) return false;
+      moved_to(e.hi_res, e.hi, hi_is_target);
+      return true;
+    }
+    const std::string what = event_name(prev_signature_, e.sig);
     // The side before: the last trial on the old branch, or the pose the
     // search started from when no trial fell before the event.
-    if (lo_res && !append(*lo_res, lo, prev_, true, "before: " + what)) return false;
-    if (!lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, true, "before: " + what))
+    if (e.lo_res && !append(*e.lo_res, e.lo, prev_, true, "before: " + what)) return false;
+    if (!e.lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, true, "before: " + what))
       return false;
-    if (!append(hi_res, hi, lo_res ? lo_res->sol : prev_, true, what)) return false;
-    moved_to(hi_res, hi, true);
-    prev_signature_ = sig;
+    if (!append(e.hi_res, e.hi, before, true, what)) return false;
+    moved_to(e.hi_res, e.hi, true);
+    prev_signature_ = e.sig;
     return true;
   }
 
@@ -509,6 +562,7 @@ class Continuation {
 
   const Model& m_;
   StageOne& stage1_;
+  StageOne& trial_stage_;  // the event search's stage 1 (the active-set one)
   const InsertionOptions& opt_;
   InsertionResult& out_;
   double start_ = 0, prev_nominal_ = 0;
@@ -634,7 +688,11 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   Solution rest;
   rest.q = m.rest(start - p.compliance.lc * std::cos(p.error.theta0));
   rest.kinds = m.kinds_at(rest.q);
-  Continuation run{m, *stage1, opt, out};
+  // The event search's stage 1: the active-set solver (checked against the
+  // run's at each event, Continuation).
+  std::unique_ptr<StageOne> trial_stage;
+  if (opt.solver == StepSolver::Ipopt) trial_stage = make_active_set_stage(m, out.stats);
+  Continuation run{m, *stage1, trial_stage ? *trial_stage : *stage1, opt, out};
   if (run.begin(start, rest))
     for (int k = 1; k <= p.steps && run.advance(start + (p.depth_max - start) * k / p.steps); ++k) {
     }

@@ -12,7 +12,10 @@ namespace {
 // ---------------------------------------------------------------------------
 // Stage 2: Newton on the exact equilibrium of an active set.
 // Unknowns u = (δx, δθ, l, N_1..N_k, F_z); rows: balance (3, forces / F, moment
-// / (F·r)), gaps (k, / L), axial constraint (1, / L).
+// / (F·r)), gaps (k, / L), axial constraint (1, / L). Sized at most
+// 4 + kSites: no heap allocation.
+using Unknowns = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kSites, 1>;
+using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kSites, 4 + kSites>;
 class ActiveSetEquations {
  public:
   ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s)
@@ -23,11 +26,11 @@ class ActiveSetEquations {
   int size() const { return 4 + static_cast<int>(sites_.size()); }
   const std::vector<std::size_t>& sites() const { return sites_; }
 
-  Eigen::VectorXd residual(const Eigen::VectorXd& u) const {
+  Unknowns residual(const Unknowns& u) const {
     const Eigen::Vector3d q = m_.pose_of(u.head<2>(), u[2]);
     const int k = static_cast<int>(sites_.size());
     Eigen::Vector3d w = m_.support_wrench(q, u.head<2>(), u[3 + k]);
-    Eigen::VectorXd r(size());
+    Unknowns r(size());
     for (int j = 0; j < k; ++j) {
       const SiteState st = m_.site(q, sites_[static_cast<std::size_t>(j)],
                                    kinds_[sites_[static_cast<std::size_t>(j)]]);
@@ -45,32 +48,48 @@ class ActiveSetEquations {
 
   // Newton with a central-difference Jacobian, run until the residual stops
   // falling (round-off of the actual forces, whatever their size); true when it
-  // got there and the scaled residual is small.
-  bool solve(Eigen::VectorXd& u) const {
+  // got there and the scaled residual is small. The last Jacobian is kept
+  // while its full step at least halves the residual (a warm start is close:
+  // each fresh Jacobian costs 2n residuals), and once the residual is small a
+  // fresh step that does not lower it is halved 3 times at most (not 30: that
+  // stagnation test was half of a warm-started step's cost).
+  bool solve(Unknowns& u) const {
     const int n = size();
-    Eigen::VectorXd typical(n);
-    typical << m_.length_scale, 1.0, m_.length_scale, Eigen::VectorXd::Constant(n - 4, m_.force_scale),
+    Unknowns typical(n);
+    typical << m_.length_scale, 1.0, m_.length_scale, Unknowns::Constant(n - 4, m_.force_scale),
         m_.force_scale;
-    Eigen::VectorXd r = residual(u);
+    Unknowns r = residual(u);
+    Eigen::FullPivLU<Jacobian> lu;
+    bool kept = false;  // lu holds a Jacobian from an earlier iterate
     for (int it = 0; it < 40; ++it) {
       if (!r.allFinite()) return false;
       if (r.lpNorm<Eigen::Infinity>() == 0) return true;
-      Eigen::MatrixXd jac(n, n);
+      if (kept) {
+        const Unknowns trial = u + lu.solve(-r), rt = residual(trial);
+        if (rt.allFinite() && rt.norm() <= 0.5 * r.norm()) {
+          u = trial;
+          r = rt;
+          continue;
+        }
+      }
+      Jacobian jac(n, n);
       for (int c = 0; c < n; ++c) {
         const double h = 1e-7 * (std::abs(u[c]) + 1e-3 * typical[c]);
-        Eigen::VectorXd up = u, um = u;
+        Unknowns up = u, um = u;
         up[c] += h;
         um[c] -= h;
         jac.col(c) = (residual(up) - residual(um)) / (2 * h);
       }
-      Eigen::FullPivLU<Eigen::MatrixXd> lu(jac);
+      lu.compute(jac);
+      kept = true;
       if (lu.rank() < n) return false;
-      const Eigen::VectorXd step = lu.solve(-r);
+      const Unknowns step = lu.solve(-r);
       // Backtrack on the residual norm (the kinematics is nonlinear in θ).
       double t = 1.0;
-      Eigen::VectorXd trial, rt;
+      Unknowns trial, rt;
       bool better = false;
-      for (int b = 0; b < 30 && !better; ++b, t *= 0.5) {
+      const int halvings = r.lpNorm<Eigen::Infinity>() <= 1e-10 ? 3 : 30;
+      for (int b = 0; b < halvings && !better; ++b, t *= 0.5) {
         trial = u + t * step;
         rt = residual(trial);
         better = rt.allFinite() && rt.norm() < r.norm();
@@ -126,7 +145,7 @@ Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, 
   for (int round = 0; round < 4; ++round) {
     ActiveSetEquations eq(m, active, kinds, z_s);
     const int k = static_cast<int>(eq.sites().size());
-    Eigen::VectorXd u(eq.size());
+    Unknowns u(eq.size());
     u.head<2>() = start.deflection;
     u[2] = start.q[2];
     for (int j = 0; j < k; ++j) u[3 + j] = std::max(start.normal[eq.sites()[static_cast<std::size_t>(j)]], 0.0);
