@@ -386,7 +386,9 @@ class Continuation {
       poll_cancel();
       const int n = std::max(1, static_cast<int>(std::ceil((target - prev_nominal_) / h_max - 1e-9)));
       const double next = n == 1 ? target : prev_nominal_ + (target - prev_nominal_) / n;
-      const StepResult sr = solve(next, prev_, stage1_);
+      // A sub-step short of the target is not recorded unless an event is
+      // met, and then its far side is solved again: the event search's stage.
+      const StepResult sr = solve(next, prev_, next == target ? stage1_ : trial_stage_);
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
         if (next == target && !append(sr, next, prev_, true, "")) return false;
@@ -497,9 +499,10 @@ class Continuation {
   // there (recorded when `hi` is the grid's target).
   bool locate(double hi, const StepResult& hi_res, Signature sig, double tol, bool hi_is_target) {
     Located e = bisect(hi, hi_res, sig, tol, trial_stage_);
-    if (&trial_stage_ != &stage1_) {
-      // The cross-check: the run's own solver at the far side (the old
-      // branch's side is continued without stage 1).
+    if (&trial_stage_ != &stage1_ && (!e.none || hi_is_target) && e.hi_res.stage1) {
+      // The cross-check: the run's own solver at the far side when the
+      // search's stage 1 gave it (the old branch's side is continued
+      // without stage 1).
       const Solution& before = e.lo_res ? e.lo_res->sol : prev_;
       StepResult own = solve(e.hi, before, stage1_, true);
       if (same_step(own, e.hi_res))

@@ -166,7 +166,30 @@ class StepNLP : public Ipopt::TNLP {
 class IpoptStage final : public StageOne {
  public:
   IpoptStage(const Model& m, int max_iterations, InsertionStats& stats)
-      : nlp_(new StepNLP(m)), stats_(stats) {
+      : nlp_(new StepNLP(m)), stats_(stats), max_iterations_(max_iterations) {}
+
+  // Solves one step (StepNLP::set_step). The first solve builds Ipopt's
+  // application and algorithm objects (a run whose steps all continue
+  // without stage 1 never pays for them: most of `design`'s runs), the later
+  // ones reuse them (ReOptimizeTNLP: same TNLP, same structure).
+  bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) override {
+    if (stats_.ipopt_solves == 0) initialise();
+    nlp_->set_step(kinds, z_s, start, frozen_friction(nlp_->model(), prev));
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto status = stats_.ipopt_solves == 0 ? app_->OptimizeTNLP(nlp_) : app_->ReOptimizeTNLP(nlp_);
+    stats_.ipopt_seconds += seconds_since(t0);
+    ++stats_.ipopt_solves;
+    ++stats_.stage1_solves;
+    if (auto st = app_->Statistics(); IsValid(st)) stats_.ipopt_iterations += st->IterationCount();
+    q = nlp_->q;
+    normal = nlp_->normal;
+    return nlp_->finished && (status == Ipopt::Solve_Succeeded ||
+                              status == Ipopt::Solved_To_Acceptable_Level);
+  }
+
+ private:
+  // Throws SolverError when Ipopt cannot be initialised.
+  void initialise() {
     const auto t0 = std::chrono::steady_clock::now();
     app_ = IpoptApplicationFactory();
     auto o = app_->Options();
@@ -184,32 +207,16 @@ class IpoptStage final : public StageOne {
     o->SetStringValue("mu_oracle", "probing");
     o->SetNumericValue("bound_relax_factor", 0.0);
     o->SetStringValue("honor_original_bounds", "yes");
-    o->SetIntegerValue("max_iter", max_iterations);
+    o->SetIntegerValue("max_iter", max_iterations_);
     if (app_->Initialize("") != Ipopt::Solve_Succeeded)
       throw SolverError("Ipopt could not be initialised");
     stats_.setup_seconds += seconds_since(t0);
   }
-  // Solves one step (StepNLP::set_step). The first solve builds Ipopt's
-  // algorithm objects, the later ones reuse them (ReOptimizeTNLP: same TNLP,
-  // same structure).
-  bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) override {
-    nlp_->set_step(kinds, z_s, start, frozen_friction(nlp_->model(), prev));
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto status = stats_.ipopt_solves == 0 ? app_->OptimizeTNLP(nlp_) : app_->ReOptimizeTNLP(nlp_);
-    stats_.ipopt_seconds += seconds_since(t0);
-    ++stats_.ipopt_solves;
-    ++stats_.stage1_solves;
-    if (auto st = app_->Statistics(); IsValid(st)) stats_.ipopt_iterations += st->IterationCount();
-    q = nlp_->q;
-    normal = nlp_->normal;
-    return nlp_->finished && (status == Ipopt::Solve_Succeeded ||
-                              status == Ipopt::Solved_To_Acceptable_Level);
-  }
 
- private:
   LockedIpopt app_;  // ipopt_lock.hpp: one solve at a time
   Ipopt::SmartPtr<StepNLP> nlp_;
   InsertionStats& stats_;
+  int max_iterations_;
 };
 
 }  // namespace

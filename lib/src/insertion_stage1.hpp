@@ -23,7 +23,7 @@ class StageOne {
   std::string_view failure;  // why the last solve failed, when the solver says
 };
 
-// Ipopt's application is built here (once a run); `stats` collects its counts
+// Ipopt's application is built at its first solve (at most once a run); `stats` collects its counts
 // and times. Throws SolverError when Ipopt cannot be initialised.
 std::unique_ptr<StageOne> make_ipopt_stage(const Model& m, int max_iterations, InsertionStats& stats);
 std::unique_ptr<StageOne> make_active_set_stage(const Model& m, InsertionStats& stats);
