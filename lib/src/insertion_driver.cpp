@@ -386,9 +386,7 @@ class Continuation {
       poll_cancel();
       const int n = std::max(1, static_cast<int>(std::ceil((target - prev_nominal_) / h_max - 1e-9)));
       const double next = n == 1 ? target : prev_nominal_ + (target - prev_nominal_) / n;
-      // A sub-step short of the target is not recorded unless an event is
-      // met, and then its far side is solved again: the event search's stage.
-      const StepResult sr = solve(next, prev_, next == target ? stage1_ : trial_stage_);
+      const StepResult sr = solve(next, prev_, stage1_);
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
         if (next == target && !append(sr, next, prev_, true, "")) return false;
@@ -420,9 +418,20 @@ class Continuation {
   StepResult solve(double nominal, const Solution& from, StageOne& stage, bool trial = false) {
     InsertionOptions opt = opt_;
     if (trial) opt.always_stage1 = false;
-    if (&stage != &stage1_) opt.solver = StepSolver::ActiveSet;
-    StepResult sr = solve_step(m_, nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0), from, stage,
-                               opt, out_.stats);
+    const double z_s = nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0);
+    StepResult sr;
+    if (&stage != &stage1_) {
+      // The search's stage failing is no answer: the run's solver then.
+      opt.solver = StepSolver::ActiveSet;
+      try {
+        sr = solve_step(m_, z_s, from, stage, opt, out_.stats);
+      } catch (const SolverError&) {
+        opt.solver = opt_.solver;
+        sr = solve_step(m_, z_s, from, stage1_, opt, out_.stats);
+      }
+    } else {
+      sr = solve_step(m_, z_s, from, stage, opt, out_.stats);
+    }
     stage1_since_ = stage1_since_ || sr.stage1;
     ipopt_since_ = ipopt_since_ || sr.ipopt;
     if (trial) ++out_.stats.event_solves;

@@ -209,7 +209,12 @@ TEST_CASE("continuation and the step minimiser (either solver) at every step rea
   REQUIRE(a.steps.size() == b.steps.size());
   CHECK(b.stats.stage1_solves >= static_cast<int>(b.steps.size()) - 1);
   CHECK(a.stats.stage1_solves < b.stats.stage1_solves);
-  CHECK(b.stats.ipopt_solves == (solver == StepSolver::Ipopt ? b.stats.stage1_solves : 0));
+  // Ipopt at every grid step and sub-step (the event search's trials by the
+  // active-set solver, Continuation in insertion_driver.cpp).
+  if (solver == StepSolver::Ipopt)
+    CHECK(b.stats.ipopt_solves >= p.steps);
+  else
+    CHECK(b.stats.ipopt_solves == 0);
   for (std::size_t i = 0; i < a.steps.size(); ++i) {
     INFO("step " << i);
     CHECK(a.steps[i].active == b.steps[i].active);
@@ -551,9 +556,11 @@ TEST_CASE("dualpeg insert: JSON contract on a clean stdout, bad input exit 2", "
 TEST_CASE("dualpeg insert: an Ipopt iteration limit hit is exit 3 naming the depth where it failed",
           "[insertion][cli]") {
   const std::string base =
-      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 --depth-max 10 --steps 50 "
+      "insert --D 10.05 --chamfer 0.5 --compliance 10,1e3,0 --error 0.3,0.002 --depth-max 10 --steps 50 "
       "--solver ipopt";
-  // The run without a limit, and the first step at which it needed Ipopt.
+  // The run without a limit, and the first step at which it needed Ipopt (the
+  // RCC example: the worked example's events are all found by the active-set
+  // event search and continuation, without Ipopt).
   const auto ok = cli_test::run(base + " --json -");
   REQUIRE(ok.status == 0);
   const auto j = nlohmann::json::parse(ok.out);
