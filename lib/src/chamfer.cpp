@@ -40,16 +40,20 @@ static_assert(in_enum_order(kChamferKinds));
 
 std::string_view chamfer_kind_name(ChamferKind k) { return name_of(kChamferKinds, k); }
 
-ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
-                         Site s) {
+double branch_margin(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose, Site s) {
   const double hc = ch.height();
   if (s.level == Level::Tip) {
-    if (ch.width == 0) return ChamferKind::Wall;
-    const Eigen::Vector2d c = to_hole_frame(pose, {side_x(g, s), 0.0});
-    return c.y() >= hc ? ChamferKind::Wall : ChamferKind::ChamferFace;
+    if (ch.width == 0) return std::numeric_limits<double>::infinity();
+    return to_hole_frame(pose, {side_x(g, s), 0.0}).y() - hc;
   }
-  const Eigen::Vector2d b = to_peg_frame(pose, {wall_x(g, h, s), hc});
-  return b.y() < 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
+  return -to_peg_frame(pose, {wall_x(g, h, s), hc}).y();
+}
+
+ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
+                         Site s) {
+  const double margin = branch_margin(g, h, ch, pose, s);
+  if (s.level == Level::Tip) return margin >= 0 ? ChamferKind::Wall : ChamferKind::ChamferFace;
+  return margin > 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
 }
 
 SiteState chamfered_site_state(const Geometry& g, const Holes& h, const Chamfer& ch,

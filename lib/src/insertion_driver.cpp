@@ -346,20 +346,57 @@ std::string event_name(const Signature& a, const Signature& b) {
   return out;
 }
 
+// The event functions of a pose on its branch, each scaled to O(1) and
+// positive while the branch holds (what an event changes, Signature): an
+// inactive site's gap on its natural branch (/L), an active site's normal
+// force (/F) and its distance to its branch's end (chamfer.hpp's
+// branch_margin on the branch it is held on, /L), and the axial reaction
+// (/F) while something touches.
+// Followed past the event on the old active set and branches
+// (solve_on_branch) they are continuous: the event is the first root of the
+// first to cross.
+constexpr std::size_t kEventFunctions = 2 * kSites + 1;
+using EventValues = std::array<double, kEventFunctions>;
+EventValues event_values(const Model& m, const Solution& s) {
+  EventValues v;
+  v.fill(std::numeric_limits<double>::infinity());
+  const InsertionProblem& p = m.p;
+  const Kinds natural = m.kinds_at(s.q);
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (!s.active.contains(kAllSites[i])) {
+      v[i] = m.site(s.q, i, natural[i]).gap / m.length_scale;
+      continue;
+    }
+    v[i] = s.normal[i] / m.force_scale;
+    const double margin = branch_margin(p.g, p.holes, p.chamfer, m.pose(s.q), kAllSites[i]) / m.length_scale;
+    if (s.kinds[i] == ChamferKind::ChamferFace) v[kSites + i] = -margin;
+    else if (s.kinds[i] != ChamferKind::Open) v[kSites + i] = margin;
+  }
+  if (!s.active.empty()) v[2 * kSites] = s.fz / m.force_scale;
+  return v;
+}
+
 // The continuation over the depth (insertion.hpp): the steps of the user's
-// grid, each reached through sub-steps of at most 1/kEventGrid of the depth
-// range (not recorded), so that no event hides between grid points. Where the
-// signature changes between two solved depths, the change is located by
-// bisection on the support depth (each trial solved from the last pose before
-// it) to kEventTolerance, and the poses on both sides are recorded with the
-// event: the peak force and every phase boundary do not depend on the grid.
-// The trials use the active-set stage 1 (`trial_stage`) even when the run's
-// is Ipopt (35 Ipopt solves an event made `design` 25 times slower); the
-// event's far side is then solved again by the run's solver, and only when it
-// disagrees (signature or pose) is the event located again with that solver.
+// grid, reached through internal steps of an adaptive length (not recorded),
+// as an ODE integrator with event location: the step grows (doubling, at most
+// 1/kMaxStepFraction of the depth range) while the signature stays the same,
+// and is cut to just past the depth where the event functions, extrapolated
+// linearly from the last step, predict that one crosses zero. Where the
+// signature changes, the event is located to kEventTolerance in depth: by
+// the Illinois variant of regula falsi on the old branch's first event
+// function to cross (root_on_branch), each trial warm-started from the nearer
+// end of the bracket; by bisection on the signature where no event function
+// changes sign (a change of the equilibrium chosen, not the end of the old
+// branch). The poses on both sides are recorded with the event: the peak force
+// and every phase boundary do not depend on the grid. The trials use the
+// active-set stage 1 (`trial_stage`) even when the run's is Ipopt; the
+// event's far side is then solved again by the run's solver, and only when
+// it disagrees (signature or pose) is the event located again with that one.
 class Continuation {
  public:
-  static constexpr int kEventGrid = 256;
+  static constexpr double kMaxStepFraction = 8;      // the longest internal step: range / 8
+  static constexpr double kFirstStepFraction = 64;   // the first: range / 64
+  static constexpr double kMinStepFraction = 1e7;    // the shortest: range · 1e-7
   static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
 
   Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, const InsertionOptions& opt,
@@ -369,6 +406,8 @@ class Continuation {
   // The first record at `nominal` from the rest pose; false when it is stuck.
   bool begin(double nominal, const Solution& rest) {
     start_ = nominal;
+    const double range = std::max(m_.p.depth_max - start_, 0.0);
+    h_ = range / kFirstStepFraction;
     const StepResult sr = solve(nominal, rest, stage1_);
     moved_to(sr, nominal, true);
     prev_signature_ = signature_of(m_, sr);
@@ -379,18 +418,21 @@ class Continuation {
   // at `target`; false when the run ended stuck.
   bool advance(double target) {
     const double range = std::max(m_.p.depth_max - start_, 0.0);
-    const double h_max = range / kEventGrid, tol = kEventTolerance * std::max(1.0, range);
+    const double h_max = range / kMaxStepFraction, h_min = range / kMinStepFraction;
+    const double tol = kEventTolerance * std::max(1.0, range);
     while (prev_nominal_ < target) {
       poll_cancel();
-      const int n = std::max(1, static_cast<int>(std::ceil((target - prev_nominal_) / h_max - 1e-9)));
-      const double next = n == 1 ? target : prev_nominal_ + (target - prev_nominal_) / n;
+      const double h = std::clamp(h_, h_min, h_max);
+      const double next = target - prev_nominal_ <= 1.25 * h ? target : prev_nominal_ + h;
       const StepResult sr = solve(next, prev_, stage1_);
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
+        h_ = next_step(event_values(m_, prev_), event_values(m_, sr.sol), next - prev_nominal_, h_max);
         if (next == target && !append(sr, next, prev_, true, "")) return false;
         moved_to(sr, next, next == target);
         continue;
       }
+      h_ = std::max(h_min, 0.25 * (next - prev_nominal_));
       if (!locate(next, sr, sig, tol, next == target)) return false;
     }
     return true;
@@ -409,14 +451,29 @@ class Continuation {
     bool none = false;
   };
 
-  // A grid or sub-step by `stage`, or (`trial`) a step of the event search:
-  // trials follow the old branch by continuation even with always_stage1 (a
-  // minimiser started near an event may jump to the other branch before the
-  // old one ends).
+  // The next step's length after an accepted step of length h from the
+  // event values `before` to `after`: twice h (at most h_max), cut to 1.1
+  // times the distance at which a falling event function, extrapolated
+  // linearly, reaches zero (so that the next step brackets it closely).
+  // Functions within 1e-8 of zero are left out: round-off.
+  static double next_step(const EventValues& before, const EventValues& after, double h, double h_max) {
+    double next = std::min(2 * h, h_max);
+    for (std::size_t k = 0; k < kEventFunctions; ++k) {
+      if (!(after[k] > 1e-8) || !std::isfinite(after[k]) || !std::isfinite(before[k]) || !(after[k] < before[k]))
+        continue;
+      next = std::min(next, 1.1 * h * after[k] / (before[k] - after[k]));
+    }
+    return next;
+  }
+
+  // A grid or internal step by `stage`, or (`trial`) a step of the event
+  // search: trials follow the old branch by continuation even with
+  // always_stage1 (a minimiser started near an event may jump to the other
+  // branch before the old one ends).
   StepResult solve(double nominal, const Solution& from, StageOne& stage, bool trial = false) {
     InsertionOptions opt = opt_;
     if (trial) opt.always_stage1 = false;
-    const double z_s = nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0);
+    const double z_s = support_depth(nominal);
     StepResult sr;
     if (&stage != &stage1_) {
       // The search's stage failing is no answer: the run's solver then.
@@ -434,6 +491,103 @@ class Continuation {
     ipopt_since_ = ipopt_since_ || sr.ipopt;
     if (trial) ++out_.stats.event_solves;
     return sr;
+  }
+
+  double support_depth(double nominal) const { return nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0); }
+
+  // The last pose's branch (its active set and the sites' branches held)
+  // followed to `nominal` from `from`; false when Newton does not get there.
+  bool on_old_branch(double nominal, const Solution& from, Solution& out) {
+    ++out_.stats.event_solves;
+    return solve_on_branch(m_, prev_.active, prev_.kinds, support_depth(nominal), from, out,
+                           out_.stats.newton_solves);
+  }
+
+  // The event located by its event function (see the class comment) between
+  // the last pose and `hi`: the Illinois iteration on the live function
+  // (positive at the last pose) whose root the bracket's ends put first,
+  // switching to another when a trial shows that one crossing first; the far
+  // side is the full step from the last trial before the root. Nullopt when
+  // the old branch cannot be followed (Newton fails), no live function
+  // crosses before hi, or the far side keeps the old signature: bisection then.
+  std::optional<Located> root_on_branch(double hi, double tol, StageOne& stage) {
+    const EventValues v0 = event_values(m_, prev_);
+    const auto live = [&](std::size_t k) { return v0[k] > 0; };
+    double a = prev_nominal_, b = hi;
+    Solution sa = prev_, sb;
+    if (!on_old_branch(b, sa, sb)) return std::nullopt;
+    EventValues va = v0, vb = event_values(m_, sb);
+    const auto past = [&](const EventValues& v) {
+      for (std::size_t k = 0; k < kEventFunctions; ++k)
+        if (live(k) && !(v[k] > 0)) return true;
+      return false;
+    };
+    // The crossing function whose linear interpolation puts its root first.
+    const auto first_to_cross = [&]() {
+      std::size_t best = kEventFunctions;
+      double at = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < kEventFunctions; ++k) {
+        if (!live(k) || vb[k] > 0) continue;
+        const double t = std::isfinite(va[k]) ? va[k] / (va[k] - vb[k]) : 0.5;
+        if (t < at) at = t, best = k;
+      }
+      return best;
+    };
+    if (!past(vb)) return std::nullopt;
+    std::size_t k = first_to_cross();
+    int side = 0;  // which end moved last: +1 a, −1 b
+    double scale_a = 1, scale_b = 1, width = b - a;
+    for (int it = 0; b - a > tol; ++it) {
+      if (it == 200) return std::nullopt;
+      const double fa = va[k] * scale_a, fb = vb[k] * scale_b, mid = 0.5 * (a + b);
+      double x = std::isfinite(fa) && fa > fb ? (a * fb - b * fa) / (fb - fa) : mid;
+      // Every fourth trial that has not halved the bracket since the last
+      // such check bisects (the guard against slow one-sided convergence).
+      if (it % 4 == 3) {
+        if (b - a > 0.5 * width) x = mid;
+        width = b - a;
+      }
+      const double edge = 0.45 * tol;
+      if (!(x > a + edge)) x = std::min(a + edge, mid);
+      if (!(x < b - edge)) x = std::max(b - edge, mid);
+      Solution sx;
+      if (!on_old_branch(x, x - a <= b - x ? sa : sb, sx)) return std::nullopt;
+      const EventValues vx = event_values(m_, sx);
+      if (!past(vx)) {
+        a = x, sa = std::move(sx), va = vx;
+        if (side == 1) scale_b *= 0.5;
+        side = 1, scale_a = 1;
+      } else {
+        b = x, sb = std::move(sx), vb = vx;
+        if (side == -1) scale_a *= 0.5;
+        side = -1, scale_b = 1;
+        if (const std::size_t k2 = first_to_cross(); k2 != k) k = k2, side = 0, scale_a = scale_b = 1;
+      }
+    }
+    Located e;
+    e.lo = a;
+    if (a > prev_nominal_) {
+      StepResult lo;
+      lo.sliding = true;
+      lo.sol = sa;
+      lo.sol.kinds = m_.kinds_at(sa.q);  // the active sites' are the held ones there (not past)
+      e.lo_res = std::move(lo);
+    }
+    // The far side: the full step just past the root. The checks accept a
+    // gap down to Model::gap_floor, so a closing contact may be seen a little
+    // further on: steps of tol, doubling, up to hi.
+    StepResult far = solve(b, sa, stage, true);
+    e.sig = signature_of(m_, far);
+    for (double d = tol; e.sig == prev_signature_ && b + d <= hi; d *= 2) {
+      far = solve(b + d, sa, stage, true);
+      e.sig = signature_of(m_, far);
+      if (e.sig != prev_signature_) b += d;
+    }
+    if (e.sig == prev_signature_) return std::nullopt;
+    e.hi = b;
+    e.hi_res = std::move(far);
+    pass_stuck_point(e, hi, stage);
+    return e;
   }
 
   // Bisection between the last pose (prev_nominal_) and `hi`, where the
@@ -472,25 +626,37 @@ class Continuation {
       hi_res = std::move(again);
       sig = signature_of(m_, hi_res);
     }
-    // A stuck point that the old branch meets only where a contact closes or
-    // opens (its gap and its normal force both 0 to round-off, where the
-    // checks refuse both sets) is not a jam: the pegs slide on just past it.
-    // The first depth past it, 1e-9 to 1e-5 of the range on, that slides
-    // stands for the far side.
-    const double range = std::max(m_.p.depth_max - start_, 0.0);
-    for (double f = 1e-9; !sig.sliding && f <= 1.001e-5 && hi + f * range <= end; f *= 10) {
-      StepResult past = solve(hi + f * range, from(), stage, true);
-      if (!past.sliding) continue;
-      hi += f * range;
-      hi_res = std::move(past);
-      sig = signature_of(m_, hi_res);
-    }
     e.lo = lo;
     e.hi = hi;
     e.lo_res = std::move(lo_res);
     e.hi_res = std::move(hi_res);
     e.sig = sig;
+    pass_stuck_point(e, end, stage);
     return e;
+  }
+
+  // A stuck point that the old branch meets only where a contact closes or
+  // opens (its gap and its normal force both 0 to round-off, where the
+  // checks refuse both sets) is not a jam: the pegs slide on just past it.
+  // The first depth past it, 1e-9 to 1e-5 of the range on (not beyond
+  // `end`), that slides stands for the far side.
+  void pass_stuck_point(Located& e, double end, StageOne& stage) {
+    const double range = std::max(m_.p.depth_max - start_, 0.0);
+    const Solution& from = e.lo_res ? e.lo_res->sol : prev_;
+    for (double f = 1e-9; !e.sig.sliding && f <= 1.001e-5 && e.hi + f * range <= end; f *= 10) {
+      StepResult past = solve(e.hi + f * range, from, stage, true);
+      if (!past.sliding) continue;
+      e.hi += f * range;
+      e.hi_res = std::move(past);
+      e.sig = signature_of(m_, e.hi_res);
+    }
+  }
+
+  // The event between the last pose and `hi` (signature sig there), by
+  // `stage`: by its event function, else by bisection.
+  Located find_event(double hi, const StepResult& hi_res, Signature sig, double tol, StageOne& stage) {
+    if (std::optional<Located> e = root_on_branch(hi, tol, stage)) return std::move(*e);
+    return bisect(hi, hi_res, sig, tol, stage);
   }
 
   // The same step by both solvers: the signature, and the pose to 1e-9 of
@@ -505,7 +671,7 @@ class Continuation {
   // event (the jump came from the sub-step's length): the run goes on from
   // there (recorded when `hi` is the grid's target).
   bool locate(double hi, const StepResult& hi_res, Signature sig, double tol, bool hi_is_target) {
-    Located e = bisect(hi, hi_res, sig, tol, trial_stage_);
+    Located e = find_event(hi, hi_res, sig, tol, trial_stage_);
     if (&trial_stage_ != &stage1_ && (!e.none || hi_is_target) && e.hi_res.stage1) {
       // The cross-check: the run's own solver at the far side when the
       // search's stage 1 gave it (the old branch's side is continued
@@ -515,7 +681,7 @@ class Continuation {
       if (same_step(own, e.hi_res))
         e.hi_res = std::move(own);
       else
-        e = bisect(hi, hi_res, sig, tol, stage1_);
+        e = find_event(hi, hi_res, sig, tol, stage1_);
     }
     const Solution& before = e.lo_res ? e.lo_res->sol : prev_;
     if (e.none) {
@@ -576,6 +742,7 @@ class Continuation {
   const InsertionOptions& opt_;
   InsertionResult& out_;
   double start_ = 0, prev_nominal_ = 0;
+  double h_ = 0;  // the next internal step's length
   StepResult prev_res_;  // the last pose solved (prev_ its solution), recorded or not
   Solution prev_;
   bool prev_recorded_ = false;

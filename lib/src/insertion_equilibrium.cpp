@@ -132,6 +132,33 @@ Check judge(const Model& m, const Solution& sol, std::size_t* offender) {
   return Check::Ok;
 }
 
+bool solve_on_branch(const Model& m, SiteSet active, const Kinds& kinds, double z_s, const Solution& start,
+                     Solution& out, int& newton_solves) {
+  if (active.empty()) {
+    out = Solution{};
+    out.q = m.rest(z_s);
+    out.kinds = m.kinds_at(out.q);
+    return true;
+  }
+  ActiveSetEquations eq(m, active, kinds, z_s);
+  const int k = static_cast<int>(eq.sites().size());
+  Unknowns u(eq.size());
+  u.head<2>() = start.deflection;
+  u[2] = start.q[2];
+  for (int j = 0; j < k; ++j) u[3 + j] = std::max(start.normal[eq.sites()[static_cast<std::size_t>(j)]], 0.0);
+  u[3 + k] = start.fz;
+  ++newton_solves;
+  if (!eq.solve(u)) return false;
+  out = Solution{};
+  out.q = m.pose_of(u.head<2>(), u[2]);
+  out.deflection = u.head<2>();
+  out.active = active;
+  out.kinds = kinds;
+  out.fz = u[3 + k];
+  for (int j = 0; j < k; ++j) out.normal[eq.sites()[static_cast<std::size_t>(j)]] = u[3 + j];
+  return relative_balance(m, out) <= 1e-10;
+}
+
 Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, Solution start,
                        Solution& out, int& newton_solves, std::size_t* offender) {
   if (active.empty()) {
@@ -143,23 +170,7 @@ Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, 
     return judge(m, out, offender);
   }
   for (int round = 0; round < 4; ++round) {
-    ActiveSetEquations eq(m, active, kinds, z_s);
-    const int k = static_cast<int>(eq.sites().size());
-    Unknowns u(eq.size());
-    u.head<2>() = start.deflection;
-    u[2] = start.q[2];
-    for (int j = 0; j < k; ++j) u[3 + j] = std::max(start.normal[eq.sites()[static_cast<std::size_t>(j)]], 0.0);
-    u[3 + k] = start.fz;
-    ++newton_solves;
-    if (!eq.solve(u)) return Check::NotConverged;
-    out = Solution{};
-    out.q = m.pose_of(u.head<2>(), u[2]);
-    out.deflection = u.head<2>();
-    out.active = active;
-    out.kinds = kinds;
-    out.fz = u[3 + k];
-    for (int j = 0; j < k; ++j) out.normal[eq.sites()[static_cast<std::size_t>(j)]] = u[3 + j];
-    if (relative_balance(m, out) > 1e-10) return Check::NotConverged;
+    if (!solve_on_branch(m, active, kinds, z_s, start, out, newton_solves)) return Check::NotConverged;
     const Kinds now = m.kinds_at(out.q);
     if (now == kinds) return judge(m, out, offender);
     // A corner passed B, or B passed the tip plane: re-solve on the new branch.

@@ -17,6 +17,13 @@ enum class Check { Ok, NotConverged, NegativeNormal, Pulling, Penetration, KindC
 // inactive site, or the most negative normal.
 Check judge(const Model& m, const Solution& sol, std::size_t* offender);
 
+// Newton on the equilibrium of `active` with the branches `kinds` held (no
+// checks, no re-solve on a branch change): also the old branch followed past
+// an event (insertion_driver.cpp). False when it does not converge to a
+// balance within 1e-10.
+bool solve_on_branch(const Model& m, SiteSet active, const Kinds& kinds, double z_s, const Solution& start,
+                     Solution& out, int& newton_solves);
+
 // Solves an active set from a start and checks the result (insertion.hpp).
 Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, Solution start,
                        Solution& out, int& newton_solves, std::size_t* offender = nullptr);

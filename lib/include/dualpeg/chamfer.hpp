@@ -71,6 +71,11 @@ std::string_view chamfer_kind_name(ChamferKind k);  // "wall", "chamfer-face", "
 // B is below the tip plane of the pegs (in P, z_P(B) ≥ 0).
 ChamferKind natural_kind(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose,
                          Site s);
+// The signed distance that decides it, continuous in the pose (an event
+// function for locating a branch change, insertion.hpp): a tip site's corner
+// depth below B, z_H − h_c (≥ 0: Wall; +∞ without a chamfer); a mouth site's
+// −z_P(B) (> 0: MouthEdge).
+double branch_margin(const Geometry& g, const Holes& h, const Chamfer& ch, const Pose& pose, Site s);
 
 // The site's state measured on the given branch (for Open: gap = +∞, the rest
 // zero). gap_per_x0 = ∂gap/∂x0. n is in P (as parts.hpp) and p_H in H.
