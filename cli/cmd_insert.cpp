@@ -27,7 +27,7 @@ struct InsertOptions {
   GeometryOptions geometry;
   std::string chamfer = "0", compliance, error = "0,0", depth_max, steps = "200";
   std::string json, csv, svg, png;
-  std::string solver_name = "ipopt";
+  std::string solver_name = "active-set";
   bool solver_name_given = false;
   bool ipopt_every_step = false;
   std::optional<int> ipopt_max_iterations;
@@ -47,6 +47,7 @@ InsertionOptions solver_from(const InsertOptions& o) {
     opt.always_stage1 = true;
   }
   if (o.ipopt_max_iterations) {
+    if (!o.solver_name_given) opt.solver = StepSolver::Ipopt;  // the flag names Ipopt, as --ipopt-every-step
     if (opt.solver != StepSolver::Ipopt)
       throw InputError("--ipopt-max-iterations sets Ipopt's limit: it needs --solver ipopt");
     opt.ipopt_max_iterations = *o.ipopt_max_iterations;
@@ -227,7 +228,7 @@ void add_insert(CLI::App& app) {
            o->solver_name = s;
            o->solver_name_given = true;
          },
-         "the step minimiser: ipopt (default) or active-set (dense SQP, exact derivatives, no Ipopt)")
+         "the step minimiser: active-set (default: dense SQP, exact derivatives, no Ipopt) or ipopt")
       ->type_name("active-set|ipopt");
   cmd->add_flag("--minimise-every-step", o->solver.always_stage1,
                "run the step minimiser at every step (default: only when the continuation's checks fail)");
@@ -237,8 +238,8 @@ void add_insert(CLI::App& app) {
          [o](const std::string& s) {
            o->ipopt_max_iterations = static_cast<int>(parse_count(s, "--ipopt-max-iterations", 0, 1000000));
          },
-         "with --solver ipopt: iteration limit of each Ipopt solve, 0 to 1000000 (default 500); hitting it "
-         "is a solver failure (exit 3)")
+         "Ipopt's iteration limit of each solve (selects --solver ipopt), 0 to 1000000 (default 500); "
+         "hitting it is a solver failure (exit 3)")
       ->type_name("N");
   cmd->add_option("--json", o->json, "write steps and summary as JSON (- for stdout)")->type_name("FILE|-");
   cmd->add_option("--csv", o->csv, "write one line per step")->type_name("FILE");

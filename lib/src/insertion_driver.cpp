@@ -133,9 +133,15 @@ StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet
           guess.q[2], site_names(touching)));
     res.sol.deflection = m.deflection_of(res.sol.q);
   }
+  // Every site that touches at the stuck pose (gap within 1e-9·L), not only
+  // those stage 1 loads: with more touching sites than the pose's two
+  // freedoms the multipliers are not unique, and each minimiser loads a
+  // different subset (the cross-check, benchmarks/results/insertion.md).
   const Kinds at_stuck = m.kinds_at(res.sol.q);
-  for (std::size_t i = 0; i < kSites; ++i)
+  for (std::size_t i = 0; i < kSites; ++i) {
     if (at_stuck[i] == ChamferKind::Open) touching.erase(kAllSites[i]);
+    else if (m.site(res.sol.q, i, at_stuck[i]).gap <= 1e-9 * m.length_scale) touching.insert(kAllSites[i]);
+  }
   if (touching.empty())
     throw SolverError(fmt::format("no checked equilibrium at depth {:.6g}: the stuck pose touches nothing",
                                   res.sol.q[2]));
@@ -397,6 +403,7 @@ class Continuation {
   static constexpr double kMaxStepFraction = 8;      // the longest internal step: range / 8
   static constexpr double kFirstStepFraction = 64;   // the first: range / 64
   static constexpr double kMinStepFraction = 1e7;    // the shortest: range · 1e-7
+  static constexpr double kRetryStepFraction = 4096;  // a failed step is halved down to range / 4096
   static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
 
   Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, const InsertionOptions& opt,
@@ -424,7 +431,16 @@ class Continuation {
       poll_cancel();
       const double h = std::clamp(h_, h_min, h_max);
       const double next = target - prev_nominal_ <= 1.25 * h ? target : prev_nominal_ + h;
-      const StepResult sr = solve(next, prev_, stage1_);
+      StepResult sr;
+      try {
+        sr = solve(next, prev_, stage1_);
+      } catch (const SolverError&) {
+        // A step the minimiser cannot take from so far: halved, as an ODE
+        // integrator rejects a step, down to range / kRetryStepFraction.
+        if (next - prev_nominal_ <= range / kRetryStepFraction) throw;
+        h_ = 0.5 * (next - prev_nominal_);
+        continue;
+      }
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
         h_ = next_step(event_values(m_, prev_), event_values(m_, sr.sol), next - prev_nominal_, h_max);

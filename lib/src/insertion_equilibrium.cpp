@@ -14,26 +14,25 @@ namespace {
 // Unknowns u = (δx, δθ, l, N_1..N_k, F_z); rows: balance (3, forces / F, moment
 // / (F·r)), gaps (k, / L), axial constraint (1, / L). Sized at most
 // 4 + kSites: no heap allocation.
-using Unknowns = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kSites, 1>;
-using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kSites, 4 + kSites>;
+using Unknowns = NewtonVector;
+using Jacobian = NewtonMatrix;
 class ActiveSetEquations {
  public:
   ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s)
-      : m_(m), kinds_(kinds), z_s_(z_s) {
+      : m_(m), active_(active), kinds_(kinds), z_s_(z_s) {
     for (Site s : kAllSites)
-      if (active.contains(s)) sites_.push_back(static_cast<std::size_t>(index(s)));
+      if (active.contains(s)) sites_[count_++] = static_cast<std::size_t>(index(s));
   }
-  int size() const { return 4 + static_cast<int>(sites_.size()); }
-  const std::vector<std::size_t>& sites() const { return sites_; }
+  int size() const { return 4 + static_cast<int>(count_); }
+  std::size_t site(int j) const { return sites_[static_cast<std::size_t>(j)]; }
 
   Unknowns residual(const Unknowns& u) const {
     const Eigen::Vector3d q = m_.pose_of(u.head<2>(), u[2]);
-    const int k = static_cast<int>(sites_.size());
+    const int k = static_cast<int>(count_);
     Eigen::Vector3d w = m_.support_wrench(q, u.head<2>(), u[3 + k]);
     Unknowns r(size());
     for (int j = 0; j < k; ++j) {
-      const SiteState st = m_.site(q, sites_[static_cast<std::size_t>(j)],
-                                   kinds_[sites_[static_cast<std::size_t>(j)]]);
+      const SiteState st = m_.site(q, site(j), kinds_[site(j)]);
       const Eigen::Vector2d n = normal_in_hole_frame(m_.pose(q), st);
       const Eigen::Vector2d f = u[3 + j] * (n + m_.p.g.mu * friction_direction(n));
       w += contact_wrench(q, st.p_H, f);
@@ -48,19 +47,24 @@ class ActiveSetEquations {
 
   // Newton with a central-difference Jacobian, run until the residual stops
   // falling (round-off of the actual forces, whatever their size); true when it
-  // got there and the scaled residual is small. The last Jacobian is kept
-  // while its full step at least halves the residual (a warm start is close:
-  // each fresh Jacobian costs 2n residuals), and once the residual is small a
-  // fresh step that does not lower it is halved 3 times at most (not 30: that
-  // stagnation test was half of a warm-started step's cost).
+  // got there and the scaled residual is small. The last Jacobian (of this
+  // solve or, on the same active set and branches, of an earlier one:
+  // Model::newton_memo) is kept while its full step at least halves the
+  // residual (a warm start is close: each fresh Jacobian costs 2n residuals);
+  // when it does not and the residual is already at 1e-14, the solve ends
+  // there. Once the residual is small a fresh step that does not lower it is
+  // halved 3 times at most (not 30: that stagnation test was half of a
+  // warm-started step's cost).
   bool solve(Unknowns& u) const {
     const int n = size();
     Unknowns typical(n);
     typical << m_.length_scale, 1.0, m_.length_scale, Unknowns::Constant(n - 4, m_.force_scale),
         m_.force_scale;
     Unknowns r = residual(u);
-    Eigen::FullPivLU<Jacobian> lu;
-    bool kept = false;  // lu holds a Jacobian from an earlier iterate
+    NewtonMemo& memo = m_.newton_memo;
+    Eigen::FullPivLU<Jacobian>& lu = memo.lu;
+    // lu holds a Jacobian from an earlier iterate of these equations
+    bool kept = memo.valid && memo.active == active_.bits && memo.kinds == kinds_ && lu.rows() == n;
     for (int it = 0; it < 40; ++it) {
       if (!r.allFinite()) return false;
       if (r.lpNorm<Eigen::Infinity>() == 0) return true;
@@ -71,6 +75,7 @@ class ActiveSetEquations {
           r = rt;
           continue;
         }
+        if (r.lpNorm<Eigen::Infinity>() <= 1e-14) break;
       }
       Jacobian jac(n, n);
       for (int c = 0; c < n; ++c) {
@@ -82,7 +87,10 @@ class ActiveSetEquations {
       }
       lu.compute(jac);
       kept = true;
-      if (lu.rank() < n) return false;
+      memo.valid = lu.rank() == n;
+      memo.active = active_.bits;
+      memo.kinds = kinds_;
+      if (!memo.valid) return false;
       const Unknowns step = lu.solve(-r);
       // Backtrack on the residual norm (the kinematics is nonlinear in θ).
       double t = 1.0;
@@ -103,9 +111,11 @@ class ActiveSetEquations {
 
  private:
   const Model& m_;
+  SiteSet active_;
   Kinds kinds_;
   double z_s_;
-  std::vector<std::size_t> sites_;
+  std::array<std::size_t, kSites> sites_{};
+  std::size_t count_ = 0;
 };
 
 }  // namespace
@@ -141,11 +151,11 @@ bool solve_on_branch(const Model& m, SiteSet active, const Kinds& kinds, double 
     return true;
   }
   ActiveSetEquations eq(m, active, kinds, z_s);
-  const int k = static_cast<int>(eq.sites().size());
+  const int k = eq.size() - 4;
   Unknowns u(eq.size());
   u.head<2>() = start.deflection;
   u[2] = start.q[2];
-  for (int j = 0; j < k; ++j) u[3 + j] = std::max(start.normal[eq.sites()[static_cast<std::size_t>(j)]], 0.0);
+  for (int j = 0; j < k; ++j) u[3 + j] = std::max(start.normal[eq.site(j)], 0.0);
   u[3 + k] = start.fz;
   ++newton_solves;
   if (!eq.solve(u)) return false;
@@ -155,7 +165,7 @@ bool solve_on_branch(const Model& m, SiteSet active, const Kinds& kinds, double 
   out.active = active;
   out.kinds = kinds;
   out.fz = u[3 + k];
-  for (int j = 0; j < k; ++j) out.normal[eq.sites()[static_cast<std::size_t>(j)]] = u[3 + j];
+  for (int j = 0; j < k; ++j) out.normal[eq.site(j)] = u[3 + j];
   return relative_balance(m, out) <= 1e-10;
 }
 

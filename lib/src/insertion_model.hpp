@@ -6,9 +6,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "dualpeg/insertion.hpp"
 #include "dualpeg/parts.hpp"
@@ -18,14 +20,28 @@ namespace dualpeg::insertion {
 constexpr std::size_t kSites = kAllSites.size();
 using Kinds = std::array<ChamferKind, kSites>;
 
+// Stage 2's Newton (insertion_equilibrium.cpp): its unknowns and Jacobian,
+// at most 4 + kSites (no heap), and the last factorised Jacobian with the
+// active set and branches it belongs to, reused from step to step while its
+// steps converge (the chord method: the steps of a continuation are close).
+using NewtonVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kSites, 1>;
+using NewtonMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kSites, 4 + kSites>;
+struct NewtonMemo {
+  bool valid = false;
+  std::uint8_t active = 0;
+  Kinds kinds{};
+  Eigen::FullPivLU<NewtonMatrix> lu;
+};
+
 // The problem's fixed numbers and the pieces of the model every stage shares.
-// A pose is q = (x0, θ, l).
+// A pose is q = (x0, θ, l). One run's, used by one thread (newton_memo).
 struct Model {
   const InsertionProblem& p;
   double length_scale;  // Sh + R1 + R2: the parts' extent
   double force_scale;   // typical support force: normalises the residual rows
   double gap_floor;     // −2.5e-14·length_scale (−1e-12 for parts 40 units across):
                         // the most negative gap a check accepts
+  mutable NewtonMemo newton_memo;  // stage 2's last Jacobian (a cache: no answer depends on more than round-off)
 
   explicit Model(const InsertionProblem& pr);
 

@@ -558,20 +558,17 @@ TEST_CASE("dualpeg insert: an Ipopt iteration limit hit is exit 3 naming the dep
   const std::string base =
       "insert --D 10.05 --chamfer 0.5 --compliance 10,1e3,0 --error 0.3,0.002 --depth-max 10 --steps 50 "
       "--solver ipopt";
-  // The run without a limit, and the first step at which it needed Ipopt (the
-  // RCC example: the worked example's events are all found by the active-set
-  // event search and continuation, without Ipopt).
+  // The run without a limit, and the records around the first that says
+  // Ipopt ran (the RCC example: the worked example's events are all found by
+  // the active-set event search and continuation, without Ipopt).
   const auto ok = cli_test::run(base + " --json -");
   REQUIRE(ok.status == 0);
   const auto j = nlohmann::json::parse(ok.out);
-  double ipopt_depth = -1;
-  for (const auto& s : j["steps"])
-    if (s["ipopt"].get<bool>()) {
-      ipopt_depth = s["depth"].get<double>();
-      break;
-    }
-  REQUIRE(ipopt_depth >= 0);
-  // Two iterations cannot meet Ipopt's tolerance from that step's start: a
+  double before = -1;  // the support depth of the record before it
+  for (std::size_t k = 1; k < j["steps"].size() && before < 0; ++k)
+    if (j["steps"][k]["ipopt"].get<bool>()) before = j["steps"][k - 1]["support_depth"].get<double>();
+  REQUIRE(before >= 0);
+  // Two iterations cannot meet Ipopt's tolerance at one of the solves: a
   // solver failure, nothing on stdout, the depth in the message.
   const auto failed = cli_test::run(base + " --ipopt-max-iterations 2 --json -");
   CHECK(failed.status == 3);
@@ -580,13 +577,16 @@ TEST_CASE("dualpeg insert: an Ipopt iteration limit hit is exit 3 naming the dep
   const auto at = failed.err.find(says);
   REQUIRE(at != std::string::npos);
   const double depth = std::stod(failed.err.substr(at + says.size()));
-  // The message gives the depth of the pegs moved down with the support from
-  // the previous pose (before the equilibrium there). A record's "ipopt"
-  // covers the unrecorded sub-steps since the record before it: the failing
-  // depth is at most that record's, and not more than a grid step (10/50)
-  // above it.
-  CHECK(depth <= ipopt_depth + 1e-3);
-  CHECK(depth >= ipopt_depth - 0.2 - 1e-3);
+  // The message gives the pegs' depth moved down with the support from the
+  // previous pose: with Lc = 0, l = z_S, the support depth of that solve.
+  // The run is the same up to its first Ipopt solve. A record's "ipopt"
+  // covers the solves since the record before it, up to the step that found
+  // the record's event: after that record's depth and not more than one grid
+  // step (10/50) past it (the event search's bracket lies within one step).
+  // Ipopt's first solve (from a start moved down: not met in two
+  // iterations) fails there.
+  CHECK(depth > before);
+  CHECK(depth <= before + 10.0 / 50 + 1e-9);
 }
 
 TEST_CASE("force ratios of a three-/four-point step from its normal forces, by hand", "[insertion]") {
@@ -643,8 +643,11 @@ TEST_CASE("dualpeg insert --solver: both step solvers give the worked example's 
   CHECK(active_set.out == ipopt.out);
   // The peak located at the chamfer's lower edge (2.57172 sampled at 240 steps before).
   CHECK(active_set.out.rfind("inserted at depth 11.9999; peak insertion force 2.72652\n", 0) == 0);
-  // The active-set run calls no Ipopt: its JSON says stage 1 ran, Ipopt never.
-  const auto j = nlohmann::json::parse(cli_test::run(base + " --solver active-set --json -").out);
+  // The active-set run calls no Ipopt: its JSON says stage 1 ran, Ipopt never
+  // (the RCC example: it needs stage 1 where the tips leave the faces).
+  const auto j = nlohmann::json::parse(
+      cli_test::run("insert --D 10.05 --chamfer 0.5 --compliance 10,1e3,0 --error 0.3,0.002 --depth-max 12 "
+                    "--steps 240 --solver active-set --json -").out);
   CHECK(j["summary"]["ipopt_solves"] == 0);
   CHECK(j["summary"]["stage1_solves"].get<int>() > 0);
   for (const auto& [args, names] : {std::pair{" --solver newton", "--solver"},

@@ -132,12 +132,11 @@ struct InsertionProblem {
 // within W of the offsets that fit untilted).
 void validate(const InsertionProblem& p);
 
-// Stage 1's solver: Ipopt (StepNLP), or the dense active-set SQP of
-// insertion_step.hpp (no Ipopt in the run: thread-safe, no heap allocation a
-// step, exact KKT). Ipopt stays the default: on the cross-check
-// (tests/insertion/test_step_solver.cpp) the final stuck step of some jams
-// differs (its pose is no equilibrium and carries Ipopt's 1e-8 tolerance),
-// see benchmarks/results/insertion.md.
+// Stage 1's solver: the dense active-set SQP of insertion_step.hpp (the
+// default: no Ipopt in the run, thread-safe, no heap allocation a step, exact
+// KKT), or Ipopt (StepNLP). The cross-check against Ipopt
+// (tests/insertion/test_step_solver.cpp) and its differences are in
+// benchmarks/results/insertion.md.
 enum class StepSolver { ActiveSet, Ipopt };
 std::string_view step_solver_name(StepSolver s);  // "active-set", "ipopt"
 // Throws InputError naming `field` for any other name.
@@ -148,7 +147,7 @@ struct InsertionOptions {
   // Ipopt's iteration limit (max_iter) of each stage-1 solve, ≥ 0. A solve
   // that stops on it is a failure: insert() throws SolverError naming the depth.
   int ipopt_max_iterations = 500;
-  StepSolver solver = StepSolver::Ipopt;
+  StepSolver solver = StepSolver::ActiveSet;
 };
 
 // One touching site's forces on the pegs.
