@@ -138,9 +138,19 @@ StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet
   // freedoms the multipliers are not unique, and each minimiser loads a
   // different subset (the cross-check, benchmarks/results/insertion.md).
   const Kinds at_stuck = m.kinds_at(res.sol.q);
+  bool penetrates = false;  // a site within the floor's round-off: the pose is put on every touching site
   for (std::size_t i = 0; i < kSites; ++i) {
+    const double gap = at_stuck[i] == ChamferKind::Open ? 1.0 : m.site(res.sol.q, i, at_stuck[i]).gap;
     if (at_stuck[i] == ChamferKind::Open) touching.erase(kAllSites[i]);
-    else if (m.site(res.sol.q, i, at_stuck[i]).gap <= 1e-9 * m.length_scale) touching.insert(kAllSites[i]);
+    else if (gap <= 1e-9 * m.length_scale) touching.insert(kAllSites[i]);
+    penetrates = penetrates || gap < 0;
+  }
+  if (penetrates) {
+    const Eigen::Vector3d q = project_onto_contacts(m, touching, at_stuck, z_s, res.sol.q);
+    if (q.allFinite()) {
+      res.sol.q = q;
+      res.sol.deflection = m.deflection_of(q);
+    }
   }
   if (touching.empty())
     throw SolverError(fmt::format("no checked equilibrium at depth {:.6g}: the stuck pose touches nothing",
@@ -406,9 +416,9 @@ class Continuation {
   static constexpr double kRetryStepFraction = 4096;  // a failed step is halved down to range / 4096
   static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
 
-  Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, const InsertionOptions& opt,
-               InsertionResult& out)
-      : m_(m), stage1_(stage1), trial_stage_(trial_stage), opt_(opt), out_(out) {}
+  Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, StageOne* fallback,
+               const InsertionOptions& opt, InsertionResult& out)
+      : m_(m), stage1_(stage1), trial_stage_(trial_stage), fallback_(fallback), opt_(opt), out_(out) {}
 
   // The first record at `nominal` from the rest pose; false when it is stuck.
   bool begin(double nominal, const Solution& rest) {
@@ -501,7 +511,15 @@ class Continuation {
         sr = solve_step(m_, z_s, from, stage1_, opt, out_.stats);
       }
     } else {
-      sr = solve_step(m_, z_s, from, stage, opt, out_.stats);
+      try {
+        sr = solve_step(m_, z_s, from, stage, opt, out_.stats);
+      } catch (const SolverError&) {
+        // The active-set stage failing: Ipopt, when the run allows it
+        // (InsertionOptions::ipopt_fallback).
+        if (!fallback_) throw;
+        opt.solver = StepSolver::Ipopt;
+        sr = solve_step(m_, z_s, from, *fallback_, opt, out_.stats);
+      }
     }
     stage1_since_ = stage1_since_ || sr.stage1;
     ipopt_since_ = ipopt_since_ || sr.ipopt;
@@ -590,8 +608,13 @@ class Continuation {
       e.lo_res = std::move(lo);
     }
     // The far side: the full step just past the root. The checks accept a
-    // gap down to Model::gap_floor, so a closing contact may be seen a little
+    // gap down to Model::gap_floor, so a closing contact is seen where its
+    // gap is 1.5 times that, by the bracket's slope; failing that a little
     // further on: steps of tol, doubling, up to hi.
+    if (k < kSites && !prev_.active.contains(kAllSites[k]) && b > a) {
+      const double slope = (va[k] - vb[k]) / (b - a), need = 1.5 * -m_.gap_floor / m_.length_scale + vb[k];
+      if (slope > 0 && need > 0 && b + need / slope <= hi) b += need / slope;
+    }
     StepResult far = solve(b, sa, stage, true);
     e.sig = signature_of(m_, far);
     for (double d = tol; e.sig == prev_signature_ && b + d <= hi; d *= 2) {
@@ -755,6 +778,7 @@ class Continuation {
   const Model& m_;
   StageOne& stage1_;
   StageOne& trial_stage_;  // the event search's stage 1 (the active-set one)
+  StageOne* fallback_;     // Ipopt, for the steps the active-set run's stage 1 fails (or none)
   const InsertionOptions& opt_;
   InsertionResult& out_;
   double start_ = 0, prev_nominal_ = 0;
@@ -885,7 +909,11 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   // run's at each event, Continuation).
   std::unique_ptr<StageOne> trial_stage;
   if (opt.solver == StepSolver::Ipopt) trial_stage = make_active_set_stage(m, out.stats);
-  Continuation run{m, *stage1, trial_stage ? *trial_stage : *stage1, opt, out};
+  // The active-set run's fallback (its application is built at its first solve).
+  std::unique_ptr<StageOne> fallback;
+  if (opt.solver == StepSolver::ActiveSet && opt.ipopt_fallback)
+    fallback = make_ipopt_stage(m, opt.ipopt_max_iterations, out.stats);
+  Continuation run{m, *stage1, trial_stage ? *trial_stage : *stage1, fallback.get(), opt, out};
   if (run.begin(start, rest))
     for (int k = 1; k <= p.steps && run.advance(start + (p.depth_max - start) * k / p.steps); ++k) {
     }

@@ -215,12 +215,26 @@ TEST_CASE("continuation and the step minimiser (either solver) at every step rea
     CHECK(b.stats.ipopt_solves >= p.steps);
   else
     CHECK(b.stats.ipopt_solves == 0);
+  // An event step's depth is located to 1e-9 (the two runs' brackets
+  // differ), so its F_z may differ by the force's slope over that depth:
+  // the run's steepest |ΔF_z/Δdepth| between steps 1e-6 or more apart.
+  double slope = 0;
+  for (std::size_t i = 1; i < a.steps.size(); ++i) {
+    const double dz = a.steps[i].support_depth - a.steps[i - 1].support_depth;
+    if (dz >= 1e-6 && a.steps[i].sliding && a.steps[i - 1].sliding)
+      slope = std::max(slope, std::abs(a.steps[i].wrench[1] - a.steps[i - 1].wrench[1]) / dz);
+  }
   for (std::size_t i = 0; i < a.steps.size(); ++i) {
     INFO("step " << i);
+    const double dz = std::abs(a.steps[i].support_depth - b.steps[i].support_depth);
+    // An event's far side is where the checks first see the new set (a
+    // closing gap below Model::gap_floor): within 1e-7 of the located event.
+    const bool far_side = !a.steps[i].event.empty() && a.steps[i].event.rfind("before: ", 0) != 0;
+    CHECK(dz <= (far_side ? 1e-7 : 1e-9));
     CHECK(a.steps[i].active == b.steps[i].active);
     CHECK(a.steps[i].pose.x0 == Approx(b.steps[i].pose.x0).margin(1e-10));
     CHECK(a.steps[i].pose.theta == Approx(b.steps[i].pose.theta).margin(1e-12));
-    CHECK(a.steps[i].wrench[1] == Approx(b.steps[i].wrench[1]).margin(1e-8));
+    CHECK(a.steps[i].wrench[1] == Approx(b.steps[i].wrench[1]).margin(1e-8 + slope * dz));
   }
   }
 }

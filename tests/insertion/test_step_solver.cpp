@@ -150,7 +150,7 @@ Tally cross_check(int runs, int steps, std::uint64_t seed, bool every_step = tru
     ++t.runs;
     for (const int mode : {0, 1}) {
       if (mode == 0 && !every_step) continue;
-      const Run a = run(p, {mode == 0, 500, StepSolver::ActiveSet});
+      const Run a = run(p, {mode == 0, 500, StepSolver::ActiveSet, false});
       const Run b = run(p, {mode == 0, 500, StepSolver::Ipopt});
       const std::string what = describe(p) + (mode == 0 ? " (every step)" : " (continuation)");
       t.ipopt_failed[mode] += b.failed;
@@ -335,18 +335,16 @@ TEST_CASE("step solver: a start deep in the holes and a diagonally caught peg ar
               3.6592404930060405)};
   for (const InsertionProblem& p : cases) {
     INFO(describe(p));
+    // The default run (the active-set solver, Ipopt for a step it cannot
+    // solve). Since the events are located the second input no longer starts
+    // deep in the holes: the run follows the diagonally caught peg
+    // continuously to the end of that branch near depth 1.52 (θ grows to
+    // −0.043), where the active-set solver alone fails and Ipopt does not
+    // (benchmarks/results/insertion.md).
     const Run a = run(p, {false, 500, StepSolver::ActiveSet});
     const Run b = run(p, {false, 500, StepSolver::Ipopt});
-    // The new solver never fails where Ipopt succeeds. Since the events are
-    // located the second input no longer starts deep in the holes: the run
-    // follows the diagonally caught peg continuously to the end of that
-    // branch at depth 1.52 (a fold: θ grows to −0.043), where both minimisers
-    // fail (left in benchmarks/results/insertion.md).
-    CHECK((b.failed || !a.failed));
-    if (a.failed || b.failed) {
-      CHECK(a.failed == b.failed);
-      continue;
-    }
+    REQUIRE_FALSE(b.failed);
+    REQUIRE_FALSE(a.failed);
     CHECK(a.r.stats.stage1_solves > 0);
     CHECK(a.r.outcome == b.r.outcome);
     CHECK(compare(p, a.r, b.r).first < 0);

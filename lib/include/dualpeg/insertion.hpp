@@ -148,6 +148,11 @@ struct InsertionOptions {
   // that stops on it is a failure: insert() throws SolverError naming the depth.
   int ipopt_max_iterations = 500;
   StepSolver solver = StepSolver::ActiveSet;
+  // With the active-set solver: a step whose stage 1 it cannot solve is
+  // solved by Ipopt (counted in InsertionStats::ipopt_solves; on the
+  // cross-check the active-set solver alone fails on some inputs where Ipopt
+  // succeeds, benchmarks/results/insertion.md). False: no Ipopt in the run.
+  bool ipopt_fallback = true;
 };
 
 // One touching site's forces on the pegs.
