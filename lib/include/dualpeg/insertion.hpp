@@ -67,15 +67,20 @@
 //     largest F_z on the way. Its diagram point is where the point goes as
 //     the robot pushes harder: (0, Lc·sin θ / r).
 //
-//   • Events located: the steps of the grid are reached through sub-steps of
-//     at most 1/256 of the depth range (not recorded). Where two solved depths
-//     differ in the touching sites, in which of them are on a chamfer face or
-//     in sliding/stuck, the change is located by bisection on the support
-//     depth to 2.5e-11·max(1, range) (each trial continued from the nearest
-//     pose before it on the old branch), and the steps on both sides are
-//     recorded with InsertionStep::event. So the peak force (on a chamfer
-//     face it sits at the corner's passing the lower edge) and every phase
-//     boundary are the same for any number of steps.
+//   • Events located: the steps of the grid are reached through internal
+//     steps of an adaptive length (not recorded): doubling up to 1/8 of the
+//     depth range while nothing changes, cut to just past the depth where an
+//     event function (an open site's gap, a touching site's normal force and
+//     its distance to its branch's end, the axial reaction), extrapolated
+//     linearly, reaches zero. Where two solved depths differ in the touching
+//     sites, in which of them are on a chamfer face or in sliding/stuck, the
+//     change is located to 2.5e-11·max(1, range) in support depth by the
+//     Illinois method on the first event function to cross (the old active
+//     set followed past it by Newton; bisection on the change where none
+//     crosses), and the steps on both sides are recorded with
+//     InsertionStep::event. So the peak force (on a chamfer face it sits at
+//     the corner's passing the lower edge) and every phase boundary are the
+//     same for any number of steps.
 // Validity: rigid parts, planar, quasi-static, Coulomb friction with the
 // sliding sense fixed (insertion): InsertionStep::slip reports the actual slip
 // of each contact so that a reversed slip (which the model does not cover) is
