@@ -225,7 +225,7 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
     const auto line = state_line(s.state, g);
     if (line) {
       const SlidingLine lines[] = {*line};
-      return region_of_lines(lines, 1.0 / g.mu);
+      return region_of_lines(lines, 1.0 / g.friction.mu);
     }
     if (s.active.size() == 1) return jamming_region(Mode::OnePoint, g);
   } catch (const InputError&) {
@@ -239,7 +239,7 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
 // balance of the two springs is lost to round-off (Kx = 1e20 against
 // Kθ = 1e4 gave a spring force of 1e304).
 void validate_scales(const InsertionProblem& p) {
-  const double r = p.g.r(), ratio = p.compliance.ktheta / (p.compliance.kx * r * r);
+  const double r = p.parts.r(), ratio = p.compliance.ktheta / (p.compliance.kx * r * r);
   const auto refuse = [](std::string_view what, double v, std::string_view bound) {
     refuse_scale("compliance", "the balance", what, v, bound);
   };
@@ -250,7 +250,7 @@ void validate_scales(const InsertionProblem& p) {
 
 // The depth at which the tilted tips are all below sharp mouth edges.
 double sharp_edge_depth(const InsertionProblem& p) {
-  return std::sin(std::abs(p.error.theta0)) * (p.g.sp / 2 + std::max(p.g.r1, p.g.r2));
+  return std::sin(std::abs(p.error.theta0)) * (p.parts.sp / 2 + std::max(p.parts.r1, p.parts.r2));
 }
 
 // A step's record from its solution: pose, active sites with their forces
@@ -268,7 +268,7 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
   st.state = name_state(st.active, st.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double magnitude = 0;
-  const double r = p.g.r();
+  const double r = p.parts.r();
   const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
   const Kinds kinds = m.kinds_at(sr.sol.q);
   for (std::size_t i = 0; i < kSites; ++i) {
@@ -283,7 +283,7 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
     f.t_H = friction_direction(f.n_H);
     if (sr.sliding) {
       f.normal = sr.sol.normal[i];
-      f.tangential = p.g.mu * f.normal;
+      f.tangential = p.friction.mu * f.normal;
       const Eigen::Vector3d w = contact_wrench(sr.sol.q, f.p_H, f.normal * f.n_H + f.tangential * f.t_H);
       sum += scaled(w);
       magnitude += scaled(w).norm();
@@ -316,7 +316,7 @@ void judge_stuck(const InsertionProblem& p, InsertionResult& out) {
   std::vector<FrictionContact> contacts;
   for (const SiteForce& f : st.forces)
     contacts.push_back({std::string(site_name(f.site)), f.p_H - Eigen::Vector2d(st.pose.x0, st.pose.l), f.n_H,
-                        p.g.mu});
+                        p.friction.mu});
   const WedgingResult wr = wedging_test(contacts);
   const bool wedge = wr.possible;
   out.outcome = wedge ? InsertionOutcome::Wedged : InsertionOutcome::Jammed;
@@ -384,7 +384,7 @@ EventValues event_values(const Model& m, const Solution& s) {
       continue;
     }
     v[i] = s.normal[i] / m.force_scale;
-    const double margin = branch_margin(p.g, p.holes, p.chamfer, m.pose(s.q), kAllSites[i]) / m.length_scale;
+    const double margin = branch_margin(p.parts, p.holes, p.chamfer, m.pose(s.q), kAllSites[i]) / m.length_scale;
     if (s.kinds[i] == ChamferKind::ChamferFace) v[kSites + i] = -margin;
     else if (s.kinds[i] != ChamferKind::Open) v[kSites + i] = margin;
   }
@@ -756,9 +756,9 @@ class Continuation {
     // Stuck: the point's limit as the push grows, (0, Lc·sin θ / r) (the
     // axial reaction at S has the moment arm Lc·sin θ about O).
     if (!sr.sliding)
-      st.diagram_point = Eigen::Vector2d(0.0, p.compliance.lc * std::sin(st.pose.theta) / p.g.r());
+      st.diagram_point = Eigen::Vector2d(0.0, p.compliance.lc * std::sin(st.pose.theta) / p.parts.r());
     else if (st.wrench[1] > 0)
-      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.g.r() * st.wrench[1]));
+      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.parts.r() * st.wrench[1]));
     if (st.diagram_point)
       if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
     if (sr.sliding) out_.peak_fz = std::max(out_.peak_fz, st.wrench[1]);
@@ -825,9 +825,7 @@ ForceRatios force_ratios(const InsertionStep& s) {
 }
 
 Geometry diagram_geometry(const InsertionProblem& p, double depth) {
-  Geometry g = p.g;
-  g.l = std::max(depth - p.chamfer.height(), 1e-9 * p.g.sp);
-  return g;
+  return Geometry{p.parts, p.friction, std::max(depth - p.chamfer.height(), 1e-9 * p.parts.sp)};
 }
 
 std::string_view step_solver_name(StepSolver s) { return s == StepSolver::Ipopt ? "ipopt" : "active-set"; }
@@ -848,8 +846,9 @@ std::string_view outcome_name(InsertionOutcome o) {
 }
 
 void validate(const InsertionProblem& p) {
-  validate(p.g, p.holes);
-  validate(p.g, p.holes, p.chamfer);
+  validate(p.friction);
+  validate(p.parts, p.holes);
+  validate(p.parts, p.holes, p.chamfer);
   const auto positive = [](double v, const char* field) {
     if (!std::isfinite(v) || !(v > 0))
       throw InputError(fmt::format("{} must be a finite number > 0 (got {})", field, v));
@@ -866,24 +865,24 @@ void validate(const InsertionProblem& p) {
     throw InputError(fmt::format(
         "error: THETA0 (angular error) must be finite with |THETA0| < {} rad (got {})",
         kInsertionTiltLimit, p.error.theta0));
-  positive(p.depth_max, "depth-max");
+  if (!std::isfinite(p.depth_max) || !(p.depth_max > 0))  // fields named as errors.hpp says
+    throw InputError(Field{"depth_max"}, fmt::format(" must be a finite number > 0 (got {})", p.depth_max));
   if (p.steps <= 0 || p.steps > 1000000)
     throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", p.steps));
   // The tips' midpoint lands at x = ε0 + Lc·sin θ0; the offsets that fit
   // untilted are [lo, hi] (states.hpp: fit at θ = 0, independent of depth).
-  const FitInterval f = fit(p.g, p.holes, 1.0, 0.0);
+  const FitInterval f = fit(p.parts, p.holes, 1.0, 0.0);
   const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
   const double clearance = x_land >= 0 ? f.hi : -f.lo;
   if (std::abs(x_land) > clearance + p.chamfer.width)
-    throw InputError(fmt::format(
-        "does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (--error EPS0)",
-        std::abs(x_land), p.chamfer.width, clearance));
+    throw InputError(fmt::format("does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (",
+                                 std::abs(x_land), p.chamfer.width, clearance),
+                     Field{"error.eps0"}, ")");
   if (p.chamfer.width == 0) {
     const double start = sharp_edge_depth(p);
     if (!(p.depth_max > start))
-      throw InputError(fmt::format(
-          "depth-max {} must exceed the depth {:.6g} at which the tilted tips are below the "
-          "sharp mouth edges", p.depth_max, start));
+      throw InputError(Field{"depth_max"}, fmt::format(" {} must exceed the depth {:.6g} at which the tilted tips "
+                                                       "are below the sharp mouth edges", p.depth_max, start));
   }
 }
 
