@@ -21,13 +21,17 @@ class ActiveSetStage final : public StageOne {
     StepStart s0;
     build(kinds, z_s, start, prev, sp, s0);
     StepAnswer a = solve_step_problem(sp, s0);
+    // Locked (no pose at this depth near the start, insertion_step.hpp): the
+    // vertex stands, as Ipopt's answer within its tolerance does, and stage
+    // 2 finds no sliding equilibrium there (the step is stuck).
+    const bool locked = !a.ok && a.locked;
     // A start deep in the holes can leave the SQP at a local minimum of the
     // violation (a peg caught diagonally, where Ipopt's restoration snaps the
     // pegs upright): then from the springs at rest, then the depth followed
     // from the previous step's pose in sub-steps, each warm-started.
-    if (!a.ok) a = solve_step_problem(sp, StepStart{});
+    if (!a.ok && !locked) a = solve_step_problem(sp, StepStart{});
     const double z_prev = m_.support_point(prev.q).y();
-    for (int subs = 8; !a.ok && subs <= 64 && z_prev != z_s; subs *= 8) {
+    for (int subs = 8; !a.ok && !locked && subs <= 64 && z_prev != z_s; subs *= 8) {
       StepStart s = s0;
       for (int k = 1; k <= subs; ++k) {
         sp.z_s = z_prev + (z_s - z_prev) * k / subs;
@@ -41,7 +45,7 @@ class ActiveSetStage final : public StageOne {
     ++stats_.stage1_solves;
     stats_.sqp_iterations += a.iterations;
     failure = a.failure;
-    if (!a.ok) return false;
+    if (!a.ok && !a.locked) return false;
     const double th = p.error.theta0 + a.deflection.y();
     q = m_.pose_of(a.deflection, z_s + lc * std::cos(th));
     normal.fill(0);

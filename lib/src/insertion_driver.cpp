@@ -413,7 +413,7 @@ class Continuation {
   static constexpr double kMaxStepFraction = 8;      // the longest internal step: range / 8
   static constexpr double kFirstStepFraction = 64;   // the first: range / 64
   static constexpr double kMinStepFraction = 1e7;    // the shortest: range · 1e-7
-  static constexpr double kRetryStepFraction = 4096;  // a failed step is halved down to range / 4096
+  static constexpr double kRetryStepFraction = kMinStepFraction;  // a failed step is halved down to range · 1e-7
   static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
 
   Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, StageOne* fallback,
@@ -442,18 +442,22 @@ class Continuation {
       const double h = std::clamp(h_, h_min, h_max);
       const double next = target - prev_nominal_ <= 1.25 * h ? target : prev_nominal_ + h;
       StepResult sr;
+      // A step the minimiser cannot take from so far is halved, as an ODE
+      // integrator rejects a step, warm-started again from the last pose,
+      // down to range / kRetryStepFraction (finer than the old 1/4096
+      // sub-grid); only a step that short goes to Ipopt (the fallback).
+      const bool shortest = next - prev_nominal_ <= range / kRetryStepFraction;
       try {
-        sr = solve(next, prev_, stage1_);
+        sr = solve(next, prev_, stage1_, false, shortest);
       } catch (const SolverError&) {
-        // A step the minimiser cannot take from so far: halved, as an ODE
-        // integrator rejects a step, down to range / kRetryStepFraction.
-        if (next - prev_nominal_ <= range / kRetryStepFraction) throw;
+        if (shortest) throw;
         h_ = 0.5 * (next - prev_nominal_);
         continue;
       }
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
         h_ = next_step(event_values(m_, prev_), event_values(m_, sr.sol), next - prev_nominal_, h_max);
+        h_ = std::min(h_, gap_cap(sr.sol, next - prev_nominal_));
         if (next == target && !append(sr, next, prev_, true, "")) return false;
         moved_to(sr, next, next == target);
         continue;
@@ -492,11 +496,30 @@ class Continuation {
     return next;
   }
 
+  // No growth past h while an open site's gap is within kGapMotions times
+  // the change it would make over the doubled step at the last step's rate:
+  // a contact that may close within the next step (whatever the sign of its
+  // last change, which the linear prediction of next_step uses) is reached
+  // by steps from close starts.
+  static constexpr double kGapMotions = 4;
+  double gap_cap(const Solution& now, double h) const {
+    for (std::size_t i = 0; i < kSites; ++i) {
+      if (now.active.contains(kAllSites[i]) || now.kinds[i] == ChamferKind::Open ||
+          prev_.kinds[i] == ChamferKind::Open)
+        continue;
+      const double gap = m_.site(now.q, i, now.kinds[i]).gap, before = m_.site(prev_.q, i, now.kinds[i]).gap;
+      if (gap < kGapMotions * 2 * std::abs(gap - before)) return h;
+    }
+    return std::numeric_limits<double>::infinity();
+  }
+
   // A grid or internal step by `stage`, or (`trial`) a step of the event
   // search: trials follow the old branch by continuation even with
   // always_stage1 (a minimiser started near an event may jump to the other
-  // branch before the old one ends).
-  StepResult solve(double nominal, const Solution& from, StageOne& stage, bool trial = false) {
+  // branch before the old one ends). The active-set run's Ipopt fallback is
+  // used for a trial, or when `fallback` (the shortest retry of a step).
+  StepResult solve(double nominal, const Solution& from, StageOne& stage, bool trial = false,
+                   bool fallback = false) {
     InsertionOptions opt = opt_;
     if (trial) opt.always_stage1 = false;
     const double z_s = support_depth(nominal);
@@ -512,11 +535,12 @@ class Continuation {
       }
     } else {
       try {
-        sr = solve_step(m_, z_s, from, stage, opt, out_.stats);
+        int budget = kCloserStarts;
+        sr = trial ? solve_closer(z_s, from, stage, opt, budget) : solve_step(m_, z_s, from, stage, opt, out_.stats);
       } catch (const SolverError&) {
         // The active-set stage failing: Ipopt, when the run allows it
         // (InsertionOptions::ipopt_fallback).
-        if (!fallback_) throw;
+        if (!fallback_ || !(trial || fallback)) throw;
         opt.solver = StepSolver::Ipopt;
         sr = solve_step(m_, z_s, from, *fallback_, opt, out_.stats);
       }
@@ -525,6 +549,24 @@ class Continuation {
     ipopt_since_ = ipopt_since_ || sr.ipopt;
     if (trial) ++out_.stats.event_solves;
     return sr;
+  }
+
+  // A trial whose stage 1 fails from `from`: from a closer start, the step
+  // halved (the midpoint solved from `from`, then the trial from the
+  // midpoint's pose), down to range / kRetryStepFraction and at most
+  // kCloserStarts solves in all (`budget`).
+  static constexpr int kCloserStarts = 64;
+  StepResult solve_closer(double z_s, const Solution& from, StageOne& stage, const InsertionOptions& opt,
+                          int& budget) {
+    try {
+      --budget;
+      return solve_step(m_, z_s, from, stage, opt, out_.stats);
+    } catch (const SolverError&) {
+      const double z_from = m_.support_point(from.q).y(), range = std::max(m_.p.depth_max - start_, 0.0);
+      if (budget <= 0 || !(std::abs(z_s - z_from) > range / kRetryStepFraction)) throw;
+      const StepResult mid = solve_closer(0.5 * (z_from + z_s), from, stage, opt, budget);
+      return solve_closer(z_s, mid.sol, stage, opt, budget);
+    }
   }
 
   double support_depth(double nominal) const { return nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0); }

@@ -193,9 +193,10 @@ Kkt measure(const StepProblem& p, const Point& pt, std::uint32_t set, const std:
   return k;
 }
 
-bool kkt_holds(const StepProblem& p, const Kkt& k, const StepTolerances& tol) {
+// `floor`: the least gap allowed on the inactive sites (−tol.gap·L unless given).
+bool kkt_holds(const StepProblem& p, const Kkt& k, const StepTolerances& tol, double floor = 0) {
   const double gap_tol = tol.gap * p.length_scale;
-  return k.stationarity <= tol.stationarity && k.min_gap >= -gap_tol && k.active_gap <= gap_tol &&
+  return k.stationarity <= tol.stationarity && k.min_gap >= std::min(-gap_tol, floor) && k.active_gap <= gap_tol &&
          k.min_normal >= -tol.normal * p.force_scale;
 }
 
@@ -337,11 +338,11 @@ std::uint32_t warm_set(const StepProblem& p, const StepStart& start, Normals& la
 // answer (with F_z from the vertical balance of the normal and frozen
 // friction forces) is written to ans.
 bool polished_answer(const StepProblem& p, const Vec2& from, std::uint32_t on, const Normals& n0,
-                     const StepTolerances& tol, StepAnswer& ans) {
+                     const StepTolerances& tol, StepAnswer& ans, double floor = 0) {
   Polished pol = polish(p, from, on, n0);
   ans.newton_iterations += pol.iterations;
   const Kkt k = measure(p, pol.pt, on, pol.normal);
-  if (!kkt_holds(p, k, tol) || !(std::abs(p.theta0 + pol.pt.d.y()) < 1)) return false;
+  if (!kkt_holds(p, k, tol, floor) || !(std::abs(p.theta0 + pol.pt.d.y()) < 1)) return false;
   ans.ok = true;
   ans.deflection = pol.pt.d;
   ans.active = on;
@@ -431,6 +432,55 @@ bool merit_line_search(const StepProblem& p, const Point& pt, const Vec2& step_d
   return false;
 }
 
+// The last resort where the SQP stalls: several gaps tight at once to
+// round-off, so that the QP's working set no longer moves the point (a
+// corner at a chamfer's lower edge, where the wall and the edge on the peg's
+// side are nearly the same constraint; a third contact closing at a located
+// event). Every working set of at most two of the nearly touching contacts
+// (gap ≤ 1e-6·L) is polished from the last point, and the KKT point of least
+// energy is the answer. Failing that, three or more contacts whose curves
+// leave no pose between them (a peg caught diagonally against a third
+// contact: the pegs cannot reach this depth at all) make a `locked` answer:
+// the pair's vertex that meets every KKT condition but the third gap, that
+// gap short by at most kLockedGap·L.
+constexpr double kLockedGap = 1e-4;
+bool polish_near_sets(const StepProblem& p, const Point& pt, const Normals& lambda, const StepTolerances& tol,
+                      StepAnswer& ans) {
+  int near[kMaxStepSites], count = 0;
+  for (int i = 0; i < p.contacts; ++i)
+    if (pt.gap[static_cast<std::size_t>(i)].gap <= 1e-6 * p.length_scale) near[count++] = i;
+  StepAnswer best, locked;
+  double least = 0;
+  const auto attempt = [&](std::uint32_t set) {
+    StepAnswer a;
+    if (polished_answer(p, pt.d, set, lambda, tol, a)) {
+      const double u = evaluate(p, a.deflection).u.value;
+      if (!best.ok || u < least) least = u, best = a;
+    } else if (std::popcount(set) == 2 && count >= 3 &&
+               polished_answer(p, pt.d, set, lambda, tol, a, -kLockedGap * p.length_scale) &&
+               (!locked.ok || a.min_gap > locked.min_gap)) {
+      locked = a;
+    }
+    ans.newton_iterations += a.newton_iterations;
+  };
+  attempt(0);
+  for (int i = 0; i < count; ++i) {
+    attempt(1u << near[i]);
+    for (int j = i + 1; j < count; ++j) attempt(1u << near[i] | 1u << near[j]);
+  }
+  if (!best.ok && !locked.ok) return false;
+  const int iterations = ans.iterations, newton = ans.newton_iterations;
+  ans = best.ok ? best : locked;
+  ans.iterations = iterations;
+  ans.newton_iterations = newton;
+  if (!best.ok) {
+    ans.ok = false;
+    ans.locked = true;
+    ans.failure = "locked";
+  }
+  return best.ok;
+}
+
 }  // namespace
 
 StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, const StepTolerances& tol) {
@@ -480,7 +530,9 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
     if (!merit_line_search(p, pt, step_d, q.h.dot(qp.p), penalty, std::min(1.0, room(pt.d.y(), step_d.y())),
                            trial)) {
       // No descent on the merit (its curvature): the QP's set may still be the answer.
-      if (polished_answer(p, pt.d, qp.set, lam_qp, tol, ans)) return ans;
+      if (polished_answer(p, pt.d, qp.set, lam_qp, tol, ans) || polish_near_sets(p, pt, lam_qp, tol, ans) ||
+          ans.locked)
+        return ans;
       ans.failure = "no descent";
       return ans;
     }
@@ -488,6 +540,7 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
     lambda = lam_qp;
     set = qp.set;
   }
+  if (polish_near_sets(p, pt, lambda, tol, ans) || ans.locked) return ans;
   ans.failure = "iteration limit";
   return ans;
 }

@@ -1,7 +1,9 @@
 // The diagram and classify subcommands end to end: outputs, contracts (JSON
 // keys), exit statuses and messages.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "run.hpp"
 
@@ -161,7 +163,7 @@ TEST_CASE("the boundary tolerance must be a finite number >= 0") {
   REQUIRE_THAT(r.out, Contains("boundary"));
 }
 
-TEST_CASE("insert's diagram marks the jam's point, and a one-step state as a dot") {
+TEST_CASE("insert's diagram marks the jam's point, and a located phase is a path of its records") {
   const fs::path dir = cli_test::scratch_dir();
   // The guide's jam example (docs/insertion.md). The last step is no equilibrium: as the push
   // grows without bound the wrench point goes to X = Fx/Fz -> 0, Y = M/(r·Fz) -> the axial
@@ -179,15 +181,34 @@ TEST_CASE("insert's diagram marks the jam's point, and a one-step state as a dot
   char want[128];
   std::snprintf(want, sizeof want, "jammed (l = %.3g)", double(last["depth"]));
   REQUIRE_THAT(cli_test::slurp(dir / "jam-diagram.svg"), Contains(want));
-  // The guide's first example (docs/insertion.md) passes one-point contact in a single step:
-  // gnuplot's point glyph (pt 7) appears only for that dot.
+  // The guide's first example (docs/insertion.md) passes one-point contact within one grid step
+  // of 12/240 = 0.05 mm. Its events are located (insertion.hpp), and each is recorded on both
+  // sides, so the one-point phase has: the event step that starts it, the grid steps strictly
+  // inside it, and the "before:" side of the event that ends it. The phase lies within (0.45,
+  // 0.55), so one grid step (0.5) falls inside: 2 + 1 records, the grid steps counted from the
+  // grid's own arithmetic (support depth k·0.05) between the two located ends.
   const auto f = run("insert --D 10.05 --chamfer 0.5 --compliance 10,1e4,50 --error 0.3,0.002 "
                      "--depth-max 12 --steps 240 --json - --svg " + (dir / "far.svg").string());
   REQUIRE(f.status == 0);
-  int one_point_steps = 0;
+  int one_point_steps = 0, event_sides = 0;
+  double from = 1e300, to = -1e300;
   const auto far = nlohmann::json::parse(f.out);  // kept: the loop must not range over a temporary's part
-  for (const auto& st : far["steps"])
-    if (st["state"]["label"] == "one-point" && st["diagram_point"].is_object()) ++one_point_steps;
-  REQUIRE(one_point_steps == 1);
-  REQUIRE_THAT(cli_test::slurp(dir / "far-diagram.svg"), Contains("#gpPt6"));
+  for (const auto& st : far["steps"]) {
+    if (st["state"]["label"] != "one-point" || !st["diagram_point"].is_object()) continue;
+    ++one_point_steps;
+    const double z = st["support_depth"];
+    from = std::min(from, z), to = std::max(to, z);
+    if (st["event"].is_string() && !st["event"].get<std::string>().empty()) ++event_sides;
+  }
+  REQUIRE(from > 0.45);
+  REQUIRE(to < 0.55);
+  int grid_inside = 0;
+  for (int k = 0; k <= 240; ++k) grid_inside += from < k * 0.05 && k * 0.05 < to;
+  REQUIRE(grid_inside == 1);
+  REQUIRE(event_sides == 2);
+  REQUIRE(one_point_steps == event_sides + grid_inside);
+  // A state's path of one record would be drawn as a dot (gnuplot's pt 7 glyph, #gpPt6); with
+  // both sides of each event recorded the one-point phase is a line of three points, and no state
+  // of this run has a single record.
+  REQUIRE_THAT(cli_test::slurp(dir / "far-diagram.svg"), !Contains("#gpPt6"));
 }

@@ -101,7 +101,12 @@ struct StepTolerances {
 
 struct StepAnswer {
   bool ok = false;  // converged and the KKT conditions hold
-  const char* failure = "";  // otherwise why: "no QP step", "no descent", "iteration limit"
+  const char* failure = "";  // otherwise why: "no QP step", "no descent", "iteration limit", "locked"
+  // Not ok, but no pose exists near the start: three or more contacts leave
+  // none between them (the pegs cannot reach this depth). The answer is the
+  // vertex of two of them that meets the KKT conditions but for the others'
+  // gaps, short by at most 1e-4·L (insertion_step.cpp).
+  bool locked = false;
   Eigen::Vector2d deflection = Eigen::Vector2d::Zero();  // (δx, δθ)
   std::uint32_t active = 0;                              // bit k: contact k carries N_k ≥ 0
   std::array<double, kMaxStepSites> normal{};            // N_k (0 off the active set)
