@@ -351,6 +351,49 @@ TEST_CASE("step solver: a start deep in the holes and a diagonally caught peg ar
   }
 }
 
+// Two inputs of the 200-run cross-check on which the active-set solver alone
+// stalled ("iteration limit") while Ipopt succeeded: (1) at a wedge's onset,
+// a peg caught diagonally against a third contact (three gaps leaving no pose
+// between them: the pegs cannot go deeper); (2) a corner at a chamfer's lower
+// edge, where the wall and the mouth edge on the peg's side are nearly the
+// same constraint. The expected runs are Ipopt's (a different algorithm).
+TEST_CASE("step solver: a wedge's onset on three contacts and a corner at a chamfer's edge, without Ipopt",
+          "[insertion][step]") {
+  const auto problem = [](double mu, double r1, double r2, double sp, double sh, double R1, double R2, double w,
+                          double angle_deg, Compliance k, SupportError e, double depth) {
+    InsertionProblem p;
+    p.parts = {r1, r2, sp, sh};
+    p.friction = {mu};
+    p.holes = {R1, R2};
+    p.chamfer = {w, angle_deg * std::numbers::pi / 180};
+    p.compliance = k;
+    p.error = e;
+    p.depth_max = depth;
+    p.steps = 4;
+    return p;
+  };
+  const InsertionProblem cases[] = {
+      problem(0.36606002164751628, 4.7683386397388485, 5.0402329739246401, 21.999167477913751, 21.941016168407334,
+              4.8116497963450664, 5.0662205317540723, 0.41239519718086792, 55.572270292573492,
+              {1994.2602003229131, 479538.97842056019, 0}, {-0.21666475042758518, -0.0007394217534267808},
+              6.146043824209551),
+      problem(0.13087868695992375, 4.8681002750159417, 4.421748488139233, 26.437555320588377, 26.409116084385897,
+              4.8892808869162527, 4.4462032922742862, 0.67112910952433946, 37.633280373614824,
+              {553.68333386084839, 322.67556322603372, 2523.1976130547073}, {-5.3021580941363231, 0.0020205317356410484},
+              8.8699939097176195)};
+  for (const InsertionProblem& p : cases)
+    for (const bool every_step : {false, true}) {
+      INFO(describe(p) << (every_step ? " (every step)" : ""));
+      const Run a = run(p, {every_step, 500, StepSolver::ActiveSet, false});
+      const Run b = run(p, {every_step, 500, StepSolver::Ipopt});
+      REQUIRE_FALSE(b.failed);
+      REQUIRE_FALSE(a.failed);
+      CHECK(a.r.outcome == b.r.outcome);
+      CHECK(std::abs(a.r.depth - b.r.depth) <= 1e-8 * (1 + b.r.depth));
+      CHECK(std::abs(a.r.peak_fz - b.r.peak_fz) <= 1e-6 * b.r.peak_fz);
+    }
+}
+
 // The measurement behind the report (hidden: run by name).
 TEST_CASE("step solver cross-check: 300 runs of 20 steps", "[.][step-large]") {
   const Tally t = cross_check(300, 20, 42);
