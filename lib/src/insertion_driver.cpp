@@ -160,6 +160,23 @@ StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet
   return res;
 }
 
+// A stuck step at a located onset of a jam or wedge. The pegs stop where
+// their sliding branch ends, so the stuck pose is the near side's (put on the
+// support depth z_s, a location tolerance away), touching the near side's
+// contacts and every site within 1e-9·L of touching there: the contact whose
+// closing ends the branch among them. Stage 1's pose past the onset is a
+// minimiser's choice (each solver put it elsewhere and saw other contacts
+// touch: the cross-check, benchmarks/results/insertion.md), not the pegs'.
+StepResult stuck_at_onset(const Model& m, double z_s, const Solution& near) {
+  Solution guess = near;
+  guess.kinds = m.kinds_at(near.q);
+  SiteSet touching = near.active;
+  for (std::size_t i = 0; i < kSites; ++i)
+    if (guess.kinds[i] != ChamferKind::Open && m.site(near.q, i, guess.kinds[i]).gap <= 1e-9 * m.length_scale)
+      touching.insert(kAllSites[i]);
+  return stuck_step(m, z_s, guess, touching, std::nullopt);
+}
+
 // From stage 1's guess: the primal active-set search from its set, then
 // every subset of the near sites by how much it differs from that set; the
 // first consistent set slides, else the step is stuck.
@@ -765,6 +782,7 @@ class Continuation {
         e = find_event(hi, hi_res, sig, tol, stage1_);
     }
     const Solution& before = e.lo_res ? e.lo_res->sol : prev_;
+    if (!e.none && !e.sig.sliding) e.hi_res = stuck_at_onset(m_, support_depth(e.hi), before);
     if (e.none) {
       if (hi_is_target && !append(e.hi_res, e.hi, before, true, "")) return false;
       moved_to(e.hi_res, e.hi, hi_is_target);

@@ -394,6 +394,13 @@ TEST_CASE("step solver: a wedge's onset on three contacts and a corner at a cham
     }
 }
 
+// The continuation half of the 200-run cross-check alone (hidden: run by name).
+TEST_CASE("step solver cross-check: continuation of the 200 runs", "[.][step-continuation]") {
+  const Tally t = cross_check(200, 4, 20261220, false);
+  WARN(summary(t));
+  if (const char* path = std::getenv("DUALPEG_CROSSCHECK_REPORT")) std::ofstream(path) << summary(t);
+}
+
 // The measurement behind the report (hidden: run by name).
 TEST_CASE("step solver cross-check: 300 runs of 20 steps", "[.][step-large]") {
   const Tally t = cross_check(300, 20, 42);
