@@ -561,6 +561,21 @@ class Continuation {
         opt.solver = StepSolver::Ipopt;
         sr = solve_step(m_, z_s, from, *fallback_, opt, out_.stats);
       }
+      // A stuck step claims that no sliding equilibrium exists, so one that
+      // the active-set search finds and the checks pass refutes it: at a
+      // contact's hand-over (a corner at a chamfer's lower edge, where the
+      // wall and the mouth edge nearly coincide) Ipopt's multipliers name
+      // three sites and the subsets from its guess miss the sliding pair
+      // (the cross-check, benchmarks/results/insertion.md).
+      if (!sr.sliding && &trial_stage_ != &stage1_) {
+        opt.solver = StepSolver::ActiveSet;
+        try {
+          StepResult other = solve_step(m_, z_s, from, trial_stage_, opt, out_.stats);
+          if (other.sliding) sr = std::move(other);
+        } catch (const SolverError&) {
+          // no second answer: the run's stands
+        }
+      }
     }
     stage1_since_ = stage1_since_ || sr.stage1;
     ipopt_since_ = ipopt_since_ || sr.ipopt;
