@@ -41,6 +41,7 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
         {"ratios", {{"k", number(s.ratios.k)}, {"q", number(s.ratios.q)}}},
         {"support_depth", s.support_depth},
         {"sliding", s.sliding},
+        {"stable", s.stable ? nlohmann::json(*s.stable) : nlohmann::json(nullptr)},
         {"stage1", s.stage1},
         {"ipopt", s.ipopt},
         {"balance_residual", s.balance_residual ? nlohmann::json(*s.balance_residual) : nlohmann::json(nullptr)},
@@ -61,6 +62,7 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                             {"stage1_solves", r.stats.stage1_solves},
                             {"ipopt_solves", r.stats.ipopt_solves},
                             {"event_solves", r.stats.event_solves},
+                            {"unstable_steps", r.stats.unstable_steps},
                             {"reversed_slips", r.stats.reversed_slips}};
   nlohmann::json input = {
       {"geometry", geometry_json(Geometry{p.parts, p.friction, p.depth_max})},

@@ -17,9 +17,8 @@ class ActiveSetStage final : public StageOne {
   bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) override {
     const InsertionProblem& p = m_.p;
     const double lc = p.compliance.lc;
-    StepProblem sp;
     StepStart s0;
-    build(kinds, z_s, start, prev, sp, s0);
+    StepProblem sp = step_problem(m_, kinds, z_s, start, prev, &s0);
     StepAnswer a = solve_step_problem(sp, s0);
     // Locked (no pose at this depth near the start, insertion_step.hpp): the
     // vertex stands, as Ipopt's answer within its tolerance does, and stage
@@ -55,41 +54,50 @@ class ActiveSetStage final : public StageOne {
   }
 
  private:
-  // The step problem in the model's terms: every site not Open as a contact
-  // on its branch at `start`, the previous step's active set and normal forces
-  // as the warm start, the previous friction frozen.
-  void build(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev, StepProblem& sp,
-             StepStart& s0) const {
-    const InsertionProblem& p = m_.p;
-    const double lc = p.compliance.lc;
-    sp.kx = p.compliance.kx;
-    sp.ktheta = p.compliance.ktheta;
-    sp.eps0 = p.error.eps0;
-    sp.theta0 = p.error.theta0;
-    sp.z_s = z_s;
-    sp.length_scale = m_.length_scale + lc;
-    sp.force_scale = m_.force_scale;
-    s0.deflection = m_.deflection_of(start);
-    const Pose pose = m_.pose(start);
-    for (std::size_t i = 0; i < kSites; ++i) {
-      if (kinds[i] == ChamferKind::Open) continue;
-      const auto k = static_cast<std::size_t>(sp.contacts++);
-      sp.contact[k] = step_contact(pose, m_.site(start, i, kinds[i]), kinds[i], lc, static_cast<int>(i));
-      if (prev.active.contains(kAllSites[i])) {
-        s0.active |= 1u << k;
-        s0.normal[k] = prev.normal[i];
-      }
-    }
-    const FrozenFrictionSet fr = frozen_friction(m_, prev);
-    for (std::size_t j = 0; j < fr.size; ++j)
-      sp.friction[static_cast<std::size_t>(sp.frozen++)] = {fr.item[j].p_P + Eigen::Vector2d(0, lc), fr.item[j].force};
-  }
-
   const Model& m_;
   InsertionStats& stats_;
 };
 
 }  // namespace
+
+StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
+                         const Solution& prev, StepStart* start) {
+  const InsertionProblem& p = m.p;
+  const double lc = p.compliance.lc;
+  StepProblem sp;
+  sp.kx = p.compliance.kx;
+  sp.ktheta = p.compliance.ktheta;
+  sp.eps0 = p.error.eps0;
+  sp.theta0 = p.error.theta0;
+  sp.z_s = z_s;
+  sp.length_scale = m.length_scale + lc;
+  sp.force_scale = m.force_scale;
+  if (start) start->deflection = m.deflection_of(at);
+  const Pose pose = m.pose(at);
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (kinds[i] == ChamferKind::Open) continue;
+    const auto k = static_cast<std::size_t>(sp.contacts++);
+    sp.contact[k] = step_contact(pose, m.site(at, i, kinds[i]), kinds[i], lc, static_cast<int>(i));
+    if (start && prev.active.contains(kAllSites[i])) {
+      start->active |= 1u << k;
+      start->normal[k] = prev.normal[i];
+    }
+  }
+  const FrozenFrictionSet fr = frozen_friction(m, prev);
+  for (std::size_t j = 0; j < fr.size; ++j)
+    sp.friction[static_cast<std::size_t>(sp.frozen++)] = {fr.item[j].p_P + Eigen::Vector2d(0, lc), fr.item[j].force};
+  return sp;
+}
+
+double stability_margin(const Model& m, const Solution& sol, const Solution& prev) {
+  const StepProblem sp = step_problem(m, m.kinds_at(sol.q), m.support_point(sol.q).y(), sol.q, prev, nullptr);
+  std::array<double, kMaxStepSites> normal{};
+  for (int k = 0; k < sp.contacts; ++k) {
+    const auto site = static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site);
+    if (sol.active.contains(kAllSites[site])) normal[static_cast<std::size_t>(k)] = sol.normal[site];
+  }
+  return reduced_hessian_min(sp, m.deflection_of(sol.q), normal);
+}
 
 std::unique_ptr<StageOne> make_active_set_stage(const Model& m, InsertionStats& stats) {
   return std::make_unique<ActiveSetStage>(m, stats);

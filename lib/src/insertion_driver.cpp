@@ -273,6 +273,10 @@ double sharp_edge_depth(const InsertionProblem& p) {
 // A step's record from its solution: pose, active sites with their forces
 // (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
 // insertion.hpp), the balance residual and the least gap.
+// A step whose reduced Hessian (relative to the springs) is above −1e-9 is
+// stable: 0 to round-off is a fold of the branch, not a maximum.
+constexpr double kFoldTolerance = 1e-9;
+
 InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
                           InsertionStats& stats) {
   const InsertionProblem& p = m.p;
@@ -311,6 +315,10 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
       }
     }
     st.forces.push_back(f);
+  }
+  if (sr.sliding) {
+    st.stable = stability_margin(m, sr.sol, prev) > -kFoldTolerance;
+    if (!*st.stable) ++stats.unstable_steps;
   }
   st.wrench = m.support_wrench(sr.sol.q, sr.sol.deflection, sr.sliding ? sr.sol.fz : 0.0);
   if (!sr.sliding) st.wrench[1] = std::numeric_limits<double>::quiet_NaN();
@@ -571,6 +579,7 @@ class Continuation {
         opt.solver = StepSolver::ActiveSet;
         try {
           StepResult other = solve_step(m_, z_s, from, trial_stage_, opt, out_.stats);
+          if (getenv("DBG")) fprintf(stderr, "DBG second %.16g sliding %d\n", nominal, other.sliding);
           if (other.sliding) sr = std::move(other);
         } catch (const SolverError&) {
           // no second answer: the run's stands
@@ -758,6 +767,7 @@ class Continuation {
     const Solution& from = e.lo_res ? e.lo_res->sol : prev_;
     for (double f = 1e-9; !e.sig.sliding && f <= 1.001e-5 && e.hi + f * range <= end; f *= 10) {
       StepResult past = solve(e.hi + f * range, from, stage, true);
+      if (getenv("DBG")) fprintf(stderr, "DBG pass %.16g f %g sliding %d\n", e.hi, f, past.sliding);
       if (!past.sliding) continue;
       e.hi += f * range;
       e.hi_res = std::move(past);
@@ -769,6 +779,7 @@ class Continuation {
   // `stage`: by its event function, else by bisection.
   Located find_event(double hi, const StepResult& hi_res, Signature sig, double tol, StageOne& stage) {
     if (std::optional<Located> e = root_on_branch(hi, tol, stage)) return std::move(*e);
+    if (getenv("DBG")) fprintf(stderr, "DBG bisect to %.16g from %.16g own %d\n", hi, prev_nominal_, &stage == &stage1_);
     return bisect(hi, hi_res, sig, tol, stage);
   }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string_view>
 
+#include "dualpeg/insertion_step.hpp"
 #include "insertion_model.hpp"
 
 namespace dualpeg::insertion {
@@ -27,5 +28,17 @@ class StageOne {
 // and times. Throws SolverError when Ipopt cannot be initialised.
 std::unique_ptr<StageOne> make_ipopt_stage(const Model& m, int max_iterations, InsertionStats& stats);
 std::unique_ptr<StageOne> make_active_set_stage(const Model& m, InsertionStats& stats);
+
+// The step problem of insertion_step.hpp in the model's terms at the pose
+// `at`: every site not Open on its branch `kinds` as a contact, the friction
+// of `prev` frozen; with `start`, prev's active set and normal forces as the
+// warm start from `at`.
+StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
+                         const Solution& prev, StepStart* start);
+
+// The second-order condition at an accepted step `sol` (friction frozen at
+// `prev`): insertion_step.hpp's reduced_hessian_min, relative to the springs;
+// > 0 is a stable equilibrium.
+double stability_margin(const Model& m, const Solution& sol, const Solution& prev);
 
 }  // namespace dualpeg::insertion

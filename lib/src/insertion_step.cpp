@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 
 namespace dualpeg {
 namespace {
@@ -543,6 +544,31 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
   if (polish_near_sets(p, pt, lambda, tol, ans) || ans.locked) return ans;
   ans.failure = "iteration limit";
   return ans;
+}
+
+
+double reduced_hessian_min(const StepProblem& p, const Eigen::Vector2d& d,
+                           const std::array<double, kMaxStepSites>& normal, const StepTolerances& tol) {
+  const Point pt = evaluate(p, d);
+  const Vec2 scale(1 / std::sqrt(p.kx), 1 / std::sqrt(p.ktheta));
+  const Mat2 h = scale.asDiagonal() * lagrangian_hessian(p, pt, normal) * scale.asDiagonal();
+  // The loaded contacts' gradients in v, normalised; the tangent space is
+  // their null space (dimension 2, 1 or 0).
+  Vec2 first = Vec2::Zero();
+  for (int i = 0; i < p.contacts; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!(normal[k] > tol.normal * p.force_scale)) continue;
+    const Vec2 g = scale.cwiseProduct(pt.gap[k].grad);
+    if (!(g.norm() > 0)) continue;
+    if (first.isZero()) {
+      first = g.normalized();
+    } else if (std::abs(first.x() * g.y() - first.y() * g.x()) > 1e-9 * g.norm()) {
+      return std::numeric_limits<double>::infinity();
+    }
+  }
+  if (first.isZero()) return min_eigenvalue(h);
+  const Vec2 t(-first.y(), first.x());
+  return t.dot(h * t);
 }
 
 }  // namespace dualpeg

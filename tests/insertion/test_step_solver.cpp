@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -131,6 +132,7 @@ struct Tally {
   // [0]: the minimiser at every step; [1]: the default continuation.
   int ipopt_failed[2] = {0, 0}, active_set_failed[2] = {0, 0}, only_active_set_failed[2] = {0, 0};
   int stuck_step_differs[2] = {0, 0}, differ[2] = {0, 0};
+  int unstable_steps[2] = {0, 0};  // the active-set runs' recorded steps that fail the second-order condition
   std::string report;
 };
 
@@ -153,6 +155,11 @@ Tally cross_check(int runs, int steps, std::uint64_t seed, bool every_step = tru
       const Run b = run(p, {mode == 0, 500, StepSolver::Ipopt});
       const std::string what = describe(p) + (mode == 0 ? " (every step)" : " (continuation)");
       t.ipopt_failed[mode] += b.failed;
+      if (!a.failed) {
+        t.unstable_steps[mode] += a.r.stats.unstable_steps;
+        if (a.r.stats.unstable_steps > 0)
+          t.report += std::to_string(a.r.stats.unstable_steps) + " unstable steps: " + what + "\n";
+      }
       t.active_set_failed[mode] += a.failed;
       if (a.failed || b.failed) {
         t.only_active_set_failed[mode] += a.failed && !b.failed;
@@ -182,7 +189,8 @@ std::string summary(const Tally& t) {
   for (const int mode : {0, 1})
     s += std::string(mode == 0 ? " Every step:" : " Continuation:") + " Ipopt failed " +
          std::to_string(t.ipopt_failed[mode]) + ", active-set failed " + std::to_string(t.active_set_failed[mode]) +
-         " (where Ipopt did not: " + std::to_string(t.only_active_set_failed[mode]) + "), differ only at the stuck step " +
+         " (where Ipopt did not: " + std::to_string(t.only_active_set_failed[mode]) + "), unstable steps " +
+         std::to_string(t.unstable_steps[mode]) + ", differ only at the stuck step " +
          std::to_string(t.stuck_step_differs[mode]) + ", differ otherwise " + std::to_string(t.differ[mode]) + ".";
   return s + "\n" + t.report;
 }
@@ -276,6 +284,130 @@ TEST_CASE("step solver: one wall contact without friction, by hand", "[insertion
   REQUIRE(free.ok);
   CHECK(free.active == 0u);
   CHECK(free.deflection.norm() == 0);
+}
+
+// The second-order condition (issue 22, "equilibrium selection"), by hand on
+// the one-wall step above: the gap's gradient in (δx, δθ) at θ = 0 is (−1, 0),
+// so the tangent direction is δθ alone, and the corner x = S_x + a·cos θ
+// gives gap_θθ = a. The Lagrangian's curvature along it is Kθ − N·a with
+// N = Kx·(ε0 + a − b): relative to the springs, 1 − N·a/Kθ. A stiff wrist
+// holds the pegs upright against the wall; below Kθ = N·a the pushed peg
+// rolls over its corner (the equilibrium is a saddle).
+TEST_CASE("step solver: the reduced Hessian of a corner against a wall, by hand", "[insertion][step]") {
+  StepProblem sp;
+  sp.kx = 10;
+  sp.eps0 = 0.3;
+  sp.z_s = 1;
+  const double a = 5, b = 5.1, n = sp.kx * (sp.eps0 + a - b);
+  sp.contacts = 1;
+  sp.contact[0].line = StepContact::Line::OnHoles;
+  sp.contact[0].normal = {-1, 0};
+  sp.contact[0].point = {a, 0};
+  sp.contact[0].offset = -b;
+  sp.length_scale = 40;
+  sp.force_scale = 10;
+  const Eigen::Vector2d d(b - sp.eps0 - a, 0);
+  const std::array<double, kMaxStepSites> normal{n};
+  for (const double ktheta : {1e4, 20.0, 5.0}) {
+    sp.ktheta = ktheta;
+    INFO("Ktheta " << ktheta);
+    CHECK(reduced_hessian_min(sp, d, normal) == Approx(1 - n * a / ktheta).epsilon(1e-13));
+  }
+  // Unloaded, the contact constrains nothing: the springs' own Hessian (I).
+  CHECK(reduced_hessian_min(sp, d, {}) == Approx(1).epsilon(1e-15));
+  // A second loaded corner (−a, 0) against a wall on the left, normal +x: its
+  // gradient (1, 0) is parallel to the first, δθ stays free, and both
+  // corners add their curvature: 1 − 2·N·a/Kθ.
+  sp.contacts = 2;
+  sp.contact[1].line = StepContact::Line::OnHoles;
+  sp.contact[1].normal = {1, 0};
+  sp.contact[1].point = {-a, 0};
+  sp.contact[1].offset = -b;
+  CHECK(reduced_hessian_min(sp, d, {n, n}) == Approx(1 - 2 * n * a / sp.ktheta).epsilon(1e-13));
+  // The left corner 10 above the tips instead: its gradient (1, 10) is
+  // independent of (−1, 0) and no tangent direction is left (a vertex).
+  sp.contact[1].point = {-a, 10};
+  CHECK(reduced_hessian_min(sp, d, {n, n}) == std::numeric_limits<double>::infinity());
+}
+
+// The same condition against a different computation: on random one-contact
+// steps solved by solve_step_problem, the curvature of U along the curve
+// gap = 0 through the answer (the curve followed by Newton on the gap, U by
+// hand with the frozen friction, a second difference) is the reduced
+// Hessian of the Lagrangian (on the curve gap = 0, the Lagrangian is U).
+TEST_CASE("step solver: the reduced Hessian is U's curvature along the contact", "[insertion][step]") {
+  Draw d(11);
+  int checked = 0, negative = 0;
+  for (int trial = 0; trial < 400 && checked < 100; ++trial) {
+    StepProblem sp;
+    sp.kx = d.log_in(1, 1e4);
+    sp.ktheta = d.log_in(1, 1e5);
+    sp.eps0 = d.in(0.05, 0.5);
+    sp.theta0 = d.in(-0.01, 0.01);
+    sp.z_s = 1;
+    sp.length_scale = 40;
+    sp.force_scale = sp.kx;
+    sp.contacts = 1;
+    StepContact& c = sp.contact[0];
+    const bool on_pegs = d.unit() < 0.5;
+    const double a = d.in(3, 8), h = d.in(0, 60);  // the corner's reach and the height of S above it
+    if (on_pegs) {
+      // A mouth edge B (in H) against the peg's right side x = a in P, from S.
+      c.line = StepContact::Line::OnPegs;
+      c.normal = {-1, 0};
+      c.offset = -a;
+      c.point = {sp.eps0 + a - d.in(0.01, 0.2), sp.z_s + h * d.in(0.1, 0.9)};
+    } else {
+      // The corner (a, h) from S against a wall or a chamfer face on its right.
+      c.line = StepContact::Line::OnHoles;
+      const double tilt = d.unit() < 0.5 ? 0.0 : d.in(0.3, 1.0);
+      c.normal = Eigen::Vector2d(-std::cos(tilt), -std::sin(tilt));
+      c.point = {a, h};
+      c.offset = c.normal.dot(Eigen::Vector2d(sp.eps0 + a - d.in(0.01, 0.2), sp.z_s + h));
+    }
+    sp.frozen = d.unit() < 0.5 ? 1 : 0;
+    sp.friction[0] = {Eigen::Vector2d(a, h), Eigen::Vector2d(0, -d.in(0, 2) * sp.kx * 0.1)};
+    const StepAnswer ans = solve_step_problem(sp, {});
+    if (!ans.ok || ans.active != 1u || !(ans.normal[0] > 1e-6 * sp.force_scale)) continue;
+    const double margin = reduced_hessian_min(sp, ans.deflection, ans.normal);
+    // U by hand: the springs and the frozen friction's work.
+    const auto energy = [&](const Eigen::Vector2d& dd) {
+      const double th = sp.theta0 + dd.y(), cs = std::cos(th), sn = std::sin(th);
+      double u = 0.5 * (sp.kx * dd.x() * dd.x() + sp.ktheta * dd.y() * dd.y());
+      for (int j = 0; j < sp.frozen; ++j) {
+        const Eigen::Vector2d w = sp.friction[0].point;
+        const Eigen::Vector2d p(sp.eps0 + dd.x() + cs * w.x() + sn * w.y(), sp.z_s - sn * w.x() + cs * w.y());
+        u -= sp.friction[0].force.dot(p);
+      }
+      return u;
+    };
+    // The curve gap = 0, by arc length s in the scaled variables v.
+    const Eigen::Vector2d scale(1 / std::sqrt(sp.kx), 1 / std::sqrt(sp.ktheta));
+    const GapDerivatives g0 = gap_derivatives(sp, c, ans.deflection);
+    const Eigen::Vector2d gv = scale.cwiseProduct(g0.grad).normalized(), t(-gv.y(), gv.x());
+    const auto on_curve = [&](double sarc) {
+      Eigen::Vector2d v = ans.deflection.cwiseQuotient(scale) + sarc * t;
+      for (int it = 0; it < 50; ++it) {
+        const GapDerivatives g = gap_derivatives(sp, c, scale.cwiseProduct(v));
+        const Eigen::Vector2d grad_v = scale.cwiseProduct(g.grad);
+        v -= g.gap / grad_v.dot(gv) * gv;
+        if (std::abs(g.gap) < 1e-15) break;
+      }
+      return energy(scale.cwiseProduct(v));
+    };
+    // A second difference, Richardson-extrapolated, over steps of 0.05 and
+    // 0.025 in the scaled deflections (U is nearly quadratic there; shorter
+    // steps drown in U's round-off: at 1e-3 it is 4e-6 of the result).
+    const auto second = [&](double step) { return (on_curve(step) + on_curve(-step) - 2 * on_curve(0)) / (step * step); };
+    const double curvature = (4 * second(0.025) - second(0.05)) / 3;
+    INFO("trial " << trial << " on_pegs " << on_pegs << " margin " << margin << " curvature " << curvature);
+    CHECK(std::abs(curvature - margin) <= 1e-7 * (1 + std::abs(margin)));
+    ++checked;
+    negative += margin < 0;
+  }
+  CHECK(checked == 100);
+  // A minimiser returns minima: the saddles are the by-hand case above.
+  CHECK(negative == 0);
 }
 
 TEST_CASE("the active-set step solver and Ipopt agree on 200 random insertions (issue 22)",

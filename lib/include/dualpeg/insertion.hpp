@@ -196,6 +196,11 @@ struct InsertionStep {
   std::optional<double> balance_residual;            // relative (see file comment); sliding steps only
   double min_gap = 0;                                // smallest gap of all sites
   bool sliding = true;                               // false on the final jam/wedge step
+  // The second-order condition of the step's minimum (insertion_step.hpp's
+  // reduced_hessian_min, friction frozen at the step before): true when the
+  // reduced Hessian is positive, the equilibrium a strict local minimum;
+  // empty on the final jam/wedge step.
+  std::optional<bool> stable;
   std::string reason;                                // the final jam/wedge step: why, in words
   // A located event (insertion.hpp): "contact closes: SITES", "contact opens:
   // SITES", "chamfer face -> wall: SITES", "wall -> chamfer face: SITES"
@@ -229,6 +234,7 @@ struct InsertionStats {
                                // solved, not recorded) that avoided stage 1
   int reversed_slips = 0;      // contact-steps whose slip was against the assumed sense
   int event_solves = 0;        // steps solved to locate events (bisection)
+  int unstable_steps = 0;      // recorded sliding steps that fail the second-order condition (stable false)
 };
 
 struct InsertionResult {

@@ -133,4 +133,17 @@ StepContact step_contact(const Pose& pose, const SiteState& st, ChamferKind kind
 
 StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, const StepTolerances& tol = {});
 
+// The second-order condition at a KKT point (deflection d, normal forces N in
+// contact order): the least eigenvalue of the Hessian of the Lagrangian
+// U − Σ N_i·gap_i reduced to the tangent space of the contacts that carry a
+// load (N_i > tol.normal·F: the null space of their gap gradients), in the
+// scaled deflections (elastic Hessian = I, so the value is relative to the
+// springs). +∞ where two independent loaded contacts leave no tangent
+// direction (a vertex: a strict minimum whenever the multipliers are
+// positive). The point is a strict local minimum (a stable equilibrium of the
+// frozen-friction problem) when it is positive; 0 to round-off is the
+// boundary (a fold of the branch).
+double reduced_hessian_min(const StepProblem& p, const Eigen::Vector2d& d,
+                           const std::array<double, kMaxStepSites>& normal, const StepTolerances& tol = {});
+
 }  // namespace dualpeg
