@@ -72,19 +72,6 @@ InsertionProblem problem_from(const InsertOptions& o) {
   return p;
 }
 
-std::string to_csv(const InsertionResult& r) {
-  std::string s = "depth,offset,theta,state,fx,fz,m,x,y,margin\n";
-  const auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.17g}", *v) : std::string(); };
-  for (const InsertionStep& st : r.steps)  // a jam's last step has no fz (insertion.hpp): empty
-    s += fmt::format("{:.17g},{:.17g},{:.17g},\"{}\",{:.17g},{},{:.17g},{},{},{}\n", st.pose.l,
-                     st.pose.x0, st.pose.theta, st.label, st.wrench[0],
-                     opt(st.sliding ? std::optional(st.wrench[1]) : std::nullopt), st.wrench[2],
-                     opt(st.diagram_point ? std::optional(st.diagram_point->x()) : std::nullopt),
-                     opt(st.diagram_point ? std::optional(st.diagram_point->y()) : std::nullopt),
-                     opt(st.margin));
-  return s;
-}
-
 const char* kStateColours[] = {"#e8f1fa", "#fdebd0", "#e8f6e8", "#f5e6f5", "#fff8dc", "#eaeaea", "#fde2e2"};
 
 // Figure 1: Fz, Fx and M/r against depth over bands coloured by state.
@@ -262,7 +249,7 @@ void add_insert(CLI::App& app) {
         plot_forces(p, r, path, format);
         plot_diagram(p, r, sibling_path(path, kDiagramSuffix), format);
       }
-    if (!o->csv.empty()) write_output(o->csv, to_csv(r));
+    if (!o->csv.empty()) write_output(o->csv, io::insertion_csv(r));
     if (!o->json.empty()) write_output(o->json, insertion_json(p, r).dump(2) + "\n");
     if (!is_standard_output(o->json) && !is_standard_output(o->csv)) std::cout << summary(r);
   });

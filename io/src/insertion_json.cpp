@@ -1,6 +1,10 @@
 #include "dualpeg/io/insertion_json.hpp"
 
+#include <fmt/format.h>
+
 #include <numbers>
+#include <optional>
+#include <string>
 
 #include "dualpeg/io/json.hpp"
 
@@ -71,6 +75,24 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
       {"compliance", {{"kx", p.compliance.kx}, {"ktheta", p.compliance.ktheta}, {"lc", p.compliance.lc}}},
       {"error", {{"eps0", p.error.eps0}, {"theta0", p.error.theta0}}}};
   return {{"steps", steps}, {"summary", summary}, {"input", input}};
+}
+
+std::string insertion_csv(const InsertionResult& r) {
+  const auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.17g}", *v) : std::string(); };
+  const auto quoted = [](const std::string& text) {
+    std::string q = "\"";
+    for (const char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  std::string s = "depth,offset,theta,state,fx,fz,m,x,y,margin,stable,event\n";
+  for (const InsertionStep& st : r.steps)
+    s += fmt::format("{:.17g},{:.17g},{:.17g},{},{:.17g},{},{:.17g},{},{},{},{},{}\n", st.pose.l, st.pose.x0,
+                     st.pose.theta, quoted(st.label), st.wrench[0],
+                     opt(st.sliding ? std::optional(st.wrench[1]) : std::nullopt), st.wrench[2],
+                     opt(st.diagram_point ? std::optional(st.diagram_point->x()) : std::nullopt),
+                     opt(st.diagram_point ? std::optional(st.diagram_point->y()) : std::nullopt), opt(st.margin),
+                     st.stable ? (*st.stable ? "1" : "0") : "", st.event.empty() ? "" : quoted(st.event));
+  return s;
 }
 
 }  // namespace dualpeg::io

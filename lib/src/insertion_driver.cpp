@@ -161,20 +161,27 @@ StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet
 }
 
 // A stuck step at a located onset of a jam or wedge. The pegs stop where
-// their sliding branch ends, so the stuck pose is the near side's (put on the
-// support depth z_s, a location tolerance away), touching the near side's
-// contacts and every site within 1e-9·L of touching there: the contact whose
-// closing ends the branch among them. Stage 1's pose past the onset is a
-// minimiser's choice (each solver put it elsewhere and saw other contacts
-// touch: the cross-check, benchmarks/results/insertion.md), not the pegs'.
-StepResult stuck_at_onset(const Model& m, double z_s, const Solution& near) {
-  Solution guess = near;
-  guess.kinds = m.kinds_at(near.q);
+// their sliding branch ends, so the stuck pose is the near side's, touching
+// its contacts and every site within 1e-9·L of touching there: the contact
+// whose closing ends the branch among them. It is recorded at the near
+// side's depth (the onset, to the location tolerance), so that pose and
+// support agree and no gap is forced shut by a projection. Stage 1's pose
+// past the onset is a minimiser's choice (each solver put it elsewhere and
+// saw other contacts touch: the cross-check, benchmarks/results/insertion.md),
+// not the pegs'.
+StepResult stuck_at_onset(const Model& m, const Solution& near) {
+  StepResult res;
+  res.sliding = false;
+  res.sol = near;
+  res.sol.kinds = m.kinds_at(near.q);
   SiteSet touching = near.active;
   for (std::size_t i = 0; i < kSites; ++i)
-    if (guess.kinds[i] != ChamferKind::Open && m.site(near.q, i, guess.kinds[i]).gap <= 1e-9 * m.length_scale)
+    if (res.sol.kinds[i] != ChamferKind::Open &&
+        m.site(near.q, i, res.sol.kinds[i]).gap <= 1e-9 * m.length_scale)
       touching.insert(kAllSites[i]);
-  return stuck_step(m, z_s, guess, touching, std::nullopt);
+  res.touching = touching;
+  res.sol.active = touching;
+  return res;
 }
 
 // From stage 1's guess: the primal active-set search from its set, then
@@ -273,6 +280,16 @@ double sharp_edge_depth(const InsertionProblem& p) {
 // A step's record from its solution: pose, active sites with their forces
 // (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
 // insertion.hpp), the balance residual and the least gap.
+// The tilt sign that names a step's state. Upright to round-off (a zero-width
+// fit pinches the pegs at θ = 0 with four sites touching), the loaded sites
+// are those that resist the wrist turning the pegs toward θ0: that sign, not
+// the sign of θ's round-off (which made the label flicker from step to step).
+constexpr double kUpright = 1e-12;  // rad
+Tilt tilt_of(const InsertionProblem& p, double theta) {
+  if (std::abs(theta) <= kUpright) return p.error.theta0 >= 0 ? Tilt::Plus : Tilt::Minus;
+  return theta >= 0 ? Tilt::Plus : Tilt::Minus;
+}
+
 // A step whose reduced Hessian (relative to the springs) is above −1e-9 is
 // stable: 0 to round-off is a fold of the branch, not a maximum.
 constexpr double kFoldTolerance = 1e-9;
@@ -286,7 +303,7 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
   st.sliding = sr.sliding;
   st.pose = m.pose(sr.sol.q);
   st.active = sr.sliding ? sr.sol.active : sr.touching;
-  st.state = name_state(st.active, st.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+  st.state = name_state(st.active, tilt_of(p, st.pose.theta));
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double magnitude = 0;
   const double r = p.parts.r();
@@ -579,7 +596,6 @@ class Continuation {
         opt.solver = StepSolver::ActiveSet;
         try {
           StepResult other = solve_step(m_, z_s, from, trial_stage_, opt, out_.stats);
-          if (getenv("DBG")) fprintf(stderr, "DBG second %.16g sliding %d\n", nominal, other.sliding);
           if (other.sliding) sr = std::move(other);
         } catch (const SolverError&) {
           // no second answer: the run's stands
@@ -767,7 +783,6 @@ class Continuation {
     const Solution& from = e.lo_res ? e.lo_res->sol : prev_;
     for (double f = 1e-9; !e.sig.sliding && f <= 1.001e-5 && e.hi + f * range <= end; f *= 10) {
       StepResult past = solve(e.hi + f * range, from, stage, true);
-      if (getenv("DBG")) fprintf(stderr, "DBG pass %.16g f %g sliding %d\n", e.hi, f, past.sliding);
       if (!past.sliding) continue;
       e.hi += f * range;
       e.hi_res = std::move(past);
@@ -779,7 +794,6 @@ class Continuation {
   // `stage`: by its event function, else by bisection.
   Located find_event(double hi, const StepResult& hi_res, Signature sig, double tol, StageOne& stage) {
     if (std::optional<Located> e = root_on_branch(hi, tol, stage)) return std::move(*e);
-    if (getenv("DBG")) fprintf(stderr, "DBG bisect to %.16g from %.16g own %d\n", hi, prev_nominal_, &stage == &stage1_);
     return bisect(hi, hi_res, sig, tol, stage);
   }
 
@@ -808,7 +822,10 @@ class Continuation {
         e = find_event(hi, hi_res, sig, tol, stage1_);
     }
     const Solution& before = e.lo_res ? e.lo_res->sol : prev_;
-    if (!e.none && !e.sig.sliding) e.hi_res = stuck_at_onset(m_, support_depth(e.hi), before);
+    if (!e.none && !e.sig.sliding) {
+      e.hi_res = stuck_at_onset(m_, before);
+      e.hi = e.lo_res ? e.lo : prev_nominal_;
+    }
     if (e.none) {
       if (hi_is_target && !append(e.hi_res, e.hi, before, true, "")) return false;
       moved_to(e.hi_res, e.hi, hi_is_target);
@@ -894,7 +911,7 @@ ForceRatios force_ratios(const InsertionStep& s) {
   ForceRatios kq;
   if (!s.state.mode) return kq;
   const std::vector<Contact> contacts =
-      mode_contacts(*s.state.mode, s.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+      mode_contacts(*s.state.mode, s.state.tilt);
   const auto normal_at = [&s](Site site) {
     for (const SiteForce& f : s.forces)
       if (f.site == site) return f.normal;
@@ -959,11 +976,23 @@ void validate(const InsertionProblem& p) {
   // untilted are [lo, hi] (states.hpp: fit at θ = 0, independent of depth).
   const FitInterval f = fit(p.parts, p.holes, 1.0, 0.0);
   const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
-  const double clearance = x_land >= 0 ? f.hi : -f.lo;
-  if (std::abs(x_land) > clearance + p.chamfer.width)
-    throw InputError(fmt::format("does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (",
-                                 std::abs(x_land), p.chamfer.width, clearance),
+  // The chamfer catches a landing up to its width outside [lo, hi]; a
+  // zero-width fit lands exactly on its one offset, so within the round-off of
+  // the numbers that place it (parts.hpp round_off, and Lc's) it enters. With
+  // unequal clearances near a zero-width fit, [lo, hi] can lie to one side of
+  // 0: then the message names the interval.
+  const double slack = round_off(p.parts, p.holes) + 16 * std::numeric_limits<double>::epsilon() * p.compliance.lc;
+  const double w = p.chamfer.width;
+  if (x_land > f.hi + w + slack || x_land < f.lo - w - slack) {
+    if (f.lo <= 0 && f.hi >= 0)
+      throw InputError(fmt::format("does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (",
+                                   std::abs(x_land), w, x_land >= 0 ? f.hi : -f.lo),
+                       Field{"error.eps0"}, ")");
+    throw InputError(fmt::format("does not enter: the tips land at x = {:.6g}, outside the fit [{:.6g}, {:.6g}] "
+                                 "widened by the chamfer {:.6g} (",
+                                 x_land, f.lo, f.hi, w),
                      Field{"error.eps0"}, ")");
+  }
   if (p.chamfer.width == 0) {
     const double start = sharp_edge_depth(p);
     if (!(p.depth_max > start))

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 #include <numbers>
 #include <vector>
@@ -28,8 +29,10 @@ FitFault fit_fault(const Parts& g, const Holes& h) {
   if (!(h.R2 > g.r2)) return FitFault::RightHole;
   if (!(g.sh > h.R1 + h.R2)) return FitFault::HolesOverlap;
   // At θ = 0 the pair fits iff the offsets allowed by the two holes overlap:
-  // |Sh − Sp| ≤ c1 + c2 (docs/states-closed-forms.md, eq. 3).
-  if (!(std::abs(g.sh - g.sp) <= clearance_left(g, h) + clearance_right(g, h))) return FitFault::Misfit;
+  // |Sh − Sp| ≤ c1 + c2 (docs/states-closed-forms.md, eq. 3), to the round-off
+  // of the numbers (a zero-width fit typed in decimals).
+  if (!(std::abs(g.sh - g.sp) <= clearance_left(g, h) + clearance_right(g, h) + round_off(g, h)))
+    return FitFault::Misfit;
   return FitFault::None;
 }
 
@@ -180,5 +183,9 @@ double tilt_limit_in_hole(const Parts& g, double l, Tilt tilt) {
 }
 
 double touch_tolerance(const Parts& g, const Holes& h) { return 1e-9 * (g.sh + h.R1 + h.R2); }
+
+double round_off(const Parts& g, const Holes& h) {
+  return 16 * std::numeric_limits<double>::epsilon() * (g.sh + h.R1 + h.R2);
+}
 
 }  // namespace dualpeg

@@ -121,7 +121,9 @@ FitInterval fit(const Parts& g, const Holes& h, double l, double theta) {
   FitInterval f;
   f.lo = e.lo;
   f.hi = e.hi;
-  f.empty = !(e.lo <= e.hi);
+  // A zero-width fit, missed by round-off (parts.hpp round_off): one offset.
+  if (e.lo > e.hi && e.lo - e.hi <= round_off(g, h)) f.lo = f.hi = 0.5 * (e.lo + e.hi);
+  f.empty = !(f.lo <= f.hi);
   const Tilt tilt = theta >= 0 ? Tilt::Plus : Tilt::Minus;
   f.in_hole = std::abs(theta) < tilt_limit_in_hole(g, l, tilt);
   if (!f.empty) {

@@ -345,7 +345,7 @@ TEST_CASE("single peg, two-point contact: the insertion force follows Whitney's 
   const double mu = 0.2, d = 10, D = 10.1, Lc = 2, kx = 10, kt = 1e4, th0 = 0.01;
   const double xt = -7 + 5, xm = -7 - 5, xw = -7 + 5.05;
   int compared = 0;
-  double last_relative = 1;
+  double last_relative = 1, offset_worst = 0, on_axis_worst = 0;
   for (const auto& s : r.steps) {
     if (!opposed_contacts(s)) continue;
     const double l = s.pose.l, th = s.pose.theta, x0 = xw - xt;
@@ -361,10 +361,201 @@ TEST_CASE("single peg, two-point contact: the insertion force follows Whitney's 
     INFO("depth " << l << ": exact " << s.wrench[1] << ", small-angle " << Fz);
     CHECK(std::abs(s.wrench[1] - Fz) <= 10 * th * mu * (std::abs(Fx) + 2 * std::abs(N2)));
     last_relative = std::abs(s.wrench[1] / Fz - 1);
+    // Whitney's closed form as printed puts the support on the peg's axis
+    // (x_t = r, x_m = −r). Here the support sits 7 mm off it, as a dual
+    // pegs' support sits Sp/2 off each peg: the on-axis form misses the
+    // offset's moment (issue 22 item 5; the README's qualification).
+    const double N2_axis = (Lc * Fx - Ms - mu * Lc * th * Fx - mu * 5 * Fx) / (2 * mu * Lc * th - l);
+    on_axis_worst = std::max(on_axis_worst, std::abs(s.wrench[1] / (mu * (Fx + 2 * N2_axis)) - 1));
+    offset_worst = std::max(offset_worst, last_relative);
     ++compared;
   }
   CHECK(compared > 100);
   CHECK(last_relative < 0.01);  // at l = 30, θ ≈ 0.0033
+  // Measured (docs/insertion.md quotes them): over the whole two-point phase
+  // the offset form agrees to 3 %, the on-axis form is off by 19 %.
+  INFO("offset form worst " << offset_worst << ", on-axis form worst " << on_axis_worst);
+  CHECK(offset_worst < 0.05);
+  CHECK(on_axis_worst > 4 * offset_worst);
+  WARN("Whitney's two-point force: the offset form within " << offset_worst << ", the on-axis form within "
+                                                            << on_axis_worst);
+}
+
+// A zero-width fit, |Sh − Sp| = c1 + c2 (issue 22, "degenerate fits"): at
+// θ = 0 the pegs are pinched between two walls with four sites touching and
+// the pegs slide down upright. By hand, in O's frame (x right, z down, the
+// centre at the tips: Lc = 0, so S = O), the θ-moment of a force F at p is
+// F_x·p_z − F_z·p_x (a turn δθ moves p by δθ·(p_z, −p_x)). The wrist turns the
+// pegs toward θ0 and the diagonal pair that resists it is loaded: for inner
+// walls (Sh − Sp = c1 + c2) and θ0 < 0 the left hole's inner mouth edge a
+// (x = r1 − Sp/2, z = −(l − h), pushing −x) and the right peg's inner tip b
+// (x = Sp/2 − r2, z = 0, pushed +x), h the chamfer's height (the mouth edge is
+// its lower edge); friction μ·N up (−z) at both. Balance:
+//   x:  Kx·(ε0 − x0) − N_a + N_b = 0
+//   θ:  Kθ·θ0 + N_a·(l − h) + μ·N_a·(r1 − Sp/2) + μ·N_b·(Sp/2 − r2) = 0
+//   z:  F_z = μ·(N_a + N_b)
+// with x0 = (c1 − c2)/2 (the left peg's inner side on its hole's inner wall).
+// For outer walls (Sp − Sh = c1 + c2) and θ0 < 0 the left peg's outer tip a
+// (x = −Sp/2 − r1, z = 0, pushed +x) and the right hole's outer mouth edge b
+// (x = Sp/2 + r2, z = −(l − h), pushing −x):
+//   x:  Kx·(ε0 − x0) + N_a − N_b = 0
+//   θ:  Kθ·θ0 + N_b·(l − h) + μ·N_b·(Sp/2 + r2) − μ·N_a·(Sp/2 + r1) = 0
+// with x0 = (c2 − c1)/2. θ0 > 0 is the mirror image (the run mirrored: x → −x).
+// With Kx·(ε0 − x0) = 0 both give N_a = N_b = Kθ·|θ0| / (l − h + μ·(ra − rb))
+// (inner; outer: rb − ra): unequal pegs leave a friction moment μ·N·(ra − rb)
+// that the couple's arm must beat, so below l* = h − μ·(ra − rb) no sliding
+// equilibrium exists and the pegs stop at once. (With all four sites loaded
+// the same sums appear: the pair is the only way.) With a chamfer the pegs
+// do not reach the pinch: see the chamfer branch below.
+TEST_CASE("a zero-width fit: the pinched pegs slide down upright with the forces by hand (equal and "
+          "unequal pegs, inner and outer walls, with and without chamfers)",
+          "[insertion][degenerate]") {
+  struct Case {
+    double r1, r2, c1, c2;
+    bool inner;
+    double chamfer;
+  };
+  const Case cases[] = {{5, 5, 0.01, 0.01, true, 0},     {5, 5, 0.01, 0.01, false, 0},
+                        {5, 4, 0.012, 0.008, true, 0},   {5, 4, 0.012, 0.008, false, 0},
+                        {5, 4, 0.012, 0.008, true, 0.3}, {4.5, 5.5, 0.006, 0.02, false, 0.3}};
+  for (const Case& c : cases)
+    for (const double sign : {-1.0, 1.0}) {
+      InsertionProblem p;
+      p.friction = {0.2};
+      const double sp = 30, gap = c.c1 + c.c2;
+      // θ0 > 0: the mirror image, the left peg's role taken by the right one.
+      p.parts = {c.r1, c.r2, sp, c.inner ? sp + gap : sp - gap};
+      p.holes = {c.r1 + c.c1, c.r2 + c.c2};
+      p.chamfer = {c.chamfer};
+      p.compliance = {20, 1e5, 0};
+      const double x0 = c.inner ? (c.c1 - c.c2) / 2 : (c.c2 - c.c1) / 2;
+      // A sharp mouth admits no lateral error at zero clearance; a chamfer
+      // takes one, and the lateral spring then loads the pair unequally.
+      p.error = {x0 + (c.chamfer > 0 ? 0.004 : 0.0), sign * 0.002};
+      p.depth_max = 10;
+      p.steps = 60;
+      INFO("r1 " << c.r1 << " r2 " << c.r2 << " c1 " << c.c1 << " c2 " << c.c2 << (c.inner ? " inner" : " outer")
+                 << " chamfer " << c.chamfer << " theta0 " << p.error.theta0);
+      REQUIRE_NOTHROW(validate(p));
+      for (const StepSolver solver : {StepSolver::ActiveSet, StepSolver::Ipopt}) {
+        const InsertionResult r = insert(p, {false, 500, solver});
+        const double mu = 0.2, kx = 20, kt = 1e5, h = p.chamfer.height(), th0 = std::abs(p.error.theta0);
+        // In the mirrored frame (θ0 < 0) the left peg of the formulas is the
+        // run's right peg when θ0 > 0.
+        const double ra = sign < 0 ? c.r1 : c.r2, rb = sign < 0 ? c.r2 : c.r1;
+        const double l_star = h - mu * (c.inner ? ra - rb : rb - ra);
+        if (c.chamfer == 0 && r.steps.front().pose.l < l_star) {
+          // Stopped at once: no step slides and the stuck one is at the start.
+          CHECK(r.outcome != InsertionOutcome::Inserted);
+          CHECK(r.steps.size() == 1);
+          CHECK(r.depth < l_star);
+          continue;
+        }
+        if (c.chamfer > 0) {
+          // With a chamfer one tip rides its chamfer face while the other peg
+          // is already in its zero-clearance hole: the pegs turn, and the peg
+          // in its hole spans it at once (a single peg's two-point contact,
+          // its tip against one wall and the mouth edge against its other
+          // side), well above μ·d: it wedges. Whitney's condition by hand: the
+          // line between the two contact points lies inside both friction
+          // cones (horizontal normals), |Δz| < μ·|Δx|.
+          REQUIRE(r.outcome == InsertionOutcome::Wedged);
+          const InsertionStep& last = r.steps.back();
+          bool own_pair = false;
+          for (const SiteForce& t : last.forces)
+            for (const SiteForce& m : last.forces)
+              if (t.site.level == Level::Tip && m.site.level == Level::Mouth && t.site.peg == m.site.peg &&
+                  t.site.side != m.site.side) {
+                own_pair = true;
+                const Eigen::Vector2d chord = m.p_H - t.p_H;
+                CHECK(std::abs(chord.y()) < mu * std::abs(chord.x()));
+              }
+          CHECK(own_pair);
+          continue;
+        }
+        REQUIRE(r.outcome == InsertionOutcome::Inserted);
+        const double x0m = sign < 0 ? x0 : -x0, eps0m = sign < 0 ? p.error.eps0 : -p.error.eps0;
+        int pinched = 0;
+        for (const InsertionStep& s : r.steps) {
+          if (!s.sliding || s.active.size() != 2 || s.on_chamfer || s.pose.l < h + 0.5) continue;
+          INFO("depth " << s.pose.l);
+          CHECK(std::abs(s.pose.theta) <= 1e-12);
+          CHECK(std::abs(s.pose.x0 - x0) <= 1e-12);
+          const double arm = s.pose.l - h, fxs = kx * (eps0m - x0m);
+          double na, nb;
+          if (c.inner) {
+            // N_a = fxs + N_b;  −Kθ·th0 + N_a·(arm + μ(ra − Sp/2)) + μ·N_b·(Sp/2 − rb) = 0
+            nb = (kt * th0 - fxs * (arm + mu * (ra - sp / 2))) / (arm + mu * (ra - sp / 2) + mu * (sp / 2 - rb));
+            na = fxs + nb;
+          } else {
+            // N_b = fxs + N_a;  −Kθ·th0 + N_b·(arm + μ(Sp/2 + rb)) − μ·N_a·(Sp/2 + ra) = 0
+            na = (kt * th0 - fxs * (arm + mu * (sp / 2 + rb))) / (arm + mu * (sp / 2 + rb) - mu * (sp / 2 + ra));
+            nb = fxs + na;
+          }
+          double sum = 0;
+          for (const SiteForce& f : s.forces) sum += f.normal;
+          CHECK(sum == Approx(na + nb).epsilon(1e-9));
+          CHECK(s.wrench[1] == Approx(mu * (na + nb)).epsilon(1e-9));
+          CHECK(std::min(na, nb) > 0);
+          CHECK(*s.stable);
+          ++pinched;
+        }
+        CHECK(pinched >= 40);
+      }
+    }
+}
+
+// Near a zero-width fit (issue 22, "within round-off"): typed in decimals,
+// |Sh − Sp| = 40.02 − 40 and c1 + c2 = 0.001 + 0.019 differ by 2.7e-15 (the
+// doubles of 40.02, 5.001 and 5.019), which refused the parts ("do not fit
+// even untilted ... by 2.66e-15"). Within 16 ulps of the parts' extent
+// (parts.hpp round_off) they fit at θ = 0 at one offset, x0 = (c1 − c2)/2 =
+// −0.009 (the left peg's inner side on its hole's inner wall); a miss of
+// 1e-12 is still refused. And an error that lands beside the one offset does
+// not enter: the fit [0.002, 0.002] of unequal clearances lies right of 0,
+// and a landing at 0.001 was let in before (only |x| ≤ hi was checked for
+// x ≥ 0).
+TEST_CASE("near a zero-width fit: round-off fits, a landing beside the one offset does not enter",
+          "[insertion][degenerate]") {
+  Parts parts{5, 5, 40, 40.02};
+  const Holes holes{5.001, 5.019};
+  REQUIRE(std::abs(parts.sh - parts.sp) > holes.R1 - parts.r1 + holes.R2 - parts.r2);  // the doubles miss
+  REQUIRE_NOTHROW(validate(parts, holes));
+  const FitInterval f = fit(parts, holes, 1.0, 0.0);
+  REQUIRE_FALSE(f.empty);
+  CHECK(f.hi - f.lo == 0);
+  CHECK(f.lo == Approx(-0.009).margin(1e-14));
+  InsertionProblem p;
+  p.parts = parts;
+  p.friction = {0.2};
+  p.holes = holes;
+  p.compliance = {20, 1e5, 0};
+  p.error = {f.lo, -0.002};
+  p.depth_max = 5;
+  p.steps = 20;
+  const InsertionResult r = insert(p);
+  CHECK(r.outcome == InsertionOutcome::Inserted);
+  // Equal pegs, inner walls, θ0 < 0, no lateral spring force: N_a = N_b =
+  // Kθ·|θ0| / l (the zero-width test above), F_z = 2μ·N.
+  for (const InsertionStep& s : r.steps) {
+    if (s.active.size() != 2) continue;
+    CHECK(s.wrench[1] == Approx(2 * 0.2 * 1e5 * 0.002 / s.pose.l).epsilon(1e-9));
+  }
+  parts.sh += 1e-12;
+  CHECK_THROWS_WITH(validate(parts, holes), Catch::Contains("do not fit even untilted"));
+
+  InsertionProblem q;
+  q.parts = {5, 4, 30, 30.02};
+  q.friction = {0.2};
+  q.holes = {5.012, 4.008};
+  q.compliance = {20, 1e5, 0};
+  q.depth_max = 10;
+  q.steps = 10;
+  q.error = {0.002, 0.002};
+  CHECK_NOTHROW(validate(q));
+  q.error = {0.001, 0.002};
+  CHECK_THROWS_WITH(validate(q), Catch::Contains("does not enter: the tips land at x = 0.001, outside the fit "
+                                                 "[0.002, 0.002] widened by the chamfer 0 (error.eps0)"));
 }
 
 TEST_CASE("dual pegs, rigid tilt: two-point contact begins where the largest tilt equals θ0",
@@ -459,7 +650,13 @@ TEST_CASE("a jam's last step is no equilibrium: pose, touching sites, the spring
   const double th = end.pose.theta, lc = p.compliance.lc;
   const double fx = -p.compliance.kx * (end.pose.x0 - lc * std::sin(th) - p.error.eps0);
   CHECK(end.wrench[0] == Approx(fx).epsilon(1e-9));
-  CHECK(end.wrench[2] == Approx(-p.compliance.ktheta * (th - p.error.theta0) - lc * std::cos(th) * fx).epsilon(1e-9));
+  // M is small here (θ − θ0 ~ 1e-10): compared within the round-off of the
+  // deflections formed from the pose (as check_every_step does; the solver
+  // keeps the deflections themselves).
+  const double spring = -p.compliance.ktheta * (th - p.error.theta0), arm = -lc * std::cos(th) * fx;
+  const double fx_round = 1e-13 * p.compliance.kx * (std::abs(end.pose.x0) + lc + std::abs(p.error.eps0));
+  CHECK(std::abs(end.wrench[2] - (spring + arm)) <=
+        lc * fx_round + 1e-13 * p.compliance.ktheta * std::abs(th) + 1e-12 * (std::abs(spring) + std::abs(arm)));
   // The peak: the largest Fz of the sliding steps, recounted here.
   double peak = 0;
   for (const InsertionStep& s : j.steps)
@@ -631,8 +828,10 @@ TEST_CASE("force ratios of a three-/four-point step from its normal forces, by h
   CHECK(kq.k == Approx(1.5).epsilon(1e-15));
   CHECK(kq.q == Approx(0.5 / 5.0).epsilon(1e-15));
 
-  // Tilt "−": f1 is the right outer mouth, f3 the left inner mouth.
+  // Tilt "−": f1 is the right outer mouth, f3 the left inner mouth (the
+  // state's tilt: a step's state is named with it, insertion.hpp).
   s.pose.theta = -0.003;
+  s.state.tilt = Tilt::Minus;
   s.state.mode = Mode::ThreePointInner;
   s.forces = {force(site(Peg::Right, Side::Outer, Level::Mouth), 4.0),
               force(site(Peg::Right, Side::Inner, Level::Tip), 1.0),

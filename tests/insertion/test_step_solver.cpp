@@ -138,7 +138,7 @@ struct Tally {
 
 // Each run with the step minimiser at every step (so that every step is
 // stage 1's) and in the default continuation, by both solvers.
-Tally cross_check(int runs, int steps, std::uint64_t seed, bool every_step = true) {
+Tally cross_check(int runs, int steps, std::uint64_t seed, bool every_step = true, bool continuation = true) {
   Draw d(seed);
   Tally t;
   while (t.runs < runs) {
@@ -150,7 +150,7 @@ Tally cross_check(int runs, int steps, std::uint64_t seed, bool every_step = tru
     }
     ++t.runs;
     for (const int mode : {0, 1}) {
-      if (mode == 0 && !every_step) continue;
+      if ((mode == 0 && !every_step) || (mode == 1 && !continuation)) continue;
       const Run a = run(p, {mode == 0, 500, StepSolver::ActiveSet, false});
       const Run b = run(p, {mode == 0, 500, StepSolver::Ipopt});
       const std::string what = describe(p) + (mode == 0 ? " (every step)" : " (continuation)");
@@ -529,6 +529,13 @@ TEST_CASE("step solver: a wedge's onset on three contacts and a corner at a cham
 // The continuation half of the 200-run cross-check alone (hidden: run by name).
 TEST_CASE("step solver cross-check: continuation of the 200 runs", "[.][step-continuation]") {
   const Tally t = cross_check(200, 4, 20261220, false);
+  WARN(summary(t));
+  if (const char* path = std::getenv("DUALPEG_CROSSCHECK_REPORT")) std::ofstream(path) << summary(t);
+}
+
+// The every-step half of the 200-run cross-check alone (hidden: run by name).
+TEST_CASE("step solver cross-check: every step of the 200 runs", "[.][step-every]") {
+  const Tally t = cross_check(200, 4, 20261220, true, false);
   WARN(summary(t));
   if (const char* path = std::getenv("DUALPEG_CROSSCHECK_REPORT")) std::ofstream(path) << summary(t);
 }

@@ -200,4 +200,10 @@ double tilt_limit_in_hole(const Parts& g, double l, Tilt tilt);
 // of it; ties closer than this are reported as simultaneous contact).
 double touch_tolerance(const Parts& g, const Holes& h);
 
+// The round-off of the numbers that place the parts: 16 ulps of their extent
+// (Sh + R1 + R2). A zero-width fit, |Sh − Sp| = c1 + c2, typed in decimals
+// misses by about that much either way (5.001 + 5.019 is not 10.02); within
+// it the pair fits at θ = 0 at exactly one offset (fit_fault, states.hpp fit).
+double round_off(const Parts& g, const Holes& h);
+
 }  // namespace dualpeg

@@ -4,13 +4,13 @@
 // {"steps": [{"depth", "offset", "theta", "state": {"active", "mode", "label",
 //   "name", "on_chamfer"}, "forces": [{"site", "normal", "tangential", "kind",
 //   "slip"}], "wrench": {"fx", "fz", "m"}, "diagram_point": {"x", "y"} | null,
-//   "margin", "support_depth", "sliding", "balance_residual", "reason",
-//   "event", "min_gap"}],
+//   "margin", "support_depth", "sliding", "stable", "balance_residual",
+//   "reason", "event", "min_gap"}],
 //  "summary": {"outcome", "depth", "peak_fz", "fz_unbounded_at_end", "phases",
-//   "reason", "ipopt_solves", "event_solves", "reversed_slips"},
+//   "reason", "ipopt_solves", "event_solves", "unstable_steps", "reversed_slips"},
 // The final step of a jam or wedge (sliding false) is no equilibrium: its
-// "fz", forces' "normal", "tangential", "slip" and "balance_residual" are
-// null, and "reason" says why (insertion.hpp).
+// "fz", forces' "normal", "tangential", "slip", "stable" and
+// "balance_residual" are null, and "reason" says why (insertion.hpp).
 //  "input": {"geometry", "holes", "chamfer", "compliance", "error"}}
 #pragma once
 
@@ -21,5 +21,12 @@
 namespace dualpeg::io {
 
 nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& r);
+
+// The same steps as CSV (`dualpeg insert --csv`), one line a step:
+//   depth,offset,theta,state,fx,fz,m,x,y,margin,stable,event
+// state and event quoted (a quote doubled); empty cells where the JSON has
+// null (the final jam/wedge step's fz and stable, a step without a diagram
+// point or margin, a grid step's event); stable is 1 or 0.
+std::string insertion_csv(const InsertionResult& r);
 
 }  // namespace dualpeg::io
