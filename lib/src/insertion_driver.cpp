@@ -776,15 +776,35 @@ class Continuation {
   // A stuck point that the old branch meets only where a contact closes or
   // opens (its gap and its normal force both 0 to round-off, where the
   // checks refuse both sets) is not a jam: the pegs slide on just past it.
-  // The first depth past it, 1e-9 to 1e-5 of the range on (not beyond
-  // `end`), that slides stands for the far side.
+  // The first depth past it that slides, found 1e-9 to 1e-5 of the range on
+  // (not beyond `end`) and then narrowed by bisection to the events'
+  // tolerance, stands for the far side: where the checks first pass is a
+  // depth, not the first of a fixed ladder of probes (two runs whose stage 2
+  // had been warmed differently found the ladder's first sliding rung one
+  // rung apart: the cross-check, benchmarks/results/insertion.md).
   void pass_stuck_point(Located& e, double end, StageOne& stage) {
     const double range = std::max(m_.p.depth_max - start_, 0.0);
     const Solution& from = e.lo_res ? e.lo_res->sol : prev_;
+    double stuck = e.hi;
     for (double f = 1e-9; !e.sig.sliding && f <= 1.001e-5 && e.hi + f * range <= end; f *= 10) {
       StepResult past = solve(e.hi + f * range, from, stage, true);
-      if (!past.sliding) continue;
-      e.hi += f * range;
+      if (!past.sliding) {
+        stuck = e.hi + f * range;
+        continue;
+      }
+      double slides = e.hi + f * range;
+      const double tol = kEventTolerance * std::max(1.0, range);
+      while (slides - stuck > tol) {
+        const double mid = 0.5 * (stuck + slides);
+        StepResult r = solve(mid, from, stage, true);
+        if (!r.sliding) {
+          stuck = mid;
+          continue;
+        }
+        slides = mid;
+        past = std::move(r);
+      }
+      e.hi = slides;
       e.hi_res = std::move(past);
       e.sig = signature_of(m_, e.hi_res);
     }

@@ -78,7 +78,12 @@ double relative_balance(const Model& m, const Solution& sol) {
     sum += w;
     size += w.norm();
   }
-  return size > 0 ? sum.norm() / size : 0.0;
+  // Relative to the forces present, but not below 1e-9 of the model's force
+  // scale: just past a contact's closing the forces are round-off-sized and
+  // their balance, relative to themselves, is decided by how warm Newton was
+  // (the cross-check's every-step runs saw the first sliding depth move).
+  const double floor = 1e-9 * m.force_scale;
+  return size > 0 ? sum.norm() / std::max(size, floor) : 0.0;
 }
 
 FrozenFrictionSet frozen_friction(const Model& m, const Solution& prev) {

@@ -80,7 +80,13 @@ void check_every_step(const InsertionProblem& p, const InsertionResult& r) {
       sum += w;
       size += w.norm();
     }
-    if (s.sliding && size > 0) REQUIRE(sum.norm() / size <= 1e-9);
+    // Relative to the forces, but not below 1e-9 of a force the springs
+    // make at a deflection of 1e-3 of the parts' extent (just past a
+    // contact's closing the forces are round-off-sized; the model's own floor
+    // uses a force scale at least this large).
+    const double floor = 1e-9 * (p.compliance.kx * 1e-3 * (p.parts.sh + p.holes.R1 + p.holes.R2) +
+                                 p.compliance.ktheta * 1e-3 / rr);
+    if (s.sliding && size > 0) REQUIRE(sum.norm() / std::max(size, floor) <= 1e-9);
     for (Site site : kAllSites) {
       const ChamferKind k = natural_kind(p.parts, p.holes, p.chamfer, s.pose, site);
       const double gap = chamfered_site_state(p.parts, p.holes, p.chamfer, s.pose, site, k).gap;
