@@ -573,6 +573,29 @@ TEST_CASE("step solver failures: 200 runs of 200 steps", "[.][step-failures]") {
   CHECK(t.only_active_set_failed[1] == 0);
 }
 
+// The issue's benchmark row "fraction of random valid inputs that end in a
+// solver failure" (4 s): 1000 inputs of the cross-check's
+// ranges, the default run (the active-set solver, Ipopt for a step it cannot
+// solve) at the default 200 steps.
+TEST_CASE("solver failures of the default run: none in 1000 random inputs (issue 22)", "[insertion][step]") {
+  Draw d(1000);
+  int runs = 0, failed = 0;
+  std::string report;
+  while (runs < 1000) {
+    const InsertionProblem p = random_problem(d, 200);
+    try {
+      validate(p);
+    } catch (const InputError&) {
+      continue;
+    }
+    ++runs;
+    const Run r = run(p, {});
+    if (r.failed) ++failed, report += r.error + ": " + describe(p) + "\n";
+  }
+  INFO(runs << " runs, " << failed << " solver failures\n" << report);
+  CHECK(failed == 0);
+}
+
 TEST_CASE("step solver: no heap allocation, and the same answers from 4 threads at once", "[insertion][step]") {
   // A two-contact step with frozen friction: a corner pressed on a wall and
   // an edge on the peg's side, the support tilted.
