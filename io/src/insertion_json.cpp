@@ -1,6 +1,10 @@
 #include "dualpeg/io/insertion_json.hpp"
 
+#include <fmt/format.h>
+
 #include <numbers>
+#include <optional>
+#include <string>
 
 #include "dualpeg/io/json.hpp"
 
@@ -41,10 +45,12 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
         {"ratios", {{"k", number(s.ratios.k)}, {"q", number(s.ratios.q)}}},
         {"support_depth", s.support_depth},
         {"sliding", s.sliding},
+        {"stable", s.stable ? nlohmann::json(*s.stable) : nlohmann::json(nullptr)},
         {"stage1", s.stage1},
         {"ipopt", s.ipopt},
         {"balance_residual", s.balance_residual ? nlohmann::json(*s.balance_residual) : nlohmann::json(nullptr)},
         {"reason", s.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.reason)},
+        {"event", s.event.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.event)},
         {"min_gap", number(s.min_gap)}};
     steps.push_back(std::move(j));
   }
@@ -59,6 +65,8 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                             {"reason", r.reason},
                             {"stage1_solves", r.stats.stage1_solves},
                             {"ipopt_solves", r.stats.ipopt_solves},
+                            {"event_solves", r.stats.event_solves},
+                            {"unstable_steps", r.stats.unstable_steps},
                             {"reversed_slips", r.stats.reversed_slips}};
   nlohmann::json input = {
       {"geometry", geometry_json(Geometry{p.parts, p.friction, p.depth_max})},
@@ -67,6 +75,24 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
       {"compliance", {{"kx", p.compliance.kx}, {"ktheta", p.compliance.ktheta}, {"lc", p.compliance.lc}}},
       {"error", {{"eps0", p.error.eps0}, {"theta0", p.error.theta0}}}};
   return {{"steps", steps}, {"summary", summary}, {"input", input}};
+}
+
+std::string insertion_csv(const InsertionResult& r) {
+  const auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.17g}", *v) : std::string(); };
+  const auto quoted = [](const std::string& text) {
+    std::string q = "\"";
+    for (const char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  std::string s = "depth,offset,theta,state,fx,fz,m,x,y,margin,stable,event\n";
+  for (const InsertionStep& st : r.steps)
+    s += fmt::format("{:.17g},{:.17g},{:.17g},{},{:.17g},{},{:.17g},{},{},{},{},{}\n", st.pose.l, st.pose.x0,
+                     st.pose.theta, quoted(st.label), st.wrench[0],
+                     opt(st.sliding ? std::optional(st.wrench[1]) : std::nullopt), st.wrench[2],
+                     opt(st.diagram_point ? std::optional(st.diagram_point->x()) : std::nullopt),
+                     opt(st.diagram_point ? std::optional(st.diagram_point->y()) : std::nullopt), opt(st.margin),
+                     st.stable ? (*st.stable ? "1" : "0") : "", st.event.empty() ? "" : quoted(st.event));
+  return s;
 }
 
 }  // namespace dualpeg::io

@@ -133,12 +133,52 @@ StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet
           guess.q[2], site_names(touching)));
     res.sol.deflection = m.deflection_of(res.sol.q);
   }
+  // Every site that touches at the stuck pose (gap within 1e-9·L), not only
+  // those stage 1 loads: with more touching sites than the pose's two
+  // freedoms the multipliers are not unique, and each minimiser loads a
+  // different subset (the cross-check, benchmarks/results/insertion.md).
   const Kinds at_stuck = m.kinds_at(res.sol.q);
-  for (std::size_t i = 0; i < kSites; ++i)
+  bool penetrates = false;  // a site within the floor's round-off: the pose is put on every touching site
+  for (std::size_t i = 0; i < kSites; ++i) {
+    const double gap = at_stuck[i] == ChamferKind::Open ? 1.0 : m.site(res.sol.q, i, at_stuck[i]).gap;
     if (at_stuck[i] == ChamferKind::Open) touching.erase(kAllSites[i]);
+    else if (gap <= 1e-9 * m.length_scale) touching.insert(kAllSites[i]);
+    penetrates = penetrates || gap < 0;
+  }
+  if (penetrates) {
+    const Eigen::Vector3d q = project_onto_contacts(m, touching, at_stuck, z_s, res.sol.q);
+    if (q.allFinite()) {
+      res.sol.q = q;
+      res.sol.deflection = m.deflection_of(q);
+    }
+  }
   if (touching.empty())
     throw SolverError(fmt::format("no checked equilibrium at depth {:.6g}: the stuck pose touches nothing",
                                   res.sol.q[2]));
+  res.touching = touching;
+  res.sol.active = touching;
+  return res;
+}
+
+// A stuck step at a located onset of a jam or wedge. The pegs stop where
+// their sliding branch ends, so the stuck pose is the near side's, touching
+// its contacts and every site within 1e-9·L of touching there: the contact
+// whose closing ends the branch among them. It is recorded at the near
+// side's depth (the onset, to the location tolerance), so that pose and
+// support agree and no gap is forced shut by a projection. Stage 1's pose
+// past the onset is a minimiser's choice (each solver put it elsewhere and
+// saw other contacts touch: the cross-check, benchmarks/results/insertion.md),
+// not the pegs'.
+StepResult stuck_at_onset(const Model& m, const Solution& near) {
+  StepResult res;
+  res.sliding = false;
+  res.sol = near;
+  res.sol.kinds = m.kinds_at(near.q);
+  SiteSet touching = near.active;
+  for (std::size_t i = 0; i < kSites; ++i)
+    if (res.sol.kinds[i] != ChamferKind::Open &&
+        m.site(near.q, i, res.sol.kinds[i]).gap <= 1e-9 * m.length_scale)
+      touching.insert(kAllSites[i]);
   res.touching = touching;
   res.sol.active = touching;
   return res;
@@ -240,6 +280,20 @@ double sharp_edge_depth(const InsertionProblem& p) {
 // A step's record from its solution: pose, active sites with their forces
 // (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
 // insertion.hpp), the balance residual and the least gap.
+// The tilt sign that names a step's state. Upright to round-off (a zero-width
+// fit pinches the pegs at θ = 0 with four sites touching), the loaded sites
+// are those that resist the wrist turning the pegs toward θ0: that sign, not
+// the sign of θ's round-off (which made the label flicker from step to step).
+constexpr double kUpright = 1e-12;  // rad
+Tilt tilt_of(const InsertionProblem& p, double theta) {
+  if (std::abs(theta) <= kUpright) return p.error.theta0 >= 0 ? Tilt::Plus : Tilt::Minus;
+  return theta >= 0 ? Tilt::Plus : Tilt::Minus;
+}
+
+// A step whose reduced Hessian (relative to the springs) is above −1e-9 is
+// stable: 0 to round-off is a fold of the branch, not a maximum.
+constexpr double kFoldTolerance = 1e-9;
+
 InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
                           InsertionStats& stats) {
   const InsertionProblem& p = m.p;
@@ -249,7 +303,7 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
   st.sliding = sr.sliding;
   st.pose = m.pose(sr.sol.q);
   st.active = sr.sliding ? sr.sol.active : sr.touching;
-  st.state = name_state(st.active, st.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+  st.state = name_state(st.active, tilt_of(p, st.pose.theta));
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double magnitude = 0;
   const double r = p.parts.r();
@@ -278,6 +332,10 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
       }
     }
     st.forces.push_back(f);
+  }
+  if (sr.sliding) {
+    st.stable = stability_margin(m, sr.sol, prev) > -kFoldTolerance;
+    if (!*st.stable) ++stats.unstable_steps;
   }
   st.wrench = m.support_wrench(sr.sol.q, sr.sol.deflection, sr.sliding ? sr.sol.fz : 0.0);
   if (!sr.sliding) st.wrench[1] = std::numeric_limits<double>::quiet_NaN();
@@ -312,6 +370,549 @@ void judge_stuck(const InsertionProblem& p, InsertionResult& out) {
   out.steps.back().reason = out.reason;
 }
 
+// What an event changes: sliding or stuck, the touching sites, and those of
+// them on a chamfer face.
+struct Signature {
+  bool sliding = true;
+  std::uint8_t active = 0, on_face = 0;
+  friend bool operator==(const Signature&, const Signature&) = default;
+};
+Signature signature_of(const Model& m, const StepResult& sr) {
+  Signature g;
+  g.sliding = sr.sliding;
+  g.active = (sr.sliding ? sr.sol.active : sr.touching).bits;
+  const Kinds kinds = m.kinds_at(sr.sol.q);
+  for (std::size_t i = 0; i < kSites; ++i)
+    if ((g.active >> i & 1u) && kinds[i] == ChamferKind::ChamferFace) g.on_face = static_cast<std::uint8_t>(g.on_face | 1u << i);
+  return g;
+}
+
+// The event from a to b in words: "contact closes: right.inner.tip; chamfer
+// face -> wall: left.outer.tip", or the onset of no sliding equilibrium.
+std::string event_name(const Signature& a, const Signature& b) {
+  if (!b.sliding) return "no sliding equilibrium (onset of the jam or wedge)";
+  std::string out;
+  const auto add = [&out](std::string_view what, unsigned bits) {
+    if (bits == 0) return;
+    out += fmt::format("{}{}: {}", out.empty() ? "" : "; ", what, site_names(SiteSet{static_cast<std::uint8_t>(bits)}));
+  };
+  add("contact closes", b.active & ~a.active & 0xffu);
+  add("contact opens", a.active & ~b.active & 0xffu);
+  const unsigned both = a.active & b.active;
+  add("chamfer face -> wall", both & a.on_face & ~b.on_face & 0xffu);
+  add("wall -> chamfer face", both & b.on_face & ~a.on_face & 0xffu);
+  return out;
+}
+
+// The event functions of a pose on its branch, each scaled to O(1) and
+// positive while the branch holds (what an event changes, Signature): an
+// inactive site's gap on its natural branch (/L), an active site's normal
+// force (/F) and its distance to its branch's end (chamfer.hpp's
+// branch_margin on the branch it is held on, /L), and the axial reaction
+// (/F) while something touches.
+// Followed past the event on the old active set and branches
+// (solve_on_branch) they are continuous: the event is the first root of the
+// first to cross.
+constexpr std::size_t kEventFunctions = 2 * kSites + 1;
+using EventValues = std::array<double, kEventFunctions>;
+EventValues event_values(const Model& m, const Solution& s) {
+  EventValues v;
+  v.fill(std::numeric_limits<double>::infinity());
+  const InsertionProblem& p = m.p;
+  const Kinds natural = m.kinds_at(s.q);
+  for (std::size_t i = 0; i < kSites; ++i) {
+    if (!s.active.contains(kAllSites[i])) {
+      v[i] = m.site(s.q, i, natural[i]).gap / m.length_scale;
+      continue;
+    }
+    v[i] = s.normal[i] / m.force_scale;
+    const double margin = branch_margin(p.parts, p.holes, p.chamfer, m.pose(s.q), kAllSites[i]) / m.length_scale;
+    if (s.kinds[i] == ChamferKind::ChamferFace) v[kSites + i] = -margin;
+    else if (s.kinds[i] != ChamferKind::Open) v[kSites + i] = margin;
+  }
+  if (!s.active.empty()) v[2 * kSites] = s.fz / m.force_scale;
+  return v;
+}
+
+// The continuation over the depth (insertion.hpp): the steps of the user's
+// grid, reached through internal steps of an adaptive length (not recorded),
+// as an ODE integrator with event location: the step grows (doubling, at most
+// 1/kMaxStepFraction of the depth range) while the signature stays the same,
+// and is cut to just past the depth where the event functions, extrapolated
+// linearly from the last step, predict that one crosses zero. Where the
+// signature changes, the event is located to kEventTolerance in depth: by
+// the Illinois variant of regula falsi on the old branch's first event
+// function to cross (root_on_branch), each trial warm-started from the nearer
+// end of the bracket; by bisection on the signature where no event function
+// changes sign (a change of the equilibrium chosen, not the end of the old
+// branch). The poses on both sides are recorded with the event: the peak force
+// and every phase boundary do not depend on the grid. The trials use the
+// active-set stage 1 (`trial_stage`) even when the run's is Ipopt; the
+// event's far side is then solved again by the run's solver, and only when
+// it disagrees (signature or pose) is the event located again with that one.
+class Continuation {
+ public:
+  static constexpr double kMaxStepFraction = 8;      // the longest internal step: range / 8
+  static constexpr double kFirstStepFraction = 64;   // the first: range / 64
+  static constexpr double kMinStepFraction = 1e7;    // the shortest: range · 1e-7
+  static constexpr double kRetryStepFraction = kMinStepFraction;  // a failed step is halved down to range · 1e-7
+  static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
+
+  Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, StageOne* fallback,
+               const InsertionOptions& opt, InsertionResult& out)
+      : m_(m), stage1_(stage1), trial_stage_(trial_stage), fallback_(fallback), opt_(opt), out_(out) {}
+
+  // The first record at `nominal` from the rest pose; false when it is stuck.
+  bool begin(double nominal, const Solution& rest) {
+    start_ = nominal;
+    const double range = std::max(m_.p.depth_max - start_, 0.0);
+    h_ = range / kFirstStepFraction;
+    const StepResult sr = solve(nominal, rest, stage1_);
+    moved_to(sr, nominal, true);
+    prev_signature_ = signature_of(m_, sr);
+    return append(sr, nominal, rest, false, "");
+  }
+
+  // From the last pose to `target`, recording events on the way and the pose
+  // at `target`; false when the run ended stuck.
+  bool advance(double target) {
+    const double range = std::max(m_.p.depth_max - start_, 0.0);
+    const double h_max = range / kMaxStepFraction, h_min = range / kMinStepFraction;
+    const double tol = kEventTolerance * std::max(1.0, range);
+    while (prev_nominal_ < target) {
+      poll_cancel();
+      const double h = std::clamp(h_, h_min, h_max);
+      const double next = target - prev_nominal_ <= 1.25 * h ? target : prev_nominal_ + h;
+      StepResult sr;
+      // A step the minimiser cannot take from so far is halved, as an ODE
+      // integrator rejects a step, warm-started again from the last pose,
+      // down to range / kRetryStepFraction (finer than the old 1/4096
+      // sub-grid); only a step that short goes to Ipopt (the fallback).
+      const bool shortest = next - prev_nominal_ <= range / kRetryStepFraction;
+      try {
+        sr = solve(next, prev_, stage1_, false, shortest);
+      } catch (const SolverError&) {
+        if (shortest) throw;
+        h_ = 0.5 * (next - prev_nominal_);
+        continue;
+      }
+      const Signature sig = signature_of(m_, sr);
+      if (sig == prev_signature_) {
+        h_ = next_step(event_values(m_, prev_), event_values(m_, sr.sol), next - prev_nominal_, h_max);
+        h_ = std::min(h_, gap_cap(sr.sol, next - prev_nominal_));
+        if (next == target && !append(sr, next, prev_, true, "")) return false;
+        moved_to(sr, next, next == target);
+        continue;
+      }
+      h_ = std::max(h_min, 0.25 * (next - prev_nominal_));
+      if (!locate(next, sr, sig, tol, next == target)) return false;
+    }
+    return true;
+  }
+
+ private:
+  // The outcome of an event search between the last pose and `hi`: the last
+  // trial on the old branch (lo_res at lo, none when no trial fell before the
+  // event), the first past it (hi_res at hi, signature sig), or `none` when
+  // the old branch, followed, reached `hi` after all.
+  struct Located {
+    double lo = 0, hi = 0;
+    std::optional<StepResult> lo_res;
+    StepResult hi_res;
+    Signature sig;
+    bool none = false;
+  };
+
+  // The next step's length after an accepted step of length h from the
+  // event values `before` to `after`: twice h (at most h_max), cut to 1.1
+  // times the distance at which a falling event function, extrapolated
+  // linearly, reaches zero (so that the next step brackets it closely).
+  // Functions within 1e-8 of zero are left out: round-off.
+  static double next_step(const EventValues& before, const EventValues& after, double h, double h_max) {
+    double next = std::min(2 * h, h_max);
+    for (std::size_t k = 0; k < kEventFunctions; ++k) {
+      if (!(after[k] > 1e-8) || !std::isfinite(after[k]) || !std::isfinite(before[k]) || !(after[k] < before[k]))
+        continue;
+      next = std::min(next, 1.1 * h * after[k] / (before[k] - after[k]));
+    }
+    return next;
+  }
+
+  // No growth past h while an open site's gap is within kGapMotions times
+  // the change it would make over the doubled step at the last step's rate:
+  // a contact that may close within the next step (whatever the sign of its
+  // last change, which the linear prediction of next_step uses) is reached
+  // by steps from close starts.
+  static constexpr double kGapMotions = 4;
+  double gap_cap(const Solution& now, double h) const {
+    for (std::size_t i = 0; i < kSites; ++i) {
+      if (now.active.contains(kAllSites[i]) || now.kinds[i] == ChamferKind::Open ||
+          prev_.kinds[i] == ChamferKind::Open)
+        continue;
+      const double gap = m_.site(now.q, i, now.kinds[i]).gap, before = m_.site(prev_.q, i, now.kinds[i]).gap;
+      if (gap < kGapMotions * 2 * std::abs(gap - before)) return h;
+    }
+    return std::numeric_limits<double>::infinity();
+  }
+
+  // A grid or internal step by `stage`, or (`trial`) a step of the event
+  // search: trials follow the old branch by continuation even with
+  // always_stage1 (a minimiser started near an event may jump to the other
+  // branch before the old one ends). The active-set run's Ipopt fallback is
+  // used for a trial, or when `fallback` (the shortest retry of a step).
+  StepResult solve(double nominal, const Solution& from, StageOne& stage, bool trial = false,
+                   bool fallback = false) {
+    InsertionOptions opt = opt_;
+    if (trial) opt.always_stage1 = false;
+    const double z_s = support_depth(nominal);
+    StepResult sr;
+    if (&stage != &stage1_) {
+      // The search's stage failing is no answer: the run's solver then.
+      opt.solver = StepSolver::ActiveSet;
+      try {
+        sr = solve_step(m_, z_s, from, stage, opt, out_.stats);
+      } catch (const SolverError&) {
+        opt.solver = opt_.solver;
+        sr = solve_step(m_, z_s, from, stage1_, opt, out_.stats);
+      }
+    } else {
+      try {
+        int budget = kCloserStarts;
+        sr = trial ? solve_closer(z_s, from, stage, opt, budget) : solve_step(m_, z_s, from, stage, opt, out_.stats);
+      } catch (const SolverError&) {
+        // The active-set stage failing: Ipopt, when the run allows it
+        // (InsertionOptions::ipopt_fallback).
+        if (!fallback_ || !(trial || fallback)) throw;
+        opt.solver = StepSolver::Ipopt;
+        sr = solve_step(m_, z_s, from, *fallback_, opt, out_.stats);
+      }
+      // A stuck step claims that no sliding equilibrium exists, so one that
+      // the active-set search finds and the checks pass refutes it: at a
+      // contact's hand-over (a corner at a chamfer's lower edge, where the
+      // wall and the mouth edge nearly coincide) Ipopt's multipliers name
+      // three sites and the subsets from its guess miss the sliding pair
+      // (the cross-check, benchmarks/results/insertion.md).
+      if (!sr.sliding && &trial_stage_ != &stage1_) {
+        opt.solver = StepSolver::ActiveSet;
+        try {
+          StepResult other = solve_step(m_, z_s, from, trial_stage_, opt, out_.stats);
+          if (other.sliding) sr = std::move(other);
+        } catch (const SolverError&) {
+          // no second answer: the run's stands
+        }
+      }
+    }
+    stage1_since_ = stage1_since_ || sr.stage1;
+    ipopt_since_ = ipopt_since_ || sr.ipopt;
+    if (trial) ++out_.stats.event_solves;
+    return sr;
+  }
+
+  // A trial whose stage 1 fails from `from`: from a closer start, the step
+  // halved (the midpoint solved from `from`, then the trial from the
+  // midpoint's pose), down to range / kRetryStepFraction and at most
+  // kCloserStarts solves in all (`budget`).
+  static constexpr int kCloserStarts = 64;
+  StepResult solve_closer(double z_s, const Solution& from, StageOne& stage, const InsertionOptions& opt,
+                          int& budget) {
+    try {
+      --budget;
+      return solve_step(m_, z_s, from, stage, opt, out_.stats);
+    } catch (const SolverError&) {
+      const double z_from = m_.support_point(from.q).y(), range = std::max(m_.p.depth_max - start_, 0.0);
+      if (budget <= 0 || !(std::abs(z_s - z_from) > range / kRetryStepFraction)) throw;
+      const StepResult mid = solve_closer(0.5 * (z_from + z_s), from, stage, opt, budget);
+      return solve_closer(z_s, mid.sol, stage, opt, budget);
+    }
+  }
+
+  double support_depth(double nominal) const { return nominal - m_.p.compliance.lc * std::cos(m_.p.error.theta0); }
+
+  // The last pose's branch (its active set and the sites' branches held)
+  // followed to `nominal` from `from`; false when Newton does not get there.
+  bool on_old_branch(double nominal, const Solution& from, Solution& out) {
+    ++out_.stats.event_solves;
+    return solve_on_branch(m_, prev_.active, prev_.kinds, support_depth(nominal), from, out,
+                           out_.stats.newton_solves);
+  }
+
+  // The event located by its event function (see the class comment) between
+  // the last pose and `hi`: the Illinois iteration on the live function
+  // (positive at the last pose) whose root the bracket's ends put first,
+  // switching to another when a trial shows that one crossing first; the far
+  // side is the full step from the last trial before the root. Nullopt when
+  // the old branch cannot be followed (Newton fails), no live function
+  // crosses before hi, or the far side keeps the old signature: bisection then.
+  std::optional<Located> root_on_branch(double hi, double tol, StageOne& stage) {
+    const EventValues v0 = event_values(m_, prev_);
+    const auto live = [&](std::size_t k) { return v0[k] > 0; };
+    double a = prev_nominal_, b = hi;
+    Solution sa = prev_, sb;
+    if (!on_old_branch(b, sa, sb)) return std::nullopt;
+    EventValues va = v0, vb = event_values(m_, sb);
+    const auto past = [&](const EventValues& v) {
+      for (std::size_t k = 0; k < kEventFunctions; ++k)
+        if (live(k) && !(v[k] > 0)) return true;
+      return false;
+    };
+    // The crossing function whose linear interpolation puts its root first.
+    const auto first_to_cross = [&]() {
+      std::size_t best = kEventFunctions;
+      double at = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < kEventFunctions; ++k) {
+        if (!live(k) || vb[k] > 0) continue;
+        const double t = std::isfinite(va[k]) ? va[k] / (va[k] - vb[k]) : 0.5;
+        if (t < at) at = t, best = k;
+      }
+      return best;
+    };
+    if (!past(vb)) return std::nullopt;
+    std::size_t k = first_to_cross();
+    int side = 0;  // which end moved last: +1 a, −1 b
+    double scale_a = 1, scale_b = 1, width = b - a;
+    for (int it = 0; b - a > tol; ++it) {
+      if (it == 200) return std::nullopt;
+      const double fa = va[k] * scale_a, fb = vb[k] * scale_b, mid = 0.5 * (a + b);
+      double x = std::isfinite(fa) && fa > fb ? (a * fb - b * fa) / (fb - fa) : mid;
+      // Every fourth trial that has not halved the bracket since the last
+      // such check bisects (the guard against slow one-sided convergence).
+      if (it % 4 == 3) {
+        if (b - a > 0.5 * width) x = mid;
+        width = b - a;
+      }
+      const double edge = 0.45 * tol;
+      if (!(x > a + edge)) x = std::min(a + edge, mid);
+      if (!(x < b - edge)) x = std::max(b - edge, mid);
+      Solution sx;
+      if (!on_old_branch(x, x - a <= b - x ? sa : sb, sx)) return std::nullopt;
+      const EventValues vx = event_values(m_, sx);
+      if (!past(vx)) {
+        a = x, sa = std::move(sx), va = vx;
+        if (side == 1) scale_b *= 0.5;
+        side = 1, scale_a = 1;
+      } else {
+        b = x, sb = std::move(sx), vb = vx;
+        if (side == -1) scale_a *= 0.5;
+        side = -1, scale_b = 1;
+        if (const std::size_t k2 = first_to_cross(); k2 != k) k = k2, side = 0, scale_a = scale_b = 1;
+      }
+    }
+    Located e;
+    e.lo = a;
+    if (a > prev_nominal_) {
+      StepResult lo;
+      lo.sliding = true;
+      lo.sol = sa;
+      lo.sol.kinds = m_.kinds_at(sa.q);  // the active sites' are the held ones there (not past)
+      e.lo_res = std::move(lo);
+    }
+    // The far side: the full step just past the root. The checks accept a
+    // gap down to Model::gap_floor, so a closing contact is seen where its
+    // gap is 1.5 times that, by the bracket's slope; failing that a little
+    // further on: steps of tol, doubling, up to hi.
+    if (k < kSites && !prev_.active.contains(kAllSites[k]) && b > a) {
+      const double slope = (va[k] - vb[k]) / (b - a), need = 1.5 * -m_.gap_floor / m_.length_scale + vb[k];
+      if (slope > 0 && need > 0 && b + need / slope <= hi) b += need / slope;
+    }
+    StepResult far = solve(b, sa, stage, true);
+    e.sig = signature_of(m_, far);
+    for (double d = tol; e.sig == prev_signature_ && b + d <= hi; d *= 2) {
+      far = solve(b + d, sa, stage, true);
+      e.sig = signature_of(m_, far);
+      if (e.sig != prev_signature_) b += d;
+    }
+    if (e.sig == prev_signature_) return std::nullopt;
+    e.hi = b;
+    e.hi_res = std::move(far);
+    pass_stuck_point(e, hi, stage);
+    return e;
+  }
+
+  // Bisection between the last pose (prev_nominal_) and `hi`, where the
+  // signature is `sig`, by `stage`; each trial is solved from the nearest
+  // pose before it that keeps the old signature (following the old branch as
+  // far as it goes, whatever the grid).
+  Located bisect(double hi, StepResult hi_res, Signature sig, double tol, StageOne& stage) {
+    Located e;
+    const double end = hi;
+    double lo = prev_nominal_;
+    std::optional<StepResult> lo_res;
+    const auto from = [&]() -> const Solution& { return lo_res ? lo_res->sol : prev_; };
+    while (hi - lo > tol) {
+      const double mid = 0.5 * (lo + hi);
+      if (mid <= lo || mid >= hi) break;
+      StepResult r = solve(mid, from(), stage, true);
+      const Signature g = signature_of(m_, r);
+      if (g == prev_signature_) {
+        lo = mid;
+        lo_res = std::move(r);
+      } else {
+        hi = mid;
+        hi_res = std::move(r);
+        sig = g;
+      }
+    }
+    if (lo_res) {
+      StepResult again = solve(hi, from(), stage, true);
+      if (signature_of(m_, again) == prev_signature_) {
+        e.none = true;
+        e.hi = hi;
+        e.hi_res = std::move(again);
+        e.lo_res = std::move(lo_res);
+        return e;
+      }
+      hi_res = std::move(again);
+      sig = signature_of(m_, hi_res);
+    }
+    e.lo = lo;
+    e.hi = hi;
+    e.lo_res = std::move(lo_res);
+    e.hi_res = std::move(hi_res);
+    e.sig = sig;
+    pass_stuck_point(e, end, stage);
+    return e;
+  }
+
+  // A stuck point that the old branch meets only where a contact closes or
+  // opens (its gap and its normal force both 0 to round-off, where the
+  // checks refuse both sets) is not a jam: the pegs slide on just past it.
+  // The first depth past it that slides, found 1e-9 to 1e-5 of the range on
+  // (not beyond `end`) and then narrowed by bisection to the events'
+  // tolerance, stands for the far side: where the checks first pass is a
+  // depth, not the first of a fixed ladder of probes (two runs whose stage 2
+  // had been warmed differently found the ladder's first sliding rung one
+  // rung apart: the cross-check, benchmarks/results/insertion.md).
+  void pass_stuck_point(Located& e, double end, StageOne& stage) {
+    const double range = std::max(m_.p.depth_max - start_, 0.0);
+    const Solution& from = e.lo_res ? e.lo_res->sol : prev_;
+    double stuck = e.hi;
+    for (double f = 1e-9; !e.sig.sliding && f <= 1.001e-5 && e.hi + f * range <= end; f *= 10) {
+      StepResult past = solve(e.hi + f * range, from, stage, true);
+      if (!past.sliding) {
+        stuck = e.hi + f * range;
+        continue;
+      }
+      double slides = e.hi + f * range;
+      const double tol = kEventTolerance * std::max(1.0, range);
+      while (slides - stuck > tol) {
+        const double mid = 0.5 * (stuck + slides);
+        StepResult r = solve(mid, from, stage, true);
+        if (!r.sliding) {
+          stuck = mid;
+          continue;
+        }
+        slides = mid;
+        past = std::move(r);
+      }
+      e.hi = slides;
+      e.hi_res = std::move(past);
+      e.sig = signature_of(m_, e.hi_res);
+    }
+  }
+
+  // The event between the last pose and `hi` (signature sig there), by
+  // `stage`: by its event function, else by bisection.
+  Located find_event(double hi, const StepResult& hi_res, Signature sig, double tol, StageOne& stage) {
+    if (std::optional<Located> e = root_on_branch(hi, tol, stage)) return std::move(*e);
+    return bisect(hi, hi_res, sig, tol, stage);
+  }
+
+  // The same step by both solvers: the signature, and the pose to 1e-9 of
+  // the model's length scale.
+  bool same_step(const StepResult& a, const StepResult& b) const {
+    return signature_of(m_, a) == signature_of(m_, b) &&
+           (a.sol.q - b.sol.q).cwiseAbs().maxCoeff() <= 1e-9 * (m_.length_scale + m_.p.compliance.lc);
+  }
+
+  // Locates the event and records both sides, then moves on from the far
+  // one. When the old branch, followed, reaches `hi` after all, there was no
+  // event (the jump came from the sub-step's length): the run goes on from
+  // there (recorded when `hi` is the grid's target).
+  bool locate(double hi, const StepResult& hi_res, Signature sig, double tol, bool hi_is_target) {
+    Located e = find_event(hi, hi_res, sig, tol, trial_stage_);
+    if (&trial_stage_ != &stage1_ && (!e.none || hi_is_target) && e.hi_res.stage1) {
+      // The cross-check: the run's own solver at the far side when the
+      // search's stage 1 gave it (the old branch's side is continued
+      // without stage 1).
+      const Solution& before = e.lo_res ? e.lo_res->sol : prev_;
+      StepResult own = solve(e.hi, before, stage1_, true);
+      if (same_step(own, e.hi_res))
+        e.hi_res = std::move(own);
+      else
+        e = find_event(hi, hi_res, sig, tol, stage1_);
+    }
+    const Solution& before = e.lo_res ? e.lo_res->sol : prev_;
+    if (!e.none && !e.sig.sliding) {
+      e.hi_res = stuck_at_onset(m_, before);
+      e.hi = e.lo_res ? e.lo : prev_nominal_;
+    }
+    if (e.none) {
+      if (hi_is_target && !append(e.hi_res, e.hi, before, true, "")) return false;
+      moved_to(e.hi_res, e.hi, hi_is_target);
+      return true;
+    }
+    const std::string what = event_name(prev_signature_, e.sig);
+    // The side before: the last trial on the old branch, or the pose the
+    // search started from when no trial fell before the event.
+    if (e.lo_res && !append(*e.lo_res, e.lo, prev_, true, "before: " + what)) return false;
+    if (!e.lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, true, "before: " + what))
+      return false;
+    if (!append(e.hi_res, e.hi, before, true, what)) return false;
+    moved_to(e.hi_res, e.hi, true);
+    prev_signature_ = e.sig;
+    return true;
+  }
+
+  // Records a step; false (after the verdict) when it is stuck.
+  bool append(const StepResult& sr, double nominal, const Solution& before, bool moved, std::string event) {
+    const InsertionProblem& p = m_.p;
+    InsertionStep st = record_step(m_, sr, before, moved, out_.stats);
+    st.support_depth = nominal;
+    st.stage1 = stage1_since_;  // here or at the unrecorded poses since the last record
+    st.ipopt = ipopt_since_;
+    stage1_since_ = ipopt_since_ = false;
+    st.event = std::move(event);
+    if (sr.sliding)
+      st.ratios = force_ratios(st);
+    else if (!out_.steps.empty() && out_.steps.back().state.mode == st.state.mode)
+      st.ratios = out_.steps.back().ratios;
+    // Stuck: the point's limit as the push grows, (0, Lc·sin θ / r) (the
+    // axial reaction at S has the moment arm Lc·sin θ about O).
+    if (!sr.sliding)
+      st.diagram_point = Eigen::Vector2d(0.0, p.compliance.lc * std::sin(st.pose.theta) / p.parts.r());
+    else if (st.wrench[1] > 0)
+      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.parts.r() * st.wrench[1]));
+    if (st.diagram_point)
+      if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
+    if (sr.sliding) out_.peak_fz = std::max(out_.peak_fz, st.wrench[1]);
+    out_.steps.push_back(std::move(st));
+    if (sr.sliding) return true;
+    judge_stuck(p, out_);
+    return false;
+  }
+
+  void moved_to(const StepResult& sr, double nominal, bool recorded) {
+    prev_res_ = sr;
+    prev_ = sr.sol;
+    prev_nominal_ = nominal;
+    prev_recorded_ = recorded;
+  }
+
+  const Model& m_;
+  StageOne& stage1_;
+  StageOne& trial_stage_;  // the event search's stage 1 (the active-set one)
+  StageOne* fallback_;     // Ipopt, for the steps the active-set run's stage 1 fails (or none)
+  const InsertionOptions& opt_;
+  InsertionResult& out_;
+  double start_ = 0, prev_nominal_ = 0;
+  double h_ = 0;  // the next internal step's length
+  StepResult prev_res_;  // the last pose solved (prev_ its solution), recorded or not
+  Solution prev_;
+  bool prev_recorded_ = false;
+  bool stage1_since_ = false, ipopt_since_ = false;
+  Signature prev_signature_;
+};
+
 // Consecutive steps with the same label, as depth intervals.
 std::vector<Phase> phases_of(const std::vector<InsertionStep>& steps) {
   std::vector<Phase> phases;
@@ -330,7 +931,7 @@ ForceRatios force_ratios(const InsertionStep& s) {
   ForceRatios kq;
   if (!s.state.mode) return kq;
   const std::vector<Contact> contacts =
-      mode_contacts(*s.state.mode, s.pose.theta >= 0 ? Tilt::Plus : Tilt::Minus);
+      mode_contacts(*s.state.mode, s.state.tilt);
   const auto normal_at = [&s](Site site) {
     for (const SiteForce& f : s.forces)
       if (f.site == site) return f.normal;
@@ -395,11 +996,23 @@ void validate(const InsertionProblem& p) {
   // untilted are [lo, hi] (states.hpp: fit at θ = 0, independent of depth).
   const FitInterval f = fit(p.parts, p.holes, 1.0, 0.0);
   const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
-  const double clearance = x_land >= 0 ? f.hi : -f.lo;
-  if (std::abs(x_land) > clearance + p.chamfer.width)
-    throw InputError(fmt::format("does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (",
-                                 std::abs(x_land), p.chamfer.width, clearance),
+  // The chamfer catches a landing up to its width outside [lo, hi]; a
+  // zero-width fit lands exactly on its one offset, so within the round-off of
+  // the numbers that place it (parts.hpp round_off, and Lc's) it enters. With
+  // unequal clearances near a zero-width fit, [lo, hi] can lie to one side of
+  // 0: then the message names the interval.
+  const double slack = round_off(p.parts, p.holes) + 16 * std::numeric_limits<double>::epsilon() * p.compliance.lc;
+  const double w = p.chamfer.width;
+  if (x_land > f.hi + w + slack || x_land < f.lo - w - slack) {
+    if (f.lo <= 0 && f.hi >= 0)
+      throw InputError(fmt::format("does not enter: lateral error {:.6g} > chamfer {:.6g} + clearance {:.6g} (",
+                                   std::abs(x_land), w, x_land >= 0 ? f.hi : -f.lo),
+                       Field{"error.eps0"}, ")");
+    throw InputError(fmt::format("does not enter: the tips land at x = {:.6g}, outside the fit [{:.6g}, {:.6g}] "
+                                 "widened by the chamfer {:.6g} (",
+                                 x_land, f.lo, f.hi, w),
                      Field{"error.eps0"}, ")");
+  }
   if (p.chamfer.width == 0) {
     const double start = sharp_edge_depth(p);
     if (!(p.depth_max > start))
@@ -423,36 +1036,21 @@ InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   const double start = p.chamfer.width > 0
                            ? 0.0
                            : sharp_edge_depth(p) * (1 + 1e-9) + 1e-9 * m.length_scale;
-  const double lc = p.compliance.lc, th0 = p.error.theta0;
-  Solution prev;
-  prev.q = m.rest(start - lc * std::cos(th0));
-  prev.kinds = m.kinds_at(prev.q);
-  for (int k = 0; k <= p.steps; ++k) {
-    poll_cancel();
-    const double nominal = start + (p.depth_max - start) * k / p.steps;
-    const StepResult sr = solve_step(m, nominal - lc * std::cos(th0), prev, *stage1, opt, out.stats);
-    InsertionStep st = record_step(m, sr, prev, k > 0, out.stats);
-    st.support_depth = nominal;
-    if (sr.sliding)
-      st.ratios = force_ratios(st);
-    else if (!out.steps.empty() && out.steps.back().state.mode == st.state.mode)
-      st.ratios = out.steps.back().ratios;
-    // Stuck: the point's limit as the push grows, (0, Lc·sin θ / r) (the
-    // axial reaction at S has the moment arm Lc·sin θ about O).
-    if (!sr.sliding)
-      st.diagram_point = Eigen::Vector2d(0.0, lc * std::sin(st.pose.theta) / p.parts.r());
-    else if (st.wrench[1] > 0)
-      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.parts.r() * st.wrench[1]));
-    if (st.diagram_point)
-      if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
-    if (sr.sliding) out.peak_fz = std::max(out.peak_fz, st.wrench[1]);
-    out.steps.push_back(st);
-    if (!sr.sliding) {
-      judge_stuck(p, out);
-      break;
+  Solution rest;
+  rest.q = m.rest(start - p.compliance.lc * std::cos(p.error.theta0));
+  rest.kinds = m.kinds_at(rest.q);
+  // The event search's stage 1: the active-set solver (checked against the
+  // run's at each event, Continuation).
+  std::unique_ptr<StageOne> trial_stage;
+  if (opt.solver == StepSolver::Ipopt) trial_stage = make_active_set_stage(m, out.stats);
+  // The active-set run's fallback (its application is built at its first solve).
+  std::unique_ptr<StageOne> fallback;
+  if (opt.solver == StepSolver::ActiveSet && opt.ipopt_fallback)
+    fallback = make_ipopt_stage(m, opt.ipopt_max_iterations, out.stats);
+  Continuation run{m, *stage1, trial_stage ? *trial_stage : *stage1, fallback.get(), opt, out};
+  if (run.begin(start, rest))
+    for (int k = 1; k <= p.steps && run.advance(start + (p.depth_max - start) * k / p.steps); ++k) {
     }
-    prev = sr.sol;
-  }
   out.depth = out.steps.back().pose.l;
   out.phases = phases_of(out.steps);
   return out;

@@ -67,6 +67,20 @@
 //     largest F_z on the way. Its diagram point is where the point goes as
 //     the robot pushes harder: (0, Lc·sin θ / r).
 //
+//   • Events located: the steps of the grid are reached through internal
+//     steps of an adaptive length (not recorded): doubling up to 1/8 of the
+//     depth range while nothing changes, cut to just past the depth where an
+//     event function (an open site's gap, a touching site's normal force and
+//     its distance to its branch's end, the axial reaction), extrapolated
+//     linearly, reaches zero. Where two solved depths differ in the touching
+//     sites, in which of them are on a chamfer face or in sliding/stuck, the
+//     change is located to 2.5e-11·max(1, range) in support depth by the
+//     Illinois method on the first event function to cross (the old active
+//     set followed past it by Newton; bisection on the change where none
+//     crosses), and the steps on both sides are recorded with
+//     InsertionStep::event. So the peak force (on a chamfer face it sits at
+//     the corner's passing the lower edge) and every phase boundary are the
+//     same for any number of steps.
 // Validity: rigid parts, planar, quasi-static, Coulomb friction with the
 // sliding sense fixed (insertion): InsertionStep::slip reports the actual slip
 // of each contact so that a reversed slip (which the model does not cover) is
@@ -125,12 +139,11 @@ struct InsertionProblem {
 // spells: "depth_max", and "error.eps0" ending the "does not enter" message.
 void validate(const InsertionProblem& p);
 
-// Stage 1's solver: Ipopt (StepNLP), or the dense active-set SQP of
-// insertion_step.hpp (no Ipopt in the run: thread-safe, no heap allocation a
-// step, exact KKT). Ipopt stays the default: on the cross-check
-// (tests/insertion/test_step_solver.cpp) the final stuck step of some jams
-// differs (its pose is no equilibrium and carries Ipopt's 1e-8 tolerance),
-// see benchmarks/results/insertion.md.
+// Stage 1's solver: the dense active-set SQP of insertion_step.hpp (the
+// default: no Ipopt in the run, thread-safe, no heap allocation a step, exact
+// KKT), or Ipopt (StepNLP). The cross-check against Ipopt
+// (tests/insertion/test_step_solver.cpp) and its differences are in
+// benchmarks/results/insertion.md.
 enum class StepSolver { ActiveSet, Ipopt };
 std::string_view step_solver_name(StepSolver s);  // "active-set", "ipopt"
 // Throws InputError naming `field` for any other name.
@@ -141,7 +154,12 @@ struct InsertionOptions {
   // Ipopt's iteration limit (max_iter) of each stage-1 solve, ≥ 0. A solve
   // that stops on it is a failure: insert() throws SolverError naming the depth.
   int ipopt_max_iterations = 500;
-  StepSolver solver = StepSolver::Ipopt;
+  StepSolver solver = StepSolver::ActiveSet;
+  // With the active-set solver: a step whose stage 1 it cannot solve is
+  // solved by Ipopt (counted in InsertionStats::ipopt_solves; on the
+  // cross-check the active-set solver alone fails on some inputs where Ipopt
+  // succeeds, benchmarks/results/insertion.md). False: no Ipopt in the run.
+  bool ipopt_fallback = true;
 };
 
 // One touching site's forces on the pegs.
@@ -178,8 +196,19 @@ struct InsertionStep {
   std::optional<double> balance_residual;            // relative (see file comment); sliding steps only
   double min_gap = 0;                                // smallest gap of all sites
   bool sliding = true;                               // false on the final jam/wedge step
+  // The second-order condition of the step's minimum (insertion_step.hpp's
+  // reduced_hessian_min, friction frozen at the step before): true when the
+  // reduced Hessian is positive, the equilibrium a strict local minimum;
+  // empty on the final jam/wedge step.
+  std::optional<bool> stable;
   std::string reason;                                // the final jam/wedge step: why, in words
-  bool stage1 = false;                               // stage 1 ran at this step
+  // A located event (insertion.hpp): "contact closes: SITES", "contact opens:
+  // SITES", "chamfer face -> wall: SITES", "wall -> chamfer face: SITES"
+  // (joined by "; "), or the onset of no sliding equilibrium, on the first
+  // step after it; the last step before it has "before: " and the same text.
+  // Empty on the grid's steps.
+  std::string event;
+  bool stage1 = false;  // stage 1 ran at this step or the unrecorded poses since the last record
   bool ipopt = false;                                // ... and it was Ipopt
 };
 
@@ -204,6 +233,8 @@ struct InsertionStats {
   int halved_steps = 0;        // step halvings of that continuation (intermediate poses
                                // solved, not recorded) that avoided stage 1
   int reversed_slips = 0;      // contact-steps whose slip was against the assumed sense
+  int event_solves = 0;        // steps solved to locate events (bisection)
+  int unstable_steps = 0;      // recorded sliding steps that fail the second-order condition (stable false)
 };
 
 struct InsertionResult {

@@ -101,7 +101,12 @@ struct StepTolerances {
 
 struct StepAnswer {
   bool ok = false;  // converged and the KKT conditions hold
-  const char* failure = "";  // otherwise why: "no QP step", "no descent", "iteration limit"
+  const char* failure = "";  // otherwise why: "no QP step", "no descent", "iteration limit", "locked"
+  // Not ok, but no pose exists near the start: three or more contacts leave
+  // none between them (the pegs cannot reach this depth). The answer is the
+  // vertex of two of them that meets the KKT conditions but for the others'
+  // gaps, short by at most 1e-4·L (insertion_step.cpp).
+  bool locked = false;
   Eigen::Vector2d deflection = Eigen::Vector2d::Zero();  // (δx, δθ)
   std::uint32_t active = 0;                              // bit k: contact k carries N_k ≥ 0
   std::array<double, kMaxStepSites> normal{};            // N_k (0 off the active set)
@@ -127,5 +132,18 @@ GapDerivatives gap_derivatives(const StepProblem& p, const StepContact& c, const
 StepContact step_contact(const Pose& pose, const SiteState& st, ChamferKind kind, double lc, int site);
 
 StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, const StepTolerances& tol = {});
+
+// The second-order condition at a KKT point (deflection d, normal forces N in
+// contact order): the least eigenvalue of the Hessian of the Lagrangian
+// U − Σ N_i·gap_i reduced to the tangent space of the contacts that carry a
+// load (N_i > tol.normal·F: the null space of their gap gradients), in the
+// scaled deflections (elastic Hessian = I, so the value is relative to the
+// springs). +∞ where two independent loaded contacts leave no tangent
+// direction (a vertex: a strict minimum whenever the multipliers are
+// positive). The point is a strict local minimum (a stable equilibrium of the
+// frozen-friction problem) when it is positive; 0 to round-off is the
+// boundary (a fold of the branch).
+double reduced_hessian_min(const StepProblem& p, const Eigen::Vector2d& d,
+                           const std::array<double, kMaxStepSites>& normal, const StepTolerances& tol = {});
 
 }  // namespace dualpeg
