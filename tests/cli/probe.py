@@ -664,6 +664,16 @@ def cases_insertion(d):
     jam = ["insert", "--D", "10.05", "--chamfer", "0.5", "--compliance", "10,1e4,4000", "--error", "-20,0.005",
            "--depth-max", "15", "--steps", "300", "--json", "-"]
     c.append(Case(jam, 0, check=jam_check, label="insert: a jam's last step has fz null"))
+    # A zero-width fit of unequal clearances lies right of 0 (at x = 0.002): a landing beside it does
+    # not enter (refused naming the flag, no output); typed in decimals a zero-width fit that misses by
+    # round-off (40.02 - 40 against 0.001 + 0.019) fits.
+    beside = ["insert", "--mu", "0.2", "--r1", "5", "--r2", "4", "--sp", "30", "--sh", "30.02", "--R1", "5.012",
+              "--R2", "4.008", "--compliance", "20,1e5,0", "--error", "0.001,0.002", "--depth-max", "10",
+              "--json", d + "/z.json"]
+    c.append(Case(beside, 2, out=d + "/z.json", label="insert: a landing beside a one-offset fit"))
+    c.append(Case(["insert", "--mu", "0.2", "--r1", "5", "--r2", "5", "--sp", "40", "--sh", "40.02", "--R1",
+                   "5.001", "--R2", "5.019", "--compliance", "20,1e5,0", "--error=-0.009,-0.002", "--depth-max",
+                   "5", "--steps", "10", "--json", "-"], 0, label="insert: a zero-width fit missed by round-off"))
     return c
 
 
