@@ -69,6 +69,22 @@ InsertionProblem random_problem(Draw& d, int steps) {
   return p;
 }
 
+// An input of the cross-check's report, as listed there (the chamfer angle in
+// degrees), run at `steps` steps.
+InsertionProblem listed_problem(int steps, double mu, double r1, double r2, double sp, double sh, double R1,
+                                double R2, double w, double angle_deg, Compliance k, SupportError e, double depth) {
+  InsertionProblem p;
+  p.parts = {r1, r2, sp, sh};
+  p.friction = {mu};
+  p.holes = {R1, R2};
+  p.chamfer = {w, angle_deg * std::numbers::pi / 180};
+  p.compliance = k;
+  p.error = e;
+  p.depth_max = depth;
+  p.steps = steps;
+  return p;
+}
+
 // The run as `dualpeg insert` arguments.
 std::string describe(const InsertionProblem& p) {
   std::ostringstream s;
@@ -458,25 +474,12 @@ TEST_CASE("the active-set step solver and Ipopt agree at every step on 40 random
 // rest). Both solvers must now give the same run.
 TEST_CASE("step solver: a start deep in the holes and a diagonally caught peg are solved as Ipopt solves them",
           "[insertion][step]") {
-  const auto problem = [](double mu, double r1, double r2, double sp, double sh, double R1, double R2, double w,
-                          double angle_deg, Compliance k, SupportError e, double depth) {
-    InsertionProblem p;
-    p.parts = {r1, r2, sp, sh};
-    p.friction = {mu};
-    p.holes = {R1, R2};
-    p.chamfer = {w, angle_deg * std::numbers::pi / 180};
-    p.compliance = k;
-    p.error = e;
-    p.depth_max = depth;
-    p.steps = 20;
-    return p;
-  };
   const InsertionProblem cases[] = {
-      problem(0.25757780945465164, 4.3425443931377243, 5.5936915171133572, 26.720095183017563, 26.717450631580927,
+      listed_problem(20, 0.25757780945465164, 4.3425443931377243, 5.5936915171133572, 26.720095183017563, 26.717450631580927,
               4.3683799941226509, 5.6019281311617108, 0.38656392012665042, 31.246613157045768,
               {3430.6933584615485, 3196.7198802381622, 0}, {0.17101165737155261, 0.0025106557449787134},
               2.1900502573581844),
-      problem(0.15854484079092351, 5.332844999085161, 4.5473173082259599, 38.771908698060081, 38.754795184466751,
+      listed_problem(20, 0.15854484079092351, 5.332844999085161, 4.5473173082259599, 38.771908698060081, 38.754795184466751,
               5.3390633385301856, 4.589623170273561, 0.64209903528912238, 55.389576997487126,
               {1012.7327297777622, 255070.00102715005, 0}, {-0.26279180576566258, -0.00054263455721492476},
               3.6592404930060405)};
@@ -506,25 +509,12 @@ TEST_CASE("step solver: a start deep in the holes and a diagonally caught peg ar
 // same constraint. The expected runs are Ipopt's (a different algorithm).
 TEST_CASE("step solver: a wedge's onset on three contacts and a corner at a chamfer's edge, without Ipopt",
           "[insertion][step]") {
-  const auto problem = [](double mu, double r1, double r2, double sp, double sh, double R1, double R2, double w,
-                          double angle_deg, Compliance k, SupportError e, double depth) {
-    InsertionProblem p;
-    p.parts = {r1, r2, sp, sh};
-    p.friction = {mu};
-    p.holes = {R1, R2};
-    p.chamfer = {w, angle_deg * std::numbers::pi / 180};
-    p.compliance = k;
-    p.error = e;
-    p.depth_max = depth;
-    p.steps = 4;
-    return p;
-  };
   const InsertionProblem cases[] = {
-      problem(0.36606002164751628, 4.7683386397388485, 5.0402329739246401, 21.999167477913751, 21.941016168407334,
+      listed_problem(4, 0.36606002164751628, 4.7683386397388485, 5.0402329739246401, 21.999167477913751, 21.941016168407334,
               4.8116497963450664, 5.0662205317540723, 0.41239519718086792, 55.572270292573492,
               {1994.2602003229131, 479538.97842056019, 0}, {-0.21666475042758518, -0.0007394217534267808},
               6.146043824209551),
-      problem(0.13087868695992375, 4.8681002750159417, 4.421748488139233, 26.437555320588377, 26.409116084385897,
+      listed_problem(4, 0.13087868695992375, 4.8681002750159417, 4.421748488139233, 26.437555320588377, 26.409116084385897,
               4.8892808869162527, 4.4462032922742862, 0.67112910952433946, 37.633280373614824,
               {553.68333386084839, 322.67556322603372, 2523.1976130547073}, {-5.3021580941363231, 0.0020205317356410484},
               8.8699939097176195)};
