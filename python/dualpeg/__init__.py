@@ -385,7 +385,7 @@ def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, er
     >>> run = dualpeg.insert(D=10.05, chamfer=0.5, compliance=(10, 1e4, 50),
     ...                      error=(0.3, 0.002), depth_max=12, steps=240)
     >>> run["summary"]["outcome"], round(run["summary"]["peak_fz"], 3)
-    ('inserted', 2.572)
+    ('inserted', 2.727)
     """
     return _json.loads(_dualpeg._insert_json(
         geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
@@ -464,7 +464,7 @@ def design(geometry=None, *, error_box, mu_range, bounds, depth_max, D=None, R1=
     ...                    bounds={"kx": (1, 100), "ktheta": (1e3, 1e3), "lc": (0, 0)},
     ...                    global_evaluations=8, local_evaluations=4)
     >>> r["feasible"], r["chosen_by"], r["compliance"]["kx"], round(r["peak_fz"], 4)
-    (True, 'nlopt', 1.0, 0.137)
+    (True, 'nlopt', 1.0, 0.4278)
     """
     if isinstance(error_box, (str, bytes)) or not hasattr(error_box, "__len__") or len(error_box) != 2:
         raise ValueError(f"error_box must be two (lo, hi) pairs (got {error_box!r})")

@@ -22,8 +22,13 @@ def test_insert_equals_cli_json(compliance, error):
     p = dualpeg.insert(D=10.05, chamfer=0.5, compliance=compliance, error=error, depth_max=12,
                        steps=40)
     assert p == j
-    # A run that gets in has every step; a jam or wedge ends it early.
-    assert len(p["steps"]) == 41 if p["summary"]["outcome"] == "inserted" else 2 <= len(p["steps"]) < 41
+    # A run that gets in has every grid step (and the located events' steps, "event" set); a jam or
+    # wedge ends it early.
+    grid = [s for s in p["steps"] if s["event"] is None]
+    if p["summary"]["outcome"] == "inserted":
+        assert len(grid) == 41
+    else:
+        assert len(grid) < 41 and len(p["steps"]) >= 2
 
 
 def test_insert_outcomes_differ_across_cases():
