@@ -12,6 +12,7 @@
 
 #include "dualpeg/verify/checker.hpp"
 #include "dualpeg/verify/paper.hpp"
+#include "derivation_folder.hpp"
 
 using namespace dualpeg::verify;
 namespace fs = std::filesystem;
@@ -19,23 +20,9 @@ namespace fs = std::filesystem;
 namespace {
 const std::string kRows = std::string(DUALPEG_SOURCE_DIR) + "/derivations/rows";
 
-const StepResult& step(const CheckReport& rep, const std::string& id) {
-  const StepResult* r = rep.find(id);
-  if (!r) FAIL("no step " << id);
-  return *r;
-}
-
-// The folder copied to a temporary place with `extra` appended to one file.
+using dualpeg_test::step;
 CheckReport check_with(const std::string& file, const std::string& extra) {
-  const fs::path dir = fs::temp_directory_path() / ("dualpeg-rows-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::copy(kRows, dir);
-  std::ofstream(dir / file, std::ios::app) << extra;
-  struct Remove {
-    fs::path p;
-    ~Remove() { fs::remove_all(p); }
-  } remove{dir};
-  return check(load_derivation_folder(dir.string()).files);
+  return dualpeg_test::check_with(kRows, file, extra);
 }
 }  // namespace
 

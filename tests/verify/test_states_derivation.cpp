@@ -16,6 +16,7 @@
 #include "dualpeg/parts.hpp"
 #include "dualpeg/verify/checker.hpp"
 #include "dualpeg/verify/paper.hpp"
+#include "derivation_folder.hpp"
 
 using namespace dualpeg::verify;
 namespace fs = std::filesystem;
@@ -31,23 +32,9 @@ const CheckReport& report() {
   static const CheckReport rep = check(derivation().files);
   return rep;
 }
-const StepResult& step(const CheckReport& rep, const std::string& id) {
-  const StepResult* r = rep.find(id);
-  if (!r) FAIL("no step " << id);
-  return *r;
-}
-
-// The folder copied to a temporary place with `extra` appended to one file.
+using dualpeg_test::step;
 CheckReport check_with(const std::string& file, const std::string& extra) {
-  const fs::path dir = fs::temp_directory_path() / ("dualpeg-states-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::copy(kStates, dir);
-  std::ofstream(dir / file, std::ios::app) << extra;
-  struct Remove {
-    fs::path p;
-    ~Remove() { fs::remove_all(p); }
-  } remove{dir};
-  return check(load_derivation_folder(dir.string()).files);
+  return dualpeg_test::check_with(kStates, file, extra);
 }
 }  // namespace
 
