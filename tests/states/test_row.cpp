@@ -5,6 +5,8 @@
 // refusals name the entry.
 #include <Eigen/QR>
 #include <catch2/catch.hpp>
+
+#include "brute_tilt.hpp"
 #include <cmath>
 #include <iomanip>
 #include <numbers>
@@ -110,25 +112,9 @@ struct HandRow {
     const auto [lo, hi] = interval(l, th);
     return in_holes(l, th) && lo <= hi;
   }
-  // A scan for the first tilt (of the sign) that does not fit, denser near
-  // zero, then bisection.
+  // The brute-force largest tilt (brute_tilt.hpp).
   double largest(double l, double sign) const {
-    const double top = 1.4;
-    const int n = 20000;
-    double prev = 0;
-    for (int i = 1; i <= n; ++i) {
-      const double th = top * std::pow(static_cast<double>(i) / n, 3);
-      if (!fits(l, sign * th)) {
-        double a = prev, b = th;
-        for (int it = 0; it < 200; ++it) {
-          const double m = 0.5 * (a + b);
-          (fits(l, sign * m) ? a : b) = m;
-        }
-        return sign * a;
-      }
-      prev = th;
-    }
-    return sign * top;
+    return dualpeg_test::first_misfit_tilt([&](double th) { return fits(l, th); }, sign);
   }
   RowSiteSet touching(double x0, double l, double th, double tol) const {
     RowSiteSet set;

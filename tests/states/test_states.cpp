@@ -1,6 +1,8 @@
 // Largest tilt against an independent method, the state reached and its name,
 // the forming depth, mirror symmetry of states.
 #include <catch2/catch.hpp>
+
+#include "brute_tilt.hpp"
 #include <cmath>
 #include <iomanip>
 #include <random>
@@ -43,26 +45,9 @@ struct HandFit {
     return l - s * (g.sp / 2 + g.r2) > 0 && l + s * (g.sp / 2 + g.r1) > 0;
   }
   bool fits(double l, double th) const { return in_holes(l, th) && width(l, th) >= 0; }
-  // The first tilt (of the sign) where the pair stops fitting: a fine scan for
-  // the first failure, then bisection.
+  // The brute-force largest tilt (brute_tilt.hpp).
   double largest(double l, double sign) const {
-    const double top = 1.4;
-    const int n = 20000;
-    double prev = 0;
-    for (int i = 1; i <= n; ++i) {
-      // Denser near zero: θ_i = top·(i/n)^3.
-      const double th = top * std::pow(static_cast<double>(i) / n, 3);
-      if (!fits(l, sign * th)) {
-        double a = prev, b = th;
-        for (int it = 0; it < 200; ++it) {
-          const double m = 0.5 * (a + b);
-          (fits(l, sign * m) ? a : b) = m;
-        }
-        return sign * a;
-      }
-      prev = th;
-    }
-    return sign * top;
+    return dualpeg_test::first_misfit_tilt([&](double th) { return fits(l, th); }, sign);
   }
 };
 
