@@ -990,6 +990,14 @@ void validate(const InsertionProblem& p) {
         kInsertionTiltLimit, p.error.theta0));
   if (!std::isfinite(p.depth_max) || !(p.depth_max > 0))  // fields named as errors.hpp says
     throw InputError(Field{"depth_max"}, fmt::format(" must be a finite number > 0 (got {})", p.depth_max));
+  // The depth against the pegs' size, by the rule of the other scales
+  // (scales.hpp): a depth of 1e-300 (or a subnormal one through Python, which
+  // the command line's parser refuses) has steps no double resolves.
+  if (const double ratio = p.depth_max / p.parts.r(); !(ratio >= kScaleLo && ratio <= kScaleHi))
+    throw InputError(Field{"depth_max"},
+                     fmt::format(" = {:.3g} is out of scale with the pegs: depth/r = {:.3g} (allowed 1e-12 to "
+                                 "1e12; double precision cannot resolve the steps beyond)",
+                                 p.depth_max, ratio));
   if (p.steps <= 0 || p.steps > 1000000)
     throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", p.steps));
   // The tips' midpoint lands at x = ε0 + Lc·sin θ0; the offsets that fit

@@ -671,6 +671,9 @@ def cases_insertion(d):
               "--R2", "4.008", "--compliance", "20,1e5,0", "--error", "0.001,0.002", "--depth-max", "10",
               "--json", d + "/z.json"]
     c.append(Case(beside, 2, out=d + "/z.json", label="insert: a landing beside a one-offset fit"))
+    # A depth out of scale with the pegs (depth_max/r outside 1e-12 .. 1e12) names the flag, no file.
+    for bad in ["1e-300", "1e14"]:
+        c.append(Case(with_value(INSERT, "--depth-max", bad) + ["--json", d + "/i.json"], 2, out=d + "/i.json"))
     c.append(Case(["insert", "--mu", "0.2", "--r1", "5", "--r2", "5", "--sp", "40", "--sh", "40.02", "--R1",
                    "5.001", "--R2", "5.019", "--compliance", "20,1e5,0", "--error=-0.009,-0.002", "--depth-max",
                    "5", "--steps", "10", "--json", "-"], 0, label="insert: a zero-width fit missed by round-off"))

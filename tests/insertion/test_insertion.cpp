@@ -705,6 +705,21 @@ TEST_CASE("absurd stiffness is refused naming the field, by the scales rule of t
   CHECK(r.err.find("KTHETA/(KX*r^2)") != std::string::npos);
 }
 
+// The depth's scale (scales.hpp's rule, as the compliance's): depth_max/r
+// within 1e-12 .. 1e12. 1e-300 (accepted by the command line before) and a
+// subnormal 1e-320 (through Python) are refused naming depth_max; 5e-11 with
+// r = 5 is 1e-11, inside.
+TEST_CASE("a depth out of scale with the pegs is refused naming depth_max", "[insertion]") {
+  InsertionProblem p = dual_problem();
+  for (const double bad : {1e-300, 1e-320, 5e-12 * 0.9, 1e13 * 5}) {
+    p.depth_max = bad;
+    INFO(bad);
+    CHECK_THROWS_WITH(validate(p), Catch::Contains("depth_max = ") && Catch::Contains("is out of scale with the pegs"));
+  }
+  p.depth_max = 12;
+  CHECK_NOTHROW(validate(p));
+}
+
 TEST_CASE("insertion input is validated, naming the field", "[insertion]") {
   InsertionProblem p = dual_problem();
   p.compliance.kx = 0;

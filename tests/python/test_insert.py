@@ -54,6 +54,8 @@ def test_insert_with_given_pegs_equals_cli():
     (dict(error=(3.0, 0.0)), "does not enter: lateral error"),
     (dict(error=(0.0, 0.3)), "THETA0"),
     (dict(depth_max=-1), "depth_max must be a finite number > 0"),  # the keyword (errors.hpp: the field)
+    (dict(depth_max=1e-320), "depth_max = 1e-320 is out of scale with the pegs"),  # subnormal: the CLI's parser refuses it
+    (dict(depth_max=1e-300), "depth_max = 1e-300 is out of scale with the pegs"),
     (dict(steps=0), "steps must be a whole number between 1 and 1000000"),
     (dict(steps=2.5), "steps must be a whole number"),
     (dict(chamfer_angle=95), "chamfer_angle must be between 0 and 90 degrees"),
