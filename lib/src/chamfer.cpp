@@ -41,7 +41,11 @@ static_assert(in_enum_order(kChamferKinds));
 std::string_view chamfer_kind_name(ChamferKind k) { return name_of(kChamferKinds, k); }
 
 double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, const Pose& pose, Site s) {
-  const double hc = ch.height();
+  return branch_margin(g, h, ch, ch.height(), pose, s);
+}
+
+double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose,
+                     Site s) {
   if (s.level == Level::Tip) {
     if (ch.width == 0) return std::numeric_limits<double>::infinity();
     return to_hole_frame(pose, {side_x(g, s), 0.0}).y() - hc;
@@ -51,14 +55,23 @@ double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, const Po
 
 ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, const Pose& pose,
                          Site s) {
-  const double margin = branch_margin(g, h, ch, pose, s);
+  return natural_kind(g, h, ch, ch.height(), pose, s);
+}
+
+ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                         const Pose& pose, Site s) {
+  const double margin = branch_margin(g, h, ch, height, pose, s);
   if (s.level == Level::Tip) return margin >= 0 ? ChamferKind::Wall : ChamferKind::ChamferFace;
   return margin > 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
 }
 
 SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch,
                                const Pose& pose, Site s, ChamferKind kind) {
-  const double hc = ch.height();
+  return chamfered_site_state(g, h, ch, ch.height(), pose, s, kind);
+}
+
+SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch, double hc,
+                               const Pose& pose, Site s, ChamferKind kind) {
   switch (kind) {
     case ChamferKind::Wall:
       // A tip gap is horizontal and does not depend on the depth (parts.hpp).

@@ -12,17 +12,18 @@ Model::Model(const InsertionProblem& pr) : p(pr) {
   force_scale = pr.compliance.kx * room +
                 pr.compliance.ktheta * std::max(std::abs(pr.error.theta0), 1e-3) / pr.parts.r();
   gap_floor = -2.5e-14 * length_scale;
+  chamfer_height = pr.chamfer.height();
 }
 
 Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
   Kinds k{};
   for (Site s : kAllSites)
-    k[static_cast<std::size_t>(index(s))] = natural_kind(p.parts, p.holes, p.chamfer, pose(q), s);
+    k[static_cast<std::size_t>(index(s))] = natural_kind(p.parts, p.holes, p.chamfer, chamfer_height, pose(q), s);
   return k;
 }
 
 SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
-  return chamfered_site_state(p.parts, p.holes, p.chamfer, pose(q), kAllSites[i], kind);
+  return chamfered_site_state(p.parts, p.holes, p.chamfer, chamfer_height, pose(q), kAllSites[i], kind);
 }
 
 Eigen::Vector3d Model::gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {

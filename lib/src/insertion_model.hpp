@@ -41,6 +41,7 @@ struct Model {
   double force_scale;   // typical support force: normalises the residual rows
   double gap_floor;     // −2.5e-14·length_scale (−1e-12 for parts 40 units across):
                         // the most negative gap a check accepts
+  double chamfer_height;  // p.chamfer.height(), computed once (chamfer.hpp)
   mutable NewtonMemo newton_memo;  // stage 2's last Jacobian (a cache: no answer depends on more than round-off)
 
   explicit Model(const InsertionProblem& pr);

@@ -82,6 +82,16 @@ double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, const Po
 SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch,
                                const Pose& pose, Site s, ChamferKind kind);
 
+// The same three with h_c = ch.height() given: for a caller that evaluates
+// many sites of one chamfer (insertion_model.hpp computes it once: tan α at
+// every site evaluation was a sixth of an insertion's time).
+ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                         const Pose& pose, Site s);
+double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                     const Pose& pose, Site s);
+SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                               const Pose& pose, Site s, ChamferKind kind);
+
 // The site's normal in H (the direction of the hole's force on the pegs).
 Eigen::Vector2d normal_in_hole_frame(const Pose& pose, const SiteState& s);
 
