@@ -44,13 +44,29 @@ double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, const Po
   return branch_margin(g, h, ch, ch.height(), pose, s);
 }
 
-double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose,
-                     Site s) {
+namespace {
+// branch_margin with cos θ and sin θ given (one sincos serves the eight sites:
+// natural_kinds): a tip corner (x_s, 0) of P is at z_H = l − sin θ·x_s; the
+// edge B = (x_w, h_c) of H is at z_P = sin θ·(x_w − x0) + cos θ·(h_c − l)
+// (parts.hpp's to_hole_frame and to_peg_frame).
+double margin_at(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose, Site s,
+                 double c, double sn) {
   if (s.level == Level::Tip) {
     if (ch.width == 0) return std::numeric_limits<double>::infinity();
-    return to_hole_frame(pose, {side_x(g, s), 0.0}).y() - hc;
+    return pose.l - sn * side_x(g, s) - hc;
   }
-  return -to_peg_frame(pose, {wall_x(g, h, s), hc}).y();
+  return -(sn * (wall_x(g, h, s) - pose.x0) + c * (hc - pose.l));
+}
+
+ChamferKind kind_of(Site s, double margin) {
+  if (s.level == Level::Tip) return margin >= 0 ? ChamferKind::Wall : ChamferKind::ChamferFace;
+  return margin > 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
+}
+}  // namespace
+
+double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose,
+                     Site s) {
+  return margin_at(g, h, ch, hc, pose, s, std::cos(pose.theta), std::sin(pose.theta));
 }
 
 ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, const Pose& pose,
@@ -60,14 +76,61 @@ ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, cons
 
 ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, double height,
                          const Pose& pose, Site s) {
-  const double margin = branch_margin(g, h, ch, height, pose, s);
-  if (s.level == Level::Tip) return margin >= 0 ? ChamferKind::Wall : ChamferKind::ChamferFace;
-  return margin > 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
+  return kind_of(s, branch_margin(g, h, ch, height, pose, s));
+}
+
+std::array<ChamferKind, 8> natural_kinds(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                                         const Pose& pose) {
+  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+  std::array<ChamferKind, 8> out{};
+  for (Site s : kAllSites)
+    out[static_cast<std::size_t>(index(s))] = kind_of(s, margin_at(g, h, ch, height, pose, s, c, sn));
+  return out;
 }
 
 SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch,
                                const Pose& pose, Site s, ChamferKind kind) {
   return chamfered_site_state(g, h, ch, ch.height(), pose, s, kind);
+}
+
+namespace {
+// A tip site on its chamfer face, cos θ and sin θ given: the corner
+// (x_s, 0) of P at (x0 + cos θ·x_s, l − sin θ·x_s) in H (parts.hpp's
+// to_hole_frame) against the face's line through B = (x_w, h_c).
+SiteState face_state(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose, Site s,
+                     double c, double sn) {
+  const double sigma = side_sign(s), xw = wall_x(g, h, s);
+  const double len = std::hypot(ch.width, hc);
+  const Eigen::Vector2d n_H(-sigma * hc / len, -ch.width / len);
+  const Eigen::Vector2d b(xw, hc);
+  SiteState st;
+  st.p_OC = {side_x(g, s), 0.0};
+  st.p_H = {pose.x0 + c * st.p_OC.x(), pose.l - sn * st.p_OC.x()};
+  st.gap = n_H.dot(st.p_H - b);
+  st.gap_per_x0 = n_H.x();
+  st.n = {c * n_H.x() - sn * n_H.y(), sn * n_H.x() + c * n_H.y()};  // R(θ)ᵀ·n_H
+  return st;
+}
+}  // namespace
+
+std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamfer& ch, double hc,
+                                     const Pose& pose, const std::array<ChamferKind, 8>& kinds) {
+  // parts.hpp's gaps() serve the walls and, in the frame moved down by h_c,
+  // the mouth edges (as chamfered_site_state): one sincos each.
+  const std::array<double, 8> at_top = gaps(g, h, pose);
+  const std::array<double, 8> at_edge = hc == 0 ? at_top : gaps(g, h, Pose{pose.x0, pose.l - hc, pose.theta});
+  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+  std::array<double, 8> out{};
+  for (Site s : kAllSites) {
+    const auto i = static_cast<std::size_t>(index(s));
+    switch (kinds[i]) {
+      case ChamferKind::Wall: out[i] = at_top[i]; break;
+      case ChamferKind::MouthEdge: out[i] = at_edge[i]; break;
+      case ChamferKind::ChamferFace: out[i] = face_state(g, h, ch, hc, pose, s, c, sn).gap; break;
+      case ChamferKind::Open: out[i] = std::numeric_limits<double>::infinity(); break;
+    }
+  }
+  return out;
 }
 
 SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch, double hc,
@@ -83,20 +146,8 @@ SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch
       st.p_H.y() += hc;
       return st;
     }
-    case ChamferKind::ChamferFace: {
-      const double sigma = side_sign(s), xw = wall_x(g, h, s);
-      const double len = std::hypot(ch.width, hc);
-      const Eigen::Vector2d n_H(-sigma * hc / len, -ch.width / len);
-      const Eigen::Vector2d b(xw, hc);
-      SiteState st;
-      st.p_OC = {side_x(g, s), 0.0};
-      st.p_H = to_hole_frame(pose, st.p_OC);
-      st.gap = n_H.dot(st.p_H - b);
-      st.gap_per_x0 = n_H.x();
-      const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
-      st.n = {c * n_H.x() - sn * n_H.y(), sn * n_H.x() + c * n_H.y()};  // R(θ)ᵀ·n_H
-      return st;
-    }
+    case ChamferKind::ChamferFace:
+      return face_state(g, h, ch, hc, pose, s, std::cos(pose.theta), std::sin(pose.theta));
     case ChamferKind::Open: {
       SiteState st;
       st.gap = std::numeric_limits<double>::infinity();

@@ -7,125 +7,204 @@
 #include <bit>
 
 namespace dualpeg::insertion {
-namespace {
 
 // ---------------------------------------------------------------------------
 // Stage 2: Newton on the exact equilibrium of an active set.
-// Unknowns u = (δx, δθ, l, N_1..N_k, F_z); rows: balance (3, forces / F, moment
-// / (F·r)), gaps (k, / L), axial constraint (1, / L). Sized at most
-// 4 + kSites: no heap allocation.
+//
+// The residual and its exact Jacobian. With θ = θ0 + δθ, c = cos θ, s = sin θ,
+// R = [[c, s], [−s, c]] (P → H) and R' = dR/dθ:
+//   S = (ε0 + δx, l − Lc·c), O = S + R·(0, Lc) = (ε0 + δx + Lc·s, l);
+//   ∂S/∂(δx, δθ, l) = [(1, 0), (0, Lc·s), (0, 1)], ∂O = [(1, 0), (Lc·c, 0), (0, 1)].
+// A site on its line (insertion_step.hpp's StepContact, constant on the branch):
+//   OnHoles (wall, chamfer face): n fixed in H, corner p = S + R·w,
+//     gap = n·p − b, ∂p = ∂S + R'·w ∂θ, ∂n = 0;
+//   OnPegs (mouth edge B): n = R·n_P, gap = b − n·(B − S), ∂n = R'·n_P ∂θ,
+//     ∂gap = −∂n·(B − S) + n·∂S, and the contact point is the foot on the
+//     peg's side, p = B − gap·n (chamfer.hpp's p_H), ∂p = −n·∂gap − gap·∂n.
+// Friction (insertion_model.hpp): t = σ·J·n with J = [[0, −1], [1, 0]] and
+// σ = +1 where n_x < 0, else −1 (t points up), constant off n_x = 0; so the
+// contact force is f = N·A·n, A = I + μσJ, with ∂f = A·n ∂N + N·A·∂n. Its
+// moment about O, m = d_z·f_x − d_x·f_z with d = p − O, has
+// ∂m = ∂d_z·f_x + d_z·∂f_x − ∂d_x·f_z − d_x·∂f_z, ∂d = ∂p − ∂O.
+// The support (Model::support_wrench): F_x = −Kx·δx, F_z, and
+// M = −Kθ·δθ + d_z·F_x − d_x·F_z with d = S − O = (−Lc·s, −Lc·c):
+//   ∂M/∂δx = −Kx·d_z, ∂M/∂δθ = −Kθ + Lc·s·F_x + Lc·c·F_z, ∂M/∂F_z = Lc·s.
+// The axial row (S_z − z_S)/L: ∂/∂δθ = Lc·s/L, ∂/∂l = 1/L.
 using Unknowns = NewtonVector;
 using Jacobian = NewtonMatrix;
-class ActiveSetEquations {
- public:
-  ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s)
-      : m_(m), active_(active), kinds_(kinds), z_s_(z_s) {
-    for (Site s : kAllSites)
-      if (active.contains(s)) sites_[count_++] = static_cast<std::size_t>(index(s));
-  }
-  int size() const { return 4 + static_cast<int>(count_); }
-  std::size_t site(int j) const { return sites_[static_cast<std::size_t>(j)]; }
+using Vec2 = Eigen::Vector2d;
+using Block23 = Eigen::Matrix<double, 2, 3>;
 
-  Unknowns residual(const Unknowns& u) const {
-    const Eigen::Vector3d q = m_.pose_of(u.head<2>(), u[2]);
-    const int k = static_cast<int>(count_);
-    Eigen::Vector3d w = m_.support_wrench(q, u.head<2>(), u[3 + k]);
-    Unknowns r(size());
-    for (int j = 0; j < k; ++j) {
-      const SiteState st = m_.site(q, site(j), kinds_[site(j)]);
-      const Eigen::Vector2d n = normal_in_hole_frame(m_.pose(q), st);
-      const Eigen::Vector2d f = u[3 + j] * (n + m_.p.friction.mu * friction_direction(n));
-      w += contact_wrench(q, st.p_H, f);
-      r[3 + j] = st.gap / m_.length_scale;
+ActiveSetEquations::ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s,
+                                       const Eigen::Vector3d& at)
+    : m_(m), active_(active), kinds_(kinds), z_s_(z_s) {
+  const Pose pose = m.pose(at);
+  for (Site s : kAllSites) {
+    if (!active.contains(s)) continue;
+    const auto i = static_cast<std::size_t>(index(s));
+    sites_[count_] = i;
+    if (kinds[i] == ChamferKind::Open)
+      open_ = true;
+    else
+      line_[count_] = step_contact(pose, m.site(at, i, kinds[i]), kinds[i], m.p.compliance.lc, static_cast<int>(i));
+    ++count_;
+  }
+}
+
+void ActiveSetEquations::evaluate(const Unknowns& u, Unknowns& r, Jacobian* jac) const {
+  const InsertionProblem& p = m_.p;
+  const int n = size(), k = static_cast<int>(count_);
+  const double lc = p.compliance.lc, mu = p.friction.mu, kx = p.compliance.kx, kt = p.compliance.ktheta;
+  const double th = p.error.theta0 + u[1], c = std::cos(th), s = std::sin(th);
+  const auto turn = [&](const Vec2& w) { return Vec2(c * w.x() + s * w.y(), -s * w.x() + c * w.y()); };   // R·w
+  const auto dturn = [&](const Vec2& w) { return Vec2(-s * w.x() + c * w.y(), -c * w.x() - s * w.y()); };  // R'·w
+  const Vec2 S(p.error.eps0 + u[0], u[2] - lc * c), O(p.error.eps0 + u[0] + lc * s, u[2]);
+  Block23 dS, dO;
+  dS << 1, 0, 0, 0, lc * s, 1;
+  dO << 1, lc * c, 0, 0, 0, 1;
+  const double fx = -kx * u[0], fz = u[3 + k];
+  const Vec2 ds(-lc * s, -lc * c);  // S − O
+  Eigen::Vector3d w(fx, fz, -kt * u[1] + ds.y() * fx - ds.x() * fz);
+  r.resize(n);
+  if (jac) {
+    jac->setZero(n, n);
+    (*jac)(0, 0) = -kx;
+    (*jac)(2, 0) = -kx * ds.y();
+    (*jac)(2, 1) = -kt + lc * s * fx + lc * c * fz;
+    (*jac)(1, 3 + k) = 1;
+    (*jac)(2, 3 + k) = lc * s;
+  }
+  for (int j = 0; j < k; ++j) {
+    const StepContact& line = line_[static_cast<std::size_t>(j)];
+    const double normal = u[3 + j];
+    Vec2 nh, pt;
+    double gap;
+    Block23 dn = Block23::Zero(), dp;
+    Eigen::RowVector3d dgap;
+    if (line.line == StepContact::Line::OnHoles) {
+      nh = line.normal;
+      pt = S + turn(line.point);
+      gap = nh.dot(pt) - line.offset;
+      dp = dS;
+      dp.col(1) += dturn(line.point);
+      dgap = nh.transpose() * dp;
+    } else {
+      nh = turn(line.normal);
+      const Vec2 bs = line.point - S;
+      gap = line.offset - nh.dot(bs);
+      pt = line.point - gap * nh;
+      dn.col(1) = dturn(line.normal);
+      dgap = -bs.transpose() * dn + nh.transpose() * dS;
+      dp = -nh * dgap - gap * dn;
     }
-    r[0] = w[0] / m_.force_scale;
-    r[1] = w[1] / m_.force_scale;
-    r[2] = w[2] / (m_.force_scale * m_.p.parts.r());
-    r[3 + k] = (m_.support_point(q).y() - z_s_) / m_.length_scale;
-    return r;
-  }
-
-  // Newton with a central-difference Jacobian, run until the residual stops
-  // falling (round-off of the actual forces, whatever their size); true when it
-  // got there and the scaled residual is small. The last Jacobian (of this
-  // solve or, on the same active set and branches, of an earlier one:
-  // Model::newton_memo) is kept while its full step at least halves the
-  // residual (a warm start is close: each fresh Jacobian costs 2n residuals);
-  // when it does not and the residual is already at 1e-14, the solve ends
-  // there. Once the residual is small a fresh step that does not lower it is
-  // halved 3 times at most (not 30: that stagnation test was half of a
-  // warm-started step's cost).
-  bool solve(Unknowns& u) const {
-    const int n = size();
-    Unknowns typical(n);
-    typical << m_.length_scale, 1.0, m_.length_scale, Unknowns::Constant(n - 4, m_.force_scale),
-        m_.force_scale;
-    Unknowns r = residual(u);
-    NewtonMemo& memo = m_.newton_memo;
-    Eigen::FullPivLU<Jacobian>& lu = memo.lu;
-    // lu holds a Jacobian from an earlier iterate of these equations
-    bool kept = memo.valid && memo.active == active_.bits && memo.kinds == kinds_ && lu.rows() == n;
-    for (int it = 0; it < 40; ++it) {
-      if (!r.allFinite()) return false;
-      if (r.lpNorm<Eigen::Infinity>() == 0) return true;
-      if (kept) {
-        const Unknowns trial = u + lu.solve(-r), rt = residual(trial);
-        if (rt.allFinite() && rt.norm() <= 0.5 * r.norm()) {
-          u = trial;
-          r = rt;
-          continue;
-        }
-        if (r.lpNorm<Eigen::Infinity>() <= 1e-14) break;
-      }
-      Jacobian jac(n, n);
-      for (int c = 0; c < n; ++c) {
-        const double h = 1e-7 * (std::abs(u[c]) + 1e-3 * typical[c]);
-        Unknowns up = u, um = u;
-        up[c] += h;
-        um[c] -= h;
-        jac.col(c) = (residual(up) - residual(um)) / (2 * h);
-      }
-      lu.compute(jac);
-      kept = true;
-      memo.valid = lu.rank() == n;
-      memo.active = active_.bits;
-      memo.kinds = kinds_;
-      if (!memo.valid) return false;
-      const Unknowns step = lu.solve(-r);
-      // Backtrack on the residual norm (the kinematics is nonlinear in θ).
-      double t = 1.0;
-      Unknowns trial, rt;
-      bool better = false;
-      const int halvings = r.lpNorm<Eigen::Infinity>() <= 1e-10 ? 3 : 30;
-      for (int b = 0; b < halvings && !better; ++b, t *= 0.5) {
-        trial = u + t * step;
-        rt = residual(trial);
-        better = rt.allFinite() && rt.norm() < r.norm();
-      }
-      if (!better) break;  // stagnation: round-off reached
-      u = trial;
-      r = rt;
+    const double sigma = nh.x() < 0 ? 1.0 : -1.0;
+    const auto along = [&](const Vec2& v) { return Vec2(v.x() - mu * sigma * v.y(), v.y() + mu * sigma * v.x()); };  // A·v
+    const Vec2 an = along(nh), f = normal * an, d = pt - O;
+    w += Eigen::Vector3d(f.x(), f.y(), d.y() * f.x() - d.x() * f.y());
+    r[3 + j] = gap / m_.length_scale;
+    if (!jac) continue;
+    const Block23 dd = dp - dO;
+    for (int v = 0; v < 3; ++v) {
+      const Vec2 df = normal * along(dn.col(v));
+      (*jac)(0, v) += df.x();
+      (*jac)(1, v) += df.y();
+      (*jac)(2, v) += dd(1, v) * f.x() + d.y() * df.x() - dd(0, v) * f.y() - d.x() * df.y();
+      (*jac)(3 + j, v) = dgap[v] / m_.length_scale;
     }
-    return r.lpNorm<Eigen::Infinity>() <= 1e-10;
+    (*jac)(0, 3 + j) = an.x();
+    (*jac)(1, 3 + j) = an.y();
+    (*jac)(2, 3 + j) = d.y() * an.x() - d.x() * an.y();
   }
+  const double fs = m_.force_scale, ms = m_.force_scale * p.parts.r();
+  r[0] = w[0] / fs;
+  r[1] = w[1] / fs;
+  r[2] = w[2] / ms;
+  r[3 + k] = (S.y() - z_s_) / m_.length_scale;
+  if (jac) {
+    jac->row(0) /= fs;
+    jac->row(1) /= fs;
+    jac->row(2) /= ms;
+    (*jac)(3 + k, 1) = lc * s / m_.length_scale;
+    (*jac)(3 + k, 2) = 1 / m_.length_scale;
+  }
+}
 
- private:
-  const Model& m_;
-  SiteSet active_;
-  Kinds kinds_;
-  double z_s_;
-  std::array<std::size_t, kSites> sites_{};
-  std::size_t count_ = 0;
-};
+Unknowns ActiveSetEquations::residual(const Unknowns& u) const {
+  Unknowns r;
+  evaluate(u, r, nullptr);
+  return r;
+}
 
-}  // namespace
+Jacobian ActiveSetEquations::jacobian(const Unknowns& u) const {
+  Unknowns r;
+  Jacobian jac;
+  evaluate(u, r, &jac);
+  return jac;
+}
+
+// Newton with the exact Jacobian, run until the residual stops falling
+// (round-off of the actual forces, whatever their size); true when it got
+// there and the scaled residual is small. The last factorised Jacobian (of
+// this solve or, on the same active set and branches, of an earlier one:
+// Model::newton_memo, as its inverse) is kept while its full step at least
+// halves the residual (a warm start is close: the chord method saves a
+// factorisation);
+// when it does not and the residual is already at 1e-14, the solve ends
+// there. Once the residual is small a fresh step that does not lower it is
+// halved 3 times at most (not 30: that stagnation test was half of a
+// warm-started step's cost).
+bool ActiveSetEquations::solve(Unknowns& u) const {
+  if (open_) return false;
+  const int n = size();
+  Unknowns r = residual(u);
+  NewtonMemo& memo = m_.newton_memo;
+  Jacobian& inverse = memo.inverse;
+  // the inverse of a Jacobian from an earlier iterate of these equations
+  bool kept = memo.valid && memo.active == active_.bits && memo.kinds == kinds_ && inverse.rows() == n;
+  for (int it = 0; it < 40; ++it) {
+    if (!r.allFinite()) return false;
+    if (r.lpNorm<Eigen::Infinity>() == 0) return true;
+    if (kept) {
+      const Unknowns trial = u - inverse * r, rt = residual(trial);
+      if (rt.allFinite() && rt.norm() <= 0.5 * r.norm()) {
+        u = trial;
+        r = rt;
+        continue;
+      }
+      if (r.lpNorm<Eigen::Infinity>() <= 1e-14) break;
+    }
+    const Eigen::FullPivLU<Jacobian> lu(jacobian(u));
+    kept = true;
+    memo.valid = lu.rank() == n;
+    memo.active = active_.bits;
+    memo.kinds = kinds_;
+    if (!memo.valid) return false;
+    inverse = lu.inverse();
+    const Unknowns step = lu.solve(-r);
+    // Backtrack on the residual norm (the kinematics is nonlinear in θ).
+    double t = 1.0;
+    Unknowns trial, rt;
+    bool better = false;
+    const int halvings = r.lpNorm<Eigen::Infinity>() <= 1e-10 ? 3 : 30;
+    for (int b = 0; b < halvings && !better; ++b, t *= 0.5) {
+      trial = u + t * step;
+      rt = residual(trial);
+      better = rt.allFinite() && rt.norm() < r.norm();
+    }
+    if (!better) break;  // stagnation: round-off reached
+    u = trial;
+    r = rt;
+  }
+  return r.lpNorm<Eigen::Infinity>() <= 1e-10;
+}
 
 Check judge(const Model& m, const Solution& sol, std::size_t* offender) {
   double worst = 0;
   std::size_t who = kSites;
+  const std::array<double, kSites> gaps = m.gaps(sol.q, sol.kinds);
   for (std::size_t i = 0; i < kSites; ++i) {
     if (sol.active.contains(kAllSites[i])) continue;
-    const double gap = m.site(sol.q, i, sol.kinds[i]).gap;
+    const double gap = gaps[i];
     if (gap < m.gap_floor && gap < worst) worst = gap, who = i;
   }
   if (who < kSites) {
@@ -150,7 +229,7 @@ bool solve_on_branch(const Model& m, SiteSet active, const Kinds& kinds, double 
     out.kinds = m.kinds_at(out.q);
     return true;
   }
-  ActiveSetEquations eq(m, active, kinds, z_s);
+  const ActiveSetEquations eq(m, active, kinds, z_s, start.q);
   const int k = eq.size() - 4;
   Unknowns u(eq.size());
   u.head<2>() = start.deflection;

@@ -6,9 +6,44 @@
 #include <optional>
 #include <vector>
 
+#include "dualpeg/insertion_step.hpp"
 #include "insertion_model.hpp"
 
 namespace dualpeg::insertion {
+
+// Stage 2's equations: the exact equilibrium of an active set with its
+// branches held. Unknowns u = (δx, δθ, l, N_1..N_k, F_z) (the active sites in
+// kAllSites order); rows: the balance of the support and contact wrenches
+// (3: forces / F, the moment about O / (F·r)), the gaps (k, / L) and the axial
+// constraint S_z = z_S (1, / L), with F = force_scale, L = length_scale.
+// A site's line is constant on its branch (chamfer.hpp): it is taken once, as
+// insertion_step.hpp's StepContact, from the pose `at`, so that a residual
+// costs one sincos. An Open site among the active ones leaves no equations
+// (solve() fails, as its infinite gap did). residual() and jacobian() are
+// exposed for tests/insertion/test_equations.cpp.
+class ActiveSetEquations {
+ public:
+  ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s, const Eigen::Vector3d& at);
+  int size() const { return 4 + static_cast<int>(count_); }
+  std::size_t site(int j) const { return sites_[static_cast<std::size_t>(j)]; }
+  NewtonVector residual(const NewtonVector& u) const;
+  // The exact ∂residual/∂u (insertion_equilibrium.cpp derives it).
+  NewtonMatrix jacobian(const NewtonVector& u) const;
+  // Newton from u to the residual's round-off (insertion_equilibrium.cpp);
+  // false when it does not get below 1e-10.
+  bool solve(NewtonVector& u) const;
+
+ private:
+  void evaluate(const NewtonVector& u, NewtonVector& r, NewtonMatrix* jac) const;
+  const Model& m_;
+  SiteSet active_;
+  Kinds kinds_;
+  double z_s_;
+  bool open_ = false;  // an active site is Open
+  std::array<std::size_t, kSites> sites_{};
+  std::array<StepContact, kSites> line_{};
+  std::size_t count_ = 0;
+};
 
 enum class Check { Ok, NotConverged, NegativeNormal, Pulling, Penetration, KindChanged };
 

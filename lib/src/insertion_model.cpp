@@ -16,14 +16,16 @@ Model::Model(const InsertionProblem& pr) : p(pr) {
 }
 
 Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
-  Kinds k{};
-  for (Site s : kAllSites)
-    k[static_cast<std::size_t>(index(s))] = natural_kind(p.parts, p.holes, p.chamfer, chamfer_height, pose(q), s);
-  return k;
+  KindsMemo& e = kinds_memo;
+  if (!(e.valid && e.q == q)) e = {true, q, natural_kinds(p.parts, p.holes, p.chamfer, chamfer_height, pose(q))};
+  return e.kinds;
 }
 
 SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
-  return chamfered_site_state(p.parts, p.holes, p.chamfer, chamfer_height, pose(q), kAllSites[i], kind);
+  SiteMemo& e = site_memo[i];
+  if (!(e.valid && e.kind == kind && e.q == q))
+    e = {true, kind, q, chamfered_site_state(p.parts, p.holes, p.chamfer, chamfer_height, pose(q), kAllSites[i], kind)};
+  return e.state;
 }
 
 Eigen::Vector3d Model::gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {

@@ -21,20 +21,38 @@ constexpr std::size_t kSites = kAllSites.size();
 using Kinds = std::array<ChamferKind, kSites>;
 
 // Stage 2's Newton (insertion_equilibrium.cpp): its unknowns and Jacobian,
-// at most 4 + kSites (no heap), and the last factorised Jacobian with the
+// at most 4 + kSites (no heap), and the inverse of the last Jacobian with the
 // active set and branches it belongs to, reused from step to step while its
-// steps converge (the chord method: the steps of a continuation are close).
+// steps converge (the chord method: the steps of a continuation are close;
+// a product with the inverse is cheaper than FullPivLU's solve, a tenth of
+// a run's time).
 using NewtonVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kSites, 1>;
 using NewtonMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kSites, 4 + kSites>;
 struct NewtonMemo {
   bool valid = false;
   std::uint8_t active = 0;
   Kinds kinds{};
-  Eigen::FullPivLU<NewtonMatrix> lu;
+  NewtonMatrix inverse;
+};
+
+// The last state of each site (the pose and branch it was measured at) and
+// the last pose's branches: a step asks for the same sites at the same pose
+// many times over (the checks, the event functions, the record, the
+// stability margin), and each costs a sincos or two.
+struct SiteMemo {
+  bool valid = false;
+  ChamferKind kind = ChamferKind::Open;
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  SiteState state;
+};
+struct KindsMemo {
+  bool valid = false;
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  Kinds kinds{};
 };
 
 // The problem's fixed numbers and the pieces of the model every stage shares.
-// A pose is q = (x0, θ, l). One run's, used by one thread (newton_memo).
+// A pose is q = (x0, θ, l). One run's, used by one thread (the memos).
 struct Model {
   const InsertionProblem& p;
   double length_scale;  // Sh + R1 + R2: the parts' extent
@@ -43,12 +61,19 @@ struct Model {
                         // the most negative gap a check accepts
   double chamfer_height;  // p.chamfer.height(), computed once (chamfer.hpp)
   mutable NewtonMemo newton_memo;  // stage 2's last Jacobian (a cache: no answer depends on more than round-off)
+  // Caches of pure functions of (q, kind): the same values, computed once.
+  mutable std::array<SiteMemo, kSites> site_memo{};
+  mutable KindsMemo kinds_memo;
 
   explicit Model(const InsertionProblem& pr);
 
   Pose pose(const Eigen::Vector3d& q) const { return {q[0], q[2], q[1]}; }
   Kinds kinds_at(const Eigen::Vector3d& q) const;
   SiteState site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
+  // The eight gaps on their branches at once (site(q, i, kinds[i]).gap).
+  std::array<double, kSites> gaps(const Eigen::Vector3d& q, const Kinds& kinds) const {
+    return chamfered_gaps(p.parts, p.holes, p.chamfer, chamfer_height, pose(q), kinds);
+  }
   // Exact gradient of site i's gap in (x0, θ, l) on its branch (zero for Open).
   Eigen::Vector3d gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
 

@@ -40,6 +40,7 @@
 //   SiteState s = chamfered_site_state(g, h, ch, pose, site, k);
 #pragma once
 
+#include <array>
 #include <numbers>
 #include <string_view>
 
@@ -91,6 +92,13 @@ double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double h
                      const Pose& pose, Site s);
 SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch, double height,
                                const Pose& pose, Site s, ChamferKind kind);
+// The eight sites' gaps on the given branches (kAllSites order), h_c given:
+// chamfered_site_state(…).gap of each, computed with two sincos in all.
+std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                                     const Pose& pose, const std::array<ChamferKind, 8>& kinds);
+// natural_kind of the eight sites at once (kAllSites order), h_c given.
+std::array<ChamferKind, 8> natural_kinds(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                                         const Pose& pose);
 
 // The site's normal in H (the direction of the hole's force on the pegs).
 Eigen::Vector2d normal_in_hole_frame(const Pose& pose, const SiteState& s);
