@@ -146,9 +146,8 @@ Jacobian ActiveSetEquations::jacobian(const Unknowns& u) const {
 // (round-off of the actual forces, whatever their size); true when it got
 // there and the scaled residual is small. The last factorised Jacobian (of
 // this solve or, on the same active set and branches, of an earlier one:
-// Model::newton_memo, as its inverse) is kept while its full step at least
-// halves the residual (a warm start is close: the chord method saves a
-// factorisation);
+// Model::newton_memo) is kept while its full step at least halves the
+// residual (a warm start is close: the chord method saves a factorisation);
 // when it does not and the residual is already at 1e-14, the solve ends
 // there. Once the residual is small a fresh step that does not lower it is
 // halved 3 times at most (not 30: that stagnation test was half of a
@@ -158,14 +157,14 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
   const int n = size();
   Unknowns r = residual(u);
   NewtonMemo& memo = m_.newton_memo;
-  Jacobian& inverse = memo.inverse;
-  // the inverse of a Jacobian from an earlier iterate of these equations
-  bool kept = memo.valid && memo.active == active_.bits && memo.kinds == kinds_ && inverse.rows() == n;
+  Eigen::FullPivLU<Jacobian>& lu = memo.lu;
+  // lu holds a Jacobian from an earlier iterate of these equations
+  bool kept = memo.valid && memo.active == active_.bits && memo.kinds == kinds_ && lu.rows() == n;
   for (int it = 0; it < 40; ++it) {
     if (!r.allFinite()) return false;
     if (r.lpNorm<Eigen::Infinity>() == 0) return true;
     if (kept) {
-      const Unknowns trial = u - inverse * r, rt = residual(trial);
+      const Unknowns trial = u + lu.solve(-r), rt = residual(trial);
       if (rt.allFinite() && rt.norm() <= 0.5 * r.norm()) {
         u = trial;
         r = rt;
@@ -173,13 +172,12 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
       }
       if (r.lpNorm<Eigen::Infinity>() <= 1e-14) break;
     }
-    const Eigen::FullPivLU<Jacobian> lu(jacobian(u));
+    lu.compute(jacobian(u));
     kept = true;
     memo.valid = lu.rank() == n;
     memo.active = active_.bits;
     memo.kinds = kinds_;
     if (!memo.valid) return false;
-    inverse = lu.inverse();
     const Unknowns step = lu.solve(-r);
     // Backtrack on the residual norm (the kinematics is nonlinear in θ).
     double t = 1.0;

@@ -21,18 +21,16 @@ constexpr std::size_t kSites = kAllSites.size();
 using Kinds = std::array<ChamferKind, kSites>;
 
 // Stage 2's Newton (insertion_equilibrium.cpp): its unknowns and Jacobian,
-// at most 4 + kSites (no heap), and the inverse of the last Jacobian with the
+// at most 4 + kSites (no heap), and the last factorised Jacobian with the
 // active set and branches it belongs to, reused from step to step while its
-// steps converge (the chord method: the steps of a continuation are close;
-// a product with the inverse is cheaper than FullPivLU's solve, a tenth of
-// a run's time).
+// steps converge (the chord method: the steps of a continuation are close).
 using NewtonVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kSites, 1>;
 using NewtonMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kSites, 4 + kSites>;
 struct NewtonMemo {
   bool valid = false;
   std::uint8_t active = 0;
   Kinds kinds{};
-  NewtonMatrix inverse;
+  Eigen::FullPivLU<NewtonMatrix> lu;
 };
 
 // The last state of each site (the pose and branch it was measured at) and
