@@ -29,6 +29,7 @@ namespace {
 
 struct StatesOptions {
   GeometryOptions geometry;
+  std::string parts;  // --parts FILE: any number of pegs (row.hpp)
   std::optional<double> depth, tilt;
   std::string depth_range;
   int samples = 200;
@@ -70,6 +71,14 @@ PartsSpec parts_of(const StatesOptions& o, double depth) {
 
 std::string csv_header() {
   return "depth,tilt,theta_max,offset,active,mode,name,limit,wedging_possible\n";
+}
+
+// A row's CSV line: the same columns, the general site names.
+std::string row_csv_row(double depth, const RowTiltState& t) {
+  return fmt::format("{:.12g},{},{:.12g},{:.12g},{},{},\"{}\",{},{}\n", depth, tilt_sign(t.largest.tilt),
+                     t.largest.theta, t.largest.x0, site_names(t.largest.active, ";"),
+                     t.state.mode ? mode_name(*t.state.mode) : "", t.name, tilt_limit_name(t.largest.limit),
+                     t.wedging.result.possible ? "true" : "false");
 }
 
 std::string csv_rows(const DepthResult& d) {
@@ -129,18 +138,41 @@ std::string summary(const StatesResult& r) {
   return s;
 }
 
+// What the sweep's summary and map take of a depth's tilt, for two pegs or a row.
+struct TiltView {
+  double theta = 0;
+  const std::string* name = nullptr;
+  std::optional<Mode> mode;
+  bool wedges = false;
+};
+std::array<TiltView, 2> views(const DepthResult& d) {
+  std::array<TiltView, 2> v;
+  for (std::size_t ti = 0; ti < 2; ++ti) {
+    const TiltResult& t = d.tilts[ti];
+    v[ti] = {t.largest.theta, &t.state.name, t.state.mode, t.wedging.result.possible};
+  }
+  return v;
+}
+std::array<TiltView, 2> views(const RowDepthStates& d) {
+  std::array<TiltView, 2> v;
+  for (std::size_t ti = 0; ti < 2; ++ti) {
+    const RowTiltState& t = d.tilts[ti];
+    v[ti] = {t.largest.theta, &t.name, t.state.mode, t.wedging.result.possible};
+  }
+  return v;
+}
+
 // The sweep's summary, one line per run of equal states (name and wedging),
 // built as the depths come; tilt "+" lines first.
 class RunSummary {
  public:
-  void add(const DepthResult& d) {
+  void add(double depth, const std::array<TiltView, 2>& tilts) {
     for (std::size_t ti = 0; ti < 2; ++ti) {
       Run& run = runs_[ti];
-      const TiltResult& t = d.tilts[ti];
-      const bool wedges = t.wedging.result.possible;
-      if (run.open && (t.state.name != run.name || wedges != run.wedges)) close(ti);
-      if (!run.open) run = {true, d.depth, d.depth, t.state.name, wedges};
-      run.last = d.depth;
+      const TiltView& t = tilts[ti];
+      if (run.open && (*t.name != run.name || t.wedges != run.wedges)) close(ti);
+      if (!run.open) run = {true, depth, depth, *t.name, t.wedges};
+      run.last = depth;
     }
   }
   std::string text() {
@@ -178,24 +210,21 @@ struct ModeMap {
   std::vector<std::string> names;
   std::map<std::string, std::size_t> index;
   std::array<std::vector<MapPoint>, 2> points;  // per tilt
-  void add(const DepthResult& d) {
+  void add(double depth, const std::array<TiltView, 2>& tilts) {
     for (std::size_t ti = 0; ti < 2; ++ti) {
-      const TiltResult& t = d.tilts[ti];
-      const auto [it, fresh] = index.try_emplace(t.state.name, names.size());
-      if (fresh) names.push_back(t.state.name);
-      points[ti].push_back({d.depth, t.largest.theta, it->second, t.state.mode,
-                            t.wedging.result.possible});
+      const TiltView& t = tilts[ti];
+      const auto [it, fresh] = index.try_emplace(*t.name, names.size());
+      if (fresh) names.push_back(*t.name);
+      points[ti].push_back({depth, t.theta, it->second, t.mode, t.wedges});
     }
   }
 };
 
 // The mode map: |theta_max| (mrad) against depth, one colour per state, the
 // depths where the state can wedge shaded, tilt "-" drawn below the axis.
-void plot_map(const ModeMap& m, const Geometry& g, const Holes& h, double lo, double hi,
+void plot_map(const ModeMap& m, const std::string& parts, double lo, double hi,
               const std::string& path, PlotFormat format) {
-  Plot p(fmt::format("Largest tilt and contact state: r_1 = {}, r_2 = {}, S_p = {}, R_1 = {}, "
-                     "R_2 = {}, S_h = {}, μ = {}",
-                     g.r1, g.r2, g.sp, h.R1, h.R2, g.sh, g.friction.mu));
+  Plot p("Largest tilt and contact state: " + parts);
   p.set_axis_labels("depth l", "largest tilt θ (mrad; tilt − below the axis)");
   static const char* palette[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                                   "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
@@ -247,11 +276,15 @@ void plot_map(const ModeMap& m, const Geometry& g, const Holes& h, double lo, do
   p.render(path, format);
 }
 
-// `dualpeg states --depth`: computed, then written.
-void run_at_depth(const StatesOptions& o) {
+void check_depth_and_tilt(const StatesOptions& o) {
   if (!(*o.depth > 0)) throw InputError(fmt::format("--depth must be > 0 (got {})", *o.depth));
   if (o.tilt && !(std::abs(*o.tilt) < std::numbers::pi / 2))
     throw InputError(fmt::format("--tilt must satisfy |THETA| < pi/2 (got {})", *o.tilt));
+}
+
+// `dualpeg states --depth`: computed, then written.
+void run_at_depth(const StatesOptions& o) {
+  check_depth_and_tilt(o);
   const PartsSpec parts = parts_of(o, *o.depth);
   const StatesResult r = states_at(parts.g, *parts.holes, *o.depth, o.tilt);
   if (!o.csv.empty()) write_output(o.csv, csv_header() + csv_rows(r.at));
@@ -263,13 +296,10 @@ void run_at_depth(const StatesOptions& o) {
 // CSV as it is computed and is then dropped (the map keeps a few numbers of
 // it), so memory does not grow with --samples; the files appear only once all
 // is written (output.hpp), and Ctrl-C leaves none behind (the signal guard).
-void run_sweep(const StatesOptions& o) {
-  const auto [lo, hi] = parse_depth_range(o.depth_range);
-  const PartsSpec parts = parts_of(o, lo);
-  const Geometry& g = parts.g;
-  const Holes& h = *parts.holes;
+template <class Source>
+void stream_sweep(const StatesOptions& o, const Source& src, double lo, double hi) {
   std::optional<OutputFile> json, csv;
-  if (!o.json.empty()) json.emplace(o.json), json->write(sweep_json_head(g, h, lo, hi));
+  if (!o.json.empty()) json.emplace(o.json), json->write(src.json_head(lo, hi));
   if (!o.csv.empty()) csv.emplace(o.csv), csv->write(csv_header());
   const bool draw = !o.svg.empty() || !o.png.empty();
   RunSummary runs;
@@ -278,19 +308,98 @@ void run_sweep(const StatesOptions& o) {
   const auto total = static_cast<std::uint64_t>(o.samples);
   const std::uint64_t every = std::max<std::uint64_t>(1, total / 200);
   std::uint64_t done = 0;
-  sweep_depths(g, h, g.friction, lo, hi, o.samples, [&](const DepthResult& d) {
-    if (json) json->write(sweep_json_sample(d, done == 0));
-    if (csv) csv->write(csv_rows(d));
-    runs.add(d);
-    if (draw) map.add(d);
+  src.sweep(lo, hi, o.samples, [&](const auto& d) {
+    if (json) json->write(src.json_sample(d, done == 0));
+    if (csv) csv->write(src.csv(d));
+    runs.add(d.depth, views(d));
+    if (draw) map.add(d.depth, views(d));
     ++done;
     if (progress && (done % every == 0 || done == total)) progress(done, total);
   });
-  if (!o.svg.empty()) plot_map(map, g, h, lo, hi, o.svg, PlotFormat::Svg);
-  if (!o.png.empty()) plot_map(map, g, h, lo, hi, o.png, PlotFormat::Png);
+  if (!o.svg.empty()) plot_map(map, src.title(), lo, hi, o.svg, PlotFormat::Svg);
+  if (!o.png.empty()) plot_map(map, src.title(), lo, hi, o.png, PlotFormat::Png);
   if (csv) csv->commit();
   if (json) json->write(std::string(kSweepJsonTail) + "\n"), json->commit();
-  if (!is_standard_output(o.json) && !is_standard_output(o.csv)) std::cout << parts_line(g, h) << runs.text();
+  if (!is_standard_output(o.json) && !is_standard_output(o.csv)) std::cout << src.line() << runs.text();
+}
+
+// Two pegs given by the dual-peg options.
+struct PairSource {
+  Geometry g;
+  Holes h;
+  std::string json_head(double lo, double hi) const { return sweep_json_head(g, h, lo, hi); }
+  std::string json_sample(const DepthResult& d, bool first) const { return sweep_json_sample(d, first); }
+  std::string csv(const DepthResult& d) const { return csv_rows(d); }
+  void sweep(double lo, double hi, int n, const std::function<void(const DepthResult&)>& each) const {
+    sweep_depths(g, h, g.friction, lo, hi, n, each);
+  }
+  std::string title() const {
+    return fmt::format("r_1 = {}, r_2 = {}, S_p = {}, R_1 = {}, R_2 = {}, S_h = {}, μ = {}", g.r1, g.r2,
+                       g.sp, h.R1, h.R2, g.sh, g.friction.mu);
+  }
+  std::string line() const { return parts_line(g, h); }
+};
+
+void run_sweep(const StatesOptions& o) {
+  const auto [lo, hi] = parse_depth_range(o.depth_range);
+  const PartsSpec parts = parts_of(o, lo);
+  stream_sweep(o, PairSource{parts.g, *parts.holes}, lo, hi);
+}
+
+// ---- --parts: any number of pegs in a row (row.hpp) ----
+
+std::string row_summary(const RowStatesResult& r) {
+  std::string s = parts_summary(r.parts);
+  s += fmt::format("depth {}:\n", r.at.depth);
+  for (const auto& t : r.at.tilts)
+    s += fmt::format("  tilt {}: theta_max = {:.6g} rad at x0 = {:.6g}: {}\n"
+                     "          wedging {}\n",
+                     tilt_sign(t.largest.tilt), t.largest.theta, t.largest.x0, t.name,
+                     wedging_text(t.wedging));
+  if (r.fit) {
+    const RowFit& f = *r.fit;
+    if (f.empty)
+      s += fmt::format("  at tilt {}: no fit: {} and {} cross ({:.10g} > {:.10g})\n", r.tilt,
+                       site_name(f.lo_site), site_name(f.hi_site), f.lo, f.hi);
+    else
+      s += fmt::format("  at tilt {}: fits for {:.10g} <= x0 <= {:.10g} (touching {} | {}){}\n", r.tilt,
+                       f.lo, f.hi, site_names(f.at_lo), site_names(f.at_hi),
+                       f.in_hole ? "" : "; a tip corner is above the mouths' plane");
+  }
+  return s;
+}
+
+std::string row_parts_title(const PartsFile& p) {
+  std::string s = fmt::format("μ = {}", p.friction.mu);
+  for (int i = 0; i < p.row.size(); ++i)
+    s += fmt::format(", peg {}: r = {} at {}, R = {} at {}", i + 1, p.row.pegs[static_cast<std::size_t>(i)].r,
+                     p.row.pegs[static_cast<std::size_t>(i)].x, p.row.holes[static_cast<std::size_t>(i)].R,
+                     p.row.holes[static_cast<std::size_t>(i)].x);
+  return s;
+}
+
+// Any number of pegs from --parts.
+struct RowSource {
+  PartsFile parts;
+  std::string json_head(double lo, double hi) const { return row_sweep_json_head(parts, lo, hi); }
+  std::string json_sample(const RowDepthStates& d, bool first) const { return row_sweep_json_sample(d, first); }
+  std::string csv(const RowDepthStates& d) const {
+    std::string s;
+    for (const auto& t : d.tilts) s += row_csv_row(d.depth, t);
+    return s;
+  }
+  void sweep(double lo, double hi, int n, const std::function<void(const RowDepthStates&)>& each) const {
+    sweep_depths(parts.row, parts.friction, lo, hi, n, each);
+  }
+  std::string title() const { return row_parts_title(parts); }
+  std::string line() const { return parts_summary(parts); }
+};
+
+void run_row_at_depth(const StatesOptions& o, const PartsFile& parts) {
+  const RowStatesResult r = row_states_at(parts, *o.depth, o.tilt);
+  if (!o.csv.empty()) write_output(o.csv, csv_header() + RowSource{parts}.csv(r.at));
+  if (!o.json.empty()) write_output(o.json, row_states_json(r).dump(2) + "\n");
+  if (!is_standard_output(o.json) && !is_standard_output(o.csv)) std::cout << row_summary(r);
 }
 
 void add_states(CLI::App& app) {
@@ -298,6 +407,7 @@ void add_states(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "states", "which contact state the pegs reach in their holes, and can it wedge");
   add_geometry_options(*cmd, o->geometry);
+  add_parts_option(*cmd, o->parts);
   cmd->add_option_function<std::string>(
          "--depth", [o](const std::string& s) { o->depth = parse_number(s, "--depth"); },
          "insertion depth of the tips' midpoint below the mouths (> 0; it stands in for a geometry file's l)")
@@ -325,6 +435,7 @@ void add_states(CLI::App& app) {
       throw InputError("--svg and --png draw the mode map: they need --depth-range A:B");
     OutputPlan plan;  // every destination checked before the work: no partial output
     plan.add_input("--geometry", o->geometry.file);
+    plan.add_input("--parts", o->parts);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     plan.add_plot("--svg", o->svg, PlotFormat::Svg);
@@ -336,6 +447,15 @@ void add_states(CLI::App& app) {
       throw InputError("give either --depth or --depth-range, not both");
     if (!o->depth && o->depth_range.empty()) throw InputError("give --depth L or --depth-range A:B");
     if (o->tilt && !o->depth) throw InputError("--tilt needs --depth (not --depth-range)");
+    if (!o->parts.empty()) {
+      const PartsFile parts = resolve_row(o->parts, o->geometry);
+      if (o->depth) check_depth_and_tilt(*o), run_row_at_depth(*o, parts);
+      else {
+        const auto [lo, hi] = parse_depth_range(o->depth_range);
+        stream_sweep(*o, RowSource{parts}, lo, hi);
+      }
+      return;
+    }
     if (o->depth) run_at_depth(*o);
     else run_sweep(*o);
   });

@@ -7,6 +7,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/geometry.hpp"
+#include "dualpeg/io/states_run.hpp"
 #include "dualpeg/io/wrench_csv.hpp"
 #include "dualpeg/parse.hpp"
 
@@ -84,6 +85,36 @@ void add_geometry_options(CLI::App& cmd, GeometryOptions& o) {
   cmd.add_flag("--any-spacing", o.any_spacing,
                "analyse the mode even when Sp/Sh violate its condition (paper §2)")
       ->group("Geometry");
+}
+
+void add_parts_option(CLI::App& cmd, std::string& file) {
+  cmd.add_option("--parts", file,
+                 "parts file: any number of pegs and their holes (TOML: mu, [[peg]] x r, [[hole]] x R)")
+      ->type_name("FILE")
+      ->group("Geometry");
+}
+
+PartsFile resolve_row(const std::string& file, const GeometryOptions& o) {
+  const bool any_geometry = !o.file.empty() || o.mu || o.l || o.d || o.r1 || o.r2 || o.sp || o.sh ||
+                            o.hole_d || o.hole_r1 || o.hole_r2 || o.any_spacing;
+  if (any_geometry)
+    throw InputError(
+        "--parts holds the pegs, the holes and mu: give it without --geometry, --mu, --d, --r1, --r2, "
+        "--sp, --sh, --D, --R1, --R2 or --any-spacing");
+  return read_parts_file(file);
+}
+
+std::string parts_summary(const PartsFile& p) {
+  std::string s = fmt::format("parts: mu={}, {} peg{}", p.friction.mu, p.row.size(), p.row.size() == 1 ? "" : "s");
+  for (int i = 0; i < p.row.size(); ++i) {
+    const RowPeg& peg = p.row.pegs[static_cast<std::size_t>(i)];
+    const RowHole& h = p.row.holes[static_cast<std::size_t>(i)];
+    s += fmt::format("{} peg{} x={} r={} in x={} R={} (c={:.6g})", i == 0 ? ":" : ";", i + 1, peg.x, peg.r,
+                     h.x, h.R, h.R - peg.r);
+  }
+  s += "\n";
+  if (has_chamfer(p.row)) s += fmt::format("  note: {}\n", kSharpMouthsNote);
+  return s;
 }
 
 Geometry resolve_geometry(const GeometryOptions& o, Mode m) {

@@ -16,6 +16,7 @@
 
 #include "dualpeg/equilibrium.hpp"
 #include "dualpeg/io/geometry_file.hpp"
+#include "dualpeg/io/parts_file.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/parts.hpp"
 #include "dualpeg/vocabulary.hpp"
@@ -54,6 +55,18 @@ struct PartsSpec {
 };
 PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback,
                         std::optional<double> depth = std::nullopt);
+
+// --parts FILE: any number of pegs in a row and their holes (the format:
+// dualpeg/io/parts_file.hpp), instead of the dual-peg geometry options.
+void add_parts_option(CLI::App& cmd, std::string& file);
+// The parts file, read and validated; throws InputError when a geometry
+// option (--geometry, --mu, --r1, --D, …) is given beside it: the file holds
+// the parts and μ, and nothing overrides it.
+PartsFile resolve_row(const std::string& file, const GeometryOptions& o);
+// The parts in the summaries' first line ("parts: mu=0.2, 3 pegs: peg1 x=-12
+// r=3 in x=-12 R=3.02 (c=0.02); …"), and a note when a hole has a chamfer
+// that the command does not use.
+std::string parts_summary(const PartsFile& p);
 
 // --mode MODE (required).
 void add_mode_option(CLI::App& cmd, std::string& mode);

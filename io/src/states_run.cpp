@@ -1,6 +1,7 @@
 #include "dualpeg/io/states_run.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <fmt/format.h>
 
 #include "dualpeg/errors.hpp"
@@ -167,6 +168,116 @@ std::string sweep_json(const Geometry& g, const Holes& h, double lo, double hi, 
   bool first = true;
   sweep_depths(g, h, g.friction, lo, hi, samples, [&](const DepthResult& d) {
     text += sweep_json_sample(d, first);
+    first = false;
+  });
+  return text += kSweepJsonTail;
+}
+
+// ---- rows (any number of pegs) ----
+
+RowStatesResult row_states_at(const PartsFile& parts, double depth, std::optional<double> tilt) {
+  RowStatesResult res;
+  res.parts = parts;
+  res.at = states_at_depth(parts.row, parts.friction, depth);
+  if (tilt) {
+    res.tilt = *tilt;
+    res.fit = fit(parts.row, depth, *tilt);
+  }
+  return res;
+}
+
+bool has_chamfer(const Row& row) {
+  return std::any_of(row.holes.begin(), row.holes.end(),
+                     [](const RowHole& h) { return h.chamfer.width > 0; });
+}
+
+namespace {
+
+nlohmann::json row_sites_json(RowSiteSet set) {
+  std::vector<std::string> names;
+  for (int i = 0; i < kMaxRowSites; ++i)
+    if ((set.bits >> i) & 1u) names.push_back(site_name(row_site_at(i)));
+  return names;
+}
+
+nlohmann::json row_tilt_json(const RowTiltState& r) {
+  nlohmann::json j;
+  j["tilt"] = std::string(1, tilt_sign(r.largest.tilt));
+  j["theta_max"] = r.largest.theta;
+  j["offset"] = r.largest.x0;
+  j["active"] = row_sites_json(r.largest.active);
+  j["bound"] = {site_name(r.largest.lower), site_name(r.largest.upper)};
+  j["mode"] = r.state.mode ? nlohmann::json(std::string(mode_name(*r.state.mode))) : nlohmann::json();
+  j["name"] = r.name;
+  j["limit"] = tilt_limit_name(r.largest.limit);
+  j["wedging"] = wedging_json(r.wedging);
+  return j;
+}
+
+nlohmann::json row_depth_json(const RowDepthStates& d) {
+  nlohmann::json tilts = nlohmann::json::array();
+  for (const auto& t : d.tilts) tilts.push_back(row_tilt_json(t));
+  return tilts;
+}
+
+}  // namespace
+
+nlohmann::json row_parts_json(const PartsFile& p) {
+  nlohmann::json pegs = nlohmann::json::array(), holes = nlohmann::json::array();
+  for (const RowPeg& peg : p.row.pegs) pegs.push_back({{"x", peg.x}, {"r", peg.r}});
+  for (std::size_t i = 0; i < p.row.holes.size(); ++i) {
+    const RowHole& h = p.row.holes[i];
+    holes.push_back({{"x", h.x},
+                     {"R", h.R},
+                     {"c", h.R - p.row.pegs[i].r},
+                     {"chamfer", h.chamfer.width},
+                     {"chamfer_angle", h.chamfer.angle * 180 / std::numbers::pi}});
+  }
+  nlohmann::json j = {{"mu", p.friction.mu}, {"pegs", pegs}, {"holes", holes}};
+  if (has_chamfer(p.row)) j["note"] = kSharpMouthsNote;
+  return j;
+}
+
+nlohmann::json row_states_json(const RowStatesResult& r) {
+  nlohmann::json j;
+  j["parts"] = row_parts_json(r.parts);
+  j["depth"] = r.at.depth;
+  j["tilts"] = row_depth_json(r.at);
+  if (r.fit) {
+    const RowFit& f = *r.fit;
+    j["fit"] = {{"tilt", r.tilt},
+                {"empty", f.empty},
+                {"in_hole", f.in_hole},
+                {"lo", f.lo},
+                {"hi", f.hi},
+                {"lo_site", site_name(f.lo_site)},
+                {"hi_site", site_name(f.hi_site)},
+                {"at_lo", f.empty ? nlohmann::json::array() : row_sites_json(f.at_lo)},
+                {"at_hi", f.empty ? nlohmann::json::array() : row_sites_json(f.at_hi)}};
+  }
+  return j;
+}
+
+// "depth_range" < "parts" < "samples": the samples come last, as above.
+std::string row_sweep_json_head(const PartsFile& parts, double lo, double hi) {
+  nlohmann::json j;
+  j["parts"] = row_parts_json(parts);
+  j["depth_range"] = {lo, hi};
+  std::string text = j.dump(2);
+  text.resize(text.size() - 2);  // "\n}"
+  return text + ",\n  \"samples\": [";
+}
+
+std::string row_sweep_json_sample(const RowDepthStates& d, bool first) {
+  const nlohmann::json j = {{"depth", d.depth}, {"tilts", row_depth_json(d)}};
+  return (first ? "\n    " : ",\n    ") + indented(j.dump(2), 2);
+}
+
+std::string row_sweep_json(const PartsFile& parts, double lo, double hi, int samples) {
+  std::string text = row_sweep_json_head(parts, lo, hi);
+  bool first = true;
+  sweep_depths(parts.row, parts.friction, lo, hi, samples, [&](const RowDepthStates& d) {
+    text += row_sweep_json_sample(d, first);
     first = false;
   });
   return text += kSweepJsonTail;

@@ -5,6 +5,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/io/json.hpp"
+#include "dualpeg/io/states_run.hpp"
 #include "dualpeg/io/wedging_report.hpp"
 #include "dualpeg/verify/contact_set.hpp"
 
@@ -67,20 +68,44 @@ WedgeRun wedge_run(const std::string& contacts, const Geometry& geometry) {
 }
 
 
-nlohmann::json wedge_json(const WedgeRun& run) {
-  nlohmann::json j = wedging_json(run.result);
-  j["name"] = run.name;
-  j["geometry"] = geometry_json(run.g);
+namespace {
+
+nlohmann::json contacts_json(const std::vector<FrictionContact>& contacts) {
   nlohmann::json cs = nlohmann::json::array();
-  for (const auto& c : run.contacts)
+  for (const auto& c : contacts)
     cs.push_back({{"site", c.name},
                   {"x", number(c.p.x())},
                   {"z", number(c.p.y())},
                   {"n", {number(c.n.x()), number(c.n.y())}},
                   {"mu", number(c.mu)}});
-  j["contacts"] = cs;
+  return cs;
+}
+
+}  // namespace
+
+nlohmann::json wedge_json(const WedgeRun& run) {
+  nlohmann::json j = wedging_json(run.result);
+  j["name"] = run.name;
+  j["geometry"] = geometry_json(run.g);
+  j["contacts"] = contacts_json(run.contacts);
   j["ties_ignored"] = run.has_ties;
   return j;
+}
+
+nlohmann::json row_wedge_json(const PartsFile& parts, const RowDepthStates& at) {
+  nlohmann::json tilts = nlohmann::json::array();
+  for (const RowTiltState& t : at.tilts) {
+    nlohmann::json j = wedging_json(t.wedging.result);
+    j["tilt"] = std::string(1, tilt_sign(t.largest.tilt));
+    j["theta"] = t.largest.theta;
+    j["offset"] = t.largest.x0;
+    j["name"] = t.name;
+    // Every touching site, also the one of a single contact (the test needs none).
+    j["contacts"] = contacts_json(site_contacts(parts.row, parts.friction,
+                                                {t.largest.x0, at.depth, t.largest.theta}, t.largest.active));
+    tilts.push_back(std::move(j));
+  }
+  return {{"parts", row_parts_json(parts)}, {"depth", at.depth}, {"tilts", tilts}};
 }
 
 }  // namespace dualpeg::io

@@ -16,6 +16,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "dualpeg/cancel.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
 #include "scales.hpp"
@@ -532,6 +533,28 @@ StateWedging state_wedging(const Row& row, Friction f, const Pose& pose, RowSite
   w.contacts = site_contacts(row, f, pose, sites);
   w.result = wedging_test(w.contacts);
   return w;
+}
+
+RowDepthStates states_at_depth(const Row& row, Friction f, double l, bool witness) {
+  RowDepthStates d;
+  d.depth = l;
+  for (Tilt t : {Tilt::Plus, Tilt::Minus}) {
+    RowTiltState& r = d.tilts[t == Tilt::Plus ? 0 : 1];
+    r.largest = largest_tilt(row, l, t);
+    r.state = state_reached(r.largest, row.size());
+    r.name = state_name(r.state, row.size());
+    r.wedging = state_wedging(row, f, {r.largest.x0, l, r.largest.theta}, r.largest.active, witness);
+  }
+  return d;
+}
+
+void sweep_depths(const Row& row, Friction f, double lo, double hi, int samples,
+                  const std::function<void(const RowDepthStates&)>& each) {
+  if (!(samples >= 2)) throw InputError(fmt::format("samples must be >= 2 (got {})", samples));
+  for (int i = 0; i < samples; ++i) {
+    poll_cancel();
+    each(states_at_depth(row, f, lo + (hi - lo) * i / (samples - 1), false));
+  }
 }
 
 }  // namespace dualpeg

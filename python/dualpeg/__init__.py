@@ -45,7 +45,8 @@ except ImportError as _e:
                       f"{_sys.version.split()[0]}): run {_BUILT_FOR[0]}") from _e
 from ._dualpeg import (LINE_COLUMNS, MODES, STATUS_NAMES, Diagram, Geometry, Region,  # noqa: F401
                        diagram, torque_scale)
-from ._arguments import optional_real as _optional_real, real as _real, reals as _reals, whole as _whole
+from ._arguments import (optional_real as _optional_real, path as _path, real as _real,  # noqa: F401
+                         reals as _reals, whole as _whole)
 from .tolerance import tolerance  # noqa: F401  (Dask or local; runs in this process)
 
 __all__ = ["MODES", "LINE_COLUMNS", "STATUS_NAMES", "Geometry", "Region", "Diagram", "diagram",
@@ -484,8 +485,10 @@ def design(geometry=None, *, error_box, mu_range, bounds, depth_max, D=None, R1=
         _whole(max_iterations, "max_iterations")))
 
 
-def wedging(contacts, geometry=None):
-    """Can a contact set wedge at a geometry, as ``dualpeg wedge --contacts FILE --json -``.
+def wedging(contacts=None, geometry=None, *, parts=None, depth=None):
+    """Can a contact set wedge at a geometry, as ``dualpeg wedge --contacts FILE --json -``;
+    or, with ``parts`` and ``depth``, the state a row of pegs reaches, as
+    ``dualpeg wedge --parts FILE --depth L --json -``.
 
     Parameters
     ----------
@@ -495,6 +498,11 @@ def wedging(contacts, geometry=None):
     geometry : Geometry, optional
         The geometry its symbols are evaluated at; default the bundled
         one-point geometry (the CLI's default).
+    parts : str or path-like, optional
+        Instead of ``contacts``: a parts file (any number of pegs, TOML;
+        see geometries/parts/), with ``depth``.
+    depth : float, optional
+        With ``parts``: the depth of the pegs' frame below the mouths (> 0).
 
     Returns
     -------
@@ -516,12 +524,25 @@ def wedging(contacts, geometry=None):
     >>> g = dualpeg.Geometry(mu=0.2, l=5, d=10, sp=30, sh=29.98)
     >>> dualpeg.wedging("examples/contacts/two-point-outer.toml", g)["possible"]   # l = 5 < mu (Sp + d) = 8
     True
+    >>> w = dualpeg.wedging(parts="geometries/parts/three-pins.toml", depth=0.5)
+    >>> [(t["tilt"], len(t["contacts"]), t["possible"]) for t in w["tilts"]]
+    [('+', 2, True), ('-', 0, False)]
     """
-    return _json.loads(_dualpeg._wedge_json(str(contacts), geometry))
+    if parts is not None:
+        if contacts is not None or geometry is not None:
+            raise ValueError("give either contacts (with geometry) or parts with depth, not both")
+        if depth is None:
+            raise ValueError("parts needs depth")
+        return _json.loads(_dualpeg._row_wedge_json(_path(parts, "parts"), _real(depth, "depth")))
+    if depth is not None:
+        raise ValueError("depth goes with parts (a contact set's positions use the geometry's l)")
+    if contacts is None:
+        raise ValueError("give contacts (a contact-set file) or parts with depth")
+    return _json.loads(_dualpeg._wedge_json(_path(contacts, "contacts"), geometry))
 
 
 def states(geometry=None, *, D=None, R1=None, R2=None, depth=None, tilt=None, depth_range=None,
-           samples=200):
+           samples=200, parts=None):
     """Which contact state real parts reach, and can it wedge, as ``dualpeg states --json -``.
 
     Parameters
@@ -541,6 +562,9 @@ def states(geometry=None, *, D=None, R1=None, R2=None, depth=None, tilt=None, de
         Instead of ``depth``: (A, B), swept at ``samples`` depths.
     samples : int, optional
         Depths of the sweep (2 to 100000, default 200).
+    parts : str or path-like, optional
+        Instead of ``geometry`` and the holes: a parts file, any number of
+        pegs (TOML; see geometries/parts/), as ``dualpeg states --parts``.
 
     Returns
     -------
@@ -548,7 +572,10 @@ def states(geometry=None, *, D=None, R1=None, R2=None, depth=None, tilt=None, de
         The CLI's JSON object: ``"geometry"``, and ``"depth"``, ``"tilts"``
         (per tilt sign: ``theta_max``, ``offset``, ``active`` sites, ``mode``,
         ``name``, ``line``, ``wedging``), ``"wedging_onsets"``, ``"fit"``,
-        ``"forming"``; or ``"depth_range"`` and ``"samples"``.
+        ``"forming"``; or ``"depth_range"`` and ``"samples"``. With
+        ``parts``: ``"parts"`` instead of ``"geometry"``, the general site
+        names (``peg2.left.tip``), a ``"bound"`` pair of sites per tilt, no
+        ``"line"``, ``"forming"`` or ``"wedging_onsets"``.
 
     Raises
     ------
@@ -562,7 +589,17 @@ def states(geometry=None, *, D=None, R1=None, R2=None, depth=None, tilt=None, de
     >>> st = dualpeg.states(D=10.05, depth=5)
     >>> [(t["tilt"], t["name"], t["wedging"]["possible"]) for t in st["tilts"]]
     [('+', 'two-point outer contact (paper §2.3)', True), ('-', 'two-point outer contact (paper §2.3)', True)]
+    >>> st = dualpeg.states(parts="geometries/parts/three-pins.toml", depth=2)
+    >>> [(t["tilt"], t["active"], t["wedging"]["possible"]) for t in st["tilts"]]
+    [('+', ['peg1.left.mouth', 'peg1.right.tip'], False), ('-', ['peg1.right.mouth', 'peg2.left.tip'], False)]
     """
+    if parts is not None:
+        if geometry is not None or D is not None or R1 is not None or R2 is not None:
+            raise ValueError("parts holds the pegs, the holes and mu: give it without geometry, D, R1, R2")
+        return _json.loads(_dualpeg._row_states_json(
+            _path(parts, "parts"), _optional_real(depth, "depth"), _optional_real(tilt, "tilt"),
+            None if depth_range is None else _reals(depth_range, 2, "depth_range"),
+            _whole(samples, "samples")))
     return _json.loads(_dualpeg._states_json(
         geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
         _optional_real(depth, "depth"), _optional_real(tilt, "tilt"),

@@ -3,6 +3,7 @@ give the ranges): a number is an int or a real float, never a bool, a string or
 a complex; a count is a whole number. ValueError names the keyword."""
 import math as _math
 import numbers as _numbers
+import os as _os
 
 import numpy as _np
 
@@ -34,3 +35,15 @@ def reals(values, count, what):
     if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or len(values) != count:
         raise ValueError(f"{what} must be {count} real numbers (got {values!r})")
     return tuple(real(v, f"{what}[{i}]") for i, v in enumerate(values))
+
+
+def path(value, what):
+    """A file name (str or os.PathLike of str) as a str; bytes, other types and
+    a NUL (which would cut the name short in the C++) are refused."""
+    if isinstance(value, _os.PathLike):
+        value = _os.fspath(value)
+    if not isinstance(value, str):
+        raise ValueError(f"{what} must be a file name (str or path-like; got {value!r})")
+    if "\0" in value:
+        raise ValueError(f"{what} must be a file name without a NUL character (got {value!r})")
+    return value

@@ -408,20 +408,14 @@ Holes holes_of(const Geometry& g, std::optional<double> D, std::optional<double>
   return h;
 }
 
-// `dualpeg states --json` (the same functions, dualpeg/io/states_run.hpp): at one depth
-// (with a tilt: the fit interval and where the pegs get stuck) or over a
-// depth range; the pegs given or the bundled two-point-outer ones.
-std::string states_json(const std::optional<Geometry>& geometry, std::optional<double> D,
-                        std::optional<double> R1, std::optional<double> R2,
-                        std::optional<double> depth, std::optional<double> tilt,
-                        std::optional<std::pair<double, double>> depth_range,
-                        const py::int_& samples_arg) {
+// The depth, tilt and sweep of a states() call, as the command checks them;
+// the sweep's sample count.
+long check_states_call(std::optional<double> depth, std::optional<double> tilt,
+                       std::optional<std::pair<double, double>> depth_range, const py::int_& samples_arg) {
   const long samples = count_of<long>(samples_arg, "samples");
   if (depth && depth_range) throw InputError("give either depth or depth_range, not both");
   if (!depth && !depth_range) throw InputError("give depth or depth_range=(A, B)");
   if (tilt && !depth) throw InputError("tilt needs depth (not depth_range)");
-  const Geometry given = geometry ? *geometry : default_geometry(Mode::TwoPointOuter);
-  const Geometry g{given, given.friction, depth ? *depth : depth_range->first};  // the depth stands in for l, as in the CLI
   if (depth && !(*depth > 0)) throw InputError(fmt::format("depth must be > 0 (got {})", *depth));
   if (depth_range) {
     const auto [lo, hi] = *depth_range;
@@ -431,6 +425,33 @@ std::string states_json(const std::optional<Geometry>& geometry, std::optional<d
   }
   if (tilt && !(std::abs(*tilt) < std::numbers::pi / 2))
     throw InputError(fmt::format("tilt must satisfy |THETA| < pi/2 (got {})", *tilt));
+  return samples;
+}
+
+// `dualpeg states --parts FILE --json` (dualpeg/io/states_run.hpp): any number of pegs.
+std::string row_states_json(const std::string& parts_path, std::optional<double> depth,
+                            std::optional<double> tilt,
+                            std::optional<std::pair<double, double>> depth_range,
+                            const py::int_& samples_arg) {
+  const long samples = check_states_call(depth, tilt, depth_range, samples_arg);
+  const io::PartsFile parts = io::read_parts_file(parts_path);
+  return interruptible([&] {
+    if (depth) return io::row_states_json(io::row_states_at(parts, *depth, tilt)).dump(2);
+    return io::row_sweep_json(parts, depth_range->first, depth_range->second, static_cast<int>(samples));
+  });
+}
+
+// `dualpeg states --json` (the same functions, dualpeg/io/states_run.hpp): at one depth
+// (with a tilt: the fit interval and where the pegs get stuck) or over a
+// depth range; the pegs given or the bundled two-point-outer ones.
+std::string states_json(const std::optional<Geometry>& geometry, std::optional<double> D,
+                        std::optional<double> R1, std::optional<double> R2,
+                        std::optional<double> depth, std::optional<double> tilt,
+                        std::optional<std::pair<double, double>> depth_range,
+                        const py::int_& samples_arg) {
+  const long samples = check_states_call(depth, tilt, depth_range, samples_arg);
+  const Geometry given = geometry ? *geometry : default_geometry(Mode::TwoPointOuter);
+  const Geometry g{given, given.friction, depth ? *depth : depth_range->first};  // the depth stands in for l, as in the CLI
   const Holes h = holes_of(g, D, R1, R2, "states");
   return interruptible([&] {
     if (depth) return io::states_json(io::states_at(g, h, *depth, tilt)).dump(2);
@@ -869,6 +890,13 @@ Examples
   mod.def("_insert_json", &insert_json);
   mod.def("_design_json", &design_json);
   mod.def("_states_json", &states_json);
+  mod.def("_row_states_json", &row_states_json);
+  // `dualpeg wedge --parts FILE --depth L --json` (dualpeg/io/wedge_run.hpp).
+  mod.def("_row_wedge_json", [](const std::string& parts_path, double depth) {
+    if (!(depth > 0)) throw InputError(fmt::format("depth must be > 0 (got {})", depth));
+    const io::PartsFile parts = io::read_parts_file(parts_path);
+    return io::row_wedge_json(parts, states_at_depth(parts.row, parts.friction, depth)).dump(2);
+  });
   // `dualpeg wedge --contacts FILE --json` (the same functions, dualpeg/io/wedge_run.hpp):
   // the geometry given or the bundled one-point geometry, as the CLI's default.
   mod.def("_wedge_json", [](const std::string& contacts, const std::optional<Geometry>& geometry) {

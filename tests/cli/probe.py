@@ -153,6 +153,7 @@ def cases(d):
     c += cases_envelope(d)
     c += cases_insertion(d)
     c += cases_errors(d)
+    c += cases_parts(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -396,6 +397,79 @@ def cases_output(d):
 
 # Issue 20, items 10, 15, 16, 17: sensor columns, the tool's weight, decimals in contact sets,
 # the compliance box's quantities.
+PINS = "mu = 0.2\n[[peg]]\nx = -12.0\nr = 3.0\n[[peg]]\nx = 0.0\nr = 2.5\n[[hole]]\nx = -12.0\nR = 3.02\n" \
+       "[[hole]]\nx = 0.01\nR = 2.53\n"
+
+
+def parts_files():
+    """Hostile parts files (issue 23): each is refused naming its entry."""
+    peg, hole = "[[peg]]\nx = {}\nr = {}\n", "[[hole]]\nx = {}\nR = {}\n"
+    return {
+        "parts.toml": PINS,
+        "parts-nan.toml": PINS.replace("x = 0.0", "x = nan"),
+        "parts-inf.toml": PINS.replace("r = 2.5", "r = inf"),
+        "parts-missing-r.toml": PINS.replace("r = 2.5\n", ""),
+        "parts-no-mu.toml": PINS.replace("mu = 0.2\n", ""),
+        "parts-zero.toml": "mu = 0.2\n",
+        "parts-seventeen.toml": "mu = 0.2\n" + "".join(peg.format(10 * i, 1) for i in range(17)) +
+                                "".join(hole.format(10 * i, 1.1) for i in range(17)),
+        "parts-unequal.toml": PINS + peg.format(20, 1),
+        "parts-overlap-pegs.toml": PINS.replace("x = 0.0", "x = -7.0"),
+        "parts-overlap-holes.toml": PINS.replace("x = 0.01", "x = -6.4"),
+        "parts-wide-peg.toml": PINS.replace("R = 2.53", "R = 2.4"),
+        "parts-miss.toml": PINS.replace("x = 0.01", "x = 0.3"),
+        "parts-unknown.toml": PINS + "colour = 'red'\n",
+        "parts-unknown-escape.toml": PINS + "\"\x1b[2J\" = 1\n",
+        "parts-not-table.toml": "mu = 0.2\npeg = 3\n",
+        "parts-string.toml": PINS.replace("r = 3.0", "r = '3.0'"),
+        "parts-chamfer-angle.toml": PINS.replace("R = 2.53", "R = 2.53\nchamfer = 0.1\nchamfer_angle = 90"),
+        "parts-tiny.toml": PINS.replace("r = 2.5", "r = 1e-13").replace("R = 2.53", "R = 2e-13"),
+    }
+
+
+def cases_parts(d):
+    """--parts (issue 23) on states and wedge: every hostile file exits 2 naming its entry and
+    writes nothing; mixing it with the dual-peg options is refused; the good file runs."""
+    c = []
+    fields = {"parts-nan.toml": "peg2.x", "parts-inf.toml": "peg2.r", "parts-missing-r.toml": "peg2.r",
+              "parts-no-mu.toml": "mu", "parts-zero.toml": "peg", "parts-seventeen.toml": "peg",
+              "parts-unequal.toml": "hole", "parts-overlap-pegs.toml": "peg2.x",
+              "parts-overlap-holes.toml": "hole2.x", "parts-wide-peg.toml": "hole2.R",
+              "parts-miss.toml": "hole2.x", "parts-unknown.toml": "colour", "parts-unknown-escape.toml": "\\x1b",
+              "parts-not-table.toml": "peg", "parts-string.toml": "peg1.r",
+              "parts-chamfer-angle.toml": "hole2.chamfer_angle", "parts-tiny.toml": "peg2.r"}
+
+    def names(field):
+        def check(_d, _out, err):
+            if "\x1b" in err:
+                return "an escape reached the terminal"
+            return None if field in err else f"does not name {field}"
+        return check
+    for name, field in fields.items():
+        for argv in (["states", "--depth", "2"], ["states", "--depth-range", "1:3", "--samples", "5"],
+                     ["wedge", "--depth", "2"]):
+            c.append(Case(argv + ["--parts", name, "--json", d + "/p.json"], 2, out=d + "/p.json",
+                          check=names(field)))
+    good = ["--parts", "parts.toml"]
+    for argv in (["states", "--depth", "2", "--mu", "0.3"], ["states", "--depth", "2", "--D", "10"],
+                 ["states", "--depth", "2", "--geometry", "holes.toml"], ["wedge", "--depth", "2", "--r1", "1"],
+                 ["wedge"], ["wedge", "--depth", "0"], ["wedge", "--depth", "nan"],
+                 ["states", "--depth", "2", "--json", "parts.toml"], ["states"]):
+        c.append(Case(argv + good + ["--json", d + "/p.json"] if "--json" not in argv else argv + good, 2,
+                      out=d + "/p.json"))
+    c.append(Case(["wedge", "--depth", "2", "--contacts", "contacts.toml"] + good, 2))
+    c.append(Case(["states", "--depth", "2", "--parts", "file.txt"], 2))
+    c.append(Case(["states", "--depth", "2", "--parts", "ro"], 2))
+    c.append(Case(["states", "--depth", "2", "--parts", "big.toml"], 2))
+    c.append(Case(["states", "--depth", "2", "--parts", "deep.toml"], 2))
+    c.append(Case(["states", "--depth", "2", "--parts", "bin.toml"], 2))
+    for argv in (["states", "--depth", "2", "--tilt", "0.001"], ["states", "--depth-range", "1:3"],
+                 ["wedge", "--depth", "2"]):
+        c.append(Case(argv + good + ["--json", d + "/p.json"], 0, out=d + "/p.json"))
+    c.append(Case(["states", "--depth", "2"] + good + ["--json", "-"], 2, stdout="/dev/full", label="parts to /dev/full"))
+    return c
+
+
 def misc_files():
     return {
     "ft-dup.csv": "time,Fx,Fy,Fz,Tx,Ty,Tz,FZ\n0,0.1,0,5,0,0.01,0,5\n",
@@ -761,6 +835,7 @@ def prepare(d):
         "ft.csv": "time,Fx,Fy,Fz,Tx,Ty,Tz\n" + "".join(f"{i / 1000:.3f},0.1,0,5,0,0.01,0\n" for i in range(50)),
     }
     files.update(misc_files())
+    files.update(parts_files())
     for name, text in files.items():
         with open(os.path.join(d, name), "w", encoding="utf-8", errors="surrogateescape") as f:
             f.write(text)

@@ -48,6 +48,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -217,5 +218,26 @@ std::vector<FrictionContact> site_contacts(const Row& row, Friction f, const Pos
                                            RowSiteSet sites);
 StateWedging state_wedging(const Row& row, Friction f, const Pose& pose, RowSiteSet sites,
                            bool witness = true);
+
+// The states of both tilt signs at one depth, as state_wedging.hpp's
+// DepthStates for two pegs (without the paper's sliding lines): the largest
+// tilt, the state reached, its name and its wedging. What `dualpeg states
+// --parts` computes. Validates the row and l > 0 (largest_tilt).
+struct RowTiltState {
+  RowLargestTilt largest;
+  RowState state;
+  std::string name;  // state_name
+  StateWedging wedging;
+};
+struct RowDepthStates {
+  double depth = 0;
+  std::array<RowTiltState, 2> tilts;  // [0] tilt "+", [1] tilt "−"
+};
+RowDepthStates states_at_depth(const Row& row, Friction f, double l, bool witness = true);
+// At `samples` ≥ 2 depths evenly from lo to hi, each handed to `each` as soon
+// as it is known (without witnesses; memory independent of `samples`); stops
+// on Ctrl-C (cancel.hpp).
+void sweep_depths(const Row& row, Friction f, double lo, double hi, int samples,
+                  const std::function<void(const RowDepthStates&)>& each);
 
 }  // namespace dualpeg

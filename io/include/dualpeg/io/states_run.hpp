@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "dualpeg/io/parts_file.hpp"
+#include "dualpeg/row.hpp"
 #include "dualpeg/state_wedging.hpp"
 #include "dualpeg/states.hpp"
 
@@ -61,5 +63,34 @@ std::string sweep_json(const Geometry& g, const Holes& h, double lo, double hi, 
 // {"possible", "reason", "contacts": [{"name", "p", "n", "mu"}], "witness"} of
 // the exact contacts of a state.
 nlohmann::json wedging_json(const StateWedging& w);
+
+// `dualpeg states --parts FILE`: any number of pegs in a row (row.hpp). The
+// same keys per tilt sign as above — "theta_max", "offset", "active" (the
+// general site names, peg by peg), "mode" (the paper's, N = 2 only, else
+// null), "name", "limit", "wedging" — but no "line" (the paper's sliding
+// lines are written for two pegs), and no "forming" or "wedging_onsets" (not
+// yet written for rows). "parts" replaces "geometry": {"mu", "pegs": [{"x",
+// "r"}], "holes": [{"x", "R", "c", "chamfer", "chamfer_angle"}]}, c = R − r.
+struct RowStatesResult {
+  PartsFile parts;
+  RowDepthStates at;
+  std::optional<RowFit> fit;  // --tilt
+  double tilt = 0;
+};
+// The caller has validated the parts (read_parts_file does) and the numbers.
+RowStatesResult row_states_at(const PartsFile& parts, double depth, std::optional<double> tilt);
+nlohmann::json row_states_json(const RowStatesResult& r);
+// The "parts" object above.
+nlohmann::json row_parts_json(const PartsFile& parts);
+// A sweep's JSON {"depth_range", "parts", "samples": [{"depth", "tilts"}]} in
+// pieces, as sweep_json_head, sweep_json_sample, kSweepJsonTail above.
+std::string row_sweep_json_head(const PartsFile& parts, double lo, double hi);
+std::string row_sweep_json_sample(const RowDepthStates& d, bool first);
+std::string row_sweep_json(const PartsFile& parts, double lo, double hi, int samples);
+// Chamfers are data for the insertion; states treat every mouth as sharp
+// (row.hpp). When the file gives one, the output says so with this note.
+inline constexpr const char* kSharpMouthsNote =
+    "the holes' chamfers are not used here: the states take every mouth edge as sharp";
+bool has_chamfer(const Row& row);
 
 }  // namespace dualpeg::io

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "dualpeg/io/parts_file.hpp"
+#include "dualpeg/row.hpp"
 #include "dualpeg/wedging.hpp"
 
 namespace dualpeg::io {
@@ -35,5 +37,13 @@ WedgeRun wedge_run(const std::string& contacts, const Geometry& geometry);
 // {"possible", "witness", "reason", "name", "geometry", "contacts": [{"site",
 //  "x", "z", "n", "mu"}], "ties_ignored"}.
 nlohmann::json wedge_json(const WedgeRun& run);
+
+// `dualpeg wedge --parts FILE --depth L`: per tilt sign, the state the row
+// reaches at the depth (row.hpp: states_at_depth, with witnesses) and the
+// exact wedging test of its contacts, any number of them. {"parts" (as
+// states_run.hpp's), "depth", "tilts": [{"tilt", "theta", "offset", "name",
+// "possible", "reason", "contacts": [{"site", "x", "z", "n", "mu"}] (exact
+// points in P, normals), "witness"}]}.
+nlohmann::json row_wedge_json(const PartsFile& parts, const RowDepthStates& at);
 
 }  // namespace dualpeg::io
