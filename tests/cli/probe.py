@@ -406,7 +406,7 @@ def parts_files():
     peg, hole = "[[peg]]\nx = {}\nr = {}\n", "[[hole]]\nx = {}\nR = {}\n"
     return {
         "parts.toml": PINS,
-        "parts-nan.toml": PINS.replace("x = 0.0", "x = nan"),
+        "parts-nan.toml": PINS.replace("x = 0.0\n", "x = nan\n"),
         "parts-inf.toml": PINS.replace("r = 2.5", "r = inf"),
         "parts-missing-r.toml": PINS.replace("r = 2.5\n", ""),
         "parts-no-mu.toml": PINS.replace("mu = 0.2\n", ""),
@@ -414,12 +414,12 @@ def parts_files():
         "parts-seventeen.toml": "mu = 0.2\n" + "".join(peg.format(10 * i, 1) for i in range(17)) +
                                 "".join(hole.format(10 * i, 1.1) for i in range(17)),
         "parts-unequal.toml": PINS + peg.format(20, 1),
-        "parts-overlap-pegs.toml": PINS.replace("x = 0.0", "x = -7.0"),
+        "parts-overlap-pegs.toml": PINS.replace("x = 0.0\n", "x = -7.0\n"),
         "parts-overlap-holes.toml": PINS.replace("x = 0.01", "x = -6.4"),
         "parts-wide-peg.toml": PINS.replace("R = 2.53", "R = 2.4"),
         "parts-miss.toml": PINS.replace("x = 0.01", "x = 0.3"),
         "parts-unknown.toml": PINS + "colour = 'red'\n",
-        "parts-unknown-escape.toml": PINS + "\"\x1b[2J\" = 1\n",
+        "parts-unknown-escape.toml": PINS + "\"\\u001b[2J\" = 1\n",  # TOML's escape: the key holds ESC
         "parts-not-table.toml": "mu = 0.2\npeg = 3\n",
         "parts-string.toml": PINS.replace("r = 3.0", "r = '3.0'"),
         "parts-chamfer-angle.toml": PINS.replace("R = 2.53", "R = 2.53\nchamfer = 0.1\nchamfer_angle = 90"),
