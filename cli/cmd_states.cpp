@@ -369,13 +369,18 @@ std::string row_summary(const RowStatesResult& r) {
   return s;
 }
 
+// "μ = 0.2, 3 pegs: r = 3, 2.5, 2 at x = -12, 0, 9; R = 3.02, 2.53, 2.03 at x = -12, 0.01, 9".
 std::string row_parts_title(const PartsFile& p) {
-  std::string s = fmt::format("μ = {}", p.friction.mu);
-  for (int i = 0; i < p.row.size(); ++i)
-    s += fmt::format(", peg {}: r = {} at {}, R = {} at {}", i + 1, p.row.pegs[static_cast<std::size_t>(i)].r,
-                     p.row.pegs[static_cast<std::size_t>(i)].x, p.row.holes[static_cast<std::size_t>(i)].R,
-                     p.row.holes[static_cast<std::size_t>(i)].x);
-  return s;
+  const auto list = [](const auto& items, auto value) {
+    std::string s;
+    for (const auto& it : items) s += fmt::format("{}{}", s.empty() ? "" : ", ", value(it));
+    return s;
+  };
+  return fmt::format("μ = {}, {} peg{}: r = {} at x = {}; R = {} at x = {}", p.friction.mu, p.row.size(),
+                     p.row.size() == 1 ? "" : "s", list(p.row.pegs, [](const RowPeg& g) { return g.r; }),
+                     list(p.row.pegs, [](const RowPeg& g) { return g.x; }),
+                     list(p.row.holes, [](const RowHole& h) { return h.R; }),
+                     list(p.row.holes, [](const RowHole& h) { return h.x; }));
 }
 
 // Any number of pegs from --parts.
