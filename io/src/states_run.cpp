@@ -60,17 +60,26 @@ nlohmann::json sites_json(SiteSet set) {
   return names;
 }
 
-nlohmann::json tilt_json(const TiltResult& r) {
+// The keys of a tilt's state that two pegs and a row share.
+nlohmann::json tilt_keys(Tilt tilt, double theta, double x0, nlohmann::json active, std::optional<Mode> mode,
+                         const std::string& name, TiltLimit limit, const StateWedging& w) {
   nlohmann::json j;
-  j["tilt"] = std::string(1, tilt_sign(r.largest.tilt));
-  j["theta_max"] = r.largest.theta;
-  j["offset"] = r.largest.x0;
-  j["active"] = sites_json(r.largest.active);
-  j["mode"] = r.state.mode ? nlohmann::json(std::string(mode_name(*r.state.mode))) : nlohmann::json();
-  j["name"] = r.state.name;
-  j["limit"] = tilt_limit_name(r.largest.limit);
-  j["line"] = r.line ? line_json(*r.line, r.largest.tilt) : nlohmann::json();
-  j["wedging"] = wedging_json(r.wedging);
+  j["tilt"] = std::string(1, tilt_sign(tilt));
+  j["theta_max"] = theta;
+  j["offset"] = x0;
+  j["active"] = std::move(active);
+  j["mode"] = mode ? nlohmann::json(std::string(mode_name(*mode))) : nlohmann::json();
+  j["name"] = name;
+  j["limit"] = tilt_limit_name(limit);
+  j["wedging"] = wedging_json(w);
+  return j;
+}
+
+nlohmann::json tilt_json(const TiltResult& r) {
+  const LargestTilt& lt = r.largest;
+  nlohmann::json j = tilt_keys(lt.tilt, lt.theta, lt.x0, sites_json(lt.active), r.state.mode, r.state.name,
+                               lt.limit, r.wedging);
+  j["line"] = r.line ? line_json(*r.line, lt.tilt) : nlohmann::json();
   return j;
 }
 
@@ -201,16 +210,10 @@ nlohmann::json row_sites_json(RowSiteSet set) {
 }
 
 nlohmann::json row_tilt_json(const RowTiltState& r) {
-  nlohmann::json j;
-  j["tilt"] = std::string(1, tilt_sign(r.largest.tilt));
-  j["theta_max"] = r.largest.theta;
-  j["offset"] = r.largest.x0;
-  j["active"] = row_sites_json(r.largest.active);
-  j["bound"] = {site_name(r.largest.lower), site_name(r.largest.upper)};
-  j["mode"] = r.state.mode ? nlohmann::json(std::string(mode_name(*r.state.mode))) : nlohmann::json();
-  j["name"] = r.name;
-  j["limit"] = tilt_limit_name(r.largest.limit);
-  j["wedging"] = wedging_json(r.wedging);
+  const RowLargestTilt& lt = r.largest;
+  nlohmann::json j = tilt_keys(lt.tilt, lt.theta, lt.x0, row_sites_json(lt.active), r.state.mode, r.name,
+                               lt.limit, r.wedging);
+  j["bound"] = {site_name(lt.lower), site_name(lt.upper)};
   return j;
 }
 

@@ -11,32 +11,19 @@
 #include <random>
 
 #include "../../lib/src/insertion_equilibrium.hpp"
+#include "../common/random_insertion.hpp"
 
 using namespace dualpeg;
 using namespace dualpeg::insertion;
 
+using dualpeg_test::Draw;
+using dualpeg_test::random_parts_and_wrist;
+
 namespace {
 
-struct Draw {
-  std::mt19937_64 rng;
-  explicit Draw(std::uint64_t seed) : rng(seed) {}
-  double unit() { return static_cast<double>(rng() >> 11) * 0x1p-53; }
-  double in(double a, double b) { return a + (b - a) * unit(); }
-  double log_in(double a, double b) { return std::exp(in(std::log(a), std::log(b))); }
-  double sign() { return unit() < 0.5 ? -1.0 : 1.0; }
-};
 
 InsertionProblem random_problem(Draw& d) {
-  InsertionProblem p;
-  p.friction.mu = d.in(0.1, 0.4);
-  p.parts.r1 = d.in(4, 6);
-  p.parts.r2 = d.in(4, 6);
-  p.parts.sp = d.in(20, 40);
-  const double c1 = d.log_in(0.005, 0.05), c2 = d.log_in(0.005, 0.05);
-  p.holes = {p.parts.r1 + c1, p.parts.r2 + c2};
-  p.parts.sh = p.parts.sp + d.in(-0.9, 0.9) * (c1 + c2);
-  p.chamfer = {d.unit() < 0.2 ? 0.0 : d.in(0.05, 1), d.in(30, 60) * std::numbers::pi / 180};
-  p.compliance = {d.log_in(0.1, 1e4), d.log_in(10, 1e6), d.unit() < 0.2 ? 0.0 : d.log_in(1, 4000)};
+  InsertionProblem p = random_parts_and_wrist(d, 0.05);
   p.error = {d.in(-0.5, 0.5), d.sign() * d.log_in(1e-4, 1e-2)};
   p.depth_max = 10;
   p.steps = 10;
