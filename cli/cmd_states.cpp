@@ -366,6 +366,14 @@ std::string row_summary(const RowStatesResult& r) {
                        f.lo, f.hi, site_names(f.at_lo), site_names(f.at_hi),
                        f.in_hole ? "" : "; a tip corner is above the mouths' plane");
   }
+  if (r.forming) {
+    const RowFormingState& f = *r.forming;
+    if (f.depth.exists)
+      s += fmt::format("  pegs at tilt {} get stuck at depth {:.6g} (x0 = {:.6g}): {}; wedging {}\n", r.tilt,
+                       f.depth.l, f.depth.x0, f.name, wedging_text(f.wedging));
+    else
+      s += fmt::format("  pegs at tilt {}: {}\n", r.tilt, f.depth.reason);
+  }
   return s;
 }
 

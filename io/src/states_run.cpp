@@ -191,6 +191,7 @@ RowStatesResult row_states_at(const PartsFile& parts, double depth, std::optiona
   if (tilt) {
     res.tilt = *tilt;
     res.fit = fit(parts.row, depth, *tilt);
+    if (*tilt != 0) res.forming = forming_state(parts.row, parts.friction, *tilt);
   }
   return res;
 }
@@ -257,6 +258,21 @@ nlohmann::json row_states_json(const RowStatesResult& r) {
                 {"hi_site", site_name(f.hi_site)},
                 {"at_lo", f.empty ? nlohmann::json::array() : row_sites_json(f.at_lo)},
                 {"at_hi", f.empty ? nlohmann::json::array() : row_sites_json(f.at_hi)}};
+  }
+  if (r.forming) {
+    const RowFormingState& f = *r.forming;
+    const bool exists = f.depth.exists;
+    j["forming"] = {{"tilt", r.tilt},
+                    {"exists", exists},
+                    {"depth", exists ? nlohmann::json(f.depth.l) : nlohmann::json()},
+                    {"offset", exists ? nlohmann::json(f.depth.x0) : nlohmann::json()},
+                    {"active", row_sites_json(f.depth.active)},
+                    {"bound", exists ? nlohmann::json({site_name(f.depth.lower), site_name(f.depth.upper)})
+                                     : nlohmann::json()},
+                    {"mode", f.state.mode ? nlohmann::json(std::string(mode_name(*f.state.mode)))
+                                          : nlohmann::json()},
+                    {"name", f.name},
+                    {"wedging", wedging_json(f.wedging)}};
   }
   return j;
 }

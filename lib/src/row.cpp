@@ -459,6 +459,79 @@ RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt) {
   return out;
 }
 
+RowFormingDepth forming_depth(const Row& row, double theta) {
+  validate(row);
+  require_tilt(theta);
+  RowFormingDepth out;
+  if (theta == 0) {
+    out.reason = "untilted pegs fit at every depth";
+    return out;
+  }
+  // states.cpp's forming_depth over the row's bounds: bound i at depth l is
+  // A_i + B_i·l, B = tan θ for a mouth site, 0 for a tip.
+  const int sites = site_count(row);
+  const auto b0 = offset_bounds(row, 0.0, theta);
+  const double t = std::tan(theta);
+  const Tilt tilt = theta > 0 ? Tilt::Plus : Tilt::Minus;
+  // Every tip below the mouths' plane: sin|θ|·reach (tilt_limit_in_hole's reach).
+  const double reach = tilt == Tilt::Plus ? row.pegs.back().x + row.pegs.back().r
+                                          : -(row.pegs.front().x - row.pegs.front().r);
+  double l_min = std::max(0.0, std::sin(std::abs(theta)) * reach);
+  double l_max = kInf;
+  const double tol = touch_tolerance(row);
+  for (int up = 0; up < sites; ++up) {
+    const OffsetBound& bu = b0[static_cast<std::size_t>(up)];
+    if (bu.lower) continue;
+    for (int lo = 0; lo < sites; ++lo) {
+      const OffsetBound& bl = b0[static_cast<std::size_t>(lo)];
+      if (!bl.lower) continue;
+      const double a = bu.x0_bound - bl.x0_bound;
+      const auto rate_of = [t](int i) { return row_site_at(i).level == Level::Mouth ? t : 0.0; };
+      const double rate = rate_of(up) - rate_of(lo);
+      if (rate == 0) {
+        if (a < -tol) {
+          out.reason = fmt::format("{} and {} leave no offset at any depth at this tilt",
+                                   site_name(row_site_at(up)), site_name(row_site_at(lo)));
+          return out;
+        }
+      } else if (rate < 0) {
+        if (a / -rate < l_max) l_max = a / -rate, out.upper = row_site_at(up), out.lower = row_site_at(lo);
+      } else {
+        l_min = std::max(l_min, -a / rate);
+      }
+    }
+  }
+  if (!(l_max >= l_min)) {
+    out.reason = fmt::format(
+        "at this tilt the pegs get stuck at depth {:.6g}, before every peg is in its hole (depth {:.6g})",
+        l_max, l_min);
+    return out;
+  }
+  out.exists = true;
+  out.l = l_max;
+  const auto b = offset_bounds(row, l_max, theta);
+  const Ends e = ends(b, sites);
+  out.x0 = 0.5 * (e.lo + e.hi);
+  out.active = touching_at(b, sites, out.x0, tol);
+  return out;
+}
+
+RowFormingState forming_state(const Row& row, Friction f, double theta) {
+  RowFormingState fs;
+  fs.depth = forming_depth(row, theta);
+  fs.state.tilt = theta >= 0 ? Tilt::Plus : Tilt::Minus;
+  if (!fs.depth.exists) {
+    fs.name = fs.depth.reason;
+    fs.wedging.result.reason = fs.depth.reason;
+    return fs;
+  }
+  fs.state.active = fs.depth.active;
+  if (row.size() == 2) fs.state.mode = paper_mode(pair_sites(fs.depth.active), fs.state.tilt);
+  fs.name = state_name(fs.state, row.size());
+  fs.wedging = state_wedging(row, f, {fs.depth.x0, fs.depth.l, theta}, fs.depth.active);
+  return fs;
+}
+
 RowState state_reached(const RowLargestTilt& lt, int pegs) {
   RowState st;
   st.active = lt.active;

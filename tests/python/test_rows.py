@@ -78,6 +78,15 @@ def assert_states_equal(row, pair):
         assert abs(f["lo"] - q["lo"]) <= 1e-9 * ext and abs(f["hi"] - q["hi"]) <= 1e-9 * ext
         assert sorted(map(pair_name, f["at_lo"])) == q["at_lo"]
         assert sorted(map(pair_name, f["at_hi"])) == q["at_hi"]
+    assert ("forming" in row) == ("forming" in pair)
+    if "forming" in pair:
+        f, q = row["forming"], pair["forming"]
+        assert (f["tilt"], f["exists"], f["mode"]) == (q["tilt"], q["exists"], q["mode"])
+        if q["exists"]:
+            assert abs(f["depth"] - q["depth"]) <= 1e-9 * max(1.0, q["depth"])
+            assert abs(f["offset"] - q["offset"]) <= 1e-9 * ext
+            assert sorted(map(pair_name, f["active"])) == q["active"]
+            assert f["wedging"]["possible"] == q["wedging"]["possible"]
 
 
 # The golden set's states cases (tests/golden/golden.py), without their outputs.

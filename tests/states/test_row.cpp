@@ -680,3 +680,95 @@ TEST_CASE("three and four pegs: the small-angle pair and tilt against the exact 
   }
   CHECK(checked > 400);
 }
+
+// Where pegs at a fixed tilt get stuck (forming_depth): for two pegs the
+// two-peg closed form's answer (states.cpp, sites mapped); for one peg
+// Whitney's two-point pose l = (2R cos θ − r (1 + cos² θ)) / sin θ (derived
+// above, whitney_pose_depth); for one to four pegs the depth where the test's
+// own exact interval (HandRow) closes, found by bisection in l.
+TEST_CASE("forming depth of a row: the pair's, Whitney's, and a bisection of the exact fit", "[row][forming]") {
+  Rng rnd(1224);
+  int pair_exists = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const PairCase p = random_pair(rnd);
+    const Row row = row_of(p.g, p.h);
+    const double c_sum = p.h.R1 - p.g.r1 + p.h.R2 - p.g.r2, ext = p.g.sh + p.h.R1 + p.h.R2;
+    const double th = (rnd.i(0, 1) ? 1 : -1) * c_sum * std::pow(10.0, rnd.u(-2, 0.5));
+    INFO("case " << n << " theta " << th);
+    const FormingDepth a = forming_depth(p.g, p.h, th);
+    const RowFormingDepth b = forming_depth(row, th);
+    REQUIRE(b.exists == a.exists);
+    if (!a.exists) continue;
+    ++pair_exists;
+    CHECK(std::abs(b.l - a.l) <= 1e-12 * std::max(1.0, a.l));
+    CHECK(std::abs(b.x0 - a.x0) <= 1e-12 * ext);
+    CHECK(b.active == row_sites(a.active));
+    CHECK(b.active.contains(b.lower));
+    CHECK(b.active.contains(b.upper));
+  }
+  CHECK(pair_exists > 1000);
+  for (int n = 0; n < 300; ++n) {
+    const double r = rnd.u(0.5, 20), R = r * (1 + std::pow(10.0, rnd.u(-4, -1.5)));
+    const double th = (R - r) / r * rnd.u(0.05, 0.8);  // where the two-point pose is deep enough
+    const RowFormingDepth f = forming_depth(single_peg(r, R), th);
+    const double hand = whitney_pose_depth(r, R, th);
+    INFO("r " << r << " R " << R << " theta " << th);
+    if (std::sin(th) * r >= hand) {  // the corner would be above the mouth there
+      CHECK_FALSE(f.exists);
+      continue;
+    }
+    REQUIRE(f.exists);
+    CHECK(std::abs(f.l - hand) <= 1e-9 * hand);
+    CHECK(f.active == rset({"peg1.right.tip", "peg1.left.mouth"}));
+  }
+  int checked = 0;
+  for (int n = 0; n < 400; ++n) {
+    const int pegs = rnd.i(1, 4);
+    const Row row = random_row(rnd, pegs, 1e-3, 0.05);
+    const HandRow hand{row};
+    const double th = (rnd.i(0, 1) ? 1 : -1) * std::pow(10.0, rnd.u(-4, -1.5));
+    const RowFormingDepth f = forming_depth(row, th);
+    INFO("pegs " << pegs << " theta " << th);
+    if (!f.exists) {
+      // No depth fits with every tip in: at the depth where the last tip goes
+      // in, and deeper, the exact interval is empty.
+      double l_in = 0;
+      for (const RowPeg& q : row.pegs)
+        for (double x : {q.x - q.r, q.x + q.r}) l_in = std::max(l_in, std::sin(th) * x);
+      for (double k : {1.0 + 1e-9, 1.5, 3.0, 10.0}) CHECK_FALSE(hand.fits(l_in * k + 1e-12, th));
+      continue;
+    }
+    ++checked;
+    // Bisection: fits just above the depth where every tip is in, not at 1e6.
+    double lo = f.l * (1 - 1e-3), hi = 1e6;
+    REQUIRE(hand.fits(lo, th));
+    REQUIRE_FALSE(hand.fits(hi, th));
+    for (int it = 0; it < 200; ++it) {
+      const double m = 0.5 * (lo + hi);
+      (hand.fits(m, th) ? lo : hi) = m;
+    }
+    CHECK(std::abs(f.l - lo) <= 1e-9 * f.l);
+  }
+  CHECK(checked > 200);
+}
+
+TEST_CASE("forming state of a row: the state and wedging there; refusals", "[row][forming]") {
+  const Row one = single_peg(5.0, 5.025);
+  const Friction mu{0.2};
+  // Whitney's single peg at θ = 0.02: stuck at the two-point pose, whose
+  // engagement L = (2R − 2r cos θ)/sin θ ≈ 2.5 exceeds μ·d = 2: no wedge.
+  const RowFormingState f = forming_state(one, mu, 0.02);
+  REQUIRE(f.depth.exists);
+  CHECK(std::abs(f.depth.l - whitney_pose_depth(5.0, 5.025, 0.02)) <= 1e-9);
+  CHECK(f.name == "peg1's own two-point contact (peg1.left.mouth + peg1.right.tip)");
+  CHECK(whitney_engagement(5.0, 5.025, 0.02) > 0.2 * 10);
+  CHECK_FALSE(f.wedging.result.possible);
+  // At θ = 0.04 the engagement is ≈ 1.25 < 2 and θ < atan μ + atan(L/d): it wedges.
+  const RowFormingState g = forming_state(one, mu, 0.04);
+  REQUIRE(g.depth.exists);
+  CHECK(whitney_engagement(5.0, 5.025, 0.04) < 0.2 * 10);
+  CHECK(g.wedging.result.possible);
+  CHECK_FALSE(forming_state(one, mu, 0.0).depth.exists);
+  CHECK_THROWS_AS(forming_depth(one, std::nan("")), InputError);
+  CHECK_THROWS_AS(forming_depth(one, 2.0), InputError);
+}

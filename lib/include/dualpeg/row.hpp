@@ -194,6 +194,21 @@ struct RowLargestTilt {
 // Validates the row and l > 0.
 RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt);
 
+// The depth at which pegs tilted by θ (≠ 0) stop going in (states.hpp:
+// FormingDepth): the largest depth with a fit. At fixed θ every bound is
+// affine in l (a mouth bound moves by tan θ per unit depth, a tip bound not at
+// all), so it is the least ratio over the pairs of an upper and a lower bound
+// that close as l grows — exact, O(N²). `lower`/`upper`: the closing pair.
+struct RowFormingDepth {
+  bool exists = false;  // false: no depth fits at this tilt with every peg in its hole
+  double l = 0, x0 = 0;
+  RowSiteSet active;
+  RowSite lower, upper;
+  std::string reason;   // when !exists
+};
+// Validates the row; throws InputError for |θ| ≥ π/2 or NaN.
+RowFormingDepth forming_depth(const Row& row, double theta);
+
 // The state reached at a depth: the largest tilt's touching sites, and for two
 // pegs the paper's mode they are (states.hpp: paper_mode, sites mapped).
 struct RowState {
@@ -218,6 +233,17 @@ std::vector<FrictionContact> site_contacts(const Row& row, Friction f, const Pos
                                            RowSiteSet sites);
 StateWedging state_wedging(const Row& row, Friction f, const Pose& pose, RowSiteSet sites,
                            bool witness = true);
+
+// The state where pegs tilted by θ get stuck (state_wedging.hpp:
+// FormingState): forming_depth, the state of its touching sites and its
+// wedging (with a witness).
+struct RowFormingState {
+  RowFormingDepth depth;
+  RowState state;
+  std::string name;  // state_name, or the reason when no depth fits
+  StateWedging wedging;
+};
+RowFormingState forming_state(const Row& row, Friction f, double theta);
 
 // The states of both tilt signs at one depth, as state_wedging.hpp's
 // DepthStates for two pegs (without the paper's sliding lines): the largest

@@ -68,13 +68,15 @@ nlohmann::json wedging_json(const StateWedging& w);
 // same keys per tilt sign as above — "theta_max", "offset", "active" (the
 // general site names, peg by peg), "mode" (the paper's, N = 2 only, else
 // null), "name", "limit", "wedging" — but no "line" (the paper's sliding
-// lines are written for two pegs), and no "forming" or "wedging_onsets" (not
-// yet written for rows). "parts" replaces "geometry": {"mu", "pegs": [{"x",
-// "r"}], "holes": [{"x", "R", "c", "chamfer", "chamfer_angle"}]}, c = R − r.
+// lines are written for two pegs), and no "wedging_onsets" (not yet written
+// for rows); "forming" with --tilt as above, plus its closing pair "bound".
+// "parts" replaces "geometry": {"mu", "pegs": [{"x", "r"}], "holes": [{"x",
+// "R", "c", "chamfer", "chamfer_angle"}]}, c = R − r.
 struct RowStatesResult {
   PartsFile parts;
   RowDepthStates at;
-  std::optional<RowFit> fit;  // --tilt
+  std::optional<RowFit> fit;              // --tilt
+  std::optional<RowFormingState> forming;  // --tilt ≠ 0: where pegs at that tilt get stuck
   double tilt = 0;
 };
 // The caller has validated the parts (read_parts_file does) and the numbers.
