@@ -167,10 +167,32 @@ void write_report(const Study& st, std::uint64_t samples, std::uint64_t seed, co
   if (!is_standard_output(o.json)) std::cout << report_text(st, samples, seed, t, s);
 }
 
+// A study of a row of pegs (lib: tolerance_rows.hpp): run whole, the report
+// as JSON and text; what rows do not have yet is refused before the work.
+void run_row_study(const ToleranceOptions& o, const RowStudy& st) {
+  for (const auto& [flag, given] : {std::pair{"--shard", !o.shard.empty()}, {"--csv", !o.csv.empty()},
+                                    {"--svg", !o.svg.empty()}, {"--png", !o.png.empty()}})
+    if (given)
+      throw InputError(fmt::format("{}: not yet available for a study of a row of pegs ([[peg]] entries); "
+                                   "it runs whole, its report on stdout and to --json",
+                                   flag));
+  OutputPlan plan;
+  plan.add_input("the study", o.study);
+  plan.add("--json", o.json);
+  plan.check();
+  const std::uint64_t samples = o.samples.value_or(st.samples), seed = o.seed.value_or(st.seed);
+  const RowTally t = run(st, seed, 0, samples, o.threads, progress_bar());
+  const RowSummary s = summarise(st, t);
+  if (!o.json.empty()) write_output(o.json, row_report_json(st, samples, seed, t, s).dump(2) + "\n");
+  if (!is_standard_output(o.json)) std::cout << row_report_text(st, samples, seed, t, s);
+}
+
 void run_study(const ToleranceOptions& o) {
   if (o.study.empty()) throw InputError("tolerance: give a study file (or: tolerance merge PARTS...)");
   const std::string text = read_file(o.study);
-  const Study st = parse_study_toml(text, o.study);
+  const AnyStudy any = parse_any_study_toml(text, o.study);
+  if (const auto* row = std::get_if<RowStudy>(&any)) return run_row_study(o, *row);
+  const Study& st = std::get<Study>(any);
   // Both in range already: --samples by parse_samples, the file's by its reader.
   const std::uint64_t samples = o.samples.value_or(st.samples), seed = o.seed.value_or(st.seed);
   IndexRange range{0, samples};

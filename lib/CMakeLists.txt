@@ -14,7 +14,7 @@ set(DUALPEG_MODEL_SOURCES
   # tolerance studies, by role
   src/tolerance_laws.cpp src/tolerance_random.cpp src/tolerance_validate.cpp
   src/tolerance_evaluate.cpp src/tolerance_tally.cpp src/tolerance_run.cpp
-  src/tolerance_summary.cpp)
+  src/tolerance_summary.cpp src/tolerance_rows.cpp)
 set(DUALPEG_SOLVER_SOURCES
   src/design_solver.cpp src/envelope_region.cpp src/envelope_solvers.cpp src/envelope_study.cpp
   src/insertion_active_set.cpp src/insertion_driver.cpp src/insertion_equilibrium.cpp

@@ -29,6 +29,20 @@ Tally run_cancellable(const Study& st, std::uint64_t seed, IndexRange range, int
   return total;
 }
 
+RowTally run_cancellable(const RowStudy& st, std::uint64_t seed, IndexRange range, int threads) {
+  // A piece of 2^14 samples a thread: some 50 ms at a few µs a sample.
+  const std::uint64_t piece = static_cast<std::uint64_t>(std::max(threads, 1)) * (std::uint64_t{1} << 14);
+  RowTally total = RowTally::of(st);
+  std::uint64_t first = range.first;
+  do {  // once at least: an empty range is run's to check
+    const std::uint64_t end = std::min(range.end, first + piece);
+    total.merge(run(st, seed, first, end, threads));
+    first = end;
+    poll_cancel();
+  } while (first < range.end);
+  return total;
+}
+
 Partial merge_partials(const std::vector<std::string>& sources,
                        const std::function<std::string(std::size_t)>& text_of) {
   if (sources.empty()) throw InputError("tolerance merge: give the partial results to merge");

@@ -15,19 +15,14 @@
 #include "dualpeg/io/json.hpp"
 #include "dualpeg/io/tolerance_run.hpp"
 #include "dualpeg/parse.hpp"
+#include "study_toml.hpp"
 
 namespace dualpeg::io {
-namespace {
+namespace study_toml {
 
-// Where an error is: "FILE:LINE: key".
-struct At {
-  const std::string* source;
-  std::uint32_t line;
-  std::string key;
-  InputError error(const std::string& what) const {
-    return InputError(fmt::format("{}:{}: {}: {}", *source, line, key, what));
-  }
-};
+InputError At::error(const std::string& what) const {
+  return InputError(fmt::format("{}:{}: {}: {}", *source, line, key, what));
+}
 
 double number_of(const toml::node& node, const At& at, std::string_view what) {
   if (!(node.is_floating_point() || node.is_integer()))
@@ -192,6 +187,12 @@ std::optional<std::string> quote_wide_count(std::string_view text, std::uint32_t
   return fmt::format("{}\"{}\"{}", text.substr(0, at), text.substr(at, to - at), text.substr(to));
 }
 
+}  // namespace study_toml
+
+using namespace study_toml;
+
+namespace {
+
 // [compliance]: the insertion each sample runs (tolerance.hpp: StudyCompliance).
 // Each key is read here; the ranges are validate(Study)'s ("compliance.KEY: ...").
 StudyCompliance read_compliance(const toml::node& node, const At& at) {
@@ -304,6 +305,9 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
         const Distribution r = read_law(node, at).scaled(0.5);
         set(key == "d" ? Input::R1Peg : Input::R1Hole, r, at);
         set(key == "d" ? Input::R2Peg : Input::R2Hole, r, at);
+      } else if (key == "peg" || key == "hole") {
+        // parse_any_study_toml reads a row study; what reads only a study of two pegs says so.
+        throw at.error(std::string(kRowStudyNotHere));
       } else {
         throw at.error(
             "unknown key (expected name, samples, seed, capture, depth_bins, sp, sh, d | d1 d2 | "
@@ -340,14 +344,14 @@ Study parse_study_toml(std::string_view text, const std::string& source_name) {
 
 Study read_study_file(const std::string& path) { return parse_study_toml(read_file(path), path); }
 
-namespace {
-
-nlohmann::json law_json(const Distribution& d) {
+nlohmann::json study_toml::law_json(const Distribution& d) {
   nlohmann::json j = {{"dist", d.name()}, {"given_as", d.origin}};
   d.write({[&](std::string_view key, double v) { j[std::string(key)] = v; },
            [&](std::string_view key, double lo, double hi) { j[std::string(key)] = {lo, hi}; }});
   return j;
 }
+
+namespace {
 
 template <class A>
 nlohmann::json counts(const A& a) {

@@ -10,6 +10,7 @@
 #include "dualpeg/errors.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/tolerance.hpp"
+#include "dualpeg/tolerance_rows.hpp"
 
 namespace dualpeg {
 
@@ -25,12 +26,8 @@ IndexRange shard_range(std::uint64_t samples, std::uint64_t i, std::uint64_t n) 
 
 namespace {
 
-void check_run(const Study& st, std::uint64_t first, std::uint64_t end, int threads,
-               const InsertionModel& insertion) {
-  validate(st);
-  if (st.compliance && !insertion)
-    throw InputError("compliance: the study has a [compliance] but the run was given no insertion "
-                     "model (tolerance_insertion.hpp: insertion_model())");
+// The range and thread count of a run (the study is checked by its caller).
+void check_range(std::uint64_t first, std::uint64_t end, int threads) {
   if (end < first) throw InputError("samples: the range is reversed");
   check_samples(end - first, "samples: the range's size", 0);
   if (threads < 1) throw InputError(fmt::format("threads: must be >= 1 (got {})", threads));
@@ -63,7 +60,11 @@ void on_threads(int threads, const Work& work, const Progress& progress, const D
 Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_t end,
           int threads, const Progress& progress, const EachSample& each,
           const InsertionModel& insertion) {
-  check_run(st, first, end, threads, insertion);
+  validate(st);
+  if (st.compliance && !insertion)
+    throw InputError("compliance: the study has a [compliance] but the run was given no insertion "
+                     "model (tolerance_insertion.hpp: insertion_model())");
+  check_range(first, end, threads);
   const std::uint64_t total = end - first;
   // Work is handed out in chunks of samples: large for the geometry-only
   // evaluation (< 1 µs a sample), one sample at a time when each runs an
@@ -105,6 +106,42 @@ Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_
   for (const auto& t : tallies) out.merge(t);
   if (each)
     for (std::uint64_t i = 0; i < total; ++i) each(first + i, kept[i].in, kept[i].r);
+  return out;
+}
+
+RowTally run(const RowStudy& st, std::uint64_t seed, std::uint64_t first, std::uint64_t end,
+             int threads, const Progress& progress) {
+  validate(st);
+  check_range(first, end, threads);
+  const std::uint64_t total = end - first, kChunk = 4096;
+  const std::uint64_t chunks = (total + kChunk - 1) / kChunk;
+  std::atomic<std::uint64_t> next{0}, done{0};
+  std::vector<RowTally> tallies(static_cast<std::size_t>(threads), RowTally::of(st));
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&](std::size_t t) {
+    try {
+      Row row;  // one a thread, its vectors reused
+      for (std::uint64_t c; (c = next.fetch_add(1)) < chunks;) {
+        const std::uint64_t b = first + c * kChunk, e = std::min(end, b + kChunk);
+        for (std::uint64_t i = b; i < e; ++i) {
+          const RowSample in = draw(st, seed, i);
+          sample_row(st, in, row);
+          tallies[t].add(evaluate(row, Friction{in.value[st.mu()]}, in.value[st.depth()]), in, st);
+        }
+        done.fetch_add(e - b);
+      }
+    } catch (...) {
+      std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(chunks);
+    }
+  };
+  on_threads(threads, work, progress, [&] { return done.load(); }, total);
+  if (failure) std::rethrow_exception(failure);
+  if (progress) progress(total, total);
+  RowTally out = RowTally::of(st);
+  for (const auto& t : tallies) out.merge(t);
   return out;
 }
 

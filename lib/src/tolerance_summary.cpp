@@ -45,9 +45,11 @@ auto rate(What o, std::uint64_t k, std::uint64_t n) {
   return Rate{o, k, n ? static_cast<double>(k) / static_cast<double>(n) : 0.0, wilson(k, n)};
 }
 
+}  // namespace
+
 // Adjusted binned main-effect index of an indicator (tolerance.hpp).
-double main_effect(const std::array<std::uint64_t, kBins>& n_b,
-                   const std::array<std::uint64_t, kBins>& k_b) {
+double first_order_index(const std::array<std::uint64_t, kBins>& n_b,
+                         const std::array<std::uint64_t, kBins>& k_b) {
   std::uint64_t n = 0, k = 0;
   for (int b = 0; b < kBins; ++b) n += n_b[static_cast<std::size_t>(b)], k += k_b[static_cast<std::size_t>(b)];
   if (n < 2 || k == 0 || k == n) return 0;
@@ -62,6 +64,13 @@ double main_effect(const std::array<std::uint64_t, kBins>& n_b,
   const double null = (kBins - 1) / (nn - 1);
   return null < 1 ? (eta2 - null) / (1 - null) : 0.0;
 }
+
+Interval decile_range(const Distribution& d, std::size_t b) {
+  return {b == 0 ? d.low() : d.quantile(static_cast<double>(b) / kBins),
+          b + 1 == kBins ? d.high() : d.quantile(static_cast<double>(b + 1) / kBins)};
+}
+
+namespace {
 
 // Quantiles of the wedging-free depth: the wedging samples' two-point depth
 // and the others' target depth, one histogram of bins `resolution` wide.
@@ -107,8 +116,9 @@ InputSensitivity sensitivity(const Study& st, const Tally& t, Input i) {
   std::array<std::uint64_t, kBins> n_b{}, fail_b{}, insertion_fail_b{};
   for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b) {
     auto& bin = sens.bins[b];
-    bin.lo = b == 0 ? d.low() : d.quantile(static_cast<double>(b) / kBins);
-    bin.hi = b + 1 == kBins ? d.high() : d.quantile(static_cast<double>(b + 1) / kBins);
+    const Interval range = decile_range(d, b);
+    bin.lo = range.lo;
+    bin.hi = range.hi;
     bin.outcomes = t.by_bin[k][b];
     bin.verdicts = t.verdict_by_bin[k][b];
     for (auto c : bin.outcomes) bin.samples += c;
@@ -116,13 +126,13 @@ InputSensitivity sensitivity(const Study& st, const Tally& t, Input i) {
     fail_b[b] = outcome_failures(bin.outcomes);
     insertion_fail_b[b] = insertion_failures(bin.verdicts);
   }
-  sens.failure = main_effect(n_b, fail_b);
-  sens.insertion_failure = main_effect(n_b, insertion_fail_b);
+  sens.failure = first_order_index(n_b, fail_b);
+  sens.insertion_failure = first_order_index(n_b, insertion_fail_b);
   // The index of each outcome (or verdict) indicator from its decile counts.
   const auto index_of = [&](auto count_in) {
     std::array<std::uint64_t, kBins> k_b{};
     for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b) k_b[b] = count_in(sens.bins[b]);
-    return main_effect(n_b, k_b);
+    return first_order_index(n_b, k_b);
   };
   for (Outcome o : kAllOutcomes)
     sens.by_outcome[static_cast<std::size_t>(index(o))] = index_of(

@@ -638,17 +638,29 @@ struct StudyRun {
   std::uint64_t samples = 0, seed = 0;
 };
 
-StudyRun study_run(const std::string& text, const std::string& source,
-                   const std::optional<std::string>& samples, const std::optional<std::string>& seed) {
-  const std::optional<std::uint64_t> n = samples ? std::optional(parse_whole(*samples, "samples", 1, kMaxSamples))
-                                                 : std::nullopt;
-  const std::optional<std::uint64_t> s =
-      seed ? std::optional(parse_whole(*seed, "seed", 0, std::numeric_limits<std::uint64_t>::max())) : std::nullopt;
+// samples and seed as given (before the study is read: the command's order),
+// and the text's size checked.
+struct RunCounts {
+  std::optional<std::uint64_t> samples, seed;
+};
+RunCounts run_counts(const std::string& text, const std::string& source, const std::optional<std::string>& samples,
+                     const std::optional<std::string>& seed) {
+  RunCounts c;
+  if (samples) c.samples = parse_whole(*samples, "samples", 1, kMaxSamples);
+  if (seed) c.seed = parse_whole(*seed, "seed", 0, std::numeric_limits<std::uint64_t>::max());
   if (text.size() > io::kMaxInputFileBytes)  // a shard's text (a file's was capped when read)
     throw InputError(io::too_large(echo(source, 200), io::kMaxInputFileBytes));
+  return c;
+}
+
+// A study of two pegs (shards and a client's run: parse_study_toml refuses a
+// row study, saying that it runs whole).
+StudyRun study_run(const std::string& text, const std::string& source,
+                   const std::optional<std::string>& samples, const std::optional<std::string>& seed) {
+  const RunCounts c = run_counts(text, source, samples, seed);
   StudyRun r{io::parse_study_toml(text, source)};
-  r.samples = n.value_or(r.study.samples);
-  r.seed = s.value_or(r.study.seed);
+  r.samples = c.samples.value_or(r.study.samples);
+  r.seed = c.seed.value_or(r.study.seed);
   return r;
 }
 
@@ -660,7 +672,16 @@ std::string report_text_json(const Study& st, std::uint64_t samples, std::uint64
 std::string tolerance_json(const std::string& path, const std::optional<std::string>& samples,
                            const std::optional<std::string>& seed, const std::string& threads_text) {
   const auto threads = static_cast<int>(parse_whole(threads_text, "threads", 1, io::kMaxThreads));
-  const StudyRun r = study_run(io::read_file(path), path, samples, seed);
+  const std::string text = io::read_file(path);
+  const RunCounts c = run_counts(text, path, samples, seed);
+  const io::AnyStudy any = io::parse_any_study_toml(text, path);
+  if (const auto* row = std::get_if<RowStudy>(&any)) {  // a row of pegs (tolerance_rows.hpp)
+    const std::uint64_t n = c.samples.value_or(row->samples), s = c.seed.value_or(row->seed);
+    const RowTally t = interruptible([&] { return io::run_cancellable(*row, s, {0, n}, threads); });
+    return io::row_report_json(*row, n, s, t, summarise(*row, t)).dump(2) + "\n";
+  }
+  const StudyRun r{std::get<Study>(any), c.samples.value_or(std::get<Study>(any).samples),
+                   c.seed.value_or(std::get<Study>(any).seed)};
   const Tally t = interruptible([&] { return io::run_cancellable(r.study, r.seed, {0, r.samples}, threads); });
   return report_text_json(r.study, r.samples, r.seed, t);
 }

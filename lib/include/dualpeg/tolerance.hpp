@@ -379,4 +379,13 @@ struct Summary {
 };
 Summary summarise(const Study& st, const Tally& t);
 
+// The sensitivity's estimate (InputSensitivity): the adjusted first-order
+// index of an indicator from its decile counts, n_b samples in decile b of
+// which k_b have Y = 1; 0 when Y does not vary. Also for rows (tolerance_rows.hpp).
+double first_order_index(const std::array<std::uint64_t, kBins>& n_b,
+                         const std::array<std::uint64_t, kBins>& k_b);
+// Decile b's range [lo, hi) of a law: its quantiles at b/10 and (b + 1)/10,
+// the law's ends for the first and the last.
+Interval decile_range(const Distribution& d, std::size_t b);
+
 }  // namespace dualpeg

@@ -26,6 +26,8 @@ inline constexpr std::uint64_t kMaxShards = std::uint64_t{1} << 32;
 // end's cancellation check (Python's Ctrl-C) stops a long run. The tally is
 // that of one run: Tally::merge adds integer counts (the rule shards rely on).
 Tally run_cancellable(const Study& st, std::uint64_t seed, IndexRange range, int threads);
+// The same for a study of a row of pegs (tolerance_rows.hpp).
+RowTally run_cancellable(const RowStudy& st, std::uint64_t seed, IndexRange range, int threads);
 
 // The partials of one sharded run added up (`tolerance merge`): sources[k]
 // names part k in messages and text_of(k) gives its JSON text (read in order,

@@ -40,13 +40,49 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <variant>
 
 #include "dualpeg/tolerance.hpp"
+#include "dualpeg/tolerance_rows.hpp"
 
 namespace dualpeg::io {
 
 Study parse_study_toml(std::string_view text, const std::string& source_name);
 Study read_study_file(const std::string& path);
+
+// A study of a row of pegs (lib: tolerance_rows.hpp), geometry only:
+//   name = "four pins"          # samples, seed as above
+//   mu = { dist = "normal", mean = 0.2, sd = 0.02, truncate = [0.1, 0.3] }
+//   depth = 4.0                 # a number or a law, > 0
+//   [[peg]]                     # left to right; x of the axis in P, radius r
+//   x = -45.0
+//   r = { dist = "band", nominal = 5.0, dev = [-0.009, 0.0], read = "uniform" }
+//   [[hole]]                    # one a peg, same order: x in H, radius R
+//   x = { dist = "normal", mean = -45.0, sd = 0.003 }
+//   R = 5.01
+// Each x, r, R a number or a law table as the two-peg keys take. Refused,
+// naming the key: the two-peg keys (sp, sh, d…, R1, R2, eps0, theta0,
+// capture, depth_bins, [wrench]), [compliance] (insertion of rows is not yet
+// available), a hole's chamfer (the geometry treats mouths as sharp);
+// entries name themselves "peg2.r", "hole3.x" as row.hpp does.
+using AnyStudy = std::variant<Study, RowStudy>;
+// A study file of either kind: [[peg]] or [[hole]] entries make it a row study.
+AnyStudy parse_any_study_toml(std::string_view text, const std::string& source_name);
+// What parse_study_toml says of a row study (shards, partials, merge and Dask
+// clients take studies of two pegs only, so far).
+inline constexpr std::string_view kRowStudyNotHere =
+    "a study of a row of pegs ([[peg]] entries) is run whole: shards, partial results, merging "
+    "and Dask clients are not yet available for rows (run dualpeg tolerance STUDY --threads N, or "
+    "dualpeg.tolerance(study) without a client)";
+// The row study as JSON: {"name", "kind": "row", "pegs", "inputs": {"peg1.x": law, ...}}.
+nlohmann::json row_study_json(const RowStudy& st);
+// The report of a row study's run: study, samples, seed, outcomes with Wilson
+// intervals, failure, does_not_enter, per tilt sign the limits, wedging rate and
+// states reached (their sites, counts, of which can wedge), sensitivity.
+nlohmann::json row_report_json(const RowStudy& st, std::uint64_t samples, std::uint64_t seed,
+                               const RowTally& t, const RowSummary& s);
+std::string row_report_text(const RowStudy& st, std::uint64_t samples, std::uint64_t seed,
+                            const RowTally& t, const RowSummary& s);
 
 // The study as JSON: {"name", "capture", "depth_bins", "wrench", "inputs": {key: law}}.
 nlohmann::json study_json(const Study& st);
