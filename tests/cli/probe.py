@@ -154,6 +154,7 @@ def cases(d):
     c += cases_insertion(d)
     c += cases_errors(d)
     c += cases_parts(d)
+    c += cases_tolerance_rows(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -467,6 +468,92 @@ def cases_parts(d):
                  ["wedge", "--depth", "2"]):
         c.append(Case(argv + good + ["--json", d + "/p.json"], 0, out=d + "/p.json"))
     c.append(Case(["states", "--depth", "2"] + good + ["--json", "-"], 2, stdout="/dev/full", label="parts to /dev/full"))
+    return c
+
+
+ROW_STUDY = "mu = 0.2\ndepth = 2.0\n[[peg]]\nx = -12.0\nr = 3.0\n[[peg]]\nx = 0.0\n" \
+            "r = { dist = \"uniform\", lo = 2.49, hi = 2.5 }\n[[peg]]\nx = 12.0\nr = 3.0\n" \
+            "[[hole]]\nx = -12.0\nR = 3.02\n[[hole]]\nx = { dist = \"normal\", mean = 0.0, sd = 0.005 }\n" \
+            "R = 2.53\n[[hole]]\nx = 12.0\nR = 3.02\n"
+
+
+def cases_tolerance_rows(d):
+    """Issue 23: tolerance studies of a row of pegs ([[peg]]/[[hole]] with laws). Every hostile study
+    exits 2 naming its entry or key and writes no report; what rows do not have yet (--shard, --csv,
+    figures, merging a partial of a row study) is refused saying so; the good study runs."""
+    import json
+    top, entries = ROW_STUDY.split("[[peg]]", 1)
+    entries = "[[peg]]" + entries
+    peg, hole = "[[peg]]\nx = {}\nr = {}\n", "[[hole]]\nx = {}\nR = {}\n"
+    fixed = ROW_STUDY.replace('{ dist = "uniform", lo = 2.49, hi = 2.5 }', "2.5").replace(
+        '{ dist = "normal", mean = 0.0, sd = 0.005 }', "0.01")
+    studies = {  # name -> (text, what the message must name)
+        "row-nan.toml": (ROW_STUDY.replace("x = 0.0", "x = nan"), "peg2.x"),
+        "row-inf-law.toml": (ROW_STUDY.replace("hi = 2.5", "hi = inf"), "peg2.r"),
+        "row-neg-r.toml": (ROW_STUDY.replace("lo = 2.49", "lo = -1"), "peg2.r"),
+        "row-reversed.toml": (ROW_STUDY.replace("lo = 2.49, hi = 2.5", "lo = 2.5, hi = 2.49"), "peg2.r"),
+        "row-missing-R.toml": (ROW_STUDY.replace("R = 2.53\n", ""), "hole2.R"),
+        "row-string-x.toml": (ROW_STUDY.replace("x = 12.0", "x = '12'", 1), "peg3.x"),
+        "row-no-mu.toml": (ROW_STUDY.replace("mu = 0.2\n", ""), "mu"),
+        "row-no-depth.toml": (ROW_STUDY.replace("depth = 2.0\n", ""), "depth"),
+        "row-zero-depth.toml": (ROW_STUDY.replace("depth = 2.0", "depth = 0.0"), "depth"),
+        "row-mu-law.toml": (ROW_STUDY.replace("mu = 0.2", "mu = { dist = 'normal', mean = 0.2, sd = 0.1 }"), "mu"),
+        "row-sp.toml": ("sp = 30.0\n" + ROW_STUDY, "sp"),
+        "row-D.toml": ("D = 10.0\n" + ROW_STUDY, "D"),
+        "row-theta0.toml": ("theta0 = 0.001\n" + ROW_STUDY, "theta0"),
+        "row-eps0.toml": ("eps0 = 0.001\n" + ROW_STUDY, "eps0"),
+        "row-compliance.toml": (top + "[compliance]\nkx = 10.0\n" + entries, "compliance"),
+        "row-wrench.toml": (top + "[wrench]\nX = 0.0\nY = 0.0\n" + entries, "wrench"),
+        "row-chamfer.toml": (ROW_STUDY.replace("R = 2.53", "R = 2.53\nchamfer = 0.1"), "hole2.chamfer"),
+        "row-entry-key.toml": (ROW_STUDY.replace("r = 3.0", "r = 3.0\ncolour = 1", 1), "peg1"),
+        "row-escape-key.toml": ("\"\\u001b[2J\" = 1\n" + ROW_STUDY, "\\x1b"),  # a TOML escape: the key holds ESC
+        "row-unequal.toml": (ROW_STUDY + peg.format(30, 1), "hole"),
+        "row-seventeen.toml": (top + "".join(peg.format(10 * i, 1) for i in range(17)) +
+                               "".join(hole.format(10 * i, 1.1) for i in range(17)), "peg"),
+        # Parts without spread that cannot be assembled are refused (with spread they are an outcome).
+        "row-overlap.toml": (fixed.replace("x = 12.0\nR", "x = 0.5\nR"), "hole3.x"),
+        "row-wide-peg.toml": (fixed.replace("R = 3.02", "R = 2.9", 1), "hole1.R"),
+        "row-not-table.toml": (top + "peg = 3\n", "peg"),
+        "row-entry-not-table.toml": (top + "hole = [1]\n" + entries.split("[[hole]]")[0], "hole"),
+        "row-samples.toml": ("samples = 0\n" + ROW_STUDY, "samples"),
+    }
+
+    def names(field):
+        def check(_d, _out, err):
+            if "\x1b" in err:
+                return "an escape reached the terminal"
+            return None if field in err else f"does not name {field}"
+        return check
+
+    c = []
+    for name, (_text, field) in studies.items():
+        c.append(Case(["tolerance", name, "--samples", "50", "--json", d + "/r.json"], 2, out=d + "/r.json",
+                      check=names(field)))
+    for flags, flag in [(["--shard", "0/2", "--json", d + "/r.json"], "--shard"),
+                        (["--csv", d + "/r.csv"], "--csv"), (["--svg", d + "/r.svg"], "--svg"),
+                        (["--png", d + "/r.png"], "--png")]:
+        c.append(Case(["tolerance", "row.toml", "--samples", "50"] + flags, 2, out=flags[-1], check=names(flag)))
+    # A partial whose study is a row study: merge refuses it (rows are not sharded yet).
+    partial = {"format": "dualpeg-tolerance-partial", "version": 1, "study_source": "row.toml",
+               "study_toml": ROW_STUDY, "samples": 10, "seed": 1, "shard_count": 1, "shards": [0], "tally": {}}
+    c.append(Case(["tolerance", "merge", "row-part.json", "--json", d + "/r.json"], 2, out=d + "/r.json",
+                  check=names("run whole")))
+
+    def is_row_report(_d, _out, _err):
+        with open(_d + "/r.json") as f:
+            got = json.load(f)
+        names_ok = [e["input"] for e in got["sensitivity"]["ranking"]] == ["hole2.x", "peg2.r"] or \
+            sorted(e["input"] for e in got["sensitivity"]["ranking"]) == ["hole2.x", "peg2.r"]
+        return None if got["study"]["kind"] == "row" and got["samples"] == 200 and names_ok else "not the row report"
+    for threads in ("1", "2"):
+        c.append(Case(["tolerance", "row.toml", "--samples", "200", "--threads", threads, "--json", d + "/r.json"],
+                      0, out=d + "/r.json", check=is_row_report))
+    if os.path.isdir(d):
+        for name, (text, _field) in {**studies, "row.toml": (ROW_STUDY, "")}.items():
+            with open(os.path.join(d, name), "w") as f:
+                f.write(text)
+        with open(os.path.join(d, "row-part.json"), "w") as f:
+            json.dump(partial, f)
     return c
 
 

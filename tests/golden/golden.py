@@ -82,6 +82,10 @@ CASES = {
                              "--json", "-"],
     "refusal-geometry": ["diagram", "--mode", "two-point-inner", "--l", "0"],
     "refusal-study": ["tolerance", "examples/contacts/single-peg.toml"],
+    # rows: tolerance
+    "tolerance-four-pins": ["tolerance", "examples/tolerance/four-pins.toml", "--samples", "20000", "--threads", "2"],
+    "tolerance-four-pins-json": ["tolerance", "examples/tolerance/four-pins.toml", "--samples", "5000", "--json", "-"],
+    "refusal-row-study-shard": ["tolerance", "examples/tolerance/four-pins.toml", "--shard", "0/2", "--json", "-"],
 }
 
 
