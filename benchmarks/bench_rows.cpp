@@ -2,7 +2,9 @@
 // the largest tilt at one depth for N = 1, 2, 4, 8 pegs. Targets (the issue):
 // ≤ 200 ns and ≤ 5 µs at N = 8 (benchmarks/results/rows.md). The two-peg
 // code's figures for the same parts are bench_states' BM_StateAtPose and
-// BM_LargestTilt.
+// BM_LargestTilt. And a tolerance study of four pins (tolerance_rows.hpp,
+// geometry only): samples per second on 1 and 2 threads, target ≥ 10^6/s on 2,
+// with one sample's draw and evaluation apart.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -10,6 +12,7 @@
 #include "opaque.hpp"
 
 #include "dualpeg/row.hpp"
+#include "dualpeg/tolerance_rows.hpp"
 
 namespace {
 
@@ -68,6 +71,59 @@ void BM_RowStateWedging(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RowStateWedging)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+
+// examples/tolerance/four-pins.toml, built here (the benchmarks link the model
+// only, not the study file's reader): 18 inputs, 17 with spread.
+RowStudy four_pins() {
+  RowStudy st = row_study(4);
+  for (int i = 0; i < 4; ++i) {
+    const double x = 30.0 * (i - 1.5);
+    st.inputs[st.peg_x(i)] = Distribution::band_normal(x, -0.006, 0.006, false);
+    st.inputs[st.peg_r(i)] = Distribution::band_uniform(5.0, -0.0045, 0.0);
+    st.inputs[st.hole_x(i)] = Distribution::band_normal(x, -0.006, 0.006, false);
+    st.inputs[st.hole_R(i)] = Distribution::band_uniform(5.01, 0.0, 0.0075);
+  }
+  st.inputs[st.mu()] = Distribution::truncated_normal(0.15, 0.03, 0.05, 0.3);
+  st.inputs[st.depth()] = Distribution::fixed(4.0);
+  return st;
+}
+
+// A whole run of 2^16 samples on state.range(0) threads; items = samples.
+void BM_RowToleranceRun(benchmark::State& state) {
+  const RowStudy st = four_pins();
+  const int threads = static_cast<int>(state.range(0));
+  const std::uint64_t n = 1u << 16;
+  std::uint64_t seed = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(run(st, seed++, 0, n, threads));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
+}
+BENCHMARK(BM_RowToleranceRun)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void BM_RowToleranceDraw(benchmark::State& state) {
+  const RowStudy st = four_pins();
+  std::uint64_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(draw(st, 1, i++));
+}
+BENCHMARK(BM_RowToleranceDraw);
+
+// One sample's parts judged: validate, then both tilt signs' largest tilt,
+// state and wedging decision.
+void BM_RowToleranceEvaluate(benchmark::State& state) {
+  const RowStudy st = four_pins();
+  std::vector<Row> rows(1024);
+  std::vector<double> mu(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const RowSample in = draw(st, 1, i);
+    sample_row(st, in, rows[i]);
+    mu[i] = in.value[st.mu()];
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const std::size_t i = k++ & 1023;
+    benchmark::DoNotOptimize(evaluate(rows[i], Friction{mu[i]}, 4.0));
+  }
+}
+BENCHMARK(BM_RowToleranceEvaluate);
 
 }  // namespace
 
