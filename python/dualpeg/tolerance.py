@@ -21,6 +21,10 @@ Typical use::
         report = tolerance("examples/tolerance/dowel-pins-h7h6.toml", client=client)
     report["outcomes"]["wedges"]["probability"], report["outcomes"]["wedges"]["wilson95"]
 
+A study of a row of pegs (``[[peg]]``/``[[hole]]`` entries, docs/tolerance.md
+"Rows of pegs") runs here only, whole (``threads`` as for two pegs): a client
+and ``run_shard`` refuse it with ValueError, saying so.
+
 Errors: bad input raises ValueError with the message ``dualpeg tolerance``
 prints after "dualpeg: " (its flags named by this module's keywords: samples,
 seed, threads). The study file is read by the command's own capped reader
