@@ -426,7 +426,8 @@ EventValues event_values(const Model& m, const Solution& s) {
       continue;
     }
     v[i] = s.normal[i] / m.force_scale;
-    const double margin = branch_margin(p.parts, p.holes, p.chamfer, m.pose(s.q), kAllSites[i]) / m.length_scale;
+    const double margin =
+        branch_margin(p.parts, p.holes, p.chamfer, m.chamfer_height, m.pose(s.q), kAllSites[i]) / m.length_scale;
     if (s.kinds[i] == ChamferKind::ChamferFace) v[kSites + i] = -margin;
     else if (s.kinds[i] != ChamferKind::Open) v[kSites + i] = margin;
   }
