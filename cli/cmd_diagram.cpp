@@ -1,12 +1,19 @@
 // dualpeg diagram — the jamming diagram of one contact mode: both tilts'
 // sliding lines from the equilibrium model, the paper's printed line beside
 // them with its deviation, and the slide region (figures 4, 6, 8, 10, 12).
+//
+// With --parts FILE --depth L instead (any number of pegs, row_diagram.hpp):
+// the diagram of the state the row reaches at L for --tilt-sign, its lines
+// from the same equilibrium model over the state's sites (the other tilt's over
+// the mirrored sites), the region and the wedging of the exact contacts.
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
 
 #include "dualpeg/diagram.hpp"
+#include "dualpeg/errors.hpp"
 #include "dualpeg/io/json.hpp"
+#include "dualpeg/io/states_run.hpp"
 #include "dualpeg/io/wedging_report.hpp"
 #include "dualpeg/paper.hpp"
 #include "support/command.hpp"
@@ -22,6 +29,8 @@ struct DiagramOptions {
   ModeOptions mode;
   GeometryOptions geometry;
   RatioOptions ratios;
+  std::string parts;
+  std::optional<double> depth;
   std::string json, csv, svg, png, pdf;
 };
 
@@ -92,15 +101,33 @@ nlohmann::json to_json(const Diagram& d) {
   return j;
 }
 
-std::string to_csv(const Diagram& d) {
+// The lines' end points at X = ±1/μ and the region's vertices.
+std::string to_csv(const SlidingLine& plus, const SlidingLine& minus, const Region& region, double mu) {
   std::string s = "series,x,y\n";
-  const double xl = 1.0 / d.g.friction.mu;
-  for (auto [name, line] : {std::pair{"line+", d.plus}, std::pair{"line-", d.minus}}) {
+  const double xl = 1.0 / mu;
+  for (auto [name, line] : {std::pair{"line+", plus}, std::pair{"line-", minus}}) {
     if (line.vertical) continue;
     for (double X : {-xl, xl}) s += fmt::format("{},{},{}\n", name, X, line.at(X));
   }
-  for (const auto& v : d.region.vertices) s += fmt::format("region,{},{}\n", v.x(), v.y());
+  for (const auto& v : region.vertices) s += fmt::format("region,{},{}\n", v.x(), v.y());
   return s;
+}
+
+std::string to_csv(const Diagram& d) { return to_csv(d.plus, d.minus, d.region, d.g.friction.mu); }
+
+// "  tilt +: Y = m X +c   for a <= X <= b" (or "X = x"); `sites` after the sign when given.
+std::string line_text(Tilt t, const SlidingLine& line, const std::string& sites = "") {
+  const std::string head = sites.empty() ? fmt::format("  tilt {}", tilt_sign(t))
+                                         : fmt::format("  tilt {} ({})", tilt_sign(t), sites);
+  if (line.vertical) return fmt::format("{}: X = {:.10g}\n", head, line.x);
+  return fmt::format("{}: Y = {:.10g} X {:+.10g}   for {:.6g} <= X <= {:.6g}\n", head, line.slope,
+                     line.intercept, line.x_min, line.x_max);
+}
+
+std::string region_text(const Region& region, double mu) {
+  if (!region.bounded) return fmt::format("  slide region: the strip |X| <= {:.6g} (unbounded in Y)\n", 1 / mu);
+  if (region.empty()) return "  slide region: empty (every wrench jams)\n";
+  return fmt::format("  slide region: {} vertices, area {:.6g}\n", region.vertices.size(), region.area);
 }
 
 std::string summary(const Diagram& d) {
@@ -110,41 +137,33 @@ std::string summary(const Diagram& d) {
                    d.g.friction.mu, d.g.l, d.g.r1, d.g.r2, d.g.sp, d.g.sh, d.g.r(), d.g.lambda());
   if (mode_uses_k(d.mode))
     s += fmt::format("  ratios: k={}{}\n", d.kq.k, mode_uses_q(d.mode) ? fmt::format(" q={}", d.kq.q) : "");
-  for (auto [t, line] : {std::pair{Tilt::Plus, d.plus}, std::pair{Tilt::Minus, d.minus}}) {
-    if (line.vertical)
-      s += fmt::format("  tilt {}: X = {:.10g}\n", tilt_sign(t), line.x);
-    else
-      s += fmt::format("  tilt {}: Y = {:.10g} X {:+.10g}   for {:.6g} <= X <= {:.6g}\n",
-                       tilt_sign(t), line.slope, line.intercept, line.x_min, line.x_max);
-  }
+  s += line_text(Tilt::Plus, d.plus) + line_text(Tilt::Minus, d.minus);
   s += fmt::format("  paper eq. ({}): max |deviation| = {:.3g}\n", mode_equation(d.mode),
                    d.paper_deviation);
-  if (!d.region.bounded)
-    s += fmt::format("  slide region: the strip |X| <= {:.6g} (unbounded in Y)\n", 1 / d.g.friction.mu);
-  else if (d.region.empty())
-    s += "  slide region: empty (every wrench jams)\n";
-  else
-    s += fmt::format("  slide region: {} vertices, area {:.6g}\n", d.region.vertices.size(),
-                     d.region.area);
+  s += region_text(d.region, d.g.friction.mu);
   if (d.holes) s += fmt::format("  {}\n", d.state_text);
   s += fmt::format("  {} ({})\n", wedging_words(d.wedging, false), d.wedging.reason());
   return s;
 }
 
-void plot(const Diagram& d, const std::string& path, PlotFormat format) {
-  const double xl = 1.0 / d.g.friction.mu;
-  std::string title = fmt::format("{} contact, eq. ({}): μ = {}, l = {}, r_1 = {}, r_2 = {}, S_p = {}",
-                                  mode_title(d.mode), mode_equation(d.mode), d.g.friction.mu, d.g.l, d.g.r1,
-                                  d.g.r2, d.g.sp);
-  if (mode_uses_k(d.mode)) title += fmt::format(", k = {}", d.kq.k);
-  if (mode_uses_q(d.mode)) title += fmt::format(", q = {}", d.kq.q);
-  Plot p(title);
+// What a plot draws: both lines, the region, X = ±1/μ; lambda = l/(2 r μ) sets
+// the height for vertical lines.
+struct PlotInput {
+  std::string title;
+  SlidingLine plus, minus;
+  Region region;
+  double mu = 0, lambda = 0;
+};
+
+void plot(const PlotInput& d, const std::string& path, PlotFormat format) {
+  const double xl = 1.0 / d.mu;
+  Plot p(d.title);
   p.set_axis_labels("F_x / F_z", "M / (r F_z)");
   double ymax = 1;
   for (const auto& line : {d.plus, d.minus})
     if (!line.vertical)
       ymax = std::max({ymax, std::abs(line.at(-xl)), std::abs(line.at(xl))});
-  if (d.plus.vertical) ymax = 2 * d.g.lambda() + 2;
+  if (d.plus.vertical) ymax = 2 * d.lambda + 2;
   ymax *= 1.15;
   p.set_range(-1.25 * xl, 1.25 * xl, -ymax, ymax);
   if (!d.region.bounded)
@@ -172,6 +191,88 @@ void plot(const Diagram& d, const std::string& path, PlotFormat format) {
   p.render(path, format);
 }
 
+PlotInput plot_input(const Diagram& d) {
+  std::string title = fmt::format("{} contact, eq. ({}): μ = {}, l = {}, r_1 = {}, r_2 = {}, S_p = {}",
+                                  mode_title(d.mode), mode_equation(d.mode), d.g.friction.mu, d.g.l, d.g.r1,
+                                  d.g.r2, d.g.sp);
+  if (mode_uses_k(d.mode)) title += fmt::format(", k = {}", d.kq.k);
+  if (mode_uses_q(d.mode)) title += fmt::format(", q = {}", d.kq.q);
+  return {title, d.plus, d.minus, d.region, d.g.friction.mu, d.g.lambda()};
+}
+
+// --- --parts: a row's state (row_diagram.hpp) ---
+
+std::string sites_of_line(const ResolvedRow& r, Tilt t) {
+  return site_names(t == Tilt::Plus ? r.diagram.sites_plus : r.diagram.sites_minus);
+}
+
+// The state the other tilt sign reaches at the depth, which its line (the
+// mirrored sites, as the paper's diagrams) need not be for unsymmetric parts.
+const RowTiltState& other_tilt(const ResolvedRow& r) { return r.at.tilts[r.tilt == Tilt::Plus ? 1 : 0]; }
+bool other_tilt_drawn(const ResolvedRow& r) {
+  const RowTiltState& o = other_tilt(r);
+  return o.state.limit == TiltLimit::Contact &&
+         o.state.active == (r.tilt == Tilt::Plus ? r.diagram.sites_minus : r.diagram.sites_plus);
+}
+
+nlohmann::json row_json(const ResolvedRow& r) {
+  const RowStateDiagram& d = r.diagram;
+  nlohmann::json j;
+  j["parts"] = row_parts_json(r.parts);
+  j["depth"] = r.depth;
+  j["tilt"] = std::string(1, tilt_sign(r.tilt));
+  j["state"] = r.state_text;
+  j["mode"] = d.mode ? nlohmann::json(mode_name(*d.mode)) : nlohmann::json(nullptr);
+  if (d.mode) {
+    j["section"] = mode_section(*d.mode);
+    j["ratios"] = ratios_json(r.kq);
+  }
+  j["r"] = d.r;
+  nlohmann::json lines = nlohmann::json::array();
+  for (auto [t, line, sites] : {std::tuple{Tilt::Plus, d.plus, d.sites_plus}, std::tuple{Tilt::Minus, d.minus, d.sites_minus}}) {
+    nlohmann::json l = line_json(line, t);
+    l["sites"] = row_sites_json(sites);
+    lines.push_back(std::move(l));
+  }
+  j["lines"] = lines;
+  j["region"] = region_json(d.region);
+  j["other_tilt_state"] = other_tilt(r).name;
+  j["other_tilt_drawn"] = other_tilt_drawn(r);
+  j["wedging"] = wedging_json(r.exact_wedging);
+  j["wedging"]["contacts"] = "exact";
+  return j;
+}
+
+std::string row_summary(const ResolvedRow& r) {
+  const RowStateDiagram& d = r.diagram;
+  std::string s = parts_summary(r.parts);
+  s += fmt::format("{}\n", r.state_text);
+  if (d.mode && mode_uses_k(*d.mode))
+    s += fmt::format("  ratios: k={}{}\n", r.kq.k, mode_uses_q(*d.mode) ? fmt::format(" q={}", r.kq.q) : "");
+  s += fmt::format("  M normalised by r = {:.6g} (the pegs' mean radius), at P's origin\n", d.r);
+  s += line_text(Tilt::Plus, d.plus, sites_of_line(r, Tilt::Plus));
+  s += line_text(Tilt::Minus, d.minus, sites_of_line(r, Tilt::Minus));
+  s += region_text(d.region, r.parts.friction.mu);
+  if (!other_tilt_drawn(r)) {
+    const char other = tilt_sign(r.tilt == Tilt::Plus ? Tilt::Minus : Tilt::Plus);
+    s += fmt::format("  note: tilt {}'s line is the mirror image's; at this depth tilt {} reaches {} "
+                     "(--tilt-sign {} draws its diagram)\n",
+                     other, other, other_tilt(r).name, other);
+  }
+  s += fmt::format("  {} ({})\n", wedging_words(r.exact_wedging, false), r.exact_wedging.reason());
+  return s;
+}
+
+PlotInput plot_input(const ResolvedRow& r) {
+  const RowStateDiagram& d = r.diagram;
+  const double mu = r.parts.friction.mu;
+  std::string title = fmt::format("{} pegs at depth {}, tilt {}: {}", r.parts.row.size(), r.depth,
+                                  tilt_sign(r.tilt), site_names(r.tilt == Tilt::Plus ? d.sites_plus : d.sites_minus));
+  if (d.mode && mode_uses_k(*d.mode)) title += fmt::format(", k = {}", r.kq.k);
+  if (d.mode && mode_uses_q(*d.mode)) title += fmt::format(", q = {}", r.kq.q);
+  return {title, d.plus, d.minus, d.region, mu, r.depth / (2 * d.r * mu)};
+}
+
 void add_diagram(CLI::App& app) {
   auto o = std::make_shared<DiagramOptions>();
   auto* cmd = app.add_subcommand("diagram", "jamming diagram of one contact mode (figures 4-12)");
@@ -183,23 +284,39 @@ void add_diagram(CLI::App& app) {
   cmd->add_option("--svg", o->svg, "draw the diagram as SVG")->type_name("FILE");
   cmd->add_option("--png", o->png, "draw the diagram as PNG")->type_name("FILE");
   cmd->add_option("--pdf", o->pdf, "draw the diagram as PDF")->type_name("FILE");
+  add_parts_option(*cmd, o->parts);
+  cmd->add_option_function<std::string>(
+         "--depth", [o](const std::string& s) { o->depth = parse_number(s, "--depth"); },
+         "with --parts: the depth of P's origin below the mouths (> 0)")
+      ->type_name("L");
   cmd->callback([o] {
     OutputPlan plan;
     plan.add_input("--geometry", o->geometry.file);
+    plan.add_input("--parts", o->parts);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     const std::pair<const std::string*, PlotFormat> plots[] = {
         {&o->svg, PlotFormat::Svg}, {&o->png, PlotFormat::Png}, {&o->pdf, PlotFormat::Pdf}};
     for (const auto& [path, format] : plots) plan.add_plot(fmt::format("--{}", plot_extension(format).substr(1)), *path, format);
     plan.check();  // every destination writable, none twice, before the work
+    const auto emit = [&](const PlotInput& drawn, const std::string& csv, const auto& json, const std::string& text) {
+      // Everything is computed; render plots first (they can fail), then text.
+      bool stdout_taken = is_standard_output(o->json) || is_standard_output(o->csv);
+      for (const auto& [path, format] : plots)
+        if (!path->empty()) plot(drawn, *path, format), stdout_taken |= is_standard_output(*path);
+      if (!o->csv.empty()) write_output(o->csv, csv);
+      if (!o->json.empty()) write_output(o->json, json().dump(2) + "\n");
+      if (!stdout_taken) std::cout << text;
+    };
+    if (!o->parts.empty()) {
+      const ResolvedRow r = resolve_row_state(o->mode, o->parts, o->geometry, o->depth, o->ratios);
+      const RowStateDiagram& d = r.diagram;
+      return emit(plot_input(r), to_csv(d.plus, d.minus, d.region, r.parts.friction.mu), [&] { return row_json(r); },
+                  row_summary(r));
+    }
+    if (o->depth) throw InputError("--depth goes with --parts (the dual-peg options take the depth from --l)");
     const Diagram d = compute(*o);
-    // Everything is computed; render plots first (they can fail), then text.
-    bool stdout_taken = is_standard_output(o->json) || is_standard_output(o->csv);
-    for (const auto& [path, format] : plots)
-      if (!path->empty()) plot(d, *path, format), stdout_taken |= is_standard_output(*path);
-    if (!o->csv.empty()) write_output(o->csv, to_csv(d));
-    if (!o->json.empty()) write_output(o->json, to_json(d).dump(2) + "\n");
-    if (!stdout_taken) std::cout << summary(d);
+    emit(plot_input(d), to_csv(d), [&] { return to_json(d); }, summary(d));
   });
 }
 DUALPEG_COMMAND(add_diagram);

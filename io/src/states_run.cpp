@@ -191,14 +191,14 @@ bool has_chamfer(const Row& row) {
                      [](const RowHole& h) { return h.chamfer.width > 0; });
 }
 
-namespace {
-
 nlohmann::json row_sites_json(RowSiteSet set) {
   std::vector<std::string> names;
   for (int i = 0; i < kMaxRowSites; ++i)
     if ((set.bits >> i) & 1u) names.push_back(site_name(row_site_at(i)));
   return names;
 }
+
+namespace {
 
 nlohmann::json row_tilt_json(const RowTiltState& r) {
   nlohmann::json j;

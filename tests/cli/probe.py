@@ -154,6 +154,7 @@ def cases(d):
     c += cases_insertion(d)
     c += cases_errors(d)
     c += cases_parts(d)
+    c += cases_diagram_rows(d)
     return c + model_cases(d) + cases_misc(d)
 
 
@@ -467,6 +468,44 @@ def cases_parts(d):
                  ["wedge", "--depth", "2"]):
         c.append(Case(argv + good + ["--json", d + "/p.json"], 0, out=d + "/p.json"))
     c.append(Case(["states", "--depth", "2"] + good + ["--json", "-"], 2, stdout="/dev/full", label="parts to /dev/full"))
+    return c
+
+
+def cases_diagram_rows(d):
+    """diagram --parts F --depth L (issue 23): every hostile parts file exits 2 naming its entry
+    and writes no file (JSON, CSV, SVG); mixing with the dual-peg options, a bad depth or tilt
+    sign, a paper mode for three pegs, a ratio the state has not, and a state without a line
+    (a peg leaving its hole) are refused; the good file runs."""
+    c = []
+    fields = {"parts-nan.toml": "peg2.x", "parts-no-mu.toml": "mu", "parts-zero.toml": "peg",
+              "parts-overlap-holes.toml": "hole2.x", "parts-miss.toml": "hole2.x",
+              "parts-unknown-escape.toml": "\\x1b", "parts-tiny.toml": "peg2.r"}
+
+    def names(field):
+        def check(_d, _out, err):
+            if "\x1b" in err:
+                return "an escape reached the terminal"
+            return None if field in err else f"does not name {field}"
+        return check
+    for name, field in fields.items():
+        for out in ("--json", "--csv", "--svg"):
+            path = d + ("/r.svg" if out == "--svg" else "/r.txt")
+            c.append(Case(["diagram", "--parts", name, "--depth", "2", out, path], 2, out=path, check=names(field)))
+    good = ["--parts", "parts.toml"]
+    for argv in (["--depth", "2", "--mu", "0.3"], ["--depth", "2", "--D", "10"], ["--depth", "2", "--l", "2"],
+                 ["--depth", "2", "--geometry", "holes.toml"], ["--depth", "2", "--any-spacing"], [],
+                 ["--depth", "0"], ["--depth", "-1"], ["--depth", "nan"], ["--depth", "inf"], ["--depth", "1e-320"],
+                 ["--depth", "\x1b[2J"], ["--depth", "2", "--tilt-sign", "0"], ["--depth", "2", "--mode", "four-point"],
+                 ["--depth", "2", "--mode", "auto", "--k", "2"], ["--depth", "2", "--q", "inf"],
+                 ["--depth", "1e-9"], ["--depth", "2", "--json", "parts.toml"]):
+        c.append(Case(["diagram"] + argv + good + (["--json", d + "/r.json"] if "--json" not in argv else []), 2,
+                      out=d + "/r.json"))
+    c.append(Case(["diagram", "--depth", "2", "--mode", "two-point-inner"], 2))
+    c.append(Case(["diagram", "--depth", "2"] + good + ["--json", "-", "--csv", "-"], 2))
+    for out in (["--json", d + "/r.json"], ["--csv", d + "/r.json"], ["--tilt-sign", "-", "--json", d + "/r.json"]):
+        c.append(Case(["diagram", "--depth", "2"] + good + out, 0, out=d + "/r.json"))
+    c.append(Case(["diagram", "--depth", "2"] + good + ["--json", "-"], 2, stdout="/dev/full",
+                  label="diagram parts to /dev/full"))
     return c
 
 

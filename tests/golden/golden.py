@@ -82,6 +82,13 @@ CASES = {
                              "--json", "-"],
     "refusal-geometry": ["diagram", "--mode", "two-point-inner", "--l", "0"],
     "refusal-study": ["tolerance", "examples/contacts/single-peg.toml"],
+    # rows: diagram
+    "diagram-parts": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "1"],
+    "diagram-parts-json": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "1", "--json", "-"],
+    "diagram-parts-minus-csv": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "1",
+                                "--tilt-sign", "-", "--csv", "-"],
+    "refusal-diagram-parts": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "0.7",
+                              "--tilt-sign", "-"],
 }
 
 

@@ -82,6 +82,8 @@ RowStatesResult row_states_at(const PartsFile& parts, double depth, std::optiona
 nlohmann::json row_states_json(const RowStatesResult& r);
 // The "parts" object above.
 nlohmann::json row_parts_json(const PartsFile& parts);
+// A set's site names in index order (row.hpp), as a JSON array.
+nlohmann::json row_sites_json(RowSiteSet set);
 // A sweep's JSON {"depth_range", "parts", "samples": [{"depth", "tilts"}]} in
 // pieces, as sweep_json_head, sweep_json_sample, kSweepJsonTail above.
 std::string row_sweep_json_head(const PartsFile& parts, double lo, double hi);
