@@ -3,6 +3,12 @@
 // mode's jamming diagram (Whitney's reading, docs/design.md): inside the slide
 // region it slides, outside it jams, within --tol of an edge it is on the
 // boundary. The margin is the signed distance to the nearest edge, > 0 inside.
+//
+// With --parts FILE --depth L (any number of pegs) the region is that of the
+// state the row reaches at L for --tilt-sign (`dualpeg diagram --parts`,
+// row_diagram.hpp), M taken at P's origin and normalised by the pegs' mean
+// radius; the wedging is the exact contacts'. The guaranteed region over
+// ranges (--k-range, --q-range, --mu-range) is the paper modes' and is refused there.
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -32,6 +38,8 @@ struct ClassifyOptions {
   ModeOptions mode;
   GeometryOptions geometry;
   RatioOptions ratios;
+  std::string parts;
+  std::optional<double> depth;
   std::string k_range, q_range, mu_range;  // envelope.hpp: the guaranteed region
   std::string wrench, csv, out = "-", json;
   double tolerance = 1e-9;
@@ -132,6 +140,38 @@ void classify_csv(const std::string& path, const std::string& out_path, const Re
   if (invalid > 0) std::cerr << fmt::format("dualpeg: {} row(s) of {} could not be read\n", invalid, echo(name, 200));
 }
 
+// The wrench of --wrench (zero when the verdicts come from a file).
+Eigen::Vector3d wrench_of(const ClassifyOptions& o, double r) {
+  return o.wrench.empty() ? Eigen::Vector3d::Zero() : parse_wrench(o.wrench, r);
+}
+
+// The dual-peg options: the mode (given, or with holes the parts'), its region
+// for the ratios or the guaranteed one over ranges, and its wedging; returns the wrench.
+Eigen::Vector3d classify_pair(const ClassifyOptions& o, Region& region, double& r, ModeWedging& wedging,
+                              nlohmann::json& head, Friction& wedge_friction, bool& exact_contacts) {
+  const ResolvedParts parts = resolve_mode_and_parts(o.mode, o.geometry);
+  const Mode mode = parts.mode;
+  const Geometry g = parts.g;
+  r = g.r();
+  const Eigen::Vector3d w = wrench_of(o, r);
+  wedge_friction = g.friction;  // wedging at the largest friction the options allow
+  if (!o.k_range.empty()) {
+    ParameterBox box;
+    box.k = parse_range(o.k_range, "--k-range", RangeKind::ForceRatio);
+    if (!o.q_range.empty()) box.q = parse_range(o.q_range, "--q-range", RangeKind::ForceRatio);
+    if (!o.mu_range.empty()) box.mu = parse_range(o.mu_range, "--mu-range", RangeKind::Friction);
+    if (box.mu) wedge_friction.mu = box.mu->hi;
+    region = guaranteed_region(mode, g, box).region;
+  } else {
+    region = jamming_region(mode, g, resolve_ratios(o.ratios, mode));
+  }
+  exact_contacts = parts.exact_wedging && wedge_friction.mu == g.friction.mu;
+  wedging = exact_contacts ? *parts.exact_wedging  // the parts' exact contacts
+                           : mode_wedging(mode, Geometry{g, wedge_friction, g.l});
+  head = {{"mode", mode_name(mode)}};
+  return w;
+}
+
 void add_classify(CLI::App& app) {
   auto o = std::make_shared<ClassifyOptions>();
   auto* cmd = app.add_subcommand("classify", "does a wrench (Fx, Fz, M) slide or jam?");
@@ -163,6 +203,11 @@ void add_classify(CLI::App& app) {
                       ->type_name("LO:HI");
   auto* mu_range = cmd->add_option("--mu-range", o->mu_range, "with --k-range: mu in LO:HI")
                        ->type_name("LO:HI");
+  add_parts_option(*cmd, o->parts);
+  cmd->add_option_function<std::string>(
+         "--depth", [o](const std::string& s) { o->depth = parse_number(s, "--depth"); },
+         "with --parts: the depth of P's origin below the mouths (> 0)")
+      ->type_name("L");
   q_range->needs(k_range);
   mu_range->needs(k_range);
   for (const char* single : {"--k", "--q"})
@@ -178,44 +223,55 @@ void add_classify(CLI::App& app) {
       throw InputError("--out is for --csv; with --wrench use --json FILE (or read stdout)");
     OutputPlan plan;
     plan.add_input("--geometry", o->geometry.file);
+    plan.add_input("--parts", o->parts);
     plan.add_input("--csv", o->csv);
     plan.add_input("--sensor", sensor->file);
     plan.add(rows ? "--out" : "--json", rows ? o->out : o->json);
     plan.check();
-    const ResolvedParts parts = resolve_mode_and_parts(o->mode, o->geometry);
-    const Mode mode = parts.mode;
-    const Geometry g = parts.g;
-    const Eigen::Vector3d w = o->wrench.empty() ? Eigen::Vector3d::Zero() : parse_wrench(o->wrench, g.r());
+    // What a verdict needs: the region, the moment radius and the wedging.
     Region region;
-    Friction wedge_friction = g.friction;  // wedging at the largest friction the options allow
-    if (!o->k_range.empty()) {
-      ParameterBox box;
-      box.k = parse_range(o->k_range, "--k-range", RangeKind::ForceRatio);
-      if (!o->q_range.empty()) box.q = parse_range(o->q_range, "--q-range", RangeKind::ForceRatio);
-      if (!o->mu_range.empty()) box.mu = parse_range(o->mu_range, "--mu-range", RangeKind::Friction);
-      if (box.mu) wedge_friction.mu = box.mu->hi;
-      region = guaranteed_region(mode, g, box).region;
+    double r = 0;
+    ModeWedging wedging;
+    nlohmann::json head;  // the JSON's keys before the verdict
+    Friction wedge_friction;
+    bool exact_contacts = false;
+    Eigen::Vector3d w;
+    if (!o->parts.empty()) {
+      for (const auto& [flag, range] : {std::pair{"--k-range", &o->k_range}, std::pair{"--q-range", &o->q_range},
+                                        std::pair{"--mu-range", &o->mu_range}})
+        if (!range->empty())
+          throw InputError(fmt::format("{} is for the dual-peg options: the guaranteed region over ranges is "
+                                       "written for the paper's modes, not for --parts",
+                                       flag));
+      const ResolvedRow row = resolve_row_state(o->mode, o->parts, o->geometry, o->depth, o->ratios);
+      region = row.diagram.region;
+      r = row.diagram.r;
+      w = wrench_of(*o, r);
+      wedging = row.exact_wedging;
+      wedge_friction = row.parts.friction;
+      exact_contacts = true;
+      head = {{"mode", row.diagram.mode ? nlohmann::json(mode_name(*row.diagram.mode)) : nlohmann::json(nullptr)},
+              {"state", row.state_text},
+              {"r", r}};
     } else {
-      region = jamming_region(mode, g, resolve_ratios(o->ratios, mode));
+      if (o->depth) throw InputError("--depth goes with --parts (the dual-peg options take the depth from --l)");
+      w = classify_pair(*o, region, r, wedging, head, wedge_friction, exact_contacts);
     }
-    const bool exact_contacts = parts.exact_wedging && wedge_friction.mu == g.friction.mu;
-    const ModeWedging wedging = exact_contacts ? *parts.exact_wedging  // the parts' exact contacts
-                                               : mode_wedging(mode, Geometry{g, wedge_friction, g.l});
     if (wedging.possible() && (!sensor->file.empty() || !o->csv.empty()))
       std::cerr << "dualpeg: " << wedging_words(wedging, true) << "\n";
     if (!sensor->file.empty()) {
-      classify_sensor_csv(*sensor, region, g.r(), o->tolerance, o->out);
+      classify_sensor_csv(*sensor, region, r, o->tolerance, o->out);
       return;
     }
     if (!o->csv.empty()) {
-      classify_csv(o->csv, o->out, region, g.r(), o->tolerance);
+      classify_csv(o->csv, o->out, region, r, o->tolerance);
       return;
     }
-    const Verdict v = classify(region, g.r(), w, o->tolerance);
+    const Verdict v = classify(region, r, w, o->tolerance);
     if (!o->json.empty()) {
-      nlohmann::json j = {{"mode", mode_name(mode)},
-                          {"wrench", {w(0), w(1), w(2)}},
-                          {"status", status_name(v.status)}};
+      nlohmann::json j = head;
+      j["wrench"] = {w(0), w(1), w(2)};
+      j["status"] = status_name(v.status);
       if (v.status != Status::NoInsertionForce) j["x"] = v.x, j["y"] = v.y;
       j["margin"] = v.margin ? nlohmann::json(*v.margin) : nlohmann::json(nullptr);
       j["wedging"] = wedging_json(wedging);

@@ -206,15 +206,6 @@ std::string sites_of_line(const ResolvedRow& r, Tilt t) {
   return site_names(t == Tilt::Plus ? r.diagram.sites_plus : r.diagram.sites_minus);
 }
 
-// The state the other tilt sign reaches at the depth, which its line (the
-// mirrored sites, as the paper's diagrams) need not be for unsymmetric parts.
-const RowTiltState& other_tilt(const ResolvedRow& r) { return r.at.tilts[r.tilt == Tilt::Plus ? 1 : 0]; }
-bool other_tilt_drawn(const ResolvedRow& r) {
-  const RowTiltState& o = other_tilt(r);
-  return o.state.limit == TiltLimit::Contact &&
-         o.state.active == (r.tilt == Tilt::Plus ? r.diagram.sites_minus : r.diagram.sites_plus);
-}
-
 nlohmann::json row_json(const ResolvedRow& r) {
   const RowStateDiagram& d = r.diagram;
   nlohmann::json j;
@@ -236,8 +227,8 @@ nlohmann::json row_json(const ResolvedRow& r) {
   }
   j["lines"] = lines;
   j["region"] = region_json(d.region);
-  j["other_tilt_state"] = other_tilt(r).name;
-  j["other_tilt_drawn"] = other_tilt_drawn(r);
+  j["other_tilt_state"] = r.other_tilt().name;
+  j["other_tilt_drawn"] = r.other_tilt_drawn();
   j["wedging"] = wedging_json(r.exact_wedging);
   j["wedging"]["contacts"] = "exact";
   return j;
@@ -253,11 +244,11 @@ std::string row_summary(const ResolvedRow& r) {
   s += line_text(Tilt::Plus, d.plus, sites_of_line(r, Tilt::Plus));
   s += line_text(Tilt::Minus, d.minus, sites_of_line(r, Tilt::Minus));
   s += region_text(d.region, r.parts.friction.mu);
-  if (!other_tilt_drawn(r)) {
+  if (!r.other_tilt_drawn()) {
     const char other = tilt_sign(r.tilt == Tilt::Plus ? Tilt::Minus : Tilt::Plus);
     s += fmt::format("  note: tilt {}'s line is the mirror image's; at this depth tilt {} reaches {} "
                      "(--tilt-sign {} draws its diagram)\n",
-                     other, other, other_tilt(r).name, other);
+                     other, other, r.other_tilt().name, other);
   }
   s += fmt::format("  {} ({})\n", wedging_words(r.exact_wedging, false), r.exact_wedging.reason());
   return s;
@@ -266,7 +257,8 @@ std::string row_summary(const ResolvedRow& r) {
 PlotInput plot_input(const ResolvedRow& r) {
   const RowStateDiagram& d = r.diagram;
   const double mu = r.parts.friction.mu;
-  std::string title = fmt::format("{} pegs at depth {}, tilt {}: {}", r.parts.row.size(), r.depth,
+  std::string title = fmt::format("{} peg{} at depth {}, tilt {}: {}", r.parts.row.size(),
+                                  r.parts.row.size() == 1 ? "" : "s", r.depth,
                                   tilt_sign(r.tilt), site_names(r.tilt == Tilt::Plus ? d.sites_plus : d.sites_minus));
   if (d.mode && mode_uses_k(*d.mode)) title += fmt::format(", k = {}", r.kq.k);
   if (d.mode && mode_uses_q(*d.mode)) title += fmt::format(", q = {}", r.kq.q);

@@ -7,7 +7,7 @@
 # Public headers include nlohmann/json; toml++ is private, but a consumer links
 # it (Debian's is a shared library, not header-only): dualpegConfig.cmake finds it.
 set(DUALPEG_IO_SOURCES
-  src/design_json.cpp src/files.cpp src/geometry_file.cpp src/insertion_json.cpp src/json.cpp src/parts_file.cpp src/states_run.cpp
+  src/design_json.cpp src/files.cpp src/geometry_file.cpp src/insertion_json.cpp src/json.cpp src/parts_file.cpp src/row_diagram_run.cpp src/states_run.cpp
   src/tolerance_run.cpp src/tolerance_study.cpp src/wedge_run.cpp src/wedging_report.cpp src/wrench_csv.cpp)
 add_library(dualpeg_io STATIC ${DUALPEG_IO_SOURCES})
 add_library(dualpeg::io ALIAS dualpeg_io)

@@ -67,36 +67,15 @@ ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions
 ResolvedRow resolve_row_state(const ModeOptions& m, const std::string& parts_file,
                               const GeometryOptions& go, std::optional<double> depth,
                               const RatioOptions& ratios) {
-  ResolvedRow out;
-  out.parts = resolve_row(parts_file, go);  // first: a dual-peg option beside --parts is refused
+  PartsFile parts = resolve_row(parts_file, go);  // first: a dual-peg option beside --parts is refused
   if (!depth) throw InputError("--parts needs --depth L");
   if (!(*depth > 0)) throw InputError(fmt::format("--depth must be > 0 (got {})", *depth));
-  out.tilt = parse_word(kTiltSigns, m.tilt_sign, "--tilt-sign");
-  const int pegs = out.parts.row.size();
-  const bool asked = !m.mode.empty() && m.mode != "auto";
-  const Mode asked_mode = asked ? parse_mode(m.mode) : Mode::OnePoint;
-  if (asked && pegs != 2)
-    throw InputError(fmt::format("--mode {}: the paper's modes are of two pegs, the parts have {}; give "
-                                 "--mode auto (or leave it out) with --parts",
-                                 mode_name(asked_mode), pegs));
-  out.depth = *depth;
-  out.at = states_at_depth(out.parts.row, out.parts.friction, out.depth);
-  const RowTiltState& st = out.at.tilts[out.tilt == Tilt::Plus ? 0 : 1];
-  out.state_text = fmt::format("at depth {}, tilt {}: {}", out.depth, tilt_sign(out.tilt), st.name);
-  if (asked && st.state.mode != asked_mode)
-    throw InputError(fmt::format("--mode {} contradicts the parts: {}", mode_name(asked_mode), out.state_text));
-  if (st.state.mode) {
-    out.kq = resolve_ratios(ratios, *st.state.mode);
-  } else {
-    for (auto [flag, given] : {std::pair{"--k", ratios.k.has_value()}, std::pair{"--q", ratios.q.has_value()}})
-      if (given)
-        throw InputError(fmt::format("{}: {}: this state has no force ratio (only the paper's three- and "
-                                     "four-point contact have)",
-                                     flag, out.state_text));
-  }
-  out.diagram = row_state_diagram(out.parts.row, out.parts.friction, out.depth, st.state, out.kq);
-  out.exact_wedging = ModeWedging{out.at.tilts[0].wedging.result, out.at.tilts[1].wedging.result};
-  return out;
+  RowDiagramAsk ask;
+  ask.mode_name = "--mode", ask.k_name = "--k", ask.q_name = "--q";
+  if (!m.mode.empty() && m.mode != "auto") ask.mode = parse_mode(m.mode);
+  if (ratios.k) ask.k = parse_ratio(*ratios.k, "--k");
+  if (ratios.q) ask.q = parse_ratio(*ratios.q, "--q");
+  return row_diagram_run(std::move(parts), *depth, parse_word(kTiltSigns, m.tilt_sign, "--tilt-sign"), ask);
 }
 
 }  // namespace dualpeg::cli

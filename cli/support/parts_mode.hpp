@@ -16,6 +16,7 @@
 #include <string>
 
 #include "dualpeg/io/parts_file.hpp"
+#include "dualpeg/io/row_diagram_run.hpp"
 #include "dualpeg/io/wedging_report.hpp"
 #include "dualpeg/row_diagram.hpp"
 #include "dualpeg/state_wedging.hpp"
@@ -40,22 +41,12 @@ struct ResolvedParts {
 };
 ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions& g);
 
-// With --parts FILE --depth L (any number of pegs, row_diagram.hpp): the state
-// the row reaches at L for --tilt-sign and its diagram. --mode is auto (or left
-// out); for two pegs a paper mode's name is also taken when it is the state's
-// (refused, both named, when not). --k and --q go with a paper mode that has
-// them (resolve_ratios); for any other state they are refused. The wedging is
-// the exact contacts' of each tilt sign's state, as with holes above.
-struct ResolvedRow {
-  PartsFile parts;
-  double depth = 0;
-  Tilt tilt = Tilt::Plus;
-  RowDepthStates at;
-  std::string state_text;  // "at depth 2, tilt +: peg3's own two-point contact (…)"
-  ForceRatios kq;
-  RowStateDiagram diagram;
-  ModeWedging exact_wedging;
-};
+// With --parts FILE --depth L (any number of pegs): the state the row reaches
+// at L for --tilt-sign and its diagram (io/row_diagram_run.hpp: the mode and
+// the ratios taken or refused there). --mode is auto or left out, or a paper
+// mode's name; --k, --q as resolve_ratios parses them. A dual-peg geometry
+// option beside --parts is refused first (resolve_row).
+using ResolvedRow = RowDiagramRun;
 ResolvedRow resolve_row_state(const ModeOptions& m, const std::string& parts_file,
                               const GeometryOptions& g, std::optional<double> depth,
                               const RatioOptions& ratios);

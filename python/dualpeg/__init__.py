@@ -44,7 +44,7 @@ except ImportError as _e:
                       f"with numpy); this is {_sys.executable} (Python "
                       f"{_sys.version.split()[0]}): run {_BUILT_FOR[0]}") from _e
 from ._dualpeg import (LINE_COLUMNS, MODES, STATUS_NAMES, Diagram, Geometry, Region,  # noqa: F401
-                       diagram, torque_scale)
+                       torque_scale)
 from ._arguments import (optional_real as _optional_real, path as _path, real as _real,  # noqa: F401
                          reals as _reals, whole as _whole)
 from .tolerance import tolerance  # noqa: F401  (Dask or local; runs in this process)
@@ -483,6 +483,73 @@ def design(geometry=None, *, error_box, mu_range, bounds, depth_max, D=None, R1=
         objective, solver, _whole(reference_points, "reference_points"),
         _whole(global_evaluations, "global_evaluations"), _whole(local_evaluations, "local_evaluations"),
         _whole(max_iterations, "max_iterations")))
+
+
+def diagram(mode=None, geometry=None, *, k=None, q=None, any_spacing=False, parts=None, depth=None,
+            tilt_sign="+"):
+    """The jamming diagram of a mode, as ``dualpeg diagram --mode MODE``; or, with
+    ``parts`` and ``depth``, of the state a row of pegs reaches, as ``dualpeg
+    diagram --parts FILE --depth L``.
+
+    Parameters
+    ----------
+    mode : str, optional
+        A mode name (``dualpeg.MODES``). With ``parts``: ``"auto"`` or None
+        (the state's), or the state's own paper mode (two pegs).
+    geometry : Geometry, optional
+        Default: the mode's bundled geometry. Not with ``parts``.
+    k, q : float, optional
+        The force ratios (>= 0, ``math.inf`` allowed; default 1), only for the
+        modes that have them (with ``parts``: a state that is such a mode).
+    any_spacing : bool, optional
+        Skip the mode's spacing condition (Sp against Sh). Not with ``parts``.
+    parts : str or path-like, optional
+        A parts file (any number of pegs, TOML; see geometries/parts/), with
+        ``depth``: the diagram of the state reached there (docs/slide-or-jam.md
+        "--parts": its sites' lines, the other tilt's from the mirrored sites,
+        M at the pegs' frame's origin over their mean radius).
+    depth : float, optional
+        With ``parts``: the depth of the pegs' frame below the mouths (> 0).
+    tilt_sign : str, optional
+        With ``parts``: the tilt sign whose state is drawn, ``"+"`` (default) or ``"-"``.
+
+    Returns
+    -------
+    Diagram
+
+    Raises
+    ------
+    ValueError
+        An unknown mode, a ratio the mode does not have or out of range, a
+        geometry that breaks the mode's condition; with parts a bad file (the
+        entry named), a state without a line (named), a mode that is not the
+        state's.
+
+    Examples
+    --------
+    >>> import dualpeg
+    >>> dualpeg.diagram("three-point-outer", k=2).k
+    2.0
+    >>> d = dualpeg.diagram(parts="geometries/parts/three-pins.toml", depth=1, tilt_sign="-")
+    >>> d.mode is None, d.sites[1], round(d.lines[1, 1], 6)
+    (True, ['peg2.left.tip', 'peg3.right.mouth'], -0.74)
+    """
+    if parts is not None:
+        if geometry is not None or any_spacing:
+            raise ValueError("parts holds the pegs, the holes and mu: give it without geometry or any_spacing")
+        if depth is None:
+            raise ValueError("parts needs depth")
+        if not isinstance(tilt_sign, str):
+            raise ValueError(f"tilt_sign must be '+' or '-' (got {tilt_sign!r})")
+        return _dualpeg._row_diagram(_path(parts, "parts"), _real(depth, "depth"), mode,
+                                     _optional_real(k, "k"), _optional_real(q, "q"), tilt_sign)
+    if depth is not None:
+        raise ValueError("depth goes with parts (a geometry has its l)")
+    if tilt_sign != "+":
+        raise ValueError("tilt_sign goes with parts (here both tilts' lines are drawn)")
+    if mode is None:
+        raise ValueError("give a mode (dualpeg.MODES), or parts with depth")
+    return _dualpeg.diagram(mode, geometry, k=k, q=q, any_spacing=any_spacing)
 
 
 def wedging(contacts=None, geometry=None, *, parts=None, depth=None):

@@ -36,6 +36,7 @@
 #include "dualpeg/io/files.hpp"
 #include "dualpeg/io/geometry_file.hpp"
 #include "dualpeg/io/insertion_json.hpp"
+#include "dualpeg/io/row_diagram_run.hpp"
 #include "dualpeg/io/states_run.hpp"
 #include "dualpeg/io/tolerance_run.hpp"
 #include "dualpeg/io/wedge_run.hpp"
@@ -129,11 +130,13 @@ struct PyRegion {
 };
 
 struct PyDiagram {
-  Mode mode;
-  Geometry geometry;
+  std::optional<Mode> mode;          // none for a row's state that is not a paper mode
+  std::optional<Geometry> geometry;  // none for parts (a row)
   ForceRatios ratios;
   std::vector<SlidingLine> lines;  // tilt +, tilt −
   PyRegion region;
+  std::optional<std::string> state;                         // parts: the state's text
+  std::optional<std::vector<std::vector<std::string>>> sites;  // parts: each tilt's line's sites
 };
 
 Array vertices_array(const Region& region) {
@@ -216,7 +219,31 @@ PyDiagram diagram(const std::string& mode, const std::optional<Geometry>& geomet
   const ForceRatios kq = resolve_ratios(m, k, q);
   validate(kq);
   return {m, g, kq, {mode_line(m, Tilt::Plus, g, kq), mode_line(m, Tilt::Minus, g, kq)},
-          {jamming_region(m, g, kq), g.r()}};
+          {jamming_region(m, g, kq), g.r()}, std::nullopt, std::nullopt};
+}
+
+// `dualpeg diagram --parts FILE --depth L` (io/row_diagram_run.hpp): the
+// state a row reaches and its diagram; the caller (dualpeg.diagram) has
+// checked the path and the depth's type.
+PyDiagram row_diagram(const std::string& parts_path, double depth, const std::optional<std::string>& mode,
+                      std::optional<double> k, std::optional<double> q, const std::string& tilt_sign) {
+  if (tilt_sign != "+" && tilt_sign != "-")
+    throw InputError(fmt::format("tilt_sign must be '+' or '-' (got '{}')", echo(tilt_sign, 40)));
+  if (!(depth > 0)) throw InputError(fmt::format("depth must be > 0 (got {})", depth));
+  io::RowDiagramAsk ask;
+  if (mode && *mode != "auto") ask.mode = parse_mode(*mode);
+  ask.k = k, ask.q = q;
+  const io::RowDiagramRun run =
+      io::row_diagram_run(io::read_parts_file(parts_path), depth, tilt_sign == "+" ? Tilt::Plus : Tilt::Minus, ask);
+  const RowStateDiagram& d = run.diagram;
+  const auto names = [](RowSiteSet set) {
+    std::vector<std::string> out;
+    for (int i = 0; i < kMaxRowSites; ++i)
+      if ((set.bits >> i) & 1u) out.push_back(site_name(row_site_at(i)));
+    return out;
+  };
+  return {d.mode, std::nullopt, run.kq, {d.plus, d.minus}, {d.region, d.r}, run.state_text,
+          std::vector<std::vector<std::string>>{names(d.sites_plus), names(d.sites_minus)}};
 }
 
 // The vectorised classifier: one pass over an (N, 3) array of (Fx, Fz, M)
@@ -828,7 +855,9 @@ Examples
 
 Attributes: ``mode``, ``geometry``, ``k``, ``q``, ``lines`` (2, 7): the sliding
 lines of tilt + and tilt −, columns ``dualpeg.LINE_COLUMNS``; ``region``
-(:class:`Region`).
+(:class:`Region`). From parts (``diagram(parts=..., depth=...)``) also
+``state`` and ``sites`` (each tilt's line's sites); ``geometry`` is None there,
+and ``mode`` None unless the state is a paper mode.
 
 Examples
 --------
@@ -837,8 +866,14 @@ Examples
 >>> d.mode, d.lines.shape
 ('two-point-inner', (2, 7))
 )doc")
-      .def_property_readonly("mode", [](const PyDiagram& d) { return std::string(mode_name(d.mode)); })
-      .def_readonly("geometry", &PyDiagram::geometry)
+      .def_property_readonly("mode",
+                             [](const PyDiagram& d) {
+                               return d.mode ? std::optional<std::string>(mode_name(*d.mode)) : std::nullopt;
+                             },
+                             "the paper's mode; None for a row's state that is not one")
+      .def_readonly("geometry", &PyDiagram::geometry, "the geometry; None for parts")
+      .def_readonly("state", &PyDiagram::state, "parts: the state reached (as the CLI's 'state'); else None")
+      .def_readonly("sites", &PyDiagram::sites, "parts: the sites of tilt +'s and tilt -'s lines; else None")
       .def_property_readonly("k", [](const PyDiagram& d) { return d.ratios.k; })
       .def_property_readonly("q", [](const PyDiagram& d) { return d.ratios.q; })
       .def_property_readonly("lines", [](const PyDiagram& d) { return lines_array(d.lines); },
@@ -878,6 +913,8 @@ Examples
 >>> d.k
 2.0
 )doc");
+  mod.def("_row_diagram", &row_diagram, py::arg("parts"), py::arg("depth"), py::arg("mode"), py::arg("k"),
+          py::arg("q"), py::arg("tilt_sign"));
   mod.def("_classify_many", &classify_many, py::arg("region"), py::arg("wrenches"),
           py::arg("tol") = 1e-9, py::arg("out") = py::none());
   mod.def("_classify_one", &classify_one, py::arg("region"), py::arg("wrench"), py::arg("tol") = 1e-9);

@@ -407,7 +407,7 @@ def parts_files():
     peg, hole = "[[peg]]\nx = {}\nr = {}\n", "[[hole]]\nx = {}\nR = {}\n"
     return {
         "parts.toml": PINS,
-        "parts-nan.toml": PINS.replace("x = 0.0", "x = nan"),
+        "parts-nan.toml": PINS.replace("x = 0.0\n", "x = nan\n"),  # peg2's x, not hole2's "x = 0.01"
         "parts-inf.toml": PINS.replace("r = 2.5", "r = inf"),
         "parts-missing-r.toml": PINS.replace("r = 2.5\n", ""),
         "parts-no-mu.toml": PINS.replace("mu = 0.2\n", ""),
@@ -420,7 +420,7 @@ def parts_files():
         "parts-wide-peg.toml": PINS.replace("R = 2.53", "R = 2.4"),
         "parts-miss.toml": PINS.replace("x = 0.01", "x = 0.3"),
         "parts-unknown.toml": PINS + "colour = 'red'\n",
-        "parts-unknown-escape.toml": PINS + "\"\x1b[2J\" = 1\n",
+        "parts-unknown-escape.toml": PINS + "\"\\u001b[2J\" = 1\n",  # TOML's escape: a raw one is malformed TOML
         "parts-not-table.toml": "mu = 0.2\npeg = 3\n",
         "parts-string.toml": PINS.replace("r = 3.0", "r = '3.0'"),
         "parts-chamfer-angle.toml": PINS.replace("R = 2.53", "R = 2.53\nchamfer = 0.1\nchamfer_angle = 90"),
@@ -506,6 +506,21 @@ def cases_diagram_rows(d):
         c.append(Case(["diagram", "--depth", "2"] + good + out, 0, out=d + "/r.json"))
     c.append(Case(["diagram", "--depth", "2"] + good + ["--json", "-"], 2, stdout="/dev/full",
                   label="diagram parts to /dev/full"))
+    # classify --parts: the same refusals, and the ranges (the paper modes' guaranteed region).
+    wrench = ["--wrench", "1,10,3"]
+    for name, field in list(fields.items())[:3]:
+        c.append(Case(["classify", "--parts", name, "--depth", "2"] + wrench + ["--json", d + "/r.json"], 2,
+                      out=d + "/r.json", check=names(field)))
+    for argv in (["--depth", "2", "--k-range", "0:1"], ["--depth", "2", "--mu-range", "0.1:0.2"], [],
+                 ["--depth", "2", "--D", "10"], ["--depth", "0"], ["--depth", "1e-9"],
+                 ["--depth", "2", "--tilt-sign", "x"]):
+        c.append(Case(["classify"] + argv + good + wrench + ["--json", d + "/r.json"], 2, out=d + "/r.json"))
+    c.append(Case(["classify", "--depth", "2", "--D", "10.05"] + wrench, 2))
+    c.append(Case(["classify", "--depth", "2"] + good + ["--wrench", "nan,10,3", "--json", d + "/r.json"], 2,
+                  out=d + "/r.json"))
+    c.append(Case(["classify", "--depth", "2"] + good + wrench + ["--json", d + "/r.json"], 0, out=d + "/r.json"))
+    c.append(Case(["classify", "--depth", "2"] + good + ["--csv", "-", "--out", d + "/r.csv"], 0, out=d + "/r.csv",
+                  stdin=d + "/w.csv"))
     return c
 
 

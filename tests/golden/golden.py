@@ -89,6 +89,8 @@ CASES = {
                                 "--tilt-sign", "-", "--csv", "-"],
     "refusal-diagram-parts": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "0.7",
                               "--tilt-sign", "-"],
+    "classify-parts-json": ["classify", "--parts", "geometries/parts/three-pins.toml", "--depth", "1", "--wrench",
+                            "0.5,10,30", "--json", "-"],
 }
 
 

@@ -10,13 +10,18 @@
 * Three pins: a two-contact state's lines written by hand below from the parts
   file's numbers: the 3x2 equilibrium system of the two normal forces,
   eliminated.
-* Misuse is refused (exit 2, a message naming the option or the state, no file).
+* classify --parts: the same verdicts, X, Y and margins as the pair's options
+  (N = 2), and for three pins the verdict of the hand lines.
+* dualpeg.diagram(parts=..., depth=...) equals the command.
+* Misuse is refused (exit 2, a message naming the option or the state, no file;
+  ValueError in Python).
 """
 import json
 import random
 
 import pytest
 
+import dualpeg
 from conftest import SOURCE_DIR, cli_error, cli_json, run_cli
 from test_rows import THREE_PINS, pair_name, pair_options, pair_parts, random_pair
 
@@ -267,3 +272,140 @@ def test_pair_mode_options_through_parts(tmp_path):
     assert "--mode two-point-inner contradicts the parts: at depth 5, tilt +: two-point outer" in err
     assert "--k: two-point-outer contact has no force ratio k" in refusal(
         "diagram", "--parts", path, "--depth", "5", "--k", "2")
+
+
+# --- classify --parts ---
+
+WRENCHES = ["1,10,3", "0,10,300", "-8,10,0", "0.5,10,30", "3,10,-200", "1,0,1"]
+
+
+def paper_mode_pairs(count):
+    """The golden parts, then random pairs whose state at a random depth is a
+    paper mode (the dual-peg classify refuses the others), `count` in all."""
+    g = with_holes(cli_json("diagram", "--D", "10.05", "--json", "-"))
+    found = [(g, g["l"])]
+    rnd = random.Random(2000)
+    for _ in range(200):
+        if len(found) == count:
+            break
+        g = random_pair(rnd)
+        depth = rnd.uniform(0.05, 2) * (g["r1"] + g["r2"])
+        if run_cli("diagram", *pair_options(g), "--l", repr(depth), check=False).returncode == 0:
+            found.append((g, depth))
+    assert len(found) == count
+    return found
+
+
+def test_classify_two_pegs_through_parts_equals_the_pair_options(tmp_path):
+    modes = set()
+    for i, (g, depth) in enumerate(paper_mode_pairs(6)):
+        path = pair_parts(tmp_path, g, f"pair{i}.toml")
+        pair_geometry = pair_options(g) + ["--l", repr(depth)]
+        r_pair = (g["r1"] + g["r2"]) / 2
+        for w in WRENCHES:
+            fx, fz, m = map(float, w.split(","))
+            w = f"{fx},{fz},{m * r_pair}"     # moments on the pegs' scale
+            p = cli_json("classify", *pair_geometry, "--wrench", w, "--json", "-")
+            r = cli_json("classify", "--parts", path, "--depth", repr(depth), "--wrench", w, "--json", "-")
+            assert (r["status"], r["mode"]) == (p["status"], p["mode"])
+            for k in ("x", "y", "margin"):
+                assert (k in r) == (k in p)
+                if k in p and p[k] is not None:
+                    assert close(r[k], p[k]), (k, r[k], p[k])
+            assert r["wedging"]["possible"] == p["wedging"]["possible"]
+            assert [t["possible"] for t in r["wedging"]["tilts"]] == [t["possible"] for t in p["wedging"]["tilts"]]
+            modes.add(p["mode"])
+    assert len(modes) >= 2, modes
+
+
+def test_classify_three_pins_against_the_lines_by_hand():
+    # Inside the region: between the two hand lines and |X| <= 1/mu; on each line's slide side.
+    depth, mu, r = 1.0, 0.2, 2.5
+    d = cli_json("diagram", "--parts", THREE_PINS, "--depth", "1", "--json", "-")
+    lines = [(hand_line(l["sites"], THREE_PEGS, depth, mu, r), l["jam_side"]) for l in d["lines"]]
+    seen = set()
+    for X, Y in [(0, 0), (0, 7), (0, -6), (4.9, 0), (-4.9, 8), (5.5, 0), (1, 4)]:
+        slides = abs(X) <= 1 / mu and all((Y < m * X + c) if side == "above" else (Y > m * X + c)
+                                          for (m, c), side in lines)
+        got = cli_json("classify", "--parts", THREE_PINS, "--depth", "1", "--wrench", f"{X * 10},10,{Y * r * 10}",
+                       "--json", "-")
+        assert got["status"] == ("slide" if slides else "jam"), (X, Y)
+        assert got["r"] == r and got["mode"] is None and got["state"] == d["state"]
+        seen.add(slides)
+    assert seen == {True, False}
+
+
+def test_classify_csv_through_parts_equals_the_pair_options(tmp_path):
+    pair = cli_json("diagram", "--D", "10.05", "--json", "-")
+    path = pair_parts(tmp_path, with_holes(pair))
+    csv = f"{SOURCE_DIR}/examples/wrenches/wrenches.csv"
+    assert (run_cli("classify", "--parts", path, "--depth", "5", "--csv", csv, "--out", "-").stdout ==
+            run_cli("classify", "--D", "10.05", "--csv", csv, "--out", "-").stdout)
+
+
+@pytest.mark.parametrize("args,words", [
+    (["--depth", "1", "--k-range", "0.5:2"], "--k-range is for the dual-peg options"),
+    (["--depth", "1", "--D", "10"], "--parts holds the pegs"),
+    (["--wrench", "1,10,3"], "--parts needs --depth L"),
+    (["--depth", "0.7", "--tilt-sign", "-"], "peg1 leaves its hole"),
+])
+def test_classify_misuse_is_refused(tmp_path, args, words):
+    out = tmp_path / "c.json"
+    extra = [] if "--wrench" in args else ["--wrench", "1,10,3"]
+    assert words in refusal("classify", "--parts", THREE_PINS, *args, *extra, "--json", str(out))
+    assert not out.exists()
+
+
+def test_classify_depth_without_parts_is_refused():
+    assert "--depth goes with --parts" in refusal("classify", "--D", "10.05", "--depth", "5", "--wrench", "1,10,3")
+
+
+# --- Python ---
+
+@pytest.mark.parametrize("depth,sign", [(1.0, "+"), (1.0, "-"), (4.0, "+")])
+def test_python_diagram_parts_equals_cli(depth, sign):
+    d = dualpeg.diagram(parts=THREE_PINS, depth=depth, tilt_sign=sign)
+    c = cli_json("diagram", "--parts", THREE_PINS, "--depth", repr(depth), "--tilt-sign", sign, "--json", "-")
+    assert d.mode == c["mode"] and d.geometry is None and d.state == c["state"]
+    assert d.sites == [l["sites"] for l in c["lines"]]
+    for row, line in zip(d.lines, c["lines"], strict=True):
+        assert (row[1], row[2], row[4], row[5]) == (line["slope"], line["intercept"], line["x_min"], line["x_max"])
+        assert row[6] == (1 if line["jam_side"] == "above" else -1)
+    assert d.region.r == c["r"] and d.region.area == c["region"]["area"]
+    assert sorted(map(list, d.region.vertices)) == sorted(c["region"]["vertices"])
+
+
+def test_python_diagram_parts_two_pegs_ratio_and_mode(tmp_path):
+    pair = cli_json("diagram", "--D", "10.05", "--json", "-")
+    path = pair_parts(tmp_path, with_holes(pair))
+    d = dualpeg.diagram("two-point-outer", parts=path, depth=5)
+    assert d.mode == "two-point-outer" and (d.k, d.q) == (1.0, 1.0)
+    with pytest.raises(ValueError, match="mode two-point-inner contradicts the parts"):
+        dualpeg.diagram("two-point-inner", parts=path, depth=5)
+    with pytest.raises(ValueError, match="k: two-point-outer contact has no force ratio k"):
+        dualpeg.diagram(parts=path, depth=5, k=2)
+
+
+@pytest.mark.parametrize("kwargs,words", [
+    (dict(parts=THREE_PINS), "parts needs depth"),
+    (dict(parts=THREE_PINS, depth=1, geometry=dualpeg.Geometry(mu=0.2, l=5, d=10, sp=30, sh=29.98)),
+     "parts holds the pegs"),
+    (dict(parts=THREE_PINS, depth=1, any_spacing=True), "parts holds the pegs"),
+    (dict(parts=THREE_PINS, depth=0), "depth must be > 0"),
+    (dict(parts=THREE_PINS, depth=float("nan")), "depth must be > 0"),
+    (dict(parts=THREE_PINS, depth="1"), "depth must be a real number"),
+    (dict(parts=THREE_PINS, depth=1, tilt_sign="x"), "tilt_sign must be '+' or '-'"),
+    (dict(parts=THREE_PINS, depth=1, tilt_sign=1), "tilt_sign must be '+' or '-'"),
+    (dict(parts=THREE_PINS, depth=1, k=2), "k: at depth 1, tilt +: peg1's own two-point contact"),
+    (dict(parts=THREE_PINS, depth=1, mode="four-point"), "the paper's modes are of two pegs, the parts have 3"),
+    (dict(parts=THREE_PINS, depth=0.7, tilt_sign="-"), "peg1 leaves its hole"),
+    (dict(parts=THREE_PINS + "\0x", depth=1), "parts"),
+    (dict(parts=f"{SOURCE_DIR}/geometries/parts/missing.toml", depth=1), "missing.toml"),
+    (dict(mode="two-point-inner", depth=1), "depth goes with parts"),
+    (dict(mode="two-point-inner", tilt_sign="-"), "tilt_sign goes with parts"),
+    (dict(), "give a mode"),
+])
+def test_python_diagram_misuse(kwargs, words):
+    with pytest.raises(ValueError) as e:
+        dualpeg.diagram(**kwargs)
+    assert words in str(e.value)
