@@ -64,4 +64,18 @@ ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions
   return out;
 }
 
+ResolvedRow resolve_row_state(const ModeOptions& m, const std::string& parts_file,
+                              const GeometryOptions& go, std::optional<double> depth,
+                              const RatioOptions& ratios) {
+  PartsFile parts = resolve_row(parts_file, go);  // first: a dual-peg option beside --parts is refused
+  if (!depth) throw InputError("--parts needs --depth L");
+  if (!(*depth > 0)) throw InputError(fmt::format("--depth must be > 0 (got {})", *depth));
+  RowDiagramAsk ask;
+  ask.mode_name = "--mode", ask.k_name = "--k", ask.q_name = "--q";
+  if (!m.mode.empty() && m.mode != "auto") ask.mode = parse_mode(m.mode);
+  if (ratios.k) ask.k = parse_ratio(*ratios.k, "--k");
+  if (ratios.q) ask.q = parse_ratio(*ratios.q, "--q");
+  return row_diagram_run(std::move(parts), *depth, parse_word(kTiltSigns, m.tilt_sign, "--tilt-sign"), ask);
+}
+
 }  // namespace dualpeg::cli

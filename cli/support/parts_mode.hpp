@@ -15,7 +15,10 @@
 #include <optional>
 #include <string>
 
+#include "dualpeg/io/parts_file.hpp"
+#include "dualpeg/io/row_diagram_run.hpp"
 #include "dualpeg/io/wedging_report.hpp"
+#include "dualpeg/row_diagram.hpp"
 #include "dualpeg/state_wedging.hpp"
 #include "support/options.hpp"
 
@@ -37,5 +40,15 @@ struct ResolvedParts {
   std::string state_text;  // "at depth 5, tilt +: two-point outer contact (paper §2.3)"
 };
 ResolvedParts resolve_mode_and_parts(const ModeOptions& m, const GeometryOptions& g);
+
+// With --parts FILE --depth L (any number of pegs): the state the row reaches
+// at L for --tilt-sign and its diagram (io/row_diagram_run.hpp: the mode and
+// the ratios taken or refused there). --mode is auto or left out, or a paper
+// mode's name; --k, --q as resolve_ratios parses them. A dual-peg geometry
+// option beside --parts is refused first (resolve_row).
+using ResolvedRow = RowDiagramRun;
+ResolvedRow resolve_row_state(const ModeOptions& m, const std::string& parts_file,
+                              const GeometryOptions& g, std::optional<double> depth,
+                              const RatioOptions& ratios);
 
 }  // namespace dualpeg::cli

@@ -86,6 +86,15 @@ CASES = {
     "tolerance-four-pins": ["tolerance", "examples/tolerance/four-pins.toml", "--samples", "20000", "--threads", "2"],
     "tolerance-four-pins-json": ["tolerance", "examples/tolerance/four-pins.toml", "--samples", "5000", "--json", "-"],
     "refusal-row-study-shard": ["tolerance", "examples/tolerance/four-pins.toml", "--shard", "0/2", "--json", "-"],
+    # rows: diagram
+    "diagram-parts": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "1"],
+    "diagram-parts-json": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "1", "--json", "-"],
+    "diagram-parts-minus-csv": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "1",
+                                "--tilt-sign", "-", "--csv", "-"],
+    "refusal-diagram-parts": ["diagram", "--parts", "geometries/parts/three-pins.toml", "--depth", "0.7",
+                              "--tilt-sign", "-"],
+    "classify-parts-json": ["classify", "--parts", "geometries/parts/three-pins.toml", "--depth", "1", "--wrench",
+                            "0.5,10,30", "--json", "-"],
 }
 
 
