@@ -2,14 +2,18 @@
 // the largest tilt at one depth for N = 1, 2, 4, 8 pegs. Targets (the issue):
 // ≤ 200 ns and ≤ 5 µs at N = 8 (benchmarks/results/rows.md). The two-peg
 // code's figures for the same parts are bench_states' BM_StateAtPose and
-// BM_LargestTilt.
+// BM_LargestTilt. The chamfered sites' gaps and branches at one pose
+// (row_chamfer.hpp) for N = 2, 4, 8, beside the pair's (chamfer.hpp).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <numbers>
+#include <string>
 
 #include "opaque.hpp"
 
 #include "dualpeg/row.hpp"
+#include "dualpeg/row_chamfer.hpp"
 
 namespace {
 
@@ -68,6 +72,66 @@ void BM_RowStateWedging(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RowStateWedging)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+
+// The pins with a 0.5 mm × 45° chamfer on every hole, at a pose in the
+// chamfers: l = 0.3, θ = 0.002, x0 = 0.2 (the tips within h_c = 0.5 of the
+// mouths: faces, walls, open mouths and mouth edges, by N).
+Row chamfered_pins(int n) {
+  Row row = pins(n);
+  for (RowHole& h : row.holes) h.chamfer = {0.5, std::numbers::pi / 4};
+  return row;
+}
+constexpr Pose kInChamfer{0.2, 0.3, 0.002};
+
+// The 4N gaps on their natural branches (the kinds found once, outside the loop).
+void BM_RowChamferedGaps(benchmark::State& state) {
+  const Row row = chamfered_pins(static_cast<int>(state.range(0)));
+  const RowChamfers ch(row);
+  const auto kinds = natural_kinds(row, ch, kInChamfer);
+  for (auto _ : state) {
+    const Pose pose{bench::opaque(kInChamfer.x0), kInChamfer.l, bench::opaque(kInChamfer.theta)};
+    benchmark::DoNotOptimize(chamfered_gaps(row, ch, pose, kinds));
+  }
+  for (int i = 0; i < 4 * row.size(); ++i) state.counters[std::string(chamfer_kind_name(kinds[i]))] += 1;
+}
+BENCHMARK(BM_RowChamferedGaps)->Arg(2)->Arg(4)->Arg(8);
+
+// The 4N natural branches.
+void BM_RowNaturalKinds(benchmark::State& state) {
+  const Row row = chamfered_pins(static_cast<int>(state.range(0)));
+  const RowChamfers ch(row);
+  for (auto _ : state) {
+    const Pose pose{bench::opaque(kInChamfer.x0), kInChamfer.l, bench::opaque(kInChamfer.theta)};
+    benchmark::DoNotOptimize(natural_kinds(row, ch, pose));
+  }
+}
+BENCHMARK(BM_RowNaturalKinds)->Arg(2)->Arg(4)->Arg(8);
+
+// The pair's (chamfer.hpp) for the same two pins: Sp = 30, Sh = 29.98.
+struct PairPins {
+  Parts g{5.0, 5.0, 30.0, 29.98};
+  Holes h{5.025, 5.025};
+  Chamfer ch{0.5, std::numbers::pi / 4};
+};
+void BM_PairChamferedGaps(benchmark::State& state) {
+  const PairPins p;
+  const double hc = p.ch.height();
+  const auto kinds = natural_kinds(p.g, p.h, p.ch, hc, kInChamfer);
+  for (auto _ : state) {
+    const Pose pose{bench::opaque(kInChamfer.x0), kInChamfer.l, bench::opaque(kInChamfer.theta)};
+    benchmark::DoNotOptimize(chamfered_gaps(p.g, p.h, p.ch, hc, pose, kinds));
+  }
+}
+BENCHMARK(BM_PairChamferedGaps);
+void BM_PairNaturalKinds(benchmark::State& state) {
+  const PairPins p;
+  const double hc = p.ch.height();
+  for (auto _ : state) {
+    const Pose pose{bench::opaque(kInChamfer.x0), kInChamfer.l, bench::opaque(kInChamfer.theta)};
+    benchmark::DoNotOptimize(natural_kinds(p.g, p.h, p.ch, hc, pose));
+  }
+}
+BENCHMARK(BM_PairNaturalKinds);
 
 }  // namespace
 

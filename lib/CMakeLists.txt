@@ -10,7 +10,7 @@ set(DUALPEG_MODEL_SOURCES
   src/cancel.cpp src/chamfer.cpp src/classifier.cpp src/contacts.cpp src/diagram.cpp
   src/envelope_model.cpp src/equilibrium.cpp src/geometry.cpp src/modes.cpp src/paper.cpp
   src/parse.cpp src/parts.cpp
-  src/row.cpp src/sensor.cpp src/state_wedging.cpp src/states.cpp src/wedging.cpp
+  src/row.cpp src/row_chamfer.cpp src/sensor.cpp src/state_wedging.cpp src/states.cpp src/wedging.cpp
   # tolerance studies, by role
   src/tolerance_laws.cpp src/tolerance_random.cpp src/tolerance_validate.cpp
   src/tolerance_evaluate.cpp src/tolerance_tally.cpp src/tolerance_run.cpp

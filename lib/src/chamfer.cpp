@@ -58,10 +58,6 @@ double margin_at(const Parts& g, const Holes& h, const Chamfer& ch, double hc, c
   return -(sn * (wall_x(g, h, s) - pose.x0) + c * (hc - pose.l));
 }
 
-ChamferKind kind_of(Site s, double margin) {
-  if (s.level == Level::Tip) return margin >= 0 ? ChamferKind::Wall : ChamferKind::ChamferFace;
-  return margin > 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
-}
 }  // namespace
 
 double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose,
@@ -76,7 +72,7 @@ ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, cons
 
 ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, double height,
                          const Pose& pose, Site s) {
-  return kind_of(s, branch_margin(g, h, ch, height, pose, s));
+  return kind_of_margin(s.level, branch_margin(g, h, ch, height, pose, s));
 }
 
 std::array<ChamferKind, 8> natural_kinds(const Parts& g, const Holes& h, const Chamfer& ch, double height,
@@ -84,7 +80,8 @@ std::array<ChamferKind, 8> natural_kinds(const Parts& g, const Holes& h, const C
   const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
   std::array<ChamferKind, 8> out{};
   for (Site s : kAllSites)
-    out[static_cast<std::size_t>(index(s))] = kind_of(s, margin_at(g, h, ch, height, pose, s, c, sn));
+    out[static_cast<std::size_t>(index(s))] =
+        kind_of_margin(s.level, margin_at(g, h, ch, height, pose, s, c, sn));
   return out;
 }
 

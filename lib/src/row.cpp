@@ -49,17 +49,6 @@ void require_tilt(double theta) {
     refuse("tilt", fmt::format(": |theta| must be < pi/2 (got {})", theta));
 }
 
-// σ: −1 on a left flank, +1 on a right one (parts.hpp's side_sign).
-double flank_sign(Flank f) { return f == Flank::Left ? -1.0 : 1.0; }
-// x of the peg's flank in P and of its hole's wall on the same side in H.
-double side_x(const Row& row, RowSite s) {
-  const RowPeg& p = row.pegs[static_cast<std::size_t>(s.peg)];
-  return p.x + flank_sign(s.flank) * p.r;
-}
-double wall_x(const Row& row, RowSite s) {
-  const RowHole& h = row.holes[static_cast<std::size_t>(s.peg)];
-  return h.x + flank_sign(s.flank) * h.R;
-}
 int site_count(const Row& row) { return 4 * row.size(); }
 
 // The ends of the fit interval with the sites that set them (states.cpp's Ends).
@@ -84,33 +73,6 @@ RowSiteSet touching_at(const std::array<OffsetBound, kMaxRowSites>& b, int sites
     if (bi.gap_per_x0 * (x0 - bi.x0_bound) <= tol) set.bits |= std::uint64_t{1} << i;
   }
   return set;
-}
-
-// parts.cpp's site_state with cos θ and sin θ given.
-SiteState site_state(const Row& row, const Pose& pose, RowSite site, double c, double s) {
-  const double xs = side_x(row, site), xw = wall_x(row, site), sigma = flank_sign(site.flank);
-  const auto to_hole = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
-    return {pose.x0 + c * p.x() + s * p.y(), pose.l - s * p.x() + c * p.y()};
-  };
-  SiteState st;
-  if (site.level == Level::Tip) {
-    // The corner (xs, 0) of P against the wall x = xw of H, horizontally.
-    st.p_OC = {xs, 0.0};
-    st.p_H = to_hole(st.p_OC);
-    st.gap = sigma * (xw - st.p_H.x());
-    st.gap_per_x0 = -sigma;
-    st.n = {-sigma * c, -sigma * s};
-  } else {
-    // The edge (xw, 0) of H seen in P, R(θ)ᵀ·((xw, 0) − (x0, l)), against the flank.
-    const double dx = xw - pose.x0, dz = -pose.l;
-    const Eigen::Vector2d e(c * dx - s * dz, s * dx + c * dz);
-    st.gap = sigma * (e.x() - xs);
-    st.gap_per_x0 = -sigma * c;
-    st.p_OC = {xs, e.y()};
-    st.p_H = to_hole(st.p_OC);
-    st.n = {-sigma, 0.0};
-  }
-  return st;
 }
 
 // states.cpp's Jet and bound_jets for one site: the bound x0_k(θ) at θ =
@@ -305,6 +267,33 @@ std::string site_names(RowSiteSet set, std::string_view sep) {
       out += site_name(row_site_at(i));
     }
   return out;
+}
+
+// parts.cpp's site_state with cos θ and sin θ given.
+SiteState site_state(const Row& row, const Pose& pose, RowSite site, double c, double s) {
+  const double xs = side_x(row, site), xw = wall_x(row, site), sigma = flank_sign(site.flank);
+  const auto to_hole = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
+    return {pose.x0 + c * p.x() + s * p.y(), pose.l - s * p.x() + c * p.y()};
+  };
+  SiteState st;
+  if (site.level == Level::Tip) {
+    // The corner (xs, 0) of P against the wall x = xw of H, horizontally.
+    st.p_OC = {xs, 0.0};
+    st.p_H = to_hole(st.p_OC);
+    st.gap = sigma * (xw - st.p_H.x());
+    st.gap_per_x0 = -sigma;
+    st.n = {-sigma * c, -sigma * s};
+  } else {
+    // The edge (xw, 0) of H seen in P, R(θ)ᵀ·((xw, 0) − (x0, l)), against the flank.
+    const double dx = xw - pose.x0, dz = -pose.l;
+    const Eigen::Vector2d e(c * dx - s * dz, s * dx + c * dz);
+    st.gap = sigma * (e.x() - xs);
+    st.gap_per_x0 = -sigma * c;
+    st.p_OC = {xs, e.y()};
+    st.p_H = to_hole(st.p_OC);
+    st.n = {-sigma, 0.0};
+  }
+  return st;
 }
 
 SiteState site_state(const Row& row, const Pose& pose, RowSite s) {

@@ -77,6 +77,13 @@ ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, cons
 // depth below B, z_H − h_c (≥ 0: Wall; +∞ without a chamfer); a mouth site's
 // −z_P(B) (> 0: MouthEdge).
 double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, const Pose& pose, Site s);
+// The kind a site of that level is on at that margin (the rule above, stated
+// once: row_chamfer.cpp uses it too). A tip: Wall at margin ≥ 0; a mouth:
+// MouthEdge at margin > 0.
+inline ChamferKind kind_of_margin(Level level, double margin) {
+  if (level == Level::Tip) return margin >= 0 ? ChamferKind::Wall : ChamferKind::ChamferFace;
+  return margin > 0 ? ChamferKind::MouthEdge : ChamferKind::Open;
+}
 
 // The site's state measured on the given branch (for Open: gap = +∞, the rest
 // zero). gap_per_x0 = ∂gap/∂x0. n is in P (as parts.hpp) and p_H in H.

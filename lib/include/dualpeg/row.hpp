@@ -27,8 +27,9 @@
 // bounds x0 from below and a right flank's from above, and the fit at a fixed
 // (l, θ) is an exact interval.
 //
-// Chamfers are kept as data (RowHole::chamfer, for the insertion to come): the
-// kinematics here treat every mouth edge as sharp, as states.hpp does.
+// Chamfers (RowHole::chamfer, each hole its own): the kinematics here treat
+// every mouth edge as sharp, as states.hpp does; row_chamfer.hpp gives the
+// chamfered sites' gaps on their branches, for the insertion to come.
 //
 // Cost: the gaps, the fit, the touching set and the state at one pose are O(N)
 // with one sin/cos; the largest tilt is O(N²) per certified step at worst
@@ -148,6 +149,22 @@ std::string site_names(RowSiteSet set, std::string_view sep = " + ");
 // One site at one pose (the SiteState of parts.hpp: gap, ∂gap/∂x0, contact
 // point and normal in P, the point in H). Does not validate.
 SiteState site_state(const Row& row, const Pose& pose, RowSite s);
+// The same with c = cos θ and sn = sin θ given: for a caller that evaluates
+// many sites at one pose (gaps below, row_chamfer.cpp).
+SiteState site_state(const Row& row, const Pose& pose, RowSite s, double c, double sn);
+
+// Signs and abscissae of the sites (shared by row.cpp and row_chamfer.cpp; as
+// parts.hpp's side_sign, side_x, wall_x). σ: −1 on a left flank, +1 on a right one.
+inline double flank_sign(Flank f) { return f == Flank::Left ? -1.0 : 1.0; }
+// x of the peg's flank in P, and of its hole's wall on the same side in H.
+inline double side_x(const Row& row, RowSite s) {
+  const RowPeg& p = row.pegs[static_cast<std::size_t>(s.peg)];
+  return p.x + flank_sign(s.flank) * p.r;
+}
+inline double wall_x(const Row& row, RowSite s) {
+  const RowHole& h = row.holes[static_cast<std::size_t>(s.peg)];
+  return h.x + flank_sign(s.flank) * h.R;
+}
 // The gaps of all 4N sites in index order; entries from 4N on are +∞.
 std::array<double, kMaxRowSites> gaps(const Row& row, const Pose& pose);
 // Every site's gap as a half-line in x0 at (l, θ) (parts.hpp: OffsetBound);
