@@ -2,7 +2,7 @@
 # `fuzz` preset (clang); run with scripts/fuzz.sh, which seeds them from the
 # real data folders (geometries/, derivations/). Inputs that once misbehaved
 # live in fuzz/regressions/<target>/ and are replayed by the test suite.
-foreach(target geometry wrench_csv csv_stream)
+foreach(target geometry parts wrench_csv csv_stream)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE dualpeg_io)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

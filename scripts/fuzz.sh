@@ -10,12 +10,12 @@ if ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "ok i
   apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang libclang-rt-14-dev >&2
 fi
 cmake --preset fuzz >/dev/null
-targets=(fuzz_geometry fuzz_wrench_csv fuzz_csv_stream); [[ -f fuzz/fuzz_derivation.cpp ]] && targets+=(fuzz_derivation)
+targets=(fuzz_geometry fuzz_parts fuzz_wrench_csv fuzz_csv_stream); [[ -f fuzz/fuzz_derivation.cpp ]] && targets+=(fuzz_derivation)
 cmake --build --preset fuzz -j2 --target "${targets[@]}"
 # Seeds: the real folders, not copies of them (issue 9).
-declare -A seeds=([geometry]="geometries" [wrench_csv]="fuzz/corpus/wrench_csv"
+declare -A seeds=([geometry]="geometries" [parts]="geometries/parts" [wrench_csv]="fuzz/corpus/wrench_csv"
                   [csv_stream]="fuzz/corpus/wrench_csv" [derivation]="derivations")
-for target in geometry wrench_csv csv_stream derivation; do
+for target in geometry parts wrench_csv csv_stream derivation; do
   bin=build-fuzz/fuzz/fuzz_$target
   [[ -x $bin ]] || continue
   mkdir -p "fuzz/findings/$target" "build-fuzz/corpus/$target"

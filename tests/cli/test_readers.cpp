@@ -7,7 +7,9 @@
 
 #include "dualpeg/diagram.hpp"
 #include "dualpeg/errors.hpp"
+#include "dualpeg/io/parts_file.hpp"
 #include "dualpeg/io/wrench_csv.hpp"
+#include "dualpeg/row.hpp"
 #include "dualpeg/parse.hpp"
 #include "run.hpp"
 #include "support/options.hpp"
@@ -104,7 +106,7 @@ TEST_CASE("fuzzer regressions replay without crashing") {
   // Every target's folder must exist and hold inputs: a replay of nothing
   // would pass without testing anything.
   const fs::path root = fs::path(DUALPEG_SOURCE_DIR) / "fuzz" / "regressions";
-  for (const char* target : {"geometry", "wrench_csv", "csv_stream"}) {
+  for (const char* target : {"geometry", "parts", "wrench_csv", "csv_stream"}) {
     INFO(target);
     REQUIRE(fs::is_directory(root / target));
     int replayed = 0;
@@ -115,6 +117,12 @@ TEST_CASE("fuzzer regressions replay without crashing") {
         if (std::string(target) == "geometry") {
           const Geometry g = io::parse_geometry_toml(text, "regression");
           for (Mode m : kAllModes) (void)jamming_region(m, g);
+        } else if (std::string(target) == "parts") {  // fuzz/fuzz_parts.cpp's calls
+          const io::PartsFile p = io::parse_parts_toml(text, "regression");
+          const double extent =
+              p.row.holes.back().x + p.row.holes.back().R - (p.row.holes.front().x - p.row.holes.front().R);
+          for (double depth : {1e-3 * extent, 0.1 * extent, extent}) (void)states_at_depth(p.row, p.friction, depth);
+          for (double tilt : {-1e-2, 1e-4, 0.3}) (void)forming_state(p.row, p.friction, tilt);
         } else if (std::string(target) == "wrench_csv") {
           (void)io::parse_wrench_csv(text, "regression");
         } else {
