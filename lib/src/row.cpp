@@ -39,9 +39,16 @@ std::string entry(std::string_view kind, std::size_t i, std::string_view key) {
 void require_finite(double v, std::string_view kind, std::size_t i, std::string_view key) {
   if (!std::isfinite(v)) refuse(entry(kind, i, key), fmt::format(" must be a finite number (got {})", v));
 }
-void require_depth(double l) {
+// As states.cpp's: finite, > 0 and in scale with the pegs (r: their mean radius).
+void require_depth(double l, const Row& row) {
   if (!std::isfinite(l)) refuse("depth", fmt::format(" must be a finite number (got {})", l));
   if (!(l > 0)) refuse("depth", fmt::format(" must be > 0 (got {})", l));
+  double r = 0;
+  for (const RowPeg& p : row.pegs) r += p.r / static_cast<double>(row.pegs.size());
+  if (const double ratio = l / r; !(ratio >= kScaleLo && ratio <= kScaleHi))
+    refuse("depth", fmt::format(" = {:.3g} is out of scale with the pegs: depth/r = {:.3g} (allowed 1e-12 to 1e12; "
+                                "double precision cannot resolve the tilt beyond)",
+                                l, ratio));
 }
 void require_tilt(double theta) {
   if (!std::isfinite(theta)) refuse("tilt", fmt::format(" must be a finite number (got {})", theta));
@@ -356,7 +363,7 @@ RowSiteSet touching_sites(const Row& row, const Pose& pose) {
 }
 
 RowFit fit(const Row& row, double l, double theta) {
-  require_depth(l);
+  require_depth(l, row);
   require_tilt(theta);
   const auto b = offset_bounds(row, l, theta);
   const Ends e = ends(b, site_count(row));
@@ -377,7 +384,7 @@ RowFit fit(const Row& row, double l, double theta) {
 
 RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt) {
   validate(row);
-  require_depth(l);
+  require_depth(l, row);
   const int n = row.size();
   const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
   const double cap = std::min(tilt_limit_in_hole(row, l, tilt), kSearchLimit);

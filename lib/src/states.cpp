@@ -10,6 +10,7 @@
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/vocabulary.hpp"
+#include "scales.hpp"
 
 namespace dualpeg {
 namespace {
@@ -19,9 +20,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // a peg-in-hole problem any more.
 constexpr double kSearchLimit = 1.4;
 
-void require_depth(double l) {
+// The depth, finite, > 0 and in scale with the pegs by the rule of the other
+// scales (scales.hpp): at depth/r = 1e300 every tilt that closes a contact is
+// below round-off of 1 and the search would report "no contact".
+void require_depth(double l, double r) {
   if (!std::isfinite(l)) throw InputError(fmt::format("depth must be a finite number (got {})", l));
   if (!(l > 0)) throw InputError(fmt::format("depth must be > 0 (got {})", l));
+  if (const double ratio = l / r; !(ratio >= kScaleLo && ratio <= kScaleHi))
+    throw InputError(fmt::format("depth = {:.3g} is out of scale with the pegs: depth/r = {:.3g} (allowed 1e-12 to "
+                                 "1e12; double precision cannot resolve the tilt beyond)",
+                                 l, ratio));
 }
 void require_tilt(double theta) {
   if (!std::isfinite(theta))
@@ -113,7 +121,7 @@ std::string mode_words(Mode m) {
 }  // namespace
 
 FitInterval fit(const Parts& g, const Holes& h, double l, double theta) {
-  require_depth(l);
+  require_depth(l, g.r());
   require_tilt(theta);
   const auto b = offset_bounds(g, h, l, theta);
   const Ends e = ends(b);
@@ -152,7 +160,7 @@ std::string_view tilt_limit_name(TiltLimit l) { return name_of(kTiltLimits, l); 
 
 LargestTilt largest_tilt(const Parts& g, const Holes& h, double l, Tilt tilt) {
   validate(g, h);
-  require_depth(l);
+  require_depth(l, g.r());
   const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
   const double cap = std::min(tilt_limit_in_hole(g, l, tilt), kSearchLimit);
 

@@ -676,6 +676,17 @@ def cases_states(d):
         c.append(Case(sweep + ["--samples", bad, "--json", d + "/big.json"], 2, out=d + "/big.json"))
     c.append(Case(sweep + ["--samples", "20000", "--json", d + "/big.json", "--csv", d + "/big.csv"], 0,
                   out=d + "/big.json"))
+    # A depth out of scale with the pegs (depth/r outside 1e-12 .. 1e12): 1e300 used to give
+    # "no contact" at theta = 0, for two pegs and rows alike.
+    def out_of_scale(_d, _out, err):
+        return None if "out of scale" in err else "does not say the depth is out of scale"
+    for argv in (["states"] + HOLES + ["--depth", "1e300"], ["states"] + HOLES + ["--depth", "1e-300"],
+                 ["states"] + HOLES + ["--depth-range", "1e299:1e300", "--samples", "3"],
+                 ["states", "--parts", "parts.toml", "--depth", "1e300"],
+                 ["states", "--parts", "parts.toml", "--depth-range", "1e-300:1", "--samples", "3"],
+                 ["wedge", "--parts", "parts.toml", "--depth", "1e300"],
+                 ["diagram", "--parts", "parts.toml", "--depth", "1e300"]):
+        c.append(Case(argv + ["--json", d + "/s.json"], 2, out=d + "/s.json", check=out_of_scale))
     return c
 
 

@@ -259,6 +259,9 @@ def test_cli_parts_misuse(args, needle):
     (lambda: dualpeg.wedging(parts=THREE_PINS, depth=-2), "depth must be > 0"),
     (lambda: dualpeg.wedging("x.toml", parts=THREE_PINS, depth=2), "not both"),
     (lambda: dualpeg.wedging(), "give contacts"),
+    (lambda: dualpeg.states(parts=THREE_PINS, depth=1e300), "out of scale"),
+    (lambda: dualpeg.states(D=10.05, depth=1e300), "l/r = 2e+299"),  # the pair's geometry check (l = depth)
+    (lambda: dualpeg.wedging(parts=THREE_PINS, depth=1e-300), "out of scale"),
 ])
 def test_python_parts_misuse(call, needle):
     with pytest.raises(ValueError, match=None) as e:

@@ -179,6 +179,15 @@ TEST_CASE("bad parts and poses are refused naming the field", "[parts][input]") 
   CHECK_THROWS_WITH(validate(Pose{0, 1, 2.0}), Contains("tilt"));
   CHECK_THROWS_WITH(validate(Pose{std::nan(""), 1, 0}), Contains("x0"));
   CHECK_THROWS_WITH(largest_tilt(g, kHoles, 0.0, Tilt::Plus), Contains("depth"));
+  // A depth out of scale with the pegs (depth/r outside 1e-12 .. 1e12, r the mean radius):
+  // at 1e300 the search used to answer "no contact" at θ = 0.
+  CHECK_THROWS_WITH(largest_tilt(g, kHoles, 1e300, Tilt::Plus), Contains("out of scale") && Contains("depth/r"));
+  CHECK_THROWS_WITH(largest_tilt(g, kHoles, 1e-300, Tilt::Minus), Contains("out of scale"));
+  const double r = 0.5 * (g.r1 + g.r2);
+  CHECK_THROWS_WITH(fit(g, kHoles, 1.01e12 * r, 0.0), Contains("out of scale"));
+  CHECK_NOTHROW(fit(g, kHoles, 0.99e12 * r, 0.0));
+  CHECK_THROWS_WITH(largest_tilt(g, kHoles, 0.99e-12 * r, Tilt::Plus), Contains("out of scale"));
+  CHECK_NOTHROW(largest_tilt(g, kHoles, 1.01e-12 * r, Tilt::Plus));
   CHECK_THROWS_WITH(parse_site("left.middle.tip"), Contains("left.outer.tip"));
 }
 

@@ -628,6 +628,15 @@ TEST_CASE("row validation names each bad entry", "[row][input]") {
   refused(r, "hole2.x", "do not fit even untilted");
   r = good, r.pegs[2].r = 1e-13, r.holes[2].R = 2e-13;
   refused(r, "peg3.r", "scales are too far apart");
+  // A depth out of scale with the pegs: depth / (mean radius) outside 1e-12 .. 1e12.
+  const Row three{{{-12, 3}, {0, 2.5}, {9, 2}}, {{-12, 3.02, {}}, {0.01, 2.53, {}}, {9, 2.03, {}}}};
+  REQUIRE_NOTHROW(validate(three));
+  const double r_mean = 2.5;
+  CHECK_THROWS_WITH(largest_tilt(three, 1e300, Tilt::Plus), Contains("depth = 1e+300 is out of scale"));
+  CHECK_THROWS_WITH(fit(three, 1.01e12 * r_mean, 0.0), Contains("depth/r"));
+  CHECK_NOTHROW(fit(three, 0.99e12 * r_mean, 0.0));
+  CHECK_THROWS_WITH(largest_tilt(three, 0.99e-12 * r_mean, Tilt::Minus), Contains("out of scale"));
+  CHECK_NOTHROW(largest_tilt(three, 1.01e-12 * r_mean, Tilt::Minus));
 }
 
 // The small-angle form of the largest tilt for a row (derivations/rows/
