@@ -12,6 +12,7 @@
 #include <toml++/toml.h>
 
 #include "dualpeg/errors.hpp"
+#include "dualpeg/tolerance.hpp"
 #include "dualpeg/tolerance_laws.hpp"
 
 namespace dualpeg::io::study_toml {
@@ -33,7 +34,16 @@ std::uint64_t whole_of(const toml::node& node, const At& at, std::uint64_t lo, s
 // The text with a bare top-level `seed`/`samples` beyond TOML's integers on `line`
 // quoted, or nullopt when the line is not of that form.
 std::optional<std::string> quote_wide_count(std::string_view text, std::uint32_t line);
+// A study file's table: the TOML parsed, a seed or sample count beyond TOML's
+// integers quoted first (quote_wide_count); InputError "FILE:LINE: malformed
+// TOML: ..." otherwise.
+toml::table parse_table(std::string_view text, const std::string& source_name);
 // {"dist", "given_as", parameters}.
 nlohmann::json law_json(const Distribution& d);
 
 }  // namespace dualpeg::io::study_toml
+
+namespace dualpeg::io {
+// The two-peg study of a parsed table (tolerance_study.cpp; parse_study_toml parses, then this).
+Study parse_study_table(const toml::table& table, const std::string& source_name);
+}  // namespace dualpeg::io

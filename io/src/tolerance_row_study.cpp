@@ -147,19 +147,9 @@ RowStudy parse_row_table(const toml::table& table, const std::string& source) {
 }  // namespace
 
 AnyStudy parse_any_study_toml(std::string_view text, const std::string& source_name) {
-  toml::table table;
-  try {
-    table = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    // parse_study_toml's reading (a seed beyond TOML's integers quoted) and its message.
-    const auto quoted = quote_wide_count(text, e.source().begin.line);
-    if (!quoted)
-      throw InputError(fmt::format("{}:{}: malformed TOML: {}", source_name, e.source().begin.line,
-                                   e.description()));
-    return parse_any_study_toml(*quoted, source_name);
-  }
+  const toml::table table = study_toml::parse_table(text, source_name);
   if (table.contains("peg") || table.contains("hole")) return parse_row_table(table, source_name);
-  return parse_study_toml(text, source_name);
+  return parse_study_table(table, source_name);
 }
 
 nlohmann::json row_study_json(const RowStudy& st) {

@@ -187,6 +187,18 @@ std::optional<std::string> quote_wide_count(std::string_view text, std::uint32_t
   return fmt::format("{}\"{}\"{}", text.substr(0, at), text.substr(at, to - at), text.substr(to));
 }
 
+toml::table parse_table(std::string_view text, const std::string& source_name) {
+  try {
+    return toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto quoted = quote_wide_count(text, e.source().begin.line);
+    if (!quoted)
+      throw InputError(fmt::format("{}:{}: malformed TOML: {}", source_name, e.source().begin.line,
+                                   e.description()));
+    return parse_table(*quoted, source_name);
+  }
+}
+
 }  // namespace study_toml
 
 using namespace study_toml;
@@ -232,16 +244,10 @@ StudyCompliance read_compliance(const toml::node& node, const At& at) {
 }  // namespace
 
 Study parse_study_toml(std::string_view text, const std::string& source_name) {
-  toml::table table;
-  try {
-    table = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    const auto quoted = quote_wide_count(text, e.source().begin.line);
-    if (!quoted)
-      throw InputError(fmt::format("{}:{}: malformed TOML: {}", source_name, e.source().begin.line,
-                                   e.description()));
-    return parse_study_toml(*quoted, source_name);
-  }
+  return parse_study_table(parse_table(text, source_name), source_name);
+}
+
+Study parse_study_table(const toml::table& table, const std::string& source_name) {
   Study st;
   // Which key gave each input, for the messages of the checks that follow.
   std::array<std::optional<At>, kInputs> given;

@@ -55,6 +55,34 @@ void on_threads(int threads, const Work& work, const Progress& progress, const D
   for (auto& th : pool) th.join();
 }
 
+// Samples [first, end) in chunks of `chunk` over `threads` threads, handed out
+// as they finish: sample(t, i) runs sample i on thread t. The first exception
+// stops every thread and is rethrown here; progress as on_threads.
+template <class Sample>
+void run_chunks(std::uint64_t first, std::uint64_t end, std::uint64_t chunk, int threads,
+                const Progress& progress, const Sample& sample) {
+  const std::uint64_t total = end - first, chunks = (total + chunk - 1) / chunk;
+  std::atomic<std::uint64_t> next{0}, done{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&](std::size_t t) {
+    try {
+      for (std::uint64_t c; (c = next.fetch_add(1)) < chunks;) {
+        const std::uint64_t b = first + c * chunk, e = std::min(end, b + chunk);
+        for (std::uint64_t i = b; i < e; ++i) sample(t, i);
+        done.fetch_add(e - b);
+      }
+    } catch (...) {
+      std::lock_guard lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(chunks);
+    }
+  };
+  on_threads(threads, work, progress, [&] { return done.load(); }, total);
+  if (failure) std::rethrow_exception(failure);
+  if (progress) progress(total, total);
+}
+
 }  // namespace
 
 Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_t end,
@@ -70,38 +98,19 @@ Tally run(const Study& st, std::uint64_t seed, std::uint64_t first, std::uint64_
   // evaluation (< 1 µs a sample), one sample at a time when each runs an
   // insertion (tens of ms), so that every thread has work.
   const std::uint64_t kChunk = st.compliance ? 1 : 4096;
-  const std::uint64_t chunks = (total + kChunk - 1) / kChunk;
   struct Kept {
     SampleInputs in;
     SampleResult r;
   };
   std::vector<Kept> kept(each ? total : 0);
-  std::atomic<std::uint64_t> next{0}, done{0};
   std::vector<Tally> tallies(static_cast<std::size_t>(threads), Tally::of(st));
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto work = [&](std::size_t t) {
-    try {
-      for (std::uint64_t c; (c = next.fetch_add(1)) < chunks;) {
-        const std::uint64_t b = first + c * kChunk, e = std::min(end, b + kChunk);
-        for (std::uint64_t i = b; i < e; ++i) {
-          const SampleInputs in = draw(st, seed, i);
-          SampleResult r = evaluate(st, in);
-          if (st.compliance) r.insertion = insertion(st, in);
-          tallies[t].add(r, in, st);
-          if (each) kept[i - first] = {in, r};
-        }
-        done.fetch_add(e - b);
-      }
-    } catch (...) {
-      std::lock_guard lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      next.store(chunks);
-    }
-  };
-  on_threads(threads, work, progress, [&] { return done.load(); }, total);
-  if (failure) std::rethrow_exception(failure);
-  if (progress) progress(total, total);
+  run_chunks(first, end, kChunk, threads, progress, [&](std::size_t t, std::uint64_t i) {
+    const SampleInputs in = draw(st, seed, i);
+    SampleResult r = evaluate(st, in);
+    if (st.compliance) r.insertion = insertion(st, in);
+    tallies[t].add(r, in, st);
+    if (each) kept[i - first] = {in, r};
+  });
   Tally out = Tally::of(st);
   for (const auto& t : tallies) out.merge(t);
   if (each)
@@ -113,33 +122,13 @@ RowTally run(const RowStudy& st, std::uint64_t seed, std::uint64_t first, std::u
              int threads, const Progress& progress) {
   validate(st);
   check_range(first, end, threads);
-  const std::uint64_t total = end - first, kChunk = 4096;
-  const std::uint64_t chunks = (total + kChunk - 1) / kChunk;
-  std::atomic<std::uint64_t> next{0}, done{0};
   std::vector<RowTally> tallies(static_cast<std::size_t>(threads), RowTally::of(st));
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto work = [&](std::size_t t) {
-    try {
-      Row row;  // one a thread, its vectors reused
-      for (std::uint64_t c; (c = next.fetch_add(1)) < chunks;) {
-        const std::uint64_t b = first + c * kChunk, e = std::min(end, b + kChunk);
-        for (std::uint64_t i = b; i < e; ++i) {
-          const RowSample in = draw(st, seed, i);
-          sample_row(st, in, row);
-          tallies[t].add(evaluate(row, Friction{in.value[st.mu()]}, in.value[st.depth()]), in, st);
-        }
-        done.fetch_add(e - b);
-      }
-    } catch (...) {
-      std::lock_guard lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      next.store(chunks);
-    }
-  };
-  on_threads(threads, work, progress, [&] { return done.load(); }, total);
-  if (failure) std::rethrow_exception(failure);
-  if (progress) progress(total, total);
+  std::vector<Row> rows(static_cast<std::size_t>(threads));  // one a thread, its vectors reused
+  run_chunks(first, end, 4096, threads, progress, [&](std::size_t t, std::uint64_t i) {
+    const RowSample in = draw(st, seed, i);
+    sample_row(st, in, rows[t]);
+    tallies[t].add(evaluate(rows[t], Friction{in.value[st.mu()]}, in.value[st.depth()]), in, st);
+  });
   RowTally out = RowTally::of(st);
   for (const auto& t : tallies) out.merge(t);
   return out;
