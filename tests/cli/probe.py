@@ -397,8 +397,15 @@ def cases_output(d):
     return c
 
 
-# Issue 20, items 10, 15, 16, 17: sensor columns, the tool's weight, decimals in contact sets,
-# the compliance box's quantities.
+def names_entry(field):
+    """A check that the refusal names `field` and lets no escape reach the terminal."""
+    def check(_d, _out, err):
+        if "\x1b" in err:
+            return "an escape reached the terminal"
+        return None if field in err else f"does not name {field}"
+    return check
+
+
 PINS = "mu = 0.2\n[[peg]]\nx = -12.0\nr = 3.0\n[[peg]]\nx = 0.0\nr = 2.5\n[[hole]]\nx = -12.0\nR = 3.02\n" \
        "[[hole]]\nx = 0.01\nR = 2.53\n"
 
@@ -441,17 +448,11 @@ def cases_parts(d):
               "parts-not-table.toml": "peg", "parts-string.toml": "peg1.r",
               "parts-chamfer-angle.toml": "hole2.chamfer_angle", "parts-tiny.toml": "peg2.r"}
 
-    def names(field):
-        def check(_d, _out, err):
-            if "\x1b" in err:
-                return "an escape reached the terminal"
-            return None if field in err else f"does not name {field}"
-        return check
     for name, field in fields.items():
         for argv in (["states", "--depth", "2"], ["states", "--depth-range", "1:3", "--samples", "5"],
                      ["wedge", "--depth", "2"]):
             c.append(Case(argv + ["--parts", name, "--json", d + "/p.json"], 2, out=d + "/p.json",
-                          check=names(field)))
+                          check=names_entry(field)))
     good = ["--parts", "parts.toml"]
     for argv in (["states", "--depth", "2", "--mu", "0.3"], ["states", "--depth", "2", "--D", "10"],
                  ["states", "--depth", "2", "--geometry", "holes.toml"], ["wedge", "--depth", "2", "--r1", "1"],
@@ -519,26 +520,19 @@ def cases_tolerance_rows(d):
         "row-samples.toml": ("samples = 0\n" + ROW_STUDY, "samples"),
     }
 
-    def names(field):
-        def check(_d, _out, err):
-            if "\x1b" in err:
-                return "an escape reached the terminal"
-            return None if field in err else f"does not name {field}"
-        return check
-
     c = []
     for name, (_text, field) in studies.items():
         c.append(Case(["tolerance", name, "--samples", "50", "--json", d + "/r.json"], 2, out=d + "/r.json",
-                      check=names(field)))
+                      check=names_entry(field)))
     for flags, flag in [(["--shard", "0/2", "--json", d + "/r.json"], "--shard"),
                         (["--csv", d + "/r.csv"], "--csv"), (["--svg", d + "/r.svg"], "--svg"),
                         (["--png", d + "/r.png"], "--png")]:
-        c.append(Case(["tolerance", "row.toml", "--samples", "50"] + flags, 2, out=flags[-1], check=names(flag)))
+        c.append(Case(["tolerance", "row.toml", "--samples", "50"] + flags, 2, out=flags[-1], check=names_entry(flag)))
     # A partial whose study is a row study: merge refuses it (rows are not sharded yet).
     partial = {"format": "dualpeg-tolerance-partial", "version": 1, "study_source": "row.toml",
                "study_toml": ROW_STUDY, "samples": 10, "seed": 1, "shard_count": 1, "shards": [0], "tally": {}}
     c.append(Case(["tolerance", "merge", "row-part.json", "--json", d + "/r.json"], 2, out=d + "/r.json",
-                  check=names("run whole")))
+                  check=names_entry("run whole")))
 
     def is_row_report(_d, _out, _err):
         with open(_d + "/r.json") as f:
@@ -568,16 +562,10 @@ def cases_diagram_rows(d):
               "parts-overlap-holes.toml": "hole2.x", "parts-miss.toml": "hole2.x",
               "parts-unknown-escape.toml": "\\x1b", "parts-tiny.toml": "peg2.r"}
 
-    def names(field):
-        def check(_d, _out, err):
-            if "\x1b" in err:
-                return "an escape reached the terminal"
-            return None if field in err else f"does not name {field}"
-        return check
     for name, field in fields.items():
         for out in ("--json", "--csv", "--svg"):
             path = d + ("/r.svg" if out == "--svg" else "/r.txt")
-            c.append(Case(["diagram", "--parts", name, "--depth", "2", out, path], 2, out=path, check=names(field)))
+            c.append(Case(["diagram", "--parts", name, "--depth", "2", out, path], 2, out=path, check=names_entry(field)))
     good = ["--parts", "parts.toml"]
     for argv in (["--depth", "2", "--mu", "0.3"], ["--depth", "2", "--D", "10"], ["--depth", "2", "--l", "2"],
                  ["--depth", "2", "--geometry", "holes.toml"], ["--depth", "2", "--any-spacing"], [],
@@ -597,7 +585,7 @@ def cases_diagram_rows(d):
     wrench = ["--wrench", "1,10,3"]
     for name, field in list(fields.items())[:3]:
         c.append(Case(["classify", "--parts", name, "--depth", "2"] + wrench + ["--json", d + "/r.json"], 2,
-                      out=d + "/r.json", check=names(field)))
+                      out=d + "/r.json", check=names_entry(field)))
     for argv in (["--depth", "2", "--k-range", "0:1"], ["--depth", "2", "--mu-range", "0.1:0.2"], [],
                  ["--depth", "2", "--D", "10"], ["--depth", "0"], ["--depth", "1e-9"],
                  ["--depth", "2", "--tilt-sign", "x"]):
@@ -611,6 +599,8 @@ def cases_diagram_rows(d):
     return c
 
 
+# Issue 20, items 10, 15, 16, 17: sensor columns, the tool's weight, decimals in contact sets,
+# the compliance box's quantities.
 def misc_files():
     return {
     "ft-dup.csv": "time,Fx,Fy,Fz,Tx,Ty,Tz,FZ\n0,0.1,0,5,0,0.01,0,5\n",

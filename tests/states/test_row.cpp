@@ -14,19 +14,15 @@
 #include <vector>
 
 #include "dualpeg/errors.hpp"
+#include "rng.hpp"
 #include "dualpeg/row.hpp"
 
 using namespace dualpeg;
 using Catch::Matchers::Contains;
 
-namespace {
+using dualpeg_test::Rng;
 
-struct Rng {
-  std::mt19937_64 rng;
-  explicit Rng(std::uint64_t seed) : rng(seed) {}
-  double u(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(rng); }
-  int i(int lo, int hi) { return std::uniform_int_distribution<>(lo, hi)(rng); }
-};
+namespace {
 
 // Two random pegs that fit untilted (as tests/states/test_states.cpp's Sampler).
 struct PairCase {

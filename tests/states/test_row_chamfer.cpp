@@ -16,9 +16,12 @@
 
 #include "../../lib/src/insertion_model.hpp"
 #include "dualpeg/errors.hpp"
+#include "rng.hpp"
 #include "dualpeg/row_chamfer.hpp"
 
 using namespace dualpeg;
+
+using dualpeg_test::Rng;
 
 namespace {
 
@@ -30,14 +33,6 @@ std::array<ChamferKind, 2> branches(Level level) {
   if (level == Level::Tip) return {ChamferKind::Wall, ChamferKind::ChamferFace};
   return {ChamferKind::MouthEdge, ChamferKind::Open};
 }
-
-struct Rng {
-  std::mt19937_64 rng;
-  explicit Rng(std::uint64_t seed) : rng(seed) {}
-  double u(double lo, double hi) { return std::uniform_real_distribution<>(lo, hi)(rng); }
-  int i(int lo, int hi) { return std::uniform_int_distribution<>(lo, hi)(rng); }
-  double sign() { return i(0, 1) ? 1.0 : -1.0; }
-};
 
 // |a − b|, 0 when both are the same infinity.
 double diff(double a, double b) { return a == b ? 0.0 : std::abs(a - b); }
