@@ -435,12 +435,20 @@ TEST_CASE("the active-set step solver and Ipopt agree on 200 random insertions (
 }
 
 // The minimiser at every step on the first 40 of those inputs (the 200 are
-// the hidden "[step-every]" below: 6 minutes).
+// the hidden "[step-every]" below: 6 minutes). Under AddressSanitizer the 40
+// took 667 s, two thirds of that suite: there the first 10 are run (memory
+// errors are what that build looks for; the release build runs all 40), as
+// the probe runs every third case there.
+#ifdef __SANITIZE_ADDRESS__
+constexpr int kEveryStepRuns = 10;
+#else
+constexpr int kEveryStepRuns = 40;
+#endif
 TEST_CASE("the active-set step solver and Ipopt agree at every step on 40 random insertions (issue 22)",
           "[insertion][step]") {
-  const Tally t = cross_check(40, 4, 20261220, true, false);
+  const Tally t = cross_check(kEveryStepRuns, 4, 20261220, true, false);
   INFO(summary(t));
-  CHECK(t.runs == 40);
+  CHECK(t.runs == kEveryStepRuns);
   CHECK(t.only_active_set_failed[0] == 0);
   CHECK(t.unstable_steps[0] == 0);
   CHECK(t.stuck_step_differs[0] == 0);
