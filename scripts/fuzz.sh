@@ -10,6 +10,9 @@ if ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "ok i
   apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq clang libclang-rt-14-dev >&2
 fi
 cmake --preset fuzz >/dev/null
+# The libraries' own allocations at exit (CLN's and GiNaC's globals) are not
+# leaks of ours: the suppressions the test presets use.
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
 targets=(fuzz_geometry fuzz_parts fuzz_wrench_csv fuzz_csv_stream); [[ -f fuzz/fuzz_derivation.cpp ]] && targets+=(fuzz_derivation)
 cmake --build --preset fuzz -j2 --target "${targets[@]}"
 # Seeds: the real folders, not copies of them (issue 9).

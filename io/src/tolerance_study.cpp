@@ -215,7 +215,7 @@ StudyCompliance read_compliance(const toml::node& node, const At& at) {
   for (const auto& [k_, v] : *t) {
     const std::string k(k_.str());
     const At kat{at.source, v.source().begin.line, "compliance." + k};
-    const auto whole = [&](int lo, int hi) {
+    const auto whole = [&, &v = v](int lo, int hi) {  // clang 14 cannot capture a structured binding
       return static_cast<int>(whole_of(v, kat, static_cast<std::uint64_t>(lo), static_cast<std::uint64_t>(hi)));
     };
     if (k == "kx") c.kx = number_of(v, kat, "kx"), kx = true;

@@ -235,9 +235,11 @@ Derivation load_derivation_folder(const std::string& dir) {
   }
   if (files.empty())
     throw InputError(fmt::format("{}: no section files (*.toml) besides paper.toml", dir));
-  for (const auto& [id, e] : d.paper.sections)
-    if (std::none_of(files.begin(), files.end(), [&](const SectionFile& f) { return f.section == id; }))
+  for (const auto& [id, e] : d.paper.sections) {
+    const auto& section = id;  // clang 14 cannot capture a structured binding (C++20 P1091, clang 16)
+    if (std::none_of(files.begin(), files.end(), [&](const SectionFile& f) { return f.section == section; }))
       throw InputError(fmt::format("{}: section '{}' has no step file in {}", e.where, id, dir));
+  }
   d.files = link_with_paper(std::move(files), d.paper);
   return d;
 }
