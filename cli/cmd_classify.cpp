@@ -145,31 +145,62 @@ Eigen::Vector3d wrench_of(const ClassifyOptions& o, double r) {
   return o.wrench.empty() ? Eigen::Vector3d::Zero() : parse_wrench(o.wrench, r);
 }
 
+// What a verdict needs: the region, the moment radius, the wedging and the
+// JSON's keys before the verdict.
+struct Basis {
+  Region region;
+  double r = 0;
+  ModeWedging wedging;
+  Friction wedge_friction;  // the friction the wedging is judged at
+  bool exact_contacts = false;
+  nlohmann::json head;
+};
+
 // The dual-peg options: the mode (given, or with holes the parts'), its region
-// for the ratios or the guaranteed one over ranges, and its wedging; returns the wrench.
-Eigen::Vector3d classify_pair(const ClassifyOptions& o, Region& region, double& r, ModeWedging& wedging,
-                              nlohmann::json& head, Friction& wedge_friction, bool& exact_contacts) {
+// for the ratios or the guaranteed one over ranges, and its wedging.
+Basis pair_basis(const ClassifyOptions& o) {
   const ResolvedParts parts = resolve_mode_and_parts(o.mode, o.geometry);
   const Mode mode = parts.mode;
   const Geometry g = parts.g;
-  r = g.r();
-  const Eigen::Vector3d w = wrench_of(o, r);
-  wedge_friction = g.friction;  // wedging at the largest friction the options allow
+  Basis b;
+  b.r = g.r();
+  b.wedge_friction = g.friction;  // wedging at the largest friction the options allow
   if (!o.k_range.empty()) {
     ParameterBox box;
     box.k = parse_range(o.k_range, "--k-range", RangeKind::ForceRatio);
     if (!o.q_range.empty()) box.q = parse_range(o.q_range, "--q-range", RangeKind::ForceRatio);
     if (!o.mu_range.empty()) box.mu = parse_range(o.mu_range, "--mu-range", RangeKind::Friction);
-    if (box.mu) wedge_friction.mu = box.mu->hi;
-    region = guaranteed_region(mode, g, box).region;
+    if (box.mu) b.wedge_friction.mu = box.mu->hi;
+    b.region = guaranteed_region(mode, g, box).region;
   } else {
-    region = jamming_region(mode, g, resolve_ratios(o.ratios, mode));
+    b.region = jamming_region(mode, g, resolve_ratios(o.ratios, mode));
   }
-  exact_contacts = parts.exact_wedging && wedge_friction.mu == g.friction.mu;
-  wedging = exact_contacts ? *parts.exact_wedging  // the parts' exact contacts
-                           : mode_wedging(mode, Geometry{g, wedge_friction, g.l});
-  head = {{"mode", mode_name(mode)}};
-  return w;
+  b.exact_contacts = parts.exact_wedging && b.wedge_friction.mu == g.friction.mu;
+  b.wedging = b.exact_contacts ? *parts.exact_wedging  // the parts' exact contacts
+                               : mode_wedging(mode, Geometry{g, b.wedge_friction, g.l});
+  b.head = {{"mode", mode_name(mode)}};
+  return b;
+}
+
+// --parts: the state the row reaches (row_diagram.hpp), its exact contacts' wedging.
+Basis row_basis(const ClassifyOptions& o) {
+  for (const auto& [flag, range] : {std::pair{"--k-range", &o.k_range}, std::pair{"--q-range", &o.q_range},
+                                    std::pair{"--mu-range", &o.mu_range}})
+    if (!range->empty())
+      throw InputError(fmt::format("{} is for the dual-peg options: the guaranteed region over ranges is "
+                                   "written for the paper's modes, not for --parts",
+                                   flag));
+  const ResolvedRow row = resolve_row_state(o.mode, o.parts, o.geometry, o.depth, o.ratios);
+  Basis b;
+  b.region = row.diagram.region;
+  b.r = row.diagram.r;
+  b.wedging = row.exact_wedging;
+  b.wedge_friction = row.parts.friction;
+  b.exact_contacts = true;
+  b.head = {{"mode", row.diagram.mode ? nlohmann::json(mode_name(*row.diagram.mode)) : nlohmann::json(nullptr)},
+            {"state", row.state_text},
+            {"r", b.r}};
+  return b;
 }
 
 void add_classify(CLI::App& app) {
@@ -203,11 +234,7 @@ void add_classify(CLI::App& app) {
                       ->type_name("LO:HI");
   auto* mu_range = cmd->add_option("--mu-range", o->mu_range, "with --k-range: mu in LO:HI")
                        ->type_name("LO:HI");
-  add_parts_option(*cmd, o->parts);
-  cmd->add_option_function<std::string>(
-         "--depth", [o](const std::string& s) { o->depth = parse_number(s, "--depth"); },
-         "with --parts: the depth of P's origin below the mouths (> 0)")
-      ->type_name("L");
+  add_parts_options(*cmd, o->parts, o->depth);
   q_range->needs(k_range);
   mu_range->needs(k_range);
   for (const char* single : {"--k", "--q"})
@@ -228,35 +255,13 @@ void add_classify(CLI::App& app) {
     plan.add_input("--sensor", sensor->file);
     plan.add(rows ? "--out" : "--json", rows ? o->out : o->json);
     plan.check();
-    // What a verdict needs: the region, the moment radius and the wedging.
-    Region region;
-    double r = 0;
-    ModeWedging wedging;
-    nlohmann::json head;  // the JSON's keys before the verdict
-    Friction wedge_friction;
-    bool exact_contacts = false;
-    Eigen::Vector3d w;
-    if (!o->parts.empty()) {
-      for (const auto& [flag, range] : {std::pair{"--k-range", &o->k_range}, std::pair{"--q-range", &o->q_range},
-                                        std::pair{"--mu-range", &o->mu_range}})
-        if (!range->empty())
-          throw InputError(fmt::format("{} is for the dual-peg options: the guaranteed region over ranges is "
-                                       "written for the paper's modes, not for --parts",
-                                       flag));
-      const ResolvedRow row = resolve_row_state(o->mode, o->parts, o->geometry, o->depth, o->ratios);
-      region = row.diagram.region;
-      r = row.diagram.r;
-      w = wrench_of(*o, r);
-      wedging = row.exact_wedging;
-      wedge_friction = row.parts.friction;
-      exact_contacts = true;
-      head = {{"mode", row.diagram.mode ? nlohmann::json(mode_name(*row.diagram.mode)) : nlohmann::json(nullptr)},
-              {"state", row.state_text},
-              {"r", r}};
-    } else {
-      if (o->depth) throw InputError("--depth goes with --parts (the dual-peg options take the depth from --l)");
-      w = classify_pair(*o, region, r, wedging, head, wedge_friction, exact_contacts);
-    }
+    if (o->parts.empty() && o->depth)
+      throw InputError("--depth goes with --parts (the dual-peg options take the depth from --l)");
+    const Basis b = o->parts.empty() ? pair_basis(*o) : row_basis(*o);
+    const Region& region = b.region;
+    const double r = b.r;
+    const ModeWedging& wedging = b.wedging;
+    const Eigen::Vector3d w = wrench_of(*o, r);
     if (wedging.possible() && (!sensor->file.empty() || !o->csv.empty()))
       std::cerr << "dualpeg: " << wedging_words(wedging, true) << "\n";
     if (!sensor->file.empty()) {
@@ -269,14 +274,14 @@ void add_classify(CLI::App& app) {
     }
     const Verdict v = classify(region, r, w, o->tolerance);
     if (!o->json.empty()) {
-      nlohmann::json j = head;
+      nlohmann::json j = b.head;
       j["wrench"] = {w(0), w(1), w(2)};
       j["status"] = status_name(v.status);
       if (v.status != Status::NoInsertionForce) j["x"] = v.x, j["y"] = v.y;
       j["margin"] = v.margin ? nlohmann::json(*v.margin) : nlohmann::json(nullptr);
       j["wedging"] = wedging_json(wedging);
-      j["wedging"]["mu"] = wedge_friction.mu;
-      if (exact_contacts) j["wedging"]["contacts"] = "exact";
+      j["wedging"]["mu"] = b.wedge_friction.mu;
+      if (b.exact_contacts) j["wedging"]["contacts"] = "exact";
       write_output(o->json, j.dump(2) + "\n");
     }
     if (!is_standard_output(o->json))

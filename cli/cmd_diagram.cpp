@@ -276,11 +276,7 @@ void add_diagram(CLI::App& app) {
   cmd->add_option("--svg", o->svg, "draw the diagram as SVG")->type_name("FILE");
   cmd->add_option("--png", o->png, "draw the diagram as PNG")->type_name("FILE");
   cmd->add_option("--pdf", o->pdf, "draw the diagram as PDF")->type_name("FILE");
-  add_parts_option(*cmd, o->parts);
-  cmd->add_option_function<std::string>(
-         "--depth", [o](const std::string& s) { o->depth = parse_number(s, "--depth"); },
-         "with --parts: the depth of P's origin below the mouths (> 0)")
-      ->type_name("L");
+  add_parts_options(*cmd, o->parts, o->depth);
   cmd->callback([o] {
     OutputPlan plan;
     plan.add_input("--geometry", o->geometry.file);

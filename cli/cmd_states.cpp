@@ -42,6 +42,14 @@ std::string wedging_text(const StateWedging& w) {
   return w.result.reason.empty() ? "not possible" : "not possible (" + w.result.reason + ")";
 }
 
+// Where pegs at the --tilt get stuck (the pair's forming_state or a row's).
+std::string forming_text(double tilt, bool exists, double l, double x0, const std::string& name,
+                         const StateWedging& w, const std::string& reason) {
+  if (!exists) return fmt::format("  pegs at tilt {}: {}\n", tilt, reason);
+  return fmt::format("  pegs at tilt {} get stuck at depth {:.6g} (x0 = {:.6g}): {}; wedging {}\n", tilt, l, x0,
+                     name, wedging_text(w));
+}
+
 double parse_positive(const std::string& text, const char* what) {
   const double v = parse_number(text, what);
   if (!(v > 0)) throw InputError(fmt::format("{} must be > 0 (got '{}')", what, text));
@@ -119,11 +127,7 @@ std::string summary(const StatesResult& r) {
   }
   if (r.forming) {
     const FormingState& f = *r.forming;
-    if (f.depth.exists)
-      s += fmt::format("  pegs at tilt {} get stuck at depth {:.6g} (x0 = {:.6g}): {}; wedging {}\n",
-                       r.tilt, f.depth.l, f.depth.x0, f.state.name, wedging_text(f.wedging));
-    else
-      s += fmt::format("  pegs at tilt {}: {}\n", r.tilt, f.depth.reason);
+    s += forming_text(r.tilt, f.depth.exists, f.depth.l, f.depth.x0, f.state.name, f.wedging, f.depth.reason);
   }
   for (const auto& per_tilt : r.onsets)
     for (const auto& on : per_tilt)
@@ -368,11 +372,7 @@ std::string row_summary(const RowStatesResult& r) {
   }
   if (r.forming) {
     const RowFormingState& f = *r.forming;
-    if (f.depth.exists)
-      s += fmt::format("  pegs at tilt {} get stuck at depth {:.6g} (x0 = {:.6g}): {}; wedging {}\n", r.tilt,
-                       f.depth.l, f.depth.x0, f.name, wedging_text(f.wedging));
-    else
-      s += fmt::format("  pegs at tilt {}: {}\n", r.tilt, f.depth.reason);
+    s += forming_text(r.tilt, f.depth.exists, f.depth.l, f.depth.x0, f.name, f.wedging, f.depth.reason);
   }
   return s;
 }

@@ -89,11 +89,7 @@ void add_wedge(CLI::App& app) {
   cmd->add_option("--contacts", o->contacts, "contact set (TOML, the format of `derive`)")
       ->type_name("FILE.toml");
   add_geometry_options(*cmd, o->geometry);
-  add_parts_option(*cmd, o->parts);
-  cmd->add_option_function<std::string>(
-         "--depth", [o](const std::string& s) { o->depth = parse_number(s, "--depth"); },
-         "with --parts: the depth of P's origin below the mouths (> 0)")
-      ->type_name("L");
+  add_parts_options(*cmd, o->parts, o->depth);
   cmd->add_option("--json", o->json, "write the result as JSON (- for stdout)")->type_name("FILE|-");
   cmd->callback([o] {
     OutputPlan plan;  // the destination first: exit 2 before any work, never over an input

@@ -94,6 +94,14 @@ void add_parts_option(CLI::App& cmd, std::string& file) {
       ->group("Geometry");
 }
 
+void add_parts_options(CLI::App& cmd, std::string& file, std::optional<double>& depth) {
+  add_parts_option(cmd, file);
+  cmd.add_option_function<std::string>(
+         "--depth", [&depth](const std::string& s) { depth = parse_number(s, "--depth"); },
+         "with --parts: the depth of P's origin below the mouths (> 0)")
+      ->type_name("L");
+}
+
 PartsFile resolve_row(const std::string& file, const GeometryOptions& o) {
   const bool any_geometry = !o.file.empty() || o.mu || o.l || o.d || o.r1 || o.r2 || o.sp || o.sh ||
                             o.hole_d || o.hole_r1 || o.hole_r2 || o.any_spacing;

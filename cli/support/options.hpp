@@ -59,6 +59,8 @@ PartsSpec resolve_parts(const GeometryOptions& o, Mode fallback,
 // --parts FILE: any number of pegs in a row and their holes (the format:
 // dualpeg/io/parts_file.hpp), instead of the dual-peg geometry options.
 void add_parts_option(CLI::App& cmd, std::string& file);
+// --parts FILE and the --depth L its state is taken at (wedge, diagram, classify).
+void add_parts_options(CLI::App& cmd, std::string& file, std::optional<double>& depth);
 // The parts file, read and validated; throws InputError when a geometry
 // option (--geometry, --mu, --r1, --D, …) is given beside it: the file holds
 // the parts and μ, and nothing overrides it.
