@@ -1,6 +1,7 @@
 // dualpeg insert — quasi-static insertion through a compliant support
 // (insertion.hpp, Whitney 1982 carried to dual pegs): the pose, state and
-// forces at every depth step, where it jams or wedges, and two figures.
+// forces at every depth step, where it jams or wedges, and two figures. With
+// --parts FILE: any number of pegs (row.hpp), each hole with its own chamfer.
 #include <cmath>
 #include <fmt/format.h>
 
@@ -14,6 +15,8 @@
 #include "dualpeg/insertion.hpp"
 #include "dualpeg/io/insertion_json.hpp"
 #include "dualpeg/io/json.hpp"
+#include "dualpeg/io/parts_file.hpp"
+#include "dualpeg/row_diagram.hpp"
 #include "insertion_options.hpp"
 #include "support/command.hpp"
 #include "support/options.hpp"
@@ -26,6 +29,8 @@ namespace {
 struct InsertOptions {
   GeometryOptions geometry;
   std::string chamfer = "0", compliance, error = "0,0", depth_max, steps = "200";
+  std::string parts;        // --parts FILE (a row)
+  bool chamfer_given = false;
   std::string json, csv, svg, png;
   std::string solver_name = "active-set";
   bool solver_name_given = false;
@@ -55,6 +60,17 @@ InsertionOptions solver_from(const InsertOptions& o) {
   return opt;
 }
 
+// The support and the run, as either problem has them.
+template <class Problem>
+void read_support(const InsertOptions& o, Problem& p) {
+  const auto k = parse_numbers(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
+  p.compliance = {k[0], k[1], k[2]};
+  const auto e = parse_numbers(o.error, "--error", {"EPS0", "THETA0"}, 2);
+  p.error = {e[0], e[1]};
+  p.steps = static_cast<int>(parse_count(o.steps, "--steps", 1, 1000000));
+  validate(p);
+}
+
 InsertionProblem problem_from(const InsertOptions& o) {
   InsertionProblem p;
   p.depth_max = parse_number(o.depth_max, "--depth-max");
@@ -63,19 +79,47 @@ InsertionProblem problem_from(const InsertOptions& o) {
   p.friction = parts.g.friction;
   p.holes = parts.holes;
   p.chamfer = parts.chamfer;
-  const auto k = parse_numbers(o.compliance, "--compliance", {"KX", "KTHETA", "LC"}, 3);
-  p.compliance = {k[0], k[1], k[2]};
-  const auto e = parse_numbers(o.error, "--error", {"EPS0", "THETA0"}, 2);
-  p.error = {e[0], e[1]};
-  p.steps = static_cast<int>(parse_count(o.steps, "--steps", 1, 1000000));
-  validate(p);
+  read_support(o, p);
   return p;
+}
+
+RowInsertionProblem row_problem_from(const InsertOptions& o) {
+  if (o.chamfer_given)
+    throw InputError("--chamfer goes with the dual-peg options: with --parts each hole's chamfer is the file's "
+                     "(chamfer = W, chamfer_angle under [[hole]])");
+  RowInsertionProblem p;
+  p.depth_max = parse_number(o.depth_max, "--depth-max");
+  const PartsFile parts = resolve_row(o.parts, o.geometry);
+  p.row = parts.row;
+  p.friction = parts.friction;
+  read_support(o, p);
+  return p;
+}
+
+// What the figures need of either run: the moment radius r and a step's slide region.
+double moment_r(const InsertionProblem& p) { return p.parts.r(); }
+double moment_r(const RowInsertionProblem& p) { return moment_radius(p.row); }
+std::optional<Region> slide_region(const InsertionProblem& p, const InsertionStep& s, double& lever) {
+  if (!s.state.mode) return std::nullopt;
+  const Geometry g = diagram_geometry(p, s.pose.l);
+  lever = g.l;
+  return jamming_region(*s.state.mode, g, s.ratios);
+}
+std::optional<Region> slide_region(const RowInsertionProblem& p, const RowInsertionStep& s, double& lever) {
+  lever = diagram_depth(p.row, s.pose.l);
+  try {
+    return row_state_diagram(p.row, p.friction, lever, s.state, s.ratios).region;
+  } catch (const InputError&) {
+    return std::nullopt;  // a state without a line (three or more contacts, no paper mode)
+  }
 }
 
 const char* kStateColours[] = {"#e8f1fa", "#fdebd0", "#e8f6e8", "#f5e6f5", "#fff8dc", "#eaeaea", "#fde2e2"};
 
 // Figure 1: Fz, Fx and M/r against depth over bands coloured by state.
-void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std::string& path, PlotFormat format) {
+template <class Problem, class Result>
+void plot_forces(const Problem& p, const Result& r, const std::string& path, PlotFormat format) {
+  const double r_m = moment_r(p);
   Plot plot(fmt::format("Insertion: Kx = {}, Ktheta = {}, Lc = {}, eps0 = {}, theta0 = {} -> {} at l = {:.4g}",
                         p.compliance.kx, p.compliance.ktheta, p.compliance.lc, p.error.eps0,
                         p.error.theta0, outcome_name(r.outcome), r.depth));
@@ -83,8 +127,8 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
   double lo = 0, hi = 0;
   for (const auto& s : r.steps) {
     const double fz = s.sliding ? s.wrench[1] : 0.0;  // a jam's last step has no Fz
-    lo = std::min({lo, s.wrench[0], fz, s.wrench[2] / p.parts.r()});
-    hi = std::max({hi, s.wrench[0], fz, s.wrench[2] / p.parts.r()});
+    lo = std::min({lo, s.wrench[0], fz, s.wrench[2] / r_m});
+    hi = std::max({hi, s.wrench[0], fz, s.wrench[2] / r_m});
   }
   if (!(hi > lo)) hi = lo + 1;
   const double pad = 0.08 * (hi - lo);
@@ -109,7 +153,7 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
   for (const auto& s : r.steps) {
     if (s.sliding) fz.push_back({s.pose.l, s.wrench[1]});
     fx.push_back({s.pose.l, s.wrench[0]});
-    m.push_back({s.pose.l, s.wrench[2] / p.parts.r()});
+    m.push_back({s.pose.l, s.wrench[2] / r_m});
   }
   plot.curve(fz, "F_z (insertion force)", "lw 2.6 lc rgb '#1f4e9c'");
   plot.curve(fx, "F_x", "lw 2.2 lc rgb '#c0392b'");
@@ -125,7 +169,8 @@ void plot_forces(const InsertionProblem& p, const InsertionResult& r, const std:
 
 // Figure 2: the wrench point (X, Y) over the jamming diagram of each state.
 // path: the sibling of the user's --svg/--png (Naming::Derived: never followed).
-void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std::string& path, PlotFormat format) {
+template <class Problem, class Result>
+void plot_diagram(const Problem& p, const Result& r, const std::string& path, PlotFormat format) {
   Plot plot("Wrench point path over the states' jamming diagrams");
   const double xl = 1 / p.friction.mu;
   std::map<std::string, std::vector<Eigen::Vector2d>> paths;
@@ -140,17 +185,19 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
   // Each state's region at the depth where the state was last seen. Small
   // pushes put Y = M/(r·Fz) far out: keep the regions in view (at most three
   // times their extent, region_y; points beyond are clipped).
-  std::map<std::string, const InsertionStep*> last;
+  std::map<std::string, const typename decltype(r.steps)::value_type*> last;
   for (const auto& s : r.steps) last[s.label] = &s;
   double region_y = 0;
   for (const auto& name : order) {
-    const InsertionStep& s = *last[name];
-    if (!s.state.mode || s.on_chamfer) continue;
-    const Geometry g = diagram_geometry(p, s.pose.l);
-    const Region region = jamming_region(*s.state.mode, g, s.ratios);
+    const auto& s = *last[name];
+    if (s.on_chamfer || s.active.empty()) continue;
+    double lever = 0;
+    const std::optional<Region> found = slide_region(p, s, lever);
+    if (!found) continue;
+    const Region& region = *found;
     for (const auto& v : region.vertices) region_y = std::max(region_y, std::abs(v.y()));
     if (region.bounded && !region.empty()) {
-      plot.polygon(region.vertices, fmt::format("slide region: {} (l = {:.3g})", name, g.l));
+      plot.polygon(region.vertices, fmt::format("slide region: {} (l = {:.3g})", name, lever));
       for (const auto& v : region.vertices) ymax = std::max(ymax, std::abs(v.y()));
     }
   }
@@ -181,7 +228,8 @@ void plot_diagram(const InsertionProblem& p, const InsertionResult& r, const std
   plot.render(path, format, Naming::Derived);
 }
 
-std::string summary(const InsertionResult& r) {
+template <class Result>
+std::string summary(const Result& r) {
   std::string s = fmt::format("{} at depth {:.6g}; peak insertion force {:.6g}{}\n", outcome_name(r.outcome),
                               r.depth, r.peak_fz,
                               r.outcome == InsertionOutcome::Inserted ? "" : " on the way (unbounded at the end)");
@@ -196,11 +244,26 @@ std::string summary(const InsertionResult& r) {
 // Figure 2 goes beside figure 1: a.svg -> a-diagram.svg.
 constexpr const char* kDiagramSuffix = "-diagram";
 
+// The run and its outputs, either problem.
+template <class Problem>
+void run_insert(const InsertOptions& o, const Problem& p) {
+  const auto r = insert(p, solver_from(o));
+  for (const auto& [path, format] : {std::pair{o.svg, PlotFormat::Svg}, std::pair{o.png, PlotFormat::Png}})
+    if (!path.empty()) {
+      plot_forces(p, r, path, format);
+      plot_diagram(p, r, sibling_path(path, kDiagramSuffix), format);
+    }
+  if (!o.csv.empty()) write_output(o.csv, io::insertion_csv(r));
+  if (!o.json.empty()) write_output(o.json, insertion_json(p, r).dump(2) + "\n");
+  if (!is_standard_output(o.json) && !is_standard_output(o.csv)) std::cout << summary(r);
+}
+
 void add_insert(CLI::App& app) {
   auto o = std::make_shared<InsertOptions>();
   auto* cmd = app.add_subcommand(
       "insert", "quasi-static insertion through a compliant support (Whitney 1982, dual pegs)");
   add_chamfered_parts_options(*cmd, o->geometry, o->chamfer);
+  add_parts_option(*cmd, o->parts);
   cmd->add_option("--compliance", o->compliance, "lateral and angular stiffness, height of the compliance centre above the tips")
       ->type_name("KX,KTHETA,LC")
       ->required();
@@ -234,24 +297,20 @@ void add_insert(CLI::App& app) {
   cmd->add_option("--svg", o->svg, "draw force against depth (FILE) and the diagram path (FILE-diagram.svg)")
       ->type_name("FILE");
   cmd->add_option("--png", o->png, "the same figures as PNG")->type_name("FILE");
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
     OutputPlan plan;  // every destination checked before the run: no partial output
     plan.add_input("--geometry", o->geometry.file);
+    plan.add_input("--parts", o->parts);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     plan.add_plot_set("--svg", o->svg, PlotFormat::Svg, {kDiagramSuffix});
     plan.add_plot_set("--png", o->png, PlotFormat::Png, {kDiagramSuffix});
     plan.check();
-    const InsertionProblem p = problem_from(*o);
-    const InsertionResult r = insert(p, solver_from(*o));
-    for (const auto& [path, format] : {std::pair{o->svg, PlotFormat::Svg}, std::pair{o->png, PlotFormat::Png}})
-      if (!path.empty()) {
-        plot_forces(p, r, path, format);
-        plot_diagram(p, r, sibling_path(path, kDiagramSuffix), format);
-      }
-    if (!o->csv.empty()) write_output(o->csv, io::insertion_csv(r));
-    if (!o->json.empty()) write_output(o->json, insertion_json(p, r).dump(2) + "\n");
-    if (!is_standard_output(o->json) && !is_standard_output(o->csv)) std::cout << summary(r);
+    o->chamfer_given = cmd->get_option("--chamfer")->count() > 0;
+    if (!o->parts.empty())
+      run_insert(*o, row_problem_from(*o));
+    else
+      run_insert(*o, problem_from(*o));
   });
 }
 DUALPEG_COMMAND(add_insert);

@@ -7,15 +7,21 @@
 #include <string>
 
 #include "dualpeg/io/json.hpp"
+#include "dualpeg/io/parts_file.hpp"
+#include "dualpeg/io/states_run.hpp"
 
 namespace dualpeg::io {
 
-nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& r) {
+namespace {
+
+// The steps and the summary, either naming; `words` gives a state's "name".
+template <class Sites, class Words>
+nlohmann::json run_json(const BasicInsertionResult<Sites>& r, Words words) {
   nlohmann::json steps = nlohmann::json::array();
-  for (const InsertionStep& s : r.steps) {
+  for (const BasicInsertionStep<Sites>& s : r.steps) {
     nlohmann::json active = nlohmann::json::array(), forces = nlohmann::json::array(),
                    chamfer = nlohmann::json::array();
-    for (const SiteForce& f : s.forces) {
+    for (const BasicSiteForce<Sites>& f : s.forces) {
       active.push_back(site_name(f.site));
       if (f.kind == ChamferKind::ChamferFace) chamfer.push_back(site_name(f.site));
       // A stuck step is no equilibrium: its sites touch but carry no forces (insertion.hpp).
@@ -32,7 +38,7 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                    {"mode", s.state.mode && !s.on_chamfer ? nlohmann::json(mode_name(*s.state.mode))
                                                           : nlohmann::json(nullptr)},
                    {"label", s.label},
-                   {"name", s.state.name},
+                   {"name", words(s.state)},
                    {"on_chamfer", chamfer}}},
         {"forces", forces},
         {"wrench", {{"fx", s.wrench[0]},
@@ -68,16 +74,16 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
                             {"event_solves", r.stats.event_solves},
                             {"unstable_steps", r.stats.unstable_steps},
                             {"reversed_slips", r.stats.reversed_slips}};
-  nlohmann::json input = {
-      {"geometry", geometry_json(Geometry{p.parts, p.friction, p.depth_max})},
-      {"holes", {{"R1", p.holes.R1}, {"R2", p.holes.R2}}},
-      {"chamfer", {{"width", p.chamfer.width}, {"angle_deg", p.chamfer.angle * 180 / std::numbers::pi}}},
-      {"compliance", {{"kx", p.compliance.kx}, {"ktheta", p.compliance.ktheta}, {"lc", p.compliance.lc}}},
-      {"error", {{"eps0", p.error.eps0}, {"theta0", p.error.theta0}}}};
-  return {{"steps", steps}, {"summary", summary}, {"input", input}};
+  return {{"steps", steps}, {"summary", summary}};
 }
 
-std::string insertion_csv(const InsertionResult& r) {
+nlohmann::json support_json(const Compliance& c, const SupportError& e) {
+  return {{"compliance", {{"kx", c.kx}, {"ktheta", c.ktheta}, {"lc", c.lc}}},
+          {"error", {{"eps0", e.eps0}, {"theta0", e.theta0}}}};
+}
+
+template <class Sites>
+std::string run_csv(const BasicInsertionResult<Sites>& r) {
   const auto opt = [](const std::optional<double>& v) { return v ? fmt::format("{:.17g}", *v) : std::string(); };
   const auto quoted = [](const std::string& text) {
     std::string q = "\"";
@@ -85,7 +91,7 @@ std::string insertion_csv(const InsertionResult& r) {
     return q + "\"";
   };
   std::string s = "depth,offset,theta,state,fx,fz,m,x,y,margin,stable,event\n";
-  for (const InsertionStep& st : r.steps)
+  for (const BasicInsertionStep<Sites>& st : r.steps)
     s += fmt::format("{:.17g},{:.17g},{:.17g},{},{:.17g},{},{:.17g},{},{},{},{},{}\n", st.pose.l, st.pose.x0,
                      st.pose.theta, quoted(st.label), st.wrench[0],
                      opt(st.sliding ? std::optional(st.wrench[1]) : std::nullopt), st.wrench[2],
@@ -94,5 +100,31 @@ std::string insertion_csv(const InsertionResult& r) {
                      st.stable ? (*st.stable ? "1" : "0") : "", st.event.empty() ? "" : quoted(st.event));
   return s;
 }
+
+}  // namespace
+
+nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& r) {
+  nlohmann::json j = run_json(r, [](const State& st) { return st.name; });
+  nlohmann::json input = {
+      {"geometry", geometry_json(Geometry{p.parts, p.friction, p.depth_max})},
+      {"holes", {{"R1", p.holes.R1}, {"R2", p.holes.R2}}},
+      {"chamfer", {{"width", p.chamfer.width}, {"angle_deg", p.chamfer.angle * 180 / std::numbers::pi}}},
+  };
+  input.update(support_json(p.compliance, p.error));
+  j["input"] = std::move(input);
+  return j;
+}
+
+nlohmann::json insertion_json(const RowInsertionProblem& p, const RowInsertionResult& r) {
+  const int pegs = p.row.size();
+  nlohmann::json j = run_json(r, [pegs](const RowState& st) { return state_name(st, pegs); });
+  nlohmann::json input = {{"parts", row_parts_json(PartsFile{p.row, p.friction}, true)}, {"depth_max", p.depth_max}};
+  input.update(support_json(p.compliance, p.error));
+  j["input"] = std::move(input);
+  return j;
+}
+
+std::string insertion_csv(const InsertionResult& r) { return run_csv(r); }
+std::string insertion_csv(const RowInsertionResult& r) { return run_csv(r); }
 
 }  // namespace dualpeg::io

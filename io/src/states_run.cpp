@@ -226,7 +226,7 @@ nlohmann::json row_depth_json(const RowDepthStates& d) {
 
 }  // namespace
 
-nlohmann::json row_parts_json(const PartsFile& p) {
+nlohmann::json row_parts_json(const PartsFile& p, bool chamfers_used) {
   nlohmann::json pegs = nlohmann::json::array(), holes = nlohmann::json::array();
   for (const RowPeg& peg : p.row.pegs) pegs.push_back({{"x", peg.x}, {"r", peg.r}});
   for (std::size_t i = 0; i < p.row.holes.size(); ++i) {
@@ -238,7 +238,7 @@ nlohmann::json row_parts_json(const PartsFile& p) {
                      {"chamfer_angle", h.chamfer.angle * 180 / std::numbers::pi}});
   }
   nlohmann::json j = {{"mu", p.friction.mu}, {"pegs", pegs}, {"holes", holes}};
-  if (has_chamfer(p.row)) j["note"] = kSharpMouthsNote;
+  if (has_chamfer(p.row) && !chamfers_used) j["note"] = kSharpMouthsNote;
   return j;
 }
 

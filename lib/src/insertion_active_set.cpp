@@ -6,8 +6,6 @@
 namespace dualpeg::insertion {
 namespace {
 
-static_assert(kSites <= static_cast<std::size_t>(kMaxStepSites));
-
 // The same minimum by the active-set SQP of insertion_step.hpp (l eliminated:
 // the axial constraint is linear in l), warm-started from the previous step's
 // active set and normal forces.
@@ -15,7 +13,7 @@ class ActiveSetStage final : public StageOne {
  public:
   ActiveSetStage(const Model& m, InsertionStats& stats) : m_(m), stats_(stats) {}
   bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) override {
-    const InsertionProblem& p = m_.p;
+    const RowInsertionProblem& p = m_.p;
     const double lc = p.compliance.lc;
     StepStart s0;
     StepProblem sp = step_problem(m_, kinds, z_s, start, prev, &s0);
@@ -62,7 +60,7 @@ class ActiveSetStage final : public StageOne {
 
 StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
                          const Solution& prev, StepStart* start) {
-  const InsertionProblem& p = m.p;
+  const RowInsertionProblem& p = m.p;
   const double lc = p.compliance.lc;
   StepProblem sp;
   sp.kx = p.compliance.kx;
@@ -74,11 +72,11 @@ StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const E
   sp.force_scale = m.force_scale;
   if (start) start->deflection = m.deflection_of(at);
   const Pose pose = m.pose(at);
-  for (std::size_t i = 0; i < kSites; ++i) {
+  for (std::size_t i = 0; i < m.n; ++i) {
     if (kinds[i] == ChamferKind::Open) continue;
     const auto k = static_cast<std::size_t>(sp.contacts++);
     sp.contact[k] = step_contact(pose, m.site(at, i, kinds[i]), kinds[i], lc, static_cast<int>(i));
-    if (start && prev.active.contains(kAllSites[i])) {
+    if (start && prev.active.contains(i)) {
       start->active |= 1u << k;
       start->normal[k] = prev.normal[i];
     }
@@ -94,7 +92,7 @@ double stability_margin(const Model& m, const Solution& sol, const Solution& pre
   std::array<double, kMaxStepSites> normal{};
   for (int k = 0; k < sp.contacts; ++k) {
     const auto site = static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site);
-    if (sol.active.contains(kAllSites[site])) normal[static_cast<std::size_t>(k)] = sol.normal[site];
+    if (sol.active.contains(site)) normal[static_cast<std::size_t>(k)] = sol.normal[site];
   }
   return reduced_hessian_min(sp, m.deflection_of(sol.q), normal);
 }

@@ -16,6 +16,7 @@
 #include "dualpeg/insertion.hpp"
 #include "dualpeg/parse.hpp"
 #include "dualpeg/parts.hpp"
+#include "dualpeg/row_diagram.hpp"
 #include "dualpeg/wedging.hpp"
 #include "insertion_equilibrium.hpp"
 #include "scales.hpp"
@@ -26,12 +27,21 @@ namespace {
 
 using namespace insertion;
 
+// The names of a set of the model's sites: the pair's (sorted, parts.hpp) or a row's (index order).
+std::string names_of(const Model& m, SiteBits set) {
+  if (m.pair) return site_names(SiteSet{static_cast<std::uint8_t>(set.bits)});
+  RowSiteSet out;
+  for (std::size_t i = 0; i < m.n; ++i)
+    if (set.contains(i)) out.insert(m.sites[i]);
+  return site_names(out);
+}
+
 // ---------------------------------------------------------------------------
 // The step outcome.
 struct StepResult {
   bool sliding = false;
   Solution sol;     // sliding: the checked equilibrium; not sliding: the stuck pose
-  SiteSet touching; // not sliding: the contacts that hold
+  SiteBits touching; // not sliding: the contacts that hold
   bool stage1 = false;
   bool ipopt = false;
 };
@@ -48,7 +58,7 @@ std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const
     free.q = m.rest(z_s);
     free.kinds = m.kinds_at(free.q);
     bool clear = true;
-    for (std::size_t i = 0; i < kSites; ++i)
+    for (std::size_t i = 0; i < m.n; ++i)
       clear = clear && m.site(free.q, i, free.kinds[i]).gap >= m.gap_floor;
     if (clear) return free;
   }
@@ -56,7 +66,7 @@ std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const
   Solution guess = prev;
   guess.q[2] += z_s - z_prev;  // move down with the support
   guess.kinds = m.kinds_at(guess.q);
-  std::vector<SiteSet> visited;
+  std::vector<SiteBits> visited;
   const ActiveSetSearch search = search_active_set(m, prev.active, guess, z_s, visited, stats.newton_solves);
   if (search.last == Check::Ok) {
     if (visited.size() > 1) ++stats.searched_steps;
@@ -77,7 +87,7 @@ std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const
 // it leaves within 1e-4 of touching (`near`).
 struct Stage1Guess {
   Solution guess;
-  SiteSet named, near;
+  SiteBits named, near;
 };
 Stage1Guess stage1_guess(const Model& m, double z_s, const Solution& prev, StageOne& stage1, bool ipopt) {
   Solution start = prev;
@@ -100,11 +110,11 @@ Stage1Guess stage1_guess(const Model& m, double z_s, const Solution& prev, Stage
   guess.q = stage1.q;
   guess.deflection = m.deflection_of(stage1.q);
   guess.kinds = m.kinds_at(stage1.q);
-  for (std::size_t i = 0; i < kSites; ++i) {
+  for (std::size_t i = 0; i < m.n; ++i) {
     const double gap = m.site(stage1.q, i, guess.kinds[i]).gap;
     if (gap <= 1e-6 * m.length_scale && stage1.normal[i] > 1e-9 * m.force_scale)
-      out.named.insert(kAllSites[i]);
-    if (gap <= 1e-4 * m.length_scale) out.near.insert(kAllSites[i]);
+      out.named.insert(i);
+    if (gap <= 1e-4 * m.length_scale) out.near.insert(i);
     guess.normal[i] = std::max(stage1.normal[i], prev.normal[i]);
   }
   guess.fz = std::max(prev.fz, 0.0);
@@ -115,7 +125,7 @@ Stage1Guess stage1_guess(const Model& m, double z_s, const Solution& prev, Stage
 // stick), from the searches' pulling set or else the guess projected onto
 // the touching sites; a mouth site whose edge B is below the peg's tip there
 // (Open: its gap is +∞) touches nothing and is left out.
-StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet touching,
+StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteBits touching,
                       const std::optional<Solution>& pulling) {
   StepResult res;
   if (touching.empty())
@@ -130,7 +140,7 @@ StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet
     if (!res.sol.q.allFinite())
       throw SolverError(fmt::format(
           "no checked equilibrium at depth {:.6g}: the stuck pose on {} could not be found",
-          guess.q[2], site_names(touching)));
+          guess.q[2], names_of(m, touching)));
     res.sol.deflection = m.deflection_of(res.sol.q);
   }
   // Every site that touches at the stuck pose (gap within 1e-9·L), not only
@@ -139,10 +149,10 @@ StepResult stuck_step(const Model& m, double z_s, const Solution& guess, SiteSet
   // different subset (the cross-check, benchmarks/results/insertion.md).
   const Kinds at_stuck = m.kinds_at(res.sol.q);
   bool penetrates = false;  // a site within the floor's round-off: the pose is put on every touching site
-  for (std::size_t i = 0; i < kSites; ++i) {
+  for (std::size_t i = 0; i < m.n; ++i) {
     const double gap = at_stuck[i] == ChamferKind::Open ? 1.0 : m.site(res.sol.q, i, at_stuck[i]).gap;
-    if (at_stuck[i] == ChamferKind::Open) touching.erase(kAllSites[i]);
-    else if (gap <= 1e-9 * m.length_scale) touching.insert(kAllSites[i]);
+    if (at_stuck[i] == ChamferKind::Open) touching.erase(i);
+    else if (gap <= 1e-9 * m.length_scale) touching.insert(i);
     penetrates = penetrates || gap < 0;
   }
   if (penetrates) {
@@ -174,11 +184,11 @@ StepResult stuck_at_onset(const Model& m, const Solution& near) {
   res.sliding = false;
   res.sol = near;
   res.sol.kinds = m.kinds_at(near.q);
-  SiteSet touching = near.active;
-  for (std::size_t i = 0; i < kSites; ++i)
+  SiteBits touching = near.active;
+  for (std::size_t i = 0; i < m.n; ++i)
     if (res.sol.kinds[i] != ChamferKind::Open &&
         m.site(near.q, i, res.sol.kinds[i]).gap <= 1e-9 * m.length_scale)
-      touching.insert(kAllSites[i]);
+      touching.insert(i);
   res.touching = touching;
   res.sol.active = touching;
   return res;
@@ -189,14 +199,14 @@ StepResult stuck_at_onset(const Model& m, const Solution& near) {
 // first consistent set slides, else the step is stuck.
 StepResult settle_stage1(const Model& m, double z_s, Stage1Guess g, InsertionStats& stats) {
   StepResult res;
-  std::vector<SiteSet> visited;
+  std::vector<SiteBits> visited;
   const ActiveSetSearch search = search_active_set(m, g.named, g.guess, z_s, visited, stats.newton_solves);
   if (search.last == Check::Ok) {
     res.sliding = true;
     res.sol = search.sol;
     return res;
   }
-  g.near.bits = static_cast<std::uint8_t>(g.near.bits | search.added.bits);
+  g.near.bits |= search.added.bits;
   std::optional<Solution> pulling;
   if (search.last == Check::Pulling) {
     pulling = search.sol;
@@ -232,29 +242,71 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, StageOne
   return res;
 }
 
-std::string step_label(const InsertionStep& s) {
+// The naming of a run's steps (insertion.hpp: PairSites, RowSites): a site of
+// the list, a set, the state of a set at a tilt and its words, and the slide
+// region of a step's state for its diagram point.
+template <class Sites>
+struct Naming;
+
+template <>
+struct Naming<PairSites> {
+  // The pair's list is kAllSites: place i is index(site), a SiteBits a SiteSet.
+  static Site site(const Model&, std::size_t i) { return kAllSites[i]; }
+  static SiteSet set(const Model&, SiteBits b) { return SiteSet{static_cast<std::uint8_t>(b.bits)}; }
+  static State state(const Model&, SiteSet active, Tilt tilt) { return name_state(active, tilt); }
+  static std::string state_words(const Model&, const State& st) { return st.name; }
+  // The paper mode's region, the one line of a two-site state, or none.
+  static std::optional<Region> region(const Model& m, const InsertionStep& s) {
+    const Geometry g = diagram_geometry(*m.pair, s.pose.l);
+    try {
+      if (s.state.mode) return jamming_region(*s.state.mode, g, s.ratios);
+      const auto line = state_line(s.state, g);
+      if (line) {
+        const SlidingLine lines[] = {*line};
+        return region_of_lines(lines, 1.0 / g.friction.mu);
+      }
+      if (s.active.size() == 1) return jamming_region(Mode::OnePoint, g);
+    } catch (const InputError&) {
+    }
+    return std::nullopt;
+  }
+};
+
+template <>
+struct Naming<RowSites> {
+  static RowSite site(const Model& m, std::size_t i) { return m.sites[i]; }
+  static RowSiteSet set(const Model& m, SiteBits b) {
+    RowSiteSet out;
+    for (std::size_t i = 0; i < m.n; ++i)
+      if (b.contains(i)) out.insert(m.sites[i]);
+    return out;
+  }
+  // row.hpp's state of the touching sites (a paper mode for two pegs, as state_reached).
+  static RowState state(const Model& m, RowSiteSet active, Tilt tilt) {
+    RowState st;
+    st.active = active;
+    st.tilt = tilt;
+    if (m.p.row.size() == 2) st.mode = paper_mode(pair_sites(active), tilt);
+    return st;
+  }
+  static std::string state_words(const Model& m, const RowState& st) { return state_name(st, m.p.row.size()); }
+  // row_diagram.hpp's region of the state (its lines for both tilts), at the
+  // lever below the deepest chamfer; none where the state has no line.
+  static std::optional<Region> region(const Model& m, const RowInsertionStep& s) {
+    try {
+      return row_state_diagram(m.p.row, m.p.friction, diagram_depth(m.p.row, s.pose.l), s.state, s.ratios).region;
+    } catch (const InputError&) {
+    }
+    return std::nullopt;
+  }
+};
+
+template <class Step>
+std::string step_label(const Step& s, const std::string& state_words) {
   if (s.active.empty()) return "free";
   if (s.on_chamfer) return "chamfer crossing";
   if (s.state.mode) return std::string(mode_name(*s.state.mode));
-  return s.state.name;
-}
-
-// The slide region of the step's state, for its diagram point: the paper
-// mode's region, the one line of a two-site state, or none.
-std::optional<Region> state_region(const InsertionStep& s, const InsertionProblem& p) {
-  if (s.active.empty() || s.on_chamfer) return std::nullopt;
-  const Geometry g = diagram_geometry(p, s.pose.l);
-  try {
-    if (s.state.mode) return jamming_region(*s.state.mode, g, s.ratios);
-    const auto line = state_line(s.state, g);
-    if (line) {
-      const SlidingLine lines[] = {*line};
-      return region_of_lines(lines, 1.0 / g.friction.mu);
-    }
-    if (s.active.size() == 1) return jamming_region(Mode::OnePoint, g);
-  } catch (const InputError&) {
-  }
-  return std::nullopt;
+  return state_words;
 }
 
 // The compliance's scales, by geometry.cpp's rule (ratios within 1e-12 to
@@ -262,31 +314,34 @@ std::optional<Region> state_region(const InsertionStep& s, const InsertionProble
 // the lateral one over the pegs' size, Kθ/(Kx·r²), and Lc/r. Beyond, the
 // balance of the two springs is lost to round-off (Kx = 1e20 against
 // Kθ = 1e4 gave a spring force of 1e304).
-void validate_scales(const InsertionProblem& p) {
-  const double r = p.parts.r(), ratio = p.compliance.ktheta / (p.compliance.kx * r * r);
+void validate_scales(const Compliance& c, double r) {
+  const double ratio = c.ktheta / (c.kx * r * r);
   const auto refuse = [](std::string_view what, double v, std::string_view bound) {
     refuse_scale("compliance", "the balance", what, v, bound);
   };
   constexpr double kLo = kScaleLo, kHi = kScaleHi;
   if (!(ratio >= kLo && ratio <= kHi)) refuse("KTHETA/(KX*r^2)", ratio, "allowed 1e-12 to 1e12");
-  if (!(p.compliance.lc / r <= kHi)) refuse("LC/r", p.compliance.lc / r, "allowed up to 1e12");
+  if (!(c.lc / r <= kHi)) refuse("LC/r", c.lc / r, "allowed up to 1e12");
 }
 
-// The depth at which the tilted tips are all below sharp mouth edges.
+// The depth at which the tilted tips are all below sharp mouth edges: sin|θ0|
+// times the farthest tip corner's reach from P's origin.
 double sharp_edge_depth(const InsertionProblem& p) {
   return std::sin(std::abs(p.error.theta0)) * (p.parts.sp / 2 + std::max(p.parts.r1, p.parts.r2));
 }
+double sharp_edge_depth(const RowInsertionProblem& p) {
+  double reach = 0;
+  for (const RowPeg& peg : p.row.pegs) reach = std::max(reach, std::abs(peg.x) + peg.r);
+  return std::sin(std::abs(p.error.theta0)) * reach;
+}
 
-// A step's record from its solution: pose, active sites with their forces
-// (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
-// insertion.hpp), the balance residual and the least gap.
 // The tilt sign that names a step's state. Upright to round-off (a zero-width
 // fit pinches the pegs at θ = 0 with four sites touching), the loaded sites
 // are those that resist the wrist turning the pegs toward θ0: that sign, not
 // the sign of θ's round-off (which made the label flicker from step to step).
 constexpr double kUpright = 1e-12;  // rad
-Tilt tilt_of(const InsertionProblem& p, double theta) {
-  if (std::abs(theta) <= kUpright) return p.error.theta0 >= 0 ? Tilt::Plus : Tilt::Minus;
+Tilt tilt_of(const SupportError& e, double theta) {
+  if (std::abs(theta) <= kUpright) return e.theta0 >= 0 ? Tilt::Plus : Tilt::Minus;
   return theta >= 0 ? Tilt::Plus : Tilt::Minus;
 }
 
@@ -294,41 +349,46 @@ Tilt tilt_of(const InsertionProblem& p, double theta) {
 // stable: 0 to round-off is a fold of the branch, not a maximum.
 constexpr double kFoldTolerance = 1e-9;
 
-InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
-                          InsertionStats& stats) {
-  const InsertionProblem& p = m.p;
-  InsertionStep st;
+// A step's record from its solution: pose, active sites with their forces
+// (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
+// insertion.hpp), the balance residual and the least gap.
+template <class Sites>
+BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
+                                      InsertionStats& stats) {
+  using Name = Naming<Sites>;
+  BasicInsertionStep<Sites> st;
   st.stage1 = sr.stage1;
   st.ipopt = sr.ipopt;
   st.sliding = sr.sliding;
   st.pose = m.pose(sr.sol.q);
-  st.active = sr.sliding ? sr.sol.active : sr.touching;
-  st.state = name_state(st.active, tilt_of(p, st.pose.theta));
+  const SiteBits active = sr.sliding ? sr.sol.active : sr.touching;
+  st.active = Name::set(m, active);
+  st.state = Name::state(m, st.active, tilt_of(m.p.error, st.pose.theta));
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double magnitude = 0;
-  const double r = p.parts.r();
+  const double r = m.moment_radius;
   const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
   const Kinds kinds = m.kinds_at(sr.sol.q);
-  for (std::size_t i = 0; i < kSites; ++i) {
-    if (!st.active.contains(kAllSites[i])) continue;
+  for (std::size_t i = 0; i < m.n; ++i) {
+    if (!active.contains(i)) continue;
     const SiteState ss = m.site(sr.sol.q, i, kinds[i]);
     if (kinds[i] == ChamferKind::ChamferFace) st.on_chamfer = true;
-    SiteForce f;
-    f.site = kAllSites[i];
+    BasicSiteForce<Sites> f;
+    f.site = Name::site(m, i);
     f.kind = kinds[i];
     f.p_H = ss.p_H;
     f.n_H = normal_in_hole_frame(st.pose, ss);
     f.t_H = friction_direction(f.n_H);
     if (sr.sliding) {
       f.normal = sr.sol.normal[i];
-      f.tangential = p.friction.mu * f.normal;
+      f.tangential = m.p.friction.mu * f.normal;
       const Eigen::Vector3d w = contact_wrench(sr.sol.q, f.p_H, f.normal * f.n_H + f.tangential * f.t_H);
       sum += scaled(w);
       magnitude += scaled(w).norm();
       if (moved) {
         const Eigen::Vector2d before = to_hole_frame(m.pose(prev.q), ss.p_OC);
         f.slip = -(f.p_H - before).dot(f.t_H);
-        if (prev.active.contains(kAllSites[i]) && f.slip < -1e-12 * m.length_scale) ++stats.reversed_slips;
+        if (prev.active.contains(i) && f.slip < -1e-12 * m.length_scale) ++stats.reversed_slips;
       }
     }
     st.forces.push_back(f);
@@ -345,20 +405,21 @@ InsertionStep record_step(const Model& m, const StepResult& sr, const Solution& 
     st.balance_residual = magnitude > 0 ? sum.norm() / magnitude : 0.0;
   }
   st.min_gap = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < kSites; ++i) st.min_gap = std::min(st.min_gap, m.site(sr.sol.q, i, kinds[i]).gap);
-  st.label = step_label(st);
+  for (std::size_t i = 0; i < m.n; ++i) st.min_gap = std::min(st.min_gap, m.site(sr.sol.q, i, kinds[i]).gap);
+  st.label = step_label(st, Name::state_words(m, st.state));
   return st;
 }
 
 // The verdict on the last (stuck) step: wedged when its touching contacts can
 // hold a self-balanced force set inside their friction cones (wedging.hpp,
 // exact LP), else jammed.
-void judge_stuck(const InsertionProblem& p, InsertionResult& out) {
-  const InsertionStep& st = out.steps.back();
+template <class Sites>
+void judge_stuck(const Model& m, BasicInsertionResult<Sites>& out) {
+  const BasicInsertionStep<Sites>& st = out.steps.back();
   std::vector<FrictionContact> contacts;
-  for (const SiteForce& f : st.forces)
+  for (const BasicSiteForce<Sites>& f : st.forces)
     contacts.push_back({std::string(site_name(f.site)), f.p_H - Eigen::Vector2d(st.pose.x0, st.pose.l), f.n_H,
-                        p.friction.mu});
+                        m.p.friction.mu});
   const WedgingResult wr = wedging_test(contacts);
   const bool wedge = wr.possible;
   out.outcome = wedge ? InsertionOutcome::Wedged : InsertionOutcome::Jammed;
@@ -374,7 +435,7 @@ void judge_stuck(const InsertionProblem& p, InsertionResult& out) {
 // them on a chamfer face.
 struct Signature {
   bool sliding = true;
-  std::uint8_t active = 0, on_face = 0;
+  std::uint32_t active = 0, on_face = 0;
   friend bool operator==(const Signature&, const Signature&) = default;
 };
 Signature signature_of(const Model& m, const StepResult& sr) {
@@ -382,25 +443,25 @@ Signature signature_of(const Model& m, const StepResult& sr) {
   g.sliding = sr.sliding;
   g.active = (sr.sliding ? sr.sol.active : sr.touching).bits;
   const Kinds kinds = m.kinds_at(sr.sol.q);
-  for (std::size_t i = 0; i < kSites; ++i)
-    if ((g.active >> i & 1u) && kinds[i] == ChamferKind::ChamferFace) g.on_face = static_cast<std::uint8_t>(g.on_face | 1u << i);
+  for (std::size_t i = 0; i < m.n; ++i)
+    if ((g.active >> i & 1u) && kinds[i] == ChamferKind::ChamferFace) g.on_face |= std::uint32_t{1} << i;
   return g;
 }
 
 // The event from a to b in words: "contact closes: right.inner.tip; chamfer
 // face -> wall: left.outer.tip", or the onset of no sliding equilibrium.
-std::string event_name(const Signature& a, const Signature& b) {
+std::string event_name(const Model& m, const Signature& a, const Signature& b) {
   if (!b.sliding) return "no sliding equilibrium (onset of the jam or wedge)";
   std::string out;
-  const auto add = [&out](std::string_view what, unsigned bits) {
+  const auto add = [&](std::string_view what, std::uint32_t bits) {
     if (bits == 0) return;
-    out += fmt::format("{}{}: {}", out.empty() ? "" : "; ", what, site_names(SiteSet{static_cast<std::uint8_t>(bits)}));
+    out += fmt::format("{}{}: {}", out.empty() ? "" : "; ", what, names_of(m, SiteBits{bits}));
   };
-  add("contact closes", b.active & ~a.active & 0xffu);
-  add("contact opens", a.active & ~b.active & 0xffu);
-  const unsigned both = a.active & b.active;
-  add("chamfer face -> wall", both & a.on_face & ~b.on_face & 0xffu);
-  add("wall -> chamfer face", both & b.on_face & ~a.on_face & 0xffu);
+  add("contact closes", b.active & ~a.active);
+  add("contact opens", a.active & ~b.active);
+  const std::uint32_t both = a.active & b.active;
+  add("chamfer face -> wall", both & a.on_face & ~b.on_face);
+  add("wall -> chamfer face", both & b.on_face & ~a.on_face);
   return out;
 }
 
@@ -409,29 +470,29 @@ std::string event_name(const Signature& a, const Signature& b) {
 // inactive site's gap on its natural branch (/L), an active site's normal
 // force (/F) and its distance to its branch's end (chamfer.hpp's
 // branch_margin on the branch it is held on, /L), and the axial reaction
-// (/F) while something touches.
+// (/F) while something touches: 2n + 1 of them, [0, n) the sites', [n, 2n)
+// their margins, 2n the reaction.
 // Followed past the event on the old active set and branches
 // (solve_on_branch) they are continuous: the event is the first root of the
 // first to cross.
-constexpr std::size_t kEventFunctions = 2 * kSites + 1;
-using EventValues = std::array<double, kEventFunctions>;
+constexpr std::size_t kMaxEventFunctions = 2 * kMaxSites + 1;
+using EventValues = std::array<double, kMaxEventFunctions>;
+std::size_t event_count(const Model& m) { return 2 * m.n + 1; }
 EventValues event_values(const Model& m, const Solution& s) {
   EventValues v;
   v.fill(std::numeric_limits<double>::infinity());
-  const InsertionProblem& p = m.p;
   const Kinds natural = m.kinds_at(s.q);
-  for (std::size_t i = 0; i < kSites; ++i) {
-    if (!s.active.contains(kAllSites[i])) {
+  for (std::size_t i = 0; i < m.n; ++i) {
+    if (!s.active.contains(i)) {
       v[i] = m.site(s.q, i, natural[i]).gap / m.length_scale;
       continue;
     }
     v[i] = s.normal[i] / m.force_scale;
-    const double margin =
-        branch_margin(p.parts, p.holes, p.chamfer, m.chamfer_height, m.pose(s.q), kAllSites[i]) / m.length_scale;
-    if (s.kinds[i] == ChamferKind::ChamferFace) v[kSites + i] = -margin;
-    else if (s.kinds[i] != ChamferKind::Open) v[kSites + i] = margin;
+    const double margin = m.branch_margin(s.q, i) / m.length_scale;
+    if (s.kinds[i] == ChamferKind::ChamferFace) v[m.n + i] = -margin;
+    else if (s.kinds[i] != ChamferKind::Open) v[m.n + i] = margin;
   }
-  if (!s.active.empty()) v[2 * kSites] = s.fz / m.force_scale;
+  if (!s.active.empty()) v[2 * m.n] = s.fz / m.force_scale;
   return v;
 }
 
@@ -451,6 +512,7 @@ EventValues event_values(const Model& m, const Solution& s) {
 // active-set stage 1 (`trial_stage`) even when the run's is Ipopt; the
 // event's far side is then solved again by the run's solver, and only when
 // it disagrees (signature or pose) is the event located again with that one.
+template <class Sites>
 class Continuation {
  public:
   static constexpr double kMaxStepFraction = 8;      // the longest internal step: range / 8
@@ -460,7 +522,7 @@ class Continuation {
   static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
 
   Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, StageOne* fallback,
-               const InsertionOptions& opt, InsertionResult& out)
+               const InsertionOptions& opt, BasicInsertionResult<Sites>& out)
       : m_(m), stage1_(stage1), trial_stage_(trial_stage), fallback_(fallback), opt_(opt), out_(out) {}
 
   // The first record at `nominal` from the rest pose; false when it is stuck.
@@ -499,7 +561,7 @@ class Continuation {
       }
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
-        h_ = next_step(event_values(m_, prev_), event_values(m_, sr.sol), next - prev_nominal_, h_max);
+        h_ = next_step(event_values(m_, prev_), event_values(m_, sr.sol), event_count(m_), next - prev_nominal_, h_max);
         h_ = std::min(h_, gap_cap(sr.sol, next - prev_nominal_));
         if (next == target && !append(sr, next, prev_, true, "")) return false;
         moved_to(sr, next, next == target);
@@ -529,9 +591,10 @@ class Continuation {
   // times the distance at which a falling event function, extrapolated
   // linearly, reaches zero (so that the next step brackets it closely).
   // Functions within 1e-8 of zero are left out: round-off.
-  static double next_step(const EventValues& before, const EventValues& after, double h, double h_max) {
+  static double next_step(const EventValues& before, const EventValues& after, std::size_t count, double h,
+                          double h_max) {
     double next = std::min(2 * h, h_max);
-    for (std::size_t k = 0; k < kEventFunctions; ++k) {
+    for (std::size_t k = 0; k < count; ++k) {
       if (!(after[k] > 1e-8) || !std::isfinite(after[k]) || !std::isfinite(before[k]) || !(after[k] < before[k]))
         continue;
       next = std::min(next, 1.1 * h * after[k] / (before[k] - after[k]));
@@ -546,8 +609,8 @@ class Continuation {
   // by steps from close starts.
   static constexpr double kGapMotions = 4;
   double gap_cap(const Solution& now, double h) const {
-    for (std::size_t i = 0; i < kSites; ++i) {
-      if (now.active.contains(kAllSites[i]) || now.kinds[i] == ChamferKind::Open ||
+    for (std::size_t i = 0; i < m_.n; ++i) {
+      if (now.active.contains(i) || now.kinds[i] == ChamferKind::Open ||
           prev_.kinds[i] == ChamferKind::Open)
         continue;
       const double gap = m_.site(now.q, i, now.kinds[i]).gap, before = m_.site(prev_.q, i, now.kinds[i]).gap;
@@ -646,21 +709,22 @@ class Continuation {
   // crosses before hi, or the far side keeps the old signature: bisection then.
   std::optional<Located> root_on_branch(double hi, double tol, StageOne& stage) {
     const EventValues v0 = event_values(m_, prev_);
+    const std::size_t count = event_count(m_);
     const auto live = [&](std::size_t k) { return v0[k] > 0; };
     double a = prev_nominal_, b = hi;
     Solution sa = prev_, sb;
     if (!on_old_branch(b, sa, sb)) return std::nullopt;
     EventValues va = v0, vb = event_values(m_, sb);
     const auto past = [&](const EventValues& v) {
-      for (std::size_t k = 0; k < kEventFunctions; ++k)
+      for (std::size_t k = 0; k < count; ++k)
         if (live(k) && !(v[k] > 0)) return true;
       return false;
     };
     // The crossing function whose linear interpolation puts its root first.
     const auto first_to_cross = [&]() {
-      std::size_t best = kEventFunctions;
+      std::size_t best = count;
       double at = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < kEventFunctions; ++k) {
+      for (std::size_t k = 0; k < count; ++k) {
         if (!live(k) || vb[k] > 0) continue;
         const double t = std::isfinite(va[k]) ? va[k] / (va[k] - vb[k]) : 0.5;
         if (t < at) at = t, best = k;
@@ -711,7 +775,7 @@ class Continuation {
     // gap down to Model::gap_floor, so a closing contact is seen where its
     // gap is 1.5 times that, by the bracket's slope; failing that a little
     // further on: steps of tol, doubling, up to hi.
-    if (k < kSites && !prev_.active.contains(kAllSites[k]) && b > a) {
+    if (k < m_.n && !prev_.active.contains(k) && b > a) {
       const double slope = (va[k] - vb[k]) / (b - a), need = 1.5 * -m_.gap_floor / m_.length_scale + vb[k];
       if (slope > 0 && need > 0 && b + need / slope <= hi) b += need / slope;
     }
@@ -852,7 +916,7 @@ class Continuation {
       moved_to(e.hi_res, e.hi, hi_is_target);
       return true;
     }
-    const std::string what = event_name(prev_signature_, e.sig);
+    const std::string what = event_name(m_, prev_signature_, e.sig);
     // The side before: the last trial on the old branch, or the pose the
     // search started from when no trial fell before the event.
     if (e.lo_res && !append(*e.lo_res, e.lo, prev_, true, "before: " + what)) return false;
@@ -866,8 +930,7 @@ class Continuation {
 
   // Records a step; false (after the verdict) when it is stuck.
   bool append(const StepResult& sr, double nominal, const Solution& before, bool moved, std::string event) {
-    const InsertionProblem& p = m_.p;
-    InsertionStep st = record_step(m_, sr, before, moved, out_.stats);
+    BasicInsertionStep<Sites> st = record_step<Sites>(m_, sr, before, moved, out_.stats);
     st.support_depth = nominal;
     st.stage1 = stage1_since_;  // here or at the unrecorded poses since the last record
     st.ipopt = ipopt_since_;
@@ -880,15 +943,16 @@ class Continuation {
     // Stuck: the point's limit as the push grows, (0, Lc·sin θ / r) (the
     // axial reaction at S has the moment arm Lc·sin θ about O).
     if (!sr.sliding)
-      st.diagram_point = Eigen::Vector2d(0.0, p.compliance.lc * std::sin(st.pose.theta) / p.parts.r());
+      st.diagram_point = Eigen::Vector2d(0.0, m_.p.compliance.lc * std::sin(st.pose.theta) / m_.moment_radius);
     else if (st.wrench[1] > 0)
-      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (p.parts.r() * st.wrench[1]));
-    if (st.diagram_point)
-      if (const auto region = state_region(st, p)) st.margin = signed_margin(*region, *st.diagram_point);
+      st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (m_.moment_radius * st.wrench[1]));
+    // The region of a state's contacts (none while free or on a chamfer face).
+    if (st.diagram_point && !st.active.empty() && !st.on_chamfer)
+      if (const auto region = Naming<Sites>::region(m_, st)) st.margin = signed_margin(*region, *st.diagram_point);
     if (sr.sliding) out_.peak_fz = std::max(out_.peak_fz, st.wrench[1]);
     out_.steps.push_back(std::move(st));
     if (sr.sliding) return true;
-    judge_stuck(p, out_);
+    judge_stuck(m_, out_);
     return false;
   }
 
@@ -904,7 +968,7 @@ class Continuation {
   StageOne& trial_stage_;  // the event search's stage 1 (the active-set one)
   StageOne* fallback_;     // Ipopt, for the steps the active-set run's stage 1 fails (or none)
   const InsertionOptions& opt_;
-  InsertionResult& out_;
+  BasicInsertionResult<Sites>& out_;
   double start_ = 0, prev_nominal_ = 0;
   double h_ = 0;  // the next internal step's length
   StepResult prev_res_;  // the last pose solved (prev_ its solution), recorded or not
@@ -915,9 +979,10 @@ class Continuation {
 };
 
 // Consecutive steps with the same label, as depth intervals.
-std::vector<Phase> phases_of(const std::vector<InsertionStep>& steps) {
+template <class Step>
+std::vector<Phase> phases_of(const std::vector<Step>& steps) {
   std::vector<Phase> phases;
-  for (const InsertionStep& s : steps) {
+  for (const Step& s : steps) {
     if (phases.empty() || phases.back().state != s.label)
       phases.push_back({s.label, s.pose.l, s.pose.l});
     else
@@ -926,16 +991,16 @@ std::vector<Phase> phases_of(const std::vector<InsertionStep>& steps) {
   return phases;
 }
 
-}  // namespace
-
-ForceRatios force_ratios(const InsertionStep& s) {
+// The paper's ratios k, q from a step's normal forces (insertion.hpp);
+// `pair_of` names a step's site as the pair's.
+template <class Step, class PairOf>
+ForceRatios ratios_of(const Step& s, PairOf pair_of) {
   ForceRatios kq;
   if (!s.state.mode) return kq;
-  const std::vector<Contact> contacts =
-      mode_contacts(*s.state.mode, s.state.tilt);
-  const auto normal_at = [&s](Site site) {
-    for (const SiteForce& f : s.forces)
-      if (f.site == site) return f.normal;
+  const std::vector<Contact> contacts = mode_contacts(*s.state.mode, s.state.tilt);
+  const auto normal_at = [&](Site site) {
+    for (const auto& f : s.forces)
+      if (pair_of(f.site) == site) return f.normal;
     return 0.0;
   };
   for (const Contact& c : contacts) {
@@ -948,8 +1013,94 @@ ForceRatios force_ratios(const InsertionStep& s) {
   return kq;
 }
 
+// The checks of the support and the run, shared by the pair and the row: r
+// is the pegs' mean radius.
+void validate_support(const Compliance& c, const SupportError& e, double depth_max, int steps, double r) {
+  const auto positive = [](double v, const char* field) {
+    if (!std::isfinite(v) || !(v > 0))
+      throw InputError(fmt::format("{} must be a finite number > 0 (got {})", field, v));
+  };
+  positive(c.kx, "compliance: KX (lateral stiffness)");
+  positive(c.ktheta, "compliance: KTHETA (angular stiffness)");
+  if (!std::isfinite(c.lc) || c.lc < 0)
+    throw InputError(fmt::format("compliance: LC (height of the compliance centre above the tips) "
+                                 "must be a finite number >= 0 (got {})", c.lc));
+  validate_scales(c, r);
+  if (!std::isfinite(e.eps0))
+    throw InputError(fmt::format("error: EPS0 (lateral error) must be finite (got {})", e.eps0));
+  if (!std::isfinite(e.theta0) || !(std::abs(e.theta0) < kInsertionTiltLimit))
+    throw InputError(fmt::format(
+        "error: THETA0 (angular error) must be finite with |THETA0| < {} rad (got {})",
+        kInsertionTiltLimit, e.theta0));
+  if (!std::isfinite(depth_max) || !(depth_max > 0))  // fields named as errors.hpp says
+    throw InputError(Field{"depth_max"}, fmt::format(" must be a finite number > 0 (got {})", depth_max));
+  // The depth against the pegs' size, by the rule of the other scales
+  // (scales.hpp): a depth of 1e-300 (or a subnormal one through Python, which
+  // the command line's parser refuses) has steps no double resolves.
+  if (const double ratio = depth_max / r; !(ratio >= kScaleLo && ratio <= kScaleHi))
+    throw InputError(Field{"depth_max"},
+                     fmt::format(" = {:.3g} is out of scale with the pegs: depth/r = {:.3g} (allowed 1e-12 to "
+                                 "1e12; double precision cannot resolve the steps beyond)",
+                                 depth_max, ratio));
+  if (steps <= 0 || steps > 1000000)
+    throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", steps));
+}
+
+void require_below_sharp_edges(double depth_max, double start) {
+  if (!(depth_max > start))
+    throw InputError(Field{"depth_max"}, fmt::format(" {} must exceed the depth {:.6g} at which the tilted tips "
+                                                     "are below the sharp mouth edges", depth_max, start));
+}
+
+// The run from the first record at `start` (insertion.hpp), either naming.
+template <class Sites>
+BasicInsertionResult<Sites> run(const Model& m, double start, const InsertionOptions& opt) {
+  const RowInsertionProblem& p = m.p;
+  BasicInsertionResult<Sites> out;
+  if (opt.ipopt_max_iterations < 0)
+    throw InputError(fmt::format("the Ipopt iteration limit must be >= 0 (got {})", opt.ipopt_max_iterations));
+  // Stage 1's solver for the run (Ipopt's application is built only when asked for).
+  const std::unique_ptr<StageOne> stage1 = opt.solver == StepSolver::Ipopt
+                                               ? make_ipopt_stage(m, opt.ipopt_max_iterations, out.stats)
+                                               : make_active_set_stage(m, out.stats);
+  Solution rest;
+  rest.q = m.rest(start - p.compliance.lc * std::cos(p.error.theta0));
+  rest.kinds = m.kinds_at(rest.q);
+  // The event search's stage 1: the active-set solver (checked against the
+  // run's at each event, Continuation).
+  std::unique_ptr<StageOne> trial_stage;
+  if (opt.solver == StepSolver::Ipopt) trial_stage = make_active_set_stage(m, out.stats);
+  // The active-set run's fallback (its application is built at its first solve).
+  std::unique_ptr<StageOne> fallback;
+  if (opt.solver == StepSolver::ActiveSet && opt.ipopt_fallback)
+    fallback = make_ipopt_stage(m, opt.ipopt_max_iterations, out.stats);
+  Continuation<Sites> cont{m, *stage1, trial_stage ? *trial_stage : *stage1, fallback.get(), opt, out};
+  if (cont.begin(start, rest))
+    for (int k = 1; k <= p.steps && cont.advance(start + (p.depth_max - start) * k / p.steps); ++k) {
+    }
+  out.depth = out.steps.back().pose.l;
+  out.phases = phases_of(out.steps);
+  return out;
+}
+
+}  // namespace
+
+ForceRatios force_ratios(const InsertionStep& s) {
+  return ratios_of(s, [](Site site) { return site; });
+}
+ForceRatios force_ratios(const RowInsertionStep& s) {
+  return ratios_of(s, [](RowSite site) { return pair_site(site); });
+}
+
 Geometry diagram_geometry(const InsertionProblem& p, double depth) {
   return Geometry{p.parts, p.friction, std::max(depth - p.chamfer.height(), 1e-9 * p.parts.sp)};
+}
+
+double diagram_depth(const Row& row, double depth) {
+  double hc = 0;
+  for (const RowHole& h : row.holes) hc = std::max(hc, h.chamfer.height());
+  const double extent = (row.holes.back().x + row.holes.back().R) - (row.holes.front().x - row.holes.front().R);
+  return std::max(depth - hc, 1e-9 * extent);
 }
 
 std::string_view step_solver_name(StepSolver s) { return s == StepSolver::Ipopt ? "ipopt" : "active-set"; }
@@ -973,34 +1124,7 @@ void validate(const InsertionProblem& p) {
   validate(p.friction);
   validate(p.parts, p.holes);
   validate(p.parts, p.holes, p.chamfer);
-  const auto positive = [](double v, const char* field) {
-    if (!std::isfinite(v) || !(v > 0))
-      throw InputError(fmt::format("{} must be a finite number > 0 (got {})", field, v));
-  };
-  positive(p.compliance.kx, "compliance: KX (lateral stiffness)");
-  positive(p.compliance.ktheta, "compliance: KTHETA (angular stiffness)");
-  if (!std::isfinite(p.compliance.lc) || p.compliance.lc < 0)
-    throw InputError(fmt::format("compliance: LC (height of the compliance centre above the tips) "
-                                 "must be a finite number >= 0 (got {})", p.compliance.lc));
-  validate_scales(p);
-  if (!std::isfinite(p.error.eps0))
-    throw InputError(fmt::format("error: EPS0 (lateral error) must be finite (got {})", p.error.eps0));
-  if (!std::isfinite(p.error.theta0) || !(std::abs(p.error.theta0) < kInsertionTiltLimit))
-    throw InputError(fmt::format(
-        "error: THETA0 (angular error) must be finite with |THETA0| < {} rad (got {})",
-        kInsertionTiltLimit, p.error.theta0));
-  if (!std::isfinite(p.depth_max) || !(p.depth_max > 0))  // fields named as errors.hpp says
-    throw InputError(Field{"depth_max"}, fmt::format(" must be a finite number > 0 (got {})", p.depth_max));
-  // The depth against the pegs' size, by the rule of the other scales
-  // (scales.hpp): a depth of 1e-300 (or a subnormal one through Python, which
-  // the command line's parser refuses) has steps no double resolves.
-  if (const double ratio = p.depth_max / p.parts.r(); !(ratio >= kScaleLo && ratio <= kScaleHi))
-    throw InputError(Field{"depth_max"},
-                     fmt::format(" = {:.3g} is out of scale with the pegs: depth/r = {:.3g} (allowed 1e-12 to "
-                                 "1e12; double precision cannot resolve the steps beyond)",
-                                 p.depth_max, ratio));
-  if (p.steps <= 0 || p.steps > 1000000)
-    throw InputError(fmt::format("steps must be between 1 and 1000000 (got {})", p.steps));
+  validate_support(p.compliance, p.error, p.depth_max, p.steps, p.parts.r());
   // The tips' midpoint lands at x = ε0 + Lc·sin θ0; the offsets that fit
   // untilted are [lo, hi] (states.hpp: fit at θ = 0, independent of depth).
   const FitInterval f = fit(p.parts, p.holes, 1.0, 0.0);
@@ -1022,47 +1146,60 @@ void validate(const InsertionProblem& p) {
                                  x_land, f.lo, f.hi, w),
                      Field{"error.eps0"}, ")");
   }
-  if (p.chamfer.width == 0) {
-    const double start = sharp_edge_depth(p);
-    if (!(p.depth_max > start))
-      throw InputError(Field{"depth_max"}, fmt::format(" {} must exceed the depth {:.6g} at which the tilted tips "
-                                                       "are below the sharp mouth edges", p.depth_max, start));
+  if (p.chamfer.width == 0) require_below_sharp_edges(p.depth_max, sharp_edge_depth(p));
+}
+
+void validate(const RowInsertionProblem& p) {
+  validate(p.friction);
+  validate(p.row);
+  const Row& row = p.row;
+  if (row.size() > kMaxInsertionPegs)
+    throw InputError(Field{"peg"}, fmt::format(": the insertion takes at most {} pegs (got {}): its contact sets "
+                                               "are {}-site masks",
+                                               kMaxInsertionPegs, row.size(), 4 * kMaxInsertionPegs));
+  validate_support(p.compliance, p.error, p.depth_max, p.steps, moment_radius(row));
+  // P's origin lands at x = ε0 + Lc·sin θ0; peg i's flanks are caught by its
+  // hole's chamfer faces when h_i − R_i − W_i ≤ x0 + p_i − r_i and
+  // x0 + p_i + r_i ≤ h_i + R_i + W_i (untilted), within the round-off of the
+  // numbers that place them.
+  const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
+  const double extent = (row.holes.back().x + row.holes.back().R) - (row.holes.front().x - row.holes.front().R);
+  const double slack = 16 * std::numeric_limits<double>::epsilon() * (extent + p.compliance.lc);
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  bool sharp = false;
+  for (int i = 0; i < row.size(); ++i) {
+    const RowPeg& peg = row.pegs[static_cast<std::size_t>(i)];
+    const RowHole& h = row.holes[static_cast<std::size_t>(i)];
+    lo = std::max(lo, h.x - h.R - h.chamfer.width - peg.x + peg.r);
+    hi = std::min(hi, h.x + h.R + h.chamfer.width - peg.x - peg.r);
+    sharp = sharp || h.chamfer.width == 0;
   }
+  if (x_land > hi + slack || x_land < lo - slack)
+    throw InputError(fmt::format("does not enter: P's origin lands at x = {:.6g}, outside [{:.6g}, {:.6g}], "
+                                 "where every peg lands within its hole's mouth and chamfer (",
+                                 x_land, lo, hi),
+                     Field{"error.eps0"}, ")");
+  if (sharp) require_below_sharp_edges(p.depth_max, sharp_edge_depth(p));
 }
 
 InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt) {
   validate(p);
   const Model m(p);
-  InsertionResult out;
-  if (opt.ipopt_max_iterations < 0)
-    throw InputError(fmt::format("the Ipopt iteration limit must be >= 0 (got {})", opt.ipopt_max_iterations));
-  // Stage 1's solver for the run (Ipopt's application is built only when asked for).
-  const std::unique_ptr<StageOne> stage1 = opt.solver == StepSolver::Ipopt
-                                               ? make_ipopt_stage(m, opt.ipopt_max_iterations, out.stats)
-                                               : make_active_set_stage(m, out.stats);
   // The nominal tip depth of the first record: the top surface with a chamfer,
   // just below the sharp edges without one (tilted tips all in their holes).
-  const double start = p.chamfer.width > 0
-                           ? 0.0
-                           : sharp_edge_depth(p) * (1 + 1e-9) + 1e-9 * m.length_scale;
-  Solution rest;
-  rest.q = m.rest(start - p.compliance.lc * std::cos(p.error.theta0));
-  rest.kinds = m.kinds_at(rest.q);
-  // The event search's stage 1: the active-set solver (checked against the
-  // run's at each event, Continuation).
-  std::unique_ptr<StageOne> trial_stage;
-  if (opt.solver == StepSolver::Ipopt) trial_stage = make_active_set_stage(m, out.stats);
-  // The active-set run's fallback (its application is built at its first solve).
-  std::unique_ptr<StageOne> fallback;
-  if (opt.solver == StepSolver::ActiveSet && opt.ipopt_fallback)
-    fallback = make_ipopt_stage(m, opt.ipopt_max_iterations, out.stats);
-  Continuation run{m, *stage1, trial_stage ? *trial_stage : *stage1, fallback.get(), opt, out};
-  if (run.begin(start, rest))
-    for (int k = 1; k <= p.steps && run.advance(start + (p.depth_max - start) * k / p.steps); ++k) {
-    }
-  out.depth = out.steps.back().pose.l;
-  out.phases = phases_of(out.steps);
-  return out;
+  const double start = p.chamfer.width > 0 ? 0.0 : sharp_edge_depth(p) * (1 + 1e-9) + 1e-9 * m.length_scale;
+  return run<PairSites>(m, start, opt);
+}
+
+RowInsertionResult insert(const RowInsertionProblem& p, const InsertionOptions& opt) {
+  validate(p);
+  const Model m(p);
+  // As the pair's: the top surface when every hole has a chamfer, else just
+  // below the sharp edges.
+  bool chamfered = true;
+  for (const RowHole& h : p.row.holes) chamfered = chamfered && h.chamfer.width > 0;
+  const double start = chamfered ? 0.0 : sharp_edge_depth(p) * (1 + 1e-9) + 1e-9 * m.length_scale;
+  return run<RowSites>(m, start, opt);
 }
 
 }  // namespace dualpeg

@@ -35,13 +35,12 @@ using Jacobian = NewtonMatrix;
 using Vec2 = Eigen::Vector2d;
 using Block23 = Eigen::Matrix<double, 2, 3>;
 
-ActiveSetEquations::ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s,
+ActiveSetEquations::ActiveSetEquations(const Model& m, SiteBits active, const Kinds& kinds, double z_s,
                                        const Eigen::Vector3d& at)
     : m_(m), active_(active), kinds_(kinds), z_s_(z_s) {
   const Pose pose = m.pose(at);
-  for (Site s : kAllSites) {
-    if (!active.contains(s)) continue;
-    const auto i = static_cast<std::size_t>(index(s));
+  for (std::size_t i = 0; i < m.n; ++i) {
+    if (!active.contains(i)) continue;
     sites_[count_] = i;
     if (kinds[i] == ChamferKind::Open)
       open_ = true;
@@ -52,7 +51,7 @@ ActiveSetEquations::ActiveSetEquations(const Model& m, SiteSet active, const Kin
 }
 
 void ActiveSetEquations::evaluate(const Unknowns& u, Unknowns& r, Jacobian* jac) const {
-  const InsertionProblem& p = m_.p;
+  const RowInsertionProblem& p = m_.p;
   const int n = size(), k = static_cast<int>(count_);
   const double lc = p.compliance.lc, mu = p.friction.mu, kx = p.compliance.kx, kt = p.compliance.ktheta;
   const double th = p.error.theta0 + u[1], c = std::cos(th), s = std::sin(th);
@@ -115,7 +114,7 @@ void ActiveSetEquations::evaluate(const Unknowns& u, Unknowns& r, Jacobian* jac)
     (*jac)(1, 3 + j) = an.y();
     (*jac)(2, 3 + j) = d.y() * an.x() - d.x() * an.y();
   }
-  const double fs = m_.force_scale, ms = m_.force_scale * p.parts.r();
+  const double fs = m_.force_scale, ms = m_.force_scale * m_.moment_radius;
   r[0] = w[0] / fs;
   r[1] = w[1] / fs;
   r[2] = w[2] / ms;
@@ -198,20 +197,20 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
 
 Check judge(const Model& m, const Solution& sol, std::size_t* offender) {
   double worst = 0;
-  std::size_t who = kSites;
-  const std::array<double, kSites> gaps = m.gaps(sol.q, sol.kinds);
-  for (std::size_t i = 0; i < kSites; ++i) {
-    if (sol.active.contains(kAllSites[i])) continue;
+  std::size_t who = m.n;
+  const std::array<double, kMaxSites> gaps = m.gaps(sol.q, sol.kinds);
+  for (std::size_t i = 0; i < m.n; ++i) {
+    if (sol.active.contains(i)) continue;
     const double gap = gaps[i];
     if (gap < m.gap_floor && gap < worst) worst = gap, who = i;
   }
-  if (who < kSites) {
+  if (who < m.n) {
     if (offender) *offender = who;
     return Check::Penetration;
   }
-  for (std::size_t i = 0; i < kSites; ++i)
-    if (sol.active.contains(kAllSites[i]) && sol.normal[i] < worst) worst = sol.normal[i], who = i;
-  if (who < kSites) {
+  for (std::size_t i = 0; i < m.n; ++i)
+    if (sol.active.contains(i) && sol.normal[i] < worst) worst = sol.normal[i], who = i;
+  if (who < m.n) {
     if (offender) *offender = who;
     return Check::NegativeNormal;
   }
@@ -219,7 +218,7 @@ Check judge(const Model& m, const Solution& sol, std::size_t* offender) {
   return Check::Ok;
 }
 
-bool solve_on_branch(const Model& m, SiteSet active, const Kinds& kinds, double z_s, const Solution& start,
+bool solve_on_branch(const Model& m, SiteBits active, const Kinds& kinds, double z_s, const Solution& start,
                      Solution& out, int& newton_solves) {
   if (active.empty()) {
     out = Solution{};
@@ -246,7 +245,7 @@ bool solve_on_branch(const Model& m, SiteSet active, const Kinds& kinds, double 
   return relative_balance(m, out) <= 1e-10;
 }
 
-Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, Solution start,
+Check solve_active_set(const Model& m, SiteBits active, Kinds kinds, double z_s, Solution start,
                        Solution& out, int& newton_solves, std::size_t* offender) {
   if (active.empty()) {
     // No contact: the springs at rest, exactly (Newton would stop at
@@ -267,22 +266,22 @@ Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, 
   return Check::KindChanged;
 }
 
-ActiveSetSearch search_active_set(const Model& m, SiteSet set, Solution guess, double z_s,
-                                  std::vector<SiteSet>& visited, int& newton_solves) {
+ActiveSetSearch search_active_set(const Model& m, SiteBits set, Solution guess, double z_s,
+                                  std::vector<SiteBits>& visited, int& newton_solves) {
   ActiveSetSearch out;
   for (int it = 0; it < 16; ++it) {
     if (std::find(visited.begin(), visited.end(), set) != visited.end()) break;
     visited.push_back(set);
-    std::size_t who = kSites;
+    std::size_t who = m.n;
     out.set = set;
     out.last = solve_active_set(m, set, guess.kinds, z_s, guess, out.sol, newton_solves, &who);
     if (out.last == Check::Penetration) {
-      set.insert(kAllSites[who]);
-      out.added.insert(kAllSites[who]);
+      set.insert(who);
+      out.added.insert(who);
       guess.q = out.sol.q;
       guess.deflection = out.sol.deflection;
     } else if (out.last == Check::NegativeNormal) {
-      set.erase(kAllSites[who]);
+      set.erase(who);
     } else {
       break;
     }
@@ -290,18 +289,35 @@ ActiveSetSearch search_active_set(const Model& m, SiteSet set, Solution guess, d
   return out;
 }
 
-SubsetSearch search_subsets(const Model& m, SiteSet candidates, SiteSet reference, const Solution& guess,
-                            double z_s, const std::vector<SiteSet>& visited, int& newton_solves) {
-  std::vector<std::uint8_t> subsets;
-  for (unsigned b = 0; b < 256; ++b)
-    if ((b & ~candidates.bits) == 0) subsets.push_back(static_cast<std::uint8_t>(b));
-  std::stable_sort(subsets.begin(), subsets.end(), [&](std::uint8_t a, std::uint8_t b) {
-    return std::popcount(static_cast<unsigned>(a ^ reference.bits)) <
-           std::popcount(static_cast<unsigned>(b ^ reference.bits));
+SubsetSearch search_subsets(const Model& m, SiteBits candidates, SiteBits reference, const Solution& guess,
+                            double z_s, const std::vector<SiteBits>& visited, int& newton_solves) {
+  // More candidates than kMaxSubsetSites (a row pinched at a zero-width fit
+  // touches at many sites): the reference's and those nearest to touching.
+  if (candidates.size() > kMaxSubsetSites) {
+    const std::array<double, kMaxSites> gaps = m.gaps(guess.q, guess.kinds);
+    SiteBits kept{candidates.bits & reference.bits};
+    while (kept.size() < kMaxSubsetSites) {
+      std::size_t best = m.n;
+      for (std::size_t i = 0; i < m.n; ++i)
+        if (candidates.contains(i) && !kept.contains(i) && (best == m.n || gaps[i] < gaps[best])) best = i;
+      if (best == m.n) break;
+      kept.insert(best);
+    }
+    candidates = kept;
+  }
+  // Its subsets in increasing order (b ↦ (b − c) & c steps through the
+  // submasks of c upwards), then by their distance from the reference.
+  std::vector<std::uint32_t> subsets;
+  for (std::uint32_t b = 0;; b = (b - candidates.bits) & candidates.bits) {
+    subsets.push_back(b);
+    if (b == candidates.bits) break;
+  }
+  std::stable_sort(subsets.begin(), subsets.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return std::popcount(a ^ reference.bits) < std::popcount(b ^ reference.bits);
   });
   SubsetSearch out;
   for (auto b : subsets) {
-    const SiteSet cand{b};
+    const SiteBits cand{b};
     if (std::find(visited.begin(), visited.end(), cand) != visited.end()) continue;
     Solution sol;
     const Check c = solve_active_set(m, cand, guess.kinds, z_s, guess, sol, newton_solves);
@@ -314,13 +330,13 @@ SubsetSearch search_subsets(const Model& m, SiteSet candidates, SiteSet referenc
   return out;
 }
 
-Eigen::Vector3d project_onto_contacts(const Model& m, SiteSet touching, const Kinds& kinds,
+Eigen::Vector3d project_onto_contacts(const Model& m, SiteBits touching, const Kinds& kinds,
                                       double z_s, Eigen::Vector3d q) {
   const auto constraints = [&](const Eigen::Vector3d& qq) {
     Eigen::VectorXd c(1 + touching.size());
     int j = 0;
-    for (std::size_t i = 0; i < kSites; ++i)
-      if (touching.contains(kAllSites[i])) c[j++] = m.site(qq, i, kinds[i]).gap / m.length_scale;
+    for (std::size_t i = 0; i < m.n; ++i)
+      if (touching.contains(i)) c[j++] = m.site(qq, i, kinds[i]).gap / m.length_scale;
     c[j] = (m.support_point(qq).y() - z_s) / m.length_scale;
     return c;
   };

@@ -13,7 +13,7 @@ namespace dualpeg::insertion {
 
 // Stage 2's equations: the exact equilibrium of an active set with its
 // branches held. Unknowns u = (δx, δθ, l, N_1..N_k, F_z) (the active sites in
-// kAllSites order); rows: the balance of the support and contact wrenches
+// the model's list order); rows: the balance of the support and contact wrenches
 // (3: forces / F, the moment about O / (F·r)), the gaps (k, / L) and the axial
 // constraint S_z = z_S (1, / L), with F = force_scale, L = length_scale.
 // A site's line is constant on its branch (chamfer.hpp): it is taken once, as
@@ -23,7 +23,7 @@ namespace dualpeg::insertion {
 // exposed for tests/insertion/test_equations.cpp.
 class ActiveSetEquations {
  public:
-  ActiveSetEquations(const Model& m, SiteSet active, const Kinds& kinds, double z_s, const Eigen::Vector3d& at);
+  ActiveSetEquations(const Model& m, SiteBits active, const Kinds& kinds, double z_s, const Eigen::Vector3d& at);
   int size() const { return 4 + static_cast<int>(count_); }
   std::size_t site(int j) const { return sites_[static_cast<std::size_t>(j)]; }
   NewtonVector residual(const NewtonVector& u) const;
@@ -36,12 +36,12 @@ class ActiveSetEquations {
  private:
   void evaluate(const NewtonVector& u, NewtonVector& r, NewtonMatrix* jac) const;
   const Model& m_;
-  SiteSet active_;
+  SiteBits active_;
   Kinds kinds_;
   double z_s_;
   bool open_ = false;  // an active site is Open
-  std::array<std::size_t, kSites> sites_{};
-  std::array<StepContact, kSites> line_{};
+  std::array<std::size_t, kMaxSites> sites_{};
+  std::array<StepContact, kMaxSites> line_{};
   std::size_t count_ = 0;
 };
 
@@ -56,11 +56,11 @@ Check judge(const Model& m, const Solution& sol, std::size_t* offender);
 // checks, no re-solve on a branch change): also the old branch followed past
 // an event (insertion_driver.cpp). False when it does not converge to a
 // balance within 1e-10.
-bool solve_on_branch(const Model& m, SiteSet active, const Kinds& kinds, double z_s, const Solution& start,
+bool solve_on_branch(const Model& m, SiteBits active, const Kinds& kinds, double z_s, const Solution& start,
                      Solution& out, int& newton_solves);
 
 // Solves an active set from a start and checks the result (insertion.hpp).
-Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, Solution start,
+Check solve_active_set(const Model& m, SiteBits active, Kinds kinds, double z_s, Solution start,
                        Solution& out, int& newton_solves, std::size_t* offender = nullptr);
 
 // A primal active-set search: solve `set` from `guess`; on a penetration add
@@ -71,27 +71,30 @@ Check solve_active_set(const Model& m, SiteSet active, Kinds kinds, double z_s, 
 struct ActiveSetSearch {
   Check last = Check::NotConverged;
   Solution sol;   // of the last set solved
-  SiteSet set;    // the last set solved
-  SiteSet added;  // the sites added for penetrating
+  SiteBits set;    // the last set solved
+  SiteBits added;  // the sites added for penetrating
 };
-ActiveSetSearch search_active_set(const Model& m, SiteSet set, Solution guess, double z_s,
-                                  std::vector<SiteSet>& visited, int& newton_solves);
+ActiveSetSearch search_active_set(const Model& m, SiteBits set, Solution guess, double z_s,
+                                  std::vector<SiteBits>& visited, int& newton_solves);
 
 // The subsets of `candidates` not yet `visited`, nearest to `reference` first
 // (fewest sites added or dropped), each solved from `guess` until one is
 // consistent (found). `pulling`: the first subset whose contacts would have to
 // pull, with its pose (where the pegs stick), when one was met.
+// At most 2^kMaxSubsetSites subsets: the candidates beyond are those
+// farthest from touching, not in the reference.
+constexpr int kMaxSubsetSites = 12;
 struct SubsetSearch {
   std::optional<Solution> found;
   std::optional<Solution> pulling;
 };
-SubsetSearch search_subsets(const Model& m, SiteSet candidates, SiteSet reference, const Solution& guess,
-                            double z_s, const std::vector<SiteSet>& visited, int& newton_solves);
+SubsetSearch search_subsets(const Model& m, SiteBits candidates, SiteBits reference, const Solution& guess,
+                            double z_s, const std::vector<SiteBits>& visited, int& newton_solves);
 
 // The pose nearest q (least-norm Gauss–Newton steps) on which the touching
 // sites' gaps and the axial constraint are zero: where a minimiser's approximate
 // pose of a stuck step (gaps met to its tolerance only) puts the pegs exactly.
-Eigen::Vector3d project_onto_contacts(const Model& m, SiteSet touching, const Kinds& kinds, double z_s,
+Eigen::Vector3d project_onto_contacts(const Model& m, SiteBits touching, const Kinds& kinds, double z_s,
                                       Eigen::Vector3d q);
 
 }  // namespace dualpeg::insertion

@@ -24,18 +24,18 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 struct ScaledPose {
   const Model& m;
   Eigen::Vector3d q_of(const double* u) const {
-    const InsertionProblem& p = m.p;
+    const RowInsertionProblem& p = m.p;
     const double th = p.error.theta0 + u[1] / std::sqrt(p.compliance.ktheta);
     return {p.error.eps0 + u[0] / std::sqrt(p.compliance.kx) + p.compliance.lc * std::sin(th), th, u[2]};
   }
   Eigen::Vector3d u_of(const Eigen::Vector3d& q) const {
-    const InsertionProblem& p = m.p;
+    const RowInsertionProblem& p = m.p;
     return {std::sqrt(p.compliance.kx) * (m.support_point(q).x() - p.error.eps0),
             std::sqrt(p.compliance.ktheta) * (q[1] - p.error.theta0), q[2]};
   }
   // Jᵀ·g for J = ∂q/∂u: a gradient in q to one in u.
   Eigen::Vector3d to_u(const Eigen::Vector3d& q, const Eigen::Vector3d& g_q) const {
-    const InsertionProblem& p = m.p;
+    const RowInsertionProblem& p = m.p;
     const double a = 1 / std::sqrt(p.compliance.kx), b = 1 / std::sqrt(p.compliance.ktheta);
     return {a * g_q[0], p.compliance.lc * std::cos(q[1]) * b * g_q[0] + b * g_q[1], g_q[2]};
   }
@@ -60,13 +60,13 @@ class StepNLP : public Ipopt::TNLP {
     finished = false;
   }
   Eigen::Vector3d q;                    // the solution
-  std::array<double, kSites> normal{};  // −multiplier of each gap row
+  std::array<double, kMaxSites> normal{};  // −multiplier of each gap row
   bool finished = false;
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& mm, Ipopt::Index& nnz_jac,
                     Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
     n = 3;
-    mm = static_cast<Ipopt::Index>(kSites) + 1;
+    mm = static_cast<Ipopt::Index>(m_.n) + 1;
     nnz_jac = 3 * mm;
     nnz_h = 0;
     style = C_STYLE;
@@ -112,7 +112,7 @@ class StepNLP : public Ipopt::TNLP {
   }
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index mm, Ipopt::Number* g) override {
     const Eigen::Vector3d qq = q_of(x);
-    for (std::size_t i = 0; i < kSites; ++i)
+    for (std::size_t i = 0; i < m_.n; ++i)
       g[i] = kinds_[i] == ChamferKind::Open ? 1.0 : m_.site(qq, i, kinds_[i]).gap / m_.length_scale;
     g[mm - 1] = (m_.support_point(qq).y() - z_s_) / m_.length_scale;
     return true;
@@ -125,13 +125,13 @@ class StepNLP : public Ipopt::TNLP {
       return true;
     }
     const Eigen::Vector3d qq = q_of(x);
-    for (std::size_t i = 0; i < kSites; ++i) {
+    for (std::size_t i = 0; i < m_.n; ++i) {
       const Eigen::Vector3d gr = to_u(qq, m_.gap_gradient(qq, i, kinds_[i]));  // zero for Open
       for (int c = 0; c < 3; ++c) v[3 * i + static_cast<std::size_t>(c)] = gr[c] / m_.length_scale;
     }
     // S_z = l − Lc·cos θ.
     const Eigen::Vector3d ga = to_u(qq, {0.0, m_.p.compliance.lc * std::sin(qq[1]), 1.0});
-    const std::size_t a = 3 * kSites;
+    const std::size_t a = 3 * m_.n;
     for (std::size_t c = 0; c < 3; ++c) v[a + c] = ga[static_cast<Eigen::Index>(c)] / m_.length_scale;
     (void)mm;
     return true;
@@ -144,7 +144,7 @@ class StepNLP : public Ipopt::TNLP {
     normal.fill(0);
     // Ipopt's Lagrangian is f + λᵀg: an active lower bound has λ ≤ 0. Undo the
     // scaling: the gap row is gap/L, the objective U/E.
-    for (std::size_t i = 0; i < kSites; ++i)
+    for (std::size_t i = 0; i < m_.n; ++i)
       normal[i] = kinds_[i] == ChamferKind::Open ? 0.0 : -lambda[i] * energy_scale() / m_.length_scale;
     finished = true;
   }

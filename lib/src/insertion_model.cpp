@@ -1,31 +1,99 @@
 // The insertion model (insertion_model.hpp): scales, springs, gaps, friction.
 #include "insertion_model.hpp"
 
+#include "dualpeg/row_diagram.hpp"
+
 #include <algorithm>
+#include <limits>
 
 namespace dualpeg::insertion {
 
-Model::Model(const InsertionProblem& pr) : p(pr) {
+namespace {
+
+RowInsertionProblem as_row(const InsertionProblem& p) {
+  return {row_of(p.parts, p.holes, p.chamfer), p.friction, p.compliance, p.error, p.depth_max, p.steps};
+}
+
+// The force scale: the springs' force over the room the pegs have (the error,
+// the chamfer, a clearance, at least 1e-3 of the extent) and the angular
+// error's moment over r.
+double force_scale_of(const RowInsertionProblem& p, double room, double r) {
+  return p.compliance.kx * room + p.compliance.ktheta * std::max(std::abs(p.error.theta0), 1e-3) / r;
+}
+
+}  // namespace
+
+Model::Model(const InsertionProblem& pr) : p(as_row(pr)), pair(&pr), chamfers(p.row) {
+  n = kAllSites.size();
+  for (std::size_t i = 0; i < n; ++i) sites[i] = row_site(kAllSites[i]);
   length_scale = pr.parts.sh + pr.holes.R1 + pr.holes.R2;
+  moment_radius = pr.parts.r();
   const double room = std::max({std::abs(pr.error.eps0), pr.chamfer.width,
                                 clearance_left(pr.parts, pr.holes), 1e-3 * length_scale});
-  force_scale = pr.compliance.kx * room +
-                pr.compliance.ktheta * std::max(std::abs(pr.error.theta0), 1e-3) / pr.parts.r();
+  force_scale = force_scale_of(p, room, moment_radius);
   gap_floor = -2.5e-14 * length_scale;
   chamfer_height = pr.chamfer.height();
 }
 
+Model::Model(const RowInsertionProblem& pr) : p(pr), chamfers(p.row) {
+  const Row& row = p.row;
+  n = 4 * static_cast<std::size_t>(row.size());
+  for (std::size_t i = 0; i < n; ++i) sites[i] = row_site_at(static_cast<int>(i));
+  length_scale = (row.holes.back().x + row.holes.back().R) - (row.holes.front().x - row.holes.front().R);
+  moment_radius = dualpeg::moment_radius(row);
+  double width = 0;
+  for (const RowHole& h : row.holes) width = std::max(width, h.chamfer.width);
+  const double room = std::max({std::abs(pr.error.eps0), width, row.holes.front().R - row.pegs.front().r,
+                                1e-3 * length_scale});
+  force_scale = force_scale_of(p, room, moment_radius);
+  gap_floor = -2.5e-14 * length_scale;
+}
+
 Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
   KindsMemo& e = kinds_memo;
-  if (!(e.valid && e.q == q)) e = {true, q, natural_kinds(p.parts, p.holes, p.chamfer, chamfer_height, pose(q))};
+  if (e.valid && e.q == q) return e.kinds;
+  e.valid = true;
+  e.q = q;
+  e.kinds = Kinds{};
+  if (pair) {
+    const auto k = natural_kinds(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q));
+    std::copy(k.begin(), k.end(), e.kinds.begin());
+  } else {
+    const auto k = natural_kinds(p.row, chamfers, pose(q));
+    std::copy_n(k.begin(), n, e.kinds.begin());
+  }
   return e.kinds;
 }
 
 SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
   SiteMemo& e = site_memo[i];
   if (!(e.valid && e.kind == kind && e.q == q))
-    e = {true, kind, q, chamfered_site_state(p.parts, p.holes, p.chamfer, chamfer_height, pose(q), kAllSites[i], kind)};
+    e = {true, kind, q,
+         pair ? chamfered_site_state(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), kAllSites[i], kind)
+              : chamfered_site_state(p.row, chamfers, pose(q), sites[i], kind)};
   return e.state;
+}
+
+std::array<double, kMaxSites> Model::gaps(const Eigen::Vector3d& q, const Kinds& kinds) const {
+  std::array<double, kMaxSites> out;
+  out.fill(std::numeric_limits<double>::infinity());
+  if (pair) {
+    std::array<ChamferKind, 8> k{};
+    std::copy_n(kinds.begin(), k.size(), k.begin());
+    const auto g = chamfered_gaps(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), k);
+    std::copy(g.begin(), g.end(), out.begin());
+  } else {
+    std::array<ChamferKind, kMaxRowSites> k{};
+    std::copy_n(kinds.begin(), n, k.begin());
+    const auto g = chamfered_gaps(p.row, chamfers, pose(q), k);
+    std::copy_n(g.begin(), n, out.begin());
+  }
+  return out;
+}
+
+double Model::branch_margin(const Eigen::Vector3d& q, std::size_t i) const {
+  return pair ? dualpeg::branch_margin(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), kAllSites[i])
+              : dualpeg::branch_margin(p.row, chamfers, pose(q), sites[i]);
 }
 
 Eigen::Vector3d Model::gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
@@ -68,12 +136,12 @@ Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& 
 }
 
 double relative_balance(const Model& m, const Solution& sol) {
-  const double r = m.p.parts.r();
+  const double r = m.moment_radius;
   const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
   Eigen::Vector3d sum = scaled(m.support_wrench(sol.q, sol.deflection, sol.fz));
   double size = sum.norm();
-  for (std::size_t i = 0; i < kSites; ++i) {
-    if (!sol.active.contains(kAllSites[i])) continue;
+  for (std::size_t i = 0; i < m.n; ++i) {
+    if (!sol.active.contains(i)) continue;
     const SiteState st = m.site(sol.q, i, sol.kinds[i]);
     const Eigen::Vector2d n = normal_in_hole_frame(m.pose(sol.q), st);
     const Eigen::Vector3d w =
@@ -91,8 +159,8 @@ double relative_balance(const Model& m, const Solution& sol) {
 
 FrozenFrictionSet frozen_friction(const Model& m, const Solution& prev) {
   FrozenFrictionSet out;
-  for (std::size_t i = 0; i < kSites; ++i) {
-    if (!prev.active.contains(kAllSites[i]) || prev.normal[i] <= 0) continue;
+  for (std::size_t i = 0; i < m.n; ++i) {
+    if (!prev.active.contains(i) || prev.normal[i] <= 0) continue;
     const SiteState st = m.site(prev.q, i, prev.kinds[i]);
     const Eigen::Vector2d n = normal_in_hole_frame(m.pose(prev.q), st);
     out.item[out.size++] = {st.p_OC, m.p.friction.mu * prev.normal[i] * friction_direction(n)};

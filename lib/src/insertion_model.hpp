@@ -1,6 +1,9 @@
 // The insertion model of insertion.hpp, shared by its stages (internal to
 // lib/src): the problem's scales, the support's springs, the sites' gaps on
-// their branches (chamfer.hpp) and the friction. The stages: the exact
+// their branches and the friction. The sites are a list (4 a peg): a row's in
+// index order with row_chamfer.hpp's kinematics, or the pair's eight in
+// kAllSites order with chamfer.hpp's (so that the dual-peg runs are those of
+// before, to the bit); the stages see only the list. The stages: the exact
 // equilibrium on an active set (insertion_equilibrium.hpp), the minimisers of
 // stage 1 (insertion_stage1.hpp), the continuation (insertion_driver.cpp).
 #pragma once
@@ -8,27 +11,45 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
 #include "dualpeg/insertion.hpp"
+#include "dualpeg/insertion_step.hpp"
 #include "dualpeg/parts.hpp"
+#include "dualpeg/row_chamfer.hpp"
 
 namespace dualpeg::insertion {
 
-constexpr std::size_t kSites = kAllSites.size();
-using Kinds = std::array<ChamferKind, kSites>;
+constexpr std::size_t kMaxSites = 4 * kMaxInsertionPegs;
+static_assert(kMaxSites <= static_cast<std::size_t>(kMaxStepSites));
+// The sites' branches, by place in the model's list (entries from Model::n
+// on are ChamferKind{} and not read).
+using Kinds = std::array<ChamferKind, kMaxSites>;
+
+// A set of the model's sites by their place in its list (bit i: site i).
+struct SiteBits {
+  std::uint32_t bits = 0;
+  bool contains(std::size_t i) const { return (bits >> i) & 1u; }
+  void insert(std::size_t i) { bits |= std::uint32_t{1} << i; }
+  void erase(std::size_t i) { bits &= ~(std::uint32_t{1} << i); }
+  int size() const { return std::popcount(bits); }
+  bool empty() const { return bits == 0; }
+  friend bool operator==(const SiteBits&, const SiteBits&) = default;
+};
+static_assert(kMaxSites <= 32, "a SiteBits is one 32-bit word");
 
 // Stage 2's Newton (insertion_equilibrium.cpp): its unknowns and Jacobian,
-// at most 4 + kSites (no heap), and the last factorised Jacobian with the
+// at most 4 + kMaxSites (no heap), and the last factorised Jacobian with the
 // active set and branches it belongs to, reused from step to step while its
 // steps converge (the chord method: the steps of a continuation are close).
-using NewtonVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kSites, 1>;
-using NewtonMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kSites, 4 + kSites>;
+using NewtonVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxSites, 1>;
+using NewtonMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxSites, 4 + kMaxSites>;
 struct NewtonMemo {
   bool valid = false;
-  std::uint8_t active = 0;
+  std::uint32_t active = 0;
   Kinds kinds{};
   Eigen::FullPivLU<NewtonMatrix> lu;
 };
@@ -52,26 +73,32 @@ struct KindsMemo {
 // The problem's fixed numbers and the pieces of the model every stage shares.
 // A pose is q = (x0, θ, l). One run's, used by one thread (the memos).
 struct Model {
-  const InsertionProblem& p;
-  double length_scale;  // Sh + R1 + R2: the parts' extent
-  double force_scale;   // typical support force: normalises the residual rows
-  double gap_floor;     // −2.5e-14·length_scale (−1e-12 for parts 40 units across):
-                        // the most negative gap a check accepts
-  double chamfer_height;  // p.chamfer.height(), computed once (chamfer.hpp)
+  RowInsertionProblem p;  // the run (the pair's as its row, row_of: the same numbers)
+  const InsertionProblem* pair = nullptr;  // the pair's own kinematics (chamfer.hpp), when one
+  RowChamfers chamfers;   // each hole's h_c and face (row_chamfer.hpp), once
+  std::size_t n = 0;      // the sites: 4 a peg
+  std::array<RowSite, kMaxSites> sites{};  // the list: a row's in index order, the pair's in kAllSites order
+  double length_scale;    // the holes' extent, (x_N + R_N) − (x_1 − R_1) (Sh + R1 + R2)
+  double force_scale;     // typical support force: normalises the residual rows
+  double gap_floor;       // −2.5e-14·length_scale (−1e-12 for parts 40 units across):
+                          // the most negative gap a check accepts
+  double moment_radius;   // r that scales moments: the pegs' mean radius (row_diagram.hpp; Geometry::r())
+  double chamfer_height = 0;  // the pair's h_c, computed once (chamfer.hpp)
   mutable NewtonMemo newton_memo;  // stage 2's last Jacobian (a cache: no answer depends on more than round-off)
   // Caches of pure functions of (q, kind): the same values, computed once.
-  mutable std::array<SiteMemo, kSites> site_memo{};
+  mutable std::array<SiteMemo, kMaxSites> site_memo{};
   mutable KindsMemo kinds_memo;
 
   explicit Model(const InsertionProblem& pr);
+  explicit Model(const RowInsertionProblem& pr);
 
   Pose pose(const Eigen::Vector3d& q) const { return {q[0], q[2], q[1]}; }
   Kinds kinds_at(const Eigen::Vector3d& q) const;
   SiteState site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
-  // The eight gaps on their branches at once (site(q, i, kinds[i]).gap).
-  std::array<double, kSites> gaps(const Eigen::Vector3d& q, const Kinds& kinds) const {
-    return chamfered_gaps(p.parts, p.holes, p.chamfer, chamfer_height, pose(q), kinds);
-  }
+  // The n gaps on their branches at once (site(q, i, kinds[i]).gap); +∞ from n on.
+  std::array<double, kMaxSites> gaps(const Eigen::Vector3d& q, const Kinds& kinds) const;
+  // Site i's distance to its branch's end (chamfer.hpp, row_chamfer.hpp: branch_margin).
+  double branch_margin(const Eigen::Vector3d& q, std::size_t i) const;
   // Exact gradient of site i's gap in (x0, θ, l) on its branch (zero for Open).
   Eigen::Vector3d gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
 
@@ -110,9 +137,9 @@ Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& 
 struct Solution {
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
   Eigen::Vector2d deflection = Eigen::Vector2d::Zero();  // (δx, δθ): Model::deflection_of(q)
-  std::array<double, kSites> normal{};  // 0 for inactive sites
+  std::array<double, kMaxSites> normal{};  // 0 for inactive sites
   double fz = 0;
-  SiteSet active;
+  SiteBits active;
   Kinds kinds{};
 };
 
@@ -127,7 +154,7 @@ struct FrozenFriction {
   Eigen::Vector2d force;  // μ·N̂·t̂ in H
 };
 struct FrozenFrictionSet {  // fixed capacity: no allocation a step
-  std::array<FrozenFriction, kSites> item{};
+  std::array<FrozenFriction, kMaxSites> item{};
   std::size_t size = 0;
 };
 FrozenFrictionSet frozen_friction(const Model& m, const Solution& prev);

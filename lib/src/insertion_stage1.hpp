@@ -20,7 +20,7 @@ class StageOne {
   virtual ~StageOne() = default;
   virtual bool solve(const Kinds& kinds, double z_s, const Eigen::Vector3d& start, const Solution& prev) = 0;
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
-  std::array<double, kSites> normal{};
+  std::array<double, kMaxSites> normal{};
   std::string_view failure;  // why the last solve failed, when the solver says
 };
 

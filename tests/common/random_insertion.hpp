@@ -1,5 +1,5 @@
 // Random insertion problems for the insertion tests (test_step_solver.cpp,
-// test_equations.cpp): the issue-22 ranges, μ 0.1–0.4, Kx 0.1–1e4, Kθ 10–1e6,
+// test_equations.cpp, test_row_insertion.cpp): the issue-22 ranges, μ 0.1–0.4, Kx 0.1–1e4, Kθ 10–1e6,
 // Lc 0–4000, unequal pegs and clearances, chamfers of width 0 or up to 1.
 // The draws' order is fixed: a seed gives the same problem on every platform.
 #pragma once
@@ -37,6 +37,20 @@ inline dualpeg::InsertionProblem random_parts_and_wrist(Draw& d, double chamfer_
   p.parts.sh = p.parts.sp + d.in(-0.9, 0.9) * (c1 + c2);
   p.chamfer = {d.unit() < 0.2 ? 0.0 : d.in(chamfer_min, 1), d.in(30, 60) * std::numbers::pi / 180};
   p.compliance = {d.log_in(0.1, 1e4), d.log_in(10, 1e6), d.unit() < 0.2 ? 0.0 : d.log_in(1, 4000)};
+  return p;
+}
+
+// A whole random problem: random_parts_and_wrist with chamfers from 0, a
+// tilt error of either sign (1e-4 to 1e-2 rad), the tips landing within the
+// chamfer (insertion.hpp's "does not enter"), depth 1 to 12.
+inline dualpeg::InsertionProblem random_problem(Draw& d, int steps) {
+  dualpeg::InsertionProblem p = random_parts_and_wrist(d, 0);
+  p.error.theta0 = d.sign() * d.log_in(1e-4, 1e-2);
+  const dualpeg::FitInterval f = dualpeg::fit(p.parts, p.holes, 1.0, 0.0);
+  const double x_land = d.in(f.lo - 0.95 * p.chamfer.width, f.hi + 0.95 * p.chamfer.width);
+  p.error.eps0 = x_land - p.compliance.lc * std::sin(p.error.theta0);
+  p.depth_max = d.in(1, 12);
+  p.steps = steps;
   return p;
 }
 

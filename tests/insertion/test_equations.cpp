@@ -41,16 +41,16 @@ TEST_CASE("stage 2's exact Jacobian matches central differences on every branch 
     const Model m(p);
     // A random active set and branches: a tip site on its wall or chamfer
     // face (a face only with a chamfer), a mouth site on its edge.
-    SiteSet active;
+    SiteBits active;
     Kinds kinds{};
-    for (std::size_t i = 0; i < kSites; ++i) {
+    for (std::size_t i = 0; i < m.n; ++i) {
       const Site s = kAllSites[i];
       kinds[i] = s.level == Level::Tip
                      ? (p.chamfer.width > 0 && d.unit() < 0.5 ? ChamferKind::ChamferFace : ChamferKind::Wall)
                      : ChamferKind::MouthEdge;
-      if (d.unit() < 0.35) active.insert(s);
+      if (d.unit() < 0.35) active.insert(i);
     }
-    if (active.empty()) active.insert(kAllSites[d.rng() % kSites]);
+    if (active.empty()) active.insert(d.rng() % m.n);
     const double depth = d.in(0.05, 10), lc = p.compliance.lc;
     const double theta = p.error.theta0 + d.in(-3e-3, 3e-3);
     const Eigen::Vector3d at(d.in(-0.3, 0.3) + lc * std::sin(theta), theta, depth);
@@ -118,8 +118,8 @@ TEST_CASE("stage 2's equations vanish at an equilibrium by hand, and Newton retu
   p.steps = 5;
   const Model m(p);
   const Site left_outer_tip{Peg::Left, Side::Outer, Level::Tip};
-  SiteSet active;
-  active.insert(left_outer_tip);
+  SiteBits active;
+  active.insert(static_cast<std::size_t>(index(left_outer_tip)));
   const Kinds kinds = m.kinds_at(Eigen::Vector3d(0, 0, 2));
   const ActiveSetEquations eq(m, active, kinds, 2, Eigen::Vector3d(0, 0, 2));
   NewtonVector u(5);

@@ -36,22 +36,12 @@ using namespace dualpeg;
 using dualpeg_test::allocations;
 using dualpeg_test::Draw;
 using dualpeg_test::random_parts_and_wrist;
+using dualpeg_test::random_problem;
 
 namespace {
 
 // The ranges: μ 0.1–0.4, Kx 0.1–1e4, Kθ 10–1e6, Lc 0–4000, errors of
 // both signs and both tilt signs, unequal pegs and clearances, chamfers 0–1.
-InsertionProblem random_problem(Draw& d, int steps) {
-  InsertionProblem p = random_parts_and_wrist(d, 0);
-  p.error.theta0 = d.sign() * d.log_in(1e-4, 1e-2);
-  // The tips land within the chamfer (insertion.hpp's "does not enter").
-  const FitInterval f = fit(p.parts, p.holes, 1.0, 0.0);
-  const double x_land = d.in(f.lo - 0.95 * p.chamfer.width, f.hi + 0.95 * p.chamfer.width);
-  p.error.eps0 = x_land - p.compliance.lc * std::sin(p.error.theta0);
-  p.depth_max = d.in(1, 12);
-  p.steps = steps;
-  return p;
-}
 
 // An input of the cross-check's report, as listed there (the chamfer angle in
 // degrees), run at `steps` steps.

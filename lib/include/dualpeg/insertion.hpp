@@ -102,6 +102,7 @@
 
 #include "dualpeg/chamfer.hpp"
 #include "dualpeg/diagram.hpp"
+#include "dualpeg/row.hpp"
 #include "dualpeg/states.hpp"
 
 namespace dualpeg {
@@ -130,6 +131,21 @@ struct InsertionProblem {
   int steps = 0;         // number of depth steps, > 0 (steps + 1 records with the start)
 };
 
+// The same insertion for a row of pegs (row.hpp), each hole with its own
+// chamfer: the support S on P's z axis at Lc above P's origin (for two pegs
+// at ∓Sp/2, midway between the tips as above). For the pair given as a row
+// (row_of) the run is the same physics through row_chamfer.hpp's kinematics:
+// the same steps to round-off (tests/insertion/test_row_insertion.cpp).
+inline constexpr int kMaxInsertionPegs = 8;  // 32 sites: the step solver's masks
+struct RowInsertionProblem {
+  Row row;
+  Friction friction;
+  Compliance compliance;
+  SupportError error;
+  double depth_max = 0;
+  int steps = 0;
+};
+
 // Throws InputError naming the field: the parts (parts.hpp, chamfer.hpp),
 // stiffnesses > 0 and finite with Kθ/(Kx·r²) and Lc/r within the scales
 // double precision resolves (1e-12 to 1e12, as geometry.cpp's), Lc ≥ 0, depth_max > 0, steps in 1..10^6,
@@ -138,6 +154,11 @@ struct InsertionProblem {
 // within W of the offsets that fit untilted). Fields (errors.hpp) a front end
 // spells: "depth_max", and "error.eps0" ending the "does not enter" message.
 void validate(const InsertionProblem& p);
+// As for the pair, with validate(Row), at most kMaxInsertionPegs pegs (field
+// "peg"), r the pegs' mean radius, and the landing within every hole's
+// chamfer: x0 = ε0 + Lc·sin θ0 in [max_i (h_i − R_i − W_i − p_i + r_i),
+// min_i (h_i + R_i + W_i − p_i − r_i)] (p, h the axes; "does not enter").
+void validate(const RowInsertionProblem& p);
 
 // Stage 1's solver: the dense active-set SQP of insertion_step.hpp (the
 // default: no Ipopt in the run, thread-safe, no heap allocation a step, exact
@@ -162,9 +183,24 @@ struct InsertionOptions {
   bool ipopt_fallback = true;
 };
 
+// The sites' naming of a run: the pair's eight named sites (Site, SiteSet,
+// states.hpp's State), or a row's numbered ones (row.hpp: RowSite, RowSiteSet,
+// RowState). One step and result type for both, the names its only difference.
+struct PairSites {
+  using Site = dualpeg::Site;
+  using Set = SiteSet;
+  using State = dualpeg::State;
+};
+struct RowSites {
+  using Site = RowSite;
+  using Set = RowSiteSet;
+  using State = RowState;
+};
+
 // One touching site's forces on the pegs.
-struct SiteForce {
-  Site site;
+template <class Sites>
+struct BasicSiteForce {
+  typename Sites::Site site;
   ChamferKind kind = ChamferKind::Wall;
   double normal = 0;      // N ≥ 0
   double tangential = 0;  // friction magnitude along t (= μ·N, opposing insertion)
@@ -174,14 +210,15 @@ struct SiteForce {
   double slip = 0;        // slip since the previous step along −t (> 0: sliding in, as assumed)
 };
 
-struct InsertionStep {
+template <class Sites>
+struct BasicInsertionStep {
   double support_depth = 0;  // z_S − z_S(start) + start depth: the nominal tip depth
   Pose pose;                 // depth l (of O), offset x0, tilt θ
-  SiteSet active;
+  typename Sites::Set active;
   bool on_chamfer = false;        // some active site is on a chamfer face
-  State state;                    // name_state of the active sites (tilt: sign of θ)
+  typename Sites::State state;    // name_state of the active sites (tilt: sign of θ); a row's RowState
   std::string label;              // "free", "chamfer crossing", a mode name, or the state's name
-  std::vector<SiteForce> forces;  // in kAllSites order (stuck step: the touching sites, no forces)
+  std::vector<BasicSiteForce<Sites>> forces;  // in site order (kAllSites; a row's index order; stuck step: the touching sites, no forces)
   // The support wrench at O, H axes: (Fx, Fz, M). On the final jam/wedge step
   // (sliding false) no equilibrium exists: Fz is NaN (the push it would take
   // is unbounded, the axial support being rigid), Fx and M are the springs'
@@ -212,6 +249,11 @@ struct InsertionStep {
   bool ipopt = false;                                // ... and it was Ipopt
 };
 
+using SiteForce = BasicSiteForce<PairSites>;
+using InsertionStep = BasicInsertionStep<PairSites>;
+using RowSiteForce = BasicSiteForce<RowSites>;
+using RowInsertionStep = BasicInsertionStep<RowSites>;
+
 enum class InsertionOutcome { Inserted, Jammed, Wedged };
 std::string_view outcome_name(InsertionOutcome o);  // "inserted", "jammed", "wedged"
 
@@ -237,8 +279,9 @@ struct InsertionStats {
   int unstable_steps = 0;      // recorded sliding steps that fail the second-order condition (stable false)
 };
 
-struct InsertionResult {
-  std::vector<InsertionStep> steps;
+template <class Sites>
+struct BasicInsertionResult {
+  std::vector<BasicInsertionStep<Sites>> steps;
   InsertionOutcome outcome = InsertionOutcome::Inserted;
   double depth = 0;     // where it ended (l of the last step)
   double peak_fz = 0;   // the largest Fz of the sliding steps (a jam's force at the jam is unbounded)
@@ -246,6 +289,8 @@ struct InsertionResult {
   std::string reason;   // for a jam/wedge: which contacts, why
   InsertionStats stats;
 };
+using InsertionResult = BasicInsertionResult<PairSites>;
+using RowInsertionResult = BasicInsertionResult<RowSites>;
 
 // The paper's force ratios of a step in a three- or four-point mode, from
 // the step's own normal forces by the mode table's ties (modes.hpp: three-point
@@ -256,14 +301,21 @@ struct InsertionResult {
 // point's region (margin) uses these ratios; a final jam/wedge step (no
 // forces) keeps the ratios of the last sliding step in the same mode.
 ForceRatios force_ratios(const InsertionStep& s);
+ForceRatios force_ratios(const RowInsertionStep& s);  // two pegs: the sites mapped (row_site)
 
 // The geometry of a step's jamming diagram at tip depth `depth`: the parts and
 // μ of p with the lever l the depth below the chamfer (the walls start at the
 // chamfer's height h_c, chamfer.hpp), at least 1e-9·Sp.
 Geometry diagram_geometry(const InsertionProblem& p, double depth);
+// A row's lever: the depth below the deepest chamfer, at least 1e-9 of the
+// holes' extent (row_diagram.hpp takes it as l).
+double diagram_depth(const Row& row, double depth);
 
 // Runs the insertion (validates p). Throws SolverError naming the depth when
 // no checked equilibrium and no jam/wedge verdict can be established.
 InsertionResult insert(const InsertionProblem& p, const InsertionOptions& opt = {});
+// A row's: the steps named by row sites, the states row.hpp's (a paper mode
+// for two pegs), the diagram point's margin from row_diagram.hpp's region.
+RowInsertionResult insert(const RowInsertionProblem& p, const InsertionOptions& opt = {});
 
 }  // namespace dualpeg

@@ -48,9 +48,9 @@
 
 namespace dualpeg {
 
-// The most sites a step carries: the dual-peg model's eight (kAllSites). More
-// pegs only lengthen the list: raise this constant.
-constexpr int kMaxStepSites = 8;
+// The most sites a step carries: four a peg of a row of at most
+// kMaxInsertionPegs (insertion.hpp); the pair's eight only fill a part of it.
+constexpr int kMaxStepSites = 32;
 static_assert(kMaxStepSites <= 32, "sets of contacts are 32-bit masks");
 
 struct StepContact {

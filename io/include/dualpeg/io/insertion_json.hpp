@@ -12,6 +12,10 @@
 // "fz", forces' "normal", "tangential", "slip", "stable" and
 // "balance_residual" are null, and "reason" says why (insertion.hpp).
 //  "input": {"geometry", "holes", "chamfer", "compliance", "error"}}
+// A row's (insert --parts): the same steps and summary with the general site
+// names (row.hpp), "mode" for two pegs, "name" row.hpp's state_name, and
+// "input": {"parts" (states_run.hpp's row_parts_json), "depth_max",
+// "compliance", "error"}.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -21,6 +25,7 @@
 namespace dualpeg::io {
 
 nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& r);
+nlohmann::json insertion_json(const RowInsertionProblem& p, const RowInsertionResult& r);
 
 // The same steps as CSV (`dualpeg insert --csv`), one line a step:
 //   depth,offset,theta,state,fx,fz,m,x,y,margin,stable,event
@@ -28,5 +33,6 @@ nlohmann::json insertion_json(const InsertionProblem& p, const InsertionResult& 
 // null (the final jam/wedge step's fz and stable, a step without a diagram
 // point or margin, a grid step's event); stable is 1 or 0.
 std::string insertion_csv(const InsertionResult& r);
+std::string insertion_csv(const RowInsertionResult& r);
 
 }  // namespace dualpeg::io

@@ -82,8 +82,9 @@ struct RowStatesResult {
 // The caller has validated the parts (read_parts_file does) and the numbers.
 RowStatesResult row_states_at(const PartsFile& parts, double depth, std::optional<double> tilt);
 nlohmann::json row_states_json(const RowStatesResult& r);
-// The "parts" object above.
-nlohmann::json row_parts_json(const PartsFile& parts);
+// The "parts" object above; its "note" that the mouths are taken sharp unless
+// the command uses the chamfers (insert).
+nlohmann::json row_parts_json(const PartsFile& parts, bool chamfers_used = false);
 // A set's site names in index order (row.hpp), as a JSON array.
 nlohmann::json row_sites_json(RowSiteSet set);
 // A sweep's JSON {"depth_range", "parts", "samples": [{"depth", "tilts"}]} in
