@@ -25,6 +25,8 @@ namespace {
 struct DesignCliOptions {
   GeometryOptions geometry;
   std::string chamfer = "0", error_box, mu_range, bounds;
+  std::string parts;  // --parts FILE (a row)
+  bool chamfer_given = false;
   DesignObjective objective = DesignObjective::PeakFz;
   std::string depth_max, steps = "60", box_points = "5", mu_points = "2", reference_points = "3";
   DesignSolvers solvers = DesignSolvers::NLopt;
@@ -87,11 +89,19 @@ ComplianceBounds parse_bounds(const std::string& text) {
 DesignProblem problem_from(const DesignCliOptions& o, Geometry& given) {
   DesignProblem d;
   d.depth_max = parse_number(o.depth_max, "--depth-max");
-  const ChamferedParts parts = resolve_chamfered_parts(o.geometry, o.chamfer, "design", d.depth_max);
-  given = parts.g;
-  d.parts = parts.g;
-  d.holes = parts.holes;
-  d.chamfer = parts.chamfer;
+  if (!o.parts.empty()) {
+    if (o.chamfer_given)
+      throw InputError("--chamfer goes with the dual-peg options: with --parts each hole's chamfer is the file's");
+    const PartsFile parts = resolve_row(o.parts, o.geometry);
+    d.row = parts.row;
+    given.friction = parts.friction;  // echoed with the parts; the design's μ is --mu-range
+  } else {
+    const ChamferedParts parts = resolve_chamfered_parts(o.geometry, o.chamfer, "design", d.depth_max);
+    given = parts.g;
+    d.parts = parts.g;
+    d.holes = parts.holes;
+    d.chamfer = parts.chamfer;
+  }
   d.errors = parse_error_box(o.error_box);
   d.mu = parse_range(o.mu_range, "--mu-range", RangeKind::Friction);
   d.bounds = parse_bounds(o.bounds);
@@ -108,6 +118,7 @@ void add_design(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "design", "the support compliance within bounds that inserts for every error and mu, least peak force");
   add_chamfered_parts_options(*cmd, o->geometry, o->chamfer);
+  add_parts_option(*cmd, o->parts);
   cmd->add_option("--error-box", o->error_box, "lateral error and tilt (rad) ranges of the support")
       ->type_name("EPS:EPS,THETA:THETA")
       ->required();
@@ -149,11 +160,13 @@ void add_design(CLI::App& app) {
          "Ipopt iteration limit (default 15)")
       ->type_name("N");
   cmd->add_option("--json", o->json, "write the result as JSON")->type_name("FILE|-");
-  cmd->callback([o] {
+  cmd->callback([o, cmd] {
     OutputPlan plan;
     plan.add_input("--geometry", o->geometry.file);
+    plan.add_input("--parts", o->parts);
     plan.add("--json", o->json);
     plan.check();
+    o->chamfer_given = cmd->get_option("--chamfer")->count() > 0;
     Geometry given;
     const DesignProblem d = problem_from(*o, given);
     const int reference_points = static_cast<int>(parse_count(o->reference_points, "--reference-points", 2, 20));

@@ -5,6 +5,8 @@
 #include <numbers>
 
 #include "dualpeg/io/json.hpp"
+#include "dualpeg/io/parts_file.hpp"
+#include "dualpeg/io/states_run.hpp"
 
 namespace dualpeg::io {
 namespace {
@@ -34,6 +36,25 @@ nlohmann::json run_json(const DesignResult& r) {
           {"evaluations", r.evaluations}, {"seconds", r.seconds}};
 }
 
+// The input as given: the pair's geometry, holes and chamfer, or a row's parts
+// (with the file's μ: the design's is mu_range, as the pair's geometry echoes its own).
+nlohmann::json input_json(const Geometry& given, const DesignProblem& d) {
+  nlohmann::json j = {
+      {"error_box", {{"eps0", {d.errors.eps0.lo, d.errors.eps0.hi}}, {"theta0", {d.errors.theta0.lo, d.errors.theta0.hi}}}},
+      {"mu_range", {d.mu.lo, d.mu.hi}},
+      {"bounds", {{"kx", {d.bounds.kx.lo, d.bounds.kx.hi}}, {"ktheta", {d.bounds.ktheta.lo, d.bounds.ktheta.hi}},
+                  {"lc", {d.bounds.lc.lo, d.bounds.lc.hi}}}},
+      {"depth_max", d.depth_max}, {"steps", d.steps}, {"box_points", d.box_points}, {"mu_points", d.mu_points}};
+  if (d.row) {
+    j["parts"] = row_parts_json(PartsFile{*d.row, given.friction}, true);
+  } else {
+    j["geometry"] = geometry_json(given);
+    j["holes"] = {{"R1", d.holes.R1}, {"R2", d.holes.R2}};
+    j["chamfer"] = {{"width", d.chamfer.width}, {"angle_deg", d.chamfer.angle * 180 / std::numbers::pi}};
+  }
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json design_json(const Geometry& given, const DesignProblem& d, const DesignStudy& st) {
@@ -59,15 +80,7 @@ nlohmann::json design_json(const Geometry& given, const DesignProblem& d, const 
       {"objective", objective_name(d.objective)},
       {"solvers", solvers},
       {"reference", run_json(reference)},
-      {"input",
-       {{"geometry", geometry_json(given)},
-        {"holes", {{"R1", d.holes.R1}, {"R2", d.holes.R2}}},
-        {"chamfer", {{"width", d.chamfer.width}, {"angle_deg", d.chamfer.angle * 180 / std::numbers::pi}}},
-        {"error_box", {{"eps0", {d.errors.eps0.lo, d.errors.eps0.hi}}, {"theta0", {d.errors.theta0.lo, d.errors.theta0.hi}}}},
-        {"mu_range", {d.mu.lo, d.mu.hi}},
-        {"bounds", {{"kx", {d.bounds.kx.lo, d.bounds.kx.hi}}, {"ktheta", {d.bounds.ktheta.lo, d.bounds.ktheta.hi}},
-                    {"lc", {d.bounds.lc.lo, d.bounds.lc.hi}}}},
-        {"depth_max", d.depth_max}, {"steps", d.steps}, {"box_points", d.box_points}, {"mu_points", d.mu_points}}}};
+      {"input", input_json(given, d)}};
 }
 
 std::string design_report(const DesignStudy& st) {

@@ -368,9 +368,17 @@ InsertionProblem insertion_problem(const DesignProblem& d, const Compliance& c, 
   return p;
 }
 
+RowInsertionProblem row_insertion_problem(const DesignProblem& d, const Compliance& c, const Scenario& s) {
+  return {*d.row, {s.mu}, c, {s.eps0, s.theta0}, d.depth_max, d.steps};
+}
+
 void validate(const DesignProblem& d) {
-  validate(d.parts, d.holes);
-  validate(d.parts, d.holes, d.chamfer);
+  if (d.row) {
+    validate(*d.row);
+  } else {
+    validate(d.parts, d.holes);
+    validate(d.parts, d.holes, d.chamfer);
+  }
   // The fields are the library's names (design.hpp's kDesignFields); each front end spells them.
   const auto range = [](const Range& r, const char* field) {
     if (std::isnan(r.lo) || std::isnan(r.hi) || !std::isfinite(r.lo) || !std::isfinite(r.hi))
@@ -392,7 +400,11 @@ void validate(const DesignProblem& d) {
   for (const Scenario& s : corner_scenarios(d))
     for (double lc : {d.bounds.lc.lo, d.bounds.lc.hi}) {
       try {
-        validate(insertion_problem(d, {d.bounds.kx.lo, d.bounds.ktheta.lo, lc}, s));
+        const Compliance c{d.bounds.kx.lo, d.bounds.ktheta.lo, lc};
+        if (d.row)
+          validate(row_insertion_problem(d, c, s));
+        else
+          validate(insertion_problem(d, c, s));
       } catch (const InputError& e) {
         // The corner's EPS is the run's lateral error (the inner message's error.eps0).
         throw InputError(Field{"error_box"}, fmt::format(" corner EPS = {}, THETA = {} with LC = {}: {}", s.eps0,
@@ -401,16 +413,19 @@ void validate(const DesignProblem& d) {
     }
 }
 
-double scenario_margin(const InsertionProblem& p, const InsertionResult& r) {
+namespace {
+
+template <class Problem, class Result>
+double margin_of(const Problem& p, const Result& r) {
   if (r.outcome != InsertionOutcome::Inserted)
     return -std::max(1 - r.depth / p.depth_max, 1.0 / p.steps);
   const double cone = std::atan(p.friction.mu);
   double margin = std::numbers::pi / 2 - cone;
-  for (const InsertionStep& s : r.steps) {
+  for (const auto& s : r.steps) {
     if (!s.sliding) continue;
     for (std::size_t i = 0; i < s.forces.size(); ++i)
       for (std::size_t j = i + 1; j < s.forces.size(); ++j) {
-        const SiteForce &a = s.forces[i], &b = s.forces[j];
+        const auto &a = s.forces[i], &b = s.forces[j];
         if (!(a.n_H.x() * b.n_H.x() < 0)) continue;  // not pushed from opposite sides
         const double reserve = std::max(angle_to(a.n_H, a.p_H, b.p_H), angle_to(b.n_H, b.p_H, a.p_H)) - cone;
         margin = std::min(margin, reserve);
@@ -418,6 +433,21 @@ double scenario_margin(const InsertionProblem& p, const InsertionResult& r) {
   }
   return margin;
 }
+
+// One scenario's run: its outcome, depth, peak force and margin.
+template <class Problem>
+void run_scenario(const Problem& p, ScenarioResult& sr) {
+  const auto r = insert(p);
+  sr.outcome = r.outcome;
+  sr.depth = r.depth;
+  sr.peak_fz = r.peak_fz;
+  sr.margin = margin_of(p, r);
+}
+
+}  // namespace
+
+double scenario_margin(const InsertionProblem& p, const InsertionResult& r) { return margin_of(p, r); }
+double scenario_margin(const RowInsertionProblem& p, const RowInsertionResult& r) { return margin_of(p, r); }
 
 DesignEvaluation evaluate_design(const DesignProblem& d, const Compliance& c,
                                  const std::vector<Scenario>& scenarios) {
@@ -427,13 +457,11 @@ DesignEvaluation evaluate_design(const DesignProblem& d, const Compliance& c,
   for (const Scenario& s : scenarios) {
     ScenarioResult sr;
     sr.scenario = s;
-    const InsertionProblem p = insertion_problem(d, c, s);
     try {
-      const InsertionResult r = insert(p);
-      sr.outcome = r.outcome;
-      sr.depth = r.depth;
-      sr.peak_fz = r.peak_fz;
-      sr.margin = scenario_margin(p, r);
+      if (d.row)
+        run_scenario(row_insertion_problem(d, c, s), sr);
+      else
+        run_scenario(insertion_problem(d, c, s), sr);
     } catch (const SolverError& err) {
       sr.failed = true;
       sr.failure = err.what();

@@ -41,6 +41,10 @@ ActiveSetEquations::ActiveSetEquations(const Model& m, SiteBits active, const Ki
   const Pose pose = m.pose(at);
   for (std::size_t i = 0; i < m.n; ++i) {
     if (!active.contains(i)) continue;
+    if (count_ == kMaxNewtonSites) {  // more than Newton takes (insertion_model.hpp): no solve
+      open_ = true;
+      break;
+    }
     sites_[count_] = i;
     if (kinds[i] == ChamferKind::Open)
       open_ = true;

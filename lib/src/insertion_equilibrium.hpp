@@ -19,7 +19,8 @@ namespace dualpeg::insertion {
 // A site's line is constant on its branch (chamfer.hpp): it is taken once, as
 // insertion_step.hpp's StepContact, from the pose `at`, so that a residual
 // costs one sincos. An Open site among the active ones leaves no equations
-// (solve() fails, as its infinite gap did). residual() and jacobian() are
+// (solve() fails, as its infinite gap did), and so do more than
+// kMaxNewtonSites active sites. residual() and jacobian() are
 // exposed for tests/insertion/test_equations.cpp.
 class ActiveSetEquations {
  public:
@@ -39,9 +40,9 @@ class ActiveSetEquations {
   SiteBits active_;
   Kinds kinds_;
   double z_s_;
-  bool open_ = false;  // an active site is Open
-  std::array<std::size_t, kMaxSites> sites_{};
-  std::array<StepContact, kMaxSites> line_{};
+  bool open_ = false;  // an active site is Open, or more than kMaxNewtonSites are active
+  std::array<std::size_t, kMaxNewtonSites> sites_{};
+  std::array<StepContact, kMaxNewtonSites> line_{};
   std::size_t count_ = 0;
 };
 

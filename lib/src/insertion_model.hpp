@@ -42,11 +42,13 @@ struct SiteBits {
 static_assert(kMaxSites <= 32, "a SiteBits is one 32-bit word");
 
 // Stage 2's Newton (insertion_equilibrium.cpp): its unknowns and Jacobian,
-// at most 4 + kMaxSites (no heap), and the last factorised Jacobian with the
+// at most 4 + kMaxNewtonSites (no heap; more touching sites than eight are
+// kinematically dependent, a singular Jacobian: such a set does not solve), and the last factorised Jacobian with the
 // active set and branches it belongs to, reused from step to step while its
 // steps converge (the chord method: the steps of a continuation are close).
-using NewtonVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxSites, 1>;
-using NewtonMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxSites, 4 + kMaxSites>;
+constexpr std::size_t kMaxNewtonSites = 8;
+using NewtonVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4 + kMaxNewtonSites, 1>;
+using NewtonMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4 + kMaxNewtonSites, 4 + kMaxNewtonSites>;
 struct NewtonMemo {
   bool valid = false;
   std::uint32_t active = 0;

@@ -338,15 +338,24 @@ def classify_sensor(region, samples, tol=1e-9, **sensor_options):
     return out
 
 
+def _alone_with_parts(**given):
+    """Refuses the pair's geometry keywords beside ``parts`` (insert, design)."""
+    named = [name for name, value in given.items() if value is not None]
+    if named:
+        raise ValueError("parts holds the pegs, the holes, their chamfers and mu: give it without "
+                         + ", ".join(named))
+
+
 def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, error=(0.0, 0.0),
-           chamfer=0.0, chamfer_angle=45.0, steps=200):
-    """Quasi-static insertion through a compliant support, as ``dualpeg insert --json -``.
+           chamfer=None, chamfer_angle=None, steps=200, parts=None):
+    """Quasi-static insertion through a compliant support, as ``dualpeg insert --json -``
+    (with ``parts``: ``dualpeg insert --parts FILE --json -``).
 
     Parameters
     ----------
     geometry : Geometry, optional
         The pegs (its ``l`` is not used); default the bundled two-point-inner
-        parts.
+        parts. Not with ``parts``.
     compliance : tuple of three floats
         (kx, ktheta, lc): lateral stiffness (N/mm), angular stiffness
         (N*mm/rad), and the compliance centre's height above the tips.
@@ -363,6 +372,11 @@ def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, er
         The chamfer face's angle from the hole axis, in degrees (default 45).
     steps : int, optional
         Depth steps (default 200).
+    parts : str or path-like, optional
+        A parts file (any number of pegs up to 8, TOML; see geometries/parts/):
+        the pegs, the holes with their own chamfers, and mu. Not with
+        ``geometry``, ``D``, ``R1``, ``R2``, ``chamfer`` or ``chamfer_angle``;
+        the sites are named ``peg{i}.{left|right}.{tip|mouth}``.
 
     Returns
     -------
@@ -388,17 +402,22 @@ def insert(geometry=None, *, compliance, depth_max, D=None, R1=None, R2=None, er
     >>> run["summary"]["outcome"], round(run["summary"]["peak_fz"], 3)
     ('inserted', 2.727)
     """
+    if parts is not None:
+        _alone_with_parts(geometry=geometry, D=D, R1=R1, R2=R2, chamfer=chamfer, chamfer_angle=chamfer_angle)
+        return _json.loads(_dualpeg._row_insert_json(
+            _path(parts, "parts"), _reals(compliance, 3, "compliance"), _reals(error, 2, "error"),
+            _real(depth_max, "depth_max"), _whole(steps, "steps")))
     return _json.loads(_dualpeg._insert_json(
         geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
         _reals(compliance, 3, "compliance"), _reals(error, 2, "error"),
-        _real(depth_max, "depth_max"), _real(chamfer, "chamfer"),
-        _real(chamfer_angle, "chamfer_angle"), _whole(steps, "steps")))
+        _real(depth_max, "depth_max"), _real(0.0 if chamfer is None else chamfer, "chamfer"),
+        _real(45.0 if chamfer_angle is None else chamfer_angle, "chamfer_angle"), _whole(steps, "steps")))
 
 
 def design(geometry=None, *, error_box, mu_range, bounds, depth_max, D=None, R1=None, R2=None,
-           chamfer=0.0, chamfer_angle=45.0, steps=60, box_points=5, mu_points=2, objective="peak-fz",
+           chamfer=None, chamfer_angle=None, steps=60, box_points=5, mu_points=2, objective="peak-fz",
            solver="nlopt", reference_points=3, global_evaluations=60, local_evaluations=40,
-           max_iterations=15):
+           max_iterations=15, parts=None):
     """The support compliance within bounds that inserts for every error in a box
     and every mu in a range, with the least peak force, as ``dualpeg design --json -``.
 
@@ -440,6 +459,11 @@ def design(geometry=None, *, error_box, mu_range, bounds, depth_max, D=None, R1=
     global_evaluations, local_evaluations, max_iterations : int, optional
         NLopt DIRECT-L's and COBYLA's budgets, Ipopt's iteration limit
         (defaults 60, 40, 15).
+    parts : str or path-like, optional
+        A parts file (any number of pegs up to 8), as ``dualpeg design --parts
+        FILE``: its pegs, holes and chamfers (its mu is echoed, the design's
+        is ``mu_range``). Not with ``geometry``, ``D``, ``R1``, ``R2``,
+        ``chamfer`` or ``chamfer_angle``.
 
     Returns
     -------
@@ -474,15 +498,19 @@ def design(geometry=None, *, error_box, mu_range, bounds, depth_max, D=None, R1=
     for key in bounds:
         if not isinstance(key, str):
             raise ValueError(f"bounds has a key {key!r} that is not a string")
+    if parts is not None:
+        _alone_with_parts(geometry=geometry, D=D, R1=R1, R2=R2, chamfer=chamfer, chamfer_angle=chamfer_angle)
+        parts = _path(parts, "parts")
     return _json.loads(_dualpeg._design_json(
         geometry, _optional_real(D, "D"), _optional_real(R1, "R1"), _optional_real(R2, "R2"),
         tuple(_reals(r, 2, f"error_box[{i}]") for i, r in enumerate(error_box)),
         _reals(mu_range, 2, "mu_range"), {k: _reals(v, 2, f"bounds[{k!r}]") for k, v in bounds.items()},
-        _real(depth_max, "depth_max"), _real(chamfer, "chamfer"), _real(chamfer_angle, "chamfer_angle"),
+        _real(depth_max, "depth_max"), _real(0.0 if chamfer is None else chamfer, "chamfer"),
+        _real(45.0 if chamfer_angle is None else chamfer_angle, "chamfer_angle"),
         _whole(steps, "steps"), _whole(box_points, "box_points"), _whole(mu_points, "mu_points"),
         objective, solver, _whole(reference_points, "reference_points"),
         _whole(global_evaluations, "global_evaluations"), _whole(local_evaluations, "local_evaluations"),
-        _whole(max_iterations, "max_iterations")))
+        _whole(max_iterations, "max_iterations"), parts))
 
 
 def diagram(mode=None, geometry=None, *, k=None, q=None, any_spacing=False, parts=None, depth=None,

@@ -534,6 +534,25 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
   return interruptible([&] { return io::insertion_json(p, insert(p)).dump(2); });
 }
 
+// The same for a row (`dualpeg insert --parts FILE --json`): the parts
+// file's pegs, holes, chamfers and μ.
+std::string row_insert_json(const std::string& parts_path, const std::array<double, 3>& compliance,
+                            const std::array<double, 2>& error, double depth_max, const py::int_& steps_arg) {
+  const long steps = count_of<long>(steps_arg, "steps");
+  RowInsertionProblem p;
+  const io::PartsFile parts = io::read_parts_file(parts_path);
+  p.row = parts.row;
+  p.friction = parts.friction;
+  p.compliance = {compliance[0], compliance[1], compliance[2]};
+  p.error = {error[0], error[1]};
+  p.depth_max = depth_max;
+  if (steps < 1 || steps > 1000000)
+    throw InputError(fmt::format("steps must be a whole number between 1 and 1000000 (got {})", steps));
+  p.steps = static_cast<int>(steps);
+  validate(p);
+  return interruptible([&] { return io::insertion_json(p, insert(p)).dump(2); });
+}
+
 // The compliance box from Python's dict {"kx": (lo, hi), "ktheta": ..., "lc": ...}:
 // exactly design.hpp's axes.
 ComplianceBounds bounds_of(const std::map<std::string, std::array<double, 2>>& given) {
@@ -562,12 +581,20 @@ std::string design_json(const std::optional<Geometry>& geometry, std::optional<d
                         const py::int_& box_points, const py::int_& mu_points, const std::string& objective,
                         const std::string& solver, const py::int_& reference_points,
                         const py::int_& global_evaluations, const py::int_& local_evaluations,
-                        const py::int_& max_iterations) {
+                        const py::int_& max_iterations, const std::optional<std::string>& parts_path) {
   DesignProblem d;
-  const ChamferedParts parts = chamfered_parts(geometry, D, R1, R2, chamfer, chamfer_angle_deg, depth_max, "design");
-  d.parts = parts.g;
-  d.holes = parts.holes;
-  d.chamfer = parts.chamfer;
+  Geometry given;  // echoed as the input (design_json.hpp)
+  if (parts_path) {  // `dualpeg design --parts FILE`: a row, the file's chamfers
+    const io::PartsFile row = io::read_parts_file(*parts_path);
+    d.row = row.row;
+    given.friction = row.friction;
+  } else {
+    const ChamferedParts parts = chamfered_parts(geometry, D, R1, R2, chamfer, chamfer_angle_deg, depth_max, "design");
+    given = parts.g;
+    d.parts = parts.g;
+    d.holes = parts.holes;
+    d.chamfer = parts.chamfer;
+  }
   d.errors = {{error_box[0][0], error_box[0][1]}, {error_box[1][0], error_box[1][1]}};
   d.mu = {mu_range[0], mu_range[1]};
   d.bounds = bounds_of(bounds);
@@ -583,7 +610,7 @@ std::string design_json(const std::optional<Geometry>& geometry, std::optional<d
   o.ipopt_iterations = count_of<int>(max_iterations, "max_iterations");
   const int grid = count_of<int>(reference_points, "reference_points");
   validate(d);
-  return interruptible([&] { return io::design_json(parts.g, d, design_study(d, solvers, o, grid)).dump(2); });
+  return interruptible([&] { return io::design_json(given, d, design_study(d, solvers, o, grid)).dump(2); });
 }
 
 // The pose as the CLI's --sensor-offset D | --sensor-origin X,Y,Z (not both).
@@ -946,6 +973,7 @@ Examples
           py::arg("threads"));
 
   mod.def("_insert_json", &insert_json);
+  mod.def("_row_insert_json", &row_insert_json);
   mod.def("_design_json", &design_json);
   mod.def("_states_json", &states_json);
   mod.def("_row_states_json", &row_states_json);

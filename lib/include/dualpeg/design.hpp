@@ -58,6 +58,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -104,6 +105,9 @@ struct DesignProblem {
   Parts parts;  // the pegs and the holes' pitch (μ is the range's)
   Holes holes;
   Chamfer chamfer;
+  // A row of pegs instead (design --parts, insertion.hpp's RowInsertionProblem):
+  // its pegs, holes and chamfers stand for parts, holes and chamfer, unused then.
+  std::optional<Row> row;
   ErrorBox errors;
   Range mu;
   ComplianceBounds bounds;
@@ -139,11 +143,13 @@ std::vector<Scenario> corner_scenarios(const DesignProblem& d);
 // The box_points × box_points error grid × the μ points (the check).
 std::vector<Scenario> grid_scenarios(const DesignProblem& d);
 
-// The InsertionProblem of one compliance and scenario.
+// The InsertionProblem of one compliance and scenario (of a row: d.row set).
 InsertionProblem insertion_problem(const DesignProblem& d, const Compliance& c, const Scenario& s);
+RowInsertionProblem row_insertion_problem(const DesignProblem& d, const Compliance& c, const Scenario& s);
 
 // The margin of one run (see the file comment), from its steps.
 double scenario_margin(const InsertionProblem& p, const InsertionResult& r);
+double scenario_margin(const RowInsertionProblem& p, const RowInsertionResult& r);
 
 struct ScenarioResult {
   Scenario scenario;

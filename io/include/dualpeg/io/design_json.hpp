@@ -21,7 +21,10 @@
 namespace dualpeg::io {
 
 // `given`: the geometry as the user gave it, echoed as "input.geometry" (its μ
-// and l are not the design's, which uses the μ range and the end depth).
+// and l are not the design's, which uses the μ range and the end depth). For
+// a row (d.row, design --parts) "input.parts" instead of "geometry", "holes"
+// and "chamfer" (states_run.hpp's row_parts_json, μ from given.friction: the
+// file's).
 nlohmann::json design_json(const Geometry& given, const DesignProblem& d, const DesignStudy& st);
 
 // "feasible: Kx = …" (or "no compliance in the bounds works: …"), the worst
