@@ -470,6 +470,27 @@ def cases_parts(d):
                  ["wedge", "--depth", "2"]):
         c.append(Case(argv + good + ["--json", d + "/p.json"], 0, out=d + "/p.json"))
     c.append(Case(["states", "--depth", "2"] + good + ["--json", "-"], 2, stdout="/dev/full", label="parts to /dev/full"))
+    # The insertion and the design of a row (insert/design --parts): the same hostile files, the
+    # pair's chamfer and geometry beside the file, a landing outside the chamfers, bad numbers.
+    run = ["--compliance", "10,1e4,0", "--depth-max", "5", "--steps", "5"]
+    design = ["--error-box", "0:0,0:0", "--mu-range", "0.2:0.2", "--bounds", "KX=1:2,KTHETA=1e3:1e4,LC=0:0",
+              "--depth-max", "3", "--steps", "5", "--box-points", "2", "--reference-points", "2",
+              "--global-evaluations", "2", "--local-evaluations", "2"]
+    for name, field in fields.items():
+        c.append(Case(["insert"] + run + ["--parts", name, "--json", d + "/p.json"], 2, out=d + "/p.json",
+                      check=names_entry(field)))
+        c.append(Case(["design"] + design + ["--parts", name, "--json", d + "/p.json"], 2, out=d + "/p.json",
+                      check=names_entry(field)))
+    for argv in (["insert"] + run + ["--chamfer", "0.2"], ["insert"] + run + ["--D", "10"],
+                 ["insert"] + run + ["--geometry", "holes.toml"], ["insert"] + run + ["--error", "5,0"],
+                 ["insert"] + run + ["--error", "nan,0"], ["insert", "--compliance", "1e20,1e4,0", "--depth-max", "5"],
+                 ["insert", "--compliance", "10,1e4,0", "--depth-max", "1e300"],
+                 ["insert"] + run + ["--svg", "parts.toml"],
+                 ["design"] + design + ["--chamfer", "0.2"], ["design"] + design + ["--mu", "0.3"]):
+        c.append(Case(argv + good + (["--json", d + "/p.json"] if "--svg" not in argv else []), 2,
+                      out=d + "/p.json"))
+    c.append(Case(["insert"] + run + good + ["--json", d + "/p.json", "--csv", d + "/p.csv"], 0, out=d + "/p.json"))
+    c.append(Case(["insert"] + run + good + ["--json", "-"], 2, stdout="/dev/full", label="insert --parts to /dev/full"))
     return c
 
 
