@@ -4,7 +4,8 @@
 // code's figures for the same parts are bench_states' BM_StateAtPose and
 // BM_LargestTilt. A tolerance study of four pins (tolerance_rows.hpp,
 // geometry only): samples per second on 1 and 2 threads, target ≥ 10^6/s on 2,
-// with one sample's draw and evaluation apart. The chamfered sites' gaps and
+// with one sample's draw and evaluation apart. The largest tilt's certified
+// steps alone (the direct search's fallback and reference) beside it. The chamfered sites' gaps and
 // branches at one pose (row_chamfer.hpp) for N = 2, 4, 8, beside the pair's
 // (chamfer.hpp).
 #include <benchmark/benchmark.h>
@@ -64,6 +65,19 @@ void BM_RowLargestTiltShallow(benchmark::State& state) {
 }
 BENCHMARK(BM_RowLargestTiltShallow)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
 
+// The certified steps alone (largest_tilt_stepped, the reference the direct
+// search falls back on), without validate: at l = 5 and shallow.
+void BM_RowLargestTiltStepped(benchmark::State& state) {
+  const Row row = pins(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(largest_tilt_stepped(row, bench::opaque(5.0), Tilt::Plus));
+}
+BENCHMARK(BM_RowLargestTiltStepped)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+void BM_RowLargestTiltSteppedShallow(benchmark::State& state) {
+  const Row row = pins(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(largest_tilt_stepped(row, bench::opaque(0.5), Tilt::Plus));
+}
+BENCHMARK(BM_RowLargestTiltSteppedShallow)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
+
 // The state reached with its wedging decision (no witness): what a depth sweep
 // computes per depth and tilt sign.
 void BM_RowStateWedging(benchmark::State& state) {
@@ -111,8 +125,8 @@ void BM_RowToleranceDraw(benchmark::State& state) {
 }
 BENCHMARK(BM_RowToleranceDraw);
 
-// One sample's parts judged: validate, then both tilt signs' largest tilt,
-// state and wedging decision.
+// One sample's parts judged: validate, then both tilt signs' largest tilt
+// (largest_tilt_of_valid), state and wedging decision.
 void BM_RowToleranceEvaluate(benchmark::State& state) {
   const RowStudy st = four_pins();
   std::vector<Row> rows(1024);
@@ -127,6 +141,12 @@ void BM_RowToleranceEvaluate(benchmark::State& state) {
     const std::size_t i = k++ & 1023;
     benchmark::DoNotOptimize(evaluate(rows[i], Friction{mu[i]}, 4.0));
   }
+  // The share of the 2048 largest tilts the direct search certifies (the
+  // rest take the steps).
+  int direct = 0;
+  for (const Row& row : rows)
+    for (Tilt t : {Tilt::Plus, Tilt::Minus}) direct += largest_tilt_direct(row, 4.0, t).has_value();
+  state.counters["direct"] = direct / (2.0 * static_cast<double>(rows.size()));
 }
 BENCHMARK(BM_RowToleranceEvaluate);
 // The pins with a 0.5 mm × 45° chamfer on every hole, at a pose in the

@@ -1,11 +1,13 @@
 // Any number of pegs in a row (row.hpp): parts.hpp's gaps and states.hpp's fit
 // and largest tilt with the sites numbered instead of named. The formulas are
-// those of parts.cpp and states.cpp (the largest tilt takes 1/cos θ once a
-// step and skips the pairs that cannot close), so that two pegs give the same
-// numbers to round-off (tests/states/test_row.cpp). safe_step and the jets
-// are states.cpp's, copied while the two-peg code stays as it is: the
-// switch-over of the two-peg code onto this one (issue 23's next step)
-// leaves one copy.
+// those of parts.cpp and states.cpp (the stepped largest tilt takes 1/cos θ
+// once a step and skips the pairs that cannot close), so that two pegs give
+// the same numbers to round-off (tests/states/test_row.cpp). safe_step and
+// the jets are states.cpp's, copied while the two-peg code stays as it is:
+// the switch-over of the two-peg code onto this one (issue 23's next step)
+// leaves one copy. The direct largest tilt (largest_tilt_direct: Newton's
+// method and a Bernstein certificate) answers first; the steps are its
+// fallback and the tests' reference.
 #include "dualpeg/row.hpp"
 
 #include <algorithm>
@@ -14,6 +16,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "dualpeg/cancel.hpp"
@@ -115,6 +118,156 @@ double safe_step(double f, double slope, double m, double span) {
 // (x_N + R_N) − (x_1 − R_1), summed as parts.cpp's Sh + R1 + R2 for two holes.
 double holes_extent(const Row& row) {
   return (row.holes.back().x - row.holes.front().x) + row.holes.front().R + row.holes.back().R;
+}
+
+// A left flank's site bounds x0 from below (index(): bit 1 is the flank).
+bool is_lower(int k) { return (k & 2) == 0; }
+
+// An angle with its cosine and sine. turned(d) is the angle a + d, by the
+// sum formulas with cos d and sin d to d⁵ for |d| ≤ 1e-3 (the rest is below
+// d⁶/720 ≈ 1.4e-21, under a hundredth of an ulp), by the library beyond.
+struct Angle {
+  double a, c, s;
+  static Angle of(double a) { return {a, std::cos(a), std::sin(a)}; }
+  Angle turned(double d) const {
+    if (!(std::abs(d) <= 1e-3)) return of(a + d);
+    const double d2 = d * d, cd = 1 - d2 / 2 * (1 - d2 / 12), sd = d * (1 - d2 / 6 * (1 - d2 / 20));
+    return {a + d, c * cd - s * sd, s * cd + c * sd};
+  }
+};
+
+// The bounds of the 4N sites at θ = sign·α (offset_bounds' x0_bound, the
+// same operations), in index order: peg i's left tip, left mouth, right
+// tip, right mouth at 4i … 4i + 3.
+void bounds_at(const Row& row, double l, double sign, const Angle& t, std::array<double, kMaxRowSites>& b) {
+  const double lift = sign * t.s * l;
+  for (std::size_t i = 0; i < row.pegs.size(); ++i) {
+    const RowPeg& p = row.pegs[i];
+    const RowHole& h = row.holes[i];
+    const double xl = p.x - p.r, xr = p.x + p.r, wl = h.x - h.R, wr = h.x + h.R;
+    b[4 * i] = wl - t.c * xl;
+    b[4 * i + 1] = wl + (lift - xl) / t.c;
+    b[4 * i + 2] = wr - t.c * xr;
+    b[4 * i + 3] = wr + (lift - xr) / t.c;
+  }
+}
+
+// The result at |θ| = a, where either search stopped (at the cap without a
+// contact): the fit's ends there, how the tilt ended, the touching set (as
+// fit(): ends and touching_at over offset_bounds).
+RowLargestTilt largest_tilt_at(const Row& row, double l, Tilt tilt, const Angle& t, double cap) {
+  const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
+  const int sites = site_count(row);
+  std::array<double, kMaxRowSites> b;
+  bounds_at(row, l, sign, t, b);
+  double lo = -kInf, hi = kInf;
+  int lo_site = 0, hi_site = 2;
+  for (int k = 0; k < sites; ++k) {
+    const double bk = b[static_cast<std::size_t>(k)];
+    if (is_lower(k)) {
+      if (bk > lo) lo = bk, lo_site = k;
+    } else if (bk < hi) {
+      hi = bk, hi_site = k;
+    }
+  }
+  RowLargestTilt out;
+  out.tilt = tilt;
+  out.theta = sign * t.a;
+  const double tol = touch_tolerance(row);
+  out.limit = t.a < cap || hi - lo <= tol ? TiltLimit::Contact
+              : cap < kSearchLimit        ? TiltLimit::LeavesHole
+                                          : TiltLimit::SearchLimit;
+  out.x0 = 0.5 * (lo + hi);
+  // The gap a·(x0 − bound), a = −σ on a tip, −σ·cos θ on a mouth (offset_bounds).
+  for (int k = 0; k < sites; ++k) {
+    const double slope = (k & 1) ? t.c : 1.0, gap = slope * (out.x0 - b[static_cast<std::size_t>(k)]);
+    if ((is_lower(k) ? gap : -gap) <= tol) out.active.bits |= std::uint64_t{1} << k;
+  }
+  out.lower = row_site_at(lo_site);
+  out.upper = row_site_at(hi_site);
+  return out;
+}
+
+// The fit's width W(α) = min upper − max lower at θ = sign·α and its slope
+// dW/dα, the slope of the two bounds that set it (d/dα of a tip's
+// xw − xs·cos α is xs·sin α, of a mouth's xw + (sign·l·sin α − xs)/cos α it
+// is (sign·l − xs·sin α)/cos² α).
+struct Envelope {
+  double width, slope;
+};
+Envelope envelope(const Row& row, double l, double sign, const Angle& t) {
+  std::array<double, kMaxRowSites> b;
+  bounds_at(row, l, sign, t, b);
+  double lo = -kInf, hi = kInf;
+  int lo_k = 0, hi_k = 2;
+  for (int k = 0; k < site_count(row); ++k) {
+    const double bk = b[static_cast<std::size_t>(k)];
+    if (is_lower(k)) {
+      if (bk > lo) lo = bk, lo_k = k;
+    } else if (bk < hi) {
+      hi = bk, hi_k = k;
+    }
+  }
+  const auto slope = [&](int k) {
+    const double xs = side_x(row, row_site_at(k));
+    return (k & 1) ? (sign * l - xs * t.s) / (t.c * t.c) : xs * t.s;
+  };
+  return {hi - lo, slope(hi_k) - slope(lo_k)};
+}
+
+// A bound times cos α·(1 + t²)² = 1 − t⁴ > 0 (t = tan(α/2), α < π/2) is a
+// quartic in t, monomial coefficients from t⁰: with cos α = (1 − t²)/(1 + t²)
+// and sin α = 2t/(1 + t²),
+//   tip   xw − xs·cos α                   → (xw − xs, 0, 2xs, 0, −xw − xs),
+//   mouth xw + (sign·l·sin α − xs)/cos α  → (xw − xs, 2·sign·l, −2xs, 2·sign·l, −xw − xs).
+// A pair's width times 1 − t⁴ is the difference of its two quartics, exactly.
+using Quartic = std::array<double, 5>;
+Quartic bound_quartic(double xs, double xw, Level level, double l, double sign) {
+  if (level == Level::Tip) return {xw - xs, 0, 2 * xs, 0, -xw - xs};
+  return {xw - xs, 2 * sign * l, -2 * xs, 2 * sign * l, -xw - xs};
+}
+// The Bernstein coefficients of p(t0 + h·u) over u ∈ [0, 1]: Taylor shift to
+// t0 (repeated synthetic division), scaling by h^k, then the degree-4 basis
+// change b_j = Σ_{k≤j} C(j,k)/C(4,k)·a_k (Farouki & Rajan 1988).
+Quartic bernstein(Quartic a, double t0, double h) {
+  if (t0 != 0)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 3; j >= i; --j) a[static_cast<std::size_t>(j)] += t0 * a[static_cast<std::size_t>(j) + 1];
+  const double h2 = h * h;
+  a[1] *= h, a[2] *= h2, a[3] *= h2 * h, a[4] *= h2 * h2;
+  return {a[0], a[0] + a[1] / 4, a[0] + a[1] / 2 + a[2] / 6, a[0] + 0.75 * a[1] + a[2] / 2 + a[3] / 4,
+          a[0] + a[1] + a[2] + a[3] + a[4]};
+}
+// Whether every upper bound exceeds every lower one by more than `margin` on
+// t ∈ [0, t_end]. On a piece, a pair's quartic is a convex combination of its
+// Bernstein coefficients, so it exceeds the margin where they all do; and the
+// least j-th coefficient over the pairs is the least upper bound's minus the
+// largest lower bound's: all pairs in O(N) a piece. A piece that fails is
+// halved, up to 32 pieces in all (then false: the caller steps instead).
+bool apart_on(const std::array<Quartic, kMaxRowSites>& p, int sites, double t_end, double margin) {
+  std::array<std::pair<double, double>, 16> todo;  // pieces (t0, h) still to check
+  std::size_t open = 0;
+  todo[open++] = {0.0, t_end};
+  for (int checked = 0; open > 0; ++checked) {
+    if (checked == 32) return false;
+    const auto [t0, h] = todo[--open];
+    Quartic up_min, lo_max;
+    up_min.fill(kInf);
+    lo_max.fill(-kInf);
+    for (int k = 0; k < sites; ++k) {
+      const Quartic b = bernstein(p[static_cast<std::size_t>(k)], t0, h);
+      for (std::size_t j = 0; j < 5; ++j)
+        if (is_lower(k)) lo_max[j] = std::max(lo_max[j], b[j]);
+        else up_min[j] = std::min(up_min[j], b[j]);
+    }
+    bool apart = true;
+    for (std::size_t j = 0; j < 5; ++j) apart = apart && up_min[j] - lo_max[j] > margin;
+    if (apart) continue;
+    if (open + 2 > todo.size()) return false;
+    todo[open++] = {t0 + h / 2, h / 2};
+    todo[open++] = {t0, h / 2};
+  }
+  return true;
 }
 
 }  // namespace
@@ -382,9 +535,7 @@ RowFit fit(const Row& row, double l, double theta) {
   return f;
 }
 
-RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt) {
-  validate(row);
-  require_depth(l, row);
+RowLargestTilt largest_tilt_stepped(const Row& row, double l, Tilt tilt) {
   const int n = row.size();
   const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
   const double cap = std::min(tilt_limit_in_hole(row, l, tilt), kSearchLimit);
@@ -439,20 +590,91 @@ RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt) {
     a = a + t >= cap ? cap : a + t;
     span = 2 * t;
   }
-  RowLargestTilt out;
-  out.tilt = tilt;
-  out.theta = sign * a;
-  const auto bounds = offset_bounds(row, l, out.theta);
-  const Ends e = ends(bounds, site_count(row));
-  const double tol = touch_tolerance(row);
-  out.limit = a < cap || e.hi - e.lo <= tol ? TiltLimit::Contact
-              : cap < kSearchLimit          ? TiltLimit::LeavesHole
-                                            : TiltLimit::SearchLimit;
-  out.x0 = 0.5 * (e.lo + e.hi);
-  out.active = touching_at(bounds, site_count(row), out.x0, tol);
-  out.lower = row_site_at(e.lo_site);
-  out.upper = row_site_at(e.hi_site);
-  return out;
+  return largest_tilt_at(row, l, tilt, Angle::of(a), cap);
+}
+
+std::optional<RowLargestTilt> largest_tilt_direct(const Row& row, double l, Tilt tilt) {
+  const double sign = tilt == Tilt::Plus ? 1.0 : -1.0;
+  const double cap = std::min(tilt_limit_in_hole(row, l, tilt), kSearchLimit);
+  // The stepped search's noise: a pair closer than this counts as closed.
+  const double noise = 1e-15 * holes_extent(row);
+  // Untilted every bound is its tip's, xw − xs (validate's): the width there.
+  // Each bound as a quartic in tan(α/2) for the certificate below.
+  std::array<Quartic, kMaxRowSites> quartics;
+  double lo0 = -kInf, hi0 = kInf, scale = l;
+  for (int k = 0; k < site_count(row); ++k) {
+    const RowSite s = row_site_at(k);
+    const double xs = side_x(row, s), xw = wall_x(row, s);
+    if (is_lower(k)) lo0 = std::max(lo0, xw - xs);
+    else hi0 = std::min(hi0, xw - xs);
+    scale = std::max(scale, std::abs(xw) + std::abs(xs));
+    quartics[static_cast<std::size_t>(k)] = bound_quartic(xs, xw, s.level, l, sign);
+  }
+  if (!(hi0 - lo0 > 4 * noise)) return std::nullopt;  // a fit closed or nearly so untilted
+  // The zero of W by Newton's method, bracketed in [a_lo, a_hi]: W > 0 at
+  // a_lo; at a_hi W ≤ 0 once `closed`, else a_hi is the cap, not yet tried.
+  // To first order the mouth bounds move by sign·l·α and the tips not at
+  // all, so W ≈ W(0) − l·α: the start. One cos/sin there; the angles
+  // after it are turned from it (Angle::turned), being near.
+  const double resolution = 8 * std::numeric_limits<double>::epsilon() * scale;
+  double a_lo = 0, a_hi = cap, slope = 0;
+  const Angle start = Angle::of(std::min((hi0 - lo0) / l, cap));
+  Angle t = start, root = start;
+  bool closed = false, open_at_cap = false;
+  for (int it = 0;; ++it) {
+    if (it == 60) return std::nullopt;
+    const Envelope e = envelope(row, l, sign, t);
+    if (e.width > 0) a_lo = t.a;
+    else a_hi = t.a, closed = true;
+    if (e.width > 0 && t.a == cap) {
+      open_at_cap = true;
+      root = t;
+      break;
+    }
+    const bool bracketed = closed && !(a_hi - a_lo > 4 * std::numeric_limits<double>::epsilon() * a_hi);
+    if (std::abs(e.width) <= resolution || bracketed) {
+      if (!(e.slope < 0)) return std::nullopt;  // a graze, not a closing: left to the steps
+      const double a = bracketed ? a_hi : std::clamp(t.a - e.width / e.slope, a_lo, a_hi);
+      root = start.turned(a - start.a), slope = e.slope;
+      break;
+    }
+    // Newton's step where it stays in the bracket (an opening envelope's
+    // points away), else the cap while it is untried, else the midpoint.
+    double next = t.a - e.width / e.slope;
+    if (!(next > a_lo && next < a_hi)) next = closed ? 0.5 * (a_lo + a_hi) : cap;
+    t = next == cap ? Angle::of(cap) : start.turned(next - start.a);
+  }
+  // Certify: no pair comes within the noise of closing on [0, a_c], a_c the
+  // cap or short of the root by 4·noise/|W′| (where the closing pair's width
+  // is 4·noise), and the fit is closed by more than the noise as far past
+  // it. The steps, which never pass a zero, stop between the two: the answer
+  // is theirs within 4·noise/|W′|, their own resolution of the stop.
+  Angle end = root;
+  if (!open_at_cap) {
+    // The steps stop anywhere from where W first falls to the noise to its
+    // zero, noise/|W′| apart: where that exceeds 1e-12 rad (a width closing
+    // slowly, at shallow depths), the answer is theirs, so that largest_tilt
+    // gives the steps' tilt to 1e-12 rad everywhere.
+    const double short_by = 4 * noise / -slope;
+    if (!(short_by < 0.5 * root.a && short_by <= 1e-12 * std::max(1.0, root.a))) return std::nullopt;
+    end = root.turned(-short_by);
+    // Closed past the root by more than the noise (not a graze the steps pass).
+    if (root.a + short_by < cap && !(envelope(row, l, sign, root.turned(short_by)).width < -2 * noise))
+      return std::nullopt;
+  }
+  if (!apart_on(quartics, site_count(row), end.s / (1 + end.c), noise)) return std::nullopt;  // tan(a/2)
+  return largest_tilt_at(row, l, tilt, root, cap);
+}
+
+RowLargestTilt largest_tilt_of_valid(const Row& row, double l, Tilt tilt) {
+  require_depth(l, row);
+  if (auto direct = largest_tilt_direct(row, l, tilt)) return *direct;
+  return largest_tilt_stepped(row, l, tilt);
+}
+
+RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt) {
+  validate(row);
+  return largest_tilt_of_valid(row, l, tilt);
 }
 
 RowFormingDepth forming_depth(const Row& row, double theta) {

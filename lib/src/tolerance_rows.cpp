@@ -101,7 +101,7 @@ RowSampleResult evaluate(const Row& row, Friction f, double depth) {
   }
   bool contact = false, wedges = false;
   for (Tilt tilt : {Tilt::Plus, Tilt::Minus}) {
-    const RowLargestTilt lt = largest_tilt(row, depth, tilt);
+    const RowLargestTilt lt = largest_tilt_of_valid(row, depth, tilt);
     RowTiltOutcome& t = out.tilts[tilt == Tilt::Plus ? 0 : 1];
     t.limit = lt.limit;
     t.active = lt.active;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iomanip>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -776,4 +777,171 @@ TEST_CASE("forming state of a row: the state and wedging there; refusals", "[row
   CHECK_FALSE(forming_state(one, mu, 0.0).depth.exists);
   CHECK_THROWS_AS(forming_depth(one, std::nan("")), InputError);
   CHECK_THROWS_AS(forming_depth(one, 2.0), InputError);
+}
+
+// The direct largest tilt (row.hpp: largest_tilt_direct) against the stepped
+// search it replaces (largest_tilt_stepped, the reference): where the direct
+// one certifies its answer, the same limit and touching set, and the same
+// tilt to 1e-12 of it (rad, 1e-12 of the tilt beyond 1 rad: the pair test's
+// criterion above) and within the reference's own resolution. The stepped
+// search stops where a pair's width first falls within the noise (1e-15 of
+// the holes' extent) of zero, so its tilt is short of the zero by up to
+// noise/|W′|, W′ the fit width's slope there (here from the test's own exact
+// interval, HandRow, by a central difference), and the direct one is the
+// zero: within noise/|W′| of each other (1.5 for the slope's estimate and the
+// round-off). At the cap both are the cap exactly.
+namespace {
+struct DirectCheck {
+  int certified = 0, stepped = 0, contact = 0, leaves = 0;
+  void compare(const Row& row, double l, Tilt t) {
+    const RowLargestTilt ref = largest_tilt_stepped(row, l, t);
+    const std::optional<RowLargestTilt> direct = largest_tilt_direct(row, l, t);
+    // largest_tilt is the direct answer where there is one, else the reference.
+    const RowLargestTilt pub = largest_tilt(row, l, t);
+    CHECK(pub.theta == (direct ? direct->theta : ref.theta));
+    if (!direct) {
+      ++stepped;
+      return;
+    }
+    ++certified;
+    const RowLargestTilt& d = *direct;
+    const HandRow hand{row};
+    const RowHole &first = row.holes.front(), &last = row.holes.back();
+    const double noise = 1e-15 * ((last.x + last.R) - (first.x - first.R));
+    double tol = 1e-12 * std::abs(ref.theta);
+    if (ref.limit == TiltLimit::Contact) {
+      // A step above the widths' round-off (1e-14) that stays on this side of 0.
+      const double h = std::min(0.5, 1e-6 + 1e-12 / std::abs(ref.theta)) * std::abs(ref.theta);
+      const auto width = [&](double th) {
+        const auto [lo, hi] = hand.interval(l, th);
+        return hi - lo;
+      };
+      const double slope = (width(ref.theta + h) - width(ref.theta - h)) / (2 * h);
+      tol += 1.5 * noise / std::abs(slope);
+      ++contact;
+    } else {
+      ++leaves;
+    }
+    INFO(std::setprecision(17) << "pegs " << row.size() << " l " << l << " tilt " << tilt_sign(t)
+                               << " direct " << d.theta << " stepped " << ref.theta << " tol " << tol);
+    CHECK(d.tilt == t);
+    CHECK(d.limit == ref.limit);
+    CHECK(std::abs(d.theta - ref.theta) <= tol);
+    CHECK(std::abs(d.theta - ref.theta) <= 1e-12 * std::max(1.0, std::abs(ref.theta)));
+    CHECK(d.active == ref.active);
+    double ext = 0;
+    for (std::size_t i = 0; i < row.pegs.size(); ++i)
+      ext = std::max({ext, std::abs(row.pegs[i].x) + row.pegs[i].r, std::abs(row.holes[i].x) + row.holes[i].R});
+    // x0 is the interval's midpoint: every bound moves by at most (l + ext)/cos² θ per radian.
+    CHECK(std::abs(d.x0 - ref.x0) <= 1e-12 * ext + 2 * (l + ext) * std::abs(d.theta - ref.theta));
+    if (d.limit == TiltLimit::Contact) {
+      CHECK(d.lower.flank == Flank::Left);
+      CHECK(d.upper.flank == Flank::Right);
+      CHECK(d.active.contains(d.lower));
+      CHECK(d.active.contains(d.upper));
+    }
+  }
+};
+}  // namespace
+
+TEST_CASE("direct largest tilt: the stepped search's answer on random rows of 1 to 8 pegs", "[row][direct]") {
+  Rng rnd(2312);
+  DirectCheck check;
+  for (int n = 0; n < 4000; ++n) {
+    const int pegs = 1 + n % 8;
+    const Row row = random_row(rnd, pegs, std::pow(10.0, rnd.u(-4, -2)), 0.1);
+    REQUIRE_NOTHROW(validate(row));
+    const double l = std::pow(10.0, rnd.u(-2, 1.5));
+    INFO("case " << n);
+    for (Tilt t : {Tilt::Plus, Tilt::Minus}) check.compare(row, l, t);
+  }
+  // The direct search is what runs: it certifies nearly every case (a test
+  // that could not fail otherwise), and both ends occur.
+  WARN("direct " << check.certified << ", stepped " << check.stepped << " (contact " << check.contact
+                  << ", at the cap " << check.leaves << ")");
+  CHECK(check.certified >= 7900);
+  CHECK(check.contact > 3000);
+  CHECK(check.leaves > 1000);
+}
+
+// The near-degenerate rows: a fit of (nearly) zero width untilted, equal pegs
+// in equal holes on an even pitch (several pairs close together), and depths
+// where the contact and a tip corner reaching the mouths' plane coincide.
+TEST_CASE("direct largest tilt: near-degenerate rows", "[row][direct]") {
+  Rng rnd(2412);
+  DirectCheck check;
+  int declined_closed = 0;
+  for (int n = 0; n < 600; ++n) {
+    const int pegs = 2 + n % 7;
+    INFO("case " << n << " pegs " << pegs);
+    // Zero width untilted: hole k, whose peg sets the lower end, moved by the
+    // width (its upper bound is not the least: k ≠ j); the row's round-off
+    // leaves a width of about 1e-16 of the extent, either sign (validate
+    // refuses a negative one). Then a width of 1e-10 of it: solved directly.
+    Row row = random_row(rnd, pegs);
+    double lo = -1e300, hi = 1e300;
+    int k = 0, j = 0;
+    for (int i = 0; i < pegs; ++i) {
+      const RowPeg& p = row.pegs[static_cast<std::size_t>(i)];
+      const RowHole& h = row.holes[static_cast<std::size_t>(i)];
+      if (h.x - p.x - (h.R - p.r) > lo) lo = h.x - p.x - (h.R - p.r), k = i;
+      if (h.x - p.x + (h.R - p.r) < hi) hi = h.x - p.x + (h.R - p.r), j = i;
+    }
+    if (k != j) {
+      const double l = std::pow(10.0, rnd.u(-2, 1.5));
+      for (double left : {0.0, 1e-10}) {
+        Row tight = row;
+        tight.holes[static_cast<std::size_t>(k)].x += (hi - lo) - left * (hi - lo);
+        bool valid = true;
+        try {
+          validate(tight);
+        } catch (const InputError&) {
+          valid = false;
+        }
+        if (!valid) continue;
+        for (Tilt t : {Tilt::Plus, Tilt::Minus}) {
+          if (left == 0) {
+            // Closed to the noise untilted: left to the steps.
+            CHECK_FALSE(largest_tilt_direct(tight, l, t).has_value());
+            ++declined_closed;
+          }
+          check.compare(tight, l, t);
+        }
+      }
+    }
+    // Equal pegs in equal holes on an even pitch, holes over their pegs, the
+    // whole row shifted: every peg's own pairs close within the second-order
+    // terms (x·θ²/2) of one another, near-ties of many pairs.
+    const double r = rnd.u(1, 10), c = std::pow(10.0, rnd.u(-3, -1)), pitch = 2 * r + rnd.u(1, 30);
+    const double shift = rnd.u(-20, 20);
+    Row even;
+    for (int i = 0; i < pegs; ++i) {
+      even.pegs.push_back({shift + pitch * i, r});
+      even.holes.push_back({shift + pitch * i, r + c, {}});
+    }
+    const double l = std::pow(10.0, rnd.u(-2, 1.5));
+    for (Tilt t : {Tilt::Plus, Tilt::Minus}) check.compare(even, l, t);
+    // Where the contact and the corner leaving its hole coincide: bisect the
+    // depth between a contact (deep) and a corner out (shallow) by the
+    // reference, then compare at both ends of the bracket.
+    Row deep = random_row(rnd, pegs);
+    for (Tilt t : {Tilt::Plus, Tilt::Minus}) {
+      double a = 1e-3, b = 30;
+      if (largest_tilt_stepped(deep, a, t).limit == TiltLimit::Contact ||
+          largest_tilt_stepped(deep, b, t).limit != TiltLimit::Contact)
+        continue;
+      for (int it = 0; it < 60; ++it) {
+        const double m = 0.5 * (a + b);
+        (largest_tilt_stepped(deep, m, t).limit == TiltLimit::Contact ? b : a) = m;
+      }
+      check.compare(deep, a, t);
+      check.compare(deep, b, t);
+    }
+  }
+  WARN("direct " << check.certified << ", stepped " << check.stepped << " (contact " << check.contact
+                  << ", at the cap " << check.leaves << "), declined closed untilted " << declined_closed);
+  CHECK(declined_closed > 100);
+  CHECK(check.certified > 2000);
+  CHECK(check.contact > 1000);
+  CHECK(check.leaves > 300);
 }

@@ -32,11 +32,13 @@
 // chamfered sites' gaps on their branches, for the insertion to come.
 //
 // Cost: the gaps, the fit, the touching set and the state at one pose are O(N)
-// with one sin/cos; the largest tilt is O(N²) per certified step at worst
-// (every pair of a lower and an upper bound, as states.hpp), close to O(N)
-// once the steps are short (pairs that cannot close on a step are skipped):
-// 47 ns and 3.7 µs at N = 8 (benchmarks/results/rows.md). Nothing allocates
-// except the names, a refusal and the witness of a wedge.
+// with one sin/cos; the largest tilt is O(N) solved directly (one sin/cos, a
+// few O(N) Newton steps, an O(N) certificate over every pair): 47 ns and
+// 0.50 µs at N = 8 (benchmarks/results/rows.md). Where the direct
+// search cannot certify its answer the certified steps take over: O(N²) per
+// step at worst (every pair of a lower and an upper bound, as states.hpp),
+// 2.1 µs at N = 8. Nothing allocates except the names, a refusal and the
+// witness of a wedge.
 //
 // Typical use:
 //   Row row = row_of(parts, holes);                 // or io::read_parts_file
@@ -206,10 +208,28 @@ struct RowLargestTilt {
                          // when limit is Contact)
   TiltLimit limit = TiltLimit::Contact;
 };
-// By states.hpp's certified second-order steps over every (upper, lower) pair
-// of bounds; stops where a tip corner reaches the mouths' plane or at 1.4 rad.
-// Validates the row and l > 0.
+// The first tilt at which some upper bound meets some lower one; stops where a
+// tip corner reaches the mouths' plane or at 1.4 rad. Solved directly
+// (largest_tilt_direct), by the certified steps where that cannot certify its
+// answer (largest_tilt_stepped). Validates the row and l > 0.
 RowLargestTilt largest_tilt(const Row& row, double l, Tilt tilt);
+// The same for a row validate(row) has accepted, without validating it again
+// (the tolerance study validates each sample once); l is still checked. A row
+// validate refuses gives an unspecified answer.
+RowLargestTilt largest_tilt_of_valid(const Row& row, double l, Tilt tilt);
+// The two searches behind largest_tilt, for tests and benchmarks; neither
+// validates. The reference: states.hpp's certified second-order steps over
+// every (upper, lower) pair of bounds, stopping where a pair's width is within
+// 1e-15 of the holes' extent (the noise) of zero.
+RowLargestTilt largest_tilt_stepped(const Row& row, double l, Tilt tilt);
+// Without steps: Newton's method on the fit's width W(θ) from its first-order
+// zero, W(0)/l, then a certificate that no pair of bounds comes within the
+// noise of closing before it (each pair's width is a quartic in tan(θ/2); its
+// Bernstein coefficients over the whole range bound it, O(N) for all pairs).
+// The answer is the zero, within the stepped search's own resolution of its
+// stop (4·noise/|W′|). Empty where it cannot certify: a fit (nearly) closed
+// untilted, a width that opens again or grazes zero, a Newton failure.
+std::optional<RowLargestTilt> largest_tilt_direct(const Row& row, double l, Tilt tilt);
 
 // The depth at which pegs tilted by θ (≠ 0) stop going in (states.hpp:
 // FormingDepth): the largest depth with a fit. At fixed θ every bound is

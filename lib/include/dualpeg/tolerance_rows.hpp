@@ -100,7 +100,8 @@ struct RowSampleResult {
   std::array<RowTiltOutcome, 2> tilts;  // [0] tilt "+", [1] tilt "−" (when the parts enter)
 };
 // The outcome of one sample's parts (see the file comment). Never throws for
-// the parts (they are an outcome).
+// the parts (they are an outcome). The row is validated once, here; the two
+// largest tilts take it as valid (row.hpp: largest_tilt_of_valid).
 RowSampleResult evaluate(const Row& row, Friction f, double depth);
 
 // Counts only, so that merging is exact (any split of the samples gives the same tally).
