@@ -59,7 +59,7 @@ class ActiveSetStage final : public StageOne {
 }  // namespace
 
 StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
-                         const Solution& prev, StepStart* start) {
+                         const Solution& prev, StepStart* start, SiteBits only) {
   const RowInsertionProblem& p = m.p;
   const double lc = p.compliance.lc;
   StepProblem sp;
@@ -73,7 +73,7 @@ StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const E
   if (start) start->deflection = m.deflection_of(at);
   const Pose pose = m.pose(at);
   for (std::size_t i = 0; i < m.n; ++i) {
-    if (kinds[i] == ChamferKind::Open) continue;
+    if (kinds[i] == ChamferKind::Open || !only.contains(i)) continue;
     const auto k = static_cast<std::size_t>(sp.contacts++);
     sp.contact[k] = step_contact(pose, m.site(at, i, kinds[i]), kinds[i], lc, static_cast<int>(i));
     if (start && prev.active.contains(i)) {
@@ -88,7 +88,9 @@ StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const E
 }
 
 double stability_margin(const Model& m, const Solution& sol, const Solution& prev) {
-  const StepProblem sp = step_problem(m, m.kinds_at(sol.q), m.support_point(sol.q).y(), sol.q, prev, nullptr);
+  // Only the loaded contacts enter the reduced Hessian (insertion_step.hpp): the active sites'.
+  const StepProblem sp =
+      step_problem(m, m.kinds_at(sol.q), m.support_point(sol.q).y(), sol.q, prev, nullptr, sol.active);
   std::array<double, kMaxStepSites> normal{};
   for (int k = 0; k < sp.contacts; ++k) {
     const auto site = static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site);

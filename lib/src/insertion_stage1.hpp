@@ -32,9 +32,9 @@ std::unique_ptr<StageOne> make_active_set_stage(const Model& m, InsertionStats& 
 // The step problem of insertion_step.hpp in the model's terms at the pose
 // `at`: every site not Open on its branch `kinds` as a contact, the friction
 // of `prev` frozen; with `start`, prev's active set and normal forces as the
-// warm start from `at`.
+// warm start from `at`. `only`: the sites taken (default all).
 StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
-                         const Solution& prev, StepStart* start);
+                         const Solution& prev, StepStart* start, SiteBits only = SiteBits{~std::uint32_t{0}});
 
 // The second-order condition at an accepted step `sol` (friction frozen at
 // `prev`): insertion_step.hpp's reduced_hessian_min, relative to the springs;
