@@ -512,18 +512,12 @@ ChamferedParts chamfered_parts(const std::optional<Geometry>& geometry, std::opt
 // The quasi-static insertion (insertion.hpp) as `dualpeg insert --json`
 // writes it (the same function, io::insertion_json); __init__.py parses the
 // text.
-std::string insert_json(const std::optional<Geometry>& geometry, std::optional<double> D,
-                        std::optional<double> R1, std::optional<double> R2,
-                        const std::array<double, 3>& compliance, const std::array<double, 2>& error,
-                        double depth_max, double chamfer, double chamfer_angle_deg,
-                        const py::int_& steps_arg) {
+// The support and the run's steps, as either problem has them; then the run
+// as the command's JSON.
+template <class Problem>
+std::string run_insert_json(Problem& p, const std::array<double, 3>& compliance, const std::array<double, 2>& error,
+                            double depth_max, const py::int_& steps_arg) {
   const long steps = count_of<long>(steps_arg, "steps");
-  InsertionProblem p;
-  const ChamferedParts parts = chamfered_parts(geometry, D, R1, R2, chamfer, chamfer_angle_deg, depth_max, "insert");
-  p.parts = parts.g;
-  p.friction = parts.g.friction;
-  p.holes = parts.holes;
-  p.chamfer = parts.chamfer;
   p.compliance = {compliance[0], compliance[1], compliance[2]};
   p.error = {error[0], error[1]};
   p.depth_max = depth_max;
@@ -534,23 +528,31 @@ std::string insert_json(const std::optional<Geometry>& geometry, std::optional<d
   return interruptible([&] { return io::insertion_json(p, insert(p)).dump(2); });
 }
 
+std::string insert_json(const std::optional<Geometry>& geometry, std::optional<double> D,
+                        std::optional<double> R1, std::optional<double> R2,
+                        const std::array<double, 3>& compliance, const std::array<double, 2>& error,
+                        double depth_max, double chamfer, double chamfer_angle_deg,
+                        const py::int_& steps_arg) {
+  count_of<long>(steps_arg, "steps");  // a bad count is refused before the parts are read
+  InsertionProblem p;
+  const ChamferedParts parts = chamfered_parts(geometry, D, R1, R2, chamfer, chamfer_angle_deg, depth_max, "insert");
+  p.parts = parts.g;
+  p.friction = parts.g.friction;
+  p.holes = parts.holes;
+  p.chamfer = parts.chamfer;
+  return run_insert_json(p, compliance, error, depth_max, steps_arg);
+}
+
 // The same for a row (`dualpeg insert --parts FILE --json`): the parts
 // file's pegs, holes, chamfers and μ.
 std::string row_insert_json(const std::string& parts_path, const std::array<double, 3>& compliance,
                             const std::array<double, 2>& error, double depth_max, const py::int_& steps_arg) {
-  const long steps = count_of<long>(steps_arg, "steps");
+  count_of<long>(steps_arg, "steps");
   RowInsertionProblem p;
   const io::PartsFile parts = io::read_parts_file(parts_path);
   p.row = parts.row;
   p.friction = parts.friction;
-  p.compliance = {compliance[0], compliance[1], compliance[2]};
-  p.error = {error[0], error[1]};
-  p.depth_max = depth_max;
-  if (steps < 1 || steps > 1000000)
-    throw InputError(fmt::format("steps must be a whole number between 1 and 1000000 (got {})", steps));
-  p.steps = static_cast<int>(steps);
-  validate(p);
-  return interruptible([&] { return io::insertion_json(p, insert(p)).dump(2); });
+  return run_insert_json(p, compliance, error, depth_max, steps_arg);
 }
 
 // The compliance box from Python's dict {"kx": (lo, hi), "ktheta": ..., "lc": ...}:
