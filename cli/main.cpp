@@ -1,6 +1,7 @@
 // dualpeg — the command. Subcommands register themselves (support/command.hpp).
 // Exit status: 0 done, 2 bad input or an output that cannot be written
-// (message on stderr), 3 internal or solver failure.
+// (message on stderr), 3 internal or solver failure, or an answer outside the
+// model (errors.hpp: ModelLimitError).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <iostream>
@@ -91,6 +92,9 @@ int main(int argc, char** argv) {
   } catch (const dualpeg::InputError& e) {
     std::cerr << "dualpeg: " << first_line(spelled(e, dualpeg::cli::kFlagSpelling)) << "\n";
     status = 2;
+  } catch (const dualpeg::ModelLimitError& e) {
+    std::cerr << "dualpeg: " << first_line(e.what()) << "\n";
+    status = 3;
   } catch (const dualpeg::SolverError& e) {
     std::cerr << "dualpeg: solver failure: " << first_line(e.what()) << "\n";
     status = 3;

@@ -496,6 +496,29 @@ EventValues event_values(const Model& m, const Solution& s) {
   return v;
 }
 
+// The model's domain: a tip corner bears on its hole's wall or chamfer face,
+// both of which end at the mouths' plane (the face at its upper edge A, z =
+// 0). A touching corner above that plane (z < 0) bears on the face's line
+// where the hole has no face: the parts' top surface and the edge A are not
+// in the model. A soft angular support far off the pegs' axis turns the pegs
+// out of their holes so (a single peg 5.4 mm off P's origin at Kθ = 33 rode
+// its face's line up past 0.7 rad). The run stops there, saying so
+// (ModelLimitError). A corner above the plane that touches nothing is free.
+void refuse_above_mouth(const Model& m, const Solution& sol) {
+  const double c = std::cos(sol.q[1]), s = std::sin(sol.q[1]), tol = 1e-9 * m.length_scale;
+  for (std::size_t i = 0; i < m.n; ++i) {
+    const RowSite site = m.sites[i];
+    if (site.level != Level::Tip || !sol.active.contains(i)) continue;
+    const double xs = side_x(m.p.row, site), z = sol.q[2] - s * xs;  // the corner (xs, 0) of P in H
+    if (z < -tol)
+      throw ModelLimitError(fmt::format(
+          "outside the model at depth {:.6g}: the tip corner of {} touches at x = {:.6g}, z = {:.3g}, above "
+          "the mouths' plane, where its hole has no wall or chamfer face (the pegs turned by {:.3g} rad; the "
+          "parts' top surface is not in the model)",
+          sol.q[2], names_of(m, SiteBits{std::uint32_t{1} << i}), sol.q[0] + c * xs, z, sol.q[1]));
+  }
+}
+
 // The continuation over the depth (insertion.hpp): the steps of the user's
 // grid, reached through internal steps of an adaptive length (not recorded),
 // as an ODE integrator with event location: the step grows (doubling, at most
@@ -531,6 +554,7 @@ class Continuation {
     const double range = std::max(m_.p.depth_max - start_, 0.0);
     h_ = range / kFirstStepFraction;
     const StepResult sr = solve(nominal, rest, stage1_);
+    if (sr.sliding) refuse_above_mouth(m_, sr.sol);
     moved_to(sr, nominal, true);
     prev_signature_ = signature_of(m_, sr);
     return append(sr, nominal, rest, false, "");
@@ -544,6 +568,12 @@ class Continuation {
     const double tol = kEventTolerance * std::max(1.0, range);
     while (prev_nominal_ < target) {
       poll_cancel();
+      // A budget of internal steps: the run ends with a message, not after
+      // the 1e7 shortest steps a branch that will not go on allows.
+      if (++internal_steps_ > kStepBudget + kStepBudgetPerStep * static_cast<long>(m_.p.steps))
+        throw SolverError(fmt::format("no progress at depth {:.6g}: {} internal steps taken, the continuation's "
+                                      "budget (the step keeps failing and being halved)",
+                                      m_.pose(prev_.q).l, internal_steps_ - 1));
       const double h = std::clamp(h_, h_min, h_max);
       const double next = target - prev_nominal_ <= 1.25 * h ? target : prev_nominal_ + h;
       StepResult sr;
@@ -559,6 +589,7 @@ class Continuation {
         h_ = 0.5 * (next - prev_nominal_);
         continue;
       }
+      if (sr.sliding) refuse_above_mouth(m_, sr.sol);
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
         h_ = next_step(event_values(m_, prev_), event_values(m_, sr.sol), event_count(m_), next - prev_nominal_, h_max);
@@ -976,6 +1007,8 @@ class Continuation {
   bool prev_recorded_ = false;
   bool stage1_since_ = false, ipopt_since_ = false;
   Signature prev_signature_;
+  static constexpr long kStepBudget = 100000, kStepBudgetPerStep = 100;
+  long internal_steps_ = 0;
 };
 
 // Consecutive steps with the same label, as depth intervals.

@@ -199,3 +199,30 @@ TEST_CASE("a row insertion refuses more than eight pegs and a landing outside th
   p.row.holes[0].chamfer.width = p.row.holes[1].chamfer.width = 0.1;
   CHECK_NOTHROW(validate(p));
 }
+
+// A single peg 5.4 mm off P's origin held by a very soft angular spring: the
+// support's push turns it about its left corner, which rides its chamfer face
+// up to the mouths' plane and on along the face's line above it, where the
+// hole has no face. The run stops there as outside the model, not as a solver
+// failure; before the guard it took the 1e7 shortest steps the continuation
+// allows (the campaign's case 274).
+TEST_CASE("a corner that would touch above the mouths' plane ends the run as outside the model",
+          "[insertion][rows]") {
+  RowInsertionProblem p;
+  p.row.pegs = {{-5.40690746384092, 3.33003447885769}};
+  p.row.holes = {{-5.41065681078335, 3.3546856461892225, {0.21300192210351374}}};
+  p.friction = {0.11584336228630783};
+  p.compliance = {120.42466284704413, 32.60503897049686, 0};
+  p.error = {-0.1546287567594095, 0.0027538320852007014};
+  p.depth_max = 6.929149189482665;
+  p.steps = 5;
+  CHECK_THROWS_AS(insert(p), ModelLimitError);
+  CHECK_THROWS_WITH(insert(p), Catch::Contains("outside the model") && Catch::Contains("peg1.left.tip"));
+  // Up to depth 2 the corner stays below the plane: the run goes on (the face's real part).
+  p.depth_max = 2;
+  const RowInsertionResult r = insert(p);
+  CHECK(r.outcome == InsertionOutcome::Inserted);
+  for (const RowInsertionStep& st : r.steps)
+    for (const RowSiteForce& f : st.forces)
+      if (f.site.level == Level::Tip) CHECK(f.p_H.y() >= -1e-9);
+}

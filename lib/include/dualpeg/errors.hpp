@@ -60,6 +60,15 @@ class SolverError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The answer leaves the model's domain (insertion.hpp: a tip corner touching
+// above the mouths' plane, where no wall or face is): no solver failed, the
+// model does not cover what the parts do next. A SolverError for the callers
+// that only tell solved from not; the command line says "outside the model".
+class ModelLimitError : public SolverError {
+ public:
+  using SolverError::SolverError;
+};
+
 // One row of a front end's table: the library's field name and the front end's spelling.
 struct FieldSpelling {
   std::string_view field, spelling;
