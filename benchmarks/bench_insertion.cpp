@@ -67,6 +67,36 @@ BENCHMARK(BM_Insert)
     ->Args({100, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
+// A row's insertion (issue 23), 1000 steps: range(0) = 0 the README worked
+// example's pair given as a row (row_of: the same run through row_chamfer.hpp's
+// kinematics), 1 the README's three chamfered pins (--compliance 10,1e4,20
+// --error 0.25,-0.003 --depth-max 10).
+void BM_InsertRow(benchmark::State& state) {
+  dualpeg::RowInsertionProblem p;
+  if (state.range(0) == 0) {
+    const auto pair = problem(1000);
+    p = {dualpeg::row_of(pair.parts, pair.holes, pair.chamfer), pair.friction, pair.compliance, pair.error,
+         pair.depth_max, pair.steps};
+  } else {
+    const dualpeg::Chamfer ch{0.3, std::numbers::pi / 4};
+    p.row.pegs = {{-12, 3.0}, {0, 2.5}, {9, 2.0}};
+    p.row.holes = {{-12, 3.02, ch}, {0.01, 2.53, ch}, {9, 2.03, ch}};
+    p.friction = {0.2};
+    p.compliance = {10, 1e4, 20};
+    p.error = {0.25, -0.003};
+    p.depth_max = 10;
+    p.steps = 1000;
+  }
+  dualpeg::RowInsertionResult r;
+  for (auto _ : state) {
+    r = dualpeg::insert(p);
+    benchmark::DoNotOptimize(r.steps.data());
+  }
+  state.counters["newton_solves"] = r.stats.newton_solves;
+  state.counters["stage1_solves"] = r.stats.stage1_solves;
+}
+BENCHMARK(BM_InsertRow)->ArgNames({"three_pins"})->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // One stage-1 solve alone: a tilted support, a tip corner pressed on a wall and
 // an edge on the peg's side, frozen friction, from the springs at rest (cold)
 // or warm-started from the answer 0.01 mm above (pose, set, normal forces).

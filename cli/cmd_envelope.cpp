@@ -8,12 +8,15 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
 #include "dualpeg/envelope.hpp"
 #include "dualpeg/errors.hpp"
 #include "dualpeg/io/json.hpp"
+#include "dualpeg/io/parts_file.hpp"
+#include "dualpeg/row.hpp"
 #include "dualpeg/io/wrench_csv.hpp"
 #include "dualpeg/parse.hpp"
 #include "support/command.hpp"
@@ -27,11 +30,26 @@ namespace {
 struct EnvelopeCliOptions {
   std::string mode;
   GeometryOptions geometry;
+  std::string parts;            // --parts FILE: two pegs of a row (row.hpp: pair_geometry)
+  std::optional<double> depth;  // its --depth L
   std::string k_range, q_range, mu_range;
   EnvelopeStudyOptions study;
   std::string fan_k = "0,0.25,0.5,1,2,4,inf";
   std::string json, csv, svg, png, ratio_svg, ratio_png;
 };
+
+// --parts FILE --depth L: two pegs of a row as the paper's geometry (the
+// mode's spacing condition checked unless --any-spacing).
+Geometry parts_geometry(const EnvelopeCliOptions& o, Mode mode) {
+  GeometryOptions others = o.geometry;
+  const bool any_spacing = others.any_spacing;
+  others.any_spacing = false;  // allowed beside --parts: it is the mode's, not the parts'
+  const PartsFile parts = resolve_row(o.parts, others);
+  if (!o.depth) throw InputError("envelope --parts needs --depth L");
+  const Geometry g = pair_geometry(parts.row, parts.friction, *o.depth);
+  if (!any_spacing) check_mode_condition(g, mode);
+  return g;
+}
 
 // "a,b,c" by the list rules of --wrench (wrench_csv.hpp's split_fields: blanks
 // around a field and quotes allowed; an empty field, as in "a,,b" or "a,", is
@@ -79,6 +97,7 @@ void add_envelope(CLI::App& app) {
                   "region, fan (figures 13-17)");
   add_mode_option(*cmd, o->mode);
   add_geometry_options(*cmd, o->geometry);
+  add_parts_options(*cmd, o->parts, o->depth);
   cmd->add_option("--k-range", o->k_range, "admissible k: LO:HI (HI may be inf)")
       ->required()
       ->type_name("LO:HI");
@@ -122,6 +141,7 @@ void add_envelope(CLI::App& app) {
       throw InputError("--nlopt-global sets NLopt's global stage: it needs --solver nlopt or both");
     OutputPlan plan;
     plan.add_input("--geometry", o->geometry.file);
+    plan.add_input("--parts", o->parts);
     plan.add("--json", o->json);
     plan.add("--csv", o->csv);
     plan.add_plot("--svg", o->svg, PlotFormat::Svg);
@@ -130,7 +150,7 @@ void add_envelope(CLI::App& app) {
     plan.add_plot("--ratio-png", o->ratio_png, PlotFormat::Png);
     plan.check();  // every destination writable, none twice, before the work
     const Mode mode = parse_mode(o->mode);
-    const Geometry g = resolve_geometry(o->geometry, mode);
+    const Geometry g = o->parts.empty() ? resolve_geometry(o->geometry, mode) : parts_geometry(*o, mode);
     ParameterBox box;
     box.k = parse_range(o->k_range, "--k-range", RangeKind::ForceRatio);
     if (!o->q_range.empty()) box.q = parse_range(o->q_range, "--q-range", RangeKind::ForceRatio);

@@ -356,6 +356,18 @@ void validate(const Row& row) {
                        i_lo + 1, lo, i_hi + 1, hi, lo - hi));
 }
 
+Geometry pair_geometry(const Row& row, Friction f, double l) {
+  validate(row);
+  if (row.size() != 2)
+    throw InputError(Field{"peg"}, fmt::format(": the paper's modes and their envelopes are of two pegs (the parts "
+                                               "have {})",
+                                               row.size()));
+  Geometry g{Parts{row.pegs[0].r, row.pegs[1].r, row.pegs[1].x - row.pegs[0].x, row.holes[1].x - row.holes[0].x},
+             f, l};
+  validate(g);
+  return g;
+}
+
 Row row_of(const Parts& g, const Holes& h, const Chamfer& ch) {
   Row row;
   row.pegs = {{-g.sp / 2, g.r1}, {g.sp / 2, g.r2}};

@@ -136,7 +136,8 @@ def classify(region, wrenches, tol=1e-9, out=None):
 
 
 def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, samples=201,
-             solver="nlopt", nlopt_global="direct-l", max_iterations=200, any_spacing=False):
+             solver="nlopt", nlopt_global="direct-l", max_iterations=200, any_spacing=False, parts=None,
+             depth=None):
     """Worst cases over ranges of k (and q, mu), as ``dualpeg envelope`` (envelope.hpp).
 
     Parameters
@@ -145,7 +146,14 @@ def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, sampl
         ``"three-point-outer"``, ``"three-point-inner"`` or ``"four-point"``
         (the modes with a force ratio).
     geometry : Geometry, optional
-        The pegs and holes; default the bundled geometry of the mode.
+        The pegs and holes; default the bundled geometry of the mode. Not
+        with ``parts``.
+    parts : str or path-like, optional
+        A parts file of two pegs (as ``dualpeg envelope --parts FILE --depth
+        L``): r1, r2, Sp = x2 - x1, Sh = X2 - X1 and mu, the wrench at the
+        tips' midpoint; with ``depth``, the paper's l.
+    depth : float, optional
+        With ``parts``: the depth l (> 0).
     k_range, q_range, mu_range : tuple of two floats
         (lo, hi) of the force ratios (``math.inf`` allowed) and the friction;
         ``q_range`` only for four-point contact; without ``mu_range`` mu is
@@ -184,6 +192,14 @@ def envelope(mode, geometry=None, *, k_range, q_range=None, mu_range=None, sampl
     >>> e["worst_case"]["k"], round(e["guaranteed_region"].area, 6)
     (3.0, 65.0)
     """
+    if parts is not None:
+        if geometry is not None:
+            raise ValueError("parts holds the pegs, the holes and mu: give it without geometry")
+        if depth is None:
+            raise ValueError("parts needs depth")
+        geometry = _dualpeg._pair_geometry(_path(parts, "parts"), _real(depth, "depth"))
+    elif depth is not None:
+        raise ValueError("depth goes with parts (a geometry has its l)")
     return _dualpeg._envelope(mode, geometry, _reals(k_range, 2, "k_range"),
                               None if q_range is None else _reals(q_range, 2, "q_range"),
                               None if mu_range is None else _reals(mu_range, 2, "mu_range"),

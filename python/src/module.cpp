@@ -974,6 +974,12 @@ Examples
   mod.def("_verify_json", &verify_json, py::arg("derivations"), py::arg("samples"),
           py::arg("threads"));
 
+  // Two pegs of a parts file as the paper's geometry at a depth (row.hpp:
+  // pair_geometry), for envelope(parts=, depth=) as `envelope --parts F --depth L`.
+  mod.def("_pair_geometry", [](const std::string& parts_path, double depth) {
+    const io::PartsFile parts = io::read_parts_file(parts_path);
+    return pair_geometry(parts.row, parts.friction, depth);
+  });
   mod.def("_insert_json", &insert_json);
   mod.def("_row_insert_json", &row_insert_json);
   mod.def("_design_json", &design_json);

@@ -179,3 +179,36 @@ def test_python_row_insertion_misuse(call, needle):
     with pytest.raises(ValueError) as e:
         call()
     assert needle in str(e.value), str(e.value)
+
+
+def test_envelope_through_parts_equals_the_pair_options(tmp_path):
+    """`envelope --parts` (two pegs as the paper's geometry) equals the dual-peg options, the
+    hole offsets and P's origin left where the file puts them; other counts refused."""
+    parts = tmp_path / "pair.toml"
+    shifted = pair_toml(chamfer=0.3, mu=0.2, r1=5.0, r2=4.0, sp=30.0, sh=29.98, R1=5.025, R2=4.03)
+    parts.write_text(shifted.replace("x = -15.0\n", "x = -14.0\n").replace("x = 15.0\n", "x = 16.0\n")
+                     .replace("x = -14.99\n", "x = -13.99\n").replace("x = 14.99\n", "x = 15.99\n"))
+    flags = ["--mode", "three-point-outer", "--k-range", "0:2", "--samples", "21", "--json", "-"]
+    pair = cli_json("envelope", "--mu", "0.2", "--l", "5", "--r1", "5", "--r2", "4", "--sp", "30", "--sh", "29.98",
+                    *flags)
+    row = cli_json("envelope", "--parts", parts, "--depth", "5", *flags)
+    for d in (pair, row):
+        d.pop("solvers", None)  # timings
+    assert row == pair
+    got = dualpeg.envelope("three-point-outer", parts=parts, depth=5, k_range=(0, 2), samples=21)
+    want = dualpeg.envelope("three-point-outer", dualpeg.Geometry(mu=0.2, l=5, r1=5, r2=4, sp=30, sh=29.98),
+                            k_range=(0, 2), samples=21)
+    for d in (got, want):
+        d.pop("solvers", None)
+    g, w = got.pop("geometry"), want.pop("geometry")
+    assert [getattr(g, k) for k in ("mu", "l", "r1", "r2", "sp", "sh")] == [getattr(w, k) for k in
+                                                                             ("mu", "l", "r1", "r2", "sp", "sh")]
+    as_text = lambda d: repr({k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in sorted(d.items())})
+    assert as_text(got) == as_text(want)  # arrays with NaN (outside the strip) compare as text
+    message, status = cli_error("envelope", "--mode", "three-point-outer", "--parts", THREE_PINS, "--depth", "5",
+                                "--k-range", "0:2")
+    assert status == 2 and "peg" in message and "two pegs" in message, message
+    message, status = cli_error("envelope", "--mode", "three-point-outer", "--parts", parts, "--k-range", "0:2")
+    assert status == 2 and "needs --depth" in message, message
+    with pytest.raises(ValueError, match="parts needs depth"):
+        dualpeg.envelope("three-point-outer", parts=parts, k_range=(0, 2))

@@ -98,6 +98,13 @@ struct Row {
 // c2); the field is hole{k}.x of the later of the two holes that miss.
 void validate(const Row& row);
 
+// Two pegs of a row as the paper's geometry at depth l: r1, r2, Sp = x2 − x1,
+// Sh = X2 − X1 and μ, the wrench taken at the tips' midpoint (the paper's O,
+// geometry.hpp), wherever the row puts P's origin; the chamfers unused. What
+// `envelope --parts` computes with (the paper's modes are of two pegs).
+// Throws InputError (field "peg") for N ≠ 2; validates the geometry.
+Geometry pair_geometry(const Row& row, Friction f, double l);
+
 // Today's two pegs as a row: pegs at ∓Sp/2 (r1, r2), holes at ∓Sh/2 (R1, R2),
 // the same chamfer on both holes. Exact: the row's numbers are the parts'.
 Row row_of(const Parts& g, const Holes& h, const Chamfer& ch = {});
