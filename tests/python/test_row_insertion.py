@@ -203,8 +203,9 @@ def test_envelope_through_parts_equals_the_pair_options(tmp_path):
     g, w = got.pop("geometry"), want.pop("geometry")
     assert [getattr(g, k) for k in ("mu", "l", "r1", "r2", "sp", "sh")] == [getattr(w, k) for k in
                                                                              ("mu", "l", "r1", "r2", "sp", "sh")]
-    as_text = lambda d: repr({k: (v.tolist() if hasattr(v, "tolist") else v) for k, v in sorted(d.items())})
-    assert as_text(got) == as_text(want)  # arrays with NaN (outside the strip) compare as text
+    for key in ("x", "upper_min", "upper_max", "lower_guard"):  # NaN outside the strip
+        assert repr(list(got[key])) == repr(list(want[key])), key
+    assert got["outer_area"] == want["outer_area"]
     message, status = cli_error("envelope", "--mode", "three-point-outer", "--parts", THREE_PINS, "--depth", "5",
                                 "--k-range", "0:2")
     assert status == 2 and "peg" in message and "two pegs" in message, message
