@@ -479,6 +479,8 @@ def cases_parts(d):
     for name, field in fields.items():
         c.append(Case(["insert"] + run + ["--parts", name, "--json", d + "/p.json"], 2, out=d + "/p.json",
                       check=names_entry(field)))
+        c.append(Case(["envelope", "--mode", "three-point-outer", "--depth", "5", "--k-range", "0:2", "--parts", name,
+                       "--json", d + "/p.json"], 2, out=d + "/p.json", check=names_entry(field)))
         c.append(Case(["design"] + design + ["--parts", name, "--json", d + "/p.json"], 2, out=d + "/p.json",
                       check=names_entry(field)))
     for argv in (["insert"] + run + ["--chamfer", "0.2"], ["insert"] + run + ["--D", "10"],
