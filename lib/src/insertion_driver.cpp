@@ -1132,7 +1132,7 @@ Geometry diagram_geometry(const InsertionProblem& p, double depth) {
 double diagram_depth(const Row& row, double depth) {
   double hc = 0;
   for (const RowHole& h : row.holes) hc = std::max(hc, h.chamfer.height());
-  const double extent = (row.holes.back().x + row.holes.back().R) - (row.holes.front().x - row.holes.front().R);
+  const double extent = holes_extent(row);
   return std::max(depth - hc, 1e-9 * extent);
 }
 
@@ -1196,7 +1196,7 @@ void validate(const RowInsertionProblem& p) {
   // x0 + p_i + r_i ≤ h_i + R_i + W_i (untilted), within the round-off of the
   // numbers that place them.
   const double x_land = p.error.eps0 + p.compliance.lc * std::sin(p.error.theta0);
-  const double extent = (row.holes.back().x + row.holes.back().R) - (row.holes.front().x - row.holes.front().R);
+  const double extent = holes_extent(row);
   const double slack = 16 * std::numeric_limits<double>::epsilon() * (extent + p.compliance.lc);
   double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
   bool sharp = false;

@@ -39,6 +39,8 @@ Model::Model(const RowInsertionProblem& pr) : p(pr), chamfers(p.row) {
   const Row& row = p.row;
   n = 4 * static_cast<std::size_t>(row.size());
   for (std::size_t i = 0; i < n; ++i) sites[i] = row_site_at(static_cast<int>(i));
+  // (x_N + R_N) − (x_1 − R_1) summed in this order, not as holes_extent (row.hpp): the
+  // recorded row runs (golden insert-parts-json, design-parts-json) keep their digits.
   length_scale = (row.holes.back().x + row.holes.back().R) - (row.holes.front().x - row.holes.front().R);
   moment_radius = dualpeg::moment_radius(row);
   double width = 0;

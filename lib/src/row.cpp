@@ -115,10 +115,6 @@ double safe_step(double f, double slope, double m, double span) {
   return std::min(span, h);
 }
 
-// (x_N + R_N) − (x_1 − R_1), summed as parts.cpp's Sh + R1 + R2 for two holes.
-double holes_extent(const Row& row) {
-  return (row.holes.back().x - row.holes.front().x) + row.holes.front().R + row.holes.back().R;
-}
 
 // A left flank's site bounds x0 from below (index(): bit 1 is the flank).
 bool is_lower(int k) { return (k & 2) == 0; }
@@ -271,6 +267,10 @@ bool apart_on(const std::array<Quartic, kMaxRowSites>& p, int sites, double t_en
 }
 
 }  // namespace
+
+double holes_extent(const Row& row) {
+  return (row.holes.back().x - row.holes.front().x) + row.holes.front().R + row.holes.back().R;
+}
 
 void validate(const Row& row) {
   const std::size_t n = row.pegs.size();

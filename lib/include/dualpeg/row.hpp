@@ -180,6 +180,9 @@ std::array<double, kMaxRowSites> gaps(const Row& row, const Pose& pose);
 // one sin/cos for all. Entries from 4N on are unused.
 std::array<OffsetBound, kMaxRowSites> offset_bounds(const Row& row, double l, double theta);
 
+// The holes' extent, (x_N + R_N) − (x_1 − R_1), summed as parts.cpp's Sh + R1
+// + R2 for two holes: the row's length scale.
+double holes_extent(const Row& row);
 // Gaps count as touching when ≤ touch_tolerance(row) = 1e-9 of the holes'
 // extent, (x_N + R_N) − (x_1 − R_1): for two holes Sh + R1 + R2, parts.hpp's.
 double touch_tolerance(const Row& row);
