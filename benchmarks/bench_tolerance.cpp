@@ -51,7 +51,9 @@ void tolerance_run(benchmark::State& state) {
 // The dowel study through the wrist of examples/tolerance/dowel-pins-h7h6-wrist.toml
 // (Kx = 10 N/mm, Kθ = 10^4 N·mm/rad, Lc = 50 mm, 0.3 mm chamfers, 100 steps),
 // on state.range(0) threads (the insertions run at once, their Ipopt solves
-// taking turns: lib/src/ipopt_lock.hpp).
+// taking turns: lib/src/ipopt_lock.hpp), state.range(1) samples a run: 32
+// (as before) and 512, where the two threads' last samples (one may run 5×
+// as long as the mean) weigh less, as in a study of thousands.
 void tolerance_insertion_run(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   Study st = dowel_study();
@@ -63,10 +65,11 @@ void tolerance_insertion_run(benchmark::State& state) {
   c.steps = 100;
   c.force_max = 2;
   st.compliance = c;
-  const std::uint64_t n = 32;
-  std::uint64_t seed = 1;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(run(st, seed++, 0, n, threads, {}, {}, insertion_model()));
+  const auto n = static_cast<std::uint64_t>(state.range(1));
+  // The same samples every iteration (seed 1): the samples' costs differ
+  // several-fold, so a new seed an iteration made the time depend on how
+  // many iterations ran.
+  for (auto _ : state) benchmark::DoNotOptimize(run(st, 1, 0, n, threads, {}, {}, insertion_model()));
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
   state.SetLabel(threads == 1 ? "study with insertion (100 steps), 1 thread"
                               : "study with insertion (100 steps), 2 threads");
@@ -105,7 +108,13 @@ void wedging_lp(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(tolerance_run)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK(tolerance_insertion_run)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(tolerance_insertion_run)
+    ->Args({1, 32})
+    ->Args({2, 32})
+    ->Args({1, 512})
+    ->Args({2, 512})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(draw_one);
 BENCHMARK(evaluate_one);
 BENCHMARK(wedging_closed_form);

@@ -44,13 +44,12 @@ double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, const Po
   return branch_margin(g, h, ch, ch.height(), pose, s);
 }
 
-namespace {
 // branch_margin with cos θ and sin θ given (one sincos serves the eight sites:
-// natural_kinds): a tip corner (x_s, 0) of P is at z_H = l − sin θ·x_s; the
+// natural_kinds, the insertion's model): a tip corner (x_s, 0) of P is at z_H = l − sin θ·x_s; the
 // edge B = (x_w, h_c) of H is at z_P = sin θ·(x_w − x0) + cos θ·(h_c − l)
 // (parts.hpp's to_hole_frame and to_peg_frame).
-double margin_at(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose, Site s,
-                 double c, double sn) {
+double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose, Site s,
+                     double c, double sn) {
   if (s.level == Level::Tip) {
     if (ch.width == 0) return std::numeric_limits<double>::infinity();
     return pose.l - sn * side_x(g, s) - hc;
@@ -58,11 +57,9 @@ double margin_at(const Parts& g, const Holes& h, const Chamfer& ch, double hc, c
   return -(sn * (wall_x(g, h, s) - pose.x0) + c * (hc - pose.l));
 }
 
-}  // namespace
-
 double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double hc, const Pose& pose,
                      Site s) {
-  return margin_at(g, h, ch, hc, pose, s, std::cos(pose.theta), std::sin(pose.theta));
+  return branch_margin(g, h, ch, hc, pose, s, std::cos(pose.theta), std::sin(pose.theta));
 }
 
 ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, const Pose& pose,
@@ -77,11 +74,15 @@ ChamferKind natural_kind(const Parts& g, const Holes& h, const Chamfer& ch, doub
 
 std::array<ChamferKind, 8> natural_kinds(const Parts& g, const Holes& h, const Chamfer& ch, double height,
                                          const Pose& pose) {
-  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+  return natural_kinds(g, h, ch, height, pose, std::cos(pose.theta), std::sin(pose.theta));
+}
+
+std::array<ChamferKind, 8> natural_kinds(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                                         const Pose& pose, double c, double sn) {
   std::array<ChamferKind, 8> out{};
   for (Site s : kAllSites)
     out[static_cast<std::size_t>(index(s))] =
-        kind_of_margin(s.level, margin_at(g, h, ch, height, pose, s, c, sn));
+        kind_of_margin(s.level, branch_margin(g, h, ch, height, pose, s, c, sn));
   return out;
 }
 
@@ -112,11 +113,15 @@ SiteState face_state(const Parts& g, const Holes& h, const Chamfer& ch, double h
 
 std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamfer& ch, double hc,
                                      const Pose& pose, const std::array<ChamferKind, 8>& kinds) {
+  return chamfered_gaps(g, h, ch, hc, pose, kinds, std::cos(pose.theta), std::sin(pose.theta));
+}
+
+std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamfer& ch, double hc,
+                                     const Pose& pose, const std::array<ChamferKind, 8>& kinds, double c, double sn) {
   // parts.hpp's gaps() serve the walls and, in the frame moved down by h_c,
-  // the mouth edges (as chamfered_site_state): one sincos each.
-  const std::array<double, 8> at_top = gaps(g, h, pose);
-  const std::array<double, 8> at_edge = hc == 0 ? at_top : gaps(g, h, Pose{pose.x0, pose.l - hc, pose.theta});
-  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+  // the mouth edges (as chamfered_site_state).
+  const std::array<double, 8> at_top = gaps(g, h, pose, c, sn);
+  const std::array<double, 8> at_edge = hc == 0 ? at_top : gaps(g, h, Pose{pose.x0, pose.l - hc, pose.theta}, c, sn);
   std::array<double, 8> out{};
   for (Site s : kAllSites) {
     const auto i = static_cast<std::size_t>(index(s));
@@ -132,19 +137,24 @@ std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamf
 
 SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch, double hc,
                                const Pose& pose, Site s, ChamferKind kind) {
+  return chamfered_site_state(g, h, ch, hc, pose, s, kind, std::cos(pose.theta), std::sin(pose.theta));
+}
+
+SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch, double hc,
+                               const Pose& pose, Site s, ChamferKind kind, double c, double sn) {
   switch (kind) {
     case ChamferKind::Wall:
       // A tip gap is horizontal and does not depend on the depth (parts.hpp).
-      return site_state(g, h, pose, s);
+      return site_state(g, h, pose, s, c, sn);
     case ChamferKind::MouthEdge: {
       // parts.hpp's mouth edge sits at z = 0; ours at z = h_c: measure in a
       // hole frame moved down by h_c, then move the point back.
-      SiteState st = site_state(g, h, Pose{pose.x0, pose.l - hc, pose.theta}, s);
+      SiteState st = site_state(g, h, Pose{pose.x0, pose.l - hc, pose.theta}, s, c, sn);
       st.p_H.y() += hc;
       return st;
     }
     case ChamferKind::ChamferFace:
-      return face_state(g, h, ch, hc, pose, s, std::cos(pose.theta), std::sin(pose.theta));
+      return face_state(g, h, ch, hc, pose, s, c, sn);
     case ChamferKind::Open: {
       SiteState st;
       st.gap = std::numeric_limits<double>::infinity();
@@ -158,8 +168,7 @@ SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch
 }
 
 Eigen::Vector2d normal_in_hole_frame(const Pose& pose, const SiteState& s) {
-  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
-  return {c * s.n.x() + sn * s.n.y(), -sn * s.n.x() + c * s.n.y()};  // R(θ)·n
+  return normal_in_hole_frame(s, std::cos(pose.theta), std::sin(pose.theta));
 }
 
 }  // namespace dualpeg

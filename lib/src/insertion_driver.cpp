@@ -352,9 +352,20 @@ constexpr double kFoldTolerance = 1e-9;
 // A step's record from its solution: pose, active sites with their forces
 // (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
 // insertion.hpp), the balance residual and the least gap.
+// The last state named and its words: consecutive steps keep their touching
+// sites for hundreds of steps, and naming them formats strings.
+template <class Sites>
+struct NamedState {
+  bool valid = false;
+  std::uint32_t active = 0;
+  Tilt tilt = Tilt::Plus;
+  typename Sites::State state;
+  std::string words;
+};
+
 template <class Sites>
 BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
-                                      InsertionStats& stats) {
+                                      InsertionStats& stats, NamedState<Sites>& named) {
   using Name = Naming<Sites>;
   BasicInsertionStep<Sites> st;
   st.stage1 = sr.stage1;
@@ -363,7 +374,13 @@ BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, cons
   st.pose = m.pose(sr.sol.q);
   const SiteBits active = sr.sliding ? sr.sol.active : sr.touching;
   st.active = Name::set(m, active);
-  st.state = Name::state(m, st.active, tilt_of(m.p.error, st.pose.theta));
+  const Tilt tilt = tilt_of(m.p.error, st.pose.theta);
+  if (!(named.valid && named.active == active.bits && named.tilt == tilt)) {
+    typename Sites::State state = Name::state(m, st.active, tilt);
+    std::string words = Name::state_words(m, state);
+    named = {true, active.bits, tilt, std::move(state), std::move(words)};
+  }
+  st.state = named.state;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double magnitude = 0;
   const double r = m.moment_radius;
@@ -377,7 +394,7 @@ BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, cons
     f.site = Name::site(m, i);
     f.kind = kinds[i];
     f.p_H = ss.p_H;
-    f.n_H = normal_in_hole_frame(st.pose, ss);
+    f.n_H = m.normal(sr.sol.q, ss);
     f.t_H = friction_direction(f.n_H);
     if (sr.sliding) {
       f.normal = sr.sol.normal[i];
@@ -406,7 +423,7 @@ BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, cons
   }
   st.min_gap = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < m.n; ++i) st.min_gap = std::min(st.min_gap, m.site(sr.sol.q, i, kinds[i]).gap);
-  st.label = step_label(st, Name::state_words(m, st.state));
+  st.label = step_label(st, named.words);
   return st;
 }
 
@@ -592,10 +609,11 @@ class Continuation {
       if (sr.sliding) refuse_above_mouth(m_, sr.sol);
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
-        h_ = next_step(event_values(m_, prev_), event_values(m_, sr.sol), event_count(m_), next - prev_nominal_, h_max);
-        h_ = std::min(h_, gap_cap(sr.sol, next - prev_nominal_));
+        const EventValues after = event_values(m_, sr.sol);
+        h_ = next_step(prev_events_, after, event_count(m_), next - prev_nominal_, h_max);
+        h_ = std::min(h_, gap_cap(sr.sol, after, next - prev_nominal_));
         if (next == target && !append(sr, next, prev_, true, "")) return false;
-        moved_to(sr, next, next == target);
+        moved_to(sr, next, next == target, &after);
         continue;
       }
       h_ = std::max(h_min, 0.25 * (next - prev_nominal_));
@@ -638,13 +656,18 @@ class Continuation {
   // a contact that may close within the next step (whatever the sign of its
   // last change, which the linear prediction of next_step uses) is reached
   // by steps from close starts.
+  // The gaps are the event values' (an inactive site's gap on its natural
+  // branch, / L) where the site kept its branch (`after`: now's values).
   static constexpr double kGapMotions = 4;
-  double gap_cap(const Solution& now, double h) const {
+  double gap_cap(const Solution& now, const EventValues& after, double h) const {
+    const Kinds natural = m_.kinds_at(now.q);
     for (std::size_t i = 0; i < m_.n; ++i) {
       if (now.active.contains(i) || now.kinds[i] == ChamferKind::Open ||
           prev_.kinds[i] == ChamferKind::Open)
         continue;
-      const double gap = m_.site(now.q, i, now.kinds[i]).gap, before = m_.site(prev_.q, i, now.kinds[i]).gap;
+      const bool kept = natural[i] == now.kinds[i] && prev_natural_[i] == now.kinds[i] && !prev_.active.contains(i);
+      const double gap = kept ? after[i] : m_.site(now.q, i, now.kinds[i]).gap / m_.length_scale;
+      const double before = kept ? prev_events_[i] : m_.site(prev_.q, i, now.kinds[i]).gap / m_.length_scale;
       if (gap < kGapMotions * 2 * std::abs(gap - before)) return h;
     }
     return std::numeric_limits<double>::infinity();
@@ -739,7 +762,7 @@ class Continuation {
   // the old branch cannot be followed (Newton fails), no live function
   // crosses before hi, or the far side keeps the old signature: bisection then.
   std::optional<Located> root_on_branch(double hi, double tol, StageOne& stage) {
-    const EventValues v0 = event_values(m_, prev_);
+    const EventValues v0 = prev_events_;
     const std::size_t count = event_count(m_);
     const auto live = [&](std::size_t k) { return v0[k] > 0; };
     double a = prev_nominal_, b = hi;
@@ -961,7 +984,20 @@ class Continuation {
 
   // Records a step; false (after the verdict) when it is stuck.
   bool append(const StepResult& sr, double nominal, const Solution& before, bool moved, std::string event) {
-    BasicInsertionStep<Sites> st = record_step<Sites>(m_, sr, before, moved, out_.stats);
+    if (!opt_.record_steps && sr.sliding) {
+      // Not recorded (InsertionOptions::record_steps): the pose and the
+      // support wrench, for the peak force and the result's depth.
+      BasicInsertionStep<Sites> st;
+      st.support_depth = nominal;
+      st.pose = m_.pose(sr.sol.q);
+      st.wrench = m_.support_wrench(sr.sol.q, sr.sol.deflection, sr.sol.fz);
+      out_.peak_fz = std::max(out_.peak_fz, st.wrench[1]);
+      out_.steps.clear();
+      out_.steps.push_back(std::move(st));
+      return true;
+    }
+    if (!opt_.record_steps) out_.steps.clear();
+    BasicInsertionStep<Sites> st = record_step<Sites>(m_, sr, before, moved, out_.stats, named_);
     st.support_depth = nominal;
     st.stage1 = stage1_since_;  // here or at the unrecorded poses since the last record
     st.ipopt = ipopt_since_;
@@ -987,9 +1023,12 @@ class Continuation {
     return false;
   }
 
-  void moved_to(const StepResult& sr, double nominal, bool recorded) {
+  // The last pose is now sr's (its event values given when computed already).
+  void moved_to(const StepResult& sr, double nominal, bool recorded, const EventValues* events = nullptr) {
     prev_res_ = sr;
     prev_ = sr.sol;
+    prev_events_ = events ? *events : event_values(m_, sr.sol);
+    prev_natural_ = m_.kinds_at(sr.sol.q);
     prev_nominal_ = nominal;
     prev_recorded_ = recorded;
   }
@@ -1004,9 +1043,12 @@ class Continuation {
   double h_ = 0;  // the next internal step's length
   StepResult prev_res_;  // the last pose solved (prev_ its solution), recorded or not
   Solution prev_;
+  EventValues prev_events_{};  // event_values of prev_, and its natural branches (of its gaps)
+  Kinds prev_natural_{};
   bool prev_recorded_ = false;
   bool stage1_since_ = false, ipopt_since_ = false;
   Signature prev_signature_;
+  NamedState<Sites> named_;  // record_step's last state named
   static constexpr long kStepBudget = 100000, kStepBudgetPerStep = 100;
   long internal_steps_ = 0;
 };
@@ -1112,7 +1154,7 @@ BasicInsertionResult<Sites> run(const Model& m, double start, const InsertionOpt
     for (int k = 1; k <= p.steps && cont.advance(start + (p.depth_max - start) * k / p.steps); ++k) {
     }
   out.depth = out.steps.back().pose.l;
-  out.phases = phases_of(out.steps);
+  if (opt.record_steps) out.phases = phases_of(out.steps);
   return out;
 }
 

@@ -5,6 +5,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <bit>
+#include <atomic>
+#include <limits>
 
 namespace dualpeg::insertion {
 
@@ -146,29 +148,52 @@ Jacobian ActiveSetEquations::jacobian(const Unknowns& u) const {
 }
 
 // Newton with the exact Jacobian, run until the residual stops falling
-// (round-off of the actual forces, whatever their size); true when it got
-// there and the scaled residual is small. The last factorised Jacobian (of
-// this solve or, on the same active set and branches, of an earlier one:
-// Model::newton_memo) is kept while its full step at least halves the
-// residual (a warm start is close: the chord method saves a factorisation);
-// when it does not and the residual is already at 1e-14, the solve ends
-// there. Once the residual is small a fresh step that does not lower it is
-// halved 3 times at most (not 30: that stagnation test was half of a
-// warm-started step's cost).
+// (round-off of the actual forces, whatever their size) or the step is below
+// round-off in every unknown; true when it got there and the scaled residual
+// is small. The last factorised Jacobian (of this solve or, on the same
+// active set and branches, of an earlier one: Model::newton_memo) is kept
+// while its full step at least halves the residual (a warm start is close:
+// the chord method saves a factorisation), and refreshed after a step that
+// did not cut it tenfold (the chord's rate is linear, Newton's quadratic:
+// 4 to 7 residuals a solve, from 10 with the Jacobian kept while it halved the
+// residual, benchmarks/results/insertion.md); when it does not halve it
+// and the residual is already at 1e-14, the solve ends there. Once the
+// residual is small a fresh step that does not lower it is halved 3 times at
+// most (not 30: that stagnation test was half of a warm-started step's cost).
+constexpr double kSlowChord = 0.1;
+
+namespace {
+// A Newton or chord step below round-off in every unknown: |Δu_j| ≤ 4ε·|u_j|.
+// Taking it changes u by an ulp or two; iterating further only chases the
+// residual's round-off.
+bool below_round_off(const Unknowns& u, const Unknowns& step) {
+  constexpr double kUlps = 4 * std::numeric_limits<double>::epsilon();
+  for (int j = 0; j < u.size(); ++j)
+    if (!(std::abs(step[j]) <= kUlps * std::abs(u[j]))) return false;
+  return true;
+}
+}  // namespace
+
 bool ActiveSetEquations::solve(Unknowns& u) const {
   if (open_) return false;
   const int n = size();
   Unknowns r = residual(u);
   NewtonMemo& memo = m_.newton_memo;
-  Eigen::FullPivLU<Jacobian>& lu = memo.lu;
+  auto& lu = memo.lu;
   // lu holds a Jacobian from an earlier iterate of these equations
   bool kept = memo.valid && memo.active == active_.bits && memo.kinds == kinds_ && lu.rows() == n;
   for (int it = 0; it < 40; ++it) {
     if (!r.allFinite()) return false;
     if (r.lpNorm<Eigen::Infinity>() == 0) return true;
     if (kept) {
-      const Unknowns trial = u + lu.solve(-r), rt = residual(trial);
+      const Unknowns step = lu.solve(Unknowns(-r));
+      if (below_round_off(u, step)) {
+        u += step;
+        return r.lpNorm<Eigen::Infinity>() <= 1e-10;
+      }
+      const Unknowns trial = u + step, rt = residual(trial);
       if (rt.allFinite() && rt.norm() <= 0.5 * r.norm()) {
+        if (rt.norm() > kSlowChord * r.norm()) kept = false;  // slow: a fresh Jacobian next
         u = trial;
         r = rt;
         continue;
@@ -181,7 +206,11 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
     memo.active = active_.bits;
     memo.kinds = kinds_;
     if (!memo.valid) return false;
-    const Unknowns step = lu.solve(-r);
+    const Unknowns step = lu.solve(Unknowns(-r));
+    if (below_round_off(u, step)) {
+      u += step;
+      return r.lpNorm<Eigen::Infinity>() <= 1e-10;
+    }
     // Backtrack on the residual norm (the kinematics is nonlinear in θ).
     double t = 1.0;
     Unknowns trial, rt;

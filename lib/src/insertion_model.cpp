@@ -51,64 +51,94 @@ Model::Model(const RowInsertionProblem& pr) : p(pr), chamfers(p.row) {
   gap_floor = -2.5e-14 * length_scale;
 }
 
+Rotation Model::rotation(double theta) const {
+  RotationMemo& memo = rotation_memo;
+  for (int k = 0; k < 2; ++k) {
+    const RotationMemo::Entry& e = memo.entry[static_cast<std::size_t>(k)];
+    if (e.valid && e.theta == theta) {
+      memo.older = 1 - k;
+      return e.rotation;
+    }
+  }
+  RotationMemo::Entry& e = memo.entry[static_cast<std::size_t>(memo.older)];
+  e = {true, theta, {std::cos(theta), std::sin(theta)}};
+  memo.older = 1 - memo.older;
+  return e.rotation;
+}
+
 Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
   KindsMemo& e = kinds_memo;
   if (e.valid && e.q == q) return e.kinds;
   e.valid = true;
   e.q = q;
   e.kinds = Kinds{};
+  const Rotation r = rotation(q[1]);
   if (pair) {
-    const auto k = natural_kinds(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q));
+    const auto k = natural_kinds(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), r.c, r.s);
     std::copy(k.begin(), k.end(), e.kinds.begin());
   } else {
-    const auto k = natural_kinds(p.row, chamfers, pose(q));
+    const auto k = natural_kinds(p.row, chamfers, pose(q), r.c, r.s);
     std::copy_n(k.begin(), n, e.kinds.begin());
   }
   return e.kinds;
 }
 
 SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
-  SiteMemo& e = site_memo[i];
-  if (!(e.valid && e.kind == kind && e.q == q))
-    e = {true, kind, q,
-         pair ? chamfered_site_state(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), kAllSites[i], kind)
-              : chamfered_site_state(p.row, chamfers, pose(q), sites[i], kind)};
+  SiteMemo& memo = site_memo[i];
+  for (int k = 0; k < 2; ++k) {
+    const SiteMemo::Entry& e = memo.entry[static_cast<std::size_t>(k)];
+    if (e.valid && e.kind == kind && e.q == q) {
+      memo.older = 1 - k;
+      return e.state;
+    }
+  }
+  const Rotation r = rotation(q[1]);
+  SiteMemo::Entry& e = memo.entry[static_cast<std::size_t>(memo.older)];
+  e = {true, kind, q,
+       pair ? chamfered_site_state(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), kAllSites[i],
+                                   kind, r.c, r.s)
+            : chamfered_site_state(p.row, chamfers, pose(q), sites[i], kind, r.c, r.s)};
+  memo.older = 1 - memo.older;
   return e.state;
 }
 
 std::array<double, kMaxSites> Model::gaps(const Eigen::Vector3d& q, const Kinds& kinds) const {
   std::array<double, kMaxSites> out;
   out.fill(std::numeric_limits<double>::infinity());
+  const Rotation r = rotation(q[1]);
   if (pair) {
     std::array<ChamferKind, 8> k{};
     std::copy_n(kinds.begin(), k.size(), k.begin());
-    const auto g = chamfered_gaps(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), k);
+    const auto g = chamfered_gaps(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), k, r.c, r.s);
     std::copy(g.begin(), g.end(), out.begin());
   } else {
     std::array<ChamferKind, kMaxRowSites> k{};
     std::copy_n(kinds.begin(), n, k.begin());
-    const auto g = chamfered_gaps(p.row, chamfers, pose(q), k);
+    const auto g = chamfered_gaps(p.row, chamfers, pose(q), k, r.c, r.s);
     std::copy_n(g.begin(), n, out.begin());
   }
   return out;
 }
 
 double Model::branch_margin(const Eigen::Vector3d& q, std::size_t i) const {
-  return pair ? dualpeg::branch_margin(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), kAllSites[i])
-              : dualpeg::branch_margin(p.row, chamfers, pose(q), sites[i]);
+  const Rotation r = rotation(q[1]);
+  return pair ? dualpeg::branch_margin(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), kAllSites[i],
+                                       r.c, r.s)
+              : dualpeg::branch_margin(p.row, chamfers, pose(q), sites[i], r.c, r.s);
 }
 
 Eigen::Vector3d Model::gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
-  const double c = std::cos(q[1]), s = std::sin(q[1]);
+  const Rotation r = rotation(q[1]);
+  const double c = r.c, s = r.s;
   const SiteState st = site(q, i, kind);
-  const Eigen::Vector2d n = normal_in_hole_frame(pose(q), st);
+  const Eigen::Vector2d nh = normal(q, st);
   switch (kind) {
     case ChamferKind::Wall:
     case ChamferKind::ChamferFace: {
       // gap = n_H·(c_H − B) with n_H fixed (horizontal on the wall):
       // ∂c_H/∂θ = (−s·xs, −c·xs) for the corner (xs, 0).
       const double xs = st.p_OC.x();
-      return {n.x(), n.dot(Eigen::Vector2d(-s * xs, -c * xs)), n.y()};
+      return {nh.x(), nh.dot(Eigen::Vector2d(-s * xs, -c * xs)), nh.y()};
     }
     case ChamferKind::MouthEdge: {
       // gap = σ·(e_x − xs), e = R(θ)ᵀ·(B − O); n_P = (−σ, 0).
@@ -145,7 +175,7 @@ double relative_balance(const Model& m, const Solution& sol) {
   for (std::size_t i = 0; i < m.n; ++i) {
     if (!sol.active.contains(i)) continue;
     const SiteState st = m.site(sol.q, i, sol.kinds[i]);
-    const Eigen::Vector2d n = normal_in_hole_frame(m.pose(sol.q), st);
+    const Eigen::Vector2d n = m.normal(sol.q, st);
     const Eigen::Vector3d w =
         scaled(contact_wrench(sol.q, st.p_H, sol.normal[i] * (n + m.p.friction.mu * friction_direction(n))));
     sum += w;
@@ -164,7 +194,7 @@ FrozenFrictionSet frozen_friction(const Model& m, const Solution& prev) {
   for (std::size_t i = 0; i < m.n; ++i) {
     if (!prev.active.contains(i) || prev.normal[i] <= 0) continue;
     const SiteState st = m.site(prev.q, i, prev.kinds[i]);
-    const Eigen::Vector2d n = normal_in_hole_frame(m.pose(prev.q), st);
+    const Eigen::Vector2d n = m.normal(prev.q, st);
     out.item[out.size++] = {st.p_OC, m.p.friction.mu * prev.normal[i] * friction_direction(n)};
   }
   return out;

@@ -9,7 +9,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -20,6 +19,7 @@
 #include "dualpeg/insertion_step.hpp"
 #include "dualpeg/parts.hpp"
 #include "dualpeg/row_chamfer.hpp"
+#include "small_lu.hpp"
 
 namespace dualpeg::insertion {
 
@@ -53,23 +53,42 @@ struct NewtonMemo {
   bool valid = false;
   std::uint32_t active = 0;
   Kinds kinds{};
-  Eigen::FullPivLU<NewtonMatrix> lu;
+  SmallLU<4 + kMaxNewtonSites> lu;  // Eigen's FullPivLU, in fixed storage (small_lu.hpp)
 };
 
-// The last state of each site (the pose and branch it was measured at) and
-// the last pose's branches: a step asks for the same sites at the same pose
-// many times over (the checks, the event functions, the record, the
-// stability margin), and each costs a sincos or two.
+// The last two states of each site (the poses and branches they were
+// measured at: a step's and the step's before it, which the record's slips
+// and the frozen friction ask for in turn) and the last pose's branches: a
+// step asks for the same sites at the same pose many times over (the checks,
+// the event functions, the record, the stability margin), and each costs a
+// sincos or two.
 struct SiteMemo {
-  bool valid = false;
-  ChamferKind kind = ChamferKind::Open;
-  Eigen::Vector3d q = Eigen::Vector3d::Zero();
-  SiteState state;
+  struct Entry {
+    bool valid = false;
+    ChamferKind kind = ChamferKind::Open;
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    SiteState state;
+  };
+  std::array<Entry, 2> entry{};
+  int older = 0;  // the entry to replace next
 };
 struct KindsMemo {
   bool valid = false;
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
   Kinds kinds{};
+};
+// cos θ and sin θ of the last tilt asked for: one sincos serves every site of a pose.
+struct Rotation {
+  double c = 1, s = 0;
+};
+struct RotationMemo {  // the last two tilts (a step's and its start's)
+  struct Entry {
+    bool valid = false;
+    double theta = 0;
+    Rotation rotation;
+  };
+  std::array<Entry, 2> entry{};
+  int older = 0;
 };
 
 // The problem's fixed numbers and the pieces of the model every stage shares.
@@ -90,23 +109,31 @@ struct Model {
   // Caches of pure functions of (q, kind): the same values, computed once.
   mutable std::array<SiteMemo, kMaxSites> site_memo{};
   mutable KindsMemo kinds_memo;
+  mutable RotationMemo rotation_memo;
 
   explicit Model(const InsertionProblem& pr);
   explicit Model(const RowInsertionProblem& pr);
 
   Pose pose(const Eigen::Vector3d& q) const { return {q[0], q[2], q[1]}; }
+  Rotation rotation(double theta) const;
   Kinds kinds_at(const Eigen::Vector3d& q) const;
   SiteState site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
   // The n gaps on their branches at once (site(q, i, kinds[i]).gap); +∞ from n on.
   std::array<double, kMaxSites> gaps(const Eigen::Vector3d& q, const Kinds& kinds) const;
   // Site i's distance to its branch's end (chamfer.hpp, row_chamfer.hpp: branch_margin).
   double branch_margin(const Eigen::Vector3d& q, std::size_t i) const;
+  // A site state's normal in H at the pose q (chamfer.hpp's normal_in_hole_frame).
+  Eigen::Vector2d normal(const Eigen::Vector3d& q, const SiteState& st) const {
+    const Rotation r = rotation(q[1]);
+    return normal_in_hole_frame(st, r.c, r.s);
+  }
   // Exact gradient of site i's gap in (x0, θ, l) on its branch (zero for Open).
   Eigen::Vector3d gap_gradient(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
 
   // Support point S in H.
   Eigen::Vector2d support_point(const Eigen::Vector3d& q) const {
-    return {q[0] - p.compliance.lc * std::sin(q[1]), q[2] - p.compliance.lc * std::cos(q[1])};
+    const Rotation r = rotation(q[1]);
+    return {q[0] - p.compliance.lc * r.s, q[2] - p.compliance.lc * r.c};
   }
   // The springs' deflections (δx, δθ) = (S_x − ε0, θ − θ0) of a pose, and the
   // pose of deflections at depth l. Newton works in deflections: a stiff
@@ -117,7 +144,7 @@ struct Model {
   }
   Eigen::Vector3d pose_of(const Eigen::Vector2d& dfl, double l) const {
     const double th = p.error.theta0 + dfl[1];
-    return {p.error.eps0 + dfl[0] + p.compliance.lc * std::sin(th), th, l};
+    return {p.error.eps0 + dfl[0] + p.compliance.lc * rotation(th).s, th, l};
   }
   // The support wrench at O in H axes, (Fx, Fz, M): the lateral spring force and
   // the axial reaction fz applied at S, plus the angular spring's moment.

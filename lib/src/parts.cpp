@@ -116,8 +116,6 @@ Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H) {
   return to_peg_frame(pose, p_H, std::cos(pose.theta), std::sin(pose.theta));
 }
 
-namespace {
-// site_state with cos θ and sin θ given (shared by site_state and offset_bounds).
 SiteState site_state(const Parts& g, const Holes& h, const Pose& pose, Site site, double c,
                      double s) {
   const double xs = side_x(g, site), xw = wall_x(g, h, site), sigma = side_sign(site);
@@ -142,7 +140,6 @@ SiteState site_state(const Parts& g, const Holes& h, const Pose& pose, Site site
   }
   return st;
 }
-}  // namespace
 
 SiteState site_state(const Parts& g, const Holes& h, const Pose& pose, Site site) {
   return site_state(g, h, pose, site, std::cos(pose.theta), std::sin(pose.theta));
@@ -167,7 +164,10 @@ std::array<OffsetBound, 8> offset_bounds(const Parts& g, const Holes& h, double 
 }
 
 std::array<double, 8> gaps(const Parts& g, const Holes& h, const Pose& pose) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  return gaps(g, h, pose, std::cos(pose.theta), std::sin(pose.theta));
+}
+
+std::array<double, 8> gaps(const Parts& g, const Holes& h, const Pose& pose, double c, double s) {
   std::array<double, 8> out{};
   for (Site site : kAllSites)
     out[static_cast<std::size_t>(index(site))] = site_state(g, h, pose, site, c, s).gap;

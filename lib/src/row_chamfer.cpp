@@ -135,6 +135,9 @@ double branch_margin(const Row& row, const Pose& pose, RowSite s) {
 double branch_margin(const Row& row, const RowChamfers& ch, const Pose& pose, RowSite s) {
   return margin_at(row, cut_of(ch, s), pose, s, std::cos(pose.theta), std::sin(pose.theta));
 }
+double branch_margin(const Row& row, const RowChamfers& ch, const Pose& pose, RowSite s, double c, double sn) {
+  return margin_at(row, cut_of(ch, s), pose, s, c, sn);
+}
 
 SiteState chamfered_site_state(const Row& row, const Pose& pose, RowSite s, ChamferKind kind) {
   return state_at(row, cut_of(row, s), pose, s, kind, std::cos(pose.theta), std::sin(pose.theta));
@@ -143,10 +146,18 @@ SiteState chamfered_site_state(const Row& row, const RowChamfers& ch, const Pose
                                ChamferKind kind) {
   return state_at(row, cut_of(ch, s), pose, s, kind, std::cos(pose.theta), std::sin(pose.theta));
 }
+SiteState chamfered_site_state(const Row& row, const RowChamfers& ch, const Pose& pose, RowSite s,
+                               ChamferKind kind, double c, double sn) {
+  return state_at(row, cut_of(ch, s), pose, s, kind, c, sn);
+}
 
 std::array<double, kMaxRowSites> chamfered_gaps(const Row& row, const RowChamfers& ch, const Pose& pose,
                                                 const std::array<ChamferKind, kMaxRowSites>& kinds) {
-  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+  return chamfered_gaps(row, ch, pose, kinds, std::cos(pose.theta), std::sin(pose.theta));
+}
+std::array<double, kMaxRowSites> chamfered_gaps(const Row& row, const RowChamfers& ch, const Pose& pose,
+                                                const std::array<ChamferKind, kMaxRowSites>& kinds, double c,
+                                                double sn) {
   std::array<double, kMaxRowSites> out;
   out.fill(kInf);
   for (int i = 0; i < 4 * row.size(); ++i) {
@@ -158,7 +169,10 @@ std::array<double, kMaxRowSites> chamfered_gaps(const Row& row, const RowChamfer
 }
 
 std::array<ChamferKind, kMaxRowSites> natural_kinds(const Row& row, const RowChamfers& ch, const Pose& pose) {
-  const double c = std::cos(pose.theta), sn = std::sin(pose.theta);
+  return natural_kinds(row, ch, pose, std::cos(pose.theta), std::sin(pose.theta));
+}
+std::array<ChamferKind, kMaxRowSites> natural_kinds(const Row& row, const RowChamfers& ch, const Pose& pose, double c,
+                                                    double sn) {
   std::array<ChamferKind, kMaxRowSites> out;
   out.fill(ChamferKind::Open);
   for (int i = 0; i < 4 * row.size(); ++i) {

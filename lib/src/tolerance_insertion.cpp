@@ -35,7 +35,10 @@ SampleInsertion insert_sample(const Study& st, const SampleInputs& in) {
   try {
     // Samples run on every thread at once: only the Ipopt solves inside take
     // turns (ipopt_lock.hpp), so the answer is the same for any thread count.
-    const InsertionResult r = insert(p);
+    // The sample's outcome, depth and peak force only: no step records.
+    InsertionOptions opt;
+    opt.record_steps = false;
+    const InsertionResult r = insert(p, opt);
     out.verdict = r.outcome == InsertionOutcome::Inserted ? InsertionVerdict::Inserted
                   : r.outcome == InsertionOutcome::Jammed ? InsertionVerdict::Jammed
                                                           : InsertionVerdict::Wedged;

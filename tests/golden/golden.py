@@ -138,6 +138,51 @@ def record(build, name, argv):
             f"--- stderr\n{normalise(err, build)}")
 
 
+def stdout_json(text):
+    """The recorded stdout's JSON value, or None for a text output."""
+    body = text.split("--- stdout\n", 1)[-1].split("--- stderr\n", 1)[0].strip()
+    try:
+        return json.loads(body) if body.startswith(("{", "[")) else None
+    except ValueError:
+        return None
+
+
+def numeric_changes(want, got, path="", out=None):
+    """Walks two JSON values: (path, relative change) of each number that moved,
+    and the paths whose structure, strings or booleans differ (a change of
+    kind, not of round-off): what a reviewer reads before --update."""
+    out = out if out is not None else {"moved": [], "other": []}
+    if isinstance(want, dict) and isinstance(got, dict) and want.keys() == got.keys():
+        for k in want:
+            numeric_changes(want[k], got[k], f"{path}.{k}", out)
+    elif isinstance(want, list) and isinstance(got, list) and len(want) == len(got):
+        for i, (a, b) in enumerate(zip(want, got)):
+            numeric_changes(a, b, f"{path}[{i}]", out)
+    elif (isinstance(want, (int, float)) and isinstance(got, (int, float)) and not isinstance(want, bool)
+          and not isinstance(got, bool)):
+        if want != got:  # relative, but below 1e-9 (mm, N, rad) absolute: round-off-sized values
+            out["moved"].append((path, abs(want - got) / max(abs(want), abs(got), 1e-9)))
+    elif want != got:
+        out["other"].append(path)
+    return out
+
+
+def explain(want, got):
+    """One line on a JSON case's difference: the largest relative moves and
+    the differences that are not numbers."""
+    a, b = stdout_json(want), stdout_json(got)
+    if a is None or b is None:
+        return None
+    ch = numeric_changes(a, b)
+    moved = sorted(ch["moved"], key=lambda m: -m[1])
+    line = f"  {len(moved)} numbers moved"
+    if moved:
+        line += ", the most: " + ", ".join(f"{p} by {r:.2g}" for p, r in moved[:3])
+    if ch["other"]:
+        line += f"; {len(ch['other'])} other differences, first {ch['other'][0]}"
+    return line
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     if len(args) != 1:
@@ -162,6 +207,9 @@ def main():
         print(f"FAILED {name}: " + ("no recorded output (run with --update)" if want is None else
                                      "differs from tests/golden/expected/" + name + ".txt"))
         if want is not None:
+            summary = explain(want, got)
+            if summary:
+                print(summary)
             import difflib
             diff = list(difflib.unified_diff(want.split("\n"), got.split("\n"), "recorded", "now", lineterm="",
                                              n=1))

@@ -226,3 +226,47 @@ TEST_CASE("a corner that would touch above the mouths' plane ends the run as out
     for (const RowSiteForce& f : st.forces)
       if (f.site.level == Level::Tip) CHECK(f.p_H.y() >= -1e-9);
 }
+
+// InsertionOptions::record_steps = false (what a tolerance study runs): the
+// sliding steps are not recorded, and the answer is the recorded run's to the
+// bit (the same solves; the record only reads the model), for the pair and
+// for its row. Random problems of the cross-check's ranges, 100 steps each.
+TEST_CASE("an insertion without step records ends as the recorded run: outcome, depth, peak force, reason",
+          "[insertion][rows]") {
+  Draw d(2412);
+  InsertionOptions summary;
+  summary.record_steps = false;
+  int runs = 0, stuck = 0;
+  for (int k = 0; k < 60; ++k) {
+    const InsertionProblem p = random_problem(d, 100);
+    try {
+      validate(p);
+    } catch (const InputError&) {
+      continue;
+    }
+    InsertionResult full;
+    try {
+      full = insert(p);
+    } catch (const SolverError&) {
+      continue;
+    }
+    const InsertionResult brief = insert(p, summary);
+    const RowInsertionResult row_full = insert(as_row(p)), row_brief = insert(as_row(p), summary);
+    ++runs;
+    stuck += full.outcome != InsertionOutcome::Inserted;
+    INFO("run " << k << ": " << full.reason);
+    CHECK(brief.outcome == full.outcome);
+    CHECK(brief.depth == full.depth);
+    CHECK(brief.peak_fz == full.peak_fz);
+    CHECK(brief.reason == full.reason);
+    CHECK(brief.steps.size() == 1);
+    CHECK(brief.phases.empty());
+    CHECK(brief.stats.newton_solves == full.stats.newton_solves);
+    CHECK(row_brief.outcome == row_full.outcome);
+    CHECK(row_brief.depth == row_full.depth);
+    CHECK(row_brief.peak_fz == row_full.peak_fz);
+    CHECK(row_brief.reason == row_full.reason);
+  }
+  CHECK(runs >= 40);
+  CHECK(stuck >= 3);  // jams and wedges among them: the last step's verdict is compared too
+}

@@ -106,8 +106,24 @@ std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamf
 // natural_kind of the eight sites at once (kAllSites order), h_c given.
 std::array<ChamferKind, 8> natural_kinds(const Parts& g, const Holes& h, const Chamfer& ch, double height,
                                          const Pose& pose);
+// The same two with c = cos θ and sn = sin θ given (the insertion's model).
+std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                                     const Pose& pose, const std::array<ChamferKind, 8>& kinds, double c, double sn);
+std::array<ChamferKind, 8> natural_kinds(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                                         const Pose& pose, double c, double sn);
 
-// The site's normal in H (the direction of the hole's force on the pegs).
+// branch_margin and chamfered_site_state with h_c, c = cos θ and sn = sin θ
+// given: one sincos serves every site of a pose (the insertion's model).
+double branch_margin(const Parts& g, const Holes& h, const Chamfer& ch, double height, const Pose& pose,
+                     Site s, double c, double sn);
+SiteState chamfered_site_state(const Parts& g, const Holes& h, const Chamfer& ch, double height,
+                               const Pose& pose, Site s, ChamferKind kind, double c, double sn);
+
+// The site's normal in H (the direction of the hole's force on the pegs);
+// R(θ)·n, and the same with c = cos θ and sn = sin θ given.
 Eigen::Vector2d normal_in_hole_frame(const Pose& pose, const SiteState& s);
+inline Eigen::Vector2d normal_in_hole_frame(const SiteState& s, double c, double sn) {
+  return {c * s.n.x() + sn * s.n.y(), -sn * s.n.x() + c * s.n.y()};
+}
 
 }  // namespace dualpeg

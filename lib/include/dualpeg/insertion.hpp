@@ -181,6 +181,12 @@ struct InsertionOptions {
   // cross-check the active-set solver alone fails on some inputs where Ipopt
   // succeeds, benchmarks/results/insertion.md). False: no Ipopt in the run.
   bool ipopt_fallback = true;
+  // False: the result keeps only the last step, and the sliding steps are
+  // not recorded (no forces, labels, margins, stability or slips: those of
+  // InsertionStats stay 0, and phases is empty). The outcome, the depth, the
+  // peak force and the reason are the same as a recorded run's: what a
+  // tolerance study takes of a sample (tolerance_insertion.cpp).
+  bool record_steps = true;
 };
 
 // The sites' naming of a run: the pair's eight named sites (Site, SiteSet,

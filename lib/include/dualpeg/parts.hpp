@@ -157,8 +157,12 @@ struct SiteState {
   Eigen::Vector2d p_H;      // the same point in H
 };
 SiteState site_state(const Parts& g, const Holes& h, const Pose& pose, Site s);
-// The eight gaps, in kAllSites order.
+// The same with c = cos θ and sn = sin θ given: for a caller that evaluates
+// many sites at one pose (chamfer.cpp, the insertion's model).
+SiteState site_state(const Parts& g, const Holes& h, const Pose& pose, Site s, double c, double sn);
+// The eight gaps, in kAllSites order (and with c = cos θ, sn = sin θ given).
 std::array<double, 8> gaps(const Parts& g, const Holes& h, const Pose& pose);
+std::array<double, 8> gaps(const Parts& g, const Holes& h, const Pose& pose, double c, double sn);
 
 // A site's gap as a half-line in x0 at fixed depth and tilt: gap ≥ 0 exactly
 // when x0 ≥ x0_bound (lower) or x0 ≤ x0_bound (upper). Exact: the gap is affine

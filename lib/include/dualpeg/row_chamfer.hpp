@@ -79,12 +79,24 @@ SiteState chamfered_site_state(const Row& row, const Pose& pose, RowSite s, Cham
 SiteState chamfered_site_state(const Row& row, const RowChamfers& ch, const Pose& pose, RowSite s,
                                ChamferKind kind);
 
+// The same two with c = cos θ and sn = sin θ given: one sincos serves every
+// site of a pose (the insertion's model).
+double branch_margin(const Row& row, const RowChamfers& ch, const Pose& pose, RowSite s, double c, double sn);
+SiteState chamfered_site_state(const Row& row, const RowChamfers& ch, const Pose& pose, RowSite s,
+                               ChamferKind kind, double c, double sn);
+
 // All 4N sites in index() order, one sincos: the gaps on the given branches
 // (chamfered_site_state(…).gap) and the natural kinds. Entries from 4N on are
 // +∞ and Open (kinds[i] from 4N on is not read).
 std::array<double, kMaxRowSites> chamfered_gaps(const Row& row, const RowChamfers& ch, const Pose& pose,
                                                 const std::array<ChamferKind, kMaxRowSites>& kinds);
 std::array<ChamferKind, kMaxRowSites> natural_kinds(const Row& row, const RowChamfers& ch, const Pose& pose);
+// The same two with c = cos θ and sn = sin θ given (the insertion's model).
+std::array<double, kMaxRowSites> chamfered_gaps(const Row& row, const RowChamfers& ch, const Pose& pose,
+                                                const std::array<ChamferKind, kMaxRowSites>& kinds, double c,
+                                                double sn);
+std::array<ChamferKind, kMaxRowSites> natural_kinds(const Row& row, const RowChamfers& ch, const Pose& pose, double c,
+                                                    double sn);
 
 // Exact gradient of the site's gap in (x0, θ, l) on the given branch (zero for
 // Open), what the insertion's Newton takes (insertion_model.cpp's

@@ -1,0 +1,128 @@
+// An LU factorisation with complete pivoting of a small square matrix, in
+// fixed storage (internal to lib/src): stage 2's Newton (insertion_equilibrium.cpp)
+// factorises and solves systems of 5 to 12 unknowns a thousand times a run,
+// where Eigen's FullPivLU on a dynamic-size matrix spent most of its time in
+// the size-generic triangular solves (benchmarks/results/insertion.md).
+//
+// It is Eigen 3.4's FullPivLU algorithm operation for operation (FullPivLU.h:
+// computeInPlace, _solve_impl; TriangularSolverVector.h; the column-major
+// matrix-vector product of GeneralMatrixVector.h accumulates from zero and
+// subtracts), so that its answers are Eigen's to the bit in the build's
+// arithmetic (no contraction to FMA without -mfma): the pivot is the first
+// largest |a_ij| of the remaining corner in column order, the column below it
+// divided by it, the corner updated by the outer product; the rank counts
+// the pivots above ε·n·(largest pivot); the solve permutes, substitutes
+// forward (unit lower) and back (upper) in panels of 8 columns, and permutes back.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace dualpeg::insertion {
+
+template <int Capacity>
+class SmallLU {
+ public:
+  int rows() const { return n_; }
+  int rank() const { return rank_; }
+
+  // Factorises the n × n matrix a (any type with a(i, j) and rows()).
+  template <class Matrix>
+  void compute(const Matrix& a) {
+    n_ = static_cast<int>(a.rows());
+    for (int j = 0; j < n_; ++j)
+      for (int i = 0; i < n_; ++i) at(i, j) = a(i, j);
+    int nonzero = n_;
+    double max_pivot = 0;
+    for (int k = 0; k < n_; ++k) {
+      int pr = k, pc = k;
+      double biggest = std::abs(at(k, k));
+      for (int j = k; j < n_; ++j)
+        for (int i = (j == k ? k + 1 : k); i < n_; ++i)
+          if (std::abs(at(i, j)) > biggest) biggest = std::abs(at(i, j)), pr = i, pc = j;
+      if (biggest == 0) {
+        nonzero = k;
+        for (int i = k; i < n_; ++i) row_swap_[i] = col_swap_[i] = i;
+        break;
+      }
+      max_pivot = std::max(max_pivot, biggest);
+      row_swap_[k] = pr;
+      col_swap_[k] = pc;
+      if (pr != k)
+        for (int j = 0; j < n_; ++j) std::swap(at(k, j), at(pr, j));
+      if (pc != k)
+        for (int i = 0; i < n_; ++i) std::swap(at(i, k), at(i, pc));
+      const double pivot = at(k, k);
+      for (int i = k + 1; i < n_; ++i) at(i, k) /= pivot;
+      for (int j = k + 1; j < n_; ++j)
+        for (int i = k + 1; i < n_; ++i) at(i, j) -= at(i, k) * at(k, j);
+    }
+    const double threshold = max_pivot * (std::numeric_limits<double>::epsilon() * n_);
+    rank_ = 0;
+    for (int i = 0; i < nonzero; ++i) rank_ += std::abs(at(i, i)) > threshold;
+  }
+
+  // x with A·x = b for a full-rank factorisation (b of size rows()).
+  template <class Vector>
+  Vector solve(const Vector& b) const {
+    std::array<double, Capacity> c{};
+    for (int i = 0; i < n_; ++i) c[i] = b[i];
+    for (int k = 0; k < n_; ++k) std::swap(c[k], c[row_swap_[k]]);
+    forward(c.data());
+    back(c.data());
+    for (int k = n_ - 1; k >= 0; --k) std::swap(c[k], c[col_swap_[k]]);
+    Vector x(n_);
+    for (int i = 0; i < n_; ++i) x[i] = c[i];
+    return x;
+  }
+
+ private:
+  static constexpr int kPanel = 8;  // EIGEN_TUNE_TRIANGULAR_PANEL_WIDTH
+  double& at(int i, int j) { return a_[j * Capacity + i]; }
+  double at(int i, int j) const { return a_[j * Capacity + i]; }
+
+  // L·y = c in place, L unit lower: column by column within a panel, the
+  // rows below a panel updated by its matrix-vector product.
+  void forward(double* c) const {
+    for (int pi = 0; pi < n_; pi += kPanel) {
+      const int width = std::min(n_ - pi, kPanel), end = pi + width;
+      for (int k = 0; k < width; ++k) {
+        const int i = pi + k;
+        if (c[i] == 0) continue;
+        for (int j = i + 1; j < end; ++j) c[j] -= c[i] * at(j, i);
+      }
+      for (int j = end; j < n_; ++j) {
+        double t = 0;
+        for (int col = pi; col < end; ++col) t += at(j, col) * c[col];
+        c[j] -= t;
+      }
+    }
+  }
+
+  // U·x = y in place, U upper: as forward, from the last row up.
+  void back(double* c) const {
+    for (int pi = n_; pi > 0; pi -= kPanel) {
+      const int width = std::min(pi, kPanel), start = pi - width;
+      for (int k = 0; k < width; ++k) {
+        const int i = pi - k - 1;
+        if (c[i] == 0) continue;
+        c[i] /= at(i, i);
+        for (int j = start; j < i; ++j) c[j] -= c[i] * at(j, i);
+      }
+      for (int j = 0; j < start; ++j) {
+        double t = 0;
+        for (int col = start; col < pi; ++col) t += at(j, col) * c[col];
+        c[j] -= t;
+      }
+    }
+  }
+
+  int n_ = 0, rank_ = 0;
+  std::array<double, Capacity * Capacity> a_{};
+  std::array<int, Capacity> row_swap_{}, col_swap_{};
+};
+
+}  // namespace dualpeg::insertion
