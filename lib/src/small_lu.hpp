@@ -60,51 +60,78 @@ class SmallLU {
       for (int j = k + 1; j < n_; ++j)
         for (int i = k + 1; i < n_; ++i) at(i, j) -= at(i, k) * at(k, j);
     }
+    for (int i = 0; i < n_; ++i) row_perm_[i] = col_perm_[i] = i;
+    for (int k = 0; k < n_; ++k) std::swap(row_perm_[k], row_perm_[row_swap_[k]]);
+    for (int k = n_ - 1; k >= 0; --k) std::swap(col_perm_[k], col_perm_[col_swap_[k]]);
     const double threshold = max_pivot * (std::numeric_limits<double>::epsilon() * n_);
     rank_ = 0;
     for (int i = 0; i < nonzero; ++i) rank_ += std::abs(at(i, i)) > threshold;
   }
 
-  // x with A·x = b for a full-rank factorisation (b of size rows()).
+  // x with A·x = b for a full-rank factorisation (b of size rows()): P·b
+  // gathered, the two substitutions, Q·c gathered; the size a template
+  // argument, so that the loops unroll (the chord steps solve with one
+  // factorisation thousands of times a run).
   template <class Vector>
   Vector solve(const Vector& b) const {
-    std::array<double, Capacity> c{};
-    for (int i = 0; i < n_; ++i) c[i] = b[i];
-    for (int k = 0; k < n_; ++k) std::swap(c[k], c[row_swap_[k]]);
-    forward(c.data());
-    back(c.data());
-    for (int k = n_ - 1; k >= 0; --k) std::swap(c[k], c[col_swap_[k]]);
     Vector x(n_);
-    for (int i = 0; i < n_; ++i) x[i] = c[i];
+    switch (n_) {
+      case 1: solve_sized<1>(b, x); break;
+      case 2: solve_sized<2>(b, x); break;
+      case 3: solve_sized<3>(b, x); break;
+      case 4: solve_sized<4>(b, x); break;
+      case 5: solve_sized<5>(b, x); break;
+      case 6: solve_sized<6>(b, x); break;
+      case 7: solve_sized<7>(b, x); break;
+      case 8: solve_sized<8>(b, x); break;
+      case 9: solve_sized<9>(b, x); break;
+      case 10: solve_sized<10>(b, x); break;
+      case 11: solve_sized<11>(b, x); break;
+      case 12: solve_sized<12>(b, x); break;
+      default: break;
+    }
     return x;
   }
 
  private:
+  static_assert(Capacity <= 12, "solve() instantiates the sizes up to 12");
   static constexpr int kPanel = 8;  // EIGEN_TUNE_TRIANGULAR_PANEL_WIDTH
   double& at(int i, int j) { return a_[j * Capacity + i]; }
   double at(int i, int j) const { return a_[j * Capacity + i]; }
 
+  template <int N, class Vector>
+  void solve_sized(const Vector& b, Vector& x) const {
+    double c[N];
+    for (int i = 0; i < N; ++i) c[i] = b[row_perm_[i]];
+    forward<N>(c);
+    back<N>(c);
+    for (int i = 0; i < N; ++i) x[i] = c[col_perm_[i]];
+  }
+
   // L·y = c in place, L unit lower: column by column within a panel, the
   // rows below a panel updated by its matrix-vector product.
+  template <int N>
   void forward(double* c) const {
-    for (int pi = 0; pi < n_; pi += kPanel) {
-      const int width = std::min(n_ - pi, kPanel), end = pi + width;
+    for (int pi = 0; pi < N; pi += kPanel) {
+      const int width = std::min(N - pi, kPanel), end = pi + width;
       for (int k = 0; k < width; ++k) {
         const int i = pi + k;
         if (c[i] == 0) continue;
         for (int j = i + 1; j < end; ++j) c[j] -= c[i] * at(j, i);
       }
-      for (int j = end; j < n_; ++j) {
-        double t = 0;
-        for (int col = pi; col < end; ++col) t += at(j, col) * c[col];
-        c[j] -= t;
-      }
+      if constexpr (N > kPanel)  // more than one panel
+        for (int j = end; j < N; ++j) {
+          double t = 0;
+          for (int col = pi; col < end; ++col) t += at(j, col) * c[col];
+          c[j] -= t;
+        }
     }
   }
 
   // U·x = y in place, U upper: as forward, from the last row up.
+  template <int N>
   void back(double* c) const {
-    for (int pi = n_; pi > 0; pi -= kPanel) {
+    for (int pi = N; pi > 0; pi -= kPanel) {
       const int width = std::min(pi, kPanel), start = pi - width;
       for (int k = 0; k < width; ++k) {
         const int i = pi - k - 1;
@@ -112,17 +139,20 @@ class SmallLU {
         c[i] /= at(i, i);
         for (int j = start; j < i; ++j) c[j] -= c[i] * at(j, i);
       }
-      for (int j = 0; j < start; ++j) {
-        double t = 0;
-        for (int col = start; col < pi; ++col) t += at(j, col) * c[col];
-        c[j] -= t;
-      }
+      if constexpr (N > kPanel)
+        for (int j = 0; j < start; ++j) {
+          double t = 0;
+          for (int col = start; col < pi; ++col) t += at(j, col) * c[col];
+          c[j] -= t;
+        }
     }
   }
 
   int n_ = 0, rank_ = 0;
   std::array<double, Capacity * Capacity> a_{};
-  std::array<int, Capacity> row_swap_{}, col_swap_{};
+  // The transpositions of the pivoting, and P and Q as index maps: (P·b)_i =
+  // b[row_perm_[i]], (Q·c)_i = c[col_perm_[i]].
+  std::array<int, Capacity> row_swap_{}, col_swap_{}, row_perm_{}, col_perm_{};
 };
 
 }  // namespace dualpeg::insertion
