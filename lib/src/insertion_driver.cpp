@@ -349,9 +349,6 @@ Tilt tilt_of(const SupportError& e, double theta) {
 // stable: 0 to round-off is a fold of the branch, not a maximum.
 constexpr double kFoldTolerance = 1e-9;
 
-// A step's record from its solution: pose, active sites with their forces
-// (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
-// insertion.hpp), the balance residual and the least gap.
 // The last state named and its words: consecutive steps keep their touching
 // sites for hundreds of steps, and naming them formats strings.
 template <class Sites>
@@ -363,6 +360,10 @@ struct NamedState {
   std::string words;
 };
 
+// A step's record from its solution: pose, active sites with their forces
+// (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
+// insertion.hpp), the balance residual and the least gap; the state's name
+// from `named` while it stays.
 template <class Sites>
 BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
                                       InsertionStats& stats, NamedState<Sites>& named) {
