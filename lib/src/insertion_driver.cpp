@@ -522,19 +522,26 @@ EventValues event_values(const Model& m, const Solution& s) {
 // out of their holes so (a single peg 5.4 mm off P's origin at Kθ = 33 rode
 // its face's line up past 0.7 rad). The run stops there, saying so
 // (ModelLimitError). A corner above the plane that touches nothing is free.
-void refuse_above_mouth(const Model& m, const Solution& sol) {
-  const double c = std::cos(sol.q[1]), s = std::sin(sol.q[1]), tol = 1e-9 * m.length_scale;
+// The first active tip site whose corner is above the plane (beyond 1e-9·L),
+// m.n when none.
+std::size_t above_mouth(const Model& m, const Solution& sol) {
+  const double s = m.rotation(sol.q[1]).s, tol = 1e-9 * m.length_scale;
   for (std::size_t i = 0; i < m.n; ++i) {
     const RowSite site = m.sites[i];
     if (site.level != Level::Tip || !sol.active.contains(i)) continue;
-    const double xs = side_x(m.p.row, site), z = sol.q[2] - s * xs;  // the corner (xs, 0) of P in H
-    if (z < -tol)
-      throw ModelLimitError(fmt::format(
-          "outside the model at depth {:.6g}: the tip corner of {} touches at x = {:.6g}, z = {:.3g}, above "
-          "the mouths' plane, where its hole has no wall or chamfer face (the pegs turned by {:.3g} rad; the "
-          "parts' top surface is not in the model)",
-          sol.q[2], names_of(m, SiteBits{std::uint32_t{1} << i}), sol.q[0] + c * xs, z, sol.q[1]));
+    if (sol.q[2] - s * side_x(m.p.row, site) < -tol) return i;  // z of the corner (xs, 0) of P in H
   }
+  return m.n;
+}
+
+[[noreturn]] void refuse_above_mouth(const Model& m, const Solution& sol, std::size_t i) {
+  const Rotation r = m.rotation(sol.q[1]);
+  const double xs = side_x(m.p.row, m.sites[i]), z = sol.q[2] - r.s * xs;
+  throw ModelLimitError(fmt::format(
+      "outside the model at depth {:.6g}: the tip corner of {} touches at x = {:.6g}, z = {:.2g}, above "
+      "the mouths' plane, where its hole has no wall or chamfer face (the pegs turned by {:.3g} rad; the "
+      "parts' top surface is not in the model)",
+      sol.q[2], names_of(m, SiteBits{std::uint32_t{1} << i}), sol.q[0] + r.c * xs, z, sol.q[1]));
 }
 
 // The continuation over the depth (insertion.hpp): the steps of the user's
@@ -572,7 +579,7 @@ class Continuation {
     const double range = std::max(m_.p.depth_max - start_, 0.0);
     h_ = range / kFirstStepFraction;
     const StepResult sr = solve(nominal, rest, stage1_);
-    if (sr.sliding) refuse_above_mouth(m_, sr.sol);
+    if (const std::size_t i = sr.sliding ? above_mouth(m_, sr.sol) : m_.n; i < m_.n) refuse_above_mouth(m_, sr.sol, i);
     moved_to(sr, nominal, true);
     prev_signature_ = signature_of(m_, sr);
     return append(sr, nominal, rest, false, "");
@@ -593,7 +600,10 @@ class Continuation {
                                       "budget (the step keeps failing and being halved)",
                                       m_.pose(prev_.q).l, internal_steps_ - 1));
       const double h = std::clamp(h_, h_min, h_max);
-      const double next = target - prev_nominal_ <= 1.25 * h ? target : prev_nominal_ + h;
+      const double next = cut_ > prev_nominal_ && cut_ < target ? cut_
+                          : target - prev_nominal_ <= 1.25 * h  ? target
+                                                                : prev_nominal_ + h;
+      cut_ = -1;
       StepResult sr;
       // A step the minimiser cannot take from so far is halved, as an ODE
       // integrator rejects a step, warm-started again from the last pose,
@@ -607,7 +617,10 @@ class Continuation {
         h_ = 0.5 * (next - prev_nominal_);
         continue;
       }
-      if (sr.sliding) refuse_above_mouth(m_, sr.sol);
+      if (sr.sliding && above_mouth(m_, sr.sol) < m_.n) {
+        locate_model_limit(next, sr, tol, h_min);  // throws there, or hands back a shorter step
+        continue;
+      }
       const Signature sig = signature_of(m_, sr);
       if (sig == prev_signature_) {
         const EventValues after = event_values(m_, sr.sol);
@@ -635,6 +648,38 @@ class Continuation {
     Signature sig;
     bool none = false;
   };
+
+  // A step to `hi` whose end touches above the mouths' plane (`above`, the
+  // model's limit: refuse_above_mouth): the crossing located by bisection to
+  // `tol`, each trial from the last pose below, and the run ended there, at
+  // a depth that does not depend on the grid. A trial that is stuck or on
+  // another signature comes first: the step is cut to it (h_) for the
+  // continuation to take next (cut_), unless that is shorter than h_min.
+  void locate_model_limit(double hi, StepResult above, double tol, double h_min) {
+    double lo = prev_nominal_;
+    Solution from = prev_;
+    while (hi - lo > tol) {
+      const double mid = 0.5 * (lo + hi);
+      StepResult r;
+      try {
+        r = solve(mid, from, stage1_, true);
+      } catch (const SolverError&) {
+        break;  // no trial: the limit at hi
+      }
+      if (r.sliding && above_mouth(m_, r.sol) < m_.n) {
+        hi = mid;
+        above = std::move(r);
+      } else if (!r.sliding || !(signature_of(m_, r) == prev_signature_)) {
+        if (mid - prev_nominal_ < h_min) break;
+        cut_ = mid;
+        return;
+      } else {
+        lo = mid;
+        from = r.sol;
+      }
+    }
+    refuse_above_mouth(m_, above.sol, above_mouth(m_, above.sol));
+  }
 
   // The next step's length after an accepted step of length h from the
   // event values `before` to `after`: twice h (at most h_max), cut to 1.1
@@ -1042,6 +1087,7 @@ class Continuation {
   BasicInsertionResult<Sites>& out_;
   double start_ = 0, prev_nominal_ = 0;
   double h_ = 0;  // the next internal step's length
+  double cut_ = -1;  // the next step's end when a model-limit search cut it (locate_model_limit)
   StepResult prev_res_;  // the last pose solved (prev_ its solution), recorded or not
   Solution prev_;
   EventValues prev_events_{};  // event_values of prev_, and its natural branches (of its gaps)

@@ -218,6 +218,22 @@ TEST_CASE("a corner that would touch above the mouths' plane ends the run as out
   p.steps = 5;
   CHECK_THROWS_AS(insert(p), ModelLimitError);
   CHECK_THROWS_WITH(insert(p), Catch::Contains("outside the model") && Catch::Contains("peg1.left.tip"));
+  // The limit is located, not sampled: the same depth (to the message's 6
+  // digits) for any number of steps (it was 2.706, 2.710, 2.654 and 2.668 for
+  // 3, 5, 20 and 200 steps before).
+  const auto limit_at = [&](int steps) {
+    RowInsertionProblem q = p;
+    q.steps = steps;
+    try {
+      insert(q);
+    } catch (const ModelLimitError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no model limit");
+  };
+  const std::string at5 = limit_at(5);
+  CHECK_THAT(at5, Catch::Contains("at depth 2.65356"));
+  for (int steps : {3, 20, 200, 2000}) CHECK(limit_at(steps) == at5);
   // Up to depth 2 the corner stays below the plane: the run goes on (the face's real part).
   p.depth_max = 2;
   const RowInsertionResult r = insert(p);
