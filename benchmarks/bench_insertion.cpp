@@ -67,6 +67,22 @@ BENCHMARK(BM_Insert)
     ->Args({100, 1, 1})
     ->Unit(benchmark::kMillisecond);
 
+// The same run without step records (InsertionOptions::record_steps = false,
+// what a tolerance sample runs): the solver's share of BM_Insert, the rest
+// being the record (forces, labels, regions, stability margins).
+void BM_InsertUnrecorded(benchmark::State& state) {
+  const auto p = problem(static_cast<int>(state.range(0)));
+  dualpeg::InsertionOptions o;
+  o.record_steps = false;
+  dualpeg::InsertionResult r;
+  for (auto _ : state) {
+    r = dualpeg::insert(p, o);
+    benchmark::DoNotOptimize(r.steps.data());
+  }
+  report(state, r);
+}
+BENCHMARK(BM_InsertUnrecorded)->ArgName("steps")->Arg(1000)->Arg(100)->Unit(benchmark::kMillisecond);
+
 // A row's insertion (issue 23), 1000 steps: range(0) = 0 the README worked
 // example's pair given as a row (row_of: the same run through row_chamfer.hpp's
 // kinematics), 1 the README's three chamfered pins (--compliance 10,1e4,20
