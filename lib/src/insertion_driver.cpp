@@ -404,7 +404,7 @@ BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, cons
       sum += scaled(w);
       magnitude += scaled(w).norm();
       if (moved) {
-        const Eigen::Vector2d before = to_hole_frame(m.pose(prev.q), ss.p_OC);
+        const Eigen::Vector2d before = m.to_hole_frame(prev.q, ss.p_OC);
         f.slip = -(f.p_H - before).dot(f.t_H);
         if (prev.active.contains(i) && f.slip < -1e-12 * m.length_scale) ++stats.reversed_slips;
       }
@@ -1196,6 +1196,7 @@ BasicInsertionResult<Sites> run(const Model& m, double start, const InsertionOpt
   std::unique_ptr<StageOne> fallback;
   if (opt.solver == StepSolver::ActiveSet && opt.ipopt_fallback)
     fallback = make_ipopt_stage(m, opt.ipopt_max_iterations, out.stats);
+  if (opt.record_steps) out.steps.reserve(static_cast<std::size_t>(p.steps) + 64);  // the grid and some events
   Continuation<Sites> cont{m, *stage1, trial_stage ? *trial_stage : *stage1, fallback.get(), opt, out};
   if (cont.begin(start, rest))
     for (int k = 1; k <= p.steps && cont.advance(start + (p.depth_max - start) * k / p.steps); ++k) {

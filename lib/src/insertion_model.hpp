@@ -122,6 +122,11 @@ struct Model {
   std::array<double, kMaxSites> gaps(const Eigen::Vector3d& q, const Kinds& kinds) const;
   // Site i's distance to its branch's end (chamfer.hpp, row_chamfer.hpp: branch_margin).
   double branch_margin(const Eigen::Vector3d& q, std::size_t i) const;
+  // A point of P in H at the pose q (parts.hpp's to_hole_frame, the rotation kept).
+  Eigen::Vector2d to_hole_frame(const Eigen::Vector3d& q, const Eigen::Vector2d& p_P) const {
+    const Rotation r = rotation(q[1]);
+    return {q[0] + r.c * p_P.x() + r.s * p_P.y(), q[2] - r.s * p_P.x() + r.c * p_P.y()};
+  }
   // A site state's normal in H at the pose q (chamfer.hpp's normal_in_hole_frame).
   Eigen::Vector2d normal(const Eigen::Vector3d& q, const SiteState& st) const {
     const Rotation r = rotation(q[1]);
