@@ -653,8 +653,8 @@ class Continuation {
   // model's limit: refuse_above_mouth): the crossing located by bisection to
   // `tol`, each trial from the last pose below, and the run ended there, at
   // a depth that does not depend on the grid. A trial that is stuck or on
-  // another signature comes first: the step is cut to it (h_) for the
-  // continuation to take next (cut_), unless that is shorter than h_min.
+  // another signature comes first: the continuation's next step ends there
+  // (cut_), unless that is shorter than h_min.
   void locate_model_limit(double hi, StepResult above, double tol, double h_min) {
     double lo = prev_nominal_;
     Solution from = prev_;

@@ -5,7 +5,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <bit>
-#include <atomic>
 #include <limits>
 
 namespace dualpeg::insertion {

@@ -52,18 +52,7 @@ Model::Model(const RowInsertionProblem& pr) : p(pr), chamfers(p.row) {
 }
 
 Rotation Model::rotation(double theta) const {
-  RotationMemo& memo = rotation_memo;
-  for (int k = 0; k < 2; ++k) {
-    const RotationMemo::Entry& e = memo.entry[static_cast<std::size_t>(k)];
-    if (e.valid && e.theta == theta) {
-      memo.older = 1 - k;
-      return e.rotation;
-    }
-  }
-  RotationMemo::Entry& e = memo.entry[static_cast<std::size_t>(memo.older)];
-  e = {true, theta, {std::cos(theta), std::sin(theta)}};
-  memo.older = 1 - memo.older;
-  return e.rotation;
+  return rotation_memo.get(theta, [theta] { return Rotation{std::cos(theta), std::sin(theta)}; });
 }
 
 Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
@@ -84,22 +73,12 @@ Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
 }
 
 SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
-  SiteMemo& memo = site_memo[i];
-  for (int k = 0; k < 2; ++k) {
-    const SiteMemo::Entry& e = memo.entry[static_cast<std::size_t>(k)];
-    if (e.valid && e.kind == kind && e.q == q) {
-      memo.older = 1 - k;
-      return e.state;
-    }
-  }
-  const Rotation r = rotation(q[1]);
-  SiteMemo::Entry& e = memo.entry[static_cast<std::size_t>(memo.older)];
-  e = {true, kind, q,
-       pair ? chamfered_site_state(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), kAllSites[i],
-                                   kind, r.c, r.s)
-            : chamfered_site_state(p.row, chamfers, pose(q), sites[i], kind, r.c, r.s)};
-  memo.older = 1 - memo.older;
-  return e.state;
+  return site_memo[i].get(SiteKey{kind, q}, [&] {
+    const Rotation r = rotation(q[1]);
+    return pair ? chamfered_site_state(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), kAllSites[i],
+                                       kind, r.c, r.s)
+                : chamfered_site_state(p.row, chamfers, pose(q), sites[i], kind, r.c, r.s);
+  });
 }
 
 std::array<double, kMaxSites> Model::gaps(const Eigen::Vector3d& q, const Kinds& kinds) const {
@@ -143,7 +122,7 @@ Eigen::Vector3d Model::gap_gradient(const Eigen::Vector3d& q, std::size_t i, Cha
     case ChamferKind::MouthEdge: {
       // gap = σ·(e_x − xs), e = R(θ)ᵀ·(B − O); n_P = (−σ, 0).
       const double sigma = -st.n.x();
-      const Eigen::Vector2d e = to_peg_frame(pose(q), st.p_H);  // (xs, e_y): the edge in P
+      const Eigen::Vector2d e = to_peg_frame(pose(q), st.p_H, c, s);  // (xs, e_y): the edge in P
       return {-sigma * c, -sigma * e.y(), sigma * s};
     }
     case ChamferKind::Open: break;

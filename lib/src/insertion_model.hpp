@@ -56,40 +56,57 @@ struct NewtonMemo {
   SmallLU<4 + kMaxNewtonSites> lu;  // Eigen's FullPivLU, in fixed storage (small_lu.hpp)
 };
 
-// The last two states of each site (the poses and branches they were
-// measured at: a step's and the step's before it, which the record's slips
-// and the frozen friction ask for in turn) and the last pose's branches: a
-// step asks for the same sites at the same pose many times over (the checks,
-// the event functions, the record, the stability margin), and each costs a
-// sincos or two.
-struct SiteMemo {
+// The values of a pure function at the last two keys asked for: a lookup
+// that finds neither computes the value and replaces the older entry.
+template <class Key, class Value>
+struct LastTwo {
   struct Entry {
     bool valid = false;
-    ChamferKind kind = ChamferKind::Open;
-    Eigen::Vector3d q = Eigen::Vector3d::Zero();
-    SiteState state;
+    Key key{};
+    Value value{};
   };
   std::array<Entry, 2> entry{};
   int older = 0;  // the entry to replace next
+  template <class Compute>
+  const Value& get(const Key& key, const Compute& compute) {
+    for (int k = 0; k < 2; ++k) {
+      const Entry& e = entry[static_cast<std::size_t>(k)];
+      if (e.valid && e.key == key) {
+        older = 1 - k;
+        return e.value;
+      }
+    }
+    Entry& e = entry[static_cast<std::size_t>(older)];
+    e.value = compute();
+    e.key = key;
+    e.valid = true;
+    older = 1 - older;
+    return e.value;
+  }
 };
+
+// Each site's states at its last two poses and branches (a step's and the
+// step's before it, which the record's slips and the frozen friction ask for
+// in turn) and the last pose's branches: a step asks for the same sites at
+// the same pose many times over (the checks, the event functions, the
+// record, the stability margin), and each costs a sincos or two.
+struct SiteKey {
+  ChamferKind kind = ChamferKind::Open;
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  bool operator==(const SiteKey& o) const { return kind == o.kind && q == o.q; }
+};
+using SiteMemo = LastTwo<SiteKey, SiteState>;
 struct KindsMemo {
   bool valid = false;
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
   Kinds kinds{};
 };
-// cos θ and sin θ of the last tilt asked for: one sincos serves every site of a pose.
+// cos θ and sin θ of the last two tilts asked for (a step's and its
+// start's): one sincos serves every site of a pose.
 struct Rotation {
   double c = 1, s = 0;
 };
-struct RotationMemo {  // the last two tilts (a step's and its start's)
-  struct Entry {
-    bool valid = false;
-    double theta = 0;
-    Rotation rotation;
-  };
-  std::array<Entry, 2> entry{};
-  int older = 0;
-};
+using RotationMemo = LastTwo<double, Rotation>;
 
 // The problem's fixed numbers and the pieces of the model every stage shares.
 // A pose is q = (x0, θ, l). One run's, used by one thread (the memos).
@@ -125,7 +142,7 @@ struct Model {
   // A point of P in H at the pose q (parts.hpp's to_hole_frame, the rotation kept).
   Eigen::Vector2d to_hole_frame(const Eigen::Vector3d& q, const Eigen::Vector2d& p_P) const {
     const Rotation r = rotation(q[1]);
-    return {q[0] + r.c * p_P.x() + r.s * p_P.y(), q[2] - r.s * p_P.x() + r.c * p_P.y()};
+    return dualpeg::to_hole_frame(pose(q), p_P, r.c, r.s);
   }
   // A site state's normal in H at the pose q (chamfer.hpp's normal_in_hole_frame).
   Eigen::Vector2d normal(const Eigen::Vector3d& q, const SiteState& st) const {

@@ -97,17 +97,6 @@ std::string site_names(SiteSet set, std::string_view sep) {
   return fmt::format("{}", fmt::join(names, sep));
 }
 
-namespace {
-// p_H = (x0, l) + R(θ)·p_P and its inverse, with c = cos θ, s = sin θ.
-Eigen::Vector2d to_hole_frame(const Pose& pose, const Eigen::Vector2d& p_P, double c, double s) {
-  return {pose.x0 + c * p_P.x() + s * p_P.y(), pose.l - s * p_P.x() + c * p_P.y()};
-}
-Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H, double c, double s) {
-  const Eigen::Vector2d d(p_H.x() - pose.x0, p_H.y() - pose.l);
-  return {c * d.x() - s * d.y(), s * d.x() + c * d.y()};  // R(θ)ᵀ·d
-}
-}  // namespace
-
 Eigen::Vector2d to_hole_frame(const Pose& pose, const Eigen::Vector2d& p_P) {
   return to_hole_frame(pose, p_P, std::cos(pose.theta), std::sin(pose.theta));
 }

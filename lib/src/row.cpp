@@ -444,25 +444,21 @@ std::string site_names(RowSiteSet set, std::string_view sep) {
 // parts.cpp's site_state with cos θ and sin θ given.
 SiteState site_state(const Row& row, const Pose& pose, RowSite site, double c, double s) {
   const double xs = side_x(row, site), xw = wall_x(row, site), sigma = flank_sign(site.flank);
-  const auto to_hole = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
-    return {pose.x0 + c * p.x() + s * p.y(), pose.l - s * p.x() + c * p.y()};
-  };
   SiteState st;
   if (site.level == Level::Tip) {
     // The corner (xs, 0) of P against the wall x = xw of H, horizontally.
     st.p_OC = {xs, 0.0};
-    st.p_H = to_hole(st.p_OC);
+    st.p_H = to_hole_frame(pose, st.p_OC, c, s);
     st.gap = sigma * (xw - st.p_H.x());
     st.gap_per_x0 = -sigma;
     st.n = {-sigma * c, -sigma * s};
   } else {
-    // The edge (xw, 0) of H seen in P, R(θ)ᵀ·((xw, 0) − (x0, l)), against the flank.
-    const double dx = xw - pose.x0, dz = -pose.l;
-    const Eigen::Vector2d e(c * dx - s * dz, s * dx + c * dz);
+    // The edge (xw, 0) of H seen in P against the flank.
+    const Eigen::Vector2d e = to_peg_frame(pose, {xw, 0.0}, c, s);
     st.gap = sigma * (e.x() - xs);
     st.gap_per_x0 = -sigma * c;
     st.p_OC = {xs, e.y()};
-    st.p_H = to_hole(st.p_OC);
+    st.p_H = to_hole_frame(pose, st.p_OC, c, s);
     st.n = {-sigma, 0.0};
   }
   return st;

@@ -193,6 +193,16 @@ inline double wall_x(const Parts& g, const Holes& h, Site s) {
 // Rigid-motion helpers of the pose (exact rotation).
 Eigen::Vector2d to_hole_frame(const Pose& pose, const Eigen::Vector2d& p_P);
 Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H);
+// The same with c = cos θ and s = sin θ given: p_H = (x0, l) + R(θ)·p_P and
+// its inverse (inline: site_state and the insertion's model call them for
+// every site of a pose).
+inline Eigen::Vector2d to_hole_frame(const Pose& pose, const Eigen::Vector2d& p_P, double c, double s) {
+  return {pose.x0 + c * p_P.x() + s * p_P.y(), pose.l - s * p_P.x() + c * p_P.y()};
+}
+inline Eigen::Vector2d to_peg_frame(const Pose& pose, const Eigen::Vector2d& p_H, double c, double s) {
+  const Eigen::Vector2d d(p_H.x() - pose.x0, p_H.y() - pose.l);
+  return {c * d.x() - s * d.y(), s * d.x() + c * d.y()};  // R(θ)ᵀ·d
+}
 
 // The largest |θ| (for the sign of `tilt`) at which every tip corner is still
 // below the mouth plane at depth l: sin|θ| = l / (Sp/2 + r) of the peg whose
