@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <utility>
 
 #include "dualpeg/errors.hpp"
 #include "dualpeg/vocabulary.hpp"
@@ -14,9 +15,9 @@ namespace {
 using Vec2 = Eigen::Vector2d;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Keeps the part of a convex polygon inside a·p ≤ b (Sutherland–Hodgman).
-std::vector<Vec2> clip(const std::vector<Vec2>& poly, const HalfPlane& h) {
-  std::vector<Vec2> out;
+// Keeps the part of a convex polygon inside a·p ≤ b (Sutherland–Hodgman), in out.
+void clip(const std::vector<Vec2>& poly, const HalfPlane& h, std::vector<Vec2>& out) {
+  out.clear();
   const std::size_t n = poly.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2& p = poly[i];
@@ -25,7 +26,6 @@ std::vector<Vec2> clip(const std::vector<Vec2>& poly, const HalfPlane& h) {
     if (sp <= 0) out.push_back(p);
     if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) out.push_back(p + (sp / (sp - sq)) * (q - p));
   }
-  return out;
 }
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -57,13 +57,19 @@ std::vector<Vec2> clip_to_polygon(std::span<const HalfPlane> hp, double x_limit)
     if (h.a.y() != 0)
       for (double X : {-x_limit, x_limit})
         tall = std::max(tall, 2 * std::abs((h.b - h.a.x() * X) / h.a.y()) + 1);
-  std::vector<Vec2> poly = {{-x_limit, -tall}, {x_limit, -tall}, {x_limit, tall}, {-x_limit, tall}};
+  // Two buffers, clipped into in turn (a half-plane adds a vertex to a convex polygon at most).
+  std::vector<Vec2> poly, next;
+  poly.reserve(4 + hp.size());
+  next.reserve(4 + hp.size());
+  poly.assign({{-x_limit, -tall}, {x_limit, -tall}, {x_limit, tall}, {-x_limit, tall}});
   for (const auto& h : hp) {
-    poly = clip(poly, h);
+    clip(poly, h, next);
+    std::swap(poly, next);
     if (poly.empty()) return {};
   }
   // Merge vertices that clipping duplicated (a line through a corner).
-  std::vector<Vec2> v;
+  std::vector<Vec2>& v = next;
+  v.clear();
   // Clipping through a vertex repeats it exactly (up to rounding): merge only
   // points a few ulps apart, so that even a very thin band survives.
   const double eps = 16 * std::numeric_limits<double>::epsilon() * (x_limit + tall);
@@ -71,7 +77,7 @@ std::vector<Vec2> clip_to_polygon(std::span<const HalfPlane> hp, double x_limit)
     if (v.empty() || (p - v.back()).norm() > eps) v.push_back(p);
   while (v.size() > 1 && (v.front() - v.back()).norm() <= eps) v.pop_back();
   if (v.size() < 3 || polygon_area(v) <= eps * eps) return {};
-  return v;
+  return std::move(v);
 }
 
 HalfPlane slide_side(const SlidingLine& line) {

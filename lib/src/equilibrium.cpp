@@ -1,6 +1,7 @@
 #include "dualpeg/equilibrium.hpp"
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -157,8 +158,12 @@ SlidingLine EquilibriumSystem::sliding_line(double r) const {
 
 SlidingLine mode_line(Mode m, Tilt t, const Geometry& g, ForceRatios kq) {
   validate(g);
-  const auto placed = place(mode_contacts(m, t), g);
-  return EquilibriumSystem(placed, g.friction.mu, kq).sliding_line(g.r());
+  // mode_contacts placed, in fixed storage: an insertion's record asks for
+  // two lines at every step (insertion_driver.cpp).
+  const std::span<const Contact> plus = mode_info(m).contacts;
+  std::array<PlacedContact, kMaxModeContacts> placed;
+  for (std::size_t i = 0; i < plus.size(); ++i) placed[i] = place(t == Tilt::Minus ? mirrored(plus[i]) : plus[i], g);
+  return EquilibriumSystem(std::span(placed).first(plus.size()), g.friction.mu, kq).sliding_line(g.r());
 }
 
 }  // namespace dualpeg

@@ -91,11 +91,12 @@ constexpr ModeInfo kModes[] = {
 constexpr bool table_in_order() {
   if (std::size(kModes) != kAllModes.size()) return false;
   for (std::size_t i = 0; i < kAllModes.size(); ++i)
-    if (kModes[i].mode != kAllModes[i] || static_cast<std::size_t>(kAllModes[i]) != i)
+    if (kModes[i].mode != kAllModes[i] || static_cast<std::size_t>(kAllModes[i]) != i ||
+        kModes[i].contacts.size() > kMaxModeContacts)
       return false;
   return true;
 }
-static_assert(table_in_order(), "kModes must have one row per Mode, in enum order");
+static_assert(table_in_order(), "kModes must have one row per Mode, in enum order, of at most kMaxModeContacts contacts");
 
 bool uses(std::span<const Contact> cs, Ratio r) {
   return std::any_of(cs.begin(), cs.end(), [r](const Contact& c) { return c.ratio == r; });

@@ -59,6 +59,8 @@ enum class PegSizes {
 };
 
 // Every fact about one mode. A row of the table in lib/src/modes.cpp.
+inline constexpr std::size_t kMaxModeContacts = 4;
+
 struct ModeInfo {
   Mode mode;
   std::string_view name;        // CLI name: "two-point-inner"
@@ -71,6 +73,7 @@ struct ModeInfo {
   PegSizes pegs;                // what the paper assumes of r1, r2
   // The contacts for tilt "+" in the paper's numbering; tilt "−" is the mirror
   // image (contacts.hpp: mode_contacts). Contacts tied by a ratio carry it.
+  // At most kMaxModeContacts (the four-point mode's).
   std::span<const Contact> contacts;
 
   // Whether the mode's line depends on k / on q: some contact is tied by it.
