@@ -118,16 +118,16 @@ std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamf
 
 std::array<double, 8> chamfered_gaps(const Parts& g, const Holes& h, const Chamfer& ch, double hc,
                                      const Pose& pose, const std::array<ChamferKind, 8>& kinds, double c, double sn) {
-  // parts.hpp's gaps() serve the walls and, in the frame moved down by h_c,
-  // the mouth edges (as chamfered_site_state).
-  const std::array<double, 8> at_top = gaps(g, h, pose, c, sn);
-  const std::array<double, 8> at_edge = hc == 0 ? at_top : gaps(g, h, Pose{pose.x0, pose.l - hc, pose.theta}, c, sn);
+  // chamfered_site_state's gaps, each site's on its branch alone: parts.hpp's
+  // site_state at the walls and, in the frame moved down by h_c, the mouth
+  // edges; the faces' lines.
+  const Pose at_edge{pose.x0, pose.l - hc, pose.theta};
   std::array<double, 8> out{};
   for (Site s : kAllSites) {
     const auto i = static_cast<std::size_t>(index(s));
     switch (kinds[i]) {
-      case ChamferKind::Wall: out[i] = at_top[i]; break;
-      case ChamferKind::MouthEdge: out[i] = at_edge[i]; break;
+      case ChamferKind::Wall: out[i] = site_state(g, h, pose, s, c, sn).gap; break;
+      case ChamferKind::MouthEdge: out[i] = site_state(g, h, at_edge, s, c, sn).gap; break;
       case ChamferKind::ChamferFace: out[i] = face_state(g, h, ch, hc, pose, s, c, sn).gap; break;
       case ChamferKind::Open: out[i] = std::numeric_limits<double>::infinity(); break;
     }
