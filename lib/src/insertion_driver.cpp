@@ -766,10 +766,36 @@ class Continuation {
         }
       }
     }
+    if (!sr.sliding) refute_stuck(nominal, from, sr);
     stage1_since_ = stage1_since_ || sr.stage1;
     ipopt_since_ = ipopt_since_ || sr.ipopt;
     if (trial) ++out_.stats.event_solves;
     return sr;
+  }
+
+  // A stuck step claims that no sliding equilibrium exists there. Where
+  // events coincide (a corner at a chamfer's lower edge B: the corner leaving
+  // its face, the mouth edge B appearing on the flank within the checks' floor
+  // of touching) the searches from the old side's pose can miss the set that
+  // slides. So the subsets of the old active sites, the stuck pose's touching
+  // ones and those within 1e-9·L of touching (or penetrating) at the old pose
+  // moved down with the support, nearest the old set first
+  // (search_subsets), refute the claim when one passes the checks: the run
+  // goes on with it, whichever solver it uses.
+  void refute_stuck(double nominal, const Solution& from, StepResult& far) {
+    const double z_s = support_depth(nominal);
+    Solution guess = from;
+    guess.q[2] += z_s - m_.support_point(from.q).y();  // moved down with the support
+    guess.kinds = m_.kinds_at(guess.q);
+    SiteBits candidates{from.active.bits | far.touching.bits};
+    const std::array<double, kMaxSites> gaps = m_.gaps(guess.q, guess.kinds);
+    for (std::size_t i = 0; i < m_.n; ++i)
+      if (gaps[i] <= 1e-9 * m_.length_scale) candidates.insert(i);
+    const SubsetSearch sub = search_subsets(m_, candidates, from.active, guess, z_s, {}, out_.stats.newton_solves);
+    if (!sub.found) return;
+    far.sliding = true;
+    far.sol = *sub.found;
+    far.touching = SiteBits{};
   }
 
   // A trial whose stage 1 fails from `from`: from a closer start, the step
@@ -808,7 +834,17 @@ class Continuation {
   // the old branch cannot be followed (Newton fails), no live function
   // crosses before hi, or the far side keeps the old signature: bisection then.
   std::optional<Located> root_on_branch(double hi, double tol, StageOne& stage) {
-    const EventValues v0 = prev_events_;
+    // An open site whose gap is within the checks' floor of zero (−2.5e-14·L:
+    // round-off of a touching contact) touches: a falling gap closes it at
+    // this pose. Its crossing is then at the bracket's start, the same
+    // whichever side of zero round-off put the gap (a corner at a chamfer's
+    // lower edge B: the mouth edge B meets the flank as the corner leaves the
+    // face; 7e-15 in one run, −3.6e-14 in another, and the run that saw the
+    // negative one found the closing 2.3e-9 deeper, where the gap passed the floor).
+    EventValues v0 = prev_events_;
+    for (std::size_t i = 0; i < m_.n; ++i)
+      if (!prev_.active.contains(i) && v0[i] <= 0 && v0[i] >= m_.gap_floor / m_.length_scale)
+        v0[i] = std::numeric_limits<double>::denorm_min();
     const std::size_t count = event_count(m_);
     const auto live = [&](std::size_t k) { return v0[k] > 0; };
     double a = prev_nominal_, b = hi;
@@ -1016,6 +1052,24 @@ class Continuation {
       moved_to(e.hi_res, e.hi, hi_is_target);
       return true;
     }
+    // Two events whose roots lie within the location tolerance are one (a
+    // corner at a chamfer's lower edge B: the corner leaves its face and the
+    // mouth edge B closes on the flank as it does). The phase between them has
+    // no length: whether a run records it is the root search's, not the
+    // run's. So the last event's far side gives way to this one's, named from
+    // the state before the two, and its side before is renamed.
+    const double root = e.lo_res ? e.lo : prev_nominal_;
+    if (last_event_ && *last_event_ + 1 == out_.steps.size() && prev_recorded_ && root - prev_nominal_ <= tol) {
+      const std::string what = event_name(m_, before_last_event_, e.sig);
+      out_.steps.pop_back();
+      if (!out_.steps.empty() && out_.steps.back().event.starts_with("before: "))
+        out_.steps.back().event = "before: " + what;
+      if (!append(e.hi_res, e.hi, before, true, what)) return false;
+      last_event_ = out_.steps.size() - 1;
+      moved_to(e.hi_res, e.hi, true);
+      prev_signature_ = e.sig;
+      return true;
+    }
     const std::string what = event_name(m_, prev_signature_, e.sig);
     // The side before: the last trial on the old branch, or the pose the
     // search started from when no trial fell before the event.
@@ -1023,6 +1077,8 @@ class Continuation {
     if (!e.lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, true, "before: " + what))
       return false;
     if (!append(e.hi_res, e.hi, before, true, what)) return false;
+    last_event_ = out_.steps.size() - 1;
+    before_last_event_ = prev_signature_;
     moved_to(e.hi_res, e.hi, true);
     prev_signature_ = e.sig;
     return true;
@@ -1095,6 +1151,8 @@ class Continuation {
   bool prev_recorded_ = false;
   bool stage1_since_ = false, ipopt_since_ = false;
   Signature prev_signature_;
+  std::optional<std::size_t> last_event_;  // the step of the last event's far side
+  Signature before_last_event_;            // the signature before that event
   NamedState<Sites> named_;  // record_step's last state named
   static constexpr long kStepBudget = 100000, kStepBudgetPerStep = 100;
   long internal_steps_ = 0;
