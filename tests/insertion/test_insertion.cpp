@@ -266,6 +266,19 @@ TEST_CASE("Ipopt at every step from a tilted start with the centre at the tips: 
   CHECK(b.steps[0].pose.x0 == p.error.eps0);
   CHECK(b.steps[0].pose.theta == p.error.theta0);
   CHECK(b.steps[0].wrench.norm() == 0);
+  // At 0.864966 the right peg's inner corner leaves its chamfer face as the
+  // mouth edge B closes on its flank (two events within 1e-10). Both runs
+  // stopped there, jammed: "no sliding equilibrium", found from the face-side
+  // pose. One exists, and every step past it passes check_every_step's
+  // balance and signs (insertion_driver.cpp: coincident events).
+  check_every_step(p, a);
+  const auto past_the_edge = [](const InsertionResult& r) {
+    return std::any_of(r.steps.begin(), r.steps.end(),
+                       [](const InsertionStep& s) { return s.sliding && s.pose.l > 0.87; });
+  };
+  CHECK(past_the_edge(a));
+  CHECK(past_the_edge(b));
+  CHECK(a.outcome == b.outcome);
   REQUIRE(a.steps.size() == b.steps.size());
   for (std::size_t i = 0; i < a.steps.size(); ++i) {
     INFO("step " << i);

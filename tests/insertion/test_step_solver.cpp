@@ -419,7 +419,8 @@ TEST_CASE("the active-set step solver and Ipopt agree on 200 random insertions (
   // Every step of every run agrees (benchmarks/results/insertion.md: the two
   // that differed before stage 2's Newton stopped at round-off of the step,
   // a wedge's onset and a corner's hand-over at a chamfer's lower edge, now
-  // agree; Ipopt's run fails on two inputs where the active-set run does not).
+  // agree; Ipopt's run fails on one input where the active-set run does not:
+  // "the stuck pose on right.inner.mouth could not be found").
   CHECK(t.differ[1] == 0);
 }
 
@@ -441,14 +442,13 @@ TEST_CASE("the active-set step solver and Ipopt agree at every step on 40 random
   CHECK(t.only_active_set_failed[0] == 0);
   CHECK(t.unstable_steps[0] == 0);
   CHECK(t.stuck_step_differs[0] == 0);
-  // The 200 differ in 6 (benchmarks/results/insertion.md; 8 before stage 2's
-  // Newton stopped at round-off of the step), at a corner's hand-over and at
-  // a first contact's far side. One of them is among these 40: a tip → mouth
-  // hand-over that coincides with the corner's chamfer face → wall event
-  // (the mouth's gap is 2e-16 on the wall's first pose), where one run
-  // records a pose on the wall 2.4e-9 deep before the hand-over and the
-  // other goes to the mouth at once: the step lists are one step apart.
-  CHECK(t.differ[0] <= 1);
+  // Every step agrees. Of the 200 (the hidden "[step-every]"), 1 differs
+  // (benchmarks/results/insertion.md): a tip -> tip hand-over under forces of
+  // 1e-5 N, where one run resolves a two-contact phase 4.3e-10 long (three
+  // times the location tolerance) and the other crosses it in one event; both
+  // insert. Before the coincident events at a chamfer's lower edge were
+  // decided by the physics, 6 of the 200 differed and 1 of these 40.
+  CHECK(t.differ[0] == 0);
 }
 
 // Two inputs of the 300 × 20-step cross-check on which the active-set solver
