@@ -51,6 +51,15 @@ struct StepResult {
 // from it. When that does not end on a checked equilibrium the step is
 // halved (at most `halvings` times, the intermediate poses not recorded);
 // nullopt sends the step to Ipopt.
+// A solved pose moved down with the support to z_S (l shifted rigidly: a
+// step's first guess), on its natural branches there.
+Solution moved_down(const Model& m, const Solution& s, double z_s) {
+  Solution out = s;
+  out.q[2] += z_s - m.support_point(s.q).y();
+  out.kinds = m.kinds_at(out.q);
+  return out;
+}
+
 std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const Solution& prev,
                                                InsertionStats& stats, int halvings) {
   if (prev.active.empty()) {
@@ -63,9 +72,7 @@ std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const
     if (clear) return free;
   }
   const double z_prev = m.support_point(prev.q).y();
-  Solution guess = prev;
-  guess.q[2] += z_s - z_prev;  // move down with the support
-  guess.kinds = m.kinds_at(guess.q);
+  const Solution guess = moved_down(m, prev, z_s);
   std::vector<SiteBits> visited;
   const ActiveSetSearch search = search_active_set(m, prev.active, guess, z_s, visited, stats.newton_solves);
   if (search.last == Check::Ok) {
@@ -90,9 +97,8 @@ struct Stage1Guess {
   SiteBits named, near;
 };
 Stage1Guess stage1_guess(const Model& m, double z_s, const Solution& prev, StageOne& stage1, bool ipopt) {
-  Solution start = prev;
-  start.q[2] += z_s - m.support_point(prev.q).y();  // move down with the support
-  Kinds kinds = m.kinds_at(start.q);
+  const Solution start = moved_down(m, prev, z_s);
+  Kinds kinds = start.kinds;
   Eigen::Vector3d from = start.q;
   for (int round = 0; round < 4; ++round) {
     if (!stage1.solve(kinds, z_s, from, prev))
@@ -784,9 +790,7 @@ class Continuation {
   // goes on with it, whichever solver it uses.
   void refute_stuck(double nominal, const Solution& from, StepResult& far) {
     const double z_s = support_depth(nominal);
-    Solution guess = from;
-    guess.q[2] += z_s - m_.support_point(from.q).y();  // moved down with the support
-    guess.kinds = m_.kinds_at(guess.q);
+    const Solution guess = moved_down(m_, from, z_s);
     SiteBits candidates{from.active.bits | far.touching.bits};
     const std::array<double, kMaxSites> gaps = m_.gaps(guess.q, guess.kinds);
     for (std::size_t i = 0; i < m_.n; ++i)
@@ -1059,27 +1063,24 @@ class Continuation {
     // run's. So the last event's far side gives way to this one's, named from
     // the state before the two, and its side before is renamed.
     const double root = e.lo_res ? e.lo : prev_nominal_;
-    if (last_event_ && *last_event_ + 1 == out_.steps.size() && prev_recorded_ && root - prev_nominal_ <= tol) {
-      const std::string what = event_name(m_, before_last_event_, e.sig);
+    std::string what;
+    if (prev_is_event_ && root - prev_nominal_ <= tol) {
+      what = event_name(m_, before_last_event_, e.sig);
       out_.steps.pop_back();
       if (!out_.steps.empty() && out_.steps.back().event.starts_with("before: "))
         out_.steps.back().event = "before: " + what;
-      if (!append(e.hi_res, e.hi, before, true, what)) return false;
-      last_event_ = out_.steps.size() - 1;
-      moved_to(e.hi_res, e.hi, true);
-      prev_signature_ = e.sig;
-      return true;
+    } else {
+      what = event_name(m_, prev_signature_, e.sig);
+      before_last_event_ = prev_signature_;
+      // The side before: the last trial on the old branch, or the pose the
+      // search started from when no trial fell before the event.
+      if (e.lo_res && !append(*e.lo_res, e.lo, prev_, true, "before: " + what)) return false;
+      if (!e.lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, true, "before: " + what))
+        return false;
     }
-    const std::string what = event_name(m_, prev_signature_, e.sig);
-    // The side before: the last trial on the old branch, or the pose the
-    // search started from when no trial fell before the event.
-    if (e.lo_res && !append(*e.lo_res, e.lo, prev_, true, "before: " + what)) return false;
-    if (!e.lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, true, "before: " + what))
-      return false;
     if (!append(e.hi_res, e.hi, before, true, what)) return false;
-    last_event_ = out_.steps.size() - 1;
-    before_last_event_ = prev_signature_;
     moved_to(e.hi_res, e.hi, true);
+    prev_is_event_ = true;
     prev_signature_ = e.sig;
     return true;
   }
@@ -1133,6 +1134,7 @@ class Continuation {
     prev_natural_ = m_.kinds_at(sr.sol.q);
     prev_nominal_ = nominal;
     prev_recorded_ = recorded;
+    prev_is_event_ = false;  // locate() sets it after an event's far side
   }
 
   const Model& m_;
@@ -1151,8 +1153,8 @@ class Continuation {
   bool prev_recorded_ = false;
   bool stage1_since_ = false, ipopt_since_ = false;
   Signature prev_signature_;
-  std::optional<std::size_t> last_event_;  // the step of the last event's far side
-  Signature before_last_event_;            // the signature before that event
+  bool prev_is_event_ = false;    // the last pose is an event's far side, recorded
+  Signature before_last_event_;  // the signature before that event
   NamedState<Sites> named_;  // record_step's last state named
   static constexpr long kStepBudget = 100000, kStepBudgetPerStep = 100;
   long internal_steps_ = 0;
