@@ -73,8 +73,17 @@ class ComplianceBox {
   std::vector<std::size_t> free_;
 };
 
-bool better_worst(const ScenarioResult& a, const ScenarioResult& b) {  // a is worse than b
-  return a.margin < b.margin || (a.margin == b.margin && a.peak_fz > b.peak_fz);
+// a is worse than b: the smaller margin, then the larger peak. Margins to
+// round-off and peaks within the located peak's accuracy (1e-6 relative,
+// docs/insertion.md) tie, and of a tie the scenario met first stays: mirror
+// images of a symmetric pair traded places with the solver's round-off.
+bool better_worst(const ScenarioResult& a, const ScenarioResult& b) {
+  constexpr double kMarginTie = 1e-12, kPeakTie = 1e-6;
+  const auto apart = [](double x, double y, double rel) {
+    return std::abs(x - y) > rel * std::max({1.0, std::abs(x), std::abs(y)});
+  };
+  if (apart(a.margin, b.margin, kMarginTie)) return a.margin < b.margin;
+  return a.peak_fz - b.peak_fz > kPeakTie * std::max(std::abs(a.peak_fz), std::abs(b.peak_fz));
 }
 
 // F and G on the corner set, memoised per scaled point, with the best points

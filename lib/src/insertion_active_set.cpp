@@ -3,6 +3,8 @@
 #include "dualpeg/insertion_step.hpp"
 #include "insertion_stage1.hpp"
 
+#include <limits>
+
 namespace dualpeg::insertion {
 namespace {
 
@@ -58,8 +60,11 @@ class ActiveSetStage final : public StageOne {
 
 }  // namespace
 
-StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
-                         const Solution& prev, StepStart* start, SiteBits only) {
+namespace {
+// The problem's springs, support and contacts (step_problem without the
+// frozen friction).
+StepProblem contacts_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
+                             const Solution& prev, StepStart* start, SiteBits only) {
   const RowInsertionProblem& p = m.p;
   const double lc = p.compliance.lc;
   StepProblem sp;
@@ -81,22 +86,36 @@ StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const E
       start->normal[k] = prev.normal[i];
     }
   }
-  const FrozenFrictionSet fr = frozen_friction(m, prev);
-  for (std::size_t j = 0; j < fr.size; ++j)
-    sp.friction[static_cast<std::size_t>(sp.frozen++)] = {fr.item[j].p_P + Eigen::Vector2d(0, lc), fr.item[j].force};
   return sp;
 }
 
-double stability_margin(const Model& m, const Solution& sol, const Solution& prev) {
+void freeze_friction(const Model& m, const Solution& prev, StepProblem& sp) {
+  const FrozenFrictionSet fr = frozen_friction(m, prev);
+  for (std::size_t j = 0; j < fr.size; ++j)
+    sp.friction[static_cast<std::size_t>(sp.frozen++)] = {fr.item[j].p_P + Eigen::Vector2d(0, m.p.compliance.lc),
+                                                          fr.item[j].force};
+}
+}  // namespace
+
+StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
+                         const Solution& prev, StepStart* start, SiteBits only) {
+  StepProblem sp = contacts_problem(m, kinds, z_s, at, prev, start, only);
+  freeze_friction(m, prev, sp);
+  return sp;
+}
+
+double stability_margin(const Model& m, const Solution& sol, const Kinds& kinds, const Solution& prev) {
   // Only the loaded contacts enter the reduced Hessian (insertion_step.hpp): the active sites'.
-  const StepProblem sp =
-      step_problem(m, m.kinds_at(sol.q), m.support_point(sol.q).y(), sol.q, prev, nullptr, sol.active);
+  StepProblem sp = contacts_problem(m, kinds, m.support_point(sol.q).y(), sol.q, prev, nullptr, sol.active);
   std::array<double, kMaxStepSites> normal{};
   for (int k = 0; k < sp.contacts; ++k) {
     const auto site = static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site);
     if (sol.active.contains(site)) normal[static_cast<std::size_t>(k)] = sol.normal[site];
   }
-  return reduced_hessian_min(sp, m.deflection_of(sol.q), normal);
+  const Eigen::Vector2d d = m.deflection_of(sol.q);
+  if (loaded_vertex(sp, d, normal)) return std::numeric_limits<double>::infinity();  // no tangent direction
+  freeze_friction(m, prev, sp);
+  return reduced_hessian_min(sp, d, normal);
 }
 
 std::unique_ptr<StageOne> make_active_set_stage(const Model& m, InsertionStats& stats) {

@@ -393,6 +393,7 @@ BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, cons
   const double r = m.moment_radius;
   const auto scaled = [r](const Eigen::Vector3d& w) { return Eigen::Vector3d(w[0], w[1], w[2] / r); };
   const Kinds kinds = m.kinds_at(sr.sol.q);
+  st.forces.reserve(static_cast<std::size_t>(active.size()));
   for (std::size_t i = 0; i < m.n; ++i) {
     if (!active.contains(i)) continue;
     const SiteState ss = m.site(sr.sol.q, i, kinds[i]);
@@ -418,7 +419,7 @@ BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, cons
     st.forces.push_back(f);
   }
   if (sr.sliding) {
-    st.stable = stability_margin(m, sr.sol, prev) > -kFoldTolerance;
+    st.stable = stability_margin(m, sr.sol, kinds, prev) > -kFoldTolerance;
     if (!*st.stable) ++stats.unstable_steps;
   }
   st.wrench = m.support_wrench(sr.sol.q, sr.sol.deflection, sr.sliding ? sr.sol.fz : 0.0);
@@ -428,8 +429,8 @@ BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, cons
     magnitude += scaled(st.wrench).norm();
     st.balance_residual = magnitude > 0 ? sum.norm() / magnitude : 0.0;
   }
-  st.min_gap = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < m.n; ++i) st.min_gap = std::min(st.min_gap, m.site(sr.sol.q, i, kinds[i]).gap);
+  const std::array<double, kMaxSites> gaps = m.gaps(sr.sol.q, kinds);
+  st.min_gap = *std::min_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(m.n));
   st.label = step_label(st, named.words);
   return st;
 }
@@ -574,6 +575,9 @@ class Continuation {
   static constexpr double kMinStepFraction = 1e7;    // the shortest: range · 1e-7
   static constexpr double kRetryStepFraction = kMinStepFraction;  // a failed step is halved down to range · 1e-7
   static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
+  // Two events closer than this in depth are one: the location accuracy
+  // docs/insertion.md promises, below which a phase is not resolved.
+  static constexpr double kCoincidentEvents = 1e-9;
 
   Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, StageOne* fallback,
                const InsertionOptions& opt, BasicInsertionResult<Sites>& out)
@@ -1056,15 +1060,17 @@ class Continuation {
       moved_to(e.hi_res, e.hi, hi_is_target);
       return true;
     }
-    // Two events whose roots lie within the location tolerance are one (a
+    // Two events whose roots lie within the location accuracy are one (a
     // corner at a chamfer's lower edge B: the corner leaves its face and the
-    // mouth edge B closes on the flank as it does). The phase between them has
-    // no length: whether a run records it is the root search's, not the
-    // run's. So the last event's far side gives way to this one's, named from
-    // the state before the two, and its side before is renamed.
+    // mouth edge B closes on the flank as it does; or a hand-over from one
+    // tip to another whose shared phase is shorter than 1e-9). The phase
+    // between them has no length, or none the runs resolve: whether a run
+    // records it is the root search's, not the run's. So the last event's far
+    // side gives way to this one's, named from the state before the two, and
+    // its side before is renamed.
     const double root = e.lo_res ? e.lo : prev_nominal_;
     std::string what;
-    if (prev_is_event_ && root - prev_nominal_ <= tol) {
+    if (prev_is_event_ && root - prev_nominal_ <= std::max(tol, kCoincidentEvents)) {
       what = event_name(m_, before_last_event_, e.sig);
       out_.steps.pop_back();
       if (!out_.steps.empty() && out_.steps.back().event.starts_with("before: "))

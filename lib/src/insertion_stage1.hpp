@@ -39,6 +39,6 @@ StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const E
 // The second-order condition at an accepted step `sol` (friction frozen at
 // `prev`): insertion_step.hpp's reduced_hessian_min, relative to the springs;
 // > 0 is a stable equilibrium.
-double stability_margin(const Model& m, const Solution& sol, const Solution& prev);
+double stability_margin(const Model& m, const Solution& sol, const Kinds& kinds, const Solution& prev);
 
 }  // namespace dualpeg::insertion

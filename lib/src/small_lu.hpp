@@ -4,15 +4,16 @@
 // where Eigen's FullPivLU on a dynamic-size matrix spent most of its time in
 // the size-generic triangular solves (benchmarks/results/insertion.md).
 //
-// It is Eigen 3.4's FullPivLU algorithm operation for operation (FullPivLU.h:
-// computeInPlace, _solve_impl; TriangularSolverVector.h; the column-major
-// matrix-vector product of GeneralMatrixVector.h accumulates from zero and
-// subtracts), so that its answers are Eigen's to the bit in the build's
-// arithmetic (no contraction to FMA without -mfma): the pivot is the first
-// largest |a_ij| of the remaining corner in column order, the column below it
-// divided by it, the corner updated by the outer product; the rank counts
-// the pivots above ε·n·(largest pivot); the solve permutes, substitutes
-// forward (unit lower) and back (upper) in panels of 8 columns, and permutes back.
+// The factorisation is Eigen 3.4's FullPivLU algorithm operation for
+// operation (FullPivLU.h: computeInPlace), so that the pivots and the rank
+// are Eigen's to the bit: the pivot is the first largest |a_ij| of the
+// remaining corner in column order, the column below it divided by it, the
+// corner updated by the outer product; the rank counts the pivots above
+// ε·n·(largest pivot). The solve permutes, substitutes forward (unit lower)
+// and back (upper) row by row, multiplying by the pivots' reciprocals, and
+// permutes back: the same answer to a few ulps times the condition number,
+// not to the bit (Eigen divides; a chain of dependent divisions was most of
+// a chord step's time, benchmarks/results/insertion.md).
 #pragma once
 
 #include <algorithm>
@@ -66,6 +67,7 @@ class SmallLU {
     const double threshold = max_pivot * (std::numeric_limits<double>::epsilon() * n_);
     rank_ = 0;
     for (int i = 0; i < nonzero; ++i) rank_ += std::abs(at(i, i)) > threshold;
+    for (int i = 0; i < n_; ++i) inverse_pivot_[i] = 1 / at(i, i);
   }
 
   // x with A·x = b for a full-rank factorisation (b of size rows()): P·b
@@ -95,7 +97,6 @@ class SmallLU {
 
  private:
   static_assert(Capacity <= 12, "solve() instantiates the sizes up to 12");
-  static constexpr int kPanel = 8;  // EIGEN_TUNE_TRIANGULAR_PANEL_WIDTH
   double& at(int i, int j) { return a_[j * Capacity + i]; }
   double at(int i, int j) const { return a_[j * Capacity + i]; }
 
@@ -108,48 +109,32 @@ class SmallLU {
     for (int i = 0; i < N; ++i) x[i] = c[col_perm_[i]];
   }
 
-  // L·y = c in place, L unit lower: column by column within a panel, the
-  // rows below a panel updated by its matrix-vector product.
+  // L·y = c in place, L unit lower, row by row (a dot product each: no
+  // dependent chain of updates).
   template <int N>
   void forward(double* c) const {
-    for (int pi = 0; pi < N; pi += kPanel) {
-      const int width = std::min(N - pi, kPanel), end = pi + width;
-      for (int k = 0; k < width; ++k) {
-        const int i = pi + k;
-        if (c[i] == 0) continue;
-        for (int j = i + 1; j < end; ++j) c[j] -= c[i] * at(j, i);
-      }
-      if constexpr (N > kPanel)  // more than one panel
-        for (int j = end; j < N; ++j) {
-          double t = 0;
-          for (int col = pi; col < end; ++col) t += at(j, col) * c[col];
-          c[j] -= t;
-        }
+    for (int i = 1; i < N; ++i) {
+      double t = c[i];
+      for (int j = 0; j < i; ++j) t -= at(i, j) * c[j];
+      c[i] = t;
     }
   }
 
-  // U·x = y in place, U upper: as forward, from the last row up.
+  // U·x = y in place, U upper, from the last row up, each row scaled by its
+  // pivot's reciprocal (taken once by compute()): a multiplication, where a
+  // division's latency chained the rows.
   template <int N>
   void back(double* c) const {
-    for (int pi = N; pi > 0; pi -= kPanel) {
-      const int width = std::min(pi, kPanel), start = pi - width;
-      for (int k = 0; k < width; ++k) {
-        const int i = pi - k - 1;
-        if (c[i] == 0) continue;
-        c[i] /= at(i, i);
-        for (int j = start; j < i; ++j) c[j] -= c[i] * at(j, i);
-      }
-      if constexpr (N > kPanel)
-        for (int j = 0; j < start; ++j) {
-          double t = 0;
-          for (int col = start; col < pi; ++col) t += at(j, col) * c[col];
-          c[j] -= t;
-        }
+    for (int i = N - 1; i >= 0; --i) {
+      double t = c[i];
+      for (int j = i + 1; j < N; ++j) t -= at(i, j) * c[j];
+      c[i] = t * inverse_pivot_[i];
     }
   }
 
   int n_ = 0, rank_ = 0;
   std::array<double, Capacity * Capacity> a_{};
+  std::array<double, Capacity> inverse_pivot_{};  // 1 / U(i, i)
   // The transpositions of the pivoting, and P and Q as index maps: (P·b)_i =
   // b[row_perm_[i]], (Q·c)_i = c[col_perm_[i]].
   std::array<int, Capacity> row_swap_{}, col_swap_{}, row_perm_{}, col_perm_{};

@@ -87,6 +87,32 @@ TEST_CASE("design: the margin of a run is the wedge reserve written here", "[des
   CHECK(scenario_margin(p, r) == Approx(-(1 - r.depth / 15)).epsilon(1e-12));
 }
 
+// The worst scenario of a symmetric pair: the mirror images (ε0, θ0) and
+// (−ε0, −θ0) are the same run reflected, so their margins and peaks agree to
+// round-off (at 60 steps, not to the bit), and the first of them in the
+// scenario list is named, in either order of the list: round-off used to
+// pick one.
+TEST_CASE("design: mirror-image scenarios tie and the first of them is the worst", "[design]") {
+  DesignProblem d = test::small_design();
+  d.steps = 60;
+  REQUIRE(d.parts.r1 == d.parts.r2);
+  REQUIRE(d.holes.R1 == d.holes.R2);
+  const Scenario a{-0.3, -0.002, 0.25}, b{0.3, 0.002, 0.25};
+  int not_to_the_bit = 0;
+  for (const Compliance c : {Compliance{1, 100, 60}, Compliance{1, 1e3, 40}, Compliance{10, 1e4, 50}}) {
+    const InsertionResult ra = insert(insertion_problem(d, c, a)), rb = insert(insertion_problem(d, c, b));
+    REQUIRE(ra.peak_fz == Approx(rb.peak_fz).epsilon(1e-8));
+    not_to_the_bit += ra.peak_fz != rb.peak_fz;
+    for (const auto& order : {std::vector<Scenario>{a, b}, std::vector<Scenario>{b, a}}) {
+      const DesignEvaluation e = evaluate_design(d, c, order);
+      CHECK(e.worst.scenario.eps0 == order[0].eps0);
+      CHECK(e.worst.scenario.theta0 == order[0].theta0);
+      CHECK(e.peak_fz == std::max(ra.peak_fz, rb.peak_fz));
+    }
+  }
+  CHECK(not_to_the_bit > 0);  // else this test no longer sees a round-off tie
+}
+
 TEST_CASE("design: NLopt and Ipopt answers against a grid over Kx computed here", "[design]") {
   const DesignProblem d = test::small_design();
   // The grid here: 9 log-spaced Kx values (the reference's points with 9 per axis).

@@ -442,12 +442,12 @@ TEST_CASE("the active-set step solver and Ipopt agree at every step on 40 random
   CHECK(t.only_active_set_failed[0] == 0);
   CHECK(t.unstable_steps[0] == 0);
   CHECK(t.stuck_step_differs[0] == 0);
-  // Every step agrees. Of the 200 (the hidden "[step-every]"), 1 differs
-  // (benchmarks/results/insertion.md): a tip -> tip hand-over under forces of
-  // 1e-5 N, where one run resolves a two-contact phase 4.3e-10 long (three
-  // times the location tolerance) and the other crosses it in one event; both
-  // insert. Before the coincident events at a chamfer's lower edge were
-  // decided by the physics, 6 of the 200 differed and 1 of these 40.
+  // Every step agrees, as on all 200 of the hidden "[step-every]"
+  // (benchmarks/results/insertion.md). Before the coincident events at a
+  // chamfer's lower edge were decided by the physics, 6 of the 200 differed
+  // and 1 of these 40; then 1 of the 200, a tip -> tip hand-over whose shared
+  // phase, 4.3e-10 long, one run resolved and the other crossed in one event
+  // (events within 1e-9 in depth are now one).
   CHECK(t.differ[0] == 0);
 }
 
@@ -529,6 +529,11 @@ TEST_CASE("step solver cross-check: every step of the 200 runs", "[.][step-every
   const Tally t = cross_check(200, 4, 20261220, true, false);
   WARN(summary(t));
   if (const char* path = std::getenv("DUALPEG_CROSSCHECK_REPORT")) std::ofstream(path) << summary(t);
+  CHECK(t.runs == 200);
+  CHECK(t.only_active_set_failed[0] == 0);
+  CHECK(t.unstable_steps[0] == 0);
+  CHECK(t.stuck_step_differs[0] == 0);
+  CHECK(t.differ[0] == 0);
 }
 
 // The measurement behind the report (hidden: run by name).

@@ -162,7 +162,9 @@ struct ScenarioResult {
 };
 
 // F and G of one compliance over a scenario set, and the worst scenario (the
-// least margin; ties: the larger peak force).
+// least margin, then the larger peak force; margins equal to round-off and
+// peaks within 1e-6 relative tie, and the first of a tie in `scenarios` is
+// the worst).
 struct DesignEvaluation {
   Compliance compliance;
   double peak_fz = 0;   // F
