@@ -137,6 +137,22 @@ double signed_margin(const Region& region, const Vec2& p) {
   return -outside;
 }
 
+double signed_margin(std::span<const SlidingLine> lines, double x_limit, const Vec2& p) {
+  // The half-planes of region_of_lines, their distances as signed_margin
+  // takes them for the strip.
+  const auto distance = [&p](const HalfPlane& h) { return (h.b - h.a.dot(p)) / h.a.norm(); };
+  double d = std::min(distance({Vec2(1, 0), x_limit}), distance({Vec2(-1, 0), x_limit}));
+  bool above = false, below = false;
+  for (const auto& line : lines) {
+    const HalfPlane h = slide_side(line);
+    above |= h.a.y() > 0;
+    below |= h.a.y() < 0;
+    d = std::min(d, distance(h));
+  }
+  if (!(above && below) || d > 0) return d;  // the strip, or inside: the nearest line bounds the region
+  return signed_margin(region_of_lines(lines, x_limit), p);
+}
+
 Verdict classify(const Region& region, double r, const Eigen::Vector3d& w, double tolerance) {
   if (!w.allFinite())
     throw InputError(fmt::format("wrench ({}, {}, {}) must be finite", w(0), w(1), w(2)));

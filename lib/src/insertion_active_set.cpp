@@ -3,7 +3,6 @@
 #include "dualpeg/insertion_step.hpp"
 #include "insertion_stage1.hpp"
 
-#include <limits>
 
 namespace dualpeg::insertion {
 namespace {
@@ -61,13 +60,13 @@ class ActiveSetStage final : public StageOne {
 }  // namespace
 
 namespace {
-// The problem's springs, support and contacts (step_problem without the
-// frozen friction).
-StepProblem contacts_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
-                             const Solution& prev, StepStart* start, SiteBits only) {
+// The problem's springs, support and contacts into sp (step_problem without
+// the frozen friction); sp's entries beyond its counts are left as they were.
+void contacts_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
+                      const Solution& prev, StepStart* start, SiteBits only, StepProblem& sp) {
   const RowInsertionProblem& p = m.p;
   const double lc = p.compliance.lc;
-  StepProblem sp;
+  sp.contacts = sp.frozen = 0;
   sp.kx = p.compliance.kx;
   sp.ktheta = p.compliance.ktheta;
   sp.eps0 = p.error.eps0;
@@ -86,7 +85,6 @@ StepProblem contacts_problem(const Model& m, const Kinds& kinds, double z_s, con
       start->normal[k] = prev.normal[i];
     }
   }
-  return sp;
 }
 
 void freeze_friction(const Model& m, const Solution& prev, StepProblem& sp) {
@@ -99,23 +97,23 @@ void freeze_friction(const Model& m, const Solution& prev, StepProblem& sp) {
 
 StepProblem step_problem(const Model& m, const Kinds& kinds, double z_s, const Eigen::Vector3d& at,
                          const Solution& prev, StepStart* start, SiteBits only) {
-  StepProblem sp = contacts_problem(m, kinds, z_s, at, prev, start, only);
+  StepProblem sp;
+  contacts_problem(m, kinds, z_s, at, prev, start, only, sp);
   freeze_friction(m, prev, sp);
   return sp;
 }
 
 double stability_margin(const Model& m, const Solution& sol, const Kinds& kinds, const Solution& prev) {
   // Only the loaded contacts enter the reduced Hessian (insertion_step.hpp): the active sites'.
-  StepProblem sp = contacts_problem(m, kinds, m.support_point(sol.q).y(), sol.q, prev, nullptr, sol.active);
+  StepProblem& sp = m.margin_problem;  // not a fresh one: its 64 zeroed entries were a third of this
+  contacts_problem(m, kinds, m.support_point(sol.q).y(), sol.q, prev, nullptr, sol.active, sp);
   std::array<double, kMaxStepSites> normal{};
   for (int k = 0; k < sp.contacts; ++k) {
     const auto site = static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site);
     if (sol.active.contains(site)) normal[static_cast<std::size_t>(k)] = sol.normal[site];
   }
-  const Eigen::Vector2d d = m.deflection_of(sol.q);
-  if (loaded_vertex(sp, d, normal)) return std::numeric_limits<double>::infinity();  // no tangent direction
   freeze_friction(m, prev, sp);
-  return reduced_hessian_min(sp, d, normal);
+  return reduced_hessian_min(sp, m.deflection_of(sol.q), normal);
 }
 
 std::unique_ptr<StageOne> make_active_set_stage(const Model& m, InsertionStats& stats) {

@@ -249,8 +249,8 @@ StepResult solve_step(const Model& m, double z_s, const Solution& prev, StageOne
 }
 
 // The naming of a run's steps (insertion.hpp: PairSites, RowSites): a site of
-// the list, a set, the state of a set at a tilt and its words, and the slide
-// region of a step's state for its diagram point.
+// the list, a set, the state of a set at a tilt and its words, and the margin
+// of a step's diagram point to its state's slide region.
 template <class Sites>
 struct Naming;
 
@@ -261,17 +261,23 @@ struct Naming<PairSites> {
   static SiteSet set(const Model&, SiteBits b) { return SiteSet{static_cast<std::uint8_t>(b.bits)}; }
   static State state(const Model&, SiteSet active, Tilt tilt) { return name_state(active, tilt); }
   static std::string state_words(const Model&, const State& st) { return st.name; }
-  // The paper mode's region, the one line of a two-site state, or none.
-  static std::optional<Region> region(const Model& m, const InsertionStep& s) {
+  // The signed margin of the point p to the state's slide region: the paper
+  // mode's (both tilts' lines), the one line of a two-site state's, the
+  // one-point strip's; none for other states.
+  static std::optional<double> margin(const Model& m, const InsertionStep& s, const Eigen::Vector2d& p) {
     const Geometry g = diagram_geometry(*m.pair, s.pose.l);
+    const double x_limit = 1.0 / g.friction.mu;
+    const auto mode_margin = [&](Mode mode, ForceRatios kq) {
+      const SlidingLine lines[] = {mode_line(mode, Tilt::Plus, g, kq), mode_line(mode, Tilt::Minus, g, kq)};
+      return signed_margin(lines, x_limit, p);
+    };
     try {
-      if (s.state.mode) return jamming_region(*s.state.mode, g, s.ratios);
-      const auto line = state_line(s.state, g);
-      if (line) {
+      if (s.state.mode) return mode_margin(*s.state.mode, s.ratios);
+      if (const auto line = state_line(s.state, g)) {
         const SlidingLine lines[] = {*line};
-        return region_of_lines(lines, 1.0 / g.friction.mu);
+        return signed_margin(lines, x_limit, p);
       }
-      if (s.active.size() == 1) return jamming_region(Mode::OnePoint, g);
+      if (s.active.size() == 1) return mode_margin(Mode::OnePoint, {});
     } catch (const InputError&) {
     }
     return std::nullopt;
@@ -296,11 +302,13 @@ struct Naming<RowSites> {
     return st;
   }
   static std::string state_words(const Model& m, const RowState& st) { return state_name(st, m.p.row.size()); }
-  // row_diagram.hpp's region of the state (its lines for both tilts), at the
-  // lever below the deepest chamfer; none where the state has no line.
-  static std::optional<Region> region(const Model& m, const RowInsertionStep& s) {
+  // The signed margin of p to row_diagram.hpp's region of the state (its
+  // lines for both tilts), at the lever below the deepest chamfer; none where
+  // the state has no line.
+  static std::optional<double> margin(const Model& m, const RowInsertionStep& s, const Eigen::Vector2d& p) {
     try {
-      return row_state_diagram(m.p.row, m.p.friction, diagram_depth(m.p.row, s.pose.l), s.state, s.ratios).region;
+      return signed_margin(
+          row_state_diagram(m.p.row, m.p.friction, diagram_depth(m.p.row, s.pose.l), s.state, s.ratios).region, p);
     } catch (const InputError&) {
     }
     return std::nullopt;
@@ -1124,7 +1132,7 @@ class Continuation {
       st.diagram_point = Eigen::Vector2d(st.wrench[0] / st.wrench[1], st.wrench[2] / (m_.moment_radius * st.wrench[1]));
     // The region of a state's contacts (none while free or on a chamfer face).
     if (st.diagram_point && !st.active.empty() && !st.on_chamfer)
-      if (const auto region = Naming<Sites>::region(m_, st)) st.margin = signed_margin(*region, *st.diagram_point);
+      st.margin = Naming<Sites>::margin(m_, st, *st.diagram_point);
     if (sr.sliding) out_.peak_fz = std::max(out_.peak_fz, st.wrench[1]);
     out_.steps.push_back(std::move(st));
     if (sr.sliding) return true;

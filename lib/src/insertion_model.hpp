@@ -127,6 +127,7 @@ struct Model {
   mutable std::array<SiteMemo, kMaxSites> site_memo{};
   mutable KindsMemo kinds_memo;
   mutable RotationMemo rotation_memo;
+  mutable StepProblem margin_problem;  // stability_margin's scratch (insertion_active_set.cpp), no state
 
   explicit Model(const InsertionProblem& pr);
   explicit Model(const RowInsertionProblem& pr);

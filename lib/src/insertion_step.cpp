@@ -547,52 +547,34 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
 }
 
 
-namespace {
-// The first loaded contact's gradient in v, normalised (zero when none is
-// loaded), and whether a second loaded one is independent of it: then their
-// null space, the tangent space, is {0} (a vertex).
-struct LoadedGradients {
-  Vec2 first = Vec2::Zero();
-  bool vertex = false;
-};
-LoadedGradients loaded_gradients(const StepProblem& p, const Vec2& d, const std::array<double, kMaxStepSites>& normal,
-                                 const StepTolerances& tol) {
+double reduced_hessian_min(const StepProblem& p, const Eigen::Vector2d& d,
+                           const std::array<double, kMaxStepSites>& normal, const StepTolerances& tol) {
+  // One pass over the loaded contacts (N_i above the tolerance; the others'
+  // multipliers are zero to it): their Hessians into the Lagrangian's, their
+  // gradients in v, normalised, spanning the complement of the tangent space
+  // (dimension 2, 1 or 0).
   const Turn t(p.theta0 + d.y());
   const Vec2 scale(1 / std::sqrt(p.kx), 1 / std::sqrt(p.ktheta));
-  LoadedGradients out;
+  Mat2 h = energy_at(p, d, t).hess;
+  Vec2 first = Vec2::Zero();
+  bool vertex = false;
   for (int i = 0; i < p.contacts; ++i) {
     const auto k = static_cast<std::size_t>(i);
     if (!(normal[k] > tol.normal * p.force_scale)) continue;
-    const Vec2 g = scale.cwiseProduct(gap_at(p, p.contact[k], d, t).grad);
-    if (!(g.norm() > 0)) continue;
-    if (out.first.isZero()) {
-      out.first = g.normalized();
-    } else if (std::abs(out.first.x() * g.y() - out.first.y() * g.x()) > 1e-9 * g.norm()) {
-      out.vertex = true;
-      return out;
-    }
+    const GapDerivatives gd = gap_at(p, p.contact[k], d, t);
+    h -= normal[k] * gd.hess;
+    const Vec2 g = scale.cwiseProduct(gd.grad);
+    if (!(g.norm() > 0) || vertex) continue;
+    if (first.isZero())
+      first = g.normalized();
+    else if (std::abs(first.x() * g.y() - first.y() * g.x()) > 1e-9 * g.norm())
+      vertex = true;
   }
-  return out;
-}
-}  // namespace
-
-bool loaded_vertex(const StepProblem& p, const Eigen::Vector2d& d, const std::array<double, kMaxStepSites>& normal,
-                   const StepTolerances& tol) {
-  return loaded_gradients(p, d, normal, tol).vertex;
-}
-
-double reduced_hessian_min(const StepProblem& p, const Eigen::Vector2d& d,
-                           const std::array<double, kMaxStepSites>& normal, const StepTolerances& tol) {
-  // The tangent space: the null space of the loaded contacts' gradients
-  // (dimension 2, 1 or 0).
-  const LoadedGradients loaded = loaded_gradients(p, d, normal, tol);
-  if (loaded.vertex) return std::numeric_limits<double>::infinity();
-  const Point pt = evaluate(p, d);
-  const Vec2 scale(1 / std::sqrt(p.kx), 1 / std::sqrt(p.ktheta));
-  const Mat2 h = scale.asDiagonal() * lagrangian_hessian(p, pt, normal) * scale.asDiagonal();
-  if (loaded.first.isZero()) return min_eigenvalue(h);
-  const Vec2 t(-loaded.first.y(), loaded.first.x());
-  return t.dot(h * t);
+  if (vertex) return std::numeric_limits<double>::infinity();
+  h = scale.asDiagonal() * h * scale.asDiagonal();
+  if (first.isZero()) return min_eigenvalue(h);
+  const Vec2 v(-first.y(), first.x());
+  return v.dot(h * v);
 }
 
 }  // namespace dualpeg

@@ -3,6 +3,11 @@
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "dualpeg/diagram.hpp"
 #include "dualpeg/errors.hpp"
 #include "helpers.hpp"
 
@@ -153,4 +158,44 @@ TEST_CASE("fan apex where the hand derivation puts it (paper §3, claims 4.1–4
     // A fan in k and q together has no common point.
     CHECK_FALSE(fan(Mode::FourPoint, g, {{0, 0}, {1, 3}, {4, 0.5}}).apex);
   }
+}
+
+// signed_margin over lines (diagram.hpp) skips the polygon where the point is
+// inside; checked against the polygon's own distance (signed_margin of
+// region_of_lines: edges from the clipped vertices, a different computation)
+// on random one- and two-line regions, bounded and not, points inside and out.
+TEST_CASE("signed margin over lines equals the region's inside and outside") {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int inside = 0, outside = 0, strips = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int n = 1 + trial % 2;
+    std::vector<SlidingLine> lines(static_cast<std::size_t>(n));
+    for (SlidingLine& l : lines) {
+      l.vertical = u(rng) > 0.9;
+      l.slope = 5 * u(rng);
+      l.intercept = 3 * u(rng);
+      l.x = 2 * u(rng);
+      l.jam_side = u(rng) > 0 ? 1 : -1;
+    }
+    const double x_limit = 1 / (0.1 + 0.3 * (u(rng) + 1) / 2);
+    const Eigen::Vector2d p(x_limit * 1.2 * u(rng), 6 * u(rng));
+    const Region region = region_of_lines(lines, x_limit);
+    const double expected = signed_margin(region, p), got = signed_margin(lines, x_limit, p);
+    INFO("trial " << trial << ": expected " << expected << ", got " << got);
+    if (std::isinf(expected)) {
+      CHECK(got == expected);
+      continue;
+    }
+    CHECK(got == Approx(expected).margin(1e-12));
+    if (!region.bounded)
+      ++strips;
+    else if (expected > 0)
+      ++inside;
+    else
+      ++outside;
+  }
+  CHECK(inside > 100);
+  CHECK(outside > 200);
+  CHECK(strips > 200);
 }

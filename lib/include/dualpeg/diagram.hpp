@@ -71,5 +71,11 @@ Verdict classify(const Region& region, double r, const Eigen::Vector3d& w,
 
 // Signed distance of p to the region's boundary, > 0 inside. No allocation.
 double signed_margin(const Region& region, const Eigen::Vector2d& p);
+// signed_margin(region_of_lines(lines, x_limit), p) without building the
+// polygon where p is inside it (or the region is the unbounded strip): there
+// the distance to the boundary is the least distance to the half-planes'
+// lines (a redundant line is farther than the boundary). Outside a bounded
+// region, the polygon's distance.
+double signed_margin(std::span<const SlidingLine> lines, double x_limit, const Eigen::Vector2d& p);
 
 }  // namespace dualpeg

@@ -145,10 +145,5 @@ StepAnswer solve_step_problem(const StepProblem& p, const StepStart& start, cons
 // boundary (a fold of the branch).
 double reduced_hessian_min(const StepProblem& p, const Eigen::Vector2d& d,
                            const std::array<double, kMaxStepSites>& normal, const StepTolerances& tol = {});
-// Whether two independent loaded contacts leave no tangent direction there
-// (reduced_hessian_min is then +∞): it needs the contacts only, not the
-// frozen friction.
-bool loaded_vertex(const StepProblem& p, const Eigen::Vector2d& d, const std::array<double, kMaxStepSites>& normal,
-                   const StepTolerances& tol = {});
 
 }  // namespace dualpeg
