@@ -583,8 +583,8 @@ class Continuation {
   static constexpr double kMinStepFraction = 1e7;    // the shortest: range · 1e-7
   static constexpr double kRetryStepFraction = kMinStepFraction;  // a failed step is halved down to range · 1e-7
   static constexpr double kEventTolerance = 2.5e-11;  // × max(1, depth range): below 1e-9
-  // Two events closer than this in depth are one: the location accuracy
-  // docs/insertion.md promises, below which a phase is not resolved.
+  // Two events closer than this in depth are one (docs/insertion.md): a
+  // phase shorter is below the depth resolution the runs agree on.
   static constexpr double kCoincidentEvents = 1e-9;
 
   Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, StageOne* fallback,
