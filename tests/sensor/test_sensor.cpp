@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -252,6 +253,66 @@ TEST_CASE("classify --sensor: each logged wrench is recovered at O and classifie
   }
   REQUIRE(rows == 20);
   REQUIRE(bias_rows == 3);
+}
+
+// The same log against a row's region (--parts, any number of pegs): each
+// logged wrench comes back at O, and its verdict and margin are those of the
+// same wrench given as a CSV row (the --csv path, which has no sensor model).
+TEST_CASE("classify --parts --sensor: the log's wrenches are recovered and classified as --csv classifies them") {
+  const Log log = write_log("parts-sensor.csv", false);
+  const auto dir = cli_test::scratch_dir();
+  const std::string parts = std::string(DUALPEG_SOURCE_DIR) + "/geometries/parts/three-pins.toml";
+  const auto from_sensor = dir / "parts-sensor-verdicts.csv", wrenches = dir / "parts-wrenches.csv",
+             from_csv = dir / "parts-csv-verdicts.csv";
+  {
+    std::ofstream w(wrenches);
+    w.precision(17);
+    w << "fx,fz,m\n";
+    for (const Vector3d& x : log.wrench) w << x[0] << "," << x[1] << "," << x[2] << "\n";
+  }
+  const std::string basis = "classify --parts " + parts + " --depth 5 ";
+  const auto a = cli_test::run(basis + "--sensor " + log.path.string() + " " + kPose + " --out " + from_sensor.string());
+  INFO(a.err);
+  REQUIRE(a.status == 0);
+  const auto b = cli_test::run(basis + "--csv " + wrenches.string() + " --out " + from_csv.string());
+  INFO(b.err);
+  REQUIRE(b.status == 0);
+  const auto rows = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::vector<std::vector<std::string>> out;
+    std::string line;
+    std::getline(in, line);  // the header
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+      out.push_back(f);
+    }
+    return out;
+  };
+  std::vector<std::vector<std::string>> sensed;
+  for (auto& f : rows(from_sensor))
+    if (!(f.size() > 10 && f[10] == "bias")) sensed.push_back(f);
+  const auto given = rows(from_csv);
+  REQUIRE(sensed.size() == log.wrench.size());
+  REQUIRE(given.size() == log.wrench.size());
+  std::map<std::string, int> verdicts;
+  for (std::size_t i = 0; i < sensed.size(); ++i) {
+    INFO("row " << i);
+    const auto& f = sensed[i];
+    const auto& g = given[i];
+    REQUIRE(f.size() >= 12);
+    require_near({std::stod(f[2]), std::stod(f[3]), std::stod(f[4])}, log.wrench[i], 1e-8);
+    // the CSV verdict file's columns: fx, fz, m, x, y, status, margin
+    REQUIRE(g.size() >= 7);
+    CHECK(std::stod(f[8]) == Approx(std::stod(g[3])).margin(1e-9));
+    CHECK(std::stod(f[9]) == Approx(std::stod(g[4])).margin(1e-9));
+    CHECK(f[10] == g[5]);
+    CHECK(std::stod(f[11]) == Approx(std::stod(g[6])).margin(1e-8));
+    ++verdicts[f[10]];
+  }
+  CHECK(verdicts["slide"] > 0);  // the log reaches both sides of the row's region
+  CHECK(verdicts["jam"] > 0);
 }
 
 TEST_CASE("classify --sensor: a frame given wrongly is caught when no row pushes in") {
