@@ -88,12 +88,26 @@ endif()
 # Python API is read from it); off in the sanitizer build.
 find_package(Doxygen QUIET)
 set(DUALPEG_DOCS_DEFAULT OFF)
-if(DUALPEG_PYTHON AND DOXYGEN_FOUND AND NOT DUALPEG_SANITIZE)
+set(docs_missing "")
+if(NOT DUALPEG_PYTHON)
+  set(docs_missing "the Python module (DUALPEG_PYTHON)")
+elseif(NOT DOXYGEN_FOUND)
+  set(docs_missing "Doxygen")
+endif()
+if(NOT docs_missing AND NOT DUALPEG_SANITIZE)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sphinx, myst_parser, furo, breathe"
                   RESULT_VARIABLE sphinx_missing OUTPUT_QUIET ERROR_QUIET)
   if(sphinx_missing EQUAL 0)
     set(DUALPEG_DOCS_DEFAULT ON)
+  else()
+    set(docs_missing "Sphinx, MyST, furo or Breathe for ${Python3_EXECUTABLE}")
   endif()
+endif()
+# Off by default for want of a tool is said, not silent: the site's test and
+# the man pages are then not built (scripts/setup.sh installs the tools).
+if(docs_missing AND NOT DUALPEG_SANITIZE AND NOT DEFINED DUALPEG_DOCS)
+  message(WARNING "DUALPEG_DOCS is off: ${docs_missing} not found, so the site, the man pages and "
+                  "the test that builds them are left out (scripts/setup.sh installs what they need)")
 endif()
 option(DUALPEG_DOCS "Build the man pages and the site (target docs)" ${DUALPEG_DOCS_DEFAULT})
 if(DUALPEG_DOCS)
