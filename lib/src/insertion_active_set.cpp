@@ -3,7 +3,6 @@
 #include "dualpeg/insertion_step.hpp"
 #include "insertion_stage1.hpp"
 
-
 namespace dualpeg::insertion {
 namespace {
 

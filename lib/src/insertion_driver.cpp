@@ -46,11 +46,6 @@ struct StepResult {
   bool ipopt = false;
 };
 
-// The continuation without Ipopt: the free pose while nothing touches, else
-// the previous active set and (when it no longer holds) the primal search
-// from it. When that does not end on a checked equilibrium the step is
-// halved (at most `halvings` times, the intermediate poses not recorded);
-// nullopt sends the step to Ipopt.
 // A solved pose moved down with the support to z_S (l shifted rigidly: a
 // step's first guess), on its natural branches there.
 Solution moved_down(const Model& m, const Solution& s, double z_s) {
@@ -59,6 +54,12 @@ Solution moved_down(const Model& m, const Solution& s, double z_s) {
   out.kinds = m.kinds_at(out.q);
   return out;
 }
+
+// The continuation without Ipopt: the free pose while nothing touches, else
+// the previous active set and (when it no longer holds) the primal search
+// from it. When that does not end on a checked equilibrium the step is
+// halved (at most `halvings` times, the intermediate poses not recorded);
+// nullopt sends the step to Ipopt.
 
 std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const Solution& prev,
                                                InsertionStats& stats, int halvings) {

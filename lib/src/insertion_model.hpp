@@ -53,7 +53,7 @@ struct NewtonMemo {
   bool valid = false;
   std::uint32_t active = 0;
   Kinds kinds{};
-  SmallLU<4 + kMaxNewtonSites> lu;  // Eigen's FullPivLU, in fixed storage (small_lu.hpp)
+  SmallLU<4 + kMaxNewtonSites> lu;  // Eigen's FullPivLU factorisation, in fixed storage (small_lu.hpp)
 };
 
 // The values of a pure function at the last two keys asked for: a lookup

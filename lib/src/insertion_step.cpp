@@ -557,20 +557,18 @@ double reduced_hessian_min(const StepProblem& p, const Eigen::Vector2d& d,
   const Vec2 scale(1 / std::sqrt(p.kx), 1 / std::sqrt(p.ktheta));
   Mat2 h = energy_at(p, d, t).hess;
   Vec2 first = Vec2::Zero();
-  bool vertex = false;
   for (int i = 0; i < p.contacts; ++i) {
     const auto k = static_cast<std::size_t>(i);
     if (!(normal[k] > tol.normal * p.force_scale)) continue;
     const GapDerivatives gd = gap_at(p, p.contact[k], d, t);
     h -= normal[k] * gd.hess;
     const Vec2 g = scale.cwiseProduct(gd.grad);
-    if (!(g.norm() > 0) || vertex) continue;
+    if (!(g.norm() > 0)) continue;
     if (first.isZero())
       first = g.normalized();
     else if (std::abs(first.x() * g.y() - first.y() * g.x()) > 1e-9 * g.norm())
-      vertex = true;
+      return std::numeric_limits<double>::infinity();  // a vertex: no tangent direction
   }
-  if (vertex) return std::numeric_limits<double>::infinity();
   h = scale.asDiagonal() * h * scale.asDiagonal();
   if (first.isZero()) return min_eigenvalue(h);
   const Vec2 v(-first.y(), first.x());

@@ -11,6 +11,8 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "../cli/run.hpp"
 #include "dualpeg/diagram.hpp"
@@ -220,6 +222,14 @@ Log write_log(const std::string& name, bool flip_fz_axis) {
 
 const std::string kPose = "--sensor-x -x --sensor-z -z --sensor-offset 120 --bias-samples 3";
 
+// The comma-separated fields of a verdict file's line.
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+  return f;
+}
+
 }  // namespace
 
 TEST_CASE("classify --sensor: each logged wrench is recovered at O and classified") {
@@ -238,9 +248,7 @@ TEST_CASE("classify --sensor: each logged wrench is recovered at O and classifie
   const Region region = jamming_region(Mode::TwoPointInner, g);
   int rows = 0, bias_rows = 0;
   while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    const std::vector<std::string> f = csv_fields(line);
     if (f.size() > 10 && f[10] == "bias") {
       ++bias_rows;
       continue;
@@ -282,12 +290,7 @@ TEST_CASE("classify --parts --sensor: the log's wrenches are recovered and class
     std::vector<std::vector<std::string>> out;
     std::string line;
     std::getline(in, line);  // the header
-    while (std::getline(in, line)) {
-      std::vector<std::string> f;
-      std::stringstream ss(line);
-      for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-      out.push_back(f);
-    }
+    while (std::getline(in, line)) out.push_back(csv_fields(line));
     return out;
   };
   std::vector<std::vector<std::string>> sensed;
