@@ -376,12 +376,14 @@ struct NamedState {
 };
 
 // A step's record from its solution: pose, active sites with their forces
-// (and slips since `prev` when `moved`), the support wrench (stuck: F_z NaN,
-// insertion.hpp), the balance residual and the least gap; the state's name
-// from `named` while it stays.
+// (and slips since the last record, when one), the support wrench (stuck:
+// F_z NaN, insertion.hpp), the balance residual, the stability at `prev`'s
+// frozen friction (the pose solved before) and the least gap; the state's
+// name from `named` while it stays.
 template <class Sites>
-BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, const Solution& prev, bool moved,
-                                      InsertionStats& stats, NamedState<Sites>& named) {
+BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, const Solution& prev,
+                                      const BasicInsertionStep<Sites>* last, InsertionStats& stats,
+                                      NamedState<Sites>& named) {
   using Name = Naming<Sites>;
   BasicInsertionStep<Sites> st;
   st.stage1 = sr.stage1;
@@ -419,10 +421,11 @@ BasicInsertionStep<Sites> record_step(const Model& m, const StepResult& sr, cons
       const Eigen::Vector3d w = contact_wrench(sr.sol.q, f.p_H, f.normal * f.n_H + f.tangential * f.t_H);
       sum += scaled(w);
       magnitude += scaled(w).norm();
-      if (moved) {
-        const Eigen::Vector2d before = m.to_hole_frame(prev.q, ss.p_OC);
+      if (last) {  // the material point at the last record's pose (Model::pose's order: x0, θ, l)
+        const Eigen::Vector3d q_last(last->pose.x0, last->pose.theta, last->pose.l);
+        const Eigen::Vector2d before = m.to_hole_frame(q_last, ss.p_OC);
         f.slip = -(f.p_H - before).dot(f.t_H);
-        if (prev.active.contains(i) && f.slip < -1e-12 * m.length_scale) ++stats.reversed_slips;
+        if (last->active.contains(f.site) && f.slip < -1e-12 * m.length_scale) ++stats.reversed_slips;
       }
     }
     st.forces.push_back(f);
@@ -601,7 +604,7 @@ class Continuation {
     if (const std::size_t i = sr.sliding ? above_mouth(m_, sr.sol) : m_.n; i < m_.n) refuse_above_mouth(m_, sr.sol, i);
     moved_to(sr, nominal, true);
     prev_signature_ = signature_of(m_, sr);
-    return append(sr, nominal, rest, false, "");
+    return append(sr, nominal, rest, "");
   }
 
   // From the last pose to `target`, recording events on the way and the pose
@@ -645,7 +648,7 @@ class Continuation {
         const EventValues after = event_values(m_, sr.sol);
         h_ = next_step(prev_events_, after, event_count(m_), next - prev_nominal_, h_max);
         h_ = std::min(h_, gap_cap(sr.sol, after, next - prev_nominal_));
-        if (next == target && !append(sr, next, prev_, true, "")) return false;
+        if (next == target && !append(sr, next, prev_, "")) return false;
         moved_to(sr, next, next == target, &after);
         continue;
       }
@@ -1065,7 +1068,7 @@ class Continuation {
       e.hi = e.lo_res ? e.lo : prev_nominal_;
     }
     if (e.none) {
-      if (hi_is_target && !append(e.hi_res, e.hi, before, true, "")) return false;
+      if (hi_is_target && !append(e.hi_res, e.hi, before, "")) return false;
       moved_to(e.hi_res, e.hi, hi_is_target);
       return true;
     }
@@ -1089,11 +1092,11 @@ class Continuation {
       before_last_event_ = prev_signature_;
       // The side before: the last trial on the old branch, or the pose the
       // search started from when no trial fell before the event.
-      if (e.lo_res && !append(*e.lo_res, e.lo, prev_, true, "before: " + what)) return false;
-      if (!e.lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, true, "before: " + what))
+      if (e.lo_res && !append(*e.lo_res, e.lo, prev_, "before: " + what)) return false;
+      if (!e.lo_res && !prev_recorded_ && !append(prev_res_, prev_nominal_, prev_, "before: " + what))
         return false;
     }
-    if (!append(e.hi_res, e.hi, before, true, what)) return false;
+    if (!append(e.hi_res, e.hi, before, what)) return false;
     moved_to(e.hi_res, e.hi, true);
     prev_is_event_ = true;
     prev_signature_ = e.sig;
@@ -1101,7 +1104,7 @@ class Continuation {
   }
 
   // Records a step; false (after the verdict) when it is stuck.
-  bool append(const StepResult& sr, double nominal, const Solution& before, bool moved, std::string event) {
+  bool append(const StepResult& sr, double nominal, const Solution& before, std::string event) {
     if (!opt_.record_steps && sr.sliding) {
       // Not recorded (InsertionOptions::record_steps): the pose and the
       // support wrench, for the peak force and the result's depth.
@@ -1115,7 +1118,8 @@ class Continuation {
       return true;
     }
     if (!opt_.record_steps) out_.steps.clear();
-    BasicInsertionStep<Sites> st = record_step<Sites>(m_, sr, before, moved, out_.stats, named_);
+    const BasicInsertionStep<Sites>* last = out_.steps.empty() ? nullptr : &out_.steps.back();
+    BasicInsertionStep<Sites> st = record_step<Sites>(m_, sr, before, last, out_.stats, named_);
     st.support_depth = nominal;
     st.stage1 = stage1_since_;  // here or at the unrecorded poses since the last record
     st.ipopt = ipopt_since_;

@@ -205,6 +205,37 @@ TEST_CASE("dual pegs with a chamfer: checked at every step, centre far above giv
   CHECK(b.stats.reversed_slips == 0);
 }
 
+// A contact's slip is the motion of its material point since the previous
+// record, along −t: the point is p_H taken back into P at this step's pose,
+// p_P = R(θ)ᵀ·(p_H − (x0, l)), and forward at the previous step's. At 60 grid
+// steps the continuation takes internal steps between records (events cut
+// them), and the slip is still the previous record's, not the last internal
+// pose's (it was, before 2026-12-24: the golden slips changed with the step
+// pattern's round-off).
+TEST_CASE("insertion: each slip is measured from the previous recorded step", "[insertion]") {
+  InsertionProblem p = dual_problem();
+  p.steps = 60;
+  const InsertionResult r = insert(p);
+  REQUIRE(r.steps.size() > 2);
+  int checked = 0;
+  for (std::size_t k = 1; k < r.steps.size(); ++k) {
+    const InsertionStep& now = r.steps[k];
+    const Pose& was = r.steps[k - 1].pose;
+    if (!now.sliding) continue;
+    for (const SiteForce& f : now.forces) {
+      const double c = std::cos(now.pose.theta), s = std::sin(now.pose.theta);
+      const Eigen::Vector2d d = f.p_H - Eigen::Vector2d(now.pose.x0, now.pose.l);
+      const Eigen::Vector2d p_P(c * d.x() - s * d.y(), s * d.x() + c * d.y());
+      const double c0 = std::cos(was.theta), s0 = std::sin(was.theta);
+      const Eigen::Vector2d before(was.x0 + c0 * p_P.x() + s0 * p_P.y(), was.l - s0 * p_P.x() + c0 * p_P.y());
+      INFO("step " << k << " at depth " << now.pose.l << ", " << site_name(f.site));
+      CHECK(f.slip == Approx(-(f.p_H - before).dot(f.t_H)).margin(1e-12));
+      ++checked;
+    }
+  }
+  CHECK(checked > 60);
+}
+
 TEST_CASE("continuation and the step minimiser (either solver) at every step reach the same equilibria",
           "[insertion]") {
   InsertionProblem p = dual_problem();

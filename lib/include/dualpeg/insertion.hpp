@@ -213,7 +213,7 @@ struct BasicSiteForce {
   Eigen::Vector2d p_H = Eigen::Vector2d::Zero();  // contact point in H
   Eigen::Vector2d n_H = Eigen::Vector2d::Zero();  // unit normal in H
   Eigen::Vector2d t_H = Eigen::Vector2d::Zero();  // unit friction direction in H
-  double slip = 0;        // slip since the previous step along −t (> 0: sliding in, as assumed)
+  double slip = 0;        // slip since the previous recorded step along −t (> 0: sliding in, as assumed)
 };
 
 template <class Sites>
