@@ -74,10 +74,10 @@ std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const
   }
   const double z_prev = m.support_point(prev.q).y();
   const Solution guess = moved_down(m, prev, z_s);
-  std::vector<SiteBits> visited;
+  VisitedSets visited;
   const ActiveSetSearch search = search_active_set(m, prev.active, guess, z_s, visited, stats.newton_solves);
   if (search.last == Check::Ok) {
-    if (visited.size() > 1) ++stats.searched_steps;
+    if (visited.size > 1) ++stats.searched_steps;
     return search.sol;
   }
   if (halvings == 0) return std::nullopt;
@@ -206,7 +206,7 @@ StepResult stuck_at_onset(const Model& m, const Solution& near) {
 // first consistent set slides, else the step is stuck.
 StepResult settle_stage1(const Model& m, double z_s, Stage1Guess g, InsertionStats& stats) {
   StepResult res;
-  std::vector<SiteBits> visited;
+  VisitedSets visited;
   const ActiveSetSearch search = search_active_set(m, g.named, g.guess, z_s, visited, stats.newton_solves);
   if (search.last == Check::Ok) {
     res.sliding = true;
@@ -518,10 +518,10 @@ std::size_t event_count(const Model& m) { return 2 * m.n + 1; }
 EventValues event_values(const Model& m, const Solution& s) {
   EventValues v;
   v.fill(std::numeric_limits<double>::infinity());
-  const Kinds natural = m.kinds_at(s.q);
+  const std::array<double, kMaxSites> gaps = m.gaps(s.q, m.kinds_at(s.q));
   for (std::size_t i = 0; i < m.n; ++i) {
     if (!s.active.contains(i)) {
-      v[i] = m.site(s.q, i, natural[i]).gap / m.length_scale;
+      v[i] = gaps[i] / m.length_scale;
       continue;
     }
     v[i] = s.normal[i] / m.force_scale;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <bit>
 #include <limits>
+#include <vector>
 
 namespace dualpeg::insertion {
 
@@ -153,13 +154,13 @@ Jacobian ActiveSetEquations::jacobian(const Unknowns& u) const {
 // active set and branches, of an earlier one: Model::newton_memo) is kept
 // while its full step at least halves the residual (a warm start is close:
 // the chord method saves a factorisation), and refreshed after a step that
-// did not cut it tenfold (the chord's rate is linear, Newton's quadratic:
-// 4 to 7 residuals a solve, from 10 with the Jacobian kept while it halved the
-// residual, benchmarks/results/insertion.md); when it does not halve it
-// and the residual is already at 1e-14, the solve ends there. Once the
-// residual is small a fresh step that does not lower it is halved 3 times at
-// most (not 30: that stagnation test was half of a warm-started step's cost).
-constexpr double kSlowChord = 0.1;
+// did not cut it kSlowChord-fold (the chord's rate is linear, Newton's
+// quadratic; benchmarks/results/insertion.md measured 0.1 to 3e-4); when it
+// does not halve it and the residual is already at 1e-14, the solve ends
+// there. Once the residual is small a fresh step that does not lower it is
+// halved 3 times at most (not 30: that stagnation test was half of a
+// warm-started step's cost).
+constexpr double kSlowChord = 1e-3;
 
 namespace {
 // A Newton or chord step below round-off in every unknown: |Δu_j| ≤ 4ε·|u_j|.
@@ -171,6 +172,27 @@ bool below_round_off(const Unknowns& u, const Unknowns& step) {
     if (!(std::abs(step[j]) <= kUlps * std::abs(u[j]))) return false;
   return true;
 }
+
+// The last step of a solve: below round-off itself, or, once the residual is
+// below the 1e-10 the solve asks for and the iteration contracts at a rate
+// θ = |Δu_k|/|Δu_{k−1}| ≤ 0.1 (measured on the last two full steps), with the
+// steps after it, whose sum is at most θ/(1 − θ)·|Δu_k| (the a posteriori
+// bound of the contraction mapping theorem), below round-off: then the
+// residual at u + Δu_k is not evaluated, as it is not after a step below
+// round-off.
+class StepHistory {
+ public:
+  bool last(const Unknowns& u, const Unknowns& r, const Unknowns& step) {
+    const double norm = step.norm(), theta = previous_ > 0 ? norm / previous_ : 1.0;
+    previous_ = norm;
+    return below_round_off(u, step) || (r.lpNorm<Eigen::Infinity>() <= 1e-10 && theta <= 0.1 &&
+                                        below_round_off(u, (theta / (1 - theta)) * step));
+  }
+  void forget() { previous_ = 0; }  // a step cut short: no rate to measure
+
+ private:
+  double previous_ = 0;  // the last full step's norm
+};
 }  // namespace
 
 bool ActiveSetEquations::solve(Unknowns& u) const {
@@ -181,12 +203,13 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
   auto& lu = memo.lu;
   // lu holds a Jacobian from an earlier iterate of these equations
   bool kept = memo.valid && memo.active == active_.bits && memo.kinds == kinds_ && lu.rows() == n;
+  StepHistory steps;
   for (int it = 0; it < 40; ++it) {
     if (!r.allFinite()) return false;
     if (r.lpNorm<Eigen::Infinity>() == 0) return true;
     if (kept) {
       const Unknowns step = lu.solve(Unknowns(-r));
-      if (below_round_off(u, step)) {
+      if (steps.last(u, r, step)) {
         u += step;
         return r.lpNorm<Eigen::Infinity>() <= 1e-10;
       }
@@ -198,6 +221,7 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
         continue;
       }
       if (r.lpNorm<Eigen::Infinity>() <= 1e-14) break;
+      steps.forget();
     }
     lu.compute(jacobian(u));
     kept = true;
@@ -206,7 +230,7 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
     memo.kinds = kinds_;
     if (!memo.valid) return false;
     const Unknowns step = lu.solve(Unknowns(-r));
-    if (below_round_off(u, step)) {
+    if (steps.last(u, r, step)) {
       u += step;
       return r.lpNorm<Eigen::Infinity>() <= 1e-10;
     }
@@ -221,6 +245,7 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
       better = rt.allFinite() && rt.norm() < r.norm();
     }
     if (!better) break;  // stagnation: round-off reached
+    if (t != 0.5) steps.forget();  // the full step was cut
     u = trial;
     r = rt;
   }
@@ -299,11 +324,11 @@ Check solve_active_set(const Model& m, SiteBits active, Kinds kinds, double z_s,
 }
 
 ActiveSetSearch search_active_set(const Model& m, SiteBits set, Solution guess, double z_s,
-                                  std::vector<SiteBits>& visited, int& newton_solves) {
+                                  VisitedSets& visited, int& newton_solves) {
   ActiveSetSearch out;
-  for (int it = 0; it < 16; ++it) {
-    if (std::find(visited.begin(), visited.end(), set) != visited.end()) break;
-    visited.push_back(set);
+  for (int it = 0; it < kSearchRounds; ++it) {
+    if (visited.contains(set)) break;
+    visited.insert(set);
     std::size_t who = m.n;
     out.set = set;
     out.last = solve_active_set(m, set, guess.kinds, z_s, guess, out.sol, newton_solves, &who);
@@ -322,7 +347,7 @@ ActiveSetSearch search_active_set(const Model& m, SiteBits set, Solution guess, 
 }
 
 SubsetSearch search_subsets(const Model& m, SiteBits candidates, SiteBits reference, const Solution& guess,
-                            double z_s, const std::vector<SiteBits>& visited, int& newton_solves) {
+                            double z_s, const VisitedSets& visited, int& newton_solves) {
   // More candidates than kMaxSubsetSites (a row pinched at a zero-width fit
   // touches at many sites): the reference's and those nearest to touching.
   if (candidates.size() > kMaxSubsetSites) {
@@ -350,7 +375,7 @@ SubsetSearch search_subsets(const Model& m, SiteBits candidates, SiteBits refere
   SubsetSearch out;
   for (auto b : subsets) {
     const SiteBits cand{b};
-    if (std::find(visited.begin(), visited.end(), cand) != visited.end()) continue;
+    if (visited.contains(cand)) continue;
     Solution sol;
     const Check c = solve_active_set(m, cand, guess.kinds, z_s, guess, sol, newton_solves);
     if (c == Check::Ok) {

@@ -3,8 +3,9 @@
 // over active sets that start from a guess.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <optional>
-#include <vector>
 
 #include "dualpeg/insertion_step.hpp"
 #include "insertion_model.hpp"
@@ -67,8 +68,17 @@ Check solve_active_set(const Model& m, SiteBits active, Kinds kinds, double z_s,
 // A primal active-set search: solve `set` from `guess`; on a penetration add
 // the most penetrating site (and restart from the penetrating pose), on a
 // negative normal force drop that site, until the set is consistent (Ok), its
-// contacts would have to pull (Pulling), a set repeats (`visited`) or 16
-// rounds pass. Every answer passes solve_active_set's checks.
+// contacts would have to pull (Pulling), a set repeats (`visited`) or
+// kSearchRounds rounds pass. Every answer passes solve_active_set's checks.
+constexpr int kSearchRounds = 16;
+// The sets a search solved, in fixed storage (a step searches from its
+// previous set: no allocation a step).
+struct VisitedSets {
+  std::array<SiteBits, kSearchRounds> set{};
+  int size = 0;
+  bool contains(SiteBits s) const { return std::find(set.begin(), set.begin() + size, s) != set.begin() + size; }
+  void insert(SiteBits s) { set[static_cast<std::size_t>(size++)] = s; }
+};
 struct ActiveSetSearch {
   Check last = Check::NotConverged;
   Solution sol;   // of the last set solved
@@ -76,7 +86,7 @@ struct ActiveSetSearch {
   SiteBits added;  // the sites added for penetrating
 };
 ActiveSetSearch search_active_set(const Model& m, SiteBits set, Solution guess, double z_s,
-                                  std::vector<SiteBits>& visited, int& newton_solves);
+                                  VisitedSets& visited, int& newton_solves);
 
 // The subsets of `candidates` not yet `visited`, nearest to `reference` first
 // (fewest sites added or dropped), each solved from `guess` until one is
@@ -90,7 +100,7 @@ struct SubsetSearch {
   std::optional<Solution> pulling;
 };
 SubsetSearch search_subsets(const Model& m, SiteBits candidates, SiteBits reference, const Solution& guess,
-                            double z_s, const std::vector<SiteBits>& visited, int& newton_solves);
+                            double z_s, const VisitedSets& visited, int& newton_solves);
 
 // The pose nearest q (least-norm Gauss–Newton steps) on which the touching
 // sites' gaps and the axial constraint are zero: where a minimiser's approximate

@@ -82,21 +82,23 @@ SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind)
 }
 
 std::array<double, kMaxSites> Model::gaps(const Eigen::Vector3d& q, const Kinds& kinds) const {
-  std::array<double, kMaxSites> out;
-  out.fill(std::numeric_limits<double>::infinity());
-  const Rotation r = rotation(q[1]);
-  if (pair) {
-    std::array<ChamferKind, 8> k{};
-    std::copy_n(kinds.begin(), k.size(), k.begin());
-    const auto g = chamfered_gaps(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), k, r.c, r.s);
-    std::copy(g.begin(), g.end(), out.begin());
-  } else {
-    std::array<ChamferKind, kMaxRowSites> k{};
-    std::copy_n(kinds.begin(), n, k.begin());
-    const auto g = chamfered_gaps(p.row, chamfers, pose(q), k, r.c, r.s);
-    std::copy_n(g.begin(), n, out.begin());
-  }
-  return out;
+  return gaps_memo.get(GapsKey{q, kinds}, [&] {
+    std::array<double, kMaxSites> out;
+    out.fill(std::numeric_limits<double>::infinity());
+    const Rotation r = rotation(q[1]);
+    if (pair) {
+      std::array<ChamferKind, 8> k{};
+      std::copy_n(kinds.begin(), k.size(), k.begin());
+      const auto g = chamfered_gaps(pair->parts, pair->holes, pair->chamfer, chamfer_height, pose(q), k, r.c, r.s);
+      std::copy(g.begin(), g.end(), out.begin());
+    } else {
+      std::array<ChamferKind, kMaxRowSites> k{};
+      std::copy_n(kinds.begin(), n, k.begin());
+      const auto g = chamfered_gaps(p.row, chamfers, pose(q), k, r.c, r.s);
+      std::copy_n(g.begin(), n, out.begin());
+    }
+    return out;
+  });
 }
 
 double Model::branch_margin(const Eigen::Vector3d& q, std::size_t i) const {

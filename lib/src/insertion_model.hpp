@@ -101,6 +101,15 @@ struct KindsMemo {
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
   Kinds kinds{};
 };
+// The n gaps of a pose on given branches (Model::gaps) at the last two
+// (pose, branches) asked for: a step's checks, its event values and its record
+// ask for the same ones.
+struct GapsKey {
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  Kinds kinds{};
+  bool operator==(const GapsKey& o) const { return q == o.q && kinds == o.kinds; }
+};
+using GapsMemo = LastTwo<GapsKey, std::array<double, kMaxSites>>;
 // cos θ and sin θ of the last two tilts asked for (a step's and its
 // start's): one sincos serves every site of a pose.
 struct Rotation {
@@ -126,6 +135,7 @@ struct Model {
   // Caches of pure functions of (q, kind): the same values, computed once.
   mutable std::array<SiteMemo, kMaxSites> site_memo{};
   mutable KindsMemo kinds_memo;
+  mutable GapsMemo gaps_memo;
   mutable RotationMemo rotation_memo;
   mutable StepProblem margin_problem;  // stability_margin's scratch (insertion_active_set.cpp), no state
 

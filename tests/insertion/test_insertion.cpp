@@ -5,6 +5,7 @@
 // and the states helper's largest tilt (states.hpp, a different algorithm).
 #include <catch2/catch.hpp>
 
+#include "../common/random_insertion.hpp"
 #include "../common/worked_insertion.hpp"
 
 #include <algorithm>
@@ -234,6 +235,53 @@ TEST_CASE("insertion: each slip is measured from the previous recorded step", "[
     }
   }
   CHECK(checked > 60);
+}
+
+// Stage 2's Newton may end without the residual at its last iterate, when the
+// contraction it measured puts the steps after it below round-off
+// (insertion_equilibrium.cpp). Every sliding step of random runs (the
+// issue-22 ranges: Kθ to 1e6 and arms Lc to 4000, whose moments' round-off
+// is the largest) is checked here from its record alone: the support wrench
+// and the contact forces balance to 1e-10 of their sum (check_every_step
+// asks 1e-9; the same floor, 1e-9 of a spring force at a deflection of 1e-3
+// of the extent). Measured: 6.8e-12 at worst, 5e-11 with the solve that
+// evaluated every residual; a solve stopped as soon as its residual is
+// below 1e-10 reaches 1.9e-8 and fails 12 steps.
+TEST_CASE("insertion: every sliding step of random runs balances to 1e-10 of its forces", "[insertion]") {
+  dualpeg_test::Draw d(2412);
+  int steps = 0;
+  double worst = 0;
+  for (int run = 0; run < 60; ++run) {
+    const InsertionProblem p = dualpeg_test::random_problem(d, 50);
+    InsertionResult r;
+    try {
+      r = insert(p);
+    } catch (const ModelLimitError&) {
+      continue;  // the pegs turned out of their holes: no run to check
+    }
+    const double rr = p.parts.r();
+    const double floor = 1e-9 * (p.compliance.kx * 1e-3 * (p.parts.sh + p.holes.R1 + p.holes.R2) +
+                                 p.compliance.ktheta * 1e-3 / rr);
+    for (const InsertionStep& s : r.steps) {
+      if (!s.sliding || s.forces.empty()) continue;
+      Eigen::Vector3d sum(s.wrench[0], s.wrench[1], s.wrench[2] / rr);
+      double size = sum.norm();
+      for (const SiteForce& f : s.forces) {
+        const Eigen::Vector2d F = f.normal * f.n_H + f.tangential * f.t_H;
+        const Eigen::Vector2d arm = f.p_H - Eigen::Vector2d(s.pose.x0, s.pose.l);
+        const Eigen::Vector3d w(F.x(), F.y(), (arm.y() * F.x() - arm.x() * F.y()) / rr);
+        sum += w;
+        size += w.norm();
+      }
+      const double balance = sum.norm() / std::max(size, floor);
+      worst = std::max(worst, balance);
+      INFO("run " << run << " at depth " << s.pose.l);
+      CHECK(balance <= 1e-10);
+      ++steps;
+    }
+  }
+  CHECK(steps > 1000);
+  WARN(steps << " sliding steps with contact; the worst balance " << worst);
 }
 
 TEST_CASE("continuation and the step minimiser (either solver) at every step reach the same equilibria",
