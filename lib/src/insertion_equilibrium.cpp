@@ -56,7 +56,8 @@ ActiveSetEquations::ActiveSetEquations(const Model& m, SiteBits active, const Ki
   }
 }
 
-void ActiveSetEquations::evaluate(const Unknowns& u, Unknowns& r, Jacobian* jac) const {
+template <class Vector, class Matrix>
+void ActiveSetEquations::evaluate(const Vector& u, Vector& r, Matrix* jac) const {
   const RowInsertionProblem& p = m_.p;
   const int n = size(), k = static_cast<int>(count_);
   const double lc = p.compliance.lc, mu = p.friction.mu, kx = p.compliance.kx, kt = p.compliance.ktheta;
@@ -72,7 +73,8 @@ void ActiveSetEquations::evaluate(const Unknowns& u, Unknowns& r, Jacobian* jac)
   Eigen::Vector3d w(fx, fz, -kt * u[1] + ds.y() * fx - ds.x() * fz);
   r.resize(n);
   if (jac) {
-    jac->setZero(n, n);
+    jac->resize(n, n);
+    jac->setZero();
     (*jac)(0, 0) = -kx;
     (*jac)(2, 0) = -kx * ds.y();
     (*jac)(2, 1) = -kt + lc * s * fx + lc * c * fz;
@@ -136,7 +138,7 @@ void ActiveSetEquations::evaluate(const Unknowns& u, Unknowns& r, Jacobian* jac)
 
 Unknowns ActiveSetEquations::residual(const Unknowns& u) const {
   Unknowns r;
-  evaluate(u, r, nullptr);
+  evaluate(u, r, static_cast<Jacobian*>(nullptr));
   return r;
 }
 
@@ -166,7 +168,8 @@ namespace {
 // A Newton or chord step below round-off in every unknown: |Δu_j| ≤ 4ε·|u_j|.
 // Taking it changes u by an ulp or two; iterating further only chases the
 // residual's round-off.
-bool below_round_off(const Unknowns& u, const Unknowns& step) {
+template <class Vector>
+bool below_round_off(const Vector& u, const Vector& step) {
   constexpr double kUlps = 4 * std::numeric_limits<double>::epsilon();
   for (int j = 0; j < u.size(); ++j)
     if (!(std::abs(step[j]) <= kUlps * std::abs(u[j]))) return false;
@@ -182,11 +185,12 @@ bool below_round_off(const Unknowns& u, const Unknowns& step) {
 // round-off.
 class StepHistory {
  public:
-  bool last(const Unknowns& u, const Unknowns& r, const Unknowns& step) {
+  template <class Vector>
+  bool last(const Vector& u, const Vector& r, const Vector& step) {
     const double norm = step.norm(), theta = previous_ > 0 ? norm / previous_ : 1.0;
     previous_ = norm;
-    return below_round_off(u, step) || (r.lpNorm<Eigen::Infinity>() <= 1e-10 && theta <= 0.1 &&
-                                        below_round_off(u, (theta / (1 - theta)) * step));
+    return below_round_off(u, step) || (r.template lpNorm<Eigen::Infinity>() <= 1e-10 && theta <= 0.1 &&
+                                        below_round_off(u, Vector((theta / (1 - theta)) * step)));
   }
   void forget() { previous_ = 0; }  // a step cut short: no rate to measure
 
@@ -195,10 +199,17 @@ class StepHistory {
 };
 }  // namespace
 
-bool ActiveSetEquations::solve(Unknowns& u) const {
-  if (open_) return false;
+template <class Vector>
+bool ActiveSetEquations::solve_sized(Vector& u) const {
+  using Matrix = Eigen::Matrix<double, Vector::RowsAtCompileTime, Vector::RowsAtCompileTime>;
   const int n = size();
-  Unknowns r = residual(u);
+  Vector r;
+  evaluate(u, r, static_cast<Matrix*>(nullptr));
+  const auto residual = [&](const Vector& v) {
+    Vector out;
+    evaluate(v, out, static_cast<Matrix*>(nullptr));
+    return out;
+  };
   NewtonMemo& memo = m_.newton_memo;
   auto& lu = memo.lu;
   // lu holds a Jacobian from an earlier iterate of these equations
@@ -206,39 +217,41 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
   StepHistory steps;
   for (int it = 0; it < 40; ++it) {
     if (!r.allFinite()) return false;
-    if (r.lpNorm<Eigen::Infinity>() == 0) return true;
+    if (r.template lpNorm<Eigen::Infinity>() == 0) return true;
     if (kept) {
-      const Unknowns step = lu.solve(Unknowns(-r));
+      const Vector step = lu.solve(Vector(-r));
       if (steps.last(u, r, step)) {
         u += step;
-        return r.lpNorm<Eigen::Infinity>() <= 1e-10;
+        return r.template lpNorm<Eigen::Infinity>() <= 1e-10;
       }
-      const Unknowns trial = u + step, rt = residual(trial);
+      const Vector trial = u + step, rt = residual(trial);
       if (rt.allFinite() && rt.norm() <= 0.5 * r.norm()) {
         if (rt.norm() > kSlowChord * r.norm()) kept = false;  // slow: a fresh Jacobian next
         u = trial;
         r = rt;
         continue;
       }
-      if (r.lpNorm<Eigen::Infinity>() <= 1e-14) break;
+      if (r.template lpNorm<Eigen::Infinity>() <= 1e-14) break;
       steps.forget();
     }
-    lu.compute(jacobian(u));
+    Matrix jac;
+    evaluate(u, r, &jac);
+    lu.compute(jac);
     kept = true;
     memo.valid = lu.rank() == n;
     memo.active = active_.bits;
     memo.kinds = kinds_;
     if (!memo.valid) return false;
-    const Unknowns step = lu.solve(Unknowns(-r));
+    const Vector step = lu.solve(Vector(-r));
     if (steps.last(u, r, step)) {
       u += step;
-      return r.lpNorm<Eigen::Infinity>() <= 1e-10;
+      return r.template lpNorm<Eigen::Infinity>() <= 1e-10;
     }
     // Backtrack on the residual norm (the kinematics is nonlinear in θ).
     double t = 1.0;
-    Unknowns trial, rt;
+    Vector trial, rt;
     bool better = false;
-    const int halvings = r.lpNorm<Eigen::Infinity>() <= 1e-10 ? 3 : 30;
+    const int halvings = r.template lpNorm<Eigen::Infinity>() <= 1e-10 ? 3 : 30;
     for (int b = 0; b < halvings && !better; ++b, t *= 0.5) {
       trial = u + t * step;
       rt = residual(trial);
@@ -249,7 +262,31 @@ bool ActiveSetEquations::solve(Unknowns& u) const {
     u = trial;
     r = rt;
   }
-  return r.lpNorm<Eigen::Infinity>() <= 1e-10;
+  return r.template lpNorm<Eigen::Infinity>() <= 1e-10;
+}
+
+// Newton in fixed-size vectors of the equations' size (the loop's copies and
+// norms were a third of a dynamic-size solve's time).
+bool ActiveSetEquations::solve(Unknowns& u) const {
+  if (open_) return false;
+  const auto sized = [&]<int N>() {
+    Eigen::Matrix<double, N, 1> v = u;
+    const bool ok = solve_sized(v);
+    u = v;
+    return ok;
+  };
+  static_assert(4 + kMaxNewtonSites == 12, "one case a size below");
+  switch (size()) {
+    case 5: return sized.template operator()<5>();
+    case 6: return sized.template operator()<6>();
+    case 7: return sized.template operator()<7>();
+    case 8: return sized.template operator()<8>();
+    case 9: return sized.template operator()<9>();
+    case 10: return sized.template operator()<10>();
+    case 11: return sized.template operator()<11>();
+    case 12: return sized.template operator()<12>();
+    default: return false;
+  }
 }
 
 Check judge(const Model& m, const Solution& sol, std::size_t* offender) {

@@ -36,7 +36,12 @@ class ActiveSetEquations {
   bool solve(NewtonVector& u) const;
 
  private:
-  void evaluate(const NewtonVector& u, NewtonVector& r, NewtonMatrix* jac) const;
+  // The residual and (when jac) the Jacobian into r and *jac, resized: in
+  // NewtonVector and NewtonMatrix or in fixed-size ones.
+  template <class Vector, class Matrix>
+  void evaluate(const Vector& u, Vector& r, Matrix* jac) const;
+  template <class Vector>
+  bool solve_sized(Vector& u) const;
   const Model& m_;
   SiteBits active_;
   Kinds kinds_;
