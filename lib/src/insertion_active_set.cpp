@@ -74,11 +74,10 @@ void contacts_problem(const Model& m, const Kinds& kinds, double z_s, const Eige
   sp.length_scale = m.length_scale + lc;
   sp.force_scale = m.force_scale;
   if (start) start->deflection = m.deflection_of(at);
-  const Pose pose = m.pose(at);
   for (std::size_t i = 0; i < m.n; ++i) {
     if (kinds[i] == ChamferKind::Open || !only.contains(i)) continue;
     const auto k = static_cast<std::size_t>(sp.contacts++);
-    sp.contact[k] = step_contact(pose, m.site(at, i, kinds[i]), kinds[i], lc, static_cast<int>(i));
+    sp.contact[k] = m.line(at, i, kinds[i]);
     if (start && prev.active.contains(i)) {
       start->active |= 1u << k;
       start->normal[k] = prev.normal[i];

@@ -725,7 +725,11 @@ class Continuation {
   // last change, which the linear prediction of next_step uses) is reached
   // by steps from close starts.
   // The gaps are the event values' (an inactive site's gap on its natural
-  // branch, / L) where the site kept its branch (`after`: now's values).
+  // branch, / L) where the site kept its branch (`after`: now's values). A
+  // gap at or below 0 (touching within the checks' floor, unloaded: the
+  // pinched pegs of a zero-width fit) is closed already and caps nothing; it
+  // held the step at its length for good (1e5 steps of 7.5e-6 mm, then "no
+  // progress", when round-off put it at −8.9e-17).
   static constexpr double kGapMotions = 4;
   double gap_cap(const Solution& now, const EventValues& after, double h) const {
     const Kinds natural = m_.kinds_at(now.q);
@@ -736,7 +740,7 @@ class Continuation {
       const bool kept = natural[i] == now.kinds[i] && prev_natural_[i] == now.kinds[i] && !prev_.active.contains(i);
       const double gap = kept ? after[i] : m_.site(now.q, i, now.kinds[i]).gap / m_.length_scale;
       const double before = kept ? prev_events_[i] : m_.site(prev_.q, i, now.kinds[i]).gap / m_.length_scale;
-      if (gap < kGapMotions * 2 * std::abs(gap - before)) return h;
+      if (gap > 0 && gap < kGapMotions * 2 * std::abs(gap - before)) return h;
     }
     return std::numeric_limits<double>::infinity();
   }

@@ -40,7 +40,6 @@ using Block23 = Eigen::Matrix<double, 2, 3>;
 ActiveSetEquations::ActiveSetEquations(const Model& m, SiteBits active, const Kinds& kinds, double z_s,
                                        const Eigen::Vector3d& at)
     : m_(m), active_(active), kinds_(kinds), z_s_(z_s) {
-  const Pose pose = m.pose(at);
   for (std::size_t i = 0; i < m.n; ++i) {
     if (!active.contains(i)) continue;
     if (count_ == kMaxNewtonSites) {  // more than Newton takes (insertion_model.hpp): no solve
@@ -51,7 +50,7 @@ ActiveSetEquations::ActiveSetEquations(const Model& m, SiteBits active, const Ki
     if (kinds[i] == ChamferKind::Open)
       open_ = true;
     else
-      line_[count_] = step_contact(pose, m.site(at, i, kinds[i]), kinds[i], m.p.compliance.lc, static_cast<int>(i));
+      line_[count_] = m.line(at, i, kinds[i]);
     ++count_;
   }
 }

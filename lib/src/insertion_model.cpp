@@ -81,6 +81,12 @@ SiteState Model::site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind)
   });
 }
 
+const StepContact& Model::line(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const {
+  std::optional<StepContact>& memo = line_memo[i][static_cast<std::size_t>(kind)];
+  if (!memo) memo = step_contact(pose(q), site(q, i, kind), kind, p.compliance.lc, static_cast<int>(i));
+  return *memo;
+}
+
 std::array<double, kMaxSites> Model::gaps(const Eigen::Vector3d& q, const Kinds& kinds) const {
   return gaps_memo.get(GapsKey{q, kinds}, [&] {
     std::array<double, kMaxSites> out;

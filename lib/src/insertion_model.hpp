@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 #include "dualpeg/insertion.hpp"
 #include "dualpeg/insertion_step.hpp"
@@ -136,6 +137,7 @@ struct Model {
   mutable std::array<SiteMemo, kMaxSites> site_memo{};
   mutable KindsMemo kinds_memo;
   mutable GapsMemo gaps_memo;
+  mutable std::array<std::array<std::optional<StepContact>, 3>, kMaxSites> line_memo{};  // by site, then kind
   mutable RotationMemo rotation_memo;
   mutable StepProblem margin_problem;  // stability_margin's scratch (insertion_active_set.cpp), no state
 
@@ -146,6 +148,11 @@ struct Model {
   Rotation rotation(double theta) const;
   Kinds kinds_at(const Eigen::Vector3d& q) const;
   SiteState site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
+  // Site i's line on a branch (insertion_step.hpp's StepContact; not for
+  // Open), constant on the branch (chamfer.hpp): taken once a run, from the
+  // first pose it is asked at, so that every step's equations hold the same
+  // numbers (and a step saves a site state and its transforms a site).
+  const StepContact& line(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
   // The n gaps on their branches at once (site(q, i, kinds[i]).gap); +∞ from n on.
   std::array<double, kMaxSites> gaps(const Eigen::Vector3d& q, const Kinds& kinds) const;
   // Site i's distance to its branch's end (chamfer.hpp, row_chamfer.hpp: branch_margin).

@@ -134,3 +134,41 @@ TEST_CASE("stage 2's equations vanish at an equilibrium by hand, and Newton retu
   CHECK(std::abs(start[0] - 0.01) <= 1e-13);  // the round-off of positions 20 mm from O
   CHECK(std::abs(start[3] - 0.1) <= 1e-13);
 }
+
+// A site's line on a branch (Model::line, insertion_step.hpp's StepContact)
+// is constant on the branch: a tip corner's point and its wall's or face's
+// normal and offset, a mouth edge's point B and its peg side's normal and
+// offset (chamfer.hpp). The model takes it once a run, from the first pose
+// asked; here it is taken afresh at random poses of every site on every
+// branch with equations and compared with the first, to round-off of the
+// parts' extent.
+TEST_CASE("stage 2's line of a site is the same from every pose on its branch", "[insertion]") {
+  Draw d(2414);
+  int compared = 0;
+  for (int run = 0; run < 100; ++run) {
+    const InsertionProblem p = random_problem(d);
+    const Model m(p);
+    const double lc = p.compliance.lc, scale = m.length_scale + lc;
+    const auto random_pose = [&] {
+      const double theta = p.error.theta0 + d.in(-3e-3, 3e-3);
+      return Eigen::Vector3d(d.in(-0.3, 0.3) + lc * std::sin(theta), theta, d.in(0.05, 10));
+    };
+    for (std::size_t i = 0; i < m.n; ++i)
+      for (const ChamferKind kind : {ChamferKind::Wall, ChamferKind::ChamferFace, ChamferKind::MouthEdge}) {
+        if (kind == ChamferKind::ChamferFace && p.chamfer.width == 0) continue;
+        if ((kind == ChamferKind::MouthEdge) != (kAllSites[i].level == Level::Mouth)) continue;
+        const StepContact& first = m.line(random_pose(), i, kind);
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector3d q = random_pose();
+          const StepContact fresh = step_contact(m.pose(q), m.site(q, i, kind), kind, lc, static_cast<int>(i));
+          INFO("run " << run << ", site " << site_name(kAllSites[i]) << ", " << chamfer_kind_name(kind));
+          REQUIRE(fresh.line == first.line);
+          CHECK((fresh.normal - first.normal).norm() <= 1e-15);
+          CHECK((fresh.point - first.point).norm() <= 1e-14 * scale);
+          CHECK(std::abs(fresh.offset - first.offset) <= 1e-14 * scale);
+          ++compared;
+        }
+      }
+  }
+  CHECK(compared > 2000);
+}
