@@ -105,11 +105,9 @@ double stability_margin(const Model& m, const Solution& sol, const Kinds& kinds,
   // Only the loaded contacts enter the reduced Hessian (insertion_step.hpp): the active sites'.
   StepProblem& sp = m.margin_problem;  // not a fresh one: its 64 zeroed entries were a third of this
   contacts_problem(m, kinds, m.support_point(sol.q).y(), sol.q, prev, nullptr, sol.active, sp);
-  std::array<double, kMaxStepSites> normal{};
-  for (int k = 0; k < sp.contacts; ++k) {
-    const auto site = static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site);
-    if (sol.active.contains(site)) normal[static_cast<std::size_t>(k)] = sol.normal[site];
-  }
+  std::array<double, kMaxStepSites> normal;  // [0, sp.contacts) read (not zeroed)
+  for (int k = 0; k < sp.contacts; ++k)
+    normal[static_cast<std::size_t>(k)] = sol.normal[static_cast<std::size_t>(sp.contact[static_cast<std::size_t>(k)].site)];
   freeze_friction(m, prev, sp);
   return reduced_hessian_min(sp, m.deflection_of(sol.q), normal);
 }

@@ -1152,7 +1152,6 @@ class Continuation {
   // The last pose is now sr's (its event values given when computed already).
   void moved_to(const StepResult& sr, double nominal, bool recorded, const EventValues* events = nullptr) {
     prev_res_ = sr;
-    prev_ = sr.sol;
     prev_events_ = events ? *events : event_values(m_, sr.sol);
     prev_natural_ = m_.kinds_at(sr.sol.q);
     prev_nominal_ = nominal;
@@ -1169,8 +1168,8 @@ class Continuation {
   double start_ = 0, prev_nominal_ = 0;
   double h_ = 0;  // the next internal step's length
   double cut_ = -1;  // the next step's end when a model-limit search cut it (locate_model_limit)
-  StepResult prev_res_;  // the last pose solved (prev_ its solution), recorded or not
-  Solution prev_;
+  StepResult prev_res_;  // the last pose solved, recorded or not
+  const Solution& prev_ = prev_res_.sol;  // its solution
   EventValues prev_events_{};  // event_values of prev_, and its natural branches (of its gaps)
   Kinds prev_natural_{};
   bool prev_recorded_ = false;

@@ -223,7 +223,7 @@ struct FrozenFriction {
   Eigen::Vector2d force;  // μ·N̂·t̂ in H
 };
 struct FrozenFrictionSet {  // fixed capacity: no allocation a step
-  std::array<FrozenFriction, kMaxSites> item{};
+  std::array<FrozenFriction, kMaxSites> item;  // [0, size) in use (not zeroed: 1 KB a call)
   std::size_t size = 0;
 };
 FrozenFrictionSet frozen_friction(const Model& m, const Solution& prev);
