@@ -51,10 +51,6 @@ Model::Model(const RowInsertionProblem& pr) : p(pr), chamfers(p.row) {
   gap_floor = -2.5e-14 * length_scale;
 }
 
-Rotation Model::rotation(double theta) const {
-  return rotation_memo.get(theta, [theta] { return Rotation{std::cos(theta), std::sin(theta)}; });
-}
-
 Kinds Model::kinds_at(const Eigen::Vector3d& q) const {
   KindsMemo& e = kinds_memo;
   if (e.valid && e.q == q) return e.kinds;
@@ -136,22 +132,6 @@ Eigen::Vector3d Model::gap_gradient(const Eigen::Vector3d& q, std::size_t i, Cha
     case ChamferKind::Open: break;
   }
   return Eigen::Vector3d::Zero();
-}
-
-Eigen::Vector3d Model::support_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& dfl, double fz) const {
-  const Eigen::Vector2d d = support_point(q) - Eigen::Vector2d(q[0], q[2]);
-  const double fx = -p.compliance.kx * dfl[0];
-  return {fx, fz, -p.compliance.ktheta * dfl[1] + d.y() * fx - d.x() * fz};  // M = p_z·F_x − p_x·F_z
-}
-
-Eigen::Vector2d friction_direction(const Eigen::Vector2d& n_H) {
-  Eigen::Vector2d t(-n_H.y(), n_H.x());
-  return t.y() < 0 ? t : Eigen::Vector2d(-t);
-}
-
-Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& p_H, const Eigen::Vector2d& f) {
-  const Eigen::Vector2d d = p_H - Eigen::Vector2d(q[0], q[2]);
-  return {f.x(), f.y(), d.y() * f.x() - d.x() * f.y()};
 }
 
 double relative_balance(const Model& m, const Solution& sol) {

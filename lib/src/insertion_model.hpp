@@ -145,7 +145,9 @@ struct Model {
   explicit Model(const RowInsertionProblem& pr);
 
   Pose pose(const Eigen::Vector3d& q) const { return {q[0], q[2], q[1]}; }
-  Rotation rotation(double theta) const;
+  Rotation rotation(double theta) const {
+    return rotation_memo.get(theta, [theta] { return Rotation{std::cos(theta), std::sin(theta)}; });
+  }
   Kinds kinds_at(const Eigen::Vector3d& q) const;
   SiteState site(const Eigen::Vector3d& q, std::size_t i, ChamferKind kind) const;
   // Site i's line on a branch (insertion_step.hpp's StepContact; not for
@@ -188,7 +190,11 @@ struct Model {
   }
   // The support wrench at O in H axes, (Fx, Fz, M): the lateral spring force and
   // the axial reaction fz applied at S, plus the angular spring's moment.
-  Eigen::Vector3d support_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& dfl, double fz) const;
+  Eigen::Vector3d support_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& dfl, double fz) const {
+    const Eigen::Vector2d d = support_point(q) - Eigen::Vector2d(q[0], q[2]);
+    const double fx = -p.compliance.kx * dfl[0];
+    return {fx, fz, -p.compliance.ktheta * dfl[1] + d.y() * fx - d.x() * fz};  // M = p_z·F_x − p_x·F_z
+  }
   // The rest pose for a support depth z_S (no contact).
   Eigen::Vector3d rest(double z_s) const {
     const double th = p.error.theta0, lc = p.compliance.lc;
@@ -197,10 +203,16 @@ struct Model {
 };
 
 // Friction direction: ⊥ n, pointing up (−z in H): opposes insertion.
-Eigen::Vector2d friction_direction(const Eigen::Vector2d& n_H);
+inline Eigen::Vector2d friction_direction(const Eigen::Vector2d& n_H) {
+  const Eigen::Vector2d t(-n_H.y(), n_H.x());
+  return t.y() < 0 ? t : Eigen::Vector2d(-t);
+}
 
 // A contact's force f at p_H on the pegs and its moment about O = (x0, l).
-Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& p_H, const Eigen::Vector2d& f);
+inline Eigen::Vector3d contact_wrench(const Eigen::Vector3d& q, const Eigen::Vector2d& p_H, const Eigen::Vector2d& f) {
+  const Eigen::Vector2d d = p_H - Eigen::Vector2d(q[0], q[2]);
+  return {f.x(), f.y(), d.y() * f.x() - d.x() * f.y()};
+}
 
 // A candidate equilibrium.
 struct Solution {
