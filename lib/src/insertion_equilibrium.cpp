@@ -204,7 +204,7 @@ bool ActiveSetEquations::solve_sized(Vector& u) const {
   const int n = size();
   Vector r;
   evaluate(u, r, static_cast<Matrix*>(nullptr));
-  const auto residual = [&](const Vector& v) {
+  const auto residual_at = [&](const Vector& v) {
     Vector out;
     evaluate(v, out, static_cast<Matrix*>(nullptr));
     return out;
@@ -223,7 +223,7 @@ bool ActiveSetEquations::solve_sized(Vector& u) const {
         u += step;
         return r.template lpNorm<Eigen::Infinity>() <= 1e-10;
       }
-      const Vector trial = u + step, rt = residual(trial);
+      const Vector trial = u + step, rt = residual_at(trial);
       if (rt.allFinite() && rt.norm() <= 0.5 * r.norm()) {
         if (rt.norm() > kSlowChord * r.norm()) kept = false;  // slow: a fresh Jacobian next
         u = trial;
@@ -253,7 +253,7 @@ bool ActiveSetEquations::solve_sized(Vector& u) const {
     const int halvings = r.template lpNorm<Eigen::Infinity>() <= 1e-10 ? 3 : 30;
     for (int b = 0; b < halvings && !better; ++b, t *= 0.5) {
       trial = u + t * step;
-      rt = residual(trial);
+      rt = residual_at(trial);
       better = rt.allFinite() && rt.norm() < r.norm();
     }
     if (!better) break;  // stagnation: round-off reached
