@@ -33,6 +33,7 @@ using namespace dualpeg;
 #include "../common/counting_new.hpp"
 #pragma GCC diagnostic pop
 #include "../common/random_insertion.hpp"
+#include "../common/worked_insertion.hpp"
 using dualpeg_test::allocations;
 using dualpeg_test::Draw;
 using dualpeg_test::random_parts_and_wrist;
@@ -626,4 +627,28 @@ TEST_CASE("step solver: no heap allocation, and the same answers from 4 threads 
       CHECK(answers[k].deflection == serial[k].deflection);
       CHECK(answers[k].normal == serial[k].normal);
     }
+}
+
+// The continuation's steps allocate nothing (issue 22: "no heap allocation
+// per step"): an unrecorded run (InsertionOptions::record_steps = false, what
+// a tolerance sample runs) of the worked example makes as many allocations
+// at 4000 grid steps as at 1000 (the model, the result, the located events'
+// names: the same events for any step count), where a vector a step (the
+// active-set search's visited sets, before 2026-12-24) made 3000 more.
+TEST_CASE("insertion: an unrecorded run allocates nothing a step", "[insertion][step]") {
+  InsertionProblem p = dualpeg::test::worked_insertion();
+  InsertionOptions o;
+  o.record_steps = false;
+  const auto count = [&](int steps) {
+    p.steps = steps;
+    const long before = allocations.load();
+    const InsertionResult r = insert(p, o);
+    const long made = allocations.load() - before;
+    REQUIRE(r.outcome == InsertionOutcome::Inserted);
+    return made;
+  };
+  const long at_1000 = count(1000), at_4000 = count(4000);
+  INFO("allocations: " << at_1000 << " at 1000 steps, " << at_4000 << " at 4000");
+  CHECK(at_4000 == at_1000);
+  CHECK(at_1000 > 0);  // the counter sees the run's own
 }
