@@ -86,16 +86,29 @@ HalfPlane slide_side(const SlidingLine& line) {
   return {Vec2(-s * line.slope, s), s * line.intercept};
 }
 
-Region region_of_lines(std::span<const SlidingLine> lines, double x_limit) {
-  Region region;
-  region.half_planes = {{Vec2(1, 0), x_limit}, {Vec2(-1, 0), x_limit}};
+namespace {
+// The half-planes of the slide region of `lines` in turn: the strip
+// |X| ≤ x_limit's two, then each line's slide side. True when they bound it
+// (a line bounds it from above and one from below).
+template <class Visit>
+bool for_each_half_plane(std::span<const SlidingLine> lines, double x_limit, const Visit& visit) {
+  visit(HalfPlane{Vec2(1, 0), x_limit});
+  visit(HalfPlane{Vec2(-1, 0), x_limit});
   bool above = false, below = false;
   for (const auto& line : lines) {
-    region.half_planes.push_back(slide_side(line));
-    above |= region.half_planes.back().a.y() > 0;
-    below |= region.half_planes.back().a.y() < 0;
+    const HalfPlane h = slide_side(line);
+    above |= h.a.y() > 0;
+    below |= h.a.y() < 0;
+    visit(h);
   }
-  region.bounded = above && below;
+  return above && below;
+}
+}  // namespace
+
+Region region_of_lines(std::span<const SlidingLine> lines, double x_limit) {
+  Region region;
+  region.half_planes.reserve(2 + lines.size());
+  region.bounded = for_each_half_plane(lines, x_limit, [&](const HalfPlane& h) { region.half_planes.push_back(h); });
   if (!region.bounded) {
     region.area = kInf;
     return region;
@@ -140,16 +153,11 @@ double signed_margin(const Region& region, const Vec2& p) {
 double signed_margin(std::span<const SlidingLine> lines, double x_limit, const Vec2& p) {
   // The half-planes of region_of_lines, their distances as signed_margin
   // takes them for the strip.
-  const auto distance = [&p](const HalfPlane& h) { return (h.b - h.a.dot(p)) / h.a.norm(); };
-  double d = std::min(distance({Vec2(1, 0), x_limit}), distance({Vec2(-1, 0), x_limit}));
-  bool above = false, below = false;
-  for (const auto& line : lines) {
-    const HalfPlane h = slide_side(line);
-    above |= h.a.y() > 0;
-    below |= h.a.y() < 0;
-    d = std::min(d, distance(h));
-  }
-  if (!(above && below) || d > 0) return d;  // the strip, or inside: the nearest line bounds the region
+  double d = kInf;
+  const bool bounded = for_each_half_plane(lines, x_limit, [&](const HalfPlane& h) {
+    d = std::min(d, (h.b - h.a.dot(p)) / h.a.norm());
+  });
+  if (!bounded || d > 0) return d;  // the strip, or inside: the nearest line bounds the region
   return signed_margin(region_of_lines(lines, x_limit), p);
 }
 
