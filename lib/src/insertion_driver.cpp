@@ -594,6 +594,8 @@ class Continuation {
   Continuation(const Model& m, StageOne& stage1, StageOne& trial_stage, StageOne* fallback,
                const InsertionOptions& opt, BasicInsertionResult<Sites>& out)
       : m_(m), stage1_(stage1), trial_stage_(trial_stage), fallback_(fallback), opt_(opt), out_(out) {}
+  Continuation(const Continuation&) = delete;  // prev_ refers into the object itself
+  Continuation& operator=(const Continuation&) = delete;
 
   // The first record at `nominal` from the rest pose; false when it is stuck.
   bool begin(double nominal, const Solution& rest) {
