@@ -60,7 +60,6 @@ Solution moved_down(const Model& m, const Solution& s, double z_s) {
 // from it. When that does not end on a checked equilibrium the step is
 // halved (at most `halvings` times, the intermediate poses not recorded);
 // nullopt sends the step to Ipopt.
-
 std::optional<Solution> continue_without_ipopt(const Model& m, double z_s, const Solution& prev,
                                                InsertionStats& stats, int halvings) {
   if (prev.active.empty()) {

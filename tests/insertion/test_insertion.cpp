@@ -244,9 +244,10 @@ TEST_CASE("insertion: each slip is measured from the previous recorded step", "[
 // is the largest) is checked here from its record alone: the support wrench
 // and the contact forces balance to 1e-10 of their sum (check_every_step
 // asks 1e-9; the same floor, 1e-9 of a spring force at a deflection of 1e-3
-// of the extent). Measured: 6.8e-12 at worst, 5e-11 with the solve that
-// evaluated every residual; a solve stopped as soon as its residual is
-// below 1e-10 reaches 1.9e-8 and fails 12 steps.
+// of the extent). Measured: 1.4e-11 at worst (6.8e-12 before a site's line
+// was taken once a run), 5e-11 with the solve that evaluated every
+// residual; a solve stopped as soon as its residual is below 1e-10 reaches
+// 1.9e-8 and fails 12 steps.
 TEST_CASE("insertion: every sliding step of random runs balances to 1e-10 of its forces", "[insertion]") {
   dualpeg_test::Draw d(2412);
   int steps = 0;

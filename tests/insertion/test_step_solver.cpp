@@ -633,8 +633,8 @@ TEST_CASE("step solver: no heap allocation, and the same answers from 4 threads 
 // per step"): an unrecorded run (InsertionOptions::record_steps = false, what
 // a tolerance sample runs) of the worked example makes as many allocations
 // at 4000 grid steps as at 1000 (the model, the result, the located events'
-// names: the same events for any step count), where a vector a step (the
-// active-set search's visited sets, before 2026-12-24) made 3000 more.
+// names: the same events for any step count), where the active-set search's
+// vector of visited sets (before 2026-12-24) was allocated at every step.
 TEST_CASE("insertion: an unrecorded run allocates nothing a step", "[insertion][step]") {
   InsertionProblem p = dualpeg::test::worked_insertion();
   InsertionOptions o;
